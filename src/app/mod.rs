@@ -1,0 +1,3 @@
+//! The editor, file formats and the command line.
+
+pub mod cli;

@@ -1,0 +1,315 @@
+//! Scalar polynomials in Bernstein form on [0, 1]: evaluation, products, derivatives and exact
+//! root isolation (Descartes' rule of signs on Bernstein coefficients with de Casteljau
+//! subdivision, then a bracketed refinement). Used for inflections (det(f', f'')), sextactic
+//! points and bounding boxes of Bézier curves.
+
+use super::bezier::binomial;
+
+/// p(u) for Bernstein coefficients `c` (degree = len − 1) by de Casteljau.
+pub fn eval(c: &[f64], u: f64) -> f64 {
+    match c.len() {
+        0 => 0.0,
+        1 => c[0],
+        n => {
+            let mut buf = [0.0f64; 64];
+            let mut heap;
+            let b: &mut [f64] = if n <= 64 {
+                buf[..n].copy_from_slice(c);
+                &mut buf[..n]
+            } else {
+                heap = c.to_vec();
+                &mut heap
+            };
+            for level in 1..n {
+                for i in 0..n - level {
+                    b[i] += (b[i + 1] - b[i]) * u;
+                }
+            }
+            b[0]
+        }
+    }
+}
+
+/// Product of two Bernstein polynomials (degree m + n):
+/// c_k = Σ_{i+j=k} C(m,i) C(n,j) / C(m+n,k) a_i b_j.
+pub fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let m = a.len() - 1;
+    let n = b.len() - 1;
+    let mut c = vec![0.0; m + n + 1];
+    for (i, &ai) in a.iter().enumerate() {
+        let ci = binomial(m, i);
+        for (j, &bj) in b.iter().enumerate() {
+            c[i + j] += ci * binomial(n, j) * ai * bj;
+        }
+    }
+    for (k, ck) in c.iter_mut().enumerate() {
+        *ck /= binomial(m + n, k);
+    }
+    c
+}
+
+/// Elevate the degree by `r`.
+pub fn elevate(a: &[f64], r: usize) -> Vec<f64> {
+    if r == 0 || a.is_empty() {
+        return a.to_vec();
+    }
+    // Multiplying by the constant 1 of degree r elevates exactly.
+    mul(a, &vec![1.0; r + 1])
+}
+
+/// a + b (degrees matched by elevation).
+pub fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let n = a.len().max(b.len());
+    let a = elevate(a, n - a.len());
+    let b = elevate(b, n - b.len());
+    a.iter().zip(&b).map(|(x, y)| x + y).collect()
+}
+
+/// s · a.
+pub fn scale(a: &[f64], s: f64) -> Vec<f64> {
+    a.iter().map(|x| x * s).collect()
+}
+
+/// Derivative (degree n − 1): n (c_{i+1} − c_i). The derivative of a constant is [0].
+pub fn deriv(c: &[f64]) -> Vec<f64> {
+    if c.len() <= 1 {
+        return vec![0.0];
+    }
+    let n = (c.len() - 1) as f64;
+    c.windows(2).map(|w| (w[1] - w[0]) * n).collect()
+}
+
+fn split(c: &[f64], u: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = c.len();
+    let mut work = c.to_vec();
+    let mut left = Vec::with_capacity(n);
+    let mut right = Vec::with_capacity(n);
+    left.push(work[0]);
+    right.push(work[n - 1]);
+    for level in 1..n {
+        for i in 0..n - level {
+            work[i] += (work[i + 1] - work[i]) * u;
+        }
+        left.push(work[0]);
+        right.push(work[n - 1 - level]);
+    }
+    right.reverse();
+    (left, right)
+}
+
+fn sign_changes(c: &[f64]) -> usize {
+    let mut last = 0.0f64;
+    let mut count = 0;
+    for &x in c {
+        if x != 0.0 {
+            if last != 0.0 && (x > 0.0) != (last > 0.0) {
+                count += 1;
+            }
+            last = x;
+        }
+    }
+    count
+}
+
+/// All distinct roots of the Bernstein polynomial `c` in [0, 1], sorted: the roots where `c`
+/// changes sign (isolated exactly) and the roots of even multiplicity (critical points of `c`
+/// where it vanishes to within 1e-12 of its largest coefficient). `tol` is the parameter accuracy
+/// (e.g. 1e-15). An identically zero polynomial returns an empty list (check with [`is_zero`]).
+pub fn roots_in_unit(c: &[f64], tol: f64) -> Vec<f64> {
+    let mut roots = sign_change_roots(c, tol);
+    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if c.len() > 2 && scale > 0.0 && scale.is_finite() {
+        for r in sign_change_roots(&deriv(c), tol) {
+            if eval(c, r).abs() <= 1e-12 * scale && roots.iter().all(|&x| (x - r).abs() > 1e-9) {
+                roots.push(r);
+            }
+        }
+        roots.sort_by(f64::total_cmp);
+    }
+    roots
+}
+
+/// The roots in [0, 1] where the polynomial changes sign (odd multiplicity), sorted, each once,
+/// plus exact zeros at 0 and 1.
+pub fn sign_change_roots(c: &[f64], tol: f64) -> Vec<f64> {
+    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if c.is_empty() || scale == 0.0 || !scale.is_finite() {
+        return Vec::new();
+    }
+    let c: Vec<f64> = c.iter().map(|x| x / scale).collect();
+    let mut roots = Vec::new();
+    let tol = tol.max(1e-16);
+    isolate(&c, 0.0, 1.0, tol, 0, &mut roots);
+    roots.sort_by(f64::total_cmp);
+    // Merge duplicates found on both sides of a subdivision point.
+    let mut out: Vec<f64> = Vec::with_capacity(roots.len());
+    for r in roots {
+        if out.last().is_none_or(|&l| r - l > 64.0 * tol) {
+            out.push(r);
+        }
+    }
+    out
+}
+
+/// Whether every coefficient is zero.
+pub fn is_zero(c: &[f64]) -> bool {
+    c.iter().all(|&x| x == 0.0)
+}
+
+fn isolate(c: &[f64], lo: f64, hi: f64, tol: f64, depth: usize, out: &mut Vec<f64>) {
+    let n = c.len();
+    // Exact zeros at the interval ends.
+    if c[0] == 0.0 {
+        out.push(lo);
+    }
+    if c[n - 1] == 0.0 {
+        out.push(hi);
+    }
+    let v = sign_changes(c);
+    if v == 0 {
+        return;
+    }
+    if v == 1 && c[0] != 0.0 && c[n - 1] != 0.0 {
+        out.push(refine(c, lo, hi, tol));
+        return;
+    }
+    if hi - lo <= tol || depth >= 80 {
+        out.push(0.5 * (lo + hi));
+        return;
+    }
+    let (l, r) = split(c, 0.5);
+    let mid = 0.5 * (lo + hi);
+    // A root exactly at the midpoint is reported by both halves' end checks.
+    isolate(&l, lo, mid, tol, depth + 1, out);
+    isolate(&r, mid, hi, tol, depth + 1, out);
+}
+
+/// Exactly one sign change of p on the interval: bracketed root by the Illinois variant of regula
+/// falsi, on the local Bernstein form (parameter s ∈ [0, 1] ↦ lo + s (hi − lo)).
+fn refine(c: &[f64], lo: f64, hi: f64, tol: f64) -> f64 {
+    let (mut a, mut b) = (0.0f64, 1.0f64);
+    let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
+    let stol = tol / (hi - lo).max(f64::MIN_POSITIVE);
+    let mut side = 0i32;
+    for _ in 0..200 {
+        if (b - a) <= stol {
+            break;
+        }
+        let mut m = (a * fb - b * fa) / (fb - fa);
+        if !(m > a && m < b) {
+            m = 0.5 * (a + b);
+        }
+        let fm = eval(c, m);
+        if fm == 0.0 {
+            return lo + m * (hi - lo);
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            a = m;
+            fa = fm;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = m;
+            fb = fm;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    lo + 0.5 * (a + b) * (hi - lo)
+}
+
+/// Power-basis coefficients (ascending) to Bernstein coefficients of the same degree.
+pub fn from_power(p: &[f64]) -> Vec<f64> {
+    let n = p.len().saturating_sub(1);
+    (0..=n)
+        .map(|k| {
+            (0..=k)
+                .map(|i| binomial(k, i) / binomial(n, i) * p[i])
+                .sum()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly_from_roots(roots: &[f64], extra_degree: usize) -> Vec<f64> {
+        // Π (u − r_i) · (1 + u^2)^extra as power coefficients, then Bernstein.
+        let mut p = vec![1.0];
+        for &r in roots {
+            let mut q = vec![0.0; p.len() + 1];
+            for (i, &c) in p.iter().enumerate() {
+                q[i] -= r * c;
+                q[i + 1] += c;
+            }
+            p = q;
+        }
+        for _ in 0..extra_degree {
+            let mut q = vec![0.0; p.len() + 2];
+            for (i, &c) in p.iter().enumerate() {
+                q[i] += c;
+                q[i + 2] += c;
+            }
+            p = q;
+        }
+        from_power(&p)
+    }
+
+    #[test]
+    fn finds_planted_roots() {
+        let planted = [0.0, 0.013, 0.25, 0.5, 0.5001, 0.77, 0.999, 1.0];
+        let c = poly_from_roots(&planted, 3);
+        let r = roots_in_unit(&c, 1e-15);
+        assert_eq!(r.len(), planted.len(), "{r:?}");
+        for (a, b) in r.iter().zip(planted) {
+            assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn ignores_roots_outside_and_complex() {
+        let c = poly_from_roots(&[-0.5, 1.5, 0.3], 4);
+        let r = roots_in_unit(&c, 1e-15);
+        assert_eq!(r.len(), 1);
+        assert!((r[0] - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn double_root_reported_once() {
+        let c = poly_from_roots(&[0.4, 0.4, 0.7], 0);
+        let r = roots_in_unit(&c, 1e-15);
+        assert!(r.iter().any(|x| (x - 0.7).abs() < 1e-12), "{r:?}");
+        assert!(r.iter().any(|x| (x - 0.4).abs() < 1e-6), "{r:?}");
+        assert_eq!(r.len(), 2, "{r:?}");
+    }
+
+    #[test]
+    fn product_and_derivative_match_pointwise() {
+        let a = [1.0, -2.0, 0.5, 3.0];
+        let b = [0.3, 0.1, -1.0];
+        let ab = mul(&a, &b);
+        let da = deriv(&a);
+        for k in 0..=20 {
+            let u = k as f64 / 20.0;
+            assert!((eval(&ab, u) - eval(&a, u) * eval(&b, u)).abs() < 1e-13);
+            let h = 1e-6;
+            let fd = (eval(&a, u + h) - eval(&a, u - h)) / (2.0 * h);
+            assert!((eval(&da, u) - fd).abs() < 1e-6);
+            assert!((eval(&add(&a, &b), u) - eval(&a, u) - eval(&b, u)).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn zero_polynomial_has_no_isolated_roots() {
+        assert!(roots_in_unit(&[0.0, 0.0, 0.0], 1e-15).is_empty());
+        assert!(is_zero(&[0.0, 0.0]));
+    }
+}

@@ -1,0 +1,113 @@
+//! The one small set of traits every algorithm takes: a parametric plane curve on a closed
+//! interval with derivatives up to order [`MAX_DERIV`].
+//!
+//! Bézier curves, paths and formula curves implement [`ParamCurve`]. Algorithms that can do
+//! better on polynomial pieces (exact root isolation of det(f', f'')) ask
+//! [`ParamCurve::bernstein_pieces`]; everything else uses only `domain` and `derivs`.
+
+use glam::DVec2;
+
+use super::bezier::Bezier;
+
+/// Highest derivative order every [`ParamCurve`] provides (dk/dr needs 5, its derivative 6).
+pub const MAX_DERIV: usize = 6;
+
+/// `d[k]` is the k-th derivative f^(k)(t) for k = 0..=MAX_DERIV (entries above the requested
+/// order may be zero).
+pub type Derivs = [DVec2; MAX_DERIV + 1];
+
+/// A parametric plane curve f: [a, b] → R² (f64 throughout).
+pub trait ParamCurve {
+    /// The parameter interval `(a, b)`, a < b.
+    fn domain(&self) -> (f64, f64);
+
+    /// f(t), f'(t), …, f^(order)(t) with `order ≤ MAX_DERIV`; entries above `order` are
+    /// unspecified (usually zero). Must be exact up to rounding (no finite differences).
+    fn derivs(&self, t: f64, order: usize) -> Derivs;
+
+    /// f(t).
+    fn eval(&self, t: f64) -> DVec2 {
+        self.derivs(t, 0)[0]
+    }
+
+    /// f'(t).
+    fn deriv(&self, t: f64) -> DVec2 {
+        self.derivs(t, 1)[1]
+    }
+
+    /// Interior parameters where the curve is not smooth (joints of a path). Algorithms that
+    /// integrate or search split there. Sorted, strictly inside the domain.
+    fn breaks(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// Where the curve is piecewise polynomial: its pieces as Bézier curves with the parameter
+    /// sub-interval `[t0, t1]` each covers (the Bézier's own parameter u ∈ [0, 1] maps to
+    /// t = t0 + u (t1 − t0)). `None` for curves that are not (formula curves).
+    fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
+        None
+    }
+}
+
+impl<C: ParamCurve + ?Sized> ParamCurve for &C {
+    fn domain(&self) -> (f64, f64) {
+        (**self).domain()
+    }
+    fn derivs(&self, t: f64, order: usize) -> Derivs {
+        (**self).derivs(t, order)
+    }
+    fn breaks(&self) -> Vec<f64> {
+        (**self).breaks()
+    }
+    fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
+        (**self).bernstein_pieces()
+    }
+}
+
+/// The determinant [u, v] = u.x v.y − u.y v.x.
+#[inline]
+pub fn det(u: DVec2, v: DVec2) -> f64 {
+    u.perp_dot(v)
+}
+
+/// A curve given by a closure returning the derivatives (tests, adapters).
+pub struct FnCurve<F: Fn(f64, usize) -> Derivs> {
+    /// Parameter interval.
+    pub domain: (f64, f64),
+    /// `f(t, order)` returns the derivatives up to `order`.
+    pub f: F,
+}
+
+impl<F: Fn(f64, usize) -> Derivs> std::fmt::Debug for FnCurve<F> {
+    fn fmt(&self, fmt: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        fmt.debug_struct("FnCurve")
+            .field("domain", &self.domain)
+            .finish()
+    }
+}
+
+impl<F: Fn(f64, usize) -> Derivs> ParamCurve for FnCurve<F> {
+    fn domain(&self) -> (f64, f64) {
+        self.domain
+    }
+    fn derivs(&self, t: f64, order: usize) -> Derivs {
+        (self.f)(t, order)
+    }
+}
+
+/// Errors shared by the geometry core: degenerate or invalid input never panics.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeomError {
+    /// A coordinate or parameter is NaN or infinite.
+    #[error("non-finite input: {0}")]
+    NonFinite(String),
+    /// The input has too few points / the wrong shape.
+    #[error("invalid input: {0}")]
+    Invalid(String),
+    /// The curve is degenerate for the requested operation (straight, a point, zero area...).
+    #[error("degenerate curve: {0}")]
+    Degenerate(String),
+    /// An iterative method did not reach its tolerance.
+    #[error("no convergence: {0}")]
+    NoConvergence(String),
+}

@@ -1,0 +1,12 @@
+//! The mathematics: curves, Euclidean and affine invariants, Käferböck's discrete affine geometry
+//! and affine arc length polylines, Ghosh–Petitjean–Vegter conic splines. f64 throughout; no UI,
+//! GPU, threads or file dialogs here.
+
+pub mod bernstein;
+pub mod bezier;
+pub mod conic;
+pub mod curve;
+
+pub use bezier::Bezier;
+pub use conic::{Conic, ConicKind};
+pub use curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
