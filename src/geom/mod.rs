@@ -6,6 +6,7 @@ pub mod bernstein;
 pub mod bezier;
 pub mod conic;
 pub mod curve;
+pub mod discrete;
 
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
