@@ -5,8 +5,11 @@
 pub mod bernstein;
 pub mod bezier;
 pub mod conic;
+pub mod critical;
 pub mod curve;
 pub mod discrete;
+pub mod invariants;
+pub mod numeric;
 
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
