@@ -177,6 +177,14 @@ pub fn golden_section(
             c = a + r * (d - a);
             fc = f(c);
         }
+        // Rounding could put the kept point on the wrong side of the new one: recompute both
+        // from the bracket ends then.
+        if !(a <= b_ && b_ <= c && c <= d) {
+            b_ = d - r * (d - a);
+            c = a + r * (d - a);
+            fb = f(b_);
+            fc = f(c);
+        }
     }
     let x = 0.5 * (b_ + c);
     let fx = f(x);
@@ -213,7 +221,10 @@ mod tests {
         let r = bracketed_root(|x| x * x - 2.0, 0.0, 2.0, 1e-15).expect("bracket");
         assert!((r - 2f64.sqrt()).abs() < 1e-14);
         assert!(bracketed_root(|x| x * x + 1.0, 0.0, 2.0, 1e-15).is_none());
-        let (x, _, _) = golden_section(|x| (x - 0.3).powi(2) + 1.0, 0.0, 1.0, 1e-10);
+        let (x, _, _) = golden_section(|x| (x - 0.3).powi(2), 0.0, 1.0, 1e-10);
         assert!((x - 0.3).abs() < 1e-9);
+        // A very narrow minimum (like Käferböck's ψ(t1)) is found without a grid pre-search.
+        let (x, _, _) = golden_section(|x| (1e-14 + (x - 0.4123).powi(2)).ln(), 0.0, 1.0, 1e-12);
+        assert!((x - 0.4123).abs() < 1e-10, "{x}");
     }
 }
