@@ -1,6 +1,215 @@
-//! The command line (`conica info`, `conica polyline`, ...).
+//! The command line: `conica info`, `conica polyline`, … Every subcommand takes one input curve:
+//! `--bezier "x0,y0 x1,y1 …"`, `--expr "X(t); Y(t)" --range A,B`, or a file with `--curve N`.
+//! Errors go to stderr with a non-zero exit code; no input makes it panic.
+
+use std::io::Write;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{Args, Parser, Subcommand};
+use glam::DVec2;
+use serde_json::json;
+
+use crate::geom::critical::{cusps, inflections, sextactic_points};
+use crate::geom::invariants::{
+    DEFAULT_ACCURACY, affine_arc_length, arc_length, total_affine_arc_length,
+};
+use crate::geom::{Bezier, ParamCurve};
+
+/// Conica: affine differential geometry of plane curves.
+#[derive(Debug, Parser)]
+#[command(name = "conica", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// A project or SVG file to open in the editor.
+    file: Option<std::path::PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Degree/kind, Euclidean and affine length, inflections, sextactic points and cusps.
+    Info {
+        #[command(flatten)]
+        input: InputArgs,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// One input curve.
+#[derive(Debug, Args)]
+pub struct InputArgs {
+    /// One Bézier curve of degree d: "x0,y0 x1,y1 ... xd,yd".
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "expr")]
+    bezier: Option<String>,
+    /// A formula curve "X(t); Y(t)" (needs --range).
+    #[arg(long, allow_hyphen_values = true, requires = "range")]
+    expr: Option<String>,
+    /// The parameter range "A,B" of --expr; A and B may be expressions like pi/6 or -3*pi/4.
+    #[arg(long, allow_hyphen_values = true)]
+    range: Option<String>,
+}
+
+/// The input curve.
+#[derive(Debug, Clone)]
+pub enum InputCurve {
+    /// `--bezier`.
+    Bezier(Bezier),
+}
+
+impl InputCurve {
+    fn describe(&self) -> (String, Option<usize>) {
+        match self {
+            InputCurve::Bezier(b) => ("bezier".into(), Some(b.degree())),
+        }
+    }
+}
+
+/// Parse "x0,y0 x1,y1 …" (commas and/or whitespace between numbers).
+pub fn parse_bezier(text: &str) -> Result<Bezier> {
+    let nums: Vec<&str> = text
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if nums.len() % 2 != 0 {
+        bail!(
+            "--bezier: {} numbers given; expected pairs \"x,y\"",
+            nums.len()
+        );
+    }
+    let mut pts = Vec::with_capacity(nums.len() / 2);
+    for (i, pair) in nums.chunks(2).enumerate() {
+        let x: f64 = pair[0]
+            .parse()
+            .map_err(|_| anyhow!("--bezier: point {i}: '{}' is not a number", pair[0]))?;
+        let y: f64 = pair[1]
+            .parse()
+            .map_err(|_| anyhow!("--bezier: point {i}: '{}' is not a number", pair[1]))?;
+        pts.push(DVec2::new(x, y));
+    }
+    Bezier::new(pts).map_err(|e| anyhow!("--bezier: {e}"))
+}
+
+impl InputArgs {
+    fn load(&self) -> Result<InputCurve> {
+        if let Some(b) = &self.bezier {
+            return Ok(InputCurve::Bezier(parse_bezier(b)?));
+        }
+        if self.expr.is_some() {
+            bail!("--expr: formula curves are not available in this build");
+        }
+        bail!(
+            "no input curve: give --bezier \"x0,y0 x1,y1 ...\" or --expr \"X(t); Y(t)\" --range A,B"
+        )
+    }
+}
+
+fn pt(p: DVec2) -> serde_json::Value {
+    json!([p.x, p.y])
+}
+
+/// The `info` report as JSON.
+pub fn info_json(curve: &impl ParamCurve, kind: &str, degree: Option<usize>) -> serde_json::Value {
+    let (a, b) = curve.domain();
+    let list = |ts: Vec<f64>| -> Vec<serde_json::Value> {
+        ts.into_iter()
+            .map(|t| json!({"t": t, "point": pt(curve.eval(t))}))
+            .collect()
+    };
+    json!({
+        "kind": kind,
+        "degree": degree,
+        "domain": [a, b],
+        "length": arc_length(curve, a, b, DEFAULT_ACCURACY),
+        "affine_length": affine_arc_length(curve, a, b, DEFAULT_ACCURACY),
+        "total_affine_length": total_affine_arc_length(curve, a, b, DEFAULT_ACCURACY),
+        "inflections": list(inflections(curve)),
+        "sextactic": list(sextactic_points(curve)),
+        "cusps": list(cusps(curve)),
+    })
+}
+
+fn print_info(out: &mut impl Write, v: &serde_json::Value) -> Result<()> {
+    let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    match v["degree"].as_u64() {
+        Some(d) => writeln!(
+            out,
+            "kind: {}, degree {d}",
+            v["kind"].as_str().unwrap_or("?")
+        )?,
+        None => writeln!(out, "kind: {}", v["kind"].as_str().unwrap_or("?"))?,
+    }
+    writeln!(out, "domain: [{}, {}]", v["domain"][0], v["domain"][1])?;
+    writeln!(out, "euclidean length: {}", f("length"))?;
+    writeln!(
+        out,
+        "affine length: {} (signed), {} (inflection-free pieces counted positive)",
+        f("affine_length"),
+        f("total_affine_length")
+    )?;
+    for (key, name) in [
+        ("inflections", "inflections"),
+        ("sextactic", "sextactic points"),
+        ("cusps", "cusps"),
+    ] {
+        let items = v[key].as_array().cloned().unwrap_or_default();
+        writeln!(out, "{name}: {}", items.len())?;
+        for it in items {
+            writeln!(
+                out,
+                "  t = {}  at ({}, {})",
+                it["t"], it["point"][0], it["point"][1]
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn run_command(cmd: Command) -> Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match cmd {
+        Command::Info { input, json } => {
+            let curve = input.load()?;
+            let (kind, degree) = curve.describe();
+            let v = match &curve {
+                InputCurve::Bezier(b) => info_json(b, &kind, degree),
+            };
+            if json {
+                writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+            } else {
+                print_info(&mut out, &v)?;
+            }
+        }
+    }
+    Ok(())
+}
 
 /// Run the command line with the process arguments; returns the exit code.
 pub fn run() -> i32 {
-    0
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = e.exit_code();
+            let _ = e.print();
+            return code;
+        }
+    };
+    match cli.command {
+        Some(cmd) => match run_command(cmd).context("conica") {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("error: {:#}", e.root_cause());
+                1
+            }
+        },
+        None => {
+            eprintln!(
+                "the editor window is not part of this build yet; see `conica --help` for the command line"
+            );
+            let _ = cli.file;
+            2
+        }
+    }
 }

@@ -3,7 +3,38 @@
 //! subdivision, then a bracketed refinement). Used for inflections (det(f', f'')), sextactic
 //! points and bounding boxes of Bézier curves.
 
+use std::sync::OnceLock;
+
 use super::bezier::binomial;
+
+/// Rows 0..=BINOM_ROWS of Pascal's triangle as f64 (exact up to row 1029 in the leading digits;
+/// rows here are far below that).
+const BINOM_ROWS: usize = 160;
+
+fn binom_table() -> &'static Vec<Vec<f64>> {
+    static T: OnceLock<Vec<Vec<f64>>> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut rows: Vec<Vec<f64>> = Vec::with_capacity(BINOM_ROWS + 1);
+        for n in 0..=BINOM_ROWS {
+            let mut r = vec![1.0; n + 1];
+            for k in 1..n {
+                r[k] = rows[n - 1][k - 1] + rows[n - 1][k];
+            }
+            rows.push(r);
+        }
+        rows
+    })
+}
+
+/// C(n, k) from the table (or computed for large n).
+#[inline]
+fn binom(n: usize, k: usize) -> f64 {
+    if n <= BINOM_ROWS {
+        binom_table()[n][k]
+    } else {
+        binomial(n, k)
+    }
+}
 
 /// p(u) for Bernstein coefficients `c` (degree = len − 1) by de Casteljau.
 pub fn eval(c: &[f64], u: f64) -> f64 {
@@ -30,6 +61,31 @@ pub fn eval(c: &[f64], u: f64) -> f64 {
     }
 }
 
+/// p(u) in O(n) operations: Horner's scheme in s = u/(1 − u) (u ≤ ½) or (1 − u)/u (u > ½),
+/// times (1 − u)^n resp. u^n. Accurate to a few ulps of Σ|c_i| B_i(u), like de Casteljau.
+pub fn eval_linear(c: &[f64], u: f64) -> f64 {
+    let n = c.len();
+    if n <= 1 {
+        return c.first().copied().unwrap_or(0.0);
+    }
+    let d = n - 1;
+    if u <= 0.5 {
+        let s = u / (1.0 - u);
+        let mut acc = c[d];
+        for i in (0..d).rev() {
+            acc = acc * s + binom(d, i) * c[i];
+        }
+        acc * (1.0 - u).powi(d as i32)
+    } else {
+        let s = (1.0 - u) / u;
+        let mut acc = c[0];
+        for i in 1..=d {
+            acc = acc * s + binom(d, i) * c[i];
+        }
+        acc * u.powi(d as i32)
+    }
+}
+
 /// Product of two Bernstein polynomials (degree m + n):
 /// c_k = Σ_{i+j=k} C(m,i) C(n,j) / C(m+n,k) a_i b_j.
 pub fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -39,14 +95,20 @@ pub fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
     let m = a.len() - 1;
     let n = b.len() - 1;
     let mut c = vec![0.0; m + n + 1];
+    // Scaled coefficients C(n, j) b_j once, then the convolution.
+    let bs: Vec<f64> = b
+        .iter()
+        .enumerate()
+        .map(|(j, &bj)| binom(n, j) * bj)
+        .collect();
     for (i, &ai) in a.iter().enumerate() {
-        let ci = binomial(m, i);
-        for (j, &bj) in b.iter().enumerate() {
-            c[i + j] += ci * binomial(n, j) * ai * bj;
+        let ai = binom(m, i) * ai;
+        for (cij, bj) in c[i..].iter_mut().zip(&bs) {
+            *cij += ai * bj;
         }
     }
     for (k, ck) in c.iter_mut().enumerate() {
-        *ck /= binomial(m + n, k);
+        *ck /= binom(m + n, k);
     }
     c
 }
@@ -56,8 +118,20 @@ pub fn elevate(a: &[f64], r: usize) -> Vec<f64> {
     if r == 0 || a.is_empty() {
         return a.to_vec();
     }
-    // Multiplying by the constant 1 of degree r elevates exactly.
-    mul(a, &vec![1.0; r + 1])
+    let mut c = a.to_vec();
+    for _ in 0..r {
+        // c'_i = i/(n+1) c_{i−1} + (1 − i/(n+1)) c_i.
+        let n1 = c.len() as f64;
+        let mut e = Vec::with_capacity(c.len() + 1);
+        e.push(c[0]);
+        for i in 1..c.len() {
+            let w = i as f64 / n1;
+            e.push(w * c[i - 1] + (1.0 - w) * c[i]);
+        }
+        e.push(c[c.len() - 1]);
+        c = e;
+    }
+    c
 }
 
 /// a + b (degrees matched by elevation).
@@ -187,42 +261,43 @@ fn isolate(c: &[f64], lo: f64, hi: f64, tol: f64, depth: usize, out: &mut Vec<f6
     isolate(&r, mid, hi, tol, depth + 1, out);
 }
 
-/// Exactly one sign change of p on the interval: bracketed root by the Illinois variant of regula
-/// falsi, on the local Bernstein form (parameter s ∈ [0, 1] ↦ lo + s (hi − lo)).
+/// Exactly one sign change of p on the interval: Newton's method on the local Bernstein form
+/// (parameter s ∈ [0, 1] ↦ lo + s (hi − lo)), safeguarded by the bracket (a bisection step
+/// whenever Newton leaves it or stalls). Quadratic convergence near a simple root.
 fn refine(c: &[f64], lo: f64, hi: f64, tol: f64) -> f64 {
+    let dc = deriv(c);
+    let eval = eval_linear;
     let (mut a, mut b) = (0.0f64, 1.0f64);
-    let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
-    let stol = tol / (hi - lo).max(f64::MIN_POSITIVE);
-    let mut side = 0i32;
-    for _ in 0..200 {
-        if (b - a) <= stol {
+    let fa0 = c[0];
+    let stol = (tol / (hi - lo).max(f64::MIN_POSITIVE)).max(4.0 * f64::EPSILON);
+    // Start from the secant of the end values.
+    // Start in the middle: the sign test there halves the bracket before Newton takes over, so
+    // a value that is zero to rounding at an end of the interval cannot capture the iteration.
+    let mut x = 0.5;
+    for _ in 0..100 {
+        let fx = eval(c, x);
+        if fx == 0.0 {
             break;
         }
-        let mut m = (a * fb - b * fa) / (fb - fa);
-        if !(m > a && m < b) {
-            m = 0.5 * (a + b);
-        }
-        let fm = eval(c, m);
-        if fm == 0.0 {
-            return lo + m * (hi - lo);
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
+        if (fx > 0.0) == (fa0 > 0.0) {
+            a = x;
         } else {
-            b = m;
-            fb = fm;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
+            b = x;
+        }
+        let dfx = eval(&dc, x);
+        let newton = x - fx / dfx;
+        let next = if newton >= a && newton <= b && dfx != 0.0 {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        let step = (next - x).abs();
+        x = next;
+        if step <= stol || b - a <= stol {
+            break;
         }
     }
-    lo + 0.5 * (a + b) * (hi - lo)
+    lo + x * (hi - lo)
 }
 
 /// Power-basis coefficients (ascending) to Bernstein coefficients of the same degree.
@@ -275,6 +350,17 @@ mod tests {
     }
 
     #[test]
+    fn root_at_a_subdivision_point_does_not_hide_its_neighbour() {
+        // p'' of the inflection test: roots 0.2, 0.5 (the first split point), 0.85.
+        let c = poly_from_roots(&[0.2, 0.5, 0.85], 0);
+        let r = roots_in_unit(&c, 1e-15);
+        assert_eq!(r.len(), 3, "{r:?}");
+        for (a, b) in r.iter().zip([0.2, 0.5, 0.85]) {
+            assert!((a - b).abs() < 1e-14);
+        }
+    }
+
+    #[test]
     fn ignores_roots_outside_and_complex() {
         let c = poly_from_roots(&[-0.5, 1.5, 0.3], 4);
         let r = roots_in_unit(&c, 1e-15);
@@ -304,6 +390,20 @@ mod tests {
             let fd = (eval(&a, u + h) - eval(&a, u - h)) / (2.0 * h);
             assert!((eval(&da, u) - fd).abs() < 1e-6);
             assert!((eval(&add(&a, &b), u) - eval(&a, u) - eval(&b, u)).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn linear_time_evaluation_matches_de_casteljau() {
+        let c: Vec<f64> = (0..37).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+        for k in 0..=50 {
+            let u = k as f64 / 50.0;
+            let a = eval(&c, u);
+            let b = eval_linear(&c, u);
+            assert!(
+                (a - b).abs() < 1e-12 * c.iter().map(|x| x.abs()).sum::<f64>(),
+                "u {u}: {a} {b}"
+            );
         }
     }
 

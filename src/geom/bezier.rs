@@ -96,20 +96,49 @@ impl Bezier {
         }
     }
 
-    /// f(u), f'(u), …, f^(order)(u) with `order ≤ MAX_DERIV`, in one pass of forward differences.
+    /// f(u), f'(u), …, f^(order)(u) with `order ≤ MAX_DERIV`, from one de Casteljau triangle:
+    /// the level with k + 1 points gives f^(k)(u) = d!/(d − k)! Δ^k of those points.
     pub fn derivs_at(&self, u: f64, order: usize) -> Derivs {
         let mut out = [DVec2::ZERO; MAX_DERIV + 1];
-        let order = order.min(MAX_DERIV);
-        let mut pts = self.points.clone();
-        for (k, slot) in out.iter_mut().enumerate().take(order + 1) {
-            if pts.is_empty() {
+        let n = self.points.len();
+        let d = n - 1;
+        let order = order.min(MAX_DERIV).min(d);
+        let mut stack = [DVec2::ZERO; 32];
+        let mut heap;
+        let buf: &mut [DVec2] = if n <= 32 {
+            stack[..n].copy_from_slice(&self.points);
+            &mut stack[..n]
+        } else {
+            heap = self.points.clone();
+            &mut heap
+        };
+        // After `level` steps the buffer holds d − level + 1 points.
+        let mut level = 0;
+        loop {
+            let remaining = d - level; // points - 1
+            if remaining <= order {
+                // k = remaining: Δ^k of these k + 1 points, times d!/(d − k)!.
+                let k = remaining;
+                let mut diff = [DVec2::ZERO; MAX_DERIV + 1];
+                diff[..=k].copy_from_slice(&buf[..=k]);
+                for m in 0..k {
+                    for i in 0..k - m {
+                        diff[i] = diff[i + 1] - diff[i];
+                    }
+                }
+                let mut fac = 1.0;
+                for j in 0..k {
+                    fac *= (d - j) as f64;
+                }
+                out[k] = diff[0] * fac;
+            }
+            if remaining == 0 {
                 break;
             }
-            *slot = de_casteljau(&pts, u);
-            if k < order {
-                let d = (pts.len() - 1) as f64;
-                pts = pts.windows(2).map(|w| (w[1] - w[0]) * d).collect();
+            for i in 0..remaining {
+                buf[i] = buf[i].lerp(buf[i + 1], u);
             }
+            level += 1;
         }
         out
     }
@@ -307,6 +336,28 @@ mod tests {
             assert!((d[3] - DVec2::new(0.0, 6.0)).length() < 1e-12);
             assert_eq!(d[4], DVec2::ZERO);
             assert!((b.derivative(t, 2) - d[2]).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn one_pass_derivatives_match_hodographs_up_to_degree_20() {
+        for d in 1..=MAX_DEGREE {
+            let pts: Vec<DVec2> = (0..=d)
+                .map(|i| DVec2::new(i as f64, ((i * i) % 7) as f64 - 3.0))
+                .collect();
+            let b = Bezier::new(pts).expect("valid");
+            for j in 0..=4 {
+                let u = j as f64 / 4.0;
+                let all = b.derivs_at(u, MAX_DERIV);
+                for (k, v) in all.iter().enumerate() {
+                    let h = b.derivative(u, k);
+                    assert!(
+                        (*v - h).length()
+                            <= 1e-12 * h.length().max(1.0) * (d as f64).powi(k as i32),
+                        "d {d} k {k}"
+                    );
+                }
+            }
         }
     }
 

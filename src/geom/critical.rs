@@ -146,12 +146,18 @@ pub fn cusps(c: &impl ParamCurve) -> Vec<f64> {
             if scale == 0.0 {
                 continue;
             }
-            let xs = bernstein::roots_in_unit(&component(&h, 0), ROOT_TOL);
-            let ys = bernstein::roots_in_unit(&component(&h, 1), ROOT_TOL);
-            let cand = if xs.is_empty() && component(&h, 0).iter().all(|&v| v == 0.0) {
-                ys.clone()
+            // f' = 0 needs both components to vanish: a component whose Bernstein coefficients
+            // all have one strict sign never does (convex hull property).
+            let hx = component(&h, 0);
+            let hy = component(&h, 1);
+            let one_sign = |c: &[f64]| c.iter().all(|&v| v > 0.0) || c.iter().all(|&v| v < 0.0);
+            if one_sign(&hx) || one_sign(&hy) {
+                continue;
+            }
+            let cand = if bernstein::is_zero(&hx) {
+                bernstein::roots_in_unit(&hy, ROOT_TOL)
             } else {
-                xs
+                bernstein::roots_in_unit(&hx, ROOT_TOL)
             };
             for u in cand {
                 if de_len(&h, u) <= 1e-9 * scale {
