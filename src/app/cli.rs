@@ -72,7 +72,7 @@ pub fn parse_bezier(text: &str) -> Result<Bezier> {
         .split(|c: char| c == ',' || c.is_whitespace())
         .filter(|s| !s.is_empty())
         .collect();
-    if nums.len() % 2 != 0 {
+    if !nums.len().is_multiple_of(2) {
         bail!(
             "--bezier: {} numbers given; expected pairs \"x,y\"",
             nums.len()
