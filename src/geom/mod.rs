@@ -7,6 +7,9 @@ pub mod bezier;
 pub mod conic;
 pub mod curve;
 pub mod discrete;
+pub mod formula;
+pub mod jet;
+pub mod path;
 
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
