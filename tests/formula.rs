@@ -40,7 +40,7 @@ fn check(src: &str, t: f64, expect: [f64; 7], rel: f64) {
 #[test]
 fn t_cos_t_by_leibniz() {
     // (t cos t)^(k) = t cos(t + kπ/2) + k cos(t + (k−1)π/2).
-    for &t in &[0.3, 1.7, -2.4, 5.0] {
+    for &t in &[0.3f64, 1.7, -2.4, 5.0] {
         let e = std::array::from_fn(|k| {
             let kf = k as f64;
             t * (t + kf * PI / 2.0).cos()
@@ -114,7 +114,7 @@ fn lorentz(n: usize, t: f64) -> f64 {
 
 #[test]
 fn one_over_one_plus_t_squared_and_atan() {
-    for &t in &[0.0, 0.4, -1.1, 3.0] {
+    for &t in &[0.0f64, 0.4, -1.1, 3.0] {
         check(
             "1/(1+t^2)",
             t,
@@ -136,7 +136,7 @@ fn one_over_one_plus_t_squared_and_atan() {
 fn t_to_the_t_by_leibniz_recurrence() {
     // f = t^t, f' = f g with g = ln t + 1, g^(m) = (−1)^(m−1) (m−1)!/t^m (m ≥ 1):
     // f^(n) = Σ_{k=0}^{n−1} C(n−1, k) f^(k) g^(n−1−k).
-    for &t in &[0.5, 1.0, 1.9, 3.2] {
+    for &t in &[0.5f64, 1.0, 1.9, 3.2] {
         let g = |m: usize| {
             if m == 0 {
                 t.ln() + 1.0
@@ -159,7 +159,7 @@ fn sqrt_one_plus_t_squared_by_hand() {
     // With f = √(1+t²): f' = t/f, f'' = 1/f³, f''' = −3t/f⁵, f⁗ = (12t² − 3)/f⁷,
     // f⁽⁵⁾ = (45t − 60t³)/f⁹, f⁽⁶⁾ = (45 − 540t² + 360t⁴)/f¹¹ (at t = 0: 1, 0, 1, 0, −3, 0, 45,
     // the Maclaurin series 1 + t²/2 − t⁴/8 + t⁶/16 times k!).
-    for &t in &[0.0, 0.7, -2.0, 4.5] {
+    for &t in &[0.0f64, 0.7, -2.0, 4.5] {
         let f = (1.0 + t * t).sqrt();
         let e = [
             f,
