@@ -10,6 +10,9 @@ pub mod curve;
 pub mod discrete;
 pub mod invariants;
 pub mod numeric;
+pub mod formula;
+pub mod jet;
+pub mod path;
 
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
