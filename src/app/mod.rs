@@ -1,3 +1,4 @@
 //! The editor, file formats and the command line.
 
 pub mod cli;
+pub mod document;

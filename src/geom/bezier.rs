@@ -11,8 +11,28 @@ pub const MAX_DEGREE: usize = 20;
 
 /// A Bézier curve with control points `p[0..=d]` (degree d = len − 1 ≥ 1).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "BezierRepr", into = "BezierRepr")]
 pub struct Bezier {
     points: Vec<DVec2>,
+}
+
+/// The serialised form (control points), validated again when read.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+struct BezierRepr {
+    points: Vec<DVec2>,
+}
+
+impl TryFrom<BezierRepr> for Bezier {
+    type Error = GeomError;
+    fn try_from(r: BezierRepr) -> Result<Self, GeomError> {
+        Bezier::new(r.points)
+    }
+}
+
+impl From<Bezier> for BezierRepr {
+    fn from(b: Bezier) -> Self {
+        BezierRepr { points: b.points }
+    }
 }
 
 /// Binomial coefficient C(n, k) as f64 (exact for the degrees used here).

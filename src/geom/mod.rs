@@ -2,18 +2,20 @@
 //! and affine arc length polylines, Ghosh–Petitjean–Vegter conic splines. f64 throughout; no UI,
 //! GPU, threads or file dialogs here.
 
+pub mod any;
 pub mod bernstein;
 pub mod bezier;
 pub mod conic;
 pub mod critical;
 pub mod curve;
 pub mod discrete;
-pub mod invariants;
-pub mod numeric;
 pub mod formula;
+pub mod invariants;
 pub mod jet;
+pub mod numeric;
 pub mod path;
 
+pub use any::AnyCurve;
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
 pub use curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};

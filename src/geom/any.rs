@@ -1,0 +1,123 @@
+//! [`AnyCurve`]: one of the document's curve kinds, dispatching [`ParamCurve`] to it.
+
+use glam::{DAffine2, DVec2};
+
+use super::bezier::Bezier;
+use super::curve::{Derivs, ParamCurve};
+use super::formula::FormulaCurve;
+use super::path::Path;
+
+/// A Bézier curve, a path of line/quadratic/cubic segments, or a formula curve.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum AnyCurve {
+    /// One Bézier curve of any degree.
+    Bezier {
+        /// The curve.
+        bezier: Bezier,
+    },
+    /// A path.
+    Path {
+        /// The path.
+        path: Path,
+    },
+    /// A formula curve `x(t); y(t)` on a range.
+    Formula {
+        /// The curve.
+        formula: FormulaCurve,
+    },
+}
+
+impl From<Bezier> for AnyCurve {
+    fn from(bezier: Bezier) -> Self {
+        AnyCurve::Bezier { bezier }
+    }
+}
+
+impl From<Path> for AnyCurve {
+    fn from(path: Path) -> Self {
+        AnyCurve::Path { path }
+    }
+}
+
+impl From<FormulaCurve> for AnyCurve {
+    fn from(formula: FormulaCurve) -> Self {
+        AnyCurve::Formula { formula }
+    }
+}
+
+impl AnyCurve {
+    /// "bezier", "path" or "formula".
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            AnyCurve::Bezier { .. } => "bezier",
+            AnyCurve::Path { .. } => "path",
+            AnyCurve::Formula { .. } => "formula",
+        }
+    }
+
+    /// The Bézier degree, where the curve is one Bézier.
+    pub fn degree(&self) -> Option<usize> {
+        match self {
+            AnyCurve::Bezier { bezier } => Some(bezier.degree()),
+            _ => None,
+        }
+    }
+
+    /// Editable control points (Bézier and path curves; formula curves have none).
+    pub fn control_points(&self) -> Vec<DVec2> {
+        match self {
+            AnyCurve::Bezier { bezier } => bezier.points().to_vec(),
+            AnyCurve::Path { path } => {
+                let mut pts = Vec::new();
+                for (i, s) in path.segments().iter().enumerate() {
+                    let skip = usize::from(i > 0);
+                    pts.extend_from_slice(&s.points()[skip..]);
+                }
+                pts
+            }
+            AnyCurve::Formula { .. } => Vec::new(),
+        }
+    }
+
+    /// The image under an affine map (a formula curve is returned unchanged and `None`: its text
+    /// cannot be mapped exactly).
+    pub fn transformed(&self, map: &DAffine2) -> Option<AnyCurve> {
+        match self {
+            AnyCurve::Bezier { bezier } => Some(bezier.transformed(map).into()),
+            AnyCurve::Path { path } => Some(path.transformed(map).into()),
+            AnyCurve::Formula { .. } => None,
+        }
+    }
+}
+
+impl ParamCurve for AnyCurve {
+    fn domain(&self) -> (f64, f64) {
+        match self {
+            AnyCurve::Bezier { bezier } => bezier.domain(),
+            AnyCurve::Path { path } => path.domain(),
+            AnyCurve::Formula { formula } => formula.domain(),
+        }
+    }
+    fn derivs(&self, t: f64, order: usize) -> Derivs {
+        match self {
+            AnyCurve::Bezier { bezier } => bezier.derivs(t, order),
+            AnyCurve::Path { path } => path.derivs(t, order),
+            AnyCurve::Formula { formula } => formula.derivs(t, order),
+        }
+    }
+    fn breaks(&self) -> Vec<f64> {
+        match self {
+            AnyCurve::Bezier { bezier } => bezier.breaks(),
+            AnyCurve::Path { path } => path.breaks(),
+            AnyCurve::Formula { formula } => formula.breaks(),
+        }
+    }
+    fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
+        match self {
+            AnyCurve::Bezier { bezier } => bezier.bernstein_pieces(),
+            AnyCurve::Path { path } => path.bernstein_pieces(),
+            AnyCurve::Formula { formula } => formula.bernstein_pieces(),
+        }
+    }
+}
