@@ -10,10 +10,11 @@ use glam::DVec2;
 use serde_json::json;
 
 use crate::geom::critical::{cusps, inflections, sextactic_points};
+use crate::geom::formula::FormulaCurve;
 use crate::geom::invariants::{
     DEFAULT_ACCURACY, affine_arc_length, arc_length, total_affine_arc_length,
 };
-use crate::geom::{Bezier, ParamCurve};
+use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
 /// Conica: affine differential geometry of plane curves.
 #[derive(Debug, Parser)]
@@ -51,21 +52,6 @@ pub struct InputArgs {
     range: Option<String>,
 }
 
-/// The input curve.
-#[derive(Debug, Clone)]
-pub enum InputCurve {
-    /// `--bezier`.
-    Bezier(Bezier),
-}
-
-impl InputCurve {
-    fn describe(&self) -> (String, Option<usize>) {
-        match self {
-            InputCurve::Bezier(b) => ("bezier".into(), Some(b.degree())),
-        }
-    }
-}
-
 /// Parse "x0,y0 x1,y1 …" (commas and/or whitespace between numbers).
 pub fn parse_bezier(text: &str) -> Result<Bezier> {
     let nums: Vec<&str> = text
@@ -92,12 +78,16 @@ pub fn parse_bezier(text: &str) -> Result<Bezier> {
 }
 
 impl InputArgs {
-    fn load(&self) -> Result<InputCurve> {
+    fn load(&self) -> Result<AnyCurve> {
         if let Some(b) = &self.bezier {
-            return Ok(InputCurve::Bezier(parse_bezier(b)?));
+            return Ok(parse_bezier(b)?.into());
         }
-        if self.expr.is_some() {
-            bail!("--expr: formula curves are not available in this build");
+        if let Some(e) = &self.expr {
+            let range = self.range.as_deref().unwrap_or_default();
+            let f =
+                FormulaCurve::parse(e, range).map_err(|err| anyhow!("--expr/--range: {err}"))?;
+            f.validate().map_err(|err| anyhow!("--expr: {err}"))?;
+            return Ok(f.into());
         }
         bail!(
             "no input curve: give --bezier \"x0,y0 x1,y1 ...\" or --expr \"X(t); Y(t)\" --range A,B"
@@ -172,10 +162,7 @@ fn run_command(cmd: Command) -> Result<()> {
     match cmd {
         Command::Info { input, json } => {
             let curve = input.load()?;
-            let (kind, degree) = curve.describe();
-            let v = match &curve {
-                InputCurve::Bezier(b) => info_json(b, &kind, degree),
-            };
+            let v = info_json(&curve, curve.kind_name(), curve.degree());
             if json {
                 writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
             } else {
