@@ -4,6 +4,7 @@
 
 pub mod bernstein;
 pub mod bezier;
+pub mod bspline;
 pub mod conic;
 pub mod curve;
 pub mod discrete;
