@@ -201,7 +201,7 @@ pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, Ge
         )));
     }
     let v = [quad[1] - quad[0], quad[2] - quad[1], quad[3] - quad[2]];
-    if v.iter().any(|e| *e == DVec2::ZERO) {
+    if v.contains(&DVec2::ZERO) {
         return Err(GeomError::Degenerate(
             "coincident consecutive vertices in the quadruple".into(),
         ));
@@ -423,14 +423,7 @@ fn veronese_row(p: DVec2) -> [f64; 6] {
 /// ½∇Q(p)·t = (a p.x + b p.y + d) t.x + (b p.x + c p.y + e) t.y = 0: the tangent at p is t's
 /// direction (given that p is on the conic).
 fn tangent_row(p: DVec2, t: DVec2) -> [f64; 6] {
-    [
-        p.x * t.x,
-        p.y * t.x + p.x * t.y,
-        p.y * t.y,
-        t.x,
-        t.y,
-        0.0,
-    ]
+    [p.x * t.x, p.y * t.x + p.x * t.y, p.y * t.y, t.x, t.y, 0.0]
 }
 
 fn grad_local(v: &[f64; 6], p: DVec2) -> DVec2 {
@@ -490,7 +483,8 @@ fn null_vector_ls(rows: &[[f64; 6]]) -> Option<[f64; 6]> {
         }
     }
     let r00 = a[0][0].abs();
-    if !(a[4][4].abs() > 1e-10 * r00) {
+    let r44 = a[4][4].abs();
+    if r44.is_nan() || r44 <= 1e-10 * r00 {
         return None;
     }
     // Back substitution R₁₁ y = −r.
@@ -523,8 +517,7 @@ pub const MAX_SUBDIVISION_POINTS: usize = 1 << 24;
 /// Fewer than 3 vertices give 0. Errors: non-finite coordinates.
 pub fn affine_length_l2(x: &[DVec2]) -> Result<f64, GeomError> {
     check_finite_2d(x)?;
-    Ok(x
-        .windows(3)
+    Ok(x.windows(3)
         .map(|w| det(w[1] - w[0], w[2] - w[1]).cbrt())
         .sum())
 }
