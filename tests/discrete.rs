@@ -967,3 +967,81 @@ fn bspline_input_validation_and_serde() {
     assert!(matches!(z.curvature(1.0), Err(GeomError::Degenerate(_))));
     assert!(s.curvature(f64::NAN).is_err());
 }
+
+#[test]
+fn osculating_conics_are_affinely_covariant() {
+    // For x ↦ M x + t (det M ≠ 0, either sign), the conics of the image quadruple are the images
+    // of the conics (same normalised coefficients), k is unchanged, A' = det(M) A, and the
+    // curvatures scale by det(M)^(−2/3) (Lemma 2.5 of Ghosh–Petitjean–Vegter).
+    let mut rng = Rng(51);
+    let mut worst = 0.0f64;
+    for case in 0..500 {
+        let t = fat_triple(&mut rng, case % 2 == 0);
+        let k = rng.uniform(-2.0, 3.8);
+        let quad = [t[0], t[1], t[2], t[0] + (3.0 - k) * (t[2] - t[1])];
+        let m = glam::DAffine2::from_mat2_translation(
+            DMat2::from_cols(rng.point(), rng.point()),
+            rng.point(),
+        );
+        let d = m.matrix2.determinant();
+        if d.abs() < 0.1 {
+            continue;
+        }
+        let quad2 = quad.map(|p| m.transform_point2(p));
+        let (oc, oc2) = (
+            osculating_conics(&quad, 1e-9).expect("AAL"),
+            osculating_conics(&quad2, 1e-9).expect("AAL image"),
+        );
+        assert!((oc2.quad.k - oc.quad.k).abs() < 1e-9);
+        assert!(rel_err(oc2.quad.a, d * oc.quad.a) < 1e-9);
+        let cd = d.cbrt();
+        for w in [
+            OsculatingConic::Outer,
+            OsculatingConic::Inner,
+            OsculatingConic::Middle,
+        ] {
+            let image = oc.get(w).transformed(&m).expect("invertible").normalized();
+            let direct = oc2.get(w);
+            for (x, y) in image.coeffs().iter().zip(direct.coeffs()) {
+                worst = worst.max((x - y).abs());
+                assert!(
+                    (x - y).abs() < 1e-8,
+                    "case {case} {w:?}: {image:?} vs {direct:?}"
+                );
+            }
+            let (ka, kb) = (
+                oc.get(w).affine_curvature().expect("nd"),
+                direct.affine_curvature().expect("nd"),
+            );
+            assert!(rel_err(kb, ka / (cd * cd)) < 1e-8, "case {case} {w:?}");
+        }
+    }
+    println!("affine covariance of the osculating conics: worst coefficient difference {worst:e}");
+}
+
+#[test]
+fn nearly_degenerate_k_close_to_four() {
+    // k → 4⁻: the inner conic shrinks like (1 − k/4)^(1/2) but stays a valid ellipse.
+    let t = [DVec2::ZERO, DVec2::X, DVec2::new(1.2, 0.9)];
+    let a = det2(t[1] - t[0], t[2] - t[1]);
+    for k in [3.99, 3.9999, 3.999999] {
+        let quad = [t[0], t[1], t[2], t[0] + (3.0 - k) * (t[2] - t[1])];
+        let oc = osculating_conics(&quad, 1e-9).expect("k < 4");
+        let base = k / a.cbrt().powi(2);
+        let q = (1.0 - k / 4.0).cbrt();
+        let got = [oc.outer, oc.inner, oc.middle].map(|c| c.affine_curvature().expect("nd"));
+        // k itself carries an error of ε relative to 4 − k. The inner conic is fixed by three
+        // touching points that pair up (m_(i−1,i) → m_(i+1,i+2) as k → 4), which costs another
+        // factor 1/(1 − k/4): the documented error growth of the construction.
+        let tol = 1e-12 / (1.0 - k / 4.0);
+        let tol_inner = 1e-15 / (1.0 - k / 4.0).powi(2);
+        assert!(rel_err(got[0], base * q) < tol, "k = {k}: {}", got[0]);
+        assert!(rel_err(got[1], base / q) < tol_inner, "k = {k}: {}", got[1]);
+        assert!(rel_err(got[2], base) < tol, "k = {k}: {}", got[2]);
+        // The outer ellipse is long and thin here (T of the normalised equation ~1e-14 at
+        // k = 3.999999), below `Conic::kind`'s default threshold; decide with a finer one.
+        for c in [oc.outer, oc.inner, oc.middle] {
+            assert_eq!(c.kind_with_tol(1e-20), ConicKind::Ellipse, "k = {k}");
+        }
+    }
+}
