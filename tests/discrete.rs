@@ -10,7 +10,8 @@ use conica::geom::bspline::QuadraticBSpline;
 use conica::geom::discrete::{
     OsculatingConic, aal_quadruple, affine_length, affine_length_l2, affine_lengths,
     affine_polyline_coords, chaikin, discrete_affine_curvature, lane_riesenfeld, osculating_conic,
-    osculating_conic_at, osculating_conic_kind, osculating_conics, osculating_curvatures,
+    osculating_conic_at, osculating_conic_kind, osculating_conics, osculating_conics_along,
+    osculating_curvatures,
 };
 use conica::geom::{Conic, ConicKind, GeomError, ParamCurve};
 use glam::{DMat2, DVec2};
@@ -1044,4 +1045,35 @@ fn nearly_degenerate_k_close_to_four() {
             assert_eq!(c.kind_with_tol(1e-20), ConicKind::Ellipse, "k = {k}");
         }
     }
+}
+
+#[test]
+fn osculating_conics_along_a_polyline() {
+    // A long AAL polyline with varying k: entry i is the quadruple x_(i−1)..x_(i+2)'s conics.
+    let start = [DVec2::ZERO, DVec2::X, DVec2::new(1.3, 0.8)];
+    let ks = [1.0, 0.5, -0.3, 2.0, 0.0, 3.0, 1.5];
+    let x = build_aal(start, &ks);
+    let all = osculating_conics_along(&x, 1e-9);
+    assert_eq!(all.len(), x.len());
+    assert!(all[0].is_none() && all[x.len() - 2].is_none() && all[x.len() - 1].is_none());
+    for i in 1..x.len() - 2 {
+        let oc = all[i].expect("AAL quadruple");
+        assert!((oc.quad.k - ks[i - 1]).abs() < 1e-12);
+        for p in &x[i - 1..i + 3] {
+            assert!(distance(&oc.outer, *p) < 1e-12);
+        }
+    }
+    // A vertex moved off the equal-area condition: its quadruples drop out, others stay.
+    let mut y = x.clone();
+    y[5] += DVec2::new(0.05, 0.0);
+    let some: Vec<bool> = osculating_conics_along(&y, 1e-9)
+        .iter()
+        .map(Option::is_some)
+        .collect();
+    assert_eq!(
+        some,
+        [
+            false, true, true, false, false, false, false, true, false, false
+        ]
+    );
 }

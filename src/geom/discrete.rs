@@ -300,6 +300,13 @@ impl OsculatingConics {
 /// Signs: each conic's equation is negative on the concave side (where the affine normals point)
 /// near the polyline. Coefficients are normalised (largest magnitude 1).
 ///
+/// Accuracy: on random quadruples with |k| < 3.95 the conics' affine curvatures (Prop. 2.4)
+/// match eq. (7) to better than 1e-9 relative; what remains is the rounding of the six
+/// coefficients themselves (for thin quadruples one ulp of coefficient noise moves S T^(−2/3) by
+/// ~1e-9). As k → 4 the touching points m_{i−1,i} and m_{i+1,i+2} merge and the inner conic's
+/// conditions degenerate: its error grows like ε / (1 − k/4)² (6e-4 relative at k = 3.999999),
+/// the outer's and middle's like ε / (1 − k/4).
+///
 /// Errors: those of [`aal_quadruple`] (non-finite, coincident or collinear vertices, not affine
 /// arc length within `aal_tol`, k ≥ 4), and [`GeomError::Degenerate`] if a linear system is rank
 /// deficient.
@@ -406,6 +413,22 @@ pub fn osculating_conic_at(
     }
     let quad = [x[i - 1], x[i], x[i + 1], x[i + 2]];
     osculating_conic(&quad, which, aal_tol)
+}
+
+/// The osculating conics of every quadruple of the polyline x_0..x_N, indexed by i = 1..N−2 as in
+/// the paper (a vector of length N + 1); `None` where undefined (i = 0, N − 1, N) or where
+/// [`osculating_conics`] reports an error for the quadruple (degenerate, not affine arc length
+/// within `aal_tol`, k ≥ 4).
+pub fn osculating_conics_along(x: &[DVec2], aal_tol: f64) -> Vec<Option<OsculatingConics>> {
+    let n = x.len();
+    (0..n)
+        .map(|i| {
+            if i == 0 || i + 2 >= n {
+                return None;
+            }
+            osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], aal_tol).ok()
+        })
+        .collect()
 }
 
 /// [x², 2xy, y², 2x, 2y, 1]: Q(p) = 0 as a row in the coefficients (a, b, c, d, e, f).
