@@ -1077,3 +1077,26 @@ fn osculating_conics_along_a_polyline() {
         ]
     );
 }
+
+#[test]
+fn bspline_as_param_curve_with_the_invariants() {
+    // Through the ParamCurve trait: Euclidean curvature agrees with each Bézier piece's (via the
+    // shared invariants code), and every piece is a parabola, so the affine curvature vanishes.
+    use conica::geom::invariants::{affine_curvature, euclidean_curvature};
+    let mut rng = Rng(61);
+    let x = build_aal(fat_triple(&mut rng, true), &[1.0, 0.2, 2.5, 0.7, 1.9]);
+    let s = QuadraticBSpline::new(x).expect("valid");
+    let pieces = s.bernstein_pieces().expect("polynomial");
+    for m in 0..50 {
+        let t = 0.01 + (s.domain().1 - 0.02) * m as f64 / 49.0;
+        let (bz, a, b) = pieces
+            .iter()
+            .find(|(_, a, b)| t >= *a && t <= *b)
+            .expect("covered");
+        let u = (t - a) / (b - a);
+        let kb = euclidean_curvature(bz, u);
+        assert!(rel_err(s.curvature(t).expect("regular"), kb) < 1e-10);
+        assert!(rel_err(euclidean_curvature(&s, t), kb) < 1e-10);
+        assert!(affine_curvature(&s, t).abs() < 1e-9);
+    }
+}
