@@ -275,6 +275,11 @@ pub trait Scalar:
     fn pow(self, b: Self) -> Self;
     /// An elementary function.
     fn call(self, f: Func) -> Self;
+    /// The first of sin/cos (`hyperbolic`: sinh/cosh) of one argument, and a value for
+    /// [`Scalar::second`]: jets compute both in one recurrence; f64 computes only the first.
+    fn pair(self, hyperbolic: bool) -> (Self, Self);
+    /// cos (cosh) of `self`, given what [`Scalar::pair`] returned as its second value.
+    fn second(self, hyperbolic: bool, pending: Self) -> Self;
 }
 
 /// b as an i32 if it is an integer in range.
@@ -338,6 +343,14 @@ impl Scalar for f64 {
             Func::Abs => self.abs(),
         }
     }
+    #[inline]
+    fn pair(self, hyperbolic: bool) -> (Self, Self) {
+        (if hyperbolic { self.sinh() } else { self.sin() }, 0.0)
+    }
+    #[inline]
+    fn second(self, hyperbolic: bool, _pending: Self) -> Self {
+        if hyperbolic { self.cosh() } else { self.cos() }
+    }
 }
 
 impl Scalar for Jet {
@@ -374,6 +387,18 @@ impl Scalar for Jet {
             Func::Tanh => self.tanh(),
             Func::Abs => self.abs(),
         }
+    }
+    #[inline]
+    fn pair(self, hyperbolic: bool) -> (Self, Self) {
+        if hyperbolic {
+            self.sinh_cosh()
+        } else {
+            self.sin_cos()
+        }
+    }
+    #[inline]
+    fn second(self, _hyperbolic: bool, pending: Self) -> Self {
+        pending
     }
 }
 
@@ -980,6 +1005,12 @@ enum Op {
     PowF(u32, f64),
     Pow(u32, u32),
     Call(Func, u32),
+    /// sin (sinh) of a register; always directly followed by `Second` of the same register.
+    Pair(bool, u32),
+    /// cos (cosh) of the register of the preceding `Pair` (jets: computed by it).
+    Second(bool, u32),
+    /// An unused result (a `Second` nobody reads): nothing is computed.
+    Dead,
 }
 
 /// Hashable identity of an instruction (f64 by bits) for common-subexpression sharing.
@@ -1000,6 +1031,9 @@ fn key(op: &Op) -> OpKey {
         Op::PowF(a, v) => OpKey(8, r(a), v.to_bits()),
         Op::Pow(a, b) => OpKey(9, r(a), r(b)),
         Op::Call(f, a) => OpKey(10 + *f as u8, r(a), 0),
+        Op::Pair(h, a) => OpKey(30 + u8::from(*h), r(a), 0),
+        Op::Second(h, a) => OpKey(32 + u8::from(*h), r(a), 0),
+        Op::Dead => OpKey(40, 0, 0),
     }
 }
 
@@ -1012,7 +1046,7 @@ struct Program {
 }
 
 /// Register file on the stack for programs up to this length.
-const STACK_REGS: usize = 48;
+const STACK_REGS: usize = 32;
 
 struct Compiler {
     ops: Vec<Op>,
@@ -1039,6 +1073,30 @@ impl Compiler {
         i
     }
 
+    /// f(register r). sin and cos (sinh and cosh) of one register are computed together: the
+    /// first of them emits `Pair` + `Second`, and the other reuses the `Second` register.
+    fn call(&mut self, f: Func, r: u32) -> u32 {
+        let (hyperbolic, first) = match f {
+            Func::Sin => (false, true),
+            Func::Cos => (false, false),
+            Func::Sinh => (true, true),
+            Func::Cosh => (true, false),
+            _ => return self.push(Op::Call(f, r)),
+        };
+        let pair = Op::Pair(hyperbolic, r);
+        let i = match self.seen.get(&key(&pair)) {
+            Some(&i) => i,
+            None => {
+                let i = self.ops.len() as u32;
+                self.ops.push(pair);
+                self.ops.push(Op::Second(hyperbolic, r));
+                self.seen.insert(key(&pair), i);
+                i
+            }
+        };
+        if first { i } else { i + 1 }
+    }
+
     /// The register holding `v` (materialising a constant).
     fn reg(&mut self, v: Val) -> u32 {
         match v {
@@ -1060,7 +1118,7 @@ impl Compiler {
             },
             Expr::Call(f, a) => match self.compile(a) {
                 Val::Const(c) => Val::Const(c.call(*f)),
-                Val::Reg(r) => Val::Reg(self.push(Op::Call(*f, r))),
+                Val::Reg(r) => Val::Reg(self.call(*f, r)),
             },
             Expr::Bin(op, a, b) => {
                 let va = self.compile(a);
@@ -1108,11 +1166,36 @@ impl Program {
         let yv = c.compile(y);
         let xi = c.reg(xv);
         let yi = c.reg(yv);
-        Program {
-            ops: c.ops,
-            x: xi,
-            y: yi,
+        // Liveness: a `Second` that nothing reads becomes `Dead` (saves a cos in f64 mode).
+        let mut ops = c.ops;
+        let mut used = vec![false; ops.len()];
+        used[xi as usize] = true;
+        used[yi as usize] = true;
+        for i in (0..ops.len()).rev() {
+            if !used[i] {
+                continue;
+            }
+            match ops[i] {
+                Op::Const(_) | Op::T | Op::Dead => {}
+                Op::Neg(a)
+                | Op::PowI(a, _)
+                | Op::PowF(a, _)
+                | Op::Call(_, a)
+                | Op::Pair(_, a)
+                | Op::Second(_, a) => used[a as usize] = true,
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Pow(a, b) => {
+                    used[a as usize] = true;
+                    used[b as usize] = true;
+                }
+            }
         }
+        for (op, &u) in ops.iter_mut().zip(&used) {
+            // A `Pair` stays even when only its `Second` is read: it computes the pair for jets.
+            if !u && matches!(op, Op::Second(..)) {
+                *op = Op::Dead;
+            }
+        }
+        Program { ops, x: xi, y: yi }
     }
 
     #[inline]
@@ -1129,6 +1212,7 @@ impl Program {
 
     #[inline]
     fn exec<S: Scalar>(&self, regs: &mut [S], t: S) -> (S, S) {
+        let mut pending = S::cst(0.0);
         for (i, op) in self.ops.iter().enumerate() {
             let r = |j: &u32| regs[*j as usize];
             let v = match op {
@@ -1143,6 +1227,13 @@ impl Program {
                 Op::PowF(a, v) => r(a).powf(*v),
                 Op::Pow(a, b) => r(a).pow(r(b)),
                 Op::Call(f, a) => r(a).call(*f),
+                Op::Pair(h, a) => {
+                    let (first, second) = r(a).pair(*h);
+                    pending = second;
+                    first
+                }
+                Op::Second(h, a) => r(a).second(*h, pending),
+                Op::Dead => continue,
             };
             regs[i] = v;
         }
@@ -1381,10 +1472,10 @@ mod tests {
     #[test]
     fn compiled_program_shares_and_folds() {
         let c = FormulaCurve::parse("t*cos(t); t*sin(t)", "pi/6, 2*pi").expect("ok");
-        // t, cos t, t cos t, sin t, t sin t.
+        // t, sin t (computing cos t too), cos t, t cos t, t sin t.
         assert_eq!(c.instruction_count(), 5);
         let c = FormulaCurve::new("2*pi*t + sin(2*pi*t)", "cos(2*pi*t)", (0.0, 1.0)).expect("ok");
-        // 2π folded into one constant: const, t, mul, sin, add, cos.
+        // 2π folded into one constant: const, t, mul, sin (+ cos), cos, add.
         assert_eq!(c.instruction_count(), 6);
     }
 
