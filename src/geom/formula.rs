@@ -1201,7 +1201,11 @@ impl Program {
     #[inline]
     fn run<S: Scalar>(&self, t: S) -> (S, S) {
         let n = self.ops.len();
-        if n <= STACK_REGS {
+        if n <= 8 {
+            // Small programs (the common case) initialise a small register file.
+            let mut regs = [S::cst(0.0); 8];
+            self.exec(&mut regs[..n], t)
+        } else if n <= STACK_REGS {
             let mut regs = [S::cst(0.0); STACK_REGS];
             self.exec(&mut regs[..n], t)
         } else {
