@@ -653,3 +653,35 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Formula curves feed the invariants (exact jets make 5th-order quantities usable).
+
+#[test]
+fn formula_curves_feed_the_affine_invariants() {
+    use conica::geom::critical::inflections;
+    use conica::geom::invariants::{affine_arc_length, affine_curvature, affine_curvature_dr};
+    // Ellipse (a cos t, b sin t): det(f', f'') = ab, so φ = (ab)^(1/3), k = (ab)^(−2/3),
+    // dk/dr = 0 and the affine length over a period is 2π (ab)^(1/3).
+    let (a, b) = (3.0f64, 2.0f64);
+    let c = FormulaCurve::parse("3*cos(t); 2*sin(t)", "0, 2*pi").expect("ok");
+    for k in 0..12 {
+        let t = 0.1 + k as f64 * 0.5;
+        let kk = affine_curvature(&c, t);
+        assert!(
+            close(kk, (a * b).powf(-2.0 / 3.0), 1e-12),
+            "t = {t}: k = {kk}"
+        );
+        assert!(affine_curvature_dr(&c, t).abs() < 1e-10);
+    }
+    let len = affine_arc_length(&c, 0.0, 2.0 * PI, 1e-12);
+    assert!(close(len, 2.0 * PI * (a * b).cbrt(), 1e-11), "{len}");
+    // A parabola has k ≡ 0.
+    let p = FormulaCurve::parse("t; t^2/2 + t", "-2, 2").expect("ok");
+    assert!(affine_curvature(&p, 0.7).abs() < 1e-12);
+    // (t, t³ − t): det(f', f'') = 6t, one inflection at t = 0.
+    let s = FormulaCurve::parse("t; t^3 - t", "-1, 1.5").expect("ok");
+    let infl = inflections(&s);
+    assert_eq!(infl.len(), 1, "{infl:?}");
+    assert!(infl[0].abs() < 1e-9);
+}

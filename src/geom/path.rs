@@ -705,6 +705,25 @@ mod tests {
     }
 
     #[test]
+    fn paths_feed_the_polynomial_algorithms() {
+        // S-cubic (0,0),(1,1),(2,−1),(3,0): x = 3u, y = 3u(1 − u)(1 − 2u), so y'' = 0 at u = 1/2.
+        // Two copies end to end: inflections at t = 0.5 and 1.5, and at the G1 joint t = 1 the
+        // curvature flips from +1/√2 (end of the first copy) to −1/√2 (start of the second).
+        let s1 = bz(&[(0.0, 0.0), (1.0, 1.0), (2.0, -1.0), (3.0, 0.0)]);
+        let s2 = bz(&[(3.0, 0.0), (4.0, 1.0), (5.0, -1.0), (6.0, 0.0)]);
+        let p = Path::from_beziers(vec![s1, s2], false).expect("ok");
+        let j = p.joints()[0];
+        assert_eq!(j.kind, JointKind::G1);
+        let r = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((j.curvature.0 - r).abs() < 1e-15 && (j.curvature.1 + r).abs() < 1e-15);
+        let infl = crate::geom::critical::inflections(&p);
+        assert_eq!(infl.len(), 3, "{infl:?}");
+        for (got, want) in infl.iter().zip([0.5, 1.0, 1.5]) {
+            assert!((got - want).abs() < 1e-12, "{infl:?}");
+        }
+    }
+
+    #[test]
     fn serde_round_trip() {
         let p = circle(0.55);
         let s = serde_json::to_string(&p).expect("serialise");
