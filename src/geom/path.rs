@@ -723,6 +723,85 @@ mod tests {
         }
     }
 
+    use proptest::prelude::*;
+
+    /// Random connected paths: degrees 1..=3, control points in [−10, 10]²; with `smooth`, the
+    /// first handle of every quadratic or cubic after the first segment continues the incoming
+    /// end handle (a G1 joint by construction).
+    fn random_path() -> impl Strategy<Value = (Path, bool)> {
+        (
+            prop::collection::vec(
+                (
+                    1usize..=3,
+                    prop::collection::vec((-10.0f64..10.0, -10.0f64..10.0), 3),
+                ),
+                1..6,
+            ),
+            (-10.0f64..10.0, -10.0f64..10.0),
+            any::<bool>(),
+            prop::collection::vec(0.2f64..3.0, 6),
+        )
+            .prop_filter_map("degenerate handle", |(segs, start, smooth, lambdas)| {
+                let mut out: Vec<Bezier> = Vec::new();
+                let mut cur = DVec2::new(start.0, start.1);
+                for (i, (deg, pts)) in segs.iter().enumerate() {
+                    let mut cp = vec![cur];
+                    cp.extend(pts.iter().take(*deg).map(|&(x, y)| DVec2::new(x, y)));
+                    if smooth && i > 0 && *deg >= 2 {
+                        let prev = out[i - 1].points();
+                        let h = cur - prev[prev.len() - 2];
+                        if h.length() < 1e-3 {
+                            return None;
+                        }
+                        cp[1] = cur + h * lambdas[i];
+                    }
+                    cur = cp[cp.len() - 1];
+                    out.push(Bezier::new(cp).ok()?);
+                }
+                let p = Path::from_beziers(out, false).ok()?;
+                Some((p, smooth))
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn reversal_affine_maps_and_boxes((p, smooth) in random_path(),
+                                          m in prop::array::uniform6(-3.0f64..3.0)) {
+            let n = p.len() as f64;
+            let r = p.reversed();
+            prop_assert_eq!(&r.reversed(), &p);
+            let scale = control_extent(p.segments()).max(1.0);
+            let (lo, hi) = p.bounding_box();
+            for k in 0..=50 {
+                let t = n * k as f64 / 50.0;
+                prop_assert!((r.eval(n - t) - p.eval(t)).length() < 1e-12 * scale);
+                let q = p.eval(t);
+                prop_assert!(q.cmpge(lo - 1e-9 * scale).all() && q.cmple(hi + 1e-9 * scale).all());
+            }
+            let kinds: Vec<_> = p.joints().iter().map(|j| j.kind).collect();
+            let mut rkinds: Vec<_> = r.joints().iter().map(|j| j.kind).collect();
+            rkinds.reverse();
+            prop_assert_eq!(&kinds, &rkinds);
+            if smooth {
+                // Joints into a quadratic or cubic were built tangent-continuous (lines were not).
+                for j in p.joints() {
+                    if p.segments()[j.index + 1].degree() >= 2 {
+                        prop_assert!(j.kind != JointKind::Corner, "{:?}", j);
+                    }
+                }
+            }
+            let map = DAffine2::from_cols_array(&m);
+            if map.matrix2.determinant().abs() > 0.1 {
+                let q = p.transformed(&map);
+                for k in 0..=20 {
+                    let t = n * k as f64 / 20.0;
+                    let want = map.transform_point2(p.eval(t));
+                    prop_assert!((q.eval(t) - want).length() < 1e-11 * scale * 10.0);
+                }
+            }
+        }
+    }
+
     #[test]
     fn serde_round_trip() {
         let p = circle(0.55);
