@@ -12,6 +12,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("spiral_derivs_order6", |b| {
         b.iter(|| spiral.derivs(black_box(1.234), 6))
     });
+    c.bench_function("spiral_derivs_order2", |b| {
+        b.iter(|| spiral.derivs(black_box(1.234), 2))
+    });
     c.bench_function("spiral_jets", |b| b.iter(|| spiral.jets(black_box(1.234))));
     c.bench_function("spiral_eval_point", |b| {
         b.iter(|| spiral.eval(black_box(1.234)))

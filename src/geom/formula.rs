@@ -40,7 +40,7 @@ use std::fmt;
 use glam::DVec2;
 
 use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve};
-use super::jet::{JET_LEN, Jet};
+use super::jet::{Jet, Taylor};
 
 /// Deepest expression tree the parser accepts (keeps every recursive walk far from the stack
 /// limit; formulas written by hand are much shallower).
@@ -353,22 +353,22 @@ impl Scalar for f64 {
     }
 }
 
-impl Scalar for Jet {
+impl<const N: usize> Scalar for Taylor<N> {
     #[inline]
     fn cst(v: f64) -> Self {
-        Jet::constant(v)
+        Taylor::constant(v)
     }
     #[inline]
     fn powi(self, n: i32) -> Self {
-        Jet::powi(self, n)
+        Taylor::powi(self, n)
     }
     #[inline]
     fn powf(self, r: f64) -> Self {
-        Jet::powf(self, r)
+        Taylor::powf(self, r)
     }
     #[inline]
     fn pow(self, b: Self) -> Self {
-        Jet::pow(self, b)
+        Taylor::pow(self, b)
     }
     #[inline]
     fn call(self, f: Func) -> Self {
@@ -1399,6 +1399,18 @@ impl FormulaCurve {
         self.program.ops.len()
     }
 
+    /// Derivatives 0..N−1 from series with N coefficients (N ≤ 7), zero above.
+    #[inline]
+    fn derivs_n<const N: usize>(&self, t: f64) -> Derivs {
+        let mut out = [DVec2::ZERO; MAX_DERIV + 1];
+        let (x, y) = self.program.run(Taylor::<N>::variable(t));
+        let (dx, dy) = (x.derivatives(), y.derivatives());
+        for k in 0..N.min(MAX_DERIV + 1) {
+            out[k] = DVec2::new(dx[k], dy[k]);
+        }
+        out
+    }
+
     /// The jets (Taylor coefficients to order 6) of x and y at t.
     #[inline]
     pub fn jets(&self, t: f64) -> (Jet, Jet) {
@@ -1446,22 +1458,26 @@ impl ParamCurve for FormulaCurve {
         self.range
     }
 
-    /// Order 0 evaluates in plain f64; higher orders with jets (exact, f^(k) = k! c_k). Never
-    /// panics: outside a function's domain the entries are NaN/inf (see [`Self::validate`]).
+    /// Order 0 evaluates in plain f64; higher orders with Taylor series truncated just above
+    /// `order` (exact, f^(k) = k! c_k; entries above `order` are zero; the entries computed are
+    /// the same bits whatever the truncation). Never panics: outside a function's domain the
+    /// entries are NaN/inf (see [`Self::validate`]).
     #[inline]
     fn derivs(&self, t: f64, order: usize) -> Derivs {
-        let mut out = [DVec2::ZERO; MAX_DERIV + 1];
-        if order == 0 {
-            let (x, y) = self.program.run(t);
-            out[0] = DVec2::new(x, y);
-            return out;
+        match order {
+            0 => {
+                let mut out = [DVec2::ZERO; MAX_DERIV + 1];
+                let (x, y) = self.program.run(t);
+                out[0] = DVec2::new(x, y);
+                out
+            }
+            1 => self.derivs_n::<2>(t),
+            2 => self.derivs_n::<3>(t),
+            3 => self.derivs_n::<4>(t),
+            4 => self.derivs_n::<5>(t),
+            5 => self.derivs_n::<6>(t),
+            _ => self.derivs_n::<7>(t),
         }
-        let (x, y) = self.jets(t);
-        let (dx, dy) = (x.derivatives(), y.derivatives());
-        for k in 0..JET_LEN.min(MAX_DERIV + 1) {
-            out[k] = DVec2::new(dx[k], dy[k]);
-        }
-        out
     }
 }
 
@@ -1492,6 +1508,21 @@ mod tests {
         assert_eq!(v("8/4/2"), 1.0);
         assert_eq!(v("(1-2)-3"), -4.0);
         assert_eq!(v("1-2-3"), -4.0);
+    }
+
+    #[test]
+    fn truncated_orders_give_the_same_bits() {
+        let c = FormulaCurve::new("t^t + atan(t)/sinh(t)", "exp(sin(t))*ln(t)", (0.5, 2.0))
+            .expect("ok");
+        for k in 0..=10 {
+            let t = 0.5 + 1.5 * k as f64 / 10.0;
+            let full = c.derivs(t, 6);
+            for order in 0..=6 {
+                let d = c.derivs(t, order);
+                assert_eq!(d[..=order], full[..=order], "order {order}");
+                assert!(d[order + 1..].iter().all(|v| *v == DVec2::ZERO));
+            }
+        }
     }
 
     #[test]

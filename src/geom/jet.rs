@@ -1,7 +1,8 @@
 //! Forward-mode truncated Taylor arithmetic ("jets") to order [`JET_ORDER`] = 6.
 //!
 //! A [`Jet`] holds the Taylor coefficients c_k = f^(k)(t₀)/k! (k = 0..=6) of a function at a
-//! point. Arithmetic on jets is arithmetic on power series truncated after degree 6, so
+//! point; [`Taylor<N>`] is the same with N coefficients (the formula curve uses N = order + 1 so
+//! that asking for f' and f'' only costs what they need). Arithmetic on jets is arithmetic on power series truncated after degree 6, so
 //! evaluating an expression on the jet of the identity (t₀, 1, 0, …) gives the *exact* derivatives
 //! of the expression up to order 6, up to rounding (no finite differences). Every elementary
 //! function uses the standard recurrence obtained from a first-order differential equation it
@@ -36,27 +37,41 @@ pub const JET_ORDER: usize = 6;
 /// Number of coefficients, `JET_ORDER + 1`.
 pub const JET_LEN: usize = JET_ORDER + 1;
 
-/// Truncated Taylor series: `c[k]` = f^(k)(t₀)/k!.
+/// Truncated Taylor series with N coefficients: `c[k]` = f^(k)(t₀)/k! for k < N. Coefficient k
+/// of every result depends only on coefficients ≤ k of the inputs, so a shorter series gives the
+/// same leading coefficients, bit for bit, for less work (N² for products).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Jet {
-    /// Taylor coefficients c_0 … c_6.
-    pub c: [f64; JET_LEN],
+pub struct Taylor<const N: usize> {
+    /// Taylor coefficients c_0 … c_{N−1}.
+    pub c: [f64; N],
 }
+
+/// The jet of order 6 (7 coefficients) that the geometry uses.
+pub type Jet = Taylor<JET_LEN>;
 
 /// k! for k = 0..=6.
 const FACTORIAL: [f64; JET_LEN] = [1.0, 1.0, 2.0, 6.0, 24.0, 120.0, 720.0];
 
-impl Default for Jet {
+/// k! as f64.
+fn factorial(k: usize) -> f64 {
+    if k < JET_LEN {
+        FACTORIAL[k]
+    } else {
+        (1..=k).map(|i| i as f64).product()
+    }
+}
+
+impl<const N: usize> Default for Taylor<N> {
     fn default() -> Self {
         Self::constant(0.0)
     }
 }
 
-impl Jet {
+impl<const N: usize> Taylor<N> {
     /// The jet of a constant: (v, 0, …, 0).
     #[inline]
     pub const fn constant(v: f64) -> Self {
-        let mut c = [0.0; JET_LEN];
+        let mut c = [0.0; N];
         c[0] = v;
         Self { c }
     }
@@ -64,15 +79,17 @@ impl Jet {
     /// The jet of the independent variable at t₀: (t₀, 1, 0, …, 0).
     #[inline]
     pub const fn variable(t0: f64) -> Self {
-        let mut c = [0.0; JET_LEN];
+        let mut c = [0.0; N];
         c[0] = t0;
-        c[1] = 1.0;
+        if N > 1 {
+            c[1] = 1.0;
+        }
         Self { c }
     }
 
     /// From Taylor coefficients.
     #[inline]
-    pub const fn from_coeffs(c: [f64; JET_LEN]) -> Self {
+    pub const fn from_coeffs(c: [f64; N]) -> Self {
         Self { c }
     }
 
@@ -85,19 +102,15 @@ impl Jet {
     /// The k-th derivative f^(k)(t₀) = k! c_k (k ≤ 6; 0 beyond).
     #[inline]
     pub fn derivative(&self, k: usize) -> f64 {
-        if k < JET_LEN {
-            self.c[k] * FACTORIAL[k]
-        } else {
-            0.0
-        }
+        if k < N { self.c[k] * factorial(k) } else { 0.0 }
     }
 
     /// All derivatives f(t₀), f'(t₀), …, f^(6)(t₀).
     #[inline]
-    pub fn derivatives(&self) -> [f64; JET_LEN] {
+    pub fn derivatives(&self) -> [f64; N] {
         let mut d = self.c;
-        for k in 2..JET_LEN {
-            d[k] *= FACTORIAL[k];
+        for k in 2..N {
+            d[k] *= factorial(k);
         }
         d
     }
@@ -125,13 +138,13 @@ impl Jet {
 
     /// 1/a by the quotient recurrence.
     pub fn recip(self) -> Self {
-        Jet::constant(1.0) / self
+        Taylor::<N>::constant(1.0) / self
     }
 
     /// a^n for an integer n, by repeated squaring (exact at a₀ = 0 for n ≥ 0; n < 0 is
     /// 1/a^|n|, non-finite at a₀ = 0). a^0 = 1.
     pub fn powi(self, n: i32) -> Self {
-        let mut result = Jet::constant(1.0);
+        let mut result = Taylor::<N>::constant(1.0);
         let mut base = self;
         let mut e = n.unsigned_abs();
         while e > 0 {
@@ -150,9 +163,9 @@ impl Jet {
     /// non-integer r (see the module docs); integer r should use [`Self::powi`].
     pub fn powf(self, r: f64) -> Self {
         let a = &self.c;
-        let mut p = [0.0; JET_LEN];
+        let mut p = [0.0; N];
         p[0] = a[0].powf(r);
-        for k in 1..JET_LEN {
+        for k in 1..N {
             let mut s = 0.0;
             for j in 1..=k {
                 s += (r * j as f64 - (k - j) as f64) * a[j] * p[k - j];
@@ -164,7 +177,7 @@ impl Jet {
 
     /// a^b for a jet exponent: exp(b ln a), with the value taken as a₀.powf(b₀) (more accurate
     /// than exp(b₀ ln a₀)). Needs a₀ > 0.
-    pub fn pow(self, b: Jet) -> Self {
+    pub fn pow(self, b: Taylor<N>) -> Self {
         let m = b * self.ln();
         exp_with_value(m, self.c[0].powf(b.c[0]))
     }
@@ -172,10 +185,10 @@ impl Jet {
     /// √a (see the module docs at a₀ ≤ 0).
     pub fn sqrt(self) -> Self {
         let a = &self.c;
-        let mut s = [0.0; JET_LEN];
+        let mut s = [0.0; N];
         s[0] = a[0].sqrt();
         let two_s0 = 2.0 * s[0];
-        for k in 1..JET_LEN {
+        for k in 1..N {
             let mut acc = a[k];
             for j in 1..k {
                 acc -= s[j] * s[k - j];
@@ -193,9 +206,9 @@ impl Jet {
     /// ln a (NaN/−inf for a₀ ≤ 0).
     pub fn ln(self) -> Self {
         let a = &self.c;
-        let mut l = [0.0; JET_LEN];
+        let mut l = [0.0; N];
         l[0] = a[0].ln();
-        for k in 1..JET_LEN {
+        for k in 1..N {
             let mut acc = 0.0;
             for j in 1..k {
                 acc += j as f64 * l[j] * a[k - j];
@@ -208,10 +221,10 @@ impl Jet {
     /// (sin a, cos a) by the coupled recurrence.
     pub fn sin_cos(self) -> (Self, Self) {
         let a = &self.c;
-        let mut s = [0.0; JET_LEN];
-        let mut c = [0.0; JET_LEN];
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
         (s[0], c[0]) = a[0].sin_cos();
-        for k in 1..JET_LEN {
+        for k in 1..N {
             let mut ss = 0.0;
             let mut cc = 0.0;
             for j in 1..=k {
@@ -239,11 +252,11 @@ impl Jet {
     /// (sinh a, cosh a) by the coupled recurrence.
     pub fn sinh_cosh(self) -> (Self, Self) {
         let a = &self.c;
-        let mut s = [0.0; JET_LEN];
-        let mut c = [0.0; JET_LEN];
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
         s[0] = a[0].sinh();
         c[0] = a[0].cosh();
-        for k in 1..JET_LEN {
+        for k in 1..N {
             let mut ss = 0.0;
             let mut cc = 0.0;
             for j in 1..=k {
@@ -280,19 +293,19 @@ impl Jet {
 
     /// atan a, from r' = a' / (1 + a²).
     pub fn atan(self) -> Self {
-        let q = Jet::constant(1.0) + self * self;
+        let q = Taylor::<N>::constant(1.0) + self * self;
         inverse_like(self, self.c[0].atan(), &q, 1.0)
     }
 
     /// asin a, from r' = a' / √(1 − a²) (non-finite derivatives at a₀ = ±1, NaN beyond).
     pub fn asin(self) -> Self {
-        let q = (Jet::constant(1.0) - self * self).sqrt();
+        let q = (Taylor::<N>::constant(1.0) - self * self).sqrt();
         inverse_like(self, self.c[0].asin(), &q, 1.0)
     }
 
     /// acos a, from r' = −a' / √(1 − a²) (as `asin`).
     pub fn acos(self) -> Self {
-        let q = (Jet::constant(1.0) - self * self).sqrt();
+        let q = (Taylor::<N>::constant(1.0) - self * self).sqrt();
         inverse_like(self, self.c[0].acos(), &q, -1.0)
     }
 
@@ -306,14 +319,14 @@ impl Jet {
             return -self;
         }
         if a0.is_nan() {
-            return Jet::constant(f64::NAN);
+            return Taylor::<N>::constant(f64::NAN);
         }
         match self.c.iter().position(|&v| v != 0.0) {
-            None => Jet::constant(0.0),
+            None => Taylor::<N>::constant(0.0),
             Some(m) => {
                 let lead = self.c[m];
                 if !lead.is_finite() {
-                    let mut c = [0.0; JET_LEN];
+                    let mut c = [0.0; N];
                     for v in &mut c[m..] {
                         *v = f64::NAN;
                     }
@@ -324,7 +337,7 @@ impl Jet {
                     r.c[0] = 0.0;
                     r
                 } else {
-                    let mut c = [0.0; JET_LEN];
+                    let mut c = [0.0; N];
                     for v in &mut c[m..] {
                         *v = f64::NAN;
                     }
@@ -336,28 +349,28 @@ impl Jet {
 }
 
 /// exp recurrence with a given value e₀.
-fn exp_with_value(a: Jet, e0: f64) -> Jet {
+fn exp_with_value<const N: usize>(a: Taylor<N>, e0: f64) -> Taylor<N> {
     let a = &a.c;
-    let mut e = [0.0; JET_LEN];
+    let mut e = [0.0; N];
     e[0] = e0;
-    for k in 1..JET_LEN {
+    for k in 1..N {
         let mut acc = 0.0;
         for j in 1..=k {
             acc += j as f64 * a[j] * e[k - j];
         }
         e[k] = acc / k as f64;
     }
-    Jet { c: e }
+    Taylor { c: e }
 }
 
 /// t' = a' (1 + σ t²) with t₀ given; w = 1 + σ t² is built alongside.
-fn tan_like(a: Jet, t0: f64, sigma: f64) -> Jet {
+fn tan_like<const N: usize>(a: Taylor<N>, t0: f64, sigma: f64) -> Taylor<N> {
     let a = &a.c;
-    let mut t = [0.0; JET_LEN];
-    let mut w = [0.0; JET_LEN];
+    let mut t = [0.0; N];
+    let mut w = [0.0; N];
     t[0] = t0;
     w[0] = 1.0 + sigma * t0 * t0;
-    for k in 1..JET_LEN {
+    for k in 1..N {
         let mut acc = 0.0;
         for j in 1..=k {
             acc += j as f64 * a[j] * w[k - j];
@@ -370,16 +383,16 @@ fn tan_like(a: Jet, t0: f64, sigma: f64) -> Jet {
         }
         w[k] = sigma * sq;
     }
-    Jet { c: t }
+    Taylor { c: t }
 }
 
 /// r' = σ a' / q with r₀ given.
-fn inverse_like(a: Jet, r0: f64, q: &Jet, sigma: f64) -> Jet {
+fn inverse_like<const N: usize>(a: Taylor<N>, r0: f64, q: &Taylor<N>, sigma: f64) -> Taylor<N> {
     let a = &a.c;
     let q = &q.c;
-    let mut r = [0.0; JET_LEN];
+    let mut r = [0.0; N];
     r[0] = r0;
-    for m in 0..JET_ORDER {
+    for m in 0..N.saturating_sub(1) {
         // Σ_{j=0}^{m} (j+1) r_{j+1} q_{m−j} = σ (m+1) a_{m+1}
         let mut acc = sigma * (m + 1) as f64 * a[m + 1];
         for j in 0..m {
@@ -387,53 +400,53 @@ fn inverse_like(a: Jet, r0: f64, q: &Jet, sigma: f64) -> Jet {
         }
         r[m + 1] = acc / ((m + 1) as f64 * q[0]);
     }
-    Jet { c: r }
+    Taylor { c: r }
 }
 
-impl Add for Jet {
-    type Output = Jet;
+impl<const N: usize> Add for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn add(self, o: Jet) -> Jet {
+    fn add(self, o: Taylor<N>) -> Taylor<N> {
         let mut c = self.c;
-        for k in 0..JET_LEN {
+        for k in 0..N {
             c[k] += o.c[k];
         }
-        Jet { c }
+        Taylor { c }
     }
 }
 
-impl Sub for Jet {
-    type Output = Jet;
+impl<const N: usize> Sub for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn sub(self, o: Jet) -> Jet {
+    fn sub(self, o: Taylor<N>) -> Taylor<N> {
         let mut c = self.c;
-        for k in 0..JET_LEN {
+        for k in 0..N {
             c[k] -= o.c[k];
         }
-        Jet { c }
+        Taylor { c }
     }
 }
 
-impl Neg for Jet {
-    type Output = Jet;
+impl<const N: usize> Neg for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn neg(self) -> Jet {
+    fn neg(self) -> Taylor<N> {
         let mut c = self.c;
         for v in &mut c {
             *v = -*v;
         }
-        Jet { c }
+        Taylor { c }
     }
 }
 
-impl Mul for Jet {
-    type Output = Jet;
+impl<const N: usize> Mul for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn mul(self, o: Jet) -> Jet {
+    fn mul(self, o: Taylor<N>) -> Taylor<N> {
         let a = &self.c;
         let b = &o.c;
-        let mut c = [0.0; JET_LEN];
-        for k in 0..JET_LEN {
+        let mut c = [0.0; N];
+        for k in 0..N {
             // Start from a₀ b_k so that c₀ is exactly the f64 product (sign of zero included).
             let mut s = a[0] * b[k];
             for j in 1..=k {
@@ -441,18 +454,18 @@ impl Mul for Jet {
             }
             c[k] = s;
         }
-        Jet { c }
+        Taylor { c }
     }
 }
 
-impl Div for Jet {
-    type Output = Jet;
+impl<const N: usize> Div for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn div(self, o: Jet) -> Jet {
+    fn div(self, o: Taylor<N>) -> Taylor<N> {
         let a = &self.c;
         let b = &o.c;
-        let mut q = [0.0; JET_LEN];
-        for k in 0..JET_LEN {
+        let mut q = [0.0; N];
+        for k in 0..N {
             let mut s = a[k];
             for j in 1..=k {
                 s -= b[j] * q[k - j];
@@ -460,40 +473,40 @@ impl Div for Jet {
             // Divide (not multiply by 1/b₀) so that q₀ is exactly the f64 quotient.
             q[k] = s / b[0];
         }
-        Jet { c: q }
+        Taylor { c: q }
     }
 }
 
-impl Add<f64> for Jet {
-    type Output = Jet;
+impl<const N: usize> Add<f64> for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn add(mut self, o: f64) -> Jet {
+    fn add(mut self, o: f64) -> Taylor<N> {
         self.c[0] += o;
         self
     }
 }
 
-impl Sub<f64> for Jet {
-    type Output = Jet;
+impl<const N: usize> Sub<f64> for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn sub(mut self, o: f64) -> Jet {
+    fn sub(mut self, o: f64) -> Taylor<N> {
         self.c[0] -= o;
         self
     }
 }
 
-impl Mul<f64> for Jet {
-    type Output = Jet;
+impl<const N: usize> Mul<f64> for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn mul(self, o: f64) -> Jet {
+    fn mul(self, o: f64) -> Taylor<N> {
         self.scale(o)
     }
 }
 
-impl Div<f64> for Jet {
-    type Output = Jet;
+impl<const N: usize> Div<f64> for Taylor<N> {
+    type Output = Self;
     #[inline]
-    fn div(self, o: f64) -> Jet {
+    fn div(self, o: f64) -> Taylor<N> {
         self.scale(1.0 / o)
     }
 }
