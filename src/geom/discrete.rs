@@ -288,9 +288,13 @@ impl OsculatingConics {
 ///   and are implied by the others except at k = 2, where the four vertices form a parallelogram
 ///   and the conics through them with centre ξ_i form a pencil; they select the paper's conic.
 /// - inner: tangent to each of the three edges at its midpoint (point and tangent direction).
-///   The quadruple has an affine reflection swapping x_i ↔ x_{i+1}, x_{i−1} ↔ x_{i+2} and fixing
-///   ξ_i; it maps the inner conic and each of the edge lines x_i x_{i+1} to itself, hence the
-///   touching point is the midpoint (the paper's symmetry argument, here without a normal form).
+///   Why the midpoints (the paper's symmetry argument, without its normal form): each edge is a
+///   chord of the outer conic; the affine reflection in the diameter conjugate to that chord
+///   swaps the chord's end points and maps every conic homothetic to the outer one about ξ_i to
+///   itself, so such a conic tangent to the edge touches it at the reflection's fixed point, the
+///   midpoint. Six conditions for three unknowns beyond the centre: the system is consistent only
+///   because the inner conic exists as claimed (the tests check tangency independently, by the
+///   line–conic discriminant).
 /// - middle: the member of the pencil of outer and inner (scaled to the same quadratic part)
 ///   whose size about ξ_i is the geometric mean: with σ = (1 − k/4)^(1/2) the ratio inner : outer,
 ///   C_m = (1 − t) C_o + t C_i with t = 1 / (1 + σ), i.e. the outer conic scaled about ξ_i by
