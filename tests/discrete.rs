@@ -397,6 +397,14 @@ fn osculating_conic_degenerate_input() {
         aal_quadruple(&s_shape, 10.0),
         Err(GeomError::Invalid(_))
     ));
+    assert!(matches!(
+        aal_quadruple(&aal(1.5), f64::NAN),
+        Err(GeomError::Invalid(_))
+    ));
+    assert!(matches!(
+        aal_quadruple(&aal(1.5), -1.0),
+        Err(GeomError::Invalid(_))
+    ));
     let q = aal_quadruple(&aal(1.5), 1e-9).expect("AAL");
     assert!((q.k - 1.5).abs() < 1e-12);
     // Index checks of the polyline form.

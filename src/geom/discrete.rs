@@ -192,8 +192,13 @@ pub struct AalQuadruple {
 /// Errors: non-finite coordinates ([`GeomError::NonFinite`]); coincident consecutive vertices or
 /// A_i = 0 / A_{i+1} = 0 (three collinear vertices, relative to the edge lengths) or k ≥ 4
 /// ([`GeomError::Degenerate`]); A_i and A_{i+1} of different signs or further apart than
-/// `aal_tol` ([`GeomError::Invalid`]).
+/// `aal_tol`, or a negative or NaN `aal_tol` ([`GeomError::Invalid`]).
 pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, GeomError> {
+    if aal_tol.is_nan() || aal_tol < 0.0 {
+        return Err(GeomError::Invalid(format!(
+            "affine arc length tolerance {aal_tol}"
+        )));
+    }
     if let Some(j) = quad.iter().position(|p| !p.is_finite()) {
         return Err(GeomError::NonFinite(format!(
             "vertex {j} of the quadruple is ({}, {})",
