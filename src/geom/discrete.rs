@@ -335,17 +335,27 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
         [0.0, z[0], z[1], 0.0, z[2], 0.0],
     ];
 
-    let mut outer_rows: Vec<[f64; 6]> = p.iter().map(|pt| veronese_row(*pt)).collect();
-    outer_rows.extend(centre_rows);
-    outer_rows.push(tangent_row(p[1], p[2] - p[0]));
-    outer_rows.push(tangent_row(p[2], p[3] - p[1]));
-
-    let mut inner_rows: Vec<[f64; 6]> = centre_rows.to_vec();
-    for j in 0..3 {
-        let m = 0.5 * (p[j] + p[j + 1]);
-        inner_rows.push(veronese_row(m));
-        inner_rows.push(tangent_row(m, p[j + 1] - p[j]));
-    }
+    let outer_rows = [
+        veronese_row(p[0]),
+        veronese_row(p[1]),
+        veronese_row(p[2]),
+        veronese_row(p[3]),
+        centre_rows[0],
+        centre_rows[1],
+        tangent_row(p[1], p[2] - p[0]),
+        tangent_row(p[2], p[3] - p[1]),
+    ];
+    let mid = |j: usize| 0.5 * (p[j] + p[j + 1]);
+    let inner_rows = [
+        centre_rows[0],
+        centre_rows[1],
+        veronese_row(mid(0)),
+        tangent_row(mid(0), p[1] - p[0]),
+        veronese_row(mid(1)),
+        tangent_row(mid(1), p[2] - p[1]),
+        veronese_row(mid(2)),
+        tangent_row(mid(2), p[3] - p[2]),
+    ];
 
     let mut outer = null_vector_ls(&outer_rows).ok_or_else(|| {
         GeomError::Degenerate("outer osculating conic: rank-deficient conditions".into())
@@ -465,20 +475,17 @@ fn grad_local(v: &[f64; 6], p: DVec2) -> DVec2 {
 /// A unit vector x minimising |R x| for the (consistent, rank-5) system of rows, by Householder
 /// QR with column pivoting: the rows are normalised, the first five pivot columns give the
 /// triangular R₁₁, and x = (−R₁₁⁻¹ r, 1) in pivot order. `None` if the rank is below 5
-/// (|R₄₄| ≤ 1e-10 |R₀₀|) or there are fewer than 5 rows.
-fn null_vector_ls(rows: &[[f64; 6]]) -> Option<[f64; 6]> {
-    let m = rows.len();
-    if m < 5 {
-        return None;
-    }
-    let mut a: Vec<[f64; 6]> = Vec::with_capacity(m);
+/// (|R₄₄| ≤ 1e-10 |R₀₀|) or there are fewer than 5 nonzero rows. Works on the stack.
+fn null_vector_ls<const R: usize>(rows: &[[f64; 6]; R]) -> Option<[f64; 6]> {
+    let mut a = [[0.0f64; 6]; R];
+    let mut m = 0;
     for r in rows {
         let n = r.iter().map(|x| x * x).sum::<f64>().sqrt();
         if n > 0.0 && n.is_finite() {
-            a.push(r.map(|x| x / n));
+            a[m] = r.map(|x| x / n);
+            m += 1;
         }
     }
-    let m = a.len();
     if m < 5 {
         return None;
     }
@@ -499,8 +506,11 @@ fn null_vector_ls(rows: &[[f64; 6]]) -> Option<[f64; 6]> {
             return None;
         }
         let alpha = if a[k][k] > 0.0 { -norm } else { norm };
-        // Householder vector u = a[k..][k] − α e_k.
-        let mut u: Vec<f64> = (k..m).map(|i| a[i][k]).collect();
+        // Householder vector u = a[k..m][k] − α e_k.
+        let mut u = [0.0f64; R];
+        for i in k..m {
+            u[i - k] = a[i][k];
+        }
         u[0] -= alpha;
         let uu = u.iter().map(|x| x * x).sum::<f64>();
         if uu == 0.0 {
