@@ -7,6 +7,7 @@ pub mod bezier;
 pub mod conic;
 pub mod curve;
 pub mod discrete;
+pub mod aal;
 
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
