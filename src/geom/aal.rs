@@ -70,6 +70,10 @@ pub struct AalParams {
     pub skip: usize,
     /// Cap on golden-section iterations (the search reports `converged: false` when it hits it).
     pub max_iterations: usize,
+    /// Fixed first-edge parameters, one per piece, in the replacement curve's parameter τ
+    /// (as reported in [`GoldenDiagnostics::t1`]): the golden section is skipped and each piece
+    /// is constructed from its value (to study ψ(t1), e.g. Käferböck Fig. 11). `None`: optimise.
+    pub fixed_t1: Option<Vec<f64>>,
 }
 
 /// Default golden-section tolerance (relative to the initial bracket): ψ is resolved to far
@@ -92,6 +96,7 @@ impl AalParams {
             tolerance: DEFAULT_TOLERANCE,
             skip: 2,
             max_iterations: 200,
+            fixed_t1: None,
         }
     }
 }
@@ -850,12 +855,24 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         .filter(|t| t.is_finite() && *t > ta && *t < tb)
         .collect();
     splits.sort_by(f64::total_cmp);
-    splits.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * (tb - ta));
+    // Inflections within 1e-6 of the domain's length of an end or of each other are rounding
+    // artefacts (e.g. a segment cut at an inflection) and would give empty pieces.
+    let eps = 1e-6 * (tb - ta);
+    splits.retain(|t| *t - ta > eps && tb - *t > eps);
+    splits.dedup_by(|x, y| (*x - *y).abs() <= eps);
     let bounds: Vec<f64> = std::iter::once(ta)
         .chain(splits.iter().copied())
         .chain(std::iter::once(tb))
         .collect();
     let q = bounds.len() - 1;
+    if let Some(v) = &params.fixed_t1 {
+        if v.len() != q {
+            return Err(GeomError::Invalid(format!(
+                "fixed_t1 has {} values for {q} pieces",
+                v.len()
+            )));
+        }
+    }
     if q > n {
         return Err(GeomError::Degenerate(format!(
             "{} inflections need at least {q} edges, got {n}",
@@ -1030,7 +1047,23 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
             .max(tau0 + 1e-9 * edge.max(1e-300))
             .min(n_arcs as f64);
         let (t1, built, iterations, evaluations, bracket, converged, initial_bracket);
-        if m == 1 {
+        let fixed = params.fixed_t1.as_ref().and_then(|v| v.get(i).copied());
+        if let Some(ft) = fixed {
+            if !(ft.is_finite() && ft > tau0 && ft <= n_arcs as f64) {
+                return Err(GeomError::Invalid(format!(
+                    "fixed t1 = {ft} of piece {i} must lie in ({tau0}, {n_arcs}]"
+                )));
+            }
+            let mut bb = Built::default();
+            construct(&rep, &spec, x0, tau0, ft, &mut bb);
+            t1 = ft;
+            built = bb;
+            iterations = 0;
+            evaluations = 1;
+            bracket = (ft, ft);
+            initial_bracket = bracket;
+            converged = true;
+        } else if m == 1 {
             let tau_end = end_arc as f64;
             let mut bb = Built::default();
             bb.x = vec![x0, rep.p[end_arc]];
