@@ -13,9 +13,15 @@ struct Asset {
 }
 
 fn default_curve() -> Bezier {
-    let a: Asset = serde_json::from_str(include_str!("../assets/default-degree8.json"))
-        .expect("asset parses");
-    Bezier::new(a.control_points.iter().map(|p| DVec2::new(p[0], p[1])).collect()).expect("valid")
+    let a: Asset =
+        serde_json::from_str(include_str!("../assets/default-degree8.json")).expect("asset parses");
+    Bezier::new(
+        a.control_points
+            .iter()
+            .map(|p| DVec2::new(p[0], p[1]))
+            .collect(),
+    )
+    .expect("valid")
 }
 
 fn bench(c: &mut Criterion) {
@@ -24,10 +30,34 @@ fn bench(c: &mut Criterion) {
     c.bench_function("aal_default_degree8_n60", |b| {
         b.iter(|| affine_arc_length_polyline(black_box(&curve), black_box(&params)))
     });
-    let two: Asset = serde_json::from_str(include_str!("../assets/two-inflections.json"))
-        .expect("asset parses");
-    let two = Bezier::new(two.control_points.iter().map(|p| DVec2::new(p[0], p[1])).collect())
-        .expect("valid");
+    // Parts, to see where the time goes: split points alone, and one construction with a fixed
+    // t1 (preprocessing + one construction, no golden section).
+    c.bench_function("aal_parts_inflections_and_cusps", |b| {
+        b.iter(|| {
+            let mut s = conica::geom::critical::inflections(black_box(&curve));
+            s.extend(conica::geom::critical::cusps(black_box(&curve)));
+            s
+        })
+    });
+    let t1 = affine_arc_length_polyline(&curve, &params)
+        .expect("approximation")
+        .pieces[0]
+        .golden
+        .t1;
+    let mut fixed = params.clone();
+    fixed.fixed_t1 = Some(vec![t1]);
+    c.bench_function("aal_parts_fixed_t1", |b| {
+        b.iter(|| affine_arc_length_polyline(black_box(&curve), black_box(&fixed)))
+    });
+    let two: Asset =
+        serde_json::from_str(include_str!("../assets/two-inflections.json")).expect("asset parses");
+    let two = Bezier::new(
+        two.control_points
+            .iter()
+            .map(|p| DVec2::new(p[0], p[1]))
+            .collect(),
+    )
+    .expect("valid");
     let params50 = AalParams::new(50);
     c.bench_function("aal_two_inflections_n50", |b| {
         b.iter(|| affine_arc_length_polyline(black_box(&two), black_box(&params50)))

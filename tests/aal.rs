@@ -1,11 +1,11 @@
 //! Affine arc length polylines (Käferböck section 4): issue 2, section 6, tests 5, 7, 8, 9.
 
-use conica::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use conica::geom::GeomError;
-use glam::DAffine2;
-use proptest::prelude::*;
+use conica::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use conica::geom::{Bezier, ParamCurve, det};
+use glam::DAffine2;
 use glam::DVec2;
+use proptest::prelude::*;
 
 #[derive(serde::Deserialize)]
 struct Asset {
@@ -14,7 +14,13 @@ struct Asset {
 
 fn asset(text: &str) -> Bezier {
     let a: Asset = serde_json::from_str(text).expect("asset parses");
-    Bezier::new(a.control_points.iter().map(|p| DVec2::new(p[0], p[1])).collect()).expect("valid")
+    Bezier::new(
+        a.control_points
+            .iter()
+            .map(|p| DVec2::new(p[0], p[1]))
+            .collect(),
+    )
+    .expect("valid")
 }
 
 fn default_curve() -> Bezier {
@@ -35,7 +41,6 @@ fn k_smooth(c: &impl ParamCurve, t: f64) -> f64 {
     let dc = d.cbrt();
     det(f[2], f[3]) / dc.powi(5) + (d2 / dc.powi(5) - 5.0 / 3.0 * d1 * d1 / dc.powi(8)) / 3.0
 }
-
 
 /// det(f'(t), f''(t)).
 fn d12(c: &impl ParamCurve, t: f64) -> f64 {
@@ -60,7 +65,10 @@ fn sign_changes(c: &impl ParamCurve) -> Vec<f64> {
     let m = 1000;
     let mut out = Vec::new();
     for i in 0..m {
-        let (mut lo, mut hi) = (a + (b - a) * i as f64 / m as f64, a + (b - a) * (i + 1) as f64 / m as f64);
+        let (mut lo, mut hi) = (
+            a + (b - a) * i as f64 / m as f64,
+            a + (b - a) * (i + 1) as f64 / m as f64,
+        );
         if d12(c, lo) * d12(c, hi) < 0.0 {
             for _ in 0..80 {
                 let mid = 0.5 * (lo + hi);
@@ -78,7 +86,11 @@ fn sign_changes(c: &impl ParamCurve) -> Vec<f64> {
 
 /// (max, mean) relative deviation of κ^m_i from k((t_{i−1} + t_i + t_{i+1} + t_{i+2})/4) over the
 /// indices i in `range` where κ^m_i exists.
-fn kappa_deviation(c: &impl ParamCurve, res: &AalPolyline, range: std::ops::Range<usize>) -> (f64, f64) {
+fn kappa_deviation(
+    c: &impl ParamCurve,
+    res: &AalPolyline,
+    range: std::ops::Range<usize>,
+) -> (f64, f64) {
     let mut worst = 0.0f64;
     let mut sum = 0.0;
     let mut cnt = 0;
@@ -129,13 +141,19 @@ fn the_asset_is_inflection_free_with_positive_affine_curvature() {
 fn kappa_m_matches_smooth_affine_curvature_with_1000_and_200_samples() {
     let c = default_curve();
     for samples in [1000, 200] {
-        let res = affine_arc_length_polyline(&c, &params_with(60, Some(samples), SamplingMode::AffineArcLength))
-            .expect("approximation");
+        let res = affine_arc_length_polyline(
+            &c,
+            &params_with(60, Some(samples), SamplingMode::AffineArcLength),
+        )
+        .expect("approximation");
         assert_eq!(res.vertices.len(), 61);
         assert_eq!(res.pieces.len(), 1);
         let (worst, mean) = kappa_deviation(&c, &res, 1..59);
         println!("|p| = {samples}: max {worst:.2e}, mean {mean:.2e}");
-        assert!(worst <= 3e-3, "|p| = {samples}: max relative deviation {worst}");
+        assert!(
+            worst <= 3e-3,
+            "|p| = {samples}: max relative deviation {worst}"
+        );
     }
 }
 
@@ -144,8 +162,12 @@ fn parameter_uniform_sampling_needs_many_more_samples() {
     // The paper's sampling: with 200 samples the deviation is large (paper: 90 %), with 1000 it
     // is small (paper: 0.9 %). The default (affine arc length) sampling is at its floor with 200.
     let c = default_curve();
-    let coarse = affine_arc_length_polyline(&c, &params_with(60, Some(200), SamplingMode::Parameter)).expect("ok");
-    let fine = affine_arc_length_polyline(&c, &params_with(60, Some(1000), SamplingMode::Parameter)).expect("ok");
+    let coarse =
+        affine_arc_length_polyline(&c, &params_with(60, Some(200), SamplingMode::Parameter))
+            .expect("ok");
+    let fine =
+        affine_arc_length_polyline(&c, &params_with(60, Some(1000), SamplingMode::Parameter))
+            .expect("ok");
     let (wc, _) = kappa_deviation(&c, &coarse, 1..59);
     let (wf, _) = kappa_deviation(&c, &fine, 1..59);
     println!("parameter sampling: 200 → {wc:.2e}, 1000 → {wf:.2e}");
@@ -182,7 +204,7 @@ fn two_inflections_give_three_pieces_with_shared_vertices_near_the_inflections()
     let res = affine_arc_length_polyline(&c, &p).expect("approximation");
     assert_eq!(res.vertices.len(), 51);
     assert_eq!(res.pieces.len(), 3);
-    for (a, b) in res.inflections.iter().zip(&s) {
+    for (a, b) in res.splits.iter().zip(&s) {
         assert!((a - b).abs() < 1e-9, "inflection {a} vs {b}");
     }
     let pc = &res.pieces;
@@ -194,7 +216,10 @@ fn two_inflections_give_three_pieces_with_shared_vertices_near_the_inflections()
         let dist = affine_len(&c, res.params[j].min(s[i]), res.params[j].max(s[i]), 2000);
         let edge = pc[i].a.abs().cbrt().min(pc[i + 1].a.abs().cbrt());
         println!("inflection {i}: vertex {j}, {:.3} edges away", dist / edge);
-        assert!(dist <= edge, "vertex {j} is {dist} from the inflection, edge {edge}");
+        assert!(
+            dist <= edge,
+            "vertex {j} is {dist} from the inflection, edge {edge}"
+        );
     }
     // A has the sign of det(f', f'') on the piece; the curvature values that straddle an
     // inflection are left out.
@@ -204,7 +229,10 @@ fn two_inflections_give_three_pieces_with_shared_vertices_near_the_inflections()
     }
     for i in 0..2 {
         let j = pc[i].last;
-        assert!(res.k[j - 1].is_none() && res.k[j].is_none(), "k around shared vertex {j}");
+        assert!(
+            res.k[j - 1].is_none() && res.k[j].is_none(),
+            "k around shared vertex {j}"
+        );
         assert!(res.kappa_m[j - 1].is_none() && res.kappa_m[j].is_none());
         assert!(res.k[j - 2].is_some() && res.k[j + 1].is_some());
     }
@@ -250,7 +278,10 @@ fn two_inflections_each_piece_is_as_smooth_as_its_inflection_free_approximation(
         assert_eq!(alone.pieces.len(), 1);
         let psi_alone = psi_of(&alone, lo - pc.first, hi - pc.first);
         println!("piece {i}: ψ {psi:e}, alone {psi_alone:e}");
-        assert!(psi <= 2.0 * psi_alone, "piece {i}: ψ {psi} vs alone {psi_alone}");
+        assert!(
+            psi <= 2.0 * psi_alone,
+            "piece {i}: ψ {psi} vs alone {psi_alone}"
+        );
     }
 }
 
@@ -280,7 +311,9 @@ fn coincident_control_points() {
     let res = affine_arc_length_polyline(&c, &AalParams::new(60)).expect("approximation");
     // k changes sign on this curve (it has sextactic hyperbolic stretches), so the deviation is
     // measured relative to max |k|.
-    let kmax = (0..=1000).map(|i| k_smooth(&c, i as f64 / 1000.0).abs()).fold(0.0, f64::max);
+    let kmax = (0..=1000)
+        .map(|i| k_smooth(&c, i as f64 / 1000.0).abs())
+        .fold(0.0, f64::max);
     let mut worst = 0.0f64;
     for i in 1..59 {
         let t = &res.params;
@@ -323,8 +356,12 @@ fn straight_lines_are_errors() {
 fn too_few_edges_or_samples_are_errors_not_panics() {
     let c = default_curve();
     for (n, samples) in [(0, None), (1, None), (60, Some(30)), (10, Some(2))] {
-        let e = affine_arc_length_polyline(&c, &params_with(n, samples, SamplingMode::AffineArcLength));
-        assert!(matches!(e, Err(GeomError::Invalid(_))), "n {n}, samples {samples:?}: {e:?}");
+        let e =
+            affine_arc_length_polyline(&c, &params_with(n, samples, SamplingMode::AffineArcLength));
+        assert!(
+            matches!(e, Err(GeomError::Invalid(_))),
+            "n {n}, samples {samples:?}: {e:?}"
+        );
     }
     // More inflections than edges.
     let e = affine_arc_length_polyline(&two_inflections(), &AalParams::new(2));
@@ -333,30 +370,58 @@ fn too_few_edges_or_samples_are_errors_not_panics() {
     for tol in [0.0, -1.0, f64::NAN, 2.0] {
         let mut p = AalParams::new(10);
         p.tolerance = tol;
-        assert!(matches!(affine_arc_length_polyline(&c, &p), Err(GeomError::Invalid(_))));
+        assert!(matches!(
+            affine_arc_length_polyline(&c, &p),
+            Err(GeomError::Invalid(_))
+        ));
     }
 }
 
 #[test]
-fn a_cusp_is_an_error_or_a_split_never_a_panic() {
+fn a_cusp_splits_the_curve_like_an_inflection() {
     // (t², t³), t ∈ [−1, 1], as a cubic Bézier in u = (t + 1)/2: a cusp at u = 1/2.
-    let c = bez(&[(1.0, -1.0), (-1.0 / 3.0, 1.0), (-1.0 / 3.0, -1.0), (1.0, 1.0)]);
+    let c = bez(&[
+        (1.0, -1.0),
+        (-1.0 / 3.0, 1.0),
+        (-1.0 / 3.0, -1.0),
+        (1.0, 1.0),
+    ]);
     assert!((c.eval(0.5) - DVec2::ZERO).length() < 1e-15);
     assert!(c.derivative(0.5, 1).length() < 1e-14);
-    match affine_arc_length_polyline(&c, &AalParams::new(20)) {
-        Err(e) => {
-            println!("cusp: {e}");
-            assert!(matches!(e, GeomError::Degenerate(_)), "{e}")
+    // Split at the cusp like at an inflection: two pieces sharing a vertex at (or near) the cusp,
+    // both with A > 0 (det(f', f'') = 6 t² ≥ 0 for (t², t³)).
+    let res = affine_arc_length_polyline(&c, &AalParams::new(20)).expect("split at the cusp");
+    assert_eq!(res.splits.len(), 1);
+    assert!((res.splits[0] - 0.5).abs() < 1e-9, "{:?}", res.splits);
+    assert_eq!(res.pieces.len(), 2, "{:?}", res.pieces);
+    assert!(res.pieces.iter().all(|p| p.a > 0.0));
+    let j = res.pieces[0].last;
+    assert_eq!(j, res.pieces[1].first);
+    let dist = affine_len(&c, res.params[j].min(0.5), res.params[j].max(0.5), 2000);
+    let edge = res.pieces[0].a.cbrt();
+    println!(
+        "cusp: shared vertex {j} at {:?}, {:.3} edges from the cusp",
+        res.vertices[j],
+        dist / edge
+    );
+    assert!(dist <= edge);
+    // Away from the cusp (l + 1 values) κ^m follows the smooth k = (8/3)(6t²)^(−5/3) > 0 of each
+    // branch, coarsely: k varies like t^(−10/3), so with 10 edges per branch the four-vertex
+    // means are far from the discretisation floor; this is a sanity bound only (measured 17 %).
+    let mut worst = 0.0f64;
+    for i in 1..19 {
+        if (i as isize - j as isize).abs() <= 3 {
+            continue;
         }
-        Ok(res) => {
-            // Split at the cusp: two pieces sharing a vertex near it, both with A > 0
-            // (det(f', f'') = 6 t² ≥ 0 for (t², t³)).
-            assert_eq!(res.pieces.len(), 2, "{:?}", res.pieces);
-            assert!(res.pieces.iter().all(|p| p.a > 0.0));
-            let j = res.pieces[0].last;
-            assert!(res.vertices[j].length() < 0.2, "shared vertex {:?}", res.vertices[j]);
-        }
+        let t = &res.params;
+        let tm = (t[i - 1] + t[i] + t[i + 1] + t[i + 2]) / 4.0;
+        let k = k_smooth(&c, tm);
+        let km = res.kappa_m[i].expect("κ^m");
+        assert!(km > 0.0);
+        worst = worst.max(((km - k) / k).abs());
     }
+    println!("cusp: max deviation {worst:.2e}");
+    assert!(worst < 0.5, "{worst}");
 }
 
 #[test]
@@ -420,7 +485,10 @@ fn non_finite_input_is_rejected() {
             d
         },
     };
-    assert!(matches!(affine_arc_length_polyline(&c, &AalParams::new(10)), Err(GeomError::NonFinite(_))));
+    assert!(matches!(
+        affine_arc_length_polyline(&c, &AalParams::new(10)),
+        Err(GeomError::NonFinite(_))
+    ));
 }
 
 // ---- Test 5: affine invariance (proptest). ----
@@ -437,7 +505,13 @@ fn check_invariance(c: &Bezier, n: usize, m: DAffine2) -> Result<(), TestCaseErr
     prop_assert_eq!(res.pieces.len(), base.pieces.len());
     for (x, y) in base.vertices.iter().zip(&res.vertices) {
         let want = m.transform_point2(*x);
-        prop_assert!((want - *y).length() <= 1e-8 * size, "{} vs {} (size {})", want, y, size);
+        prop_assert!(
+            (want - *y).length() <= 1e-8 * size,
+            "{} vs {} (size {})",
+            want,
+            y,
+            size
+        );
     }
     let kmax = base.k.iter().flatten().fold(0.0f64, |a, k| a.max(k.abs()));
     for (k0, k1) in base.k.iter().zip(&res.k) {
@@ -449,21 +523,44 @@ fn check_invariance(c: &Bezier, n: usize, m: DAffine2) -> Result<(), TestCaseErr
         }
     }
     for (p0, p1) in base.pieces.iter().zip(&res.pieces) {
-        prop_assert!((p1.a - d * p0.a).abs() <= 1e-9 * (d * p0.a).abs(), "A {} vs {}", p1.a, d * p0.a);
+        prop_assert!(
+            (p1.a - d * p0.a).abs() <= 1e-9 * (d * p0.a).abs(),
+            "A {} vs {}",
+            p1.a,
+            d * p0.a
+        );
     }
     let scale = d.abs().powf(-2.0 / 3.0);
-    let kmax = base.kappa_m.iter().flatten().fold(0.0f64, |a, k| a.max(k.abs()));
+    let kmax = base
+        .kappa_m
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, k| a.max(k.abs()));
     for (k0, k1) in base.kappa_m.iter().zip(&res.kappa_m) {
         if let (Some(a), Some(b)) = (k0, k1) {
-            prop_assert!((b - scale * a).abs() <= 1e-5 * scale * kmax, "κ^m {} vs {}", b, scale * a);
+            prop_assert!(
+                (b - scale * a).abs() <= 1e-5 * scale * kmax,
+                "κ^m {} vs {}",
+                b,
+                scale * a
+            );
         }
     }
     Ok(())
 }
 
 fn affine_map() -> impl Strategy<Value = DAffine2> {
-    (-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64, -50.0..50.0f64, -50.0..50.0f64)
-        .prop_filter("det bounded away from 0", |(a, b, c, d, _, _)| (a * d - b * c).abs() > 0.2)
+    (
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+        -50.0..50.0f64,
+        -50.0..50.0f64,
+    )
+        .prop_filter("det bounded away from 0", |(a, b, c, d, _, _)| {
+            (a * d - b * c).abs() > 0.2
+        })
         .prop_map(|(a, b, c, d, e, f)| DAffine2::from_cols_array(&[a, b, c, d, e, f]))
 }
 
@@ -487,4 +584,35 @@ fn affine_invariance_under_a_reflection() {
     let m = DAffine2::from_cols_array(&[-1.0, 0.0, 0.0, 1.0, 3.0, 0.0]);
     check_invariance(&default_curve(), 30, m).expect("invariant");
     check_invariance(&two_inflections(), 30, m).expect("invariant");
+}
+
+#[test]
+fn golden_section_keeps_its_bracket_ordered_down_to_rounding() {
+    // The paper's update (a, b, c, d) ↦ (a, a + c − b, b, c) loses the ordering after ~35 steps;
+    // with the interior points recomputed from the ends the search runs to the rounding limit
+    // (tolerance 1e-15 of the bracket, far below what f64 resolves) without failing, and agrees
+    // with the default-tolerance optimum to that tolerance's bracket.
+    let c = default_curve();
+    let base = affine_arc_length_polyline(&c, &AalParams::new(60)).expect("ok");
+    let mut p = AalParams::new(60);
+    p.tolerance = 1e-15;
+    let fine = affine_arc_length_polyline(&c, &p).expect("ok");
+    let g = &fine.pieces[0].golden;
+    assert!(g.bracket.0 <= g.t1 && g.t1 <= g.bracket.1, "{g:?}");
+    assert!(g.iterations > 60, "{g:?}");
+    let g0 = &base.pieces[0].golden;
+    let width0 = g0.initial_bracket.1 - g0.initial_bracket.0;
+    assert!(
+        (g.t1 - g0.t1).abs() <= 2e-9 * width0,
+        "{} vs {}",
+        g.t1,
+        g0.t1
+    );
+    assert!(
+        g0.converged && g0.iterations >= 40 && g0.iterations <= 50,
+        "{g0:?}"
+    );
+    // No grid pre-search: the bracket starts at [t_start, 2 t1_initial − t_start].
+    assert_eq!(g0.initial_bracket.0, 0.0);
+    assert!((g0.initial_bracket.1 - 2.0 * g0.t1_initial).abs() < 1e-12);
 }

@@ -80,9 +80,11 @@ pub struct AalParams {
 /// better than 1 % (its minimum has a relative width of about 1e-4 in t1).
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
-/// The default number of samples for n edges with the default sampling: 4 n + 1, at least 65.
+/// The default number of samples for n edges with the default sampling: 3 n + 1, at least 65
+/// (on the degree-8 test curve, n = 60, 2 n + 1 samples already reach the discretisation floor
+/// of κ^m; parameter-uniform sampling needs about 20 n).
 pub fn default_samples(edges: usize) -> usize {
-    (4 * edges + 1).max(65)
+    (3 * edges + 1).max(65)
 }
 
 impl AalParams {
@@ -171,8 +173,8 @@ pub struct AalPolyline {
     pub kappa_m: Vec<Option<f64>>,
     /// ψ = Σ of the pieces' ψ.
     pub psi: f64,
-    /// Parameters of the inflections the curve was split at.
-    pub inflections: Vec<f64>,
+    /// Parameters the curve was split at: its inflections (and cusps, where f' = 0), sorted.
+    pub splits: Vec<f64>,
     /// Number of samples |p| used.
     pub samples: usize,
     /// Total affine arc length S of the replacement curve (Σ |S_j|).
@@ -317,14 +319,37 @@ const GL_W: [f64; 8] = [
     0.101_228_536_290_376_3,
 ];
 
-/// Legendre polynomials P_0..P_8 at x.
+/// (2k + 1)/(k + 1) and k/(k + 1) for the Legendre recurrence, k = 0..8.
+const LEG_A: [f64; 8] = [
+    1.0,
+    1.5,
+    5.0 / 3.0,
+    1.75,
+    1.8,
+    11.0 / 6.0,
+    13.0 / 7.0,
+    1.875,
+];
+const LEG_B: [f64; 8] = [0.0, 0.5, 2.0 / 3.0, 0.75, 0.8, 5.0 / 6.0, 6.0 / 7.0, 0.875];
+/// 1/(2k + 1), k = 0..8.
+const LEG_INV: [f64; 8] = [
+    1.0,
+    1.0 / 3.0,
+    0.2,
+    1.0 / 7.0,
+    1.0 / 9.0,
+    1.0 / 11.0,
+    1.0 / 13.0,
+    1.0 / 15.0,
+];
+
+/// Legendre polynomials P_0..P_8 at x: (k + 1) P_{k+1} = (2k + 1) x P_k − k P_{k−1}.
 fn legendre(x: f64) -> [f64; 9] {
     let mut p = [0.0; 9];
     p[0] = 1.0;
     p[1] = x;
     for k in 1..8 {
-        let kf = k as f64;
-        p[k + 1] = ((2.0 * kf + 1.0) * x * p[k] - kf * p[k - 1]) / (kf + 1.0);
+        p[k + 1] = LEG_A[k] * x * p[k] - LEG_B[k] * p[k - 1];
     }
     p
 }
@@ -373,7 +398,7 @@ impl Panel {
         let mut r = self.c[0] * (x + 1.0);
         let mut d = self.c[0];
         for k in 1..8 {
-            r += self.c[k] * (p[k + 1] - p[k - 1]) / (2.0 * k as f64 + 1.0);
+            r += self.c[k] * (p[k + 1] - p[k - 1]) * LEG_INV[k];
             d += self.c[k] * p[k];
         }
         (r * h, d)
@@ -406,7 +431,7 @@ impl ArcTable {
                 "det(f', f'') is not finite on the curve".into(),
             ));
         }
-        let tol = 1e-12 * estimate;
+        let tol = 1e-11 * estimate;
         let mut panels = Vec::new();
         while let Some((p, depth)) = stack.pop() {
             let tail = (p.c[6].abs() + p.c[7].abs()) * (p.tb - p.ta);
@@ -451,13 +476,13 @@ impl ArcTable {
                 lo = x;
             }
             let step = f / (d * h);
+            if f == 0.0 || step.abs() <= 1e-14 {
+                x = (x - step).clamp(lo, hi);
+                break;
+            }
             let mut nx = x - step;
             if !(nx > lo && nx < hi) || !step.is_finite() {
                 nx = 0.5 * (lo + hi);
-            }
-            if (nx - x).abs() <= 1e-15 {
-                x = nx;
-                break;
             }
             x = nx;
         }
@@ -505,7 +530,11 @@ impl Replacement {
     /// τ where the cumulative affine arc length reaches `target` (clamped to [0, N]).
     fn tau_at_length(&self, target: f64) -> f64 {
         let n = self.arcs();
-        let j = self.cum.partition_point(|&c| c <= target).saturating_sub(1).min(n - 1);
+        let j = self
+            .cum
+            .partition_point(|&c| c <= target)
+            .saturating_sub(1)
+            .min(n - 1);
         let sj = self.s[j].abs();
         let u = if sj > 0.0 {
             ((target - self.cum[j]) / sj).clamp(0.0, 1.0)
@@ -588,7 +617,12 @@ fn first_root_after(c0: f64, c1: f64, c2: f64, u0: f64, umax: f64) -> Option<f64
 
 /// Tangent line directions at the samples: `out_dir[j]` leaving p_j (for arc j), `in_dir[j]`
 /// arriving at p_j (for arc j − 1).
-fn build_replacement(p: Vec<DVec2>, t: Vec<f64>, in_dir: &[DVec2], out_dir: &[DVec2]) -> Replacement {
+fn build_replacement(
+    p: Vec<DVec2>,
+    t: Vec<f64>,
+    in_dir: &[DVec2],
+    out_dir: &[DVec2],
+) -> Replacement {
     let n = p.len() - 1;
     let mut e = Vec::with_capacity(n);
     let mut w = Vec::with_capacity(n);
@@ -652,9 +686,19 @@ struct PieceSpec {
     /// k (local index) range whose differences make up ψ.
     k_lo: usize,
     k_hi: usize,
+    /// For a piece that ends at an interior split: the split's τ, taken as the last vertex when
+    /// the line construction finds no intersection before the curve turns away (at a cusp).
+    end_fallback: Option<f64>,
 }
 
-fn construct(rep: &Replacement, spec: &PieceSpec, x0: DVec2, tau0: f64, tau1: f64, out: &mut Built) {
+fn construct(
+    rep: &Replacement,
+    spec: &PieceSpec,
+    x0: DVec2,
+    tau0: f64,
+    tau1: f64,
+    out: &mut Built,
+) {
     out.x.clear();
     out.tau.clear();
     out.x.push(x0);
@@ -671,10 +715,16 @@ fn construct(rep: &Replacement, spec: &PieceSpec, x0: DVec2, tau0: f64, tau1: f6
                 out.x.push(pt);
                 out.tau.push(tau);
             }
-            None => {
-                out.missing = spec.m - i;
-                return;
-            }
+            None => match spec.end_fallback {
+                Some(te) if i + 1 == spec.m && te > out.tau[i] => {
+                    out.x.push(rep.eval(te));
+                    out.tau.push(te);
+                }
+                _ => {
+                    out.missing = spec.m - i;
+                    return;
+                }
+            },
         }
         // k_{i−1} = 2 − det(v_{i−2}, v_i) / A once x_{i+1} exists (i − 1 ≥ 1).
         if i >= 2 {
@@ -775,42 +825,21 @@ fn golden(
 
 /// Approximates `curve` by concatenated affine arc length polylines x_0..x_n (Käferböck
 /// section 4; see the module documentation for the steps and their equations). The curve is split
-/// at its inflections; see [`affine_arc_length_polyline_split`] to give the split parameters
-/// yourself.
+/// at its inflections ([`super::critical::inflections`]) and at its cusps
+/// ([`super::critical::cusps`], where f' = 0: the tangent line is continuous there but the
+/// direction reverses, so no single affine arc length polyline can follow it; each side becomes
+/// a piece with its own A, like an inflection). See [`affine_arc_length_polyline_split`] to give
+/// the split parameters yourself.
 pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
     curve: &C,
     params: &AalParams,
 ) -> Result<AalPolyline, GeomError> {
     let (a, b) = curve.domain();
     check_domain(a, b)?;
-    let infl = temp_inflections(curve);
-    affine_arc_length_polyline_split(curve, params, &infl)
-}
-
-// TEMPORARY until critical::inflections lands on main: grid sign changes + bisection.
-fn temp_inflections<C: ParamCurve + ?Sized>(c: &C) -> Vec<f64> {
-    let (a, b) = c.domain();
-    let g = |t: f64| {
-        let d = c.derivs(t, 2);
-        det(d[1], d[2])
-    };
-    let mut out = Vec::new();
-    let m = 2000;
-    let mut prev = g(a);
-    for i in 1..=m {
-        let t = a + (b - a) * i as f64 / m as f64;
-        let v = g(t);
-        if prev * v < 0.0 {
-            let (mut lo, mut hi) = (t - (b - a) / m as f64, t);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if g(mid) * g(lo) <= 0.0 { hi = mid } else { lo = mid }
-            }
-            out.push(0.5 * (lo + hi));
-        }
-        prev = v;
-    }
-    out
+    let mut splits = super::critical::inflections(&curve);
+    splits.extend(super::critical::cusps(&curve));
+    splits.sort_by(f64::total_cmp);
+    affine_arc_length_polyline_split(curve, params, &splits)
 }
 
 fn check_domain(a: f64, b: f64) -> Result<(), GeomError> {
@@ -835,7 +864,9 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
     check_domain(ta, tb)?;
     let n = params.edges;
     if n < 2 {
-        return Err(GeomError::Invalid(format!("need at least 2 edges, got {n}")));
+        return Err(GeomError::Invalid(format!(
+            "need at least 2 edges, got {n}"
+        )));
     }
     let samples = params.samples.unwrap_or_else(|| default_samples(n));
     if samples < n + 1 || samples < 3 {
@@ -1029,7 +1060,10 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         let skip_start = if i > 0 { params.skip } else { 0 };
         let skip_end = if last_piece { 0 } else { params.skip };
         // k_j (local) exist for j = 1..m−2.
-        let (mut k_lo, mut k_hi) = (1 + skip_start, (m as isize - 2 - skip_end as isize).max(0) as usize);
+        let (mut k_lo, mut k_hi) = (
+            1 + skip_start,
+            (m as isize - 2 - skip_end as isize).max(0) as usize,
+        );
         if k_hi <= k_lo && m >= 4 {
             k_lo = 1;
             k_hi = m - 2;
@@ -1037,10 +1071,19 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         let spec = PieceSpec {
             m,
             a: a_piece,
-            arc_limit: if last_piece { n_arcs } else { (end_arc + lookahead).min(n_arcs) },
+            arc_limit: if last_piece {
+                n_arcs
+            } else {
+                (end_arc + lookahead).min(n_arcs)
+            },
             extend: true,
             k_lo,
             k_hi,
+            end_fallback: if last_piece {
+                None
+            } else {
+                Some(end_arc as f64)
+            },
         };
         let t1_init = rep
             .tau_at_length(rep.length_at(tau0) + edge)
@@ -1124,7 +1167,7 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
             )));
         }
         let end_offset = (rep.length_at(tau_last) - rep.cum[end_arc]) / edge;
-        if !last_piece && end_offset.abs() > 2.0 || last_piece && end_offset.abs() > 1.0 {
+        if end_offset.abs() > 2.0 {
             return Err(GeomError::Degenerate(format!(
                 "piece {i}: the last vertex misses the piece's end by {end_offset:.3} edges \
                  (curve too irregular for n = {n}, or a cusp)"
@@ -1154,7 +1197,10 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
     }
 
     // Output: parameters, k (discrete.rs), κ^m, ψ.
-    let params_out: Vec<f64> = taus.iter().map(|&tau| curve_param(&rep, &ev, tau)).collect();
+    let params_out: Vec<f64> = taus
+        .iter()
+        .map(|&tau| curve_param(&rep, &ev, tau))
+        .collect();
     let k_all = discrete_affine_curvature(&vertices);
     let mut k = vec![None; n + 1];
     let mut kappa_m = vec![None; n + 1];
@@ -1189,7 +1235,7 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         k,
         kappa_m,
         psi,
-        inflections: splits,
+        splits,
         samples: ns,
         affine_length: s_total,
     })
@@ -1247,7 +1293,7 @@ fn curve_param<C: ParamCurve + ?Sized>(rep: &Replacement, ev: &Eval<'_, C>, tau:
         if !(nt >= t0 - (t1 - t0) && nt <= t1 + (t1 - t0)) {
             return guess;
         }
-        let done = (nt - t).abs() <= 1e-15 * (1.0 + t.abs());
+        let done = (nt - t).abs() <= 1e-13 * (t1 - t0).abs();
         t = nt;
         if done {
             break;
@@ -1261,7 +1307,12 @@ mod tests {
     use super::*;
     use crate::geom::curve::FnCurve;
 
-    fn ellipse(a: f64, b: f64, t0: f64, t1: f64) -> FnCurve<impl Fn(f64, usize) -> super::super::Derivs> {
+    fn ellipse(
+        a: f64,
+        b: f64,
+        t0: f64,
+        t1: f64,
+    ) -> FnCurve<impl Fn(f64, usize) -> super::super::Derivs> {
         FnCurve {
             domain: (t0, t1),
             f: move |t: f64, _o: usize| {
@@ -1287,7 +1338,9 @@ mod tests {
         // Interior arcs with tangents p_{j+1} − p_{j−1}: S_j³ = 4 A*_j A*_{j+1}/(A*_j + B*_j + A*_{j+1}).
         let e = ellipse(2.0, 1.0, 0.0, 2.0);
         let ev: Eval<'_, _> = Eval::Generic(&e);
-        let tt: Vec<f64> = (0..=20).map(|j| 0.1 * j as f64 + 0.01 * (j as f64).sin()).collect();
+        let tt: Vec<f64> = (0..=20)
+            .map(|j| 0.1 * j as f64 + 0.01 * (j as f64).sin())
+            .collect();
         let p: Vec<DVec2> = tt.iter().map(|&t| ev.point(t)).collect();
         let mut dir = vec![DVec2::ZERO; p.len()];
         for j in 1..p.len() - 1 {
@@ -1301,7 +1354,11 @@ mod tests {
             let a_j1 = det(p[j + 1] - p[j], p[j + 2] - p[j + 1]);
             let b_j = det(p[j] - p[j - 1], p[j + 2] - p[j + 1]);
             let s15 = (4.0 * a_j * a_j1 / (a_j + b_j + a_j1)).cbrt();
-            assert!((rep.s[j] - s15).abs() < 1e-12 * s15, "arc {j}: {} vs {s15}", rep.s[j]);
+            assert!(
+                (rep.s[j] - s15).abs() < 1e-12 * s15,
+                "arc {j}: {} vs {s15}",
+                rep.s[j]
+            );
         }
     }
 
@@ -1332,7 +1389,12 @@ mod tests {
         let ev: Eval<'_, Bezier> = Eval::Bez(bez_pieces(c.bernstein_pieces().expect("pieces")));
         let tab = ArcTable::new(&ev, 0.0, 1.0).expect("table");
         let r = |t: f64| 6f64.cbrt() * 0.75 * t.powf(4.0 / 3.0);
-        assert!((tab.total - r(1.0)).abs() < 1e-11, "{} vs {}", tab.total, r(1.0));
+        assert!(
+            (tab.total - r(1.0)).abs() < 1e-11,
+            "{} vs {}",
+            tab.total,
+            r(1.0)
+        );
         for k in 1..10 {
             let t = tab.invert(r(1.0) * k as f64 / 10.0);
             let want = (k as f64 / 10.0).powf(0.75);
@@ -1344,14 +1406,23 @@ mod tests {
     fn golden_on_ellipse_gives_affinely_regular_polyline() {
         // On an ellipse (a cos t, b sin t) the affine arc length is (ab)^(1/3) θ, so
         // A = ab (θ/n)³. The affinely regular polygon x_i = f(iλ) has A = 2ab sin λ (1 − cos λ)
-        // and k = 2 (1 − cos λ) (Käferböck Theorem 2's table); the optimum must be it.
+        // and k = 2 (1 − cos λ) (Käferböck Theorem 2's table); the optimum must be it. The
+        // replacement parabolas (exact tangents here: f(t+h) − f(t−h) = 2 sin h f'(t)) deviate
+        // from the ellipse by about h⁴/128 relative, h the sample step: 401 samples make that
+        // 1e-10. The last vertex lies on the continued last parabola (past the end): looser.
         let (ea, eb, theta, n) = (2.0, 1.0, 4.0, 20usize);
         let e = ellipse(ea, eb, 0.0, theta);
-        let res = affine_arc_length_polyline_split(&e, &AalParams::new(n), &[]).expect("ok");
+        let mut p = AalParams::new(n);
+        p.samples = Some(401);
+        let res = affine_arc_length_polyline_split(&e, &p, &[]).expect("ok");
+        assert!(res.pieces[0].end_offset > 0.0 && res.pieces[0].end_offset < 0.5);
         let a_want = ea * eb * (theta / n as f64).powi(3);
         // The replacement curve's affine length matches the ellipse's to O(h⁴).
         let a_got = res.pieces[0].a;
-        assert!((a_got - a_want).abs() < 1e-6 * a_want, "{a_got} vs {a_want}");
+        assert!(
+            (a_got - a_want).abs() < 1e-6 * a_want,
+            "{a_got} vs {a_want}"
+        );
         let mut lam = theta / n as f64;
         for _ in 0..50 {
             let f = 2.0 * lam.sin() * (1.0 - lam.cos()) - a_got / (ea * eb);
@@ -1361,11 +1432,16 @@ mod tests {
         let k_want = 2.0 * (1.0 - lam.cos());
         for j in 1..n - 1 {
             let kj = res.k[j].expect("k");
-            assert!((kj - k_want).abs() < 1e-6 * k_want, "k_{j} = {kj} vs {k_want}");
+            let tol = if j == n - 2 { 1e-4 } else { 1e-6 };
+            assert!(
+                (kj - k_want).abs() < tol * k_want,
+                "k_{j} = {kj} vs {k_want}"
+            );
         }
         for (i, x) in res.vertices.iter().enumerate() {
             let want = DVec2::new(ea * (i as f64 * lam).cos(), eb * (i as f64 * lam).sin());
-            assert!((*x - want).length() < 1e-7, "x_{i} = {x} vs {want}");
+            let tol = if i == n { 1e-5 } else { 1e-8 };
+            assert!((*x - want).length() < tol, "x_{i} = {x} vs {want}");
         }
     }
 }
