@@ -35,6 +35,9 @@
 //! straight, or too short/straight for n (or whose construction leaves the curve, as at a cusp)
 //! ([`GeomError::Degenerate`]).
 
+// `!(x > 0.0)` and friends are deliberate here: they are also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use glam::DVec2;
 use serde::Serialize;
 
@@ -481,7 +484,7 @@ impl ArcTable {
                 break;
             }
             let mut nx = x - step;
-            if !(nx > lo && nx < hi) || !step.is_finite() {
+            if nx <= lo || nx >= hi || !step.is_finite() {
                 nx = 0.5 * (lo + hi);
             }
             x = nx;
@@ -896,13 +899,13 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         .chain(std::iter::once(tb))
         .collect();
     let q = bounds.len() - 1;
-    if let Some(v) = &params.fixed_t1 {
-        if v.len() != q {
-            return Err(GeomError::Invalid(format!(
-                "fixed_t1 has {} values for {q} pieces",
-                v.len()
-            )));
-        }
+    if let Some(v) = &params.fixed_t1
+        && v.len() != q
+    {
+        return Err(GeomError::Invalid(format!(
+            "fixed_t1 has {} values for {q} pieces",
+            v.len()
+        )));
     }
     if q > n {
         return Err(GeomError::Degenerate(format!(
@@ -1108,9 +1111,11 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
             converged = true;
         } else if m == 1 {
             let tau_end = end_arc as f64;
-            let mut bb = Built::default();
-            bb.x = vec![x0, rep.p[end_arc]];
-            bb.tau = vec![tau0, tau_end];
+            let bb = Built {
+                x: vec![x0, rep.p[end_arc]],
+                tau: vec![tau0, tau_end],
+                ..Default::default()
+            };
             t1 = tau_end;
             built = bb;
             iterations = 0;
