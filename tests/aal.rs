@@ -134,6 +134,12 @@ fn the_asset_is_inflection_free_with_positive_affine_curvature() {
         let t = i as f64 / 1000.0;
         assert!(d12(&c, t) > 0.0, "det(f', f'') at {t}");
         assert!(k_smooth(&c, t) > 0.01, "k at {t}");
+        // The reference k agrees with the library's invariants::affine_curvature.
+        let k_lib = conica::geom::invariants::affine_curvature(&c, t);
+        assert!(
+            (k_lib - k_smooth(&c, t)).abs() <= 1e-9 * k_lib.abs(),
+            "{t}: {k_lib}"
+        );
     }
 }
 

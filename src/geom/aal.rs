@@ -25,7 +25,12 @@
 //!    edges with S̃_1 : … : S̃_k : S̃ ≈ n_1 : … : n_k : n, its own signed
 //!    A_i = ±((S̃_i − S̃_{i−1}) / (n_i − n_{i−1}))³ (the sign of det(f', f'') on the piece), starts at
 //!    the last vertex of the previous piece (shared vertices) and leaves the `skip` (l) curvature
-//!    values nearest each inflection out of its ψ.
+//!    values nearest each inflection out of its ψ (the curve's own two ends are not skipped).
+//!    Cusps (f' = 0, found by [`super::critical::cusps`]) are split points too: the tangent line
+//!    is continuous there but its direction reverses. When the line construction finds no
+//!    intersection for a piece's last vertex before the curve turns back (at a cusp), that
+//!    vertex is the split point itself (its A then differs from the piece's; the affected k are
+//!    inside the skipped l).
 //!
 //! Everything here is invariant under general affine maps x ↦ M x + v (det M ≠ 0): the vertices
 //! map with M, k_i are unchanged, A ↦ det(M) A and κ^m ↦ |det M|^(−2/3) κ^m (real cube roots).
@@ -34,6 +39,9 @@
 //! ([`GeomError::NonFinite`]), bad parameters ([`GeomError::Invalid`]), a curve that is a point,
 //! straight, or too short/straight for n (or whose construction leaves the curve, as at a cusp)
 //! ([`GeomError::Degenerate`]).
+//!
+//! Cost: the default degree-8 curve with n = 60 and the default 181 samples takes about 0.4 ms
+//! of CPU time (preprocessing ~0.2 ms, ~45 golden-section constructions ~0.2 ms).
 
 // `!(x > 0.0)` and friends are deliberate here: they are also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -249,20 +257,18 @@ impl<C: ParamCurve + ?Sized> Eval<'_, C> {
     }
 
     /// The forward (side = +1, leaving t) or backward (side = −1, arriving at t) limit tangent
-    /// direction: the first derivative that does not vanish, f^(m) · side^(m−1). `None` if the
-    /// first three derivatives vanish.
-    fn tangent(&self, curve: &C, t: f64, side: f64, scale: f64) -> Option<DVec2> {
+    /// direction: the first derivative that does not vanish, f^(m) · side^(m−1); "vanish" means
+    /// |f^(m)| h^m ≤ 1e-12 · size with h the typical sample step in t and `size` the curve's
+    /// extent. `None` if the first three derivatives vanish.
+    fn tangent(curve: &C, t: f64, side: f64, h: f64, size: f64) -> Option<DVec2> {
         let d = curve.derivs(t, 3);
         let mut sgn = 1.0;
         for (m, dm) in d.iter().enumerate().take(4).skip(1) {
-            let mag = dm.length() * scale.powi(m as i32);
-            if mag.is_finite() && mag > 1e-12 * (d[0].length() + scale * d[1].length()).max(1e-300)
-            {
+            let mag = dm.length() * h.powi(m as i32);
+            if mag.is_finite() && mag > 1e-12 * size {
                 return Some(*dm * sgn);
             }
-            if m >= 1 {
-                sgn *= side;
-            }
+            sgn *= side;
         }
         None
     }
@@ -780,7 +786,7 @@ fn golden(
             break;
         }
         iters += 1;
-        if fb.better_than(&fc) || (!fc.better_than(&fb) && b < c && fb.psi == fc.psi) {
+        if !fc.better_than(&fb) {
             // Minimum in [a, c]: c ← b, new b from the ends.
             d = c;
             c = b;
@@ -989,14 +995,18 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         out_dir[j] = in_dir[j];
     }
     let tscale = (tb - ta) / (ns - 1) as f64;
+    let (lo, hi) = pt
+        .iter()
+        .fold((pt[0], pt[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let size = (hi - lo).length();
     let quad_start = 4.0 * pt[1] - 3.0 * pt[0] - pt[2];
     let quad_end = 3.0 * pt[ns - 1] - 4.0 * pt[ns - 2] + pt[ns - 3];
-    out_dir[0] = ev.tangent(curve, ta, 1.0, tscale).unwrap_or(quad_start);
-    in_dir[ns - 1] = ev.tangent(curve, tb, -1.0, tscale).unwrap_or(quad_end);
+    out_dir[0] = Eval::tangent(curve, ta, 1.0, tscale, size).unwrap_or(quad_start);
+    in_dir[ns - 1] = Eval::tangent(curve, tb, -1.0, tscale, size).unwrap_or(quad_end);
     for &j in &boundary_idx[1..q] {
         let t = tt[j];
-        let fwd = ev.tangent(curve, t, 1.0, tscale).unwrap_or(in_dir[j]);
-        let bwd = ev.tangent(curve, t, -1.0, tscale).unwrap_or(in_dir[j]);
+        let fwd = Eval::tangent(curve, t, 1.0, tscale, size).unwrap_or(in_dir[j]);
+        let bwd = Eval::tangent(curve, t, -1.0, tscale, size).unwrap_or(in_dir[j]);
         out_dir[j] = fwd;
         in_dir[j] = bwd;
     }
