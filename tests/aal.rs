@@ -622,3 +622,61 @@ fn golden_section_keeps_its_bracket_ordered_down_to_rounding() {
     assert_eq!(g0.initial_bracket.0, 0.0);
     assert!((g0.initial_bracket.1 - 2.0 * g0.t1_initial).abs() < 1e-12);
 }
+
+#[test]
+fn spiral_through_the_generic_evaluation_path() {
+    // The Archimedean spiral (t cos t, t sin t), t ∈ [π/6, 2π] (the formula example),
+    // as a closure curve with exact derivatives: det(f', f'') = t² + 2 > 0, no inflections.
+    use conica::geom::curve::FnCurve;
+    let c = FnCurve {
+        domain: (std::f64::consts::FRAC_PI_6, 2.0 * std::f64::consts::PI),
+        f: |t: f64, _o: usize| {
+            let (s, co) = t.sin_cos();
+            let mut d = [DVec2::ZERO; 7];
+            // d^k/dt^k (t e^{it}) = (t + k·(−i)… ) written out: t·R^k(e) + k·R^(k−1)(e),
+            // with R the rotation by 90°: e_k = (cos(t + kπ/2), sin(t + kπ/2)).
+            let e = |k: usize| {
+                let (sk, ck) = match k % 4 {
+                    0 => (s, co),
+                    1 => (co, -s),
+                    2 => (-s, -co),
+                    _ => (-co, s),
+                };
+                DVec2::new(ck, sk)
+            };
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk = t * e(k)
+                    + if k > 0 {
+                        k as f64 * e(k - 1)
+                    } else {
+                        DVec2::ZERO
+                    };
+            }
+            d
+        },
+    };
+    for i in 0..=100 {
+        let t = c.domain.0 + (c.domain.1 - c.domain.0) * i as f64 / 100.0;
+        assert!((d12(&c, t) - (t * t + 2.0)).abs() < 1e-9 * (t * t + 2.0));
+    }
+    // κ^m − k is a discretisation error of second order in the edge length: doubling n divides
+    // the largest deviation by about 4 (and the sample count does not matter at this level).
+    let mut devs = Vec::new();
+    for n in [40, 80, 160] {
+        let res = affine_arc_length_polyline(&c, &AalParams::new(n)).expect("approximation");
+        assert!(res.splits.is_empty());
+        let (worst, mean) = kappa_deviation(&c, &res, 1..n - 1);
+        println!("spiral n = {n}: max {worst:.2e}, mean {mean:.2e}");
+        devs.push(worst);
+    }
+    for w in devs.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((3.0..5.0).contains(&ratio), "{devs:?}");
+    }
+    assert!(devs[2] <= 3e-3, "{devs:?}");
+    let mut p = AalParams::new(40);
+    p.samples = Some(1000);
+    let fine = affine_arc_length_polyline(&c, &p).expect("approximation");
+    let (w, _) = kappa_deviation(&c, &fine, 1..39);
+    assert!((w - devs[0]).abs() <= 0.05 * devs[0], "{w} vs {}", devs[0]);
+}
