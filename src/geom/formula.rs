@@ -40,7 +40,7 @@ use std::fmt;
 use glam::DVec2;
 
 use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve};
-use super::jet::{JET_LEN, Jet};
+use super::jet::{Jet, Taylor};
 
 /// Deepest expression tree the parser accepts (keeps every recursive walk far from the stack
 /// limit; formulas written by hand are much shallower).
@@ -275,6 +275,11 @@ pub trait Scalar:
     fn pow(self, b: Self) -> Self;
     /// An elementary function.
     fn call(self, f: Func) -> Self;
+    /// The first of sin/cos (`hyperbolic`: sinh/cosh) of one argument, and a value for
+    /// [`Scalar::second`]: jets compute both in one recurrence; f64 computes only the first.
+    fn pair(self, hyperbolic: bool) -> (Self, Self);
+    /// cos (cosh) of `self`, given what [`Scalar::pair`] returned as its second value.
+    fn second(self, hyperbolic: bool, pending: Self) -> Self;
 }
 
 /// b as an i32 if it is an integer in range.
@@ -338,24 +343,32 @@ impl Scalar for f64 {
             Func::Abs => self.abs(),
         }
     }
+    #[inline]
+    fn pair(self, hyperbolic: bool) -> (Self, Self) {
+        (if hyperbolic { self.sinh() } else { self.sin() }, 0.0)
+    }
+    #[inline]
+    fn second(self, hyperbolic: bool, _pending: Self) -> Self {
+        if hyperbolic { self.cosh() } else { self.cos() }
+    }
 }
 
-impl Scalar for Jet {
+impl<const N: usize> Scalar for Taylor<N> {
     #[inline]
     fn cst(v: f64) -> Self {
-        Jet::constant(v)
+        Taylor::constant(v)
     }
     #[inline]
     fn powi(self, n: i32) -> Self {
-        Jet::powi(self, n)
+        Taylor::powi(self, n)
     }
     #[inline]
     fn powf(self, r: f64) -> Self {
-        Jet::powf(self, r)
+        Taylor::powf(self, r)
     }
     #[inline]
     fn pow(self, b: Self) -> Self {
-        Jet::pow(self, b)
+        Taylor::pow(self, b)
     }
     #[inline]
     fn call(self, f: Func) -> Self {
@@ -374,6 +387,18 @@ impl Scalar for Jet {
             Func::Tanh => self.tanh(),
             Func::Abs => self.abs(),
         }
+    }
+    #[inline]
+    fn pair(self, hyperbolic: bool) -> (Self, Self) {
+        if hyperbolic {
+            self.sinh_cosh()
+        } else {
+            self.sin_cos()
+        }
+    }
+    #[inline]
+    fn second(self, _hyperbolic: bool, pending: Self) -> Self {
+        pending
     }
 }
 
@@ -980,6 +1005,12 @@ enum Op {
     PowF(u32, f64),
     Pow(u32, u32),
     Call(Func, u32),
+    /// sin (sinh) of a register; always directly followed by `Second` of the same register.
+    Pair(bool, u32),
+    /// cos (cosh) of the register of the preceding `Pair` (jets: computed by it).
+    Second(bool, u32),
+    /// An unused result (a `Second` nobody reads): nothing is computed.
+    Dead,
 }
 
 /// Hashable identity of an instruction (f64 by bits) for common-subexpression sharing.
@@ -1000,6 +1031,9 @@ fn key(op: &Op) -> OpKey {
         Op::PowF(a, v) => OpKey(8, r(a), v.to_bits()),
         Op::Pow(a, b) => OpKey(9, r(a), r(b)),
         Op::Call(f, a) => OpKey(10 + *f as u8, r(a), 0),
+        Op::Pair(h, a) => OpKey(30 + u8::from(*h), r(a), 0),
+        Op::Second(h, a) => OpKey(32 + u8::from(*h), r(a), 0),
+        Op::Dead => OpKey(40, 0, 0),
     }
 }
 
@@ -1012,7 +1046,7 @@ struct Program {
 }
 
 /// Register file on the stack for programs up to this length.
-const STACK_REGS: usize = 48;
+const STACK_REGS: usize = 32;
 
 struct Compiler {
     ops: Vec<Op>,
@@ -1039,6 +1073,30 @@ impl Compiler {
         i
     }
 
+    /// f(register r). sin and cos (sinh and cosh) of one register are computed together: the
+    /// first of them emits `Pair` + `Second`, and the other reuses the `Second` register.
+    fn call(&mut self, f: Func, r: u32) -> u32 {
+        let (hyperbolic, first) = match f {
+            Func::Sin => (false, true),
+            Func::Cos => (false, false),
+            Func::Sinh => (true, true),
+            Func::Cosh => (true, false),
+            _ => return self.push(Op::Call(f, r)),
+        };
+        let pair = Op::Pair(hyperbolic, r);
+        let i = match self.seen.get(&key(&pair)) {
+            Some(&i) => i,
+            None => {
+                let i = self.ops.len() as u32;
+                self.ops.push(pair);
+                self.ops.push(Op::Second(hyperbolic, r));
+                self.seen.insert(key(&pair), i);
+                i
+            }
+        };
+        if first { i } else { i + 1 }
+    }
+
     /// The register holding `v` (materialising a constant).
     fn reg(&mut self, v: Val) -> u32 {
         match v {
@@ -1060,7 +1118,7 @@ impl Compiler {
             },
             Expr::Call(f, a) => match self.compile(a) {
                 Val::Const(c) => Val::Const(c.call(*f)),
-                Val::Reg(r) => Val::Reg(self.push(Op::Call(*f, r))),
+                Val::Reg(r) => Val::Reg(self.call(*f, r)),
             },
             Expr::Bin(op, a, b) => {
                 let va = self.compile(a);
@@ -1108,17 +1166,46 @@ impl Program {
         let yv = c.compile(y);
         let xi = c.reg(xv);
         let yi = c.reg(yv);
-        Program {
-            ops: c.ops,
-            x: xi,
-            y: yi,
+        // Liveness: a `Second` that nothing reads becomes `Dead` (saves a cos in f64 mode).
+        let mut ops = c.ops;
+        let mut used = vec![false; ops.len()];
+        used[xi as usize] = true;
+        used[yi as usize] = true;
+        for i in (0..ops.len()).rev() {
+            if !used[i] {
+                continue;
+            }
+            match ops[i] {
+                Op::Const(_) | Op::T | Op::Dead => {}
+                Op::Neg(a)
+                | Op::PowI(a, _)
+                | Op::PowF(a, _)
+                | Op::Call(_, a)
+                | Op::Pair(_, a)
+                | Op::Second(_, a) => used[a as usize] = true,
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Pow(a, b) => {
+                    used[a as usize] = true;
+                    used[b as usize] = true;
+                }
+            }
         }
+        for (op, &u) in ops.iter_mut().zip(&used) {
+            // A `Pair` stays even when only its `Second` is read: it computes the pair for jets.
+            if !u && matches!(op, Op::Second(..)) {
+                *op = Op::Dead;
+            }
+        }
+        Program { ops, x: xi, y: yi }
     }
 
     #[inline]
     fn run<S: Scalar>(&self, t: S) -> (S, S) {
         let n = self.ops.len();
-        if n <= STACK_REGS {
+        if n <= 8 {
+            // Small programs (the common case) initialise a small register file.
+            let mut regs = [S::cst(0.0); 8];
+            self.exec(&mut regs[..n], t)
+        } else if n <= STACK_REGS {
             let mut regs = [S::cst(0.0); STACK_REGS];
             self.exec(&mut regs[..n], t)
         } else {
@@ -1129,6 +1216,7 @@ impl Program {
 
     #[inline]
     fn exec<S: Scalar>(&self, regs: &mut [S], t: S) -> (S, S) {
+        let mut pending = S::cst(0.0);
         for (i, op) in self.ops.iter().enumerate() {
             let r = |j: &u32| regs[*j as usize];
             let v = match op {
@@ -1143,6 +1231,13 @@ impl Program {
                 Op::PowF(a, v) => r(a).powf(*v),
                 Op::Pow(a, b) => r(a).pow(r(b)),
                 Op::Call(f, a) => r(a).call(*f),
+                Op::Pair(h, a) => {
+                    let (first, second) = r(a).pair(*h);
+                    pending = second;
+                    first
+                }
+                Op::Second(h, a) => r(a).second(*h, pending),
+                Op::Dead => continue,
             };
             regs[i] = v;
         }
@@ -1304,6 +1399,18 @@ impl FormulaCurve {
         self.program.ops.len()
     }
 
+    /// Derivatives 0..N−1 from series with N coefficients (N ≤ 7), zero above.
+    #[inline]
+    fn derivs_n<const N: usize>(&self, t: f64) -> Derivs {
+        let mut out = [DVec2::ZERO; MAX_DERIV + 1];
+        let (x, y) = self.program.run(Taylor::<N>::variable(t));
+        let (dx, dy) = (x.derivatives(), y.derivatives());
+        for k in 0..N.min(MAX_DERIV + 1) {
+            out[k] = DVec2::new(dx[k], dy[k]);
+        }
+        out
+    }
+
     /// The jets (Taylor coefficients to order 6) of x and y at t.
     #[inline]
     pub fn jets(&self, t: f64) -> (Jet, Jet) {
@@ -1351,22 +1458,26 @@ impl ParamCurve for FormulaCurve {
         self.range
     }
 
-    /// Order 0 evaluates in plain f64; higher orders with jets (exact, f^(k) = k! c_k). Never
-    /// panics: outside a function's domain the entries are NaN/inf (see [`Self::validate`]).
+    /// Order 0 evaluates in plain f64; higher orders with Taylor series truncated just above
+    /// `order` (exact, f^(k) = k! c_k; entries above `order` are zero; the entries computed are
+    /// the same bits whatever the truncation). Never panics: outside a function's domain the
+    /// entries are NaN/inf (see [`Self::validate`]).
     #[inline]
     fn derivs(&self, t: f64, order: usize) -> Derivs {
-        let mut out = [DVec2::ZERO; MAX_DERIV + 1];
-        if order == 0 {
-            let (x, y) = self.program.run(t);
-            out[0] = DVec2::new(x, y);
-            return out;
+        match order {
+            0 => {
+                let mut out = [DVec2::ZERO; MAX_DERIV + 1];
+                let (x, y) = self.program.run(t);
+                out[0] = DVec2::new(x, y);
+                out
+            }
+            1 => self.derivs_n::<2>(t),
+            2 => self.derivs_n::<3>(t),
+            3 => self.derivs_n::<4>(t),
+            4 => self.derivs_n::<5>(t),
+            5 => self.derivs_n::<6>(t),
+            _ => self.derivs_n::<7>(t),
         }
-        let (x, y) = self.jets(t);
-        let (dx, dy) = (x.derivatives(), y.derivatives());
-        for k in 0..JET_LEN.min(MAX_DERIV + 1) {
-            out[k] = DVec2::new(dx[k], dy[k]);
-        }
-        out
     }
 }
 
@@ -1381,10 +1492,10 @@ mod tests {
     #[test]
     fn compiled_program_shares_and_folds() {
         let c = FormulaCurve::parse("t*cos(t); t*sin(t)", "pi/6, 2*pi").expect("ok");
-        // t, cos t, t cos t, sin t, t sin t.
+        // t, sin t (computing cos t too), cos t, t cos t, t sin t.
         assert_eq!(c.instruction_count(), 5);
         let c = FormulaCurve::new("2*pi*t + sin(2*pi*t)", "cos(2*pi*t)", (0.0, 1.0)).expect("ok");
-        // 2π folded into one constant: const, t, mul, sin, add, cos.
+        // 2π folded into one constant: const, t, mul, sin (+ cos), cos, add.
         assert_eq!(c.instruction_count(), 6);
     }
 
@@ -1397,6 +1508,21 @@ mod tests {
         assert_eq!(v("8/4/2"), 1.0);
         assert_eq!(v("(1-2)-3"), -4.0);
         assert_eq!(v("1-2-3"), -4.0);
+    }
+
+    #[test]
+    fn truncated_orders_give_the_same_bits() {
+        let c = FormulaCurve::new("t^t + atan(t)/sinh(t)", "exp(sin(t))*ln(t)", (0.5, 2.0))
+            .expect("ok");
+        for k in 0..=10 {
+            let t = 0.5 + 1.5 * k as f64 / 10.0;
+            let full = c.derivs(t, 6);
+            for order in 0..=6 {
+                let d = c.derivs(t, order);
+                assert_eq!(d[..=order], full[..=order], "order {order}");
+                assert!(d[order + 1..].iter().all(|v| *v == DVec2::ZERO));
+            }
+        }
     }
 
     #[test]

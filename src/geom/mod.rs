@@ -6,6 +6,7 @@ pub mod aal;
 pub mod any;
 pub mod bernstein;
 pub mod bezier;
+pub mod bspline;
 pub mod conic;
 pub mod critical;
 pub mod curve;
