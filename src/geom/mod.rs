@@ -2,6 +2,7 @@
 //! and affine arc length polylines, Ghosh–Petitjean–Vegter conic splines. f64 throughout; no UI,
 //! GPU, threads or file dialogs here.
 
+pub mod aal;
 pub mod any;
 pub mod bernstein;
 pub mod bezier;
