@@ -99,3 +99,67 @@ fn errors_go_to_stderr_with_nonzero_exit() {
     let (code, _, _) = conica(&["info", "--bogus"]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn polyline_json_is_an_affine_arc_length_polyline_on_the_curve() {
+    use conica::geom::{Bezier, ParamCurve};
+    use glam::DVec2;
+    let pts = "0,0 4,-1 8,0 11,3 12,7 10,10 6,11 2,9.5 0,6";
+    let (code, out, err) = conica(&["polyline", "--bezier", pts, "-n", "30", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let verts: Vec<DVec2> = v["vertices"]
+        .as_array()
+        .expect("vertices")
+        .iter()
+        .map(|p| DVec2::new(p[0].as_f64().expect("x"), p[1].as_f64().expect("y")))
+        .collect();
+    assert_eq!(verts.len(), 31);
+    let params: Vec<f64> = v["params"]
+        .as_array()
+        .expect("params")
+        .iter()
+        .map(|t| t.as_f64().expect("t"))
+        .collect();
+    assert_eq!(params.len(), 31);
+    assert_eq!(v["k"].as_array().map(Vec::len), Some(31));
+    assert_eq!(v["kappa_m"].as_array().map(Vec::len), Some(31));
+    assert!(v["k"][0].is_null());
+    // Independent checks: each vertex is the curve at its parameter; the areas A_i recomputed
+    // from the vertices are all the reported A; k_i recomputed by eq. (4) matches.
+    let b = Bezier::new(
+        pts.split(' ')
+            .map(|p| {
+                let (x, y) = p.split_once(',').expect("pair");
+                DVec2::new(x.parse().expect("x"), y.parse().expect("y"))
+            })
+            .collect(),
+    )
+    .expect("finite");
+    // Vertices lie on the parabolic replacement curve (Käferböck 4.1), within its tiny distance
+    // from the curve: 1e-8 of the curve's size (≈ 12) here.
+    for (x, t) in verts.iter().zip(&params) {
+        assert!(
+            (b.eval(*t) - *x).length() < 1e-8 * 12.0,
+            "{x} vs {}",
+            b.eval(*t)
+        );
+    }
+    let a = v["pieces"][0]["A"].as_f64().expect("A");
+    for i in 1..30 {
+        let ai = (verts[i] - verts[i - 1]).perp_dot(verts[i + 1] - verts[i]);
+        assert!((ai - a).abs() < 1e-9 * a.abs(), "A_{i} = {ai} vs {a}");
+    }
+    for i in 1..29 {
+        let bi = (verts[i] - verts[i - 1]).perp_dot(verts[i + 2] - verts[i + 1]);
+        let k = 2.0 - bi / a;
+        let got = v["k"][i].as_f64().expect("k_i defined inside");
+        assert!((got - k).abs() < 1e-9, "k_{i}: {got} vs {k}");
+        let km = v["kappa_m"][i].as_f64().expect("kappa_m");
+        assert!((km - k / a.cbrt().powi(2)).abs() < 1e-9 * km.abs().max(1.0));
+    }
+    // A straight line is an error, not a panic.
+    let (code, _, err) = conica(&["polyline", "--bezier", "0,0 1,1 2,2", "-n", "10"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("straight"), "{err}");
+}

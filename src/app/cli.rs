@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand};
 use glam::DVec2;
 use serde_json::json;
 
+use crate::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use crate::geom::critical::{cusps, inflections, sextactic_points};
 use crate::geom::formula::FormulaCurve;
 use crate::geom::invariants::{
@@ -32,6 +33,29 @@ enum Command {
     Info {
         #[command(flatten)]
         input: InputArgs,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The affine arc length polyline of the curve (Käferböck section 4).
+    Polyline {
+        #[command(flatten)]
+        input: InputArgs,
+        /// Number of edges n (vertices x_0..x_n).
+        #[arg(short = 'n', long = "edges", default_value_t = 60)]
+        edges: usize,
+        /// Samples |p| of the parabolic replacement curve (default: 3n + 1, at least 65).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Sample uniformly in the curve's parameter instead of in affine arc length.
+        #[arg(long)]
+        parameter_sampling: bool,
+        /// Golden-section stopping tolerance (relative to the initial bracket).
+        #[arg(long, default_value_t = crate::geom::aal::DEFAULT_TOLERANCE)]
+        tolerance: f64,
+        /// l: curvature values next to an inflection left out of ψ.
+        #[arg(long = "skip", default_value_t = 2)]
+        skip: usize,
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -156,6 +180,30 @@ fn print_info(out: &mut impl Write, v: &serde_json::Value) -> Result<()> {
     Ok(())
 }
 
+/// The `polyline` report as JSON (vertices, params, pieces, k, kappa_m, psi, diagnostics).
+pub fn polyline_json(p: &AalPolyline) -> serde_json::Value {
+    let opt = |v: &[Option<f64>]| -> Vec<serde_json::Value> {
+        v.iter()
+            .map(|x| x.map_or(serde_json::Value::Null, |x| json!(x)))
+            .collect()
+    };
+    json!({
+        "vertices": p.vertices.iter().map(|&v| pt(v)).collect::<Vec<_>>(),
+        "params": p.params,
+        "pieces": p.pieces.iter().map(|q| json!({
+            "first": q.first, "last": q.last, "A": q.a, "psi": q.psi,
+            "psi_range": [q.psi_range.0, q.psi_range.1], "span": [q.span.0, q.span.1],
+            "end_offset": q.end_offset, "golden": q.golden,
+        })).collect::<Vec<_>>(),
+        "k": opt(&p.k),
+        "kappa_m": opt(&p.kappa_m),
+        "psi": p.psi,
+        "splits": p.splits,
+        "samples": p.samples,
+        "affine_length": p.affine_length,
+    })
+}
+
 fn run_command(cmd: Command) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
@@ -167,6 +215,60 @@ fn run_command(cmd: Command) -> Result<()> {
                 writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
             } else {
                 print_info(&mut out, &v)?;
+            }
+        }
+        Command::Polyline {
+            input,
+            edges,
+            samples,
+            parameter_sampling,
+            tolerance,
+            skip,
+            json,
+        } => {
+            let curve = input.load()?;
+            let mut params = AalParams::new(edges);
+            params.samples = samples;
+            params.sampling = if parameter_sampling {
+                SamplingMode::Parameter
+            } else {
+                SamplingMode::AffineArcLength
+            };
+            if !(tolerance.is_finite() && tolerance > 0.0) {
+                bail!("--tolerance must be a positive number, got {tolerance}");
+            }
+            params.tolerance = tolerance;
+            params.skip = skip;
+            let p = affine_arc_length_polyline(&curve, &params)
+                .map_err(|e| anyhow!("polyline: {e}"))?;
+            if json {
+                writeln!(out, "{}", serde_json::to_string(&polyline_json(&p))?)?;
+            } else {
+                writeln!(
+                    out,
+                    "affine arc length polyline: {} edges, {} piece(s), ψ = {:e}",
+                    p.vertices.len().saturating_sub(1),
+                    p.pieces.len(),
+                    p.psi
+                )?;
+                for q in &p.pieces {
+                    writeln!(
+                        out,
+                        "  piece x_{}..x_{}: A = {:e}, ψ = {:e}",
+                        q.first, q.last, q.a, q.psi
+                    )?;
+                }
+                for (i, v) in p.vertices.iter().enumerate() {
+                    let km = p.kappa_m.get(i).copied().flatten();
+                    match km {
+                        Some(km) => writeln!(
+                            out,
+                            "  x_{i} = ({}, {})  t = {}  κ^m = {km}",
+                            v.x, v.y, p.params[i]
+                        )?,
+                        None => writeln!(out, "  x_{i} = ({}, {})  t = {}", v.x, v.y, p.params[i])?,
+                    }
+                }
             }
         }
     }
@@ -187,6 +289,13 @@ pub fn run() -> i32 {
         Some(cmd) => match run_command(cmd).context("conica") {
             Ok(()) => 0,
             Err(e) => {
+                // A closed pipe (`conica … | head`) is not an error of ours.
+                if e.root_cause()
+                    .downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+                {
+                    return 0;
+                }
                 eprintln!("error: {:#}", e.root_cause());
                 1
             }
