@@ -102,7 +102,7 @@ fn errors_go_to_stderr_with_nonzero_exit() {
 
 #[test]
 fn polyline_json_is_an_affine_arc_length_polyline_on_the_curve() {
-    use conica::geom::{Bezier, ParamCurve};
+    use conica::geom::Bezier;
     use glam::DVec2;
     let pts = "0,0 4,-1 8,0 11,3 12,7 10,10 6,11 2,9.5 0,6";
     let (code, out, err) = conica(&["polyline", "--bezier", pts, "-n", "30", "--json"]);
