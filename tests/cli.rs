@@ -137,8 +137,10 @@ fn polyline_json_is_an_affine_arc_length_polyline_on_the_curve() {
     )
     .expect("finite");
     // Vertices lie on the parabolic replacement curve (Käferböck 4.1), within its tiny distance
-    // from the curve: 1e-8 of the curve's size (≈ 12) here.
-    for (x, t) in verts.iter().zip(&params) {
+    // from the curve: 1e-8 of the curve's size (≈ 12) here. The last vertex may lie past the
+    // curve's end, on the continued last parabola (A = (S/n)³, Käferböck 4.2): checked apart.
+    assert!((verts[30] - b.eval(1.0)).length() < 0.1, "{}", verts[30]);
+    for (x, t) in verts.iter().zip(&params).take(30) {
         assert!(
             (b.eval(*t) - *x).length() < 1e-8 * 12.0,
             "{x} vs {}",
