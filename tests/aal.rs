@@ -680,3 +680,26 @@ fn spiral_through_the_generic_evaluation_path() {
     let (w, _) = kappa_deviation(&c, &fine, 1..39);
     assert!((w - devs[0]).abs() <= 0.05 * devs[0], "{w} vs {}", devs[0]);
 }
+
+#[test]
+fn output_serialises_as_the_cli_expects() {
+    // Issue 2 section 7: vertices [[x, y], …], params, pieces [{first, last, A}], k and kappa_m
+    // of length n + 1 with null where undefined, psi.
+    let res = affine_arc_length_polyline(&two_inflections(), &AalParams::new(50)).expect("ok");
+    let v = serde_json::to_value(&res).expect("serialises");
+    assert_eq!(v["vertices"].as_array().map(Vec::len), Some(51));
+    assert_eq!(v["vertices"][3].as_array().map(Vec::len), Some(2));
+    assert_eq!(v["params"].as_array().map(Vec::len), Some(51));
+    assert_eq!(v["k"].as_array().map(Vec::len), Some(51));
+    assert_eq!(v["kappa_m"].as_array().map(Vec::len), Some(51));
+    assert!(v["k"][0].is_null() && v["k"][49].is_null() && v["k"][1].is_number());
+    let j = res.pieces[0].last;
+    assert!(v["kappa_m"][j].is_null());
+    assert_eq!(v["pieces"][1]["first"], j);
+    assert!(v["pieces"][0]["A"].as_f64().is_some_and(|a| a < 0.0));
+    assert!(
+        v["psi"]
+            .as_f64()
+            .is_some_and(|p| (p - res.psi).abs() == 0.0)
+    );
+}
