@@ -1407,6 +1407,28 @@ mod tests {
     }
 
     #[test]
+    fn bernstein_horner_matches_de_casteljau() {
+        let c: Vec<f64> = (0..14)
+            .map(|i| ((i * 7 % 5) as f64 - 2.0) * (1.0 + 0.1 * i as f64))
+            .collect();
+        let m = c.len() - 1;
+        let cb: Vec<f64> = c
+            .iter()
+            .enumerate()
+            .map(|(i, x)| x * crate::geom::bezier::binomial(m, i))
+            .collect();
+        let scale = c.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        for k in 0..=100 {
+            let u = k as f64 / 100.0;
+            let want = crate::geom::bernstein::eval(&c, u);
+            assert!(
+                (bernstein_horner(&cb, u) - want).abs() < 1e-13 * scale,
+                "{u}"
+            );
+        }
+    }
+
+    #[test]
     fn arc_table_of_ellipse_is_linear() {
         // det(f', f'') = ab: affine arc length (ab)^(1/3) (t − t0); inversion must be exact.
         let e = ellipse(3.0, 0.5, 0.2, 5.0);
