@@ -11,3 +11,6 @@ pub mod discrete;
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
 pub use curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
+pub mod conic_arc;
+pub mod conic_spline;
+pub mod hausdorff;

@@ -1,0 +1,619 @@
+//! Two-sided Hausdorff distance between a piece of a curve and a bitangent conic arc.
+//!
+//! Main method (Ghosh–Petitjean–Vegter §3.2): the *displacement function* d(s) along the curve's
+//! unit normals N(s), defined by α(s) + d(s) N(s) ∈ arc. For Q_μ in pencil form (see
+//! [`super::conic_arc`]), Q_μ(α + d N) = A d² + B d + C exactly, with
+//!
+//! ```text
+//!     C = Q_μ(α),   B = ∇Q_μ(α)·N = [T0,N] L2 + L0 [T2,N] − 2μ M [ĉ,N],   A = [T0,N][T2,N] − μ [ĉ,N]²,
+//! ```
+//!
+//! and d is the small root d = −2C / (B + sgn(B) √(B² − 4AC)), which stays exact when A → 0 (short
+//! arcs). Its derivative follows from differentiating Q_μ(α + d N) = 0:
+//! d' = −∇Q_μ(x)·(α' + d N') / ∇Q_μ(x)·N with x = α + d N and N' = −κ |α'| T.
+//! Extrema of d are located where d' changes sign on a grid and refined by Brent's method on d',
+//! so they are exact to rounding, not to the grid.
+//!
+//! The Hausdorff distance equals max |d| when every normal meets the arc (once, in order along the
+//! arc) and the foot α(s) is the nearest curve point to the arc point (|d| κ < 1): then the map
+//! s ↦ α(s) + d(s) N(s) covers the arc, every arc point is |d| from its foot, and every curve point
+//! is at most |d| from the arc. Those conditions are checked; where they fail the distance is
+//! computed directly by [`dense_hausdorff`] (nearest points by Newton-free bracketed foot-point
+//! refinement on both curves).
+
+use glam::DVec2;
+
+use super::conic_arc::{ConicArc, EndFrame, RationalQuad};
+use super::curve::{GeomError, ParamCurve, det};
+
+/// One evaluated curve point with its first-order frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveSample {
+    /// Parameter.
+    pub t: f64,
+    /// α(t).
+    pub p: DVec2,
+    /// α'(t).
+    pub d1: DVec2,
+    /// Unit tangent.
+    pub tan: DVec2,
+    /// Unit normal (tangent rotated by +90°).
+    pub nrm: DVec2,
+    /// Speed |α'(t)|.
+    pub speed: f64,
+    /// Signed Euclidean curvature κ = [α', α''] / |α'|³.
+    pub kappa: f64,
+}
+
+impl CurveSample {
+    /// Evaluate α, α', α'' at t. `None` where the curve is singular (α' = 0) or not finite.
+    pub fn new(curve: &impl ParamCurve, t: f64) -> Option<Self> {
+        let d = curve.derivs(t, 2);
+        let speed = d[1].length();
+        if !(speed > 0.0 && speed.is_finite() && d[0].is_finite() && d[2].is_finite()) {
+            return None;
+        }
+        let tan = d[1] / speed;
+        Some(Self {
+            t,
+            p: d[0],
+            d1: d[1],
+            tan,
+            nrm: tan.perp(),
+            speed,
+            kappa: det(d[1], d[2]) / (speed * speed * speed),
+        })
+    }
+}
+
+/// The displacement d(s) and its derivative d'(s) (w.r.t. the curve parameter) of the pencil
+/// member μ at a curve sample, with the arc point x = α + d N. `None` if the normal line misses
+/// the conic (B² < 4AC) or meets it on the wrong side of the chord.
+#[inline]
+pub fn displacement(f: &EndFrame, mu: f64, s: &CurveSample) -> Option<(f64, f64, DVec2)> {
+    let (l0, l2, m) = f.lines(s.p);
+    let g0 = det(f.t0, s.nrm);
+    let g2 = det(f.t2, s.nrm);
+    let gm = det(f.chord, s.nrm);
+    let c = l0 * l2 - mu * m * m;
+    let b = g0 * l2 + l0 * g2 - 2.0 * mu * m * gm;
+    let a = g0 * g2 - mu * gm * gm;
+    let disc = b * b - 4.0 * a * c;
+    if !(disc >= 0.0) {
+        return None;
+    }
+    let q = b + b.signum() * disc.sqrt();
+    let d = if c == 0.0 {
+        0.0
+    } else if q == 0.0 {
+        return None;
+    } else {
+        -2.0 * c / q
+    };
+    let x = s.p + s.nrm * d;
+    let (x0, x2, xm) = f.lines(x);
+    // Wrong side of the chord (beyond the arc's ends): allow rounding-level violations only.
+    if f.sense * xm > 1e-12 * f.chord_len {
+        return None;
+    }
+    // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v].
+    let grad_dot = |v: DVec2| x2 * det(f.t0, v) + x0 * det(f.t2, v) - 2.0 * mu * xm * det(f.chord, v);
+    let dn = -s.kappa * s.speed * d; // d N' = −κ |α'| d T
+    let num = grad_dot(s.d1 + s.tan * dn);
+    let den = grad_dot(s.nrm);
+    let dd = if den != 0.0 { -num / den } else { 0.0 };
+    Some((d, dd, x))
+}
+
+/// Largest positive and negative displacement of an arc over a curve piece.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Extrema {
+    /// max d ≥ 0 (displacement towards the curve's left normal).
+    pub d_max: f64,
+    /// Where it is attained.
+    pub t_max: f64,
+    /// min d ≤ 0.
+    pub d_min: f64,
+    /// Where it is attained.
+    pub t_min: f64,
+}
+
+impl Extrema {
+    /// max |d|.
+    pub fn abs_max(&self) -> f64 {
+        self.d_max.max(-self.d_min)
+    }
+}
+
+/// Curve samples over [t0, t1] on a grid refined towards the ends (t_i = t0 + (t1 − t0)(1 −
+/// cos(π i / n)) / 2), reused for every member of the pencil.
+#[derive(Debug, Clone)]
+pub struct PieceGrid {
+    /// Start parameter.
+    pub t0: f64,
+    /// End parameter.
+    pub t1: f64,
+    /// The samples (first at t0, last at t1).
+    pub samples: Vec<CurveSample>,
+}
+
+impl PieceGrid {
+    /// Sample with `n` intervals (n ≥ 4). `None` if the curve is singular at a grid point.
+    pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64, n: usize) -> Option<Self> {
+        let n = n.max(4);
+        let mut samples = Vec::with_capacity(n + 1);
+        for i in 0..=n {
+            let t = if i == 0 {
+                t0
+            } else if i == n {
+                t1
+            } else {
+                t0 + (t1 - t0) * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / n as f64).cos())
+            };
+            samples.push(CurveSample::new(curve, t)?);
+        }
+        Some(Self { t0, t1, samples })
+    }
+
+    /// Total turning of the curve over the piece (sum of the tangent angle steps; exact as long as
+    /// no grid step turns by π or more).
+    pub fn turning(&self) -> f64 {
+        self.samples
+            .windows(2)
+            .map(|w| det(w[0].tan, w[1].tan).atan2(w[0].tan.dot(w[1].tan)))
+            .sum()
+    }
+
+    /// The end frame of the piece (`None` if the ends do not bound a convex arc).
+    pub fn frame(&self) -> Option<EndFrame> {
+        let a = self.samples.first()?;
+        let b = self.samples.last()?;
+        EndFrame::new(a.p, a.tan, b.p, b.tan).ok()
+    }
+}
+
+/// The extrema of the displacement of pencil member μ over the piece, by the normal method.
+/// `None` when the method does not apply: a normal misses the arc, the arc points do not progress
+/// monotonically along the arc, or an extremal arc point lies beyond the centre of curvature.
+pub fn normal_extrema(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    mu: f64,
+) -> Option<Extrema> {
+    let n = grid.samples.len();
+    let mut vals: Vec<(f64, f64)> = Vec::with_capacity(n);
+    let mut prev_phi = 0.0f64;
+    for (i, s) in grid.samples.iter().enumerate() {
+        let (d, dd, x) = if i == 0 || i == n - 1 {
+            (0.0, 0.0, s.p)
+        } else {
+            displacement(f, mu, s)?
+        };
+        if i > 0 {
+            let v = x - f.p0;
+            let phi = (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
+            if phi < prev_phi - 1e-12 {
+                return None;
+            }
+            prev_phi = phi;
+        }
+        vals.push((d, dd));
+    }
+    let span = grid.t1 - grid.t0;
+    let mut ex = Extrema {
+        d_max: 0.0,
+        t_max: grid.t0,
+        d_min: 0.0,
+        t_min: grid.t0,
+    };
+    for i in 1..n - 1 {
+        let (d, _) = vals[i];
+        if d > ex.d_max {
+            ex.d_max = d;
+            ex.t_max = grid.samples[i].t;
+        }
+        if d < ex.d_min {
+            ex.d_min = d;
+            ex.t_min = grid.samples[i].t;
+        }
+    }
+    // Refine every interior sign change of d' (intervals touching the ends: d' = 0 there).
+    for i in 1..n - 2 {
+        let (da, a) = (vals[i].1, grid.samples[i].t);
+        let (db, b) = (vals[i + 1].1, grid.samples[i + 1].t);
+        if (da > 0.0 && db <= 0.0) || (da < 0.0 && db >= 0.0) {
+            let mut last = (f64::NAN, f64::NAN);
+            let g = |t: f64| -> f64 {
+                match CurveSample::new(curve, t).and_then(|s| displacement(f, mu, &s)) {
+                    Some((_, dd, _)) => dd,
+                    None => f64::NAN,
+                }
+            };
+            let t = brent_root(g, a, b, da, db, 1e-10 * span, 60)?;
+            let s = CurveSample::new(curve, t)?;
+            let (d, _, _) = displacement(f, mu, &s)?;
+            last.0 = d;
+            last.1 = t;
+            if last.0 > ex.d_max {
+                ex.d_max = last.0;
+                ex.t_max = last.1;
+            }
+            if last.0 < ex.d_min {
+                ex.d_min = last.0;
+                ex.t_min = last.1;
+            }
+        }
+    }
+    // The foot must be the nearest point: the arc point lies before the centre of curvature.
+    for (d, t) in [(ex.d_max, ex.t_max), (ex.d_min, ex.t_min)] {
+        if d != 0.0 {
+            let s = CurveSample::new(curve, t)?;
+            if d * s.kappa >= 1.0 {
+                return None;
+            }
+        }
+    }
+    Some(ex)
+}
+
+/// How a Hausdorff distance was computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HausdorffMethod {
+    /// Largest normal displacement (conditions of the module docs verified).
+    Normal,
+    /// Direct two-sided computation ([`dense_hausdorff`]).
+    Dense,
+}
+
+/// A certified distance between a curve piece and an arc.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HausdorffReport {
+    /// The two-sided Hausdorff distance.
+    pub distance: f64,
+    /// The displacement extrema (normal method only).
+    pub extrema: Option<Extrema>,
+    /// How it was computed.
+    pub method: HausdorffMethod,
+}
+
+/// Number of grid intervals for the normal method.
+pub const GRID_INTERVALS: usize = 20;
+
+/// Two-sided Hausdorff distance between the curve on [t0, t1] and the arc (normal method with the
+/// dense method as fallback). Errors for an invalid interval or a singular curve.
+pub fn arc_hausdorff(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    arc: &ConicArc,
+) -> Result<HausdorffReport, GeomError> {
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
+        return Err(GeomError::Invalid("parameter interval".into()));
+    }
+    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)
+        .ok_or_else(|| GeomError::Degenerate("singular curve point".into()))?;
+    let f = arc.frame();
+    if let Some(ex) = normal_extrema(curve, &grid, &f, arc.mu) {
+        return Ok(HausdorffReport {
+            distance: ex.abs_max(),
+            extrema: Some(ex),
+            method: HausdorffMethod::Normal,
+        });
+    }
+    Ok(HausdorffReport {
+        distance: dense_hausdorff(curve, t0, t1, arc, 400)?,
+        extrema: None,
+        method: HausdorffMethod::Dense,
+    })
+}
+
+/// The arc as rational quadratic pieces: itself where it turns by less than π, else split at the
+/// middle ray into two arcs that do (each less than half of the ellipse).
+pub fn rational_pieces(arc: &ConicArc) -> Result<Vec<RationalQuad>, GeomError> {
+    if let Some(q) = arc.rational_quad() {
+        return Ok(vec![q]);
+    }
+    let span = arc.ray_span();
+    let x = arc.point_on_ray(0.5 * span);
+    // Tangent at x: ∇Q rotated by −90° · sense, i.e. the direction of traversal.
+    let f = arc.frame();
+    let (l0, l2, m) = f.lines(x);
+    let grad = f.t0.perp() * l2 + f.t2.perp() * l0 - f.chord.perp() * (2.0 * arc.mu * m);
+    let mut tx = grad.perp();
+    // Orient like the arc: towards the points of later rays.
+    let ahead = arc.point_on_ray(0.5 * span * (1.0 + 1e-6)) - arc.point_on_ray(0.5 * span * (1.0 - 1e-6));
+    if ahead.dot(tx) < 0.0 {
+        tx = -tx;
+    }
+    let mut out = Vec::new();
+    for (a, ta, b, tb) in [(f.p0, f.t0, x, tx), (x, tx, f.p2, f.t2)] {
+        let sf = EndFrame::new(a, ta, b, tb)?;
+        // μ' of the sub-arc: the pencil member through a further arc point between a and b.
+        let mid_phi = if a == f.p0 { 0.25 * span } else { 0.75 * span };
+        let y = arc.point_on_ray(mid_phi);
+        let mu = sf
+            .mu_through(y)
+            .ok_or_else(|| GeomError::Degenerate("sub-arc".into()))?;
+        let sub = ConicArc::from_frame(&sf, mu)?;
+        out.push(
+            sub.rational_quad()
+                .ok_or_else(|| GeomError::Degenerate("sub-arc turns by π".into()))?,
+        );
+    }
+    Ok(out)
+}
+
+/// Independent two-sided Hausdorff distance (reference for tests, fallback for the normal
+/// method): the arc as rational quadratic Bézier pieces and the curve are each sampled at `n`
+/// points; for every sample the nearest sample of the other side brackets the foot point, which
+/// is refined by Brent's method on (x(u) − p)·x'(u) = 0; the largest distance each way is then
+/// refined by golden-section search. Cost O(n²).
+pub fn dense_hausdorff(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    arc: &ConicArc,
+    n: usize,
+) -> Result<f64, GeomError> {
+    let n = n.max(8);
+    let pieces = rational_pieces(arc)?;
+    // Curve side: parameter t; arc side: a global parameter v ∈ [0, k] over k pieces.
+    let k = pieces.len() as f64;
+    let arc_pt = |v: f64| -> (DVec2, DVec2) {
+        let i = (v.floor() as usize).min(pieces.len() - 1);
+        let u = (v - i as f64).clamp(0.0, 1.0);
+        (pieces[i].eval(u), pieces[i].deriv(u))
+    };
+    let crv_pt = |t: f64| -> (DVec2, DVec2) {
+        let d = curve.derivs(t, 1);
+        (d[0], d[1])
+    };
+    let cs: Vec<f64> = (0..=n).map(|i| t0 + (t1 - t0) * i as f64 / n as f64).collect();
+    let asx: Vec<f64> = (0..=n).map(|i| k * i as f64 / n as f64).collect();
+    let cp: Vec<DVec2> = cs.iter().map(|&t| crv_pt(t).0).collect();
+    let ap: Vec<DVec2> = asx.iter().map(|&v| arc_pt(v).0).collect();
+    if cp.iter().chain(ap.iter()).any(|p| !p.is_finite()) {
+        return Err(GeomError::NonFinite("curve or arc sample".into()));
+    }
+    // Distance from p to the side given by (params, points, evaluator).
+    fn dist_to(
+        p: DVec2,
+        params: &[f64],
+        pts: &[DVec2],
+        eval: &dyn Fn(f64) -> (DVec2, DVec2),
+    ) -> f64 {
+        let mut best = 0;
+        let mut bd = f64::INFINITY;
+        for (i, q) in pts.iter().enumerate() {
+            let dd = (*q - p).length_squared();
+            if dd < bd {
+                bd = dd;
+                best = i;
+            }
+        }
+        let mut dmin = bd.sqrt();
+        let g = |u: f64| {
+            let (x, dx) = eval(u);
+            (x - p).dot(dx)
+        };
+        let lo = best.saturating_sub(1);
+        let hi = (best + 1).min(pts.len() - 1);
+        for (a, b) in [(lo, best), (best, hi)] {
+            if a == b {
+                continue;
+            }
+            let (ua, ub) = (params[a], params[b]);
+            let (ga, gb) = (g(ua), g(ub));
+            if ga < 0.0 && gb > 0.0 {
+                if let Some(u) = brent_root(g, ua, ub, ga, gb, 1e-15 * (ub - ua).abs().max(1e-300), 100) {
+                    dmin = dmin.min((eval(u).0 - p).length());
+                }
+            }
+        }
+        dmin
+    }
+    let mut h = 0.0f64;
+    // Each direction: sample maxima, then golden-section refinement around the best three.
+    for side in 0..2 {
+        let (from_params, to_params, to_pts): (&[f64], &[f64], &[DVec2]) = if side == 0 {
+            (&cs, &asx, &ap)
+        } else {
+            (&asx, &cs, &cp)
+        };
+        let from_eval: &dyn Fn(f64) -> (DVec2, DVec2) = if side == 0 { &crv_pt } else { &arc_pt };
+        let to_eval: &dyn Fn(f64) -> (DVec2, DVec2) = if side == 0 { &arc_pt } else { &crv_pt };
+        let dist = |u: f64| dist_to(from_eval(u).0, to_params, to_pts, to_eval);
+        let vals: Vec<f64> = from_params.iter().map(|&u| dist(u)).collect();
+        let mut order: Vec<usize> = (0..vals.len()).collect();
+        order.sort_by(|&a, &b| vals[b].total_cmp(&vals[a]));
+        for &i in order.iter().take(3) {
+            h = h.max(vals[i]);
+            let a = from_params[i.saturating_sub(1)];
+            let b = from_params[(i + 1).min(from_params.len() - 1)];
+            h = h.max(golden_max(&dist, a, b, 60));
+        }
+    }
+    if !h.is_finite() {
+        return Err(GeomError::NonFinite("Hausdorff distance".into()));
+    }
+    Ok(h)
+}
+
+/// Maximum of f on [a, b] by golden-section search (`iters` steps).
+pub fn golden_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64, iters: usize) -> f64 {
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (a, b);
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let mut fc = f(c);
+    let mut fd = f(d);
+    let mut best = fc.max(fd);
+    for _ in 0..iters {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+        best = best.max(fc).max(fd);
+    }
+    best
+}
+
+/// Brent's root finder on [a, b] with f(a) = fa, f(b) = fb of opposite signs (or one zero).
+/// Returns `None` if the bracket is invalid or f returns NaN.
+pub fn brent_root(
+    f: impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    fa: f64,
+    fb: f64,
+    xtol: f64,
+    maxit: usize,
+) -> Option<f64> {
+    let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
+    if fa == 0.0 {
+        return Some(a);
+    }
+    if fb == 0.0 {
+        return Some(b);
+    }
+    if !(fa.is_finite() && fb.is_finite()) || fa.signum() == fb.signum() {
+        return None;
+    }
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..maxit {
+        if fb.signum() == fc.signum() {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            return Some(b);
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = f(b);
+        if !fb.is_finite() {
+            return None;
+        }
+    }
+    Some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::curve::{Derivs, FnCurve};
+
+    fn circle(r: f64) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+        FnCurve {
+            domain: (0.0, 6.0),
+            f: move |t: f64, _o: usize| {
+                let mut d = [DVec2::ZERO; 7];
+                let (s, c) = t.sin_cos();
+                let base = [DVec2::new(c, s), DVec2::new(-s, c), DVec2::new(-c, -s), DVec2::new(s, -c)];
+                for k in 0..7 {
+                    d[k] = base[k % 4] * r;
+                }
+                d
+            },
+        }
+    }
+
+    #[test]
+    fn brent_finds_cubic_root() {
+        let r = brent_root(|x| x * x * x - 2.0, 0.0, 2.0, -2.0, 6.0, 1e-15, 100).expect("root");
+        assert!((r - 2f64.cbrt()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn circle_against_inscribed_parabola_matches_closed_form() {
+        // Unit circle arc [−a, a] and its bitangent parabola: by symmetry the parabola is
+        // x = x(y) with vertex on the axis; the displacement at the middle is the gap between the
+        // circle's point (1, 0) and the parabola's vertex (a Bézier mid point
+        // (p0 + 2 p1 + p2)/4 with p1 = (1/cos a, 0)), i.e. (cos a + 1/cos a)/2 − 1 along −x.
+        let c = circle(1.0);
+        for a in [0.05f64, 0.3, 1.0] {
+            let s0 = CurveSample::new(&c, -a).expect("regular");
+            let s1 = CurveSample::new(&c, a).expect("regular");
+            let arc = ConicArc::parabolic(s0.p, s0.tan, s1.p, s1.tan).expect("parabola");
+            let rep = arc_hausdorff(&c, -a, a, &arc).expect("ok");
+            let mid = 0.5 * (a.cos() + 1.0 / a.cos()) - 1.0;
+            assert_eq!(rep.method, HausdorffMethod::Normal);
+            let ex = rep.extrema.expect("normal");
+            // The parabola lies outside the circle (towards −normal): d ≤ 0 everywhere.
+            assert!(ex.d_max.abs() < 1e-15, "{ex:?}");
+            // For a circle the maximal normal displacement is at the middle (by symmetry and
+            // convexity of the gap), and it equals the closed-form value there.
+            assert!((rep.distance - mid).abs() < 1e-13 * mid.max(1e-3), "{a}: {} vs {mid}", rep.distance);
+            let dense = dense_hausdorff(&c, -a, a, &arc, 300).expect("ok");
+            assert!((dense - rep.distance).abs() < 1e-9 * rep.distance, "{dense} {}", rep.distance);
+        }
+    }
+
+    #[test]
+    fn displacement_is_zero_on_the_conic_itself() {
+        let c = circle(2.0);
+        let s0 = CurveSample::new(&c, 0.2).expect("regular");
+        let s1 = CurveSample::new(&c, 4.0).expect("regular");
+        let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).expect("frame");
+        let mu = f.mu_through(c.eval(1.0)).expect("mu");
+        let arc = ConicArc::from_frame(&f, mu).expect("arc");
+        let rep = arc_hausdorff(&c, 0.2, 4.0, &arc).expect("ok");
+        assert!(rep.distance < 1e-14, "{rep:?}");
+        let dense = dense_hausdorff(&c, 0.2, 4.0, &arc, 200).expect("ok");
+        assert!(dense < 1e-13, "{dense}");
+    }
+}
