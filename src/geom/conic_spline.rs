@@ -1,0 +1,816 @@
+//! Optimal parabolic and conic splines within a Hausdorff tolerance (Ghosh–Petitjean–Vegter).
+//!
+//! The curve is split at path joints (corners where the tangent jumps), cusps and inflections,
+//! then into affine spirals at the sextactic points (dk/dr = 0). On each affine spiral the arcs
+//! are found one after another from the start: the next breakpoint is the farthest end t whose
+//! optimal bitangent arc over [t_i, t] is within ε. By Prop. 3.4 (and its parabolic remark) that
+//! distance increases with t, so the end is found by a bracketing search (regula falsi in
+//! log(distance) against log(t − t_i), with bisection where a trial arc is infeasible), after first
+//! testing the whole remaining piece.
+//!
+//! * **Parabolic**: the bitangent parabola is unique (μ = μ_p of [`super::conic_arc`]); infeasible
+//!   when the piece turns by π or more.
+//! * **Conic**: the optimal member of the pencil L0 L2 − μ M² = 0 is the one whose displacement
+//!   equioscillates, max d = −min d (Cor. 3.3), solved for μ by Brent's method to ~1e-14
+//!   relative; conic types vary along the spline. Infeasible when the piece turns by 2π or more.
+//!
+//! Every arc carries its two-sided Hausdorff distance ([`super::hausdorff::arc_hausdorff`]); the
+//! spline carries the maximum and the count, and the complexity predicted by Cor. 5.2:
+//! N_par = c1 ∫ |k|^(1/4) κ^(5/12) ds ε^(−1/4), c1 = 128^(−1/4), and
+//! N_con = c2 ∫ |k'|^(1/5) κ^(2/5) ds ε^(−1/5), c2 = (2000 √5)^(−1/5), k' = dk/dr, per affine
+//! spiral piece and summed (real and rounded up per piece).
+
+use glam::DVec2;
+
+use super::conic_arc::{ConicArc, EndFrame};
+use super::critical::{cusps, inflections, sextactic_points};
+use super::curve::{GeomError, ParamCurve, det};
+use super::hausdorff::{
+    GRID_INTERVALS, Extrema, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
+    dense_hausdorff, normal_extrema,
+};
+use super::invariants::affine_local;
+use super::numeric::integrate;
+
+/// Which arcs the spline uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SplineKind {
+    /// Parabolic arcs only.
+    Parabolic,
+    /// Conic arcs of any type.
+    Conic,
+}
+
+/// The tolerance ε.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Tolerance {
+    /// ε in the curve's units.
+    Absolute(f64),
+    /// ε as a fraction of the diagonal of the curve's bounding box.
+    Relative(f64),
+}
+
+/// Why the curve was split at a parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BreakReason {
+    /// Start of the domain.
+    Start,
+    /// End of the domain.
+    End,
+    /// A path joint where the tangent direction jumps.
+    Corner,
+    /// A path joint with a continuous tangent.
+    Joint,
+    /// f' = 0.
+    Cusp,
+    /// The curvature changes sign.
+    Inflection,
+    /// dk/dr changes sign (Ghosh–Petitjean–Vegter §2.5).
+    Sextactic,
+}
+
+/// A split point of the curve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Breakpoint {
+    /// Parameter.
+    pub t: f64,
+    /// Why.
+    pub reason: BreakReason,
+}
+
+/// The affine type of an arc of the spline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ArcType {
+    /// Parabolic arc.
+    Parabola,
+    /// Elliptic arc.
+    Ellipse,
+    /// Hyperbolic arc.
+    Hyperbola,
+    /// Straight segment (straight pieces of the curve).
+    Line,
+}
+
+/// The control point and weight of an arc's rational quadratic Bézier (p0, p1, p2; 1, w, 1).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct BezierInfo {
+    /// Control point.
+    pub p1: DVec2,
+    /// Weight.
+    pub w: f64,
+}
+
+/// One arc of the spline.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SplineArc {
+    /// Affine type.
+    #[serde(rename = "type")]
+    pub arc_type: ArcType,
+    /// Source parameter range start.
+    pub t0: f64,
+    /// Source parameter range end.
+    pub t1: f64,
+    /// Start point.
+    pub p0: DVec2,
+    /// End point.
+    pub p2: DVec2,
+    /// Unit tangent at p0.
+    pub tangent0: DVec2,
+    /// Unit tangent at p2.
+    pub tangent2: DVec2,
+    /// Implicit coefficients [a, b, c, d, e, f] of a x² + 2b xy + c y² + 2d x + 2e y + f = 0
+    /// (for a line: the line through p0, p2 as the double line's linear factor in d, e, f).
+    pub conic: [f64; 6],
+    /// The rational quadratic Bézier where one exists (turning < π).
+    pub bezier: Option<BezierInfo>,
+    /// Two-sided Hausdorff distance to the curve over [t0, t1].
+    pub hausdorff: f64,
+    /// Largest positive / negative normal displacement (None for lines and dense fallbacks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extrema: Option<Extrema>,
+    /// The arc in pencil form (None for lines).
+    #[serde(skip)]
+    pub arc: Option<ConicArc>,
+}
+
+/// An affine spiral piece (or straight piece) between two split points.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SplinePiece {
+    /// Start parameter.
+    pub t0: f64,
+    /// End parameter.
+    pub t1: f64,
+    /// Why the piece starts here.
+    pub start: BreakReason,
+    /// Why it ends here.
+    pub end: BreakReason,
+    /// Whether the piece is straight (one line segment).
+    pub straight: bool,
+    /// Cor. 5.2 prediction for the piece (real).
+    pub predicted: f64,
+    /// Arcs used on the piece.
+    pub count: usize,
+}
+
+/// Predicted arc count (Cor. 5.2): the sum of the real values and the sum of the per-piece values
+/// rounded up.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Predicted {
+    /// Σ of the per-piece predictions.
+    pub real: f64,
+    /// Σ of ⌈per-piece prediction⌉.
+    pub rounded: usize,
+}
+
+/// An optimal spline and its certificate.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ConicSpline {
+    /// Parabolic or conic.
+    pub kind: SplineKind,
+    /// The absolute tolerance ε used.
+    pub tolerance: f64,
+    /// Number of arcs.
+    pub count: usize,
+    /// Cor. 5.2 prediction.
+    pub predicted: Predicted,
+    /// max over arcs of the Hausdorff distance (≤ tolerance).
+    pub max_hausdorff: f64,
+    /// The split points (with the domain ends).
+    pub breaks: Vec<Breakpoint>,
+    /// The pieces between split points.
+    pub pieces: Vec<SplinePiece>,
+    /// The arcs in order.
+    pub arcs: Vec<SplineArc>,
+}
+
+/// c1 = 128^(−1/4) (Cor. 5.2).
+pub fn c1() -> f64 {
+    128f64.powf(-0.25)
+}
+
+/// c2 = (2000 √5)^(−1/5) (Cor. 5.2).
+pub fn c2() -> f64 {
+    (2000.0 * 5f64.sqrt()).powf(-0.2)
+}
+
+/// The optimal parabolic spline of `curve` within `tol` (see module docs). Errors: ε ≤ 0 or not
+/// finite, a non-finite or degenerate curve (a point, empty domain), or a search that fails.
+pub fn optimal_parabolic_spline(
+    curve: &impl ParamCurve,
+    tol: Tolerance,
+) -> Result<ConicSpline, GeomError> {
+    spline(curve, tol, SplineKind::Parabolic)
+}
+
+/// The optimal conic spline of `curve` within `tol` (see module docs). Errors as
+/// [`optimal_parabolic_spline`].
+pub fn optimal_conic_spline(
+    curve: &impl ParamCurve,
+    tol: Tolerance,
+) -> Result<ConicSpline, GeomError> {
+    spline(curve, tol, SplineKind::Conic)
+}
+
+/// Bounding box diagonal from a dense sample (extrema refined by the sample density only; used to
+/// scale relative tolerances).
+fn bbox_diagonal(curve: &impl ParamCurve) -> Result<f64, GeomError> {
+    let (a, b) = curve.domain();
+    let n = 4096;
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for i in 0..=n {
+        let p = curve.eval(a + (b - a) * i as f64 / n as f64);
+        if !p.is_finite() {
+            return Err(GeomError::NonFinite("curve point".into()));
+        }
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    Ok((hi - lo).length())
+}
+
+/// Split points of the curve: joints, cusps, inflections, sextactic points (sorted, with reasons).
+pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
+    let (a, b) = curve.domain();
+    let span = b - a;
+    let mut out: Vec<Breakpoint> = Vec::new();
+    for t in curve.breaks() {
+        if t > a && t < b {
+            let h = 1e-7 * span;
+            let tl = curve.deriv(t - h).normalize_or_zero();
+            let tr = curve.deriv(t + h).normalize_or_zero();
+            let corner = tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4;
+            out.push(Breakpoint {
+                t,
+                reason: if corner {
+                    BreakReason::Corner
+                } else {
+                    BreakReason::Joint
+                },
+            });
+        }
+    }
+    let near = |out: &[Breakpoint], t: f64| out.iter().any(|q| (q.t - t).abs() <= 1e-9 * span);
+    for t in cusps(curve) {
+        if t > a && t < b && !near(&out, t) {
+            out.push(Breakpoint {
+                t,
+                reason: BreakReason::Cusp,
+            });
+        }
+    }
+    for t in inflections(curve) {
+        if t > a && t < b && !near(&out, t) {
+            out.push(Breakpoint {
+                t,
+                reason: BreakReason::Inflection,
+            });
+        }
+    }
+    for t in sextactic_points(curve) {
+        if t > a && t < b && !near(&out, t) {
+            out.push(Breakpoint {
+                t,
+                reason: BreakReason::Sextactic,
+            });
+        }
+    }
+    out.sort_by(|p, q| p.t.total_cmp(&q.t));
+    out
+}
+
+fn spline(
+    curve: &impl ParamCurve,
+    tol: Tolerance,
+    kind: SplineKind,
+) -> Result<ConicSpline, GeomError> {
+    let (a, b) = curve.domain();
+    if !(a.is_finite() && b.is_finite()) || b <= a {
+        return Err(GeomError::Invalid(format!("empty or invalid domain [{a}, {b}]")));
+    }
+    let raw = match tol {
+        Tolerance::Absolute(e) | Tolerance::Relative(e) => e,
+    };
+    if !raw.is_finite() {
+        return Err(GeomError::NonFinite("tolerance".into()));
+    }
+    if raw <= 0.0 {
+        return Err(GeomError::Invalid(format!("tolerance must be > 0, got {raw}")));
+    }
+    let diag = bbox_diagonal(curve)?;
+    if !(diag > 0.0) {
+        return Err(GeomError::Degenerate("the curve is a single point".into()));
+    }
+    let eps = match tol {
+        Tolerance::Absolute(e) => e,
+        Tolerance::Relative(e) => e * diag,
+    };
+    let mut breaks = vec![Breakpoint {
+        t: a,
+        reason: BreakReason::Start,
+    }];
+    breaks.extend(split_points(curve));
+    breaks.push(Breakpoint {
+        t: b,
+        reason: BreakReason::End,
+    });
+    let mut pieces = Vec::new();
+    let mut arcs = Vec::new();
+    for w in breaks.windows(2) {
+        let (t0, t1) = (w[0].t, w[1].t);
+        if t1 - t0 <= 1e-12 * (b - a) {
+            continue;
+        }
+        let straight = is_straight(curve, t0, t1, diag);
+        let (predicted, piece_arcs) = if straight {
+            (0.0, vec![line_arc(curve, t0, t1)?])
+        } else {
+            let p = predict_piece(curve, t0, t1, kind, eps);
+            (p, fit_piece(curve, t0, t1, kind, eps)?)
+        };
+        pieces.push(SplinePiece {
+            t0,
+            t1,
+            start: w[0].reason,
+            end: w[1].reason,
+            straight,
+            predicted,
+            count: piece_arcs.len(),
+        });
+        arcs.extend(piece_arcs);
+    }
+    let real: f64 = pieces.iter().map(|p| p.predicted).sum();
+    let rounded: usize = pieces
+        .iter()
+        .map(|p| if p.straight { 0 } else { p.predicted.ceil() as usize })
+        .sum();
+    let max_hausdorff = arcs.iter().map(|a| a.hausdorff).fold(0.0f64, f64::max);
+    if !max_hausdorff.is_finite() {
+        return Err(GeomError::NonFinite("Hausdorff distance".into()));
+    }
+    Ok(ConicSpline {
+        kind,
+        tolerance: eps,
+        count: arcs.len(),
+        predicted: Predicted { real, rounded },
+        max_hausdorff,
+        breaks,
+        pieces,
+        arcs,
+    })
+}
+
+/// Whether the curve is straight on [t0, t1]: every sample within 1e-12 of the bbox diagonal of
+/// the chord line.
+fn is_straight(curve: &impl ParamCurve, t0: f64, t1: f64, diag: f64) -> bool {
+    let p0 = curve.eval(t0);
+    let p1 = curve.eval(t1);
+    let c = p1 - p0;
+    let len = c.length();
+    if len == 0.0 {
+        return false;
+    }
+    let u = c / len;
+    (0..=64).all(|i| {
+        let p = curve.eval(t0 + (t1 - t0) * i as f64 / 64.0);
+        det(u, p - p0).abs() <= 1e-12 * diag
+    })
+}
+
+fn line_arc(curve: &impl ParamCurve, t0: f64, t1: f64) -> Result<SplineArc, GeomError> {
+    let p0 = curve.eval(t0);
+    let p2 = curve.eval(t1);
+    let c = p2 - p0;
+    let u = c.normalize_or_zero();
+    if u == DVec2::ZERO {
+        return Err(GeomError::Degenerate("closed straight piece".into()));
+    }
+    // Largest distance of the piece from the segment (it is straight to rounding).
+    let n = u.perp();
+    let h = (0..=64)
+        .map(|i| det(u, curve.eval(t0 + (t1 - t0) * i as f64 / 64.0) - p0).abs())
+        .fold(0.0f64, f64::max);
+    Ok(SplineArc {
+        arc_type: ArcType::Line,
+        t0,
+        t1,
+        p0,
+        p2,
+        tangent0: u,
+        tangent2: u,
+        conic: [0.0, 0.0, 0.0, 0.5 * n.x, 0.5 * n.y, -n.dot(p0)],
+        bezier: None,
+        hausdorff: h,
+        extrema: None,
+        arc: None,
+    })
+}
+
+/// Cor. 5.2 for one affine spiral piece: c1 ∫|k|^(1/4) |κ|^(5/12) ds ε^(−1/4) (parabolic) or
+/// c2 ∫|k'|^(1/5) |κ|^(2/5) ds ε^(−1/5) (conic), by adaptive Gauss–Legendre in the parameter
+/// (ds = |f'| dt). Non-finite integrand values (at the piece's inflection ends) count as 0.
+pub fn predict_piece(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> f64 {
+    let f = |t: f64| {
+        let d = curve.derivs(t, 5);
+        let speed = d[1].length();
+        let kap = det(d[1], d[2]).abs() / (speed * speed * speed);
+        let a = affine_local(&d);
+        let v = match kind {
+            SplineKind::Parabolic => a.k.abs().powf(0.25) * kap.powf(5.0 / 12.0) * speed,
+            SplineKind::Conic => a.dk_dr.abs().powf(0.2) * kap.powf(0.4) * speed,
+        };
+        if v.is_finite() { v } else { 0.0 }
+    };
+    let j = integrate(f, t0, t1, 1e-11, 1e-300);
+    match kind {
+        SplineKind::Parabolic => c1() * j * eps.powf(-0.25),
+        SplineKind::Conic => c2() * j * eps.powf(-0.2),
+    }
+}
+
+/// A trial arc over [t0, t] and its distance.
+#[derive(Debug, Clone)]
+struct Trial {
+    arc: ConicArc,
+    h: f64,
+    extrema: Option<Extrema>,
+}
+
+/// The optimal bitangent arc over [t0, t1] of the given kind, or `None` if no admissible arc exists
+/// (the piece turns too far or the ends do not bound a convex arc).
+pub fn optimal_arc(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    kind: SplineKind,
+) -> Option<(ConicArc, f64, Option<Extrema>)> {
+    trial(curve, t0, t1, kind).map(|t| (t.arc, t.h, t.extrema))
+}
+
+fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
+    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)?;
+    let turning = grid.turning().abs();
+    let f = grid.frame()?;
+    // The frame's turning is in (0, 2π); the curve's must agree (it may exceed 2π).
+    if (turning - f.turning).abs() > 1e-6 {
+        return None;
+    }
+    Some((grid, f))
+}
+
+fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind) -> Option<Trial> {
+    let (grid, f) = grid_for(curve, t0, t1)?;
+    match kind {
+        SplineKind::Parabolic => {
+            if f.turning >= std::f64::consts::PI {
+                return None;
+            }
+            let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
+            Some(measure(curve, &grid, &f, arc))
+        }
+        SplineKind::Conic => optimal_conic(curve, &grid, &f),
+    }
+}
+
+fn measure(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame, arc: ConicArc) -> Trial {
+    match normal_extrema(curve, grid, f, arc.mu) {
+        Some(ex) => Trial {
+            arc,
+            h: ex.abs_max(),
+            extrema: Some(ex),
+        },
+        None => Trial {
+            arc,
+            h: dense_hausdorff(curve, grid.t0, grid.t1, &arc, 400).unwrap_or(f64::INFINITY),
+            extrema: None,
+        },
+    }
+}
+
+/// The equioscillating member of the pencil (Cor. 3.3): sense · (max d + min d) is increasing in
+/// μ (raising μ moves the conic towards the chord); its zero is bracketed between pencil members
+/// through interior curve points and found by Brent's method.
+fn optimal_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Option<Trial> {
+    let (t0, t1) = (grid.t0, grid.t1);
+    let g = |mu: f64| -> f64 {
+        if !f.admits(mu) {
+            return f64::NAN;
+        }
+        match normal_extrema(curve, grid, f, mu) {
+            Some(ex) => f.sense * (ex.d_max + ex.d_min),
+            None => f64::NAN,
+        }
+    };
+    let mu_at = |u: f64| f.mu_through(curve.eval(t0 + (t1 - t0) * u));
+    let mid = mu_at(0.5)?;
+    let gm = g(mid);
+    if gm.is_nan() {
+        return fallback_conic(curve, grid, f);
+    }
+    if gm == 0.0 {
+        let arc = ConicArc::from_frame(f, mid).ok()?;
+        return Some(measure(curve, grid, f, arc));
+    }
+    // Move the intersection point towards the end that changes the sign of g.
+    let (mut lo, mut glo, mut hi, mut ghi) = (mid, gm, mid, gm);
+    let mut found = false;
+    for &u in &[0.25, 0.1, 0.03, 0.01, 0.001, 1e-4] {
+        for uu in [u, 1.0 - u] {
+            let Some(m) = mu_at(uu) else { continue };
+            let gv = g(m);
+            if gv.is_nan() {
+                continue;
+            }
+            if gv.signum() != gm.signum() || gv == 0.0 {
+                if m < mid {
+                    (lo, glo) = (m, gv);
+                } else {
+                    (hi, ghi) = (m, gv);
+                }
+                found = true;
+            }
+        }
+        if found {
+            break;
+        }
+    }
+    if !found {
+        return fallback_conic(curve, grid, f);
+    }
+    // g is increasing in μ: the bracket [lo, hi] has g(lo) ≤ 0 ≤ g(hi) after ordering.
+    if lo == mid && hi == mid {
+        return fallback_conic(curve, grid, f);
+    }
+    if lo == mid {
+        glo = gm;
+    }
+    if hi == mid {
+        ghi = gm;
+    }
+    let mu = brent_root(g, lo, hi, glo, ghi, 1e-15 * lo.abs().max(hi.abs()), 200)?;
+    let arc = ConicArc::from_frame(f, mu).ok()?;
+    Some(measure(curve, grid, f, arc))
+}
+
+/// Where the normal method does not apply: minimise the direct distance over μ (golden section on
+/// log μ between the members through the points at 1% and 99% of the piece).
+fn fallback_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Option<Trial> {
+    let (t0, t1) = (grid.t0, grid.t1);
+    let mu_at = |u: f64| f.mu_through(curve.eval(t0 + (t1 - t0) * u));
+    let (m1, m2) = (mu_at(0.01)?, mu_at(0.99)?);
+    let (mut a, mut b) = (m1.min(m2).ln(), m1.max(m2).ln());
+    let h = |lm: f64| -> f64 {
+        let mu = lm.exp();
+        match ConicArc::from_frame(f, mu) {
+            Ok(arc) => arc_hausdorff(curve, t0, t1, &arc)
+                .map(|r| r.distance)
+                .unwrap_or(f64::INFINITY),
+            Err(_) => f64::INFINITY,
+        }
+    };
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let (mut hc, mut hd) = (h(c), h(d));
+    for _ in 0..60 {
+        if hc < hd {
+            b = d;
+            d = c;
+            hd = hc;
+            c = b - r * (b - a);
+            hc = h(c);
+        } else {
+            a = c;
+            c = d;
+            hc = hd;
+            d = a + r * (b - a);
+            hd = h(d);
+        }
+    }
+    let mu = if hc < hd { c.exp() } else { d.exp() };
+    let arc = ConicArc::from_frame(f, mu).ok()?;
+    let rep = arc_hausdorff(curve, t0, t1, &arc).ok()?;
+    Some(Trial {
+        arc,
+        h: rep.distance,
+        extrema: rep.extrema,
+    })
+}
+
+fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
+    let arc = tr.arc;
+    let arc_type = match kind {
+        SplineKind::Parabolic => ArcType::Parabola,
+        SplineKind::Conic => match arc.kind() {
+            super::conic::ConicKind::Ellipse => ArcType::Ellipse,
+            super::conic::ConicKind::Hyperbola => ArcType::Hyperbola,
+            _ => ArcType::Parabola,
+        },
+    };
+    SplineArc {
+        arc_type,
+        t0,
+        t1,
+        p0: arc.p0,
+        p2: arc.p2,
+        tangent0: arc.tangent0,
+        tangent2: arc.tangent2,
+        conic: arc.implicit().coeffs(),
+        bezier: arc.rational_quad().map(|q| BezierInfo { p1: q.p1, w: q.w }),
+        hausdorff: tr.h,
+        extrema: tr.extrema,
+        arc: Some(arc),
+    }
+}
+
+/// Relative parameter accuracy of each breakpoint (of the arc's span).
+const BREAK_REL_TOL: f64 = 1e-9;
+
+/// Fit one affine spiral piece [a, b] from its start (see module docs).
+pub fn fit_piece(
+    curve: &impl ParamCurve,
+    a: f64,
+    b: f64,
+    kind: SplineKind,
+    eps: f64,
+) -> Result<Vec<SplineArc>, GeomError> {
+    let p = match kind {
+        SplineKind::Parabolic => 4.0,
+        SplineKind::Conic => 5.0,
+    };
+    let mut out = Vec::new();
+    let mut t0 = a;
+    let min_step = 1e-12 * (b - a);
+    while b - t0 > min_step {
+        let whole = trial(curve, t0, b, kind);
+        if let Some(tr) = &whole
+            && tr.h <= eps
+        {
+            out.push(spline_arc(t0, b, tr, kind));
+            break;
+        }
+        // lo: feasible (≤ ε), hi: not; log-distances for regula falsi (y = ln(h/ε)).
+        let mut lo = t0;
+        let mut ylo = f64::NEG_INFINITY;
+        let mut best: Option<Trial> = None;
+        let mut hi = b;
+        let mut yhi = whole.map_or(f64::INFINITY, |t| (t.h / eps).ln());
+        let mut side = 0i32; // +1 lo moved last, −1 hi moved last
+        let mut repeat = 0;
+        for _ in 0..200 {
+            let tol = BREAK_REL_TOL * (lo - t0).max(1e-3 * (hi - t0));
+            if hi - lo <= tol {
+                break;
+            }
+            let xl = (lo - t0).ln();
+            let xh = (hi - t0).ln();
+            let mut t = if !yhi.is_finite() {
+                0.5 * (lo + hi)
+            } else if !ylo.is_finite() {
+                t0 + (xh - yhi / p).exp()
+            } else {
+                // Illinois: halve the retained end's y when one side moved twice.
+                let (yl, yh) = match (side, repeat >= 1) {
+                    (1, true) => (ylo, 0.5 * yhi),
+                    (-1, true) => (0.5 * ylo, yhi),
+                    _ => (ylo, yhi),
+                };
+                t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
+            };
+            let margin = 0.5 * tol;
+            if !(t > lo + margin) {
+                t = lo + margin;
+            }
+            if !(t < hi - margin) {
+                t = hi - margin;
+            }
+            let tr = trial(curve, t0, t, kind);
+            let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
+            let new_side = if ok { 1 } else { -1 };
+            repeat = if new_side == side { repeat + 1 } else { 0 };
+            side = new_side;
+            if ok {
+                let tr = tr.ok_or_else(|| GeomError::NoConvergence("trial".into()))?;
+                lo = t;
+                ylo = (tr.h.max(1e-300 * eps) / eps).ln();
+                best = Some(tr);
+            } else {
+                hi = t;
+                yhi = tr.map_or(f64::INFINITY, |x| (x.h / eps).ln());
+            }
+        }
+        let Some(tr) = best else {
+            return Err(GeomError::NoConvergence(format!(
+                "no arc from t = {t0} is within ε = {eps}"
+            )));
+        };
+        if lo - t0 <= min_step {
+            return Err(GeomError::NoConvergence(format!("stalled at t = {t0}")));
+        }
+        out.push(spline_arc(t0, lo, &tr, kind));
+        t0 = lo;
+    }
+    Ok(out)
+}
+
+/// The reported Hausdorff distance of an arc recomputed with [`arc_hausdorff`] (normal method with
+/// dense fallback) — used to re-certify stored arcs.
+pub fn recertify(curve: &impl ParamCurve, arc: &SplineArc) -> Result<(f64, HausdorffMethod), GeomError> {
+    match &arc.arc {
+        Some(a) => arc_hausdorff(curve, arc.t0, arc.t1, a).map(|r| (r.distance, r.method)),
+        None => Ok((arc.hausdorff, HausdorffMethod::Dense)),
+    }
+}
+
+/// SVG path data for the spline: `M` at the start, then per arc `Q` (parabolic), `A` (elliptic;
+/// split in two when turning by π or more so that the flags are unambiguous), `L` (lines), and
+/// hyperbolic arcs as quadratic Béziers: the rational quadratic is halved until each half, taken
+/// with weight 1, deviates from it by less than `hyperbola_tol` (pass ε/10). Jumps between pieces
+/// (there are none for a continuous curve) start a new `M`.
+pub fn svg_path_data(spline: &ConicSpline, hyperbola_tol: f64) -> String {
+    let mut s = String::new();
+    let mut cur: Option<DVec2> = None;
+    let fmt = |p: DVec2| format!("{} {}", p.x, p.y);
+    for a in &spline.arcs {
+        if cur.is_none_or(|c| (c - a.p0).length() > 1e-9 * (1.0 + a.p0.length())) {
+            s.push_str(&format!("M {} ", fmt(a.p0)));
+        }
+        match (a.arc_type, a.arc) {
+            (ArcType::Line, _) | (_, None) => s.push_str(&format!("L {} ", fmt(a.p2))),
+            (ArcType::Parabola, Some(arc)) => match arc.rational_quad() {
+                Some(q) => s.push_str(&format!("Q {} {} ", fmt(q.p1), fmt(q.p2))),
+                None => s.push_str(&format!("L {} ", fmt(a.p2))),
+            },
+            (ArcType::Ellipse, Some(arc)) => s.push_str(&ellipse_svg(&arc)),
+            (ArcType::Hyperbola, Some(arc)) => match arc.rational_quad() {
+                Some(q) => {
+                    let mut stack = vec![q];
+                    let mut parts = Vec::new();
+                    while let Some(q) = stack.pop() {
+                        // Deviation of the polynomial quadratic from the rational one at the
+                        // middle (where it is largest for weights near 1), with a margin.
+                        let mid_r = q.eval(0.5);
+                        let mid_p = (q.p0 + q.p1 * 2.0 + q.p2) * 0.25;
+                        if 1.5 * (mid_r - mid_p).length() <= hyperbola_tol || parts.len() > 4096 {
+                            parts.push(q);
+                        } else {
+                            let (l, r) = q.split_half();
+                            stack.push(r);
+                            stack.push(l);
+                        }
+                    }
+                    for q in parts {
+                        s.push_str(&format!("Q {} {} ", fmt(q.p1), fmt(q.p2)));
+                    }
+                }
+                None => s.push_str(&format!("L {} ", fmt(a.p2))),
+            },
+        }
+        cur = Some(a.p2);
+    }
+    s.trim_end().to_string()
+}
+
+/// An elliptic arc as SVG `A` commands (centre and axes from the implicit form).
+fn ellipse_svg(arc: &ConicArc) -> String {
+    let conic = arc.implicit();
+    let fallback = format!("L {} {} ", arc.p2.x, arc.p2.y);
+    let Some(centre) = conic.centre() else {
+        return fallback;
+    };
+    let (l1, e1, l2, _) = super::conic::sym_eigen(conic.a, conic.b, conic.c);
+    let rhs = -conic.value(centre);
+    let (r1, r2) = ((rhs / l1).sqrt(), (rhs / l2).sqrt());
+    if !(r1.is_finite() && r2.is_finite()) {
+        return fallback;
+    }
+    let rot = e1.y.atan2(e1.x).to_degrees();
+    let f = arc.frame();
+    let sweep = if f.sense > 0.0 { 1 } else { 0 };
+    let mut out = String::new();
+    // Split at the middle ray so that each part turns by less than π (large-arc flag 0).
+    let pts = if f.turning >= std::f64::consts::PI * 0.999 {
+        vec![arc.point_on_ray(0.5 * arc.ray_span()), arc.p2]
+    } else {
+        vec![arc.p2]
+    };
+    for p in pts {
+        out.push_str(&format!("A {r1} {r2} {rot} 0 {sweep} {} {} ", p.x, p.y));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constants() {
+        assert!((c1() - 0.297).abs() < 1e-3);
+        assert!((c2() - 0.186).abs() < 1e-3);
+    }
+}

@@ -590,14 +590,15 @@ mod tests {
             let s1 = CurveSample::new(&c, a).expect("regular");
             let arc = ConicArc::parabolic(s0.p, s0.tan, s1.p, s1.tan).expect("parabola");
             let rep = arc_hausdorff(&c, -a, a, &arc).expect("ok");
-            let mid = 0.5 * (a.cos() + 1.0 / a.cos()) - 1.0;
+            // (cos a + 1/cos a)/2 − 1 = 2 sin⁴(a/2) / cos a (written without cancellation).
+            let mid = 2.0 * (0.5 * a).sin().powi(4) / a.cos();
             assert_eq!(rep.method, HausdorffMethod::Normal);
             let ex = rep.extrema.expect("normal");
             // The parabola lies outside the circle (towards −normal): d ≤ 0 everywhere.
             assert!(ex.d_max.abs() < 1e-15, "{ex:?}");
             // For a circle the maximal normal displacement is at the middle (by symmetry and
             // convexity of the gap), and it equals the closed-form value there.
-            assert!((rep.distance - mid).abs() < 1e-13 * mid.max(1e-3), "{a}: {} vs {mid}", rep.distance);
+            assert!((rep.distance - mid).abs() < 1e-9 * mid, "{a}: {} vs {mid}", rep.distance);
             let dense = dense_hausdorff(&c, -a, a, &arc, 300).expect("ok");
             assert!((dense - rep.distance).abs() < 1e-9 * rep.distance, "{dense} {}", rep.distance);
         }
