@@ -32,6 +32,9 @@ use glam::DVec2;
 use super::conic::{Conic, ConicKind};
 use super::curve::{GeomError, det};
 
+/// Turning angles at least this close to π count as parallel end tangents for the Bézier form.
+pub const NEAR_PI: f64 = std::f64::consts::PI - 1e-7;
+
 /// A rational quadratic Bézier (p0, p1, p2) with weights (1, w, 1).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RationalQuad {
@@ -199,9 +202,7 @@ impl EndFrame {
 
     /// Whether a member μ of the pencil gives a bounded arc from P0 to P2 with the given tangents.
     pub fn admits(&self, mu: f64) -> bool {
-        mu.is_finite()
-            && mu > 0.0
-            && (self.turning < std::f64::consts::PI || mu > self.mu_parabola)
+        mu.is_finite() && mu > 0.0 && (self.turning < std::f64::consts::PI || mu > self.mu_parabola)
     }
 }
 
@@ -247,7 +248,9 @@ impl ConicArc {
     /// The arc given as a rational quadratic Bézier with weights (1, w, 1), w > 0.
     pub fn from_rational_quad(q: &RationalQuad) -> Result<Self, GeomError> {
         if !(q.w.is_finite() && q.w > 0.0) {
-            return Err(GeomError::Invalid("rational quadratic weight must be > 0".into()));
+            return Err(GeomError::Invalid(
+                "rational quadratic weight must be > 0".into(),
+            ));
         }
         let f = EndFrame::new(q.p0, q.p1 - q.p0, q.p2, q.p2 - q.p1)?;
         Self::from_frame(&f, f.mu_parabola / (q.w * q.w))
@@ -261,7 +264,8 @@ impl ConicArc {
         let a0 = det(self.tangent0, chord);
         let a2 = det(self.tangent2, chord);
         let sense = if a0 > 0.0 { 1.0 } else { -1.0 };
-        let mut turning = (sense * det(self.tangent0, self.tangent2)).atan2(self.tangent0.dot(self.tangent2));
+        let mut turning =
+            (sense * det(self.tangent0, self.tangent2)).atan2(self.tangent0.dot(self.tangent2));
         if turning <= 0.0 {
             turning += std::f64::consts::TAU;
         }
@@ -327,10 +331,11 @@ impl ConicArc {
     }
 
     /// The intersection of the end tangent lines, when it lies on the arc's side of the chord
-    /// (turning < π); `None` otherwise.
+    /// (turning < π − 1e-7: closer to π the control point is numerically at infinity); `None`
+    /// otherwise.
     pub fn control_point(&self) -> Option<DVec2> {
         let f = self.frame();
-        if f.turning >= std::f64::consts::PI {
+        if f.turning >= NEAR_PI {
             return None;
         }
         let den = det(f.t2, f.t0);
@@ -485,14 +490,42 @@ mod tests {
         // Coincident ends.
         assert!(ConicArc::new(o, x, o, x, 1.0).is_err());
         // S-shaped (tangents on opposite sides of the chord).
-        assert!(ConicArc::new(o, DVec2::new(1.0, 1.0), DVec2::new(2.0, 0.0), DVec2::new(1.0, 1.0), 1.0).is_err());
+        assert!(
+            ConicArc::new(
+                o,
+                DVec2::new(1.0, 1.0),
+                DVec2::new(2.0, 0.0),
+                DVec2::new(1.0, 1.0),
+                1.0
+            )
+            .is_err()
+        );
         // Parabola of a half circle.
         assert!(ConicArc::parabolic(x, DVec2::Y, -x, -DVec2::Y).is_err());
         // μ ≤ 0, NaN.
-        assert!(ConicArc::new(o, DVec2::new(1.0, 1.0), DVec2::new(2.0, 0.0), DVec2::new(1.0, -1.0), -1.0).is_err());
-        assert!(ConicArc::new(o, DVec2::new(f64::NAN, 1.0), DVec2::new(2.0, 0.0), DVec2::new(1.0, -1.0), 1.0).is_err());
+        assert!(
+            ConicArc::new(
+                o,
+                DVec2::new(1.0, 1.0),
+                DVec2::new(2.0, 0.0),
+                DVec2::new(1.0, -1.0),
+                -1.0
+            )
+            .is_err()
+        );
+        assert!(
+            ConicArc::new(
+                o,
+                DVec2::new(f64::NAN, 1.0),
+                DVec2::new(2.0, 0.0),
+                DVec2::new(1.0, -1.0),
+                1.0
+            )
+            .is_err()
+        );
         // A hyperbola cannot turn by more than π.
-        let f = EndFrame::new(x, DVec2::Y, DVec2::new(-0.5, -0.8), DVec2::new(0.8, -0.5)).expect("valid");
+        let f = EndFrame::new(x, DVec2::Y, DVec2::new(-0.5, -0.8), DVec2::new(0.8, -0.5))
+            .expect("valid");
         assert!(f.turning > PI);
         assert!(ConicArc::from_frame(&f, 0.5 * f.mu_parabola).is_err());
         assert!(ConicArc::from_frame(&f, 2.0 * f.mu_parabola).is_ok());

@@ -26,11 +26,10 @@ use super::conic_arc::{ConicArc, EndFrame};
 use super::critical::{cusps, inflections, sextactic_points};
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
-    GRID_INTERVALS, Extrema, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
+    Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
     dense_hausdorff, normal_extrema,
 };
 use super::invariants::affine_local;
-use super::numeric::integrate;
 
 /// Which arcs the spline uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -203,7 +202,7 @@ pub fn optimal_parabolic_spline(
     curve: &impl ParamCurve,
     tol: Tolerance,
 ) -> Result<ConicSpline, GeomError> {
-    spline(curve, tol, SplineKind::Parabolic)
+    spline(curve, tol, SplineKind::Parabolic, &SplineOptions::default())
 }
 
 /// The optimal conic spline of `curve` within `tol` (see module docs). Errors as
@@ -212,7 +211,7 @@ pub fn optimal_conic_spline(
     curve: &impl ParamCurve,
     tol: Tolerance,
 ) -> Result<ConicSpline, GeomError> {
-    spline(curve, tol, SplineKind::Conic)
+    spline(curve, tol, SplineKind::Conic, &SplineOptions::default())
 }
 
 /// Bounding box diagonal from a dense sample (extrema refined by the sample density only; used to
@@ -263,7 +262,16 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
             });
         }
     }
+    // Straight stretches (D ≡ 0): the sampled sign changes of D and dk/dr there are rounding.
+    let size = rough_size(curve).unwrap_or(0.0);
+    let straight_at = |t: f64| {
+        let h = 1e-3 * span;
+        is_straight(curve, (t - h).max(a), (t + h).min(b), size)
+    };
     for t in inflections(curve) {
+        if straight_at(t) {
+            continue;
+        }
         if t > a && t < b && !near(&out, t) {
             out.push(Breakpoint {
                 t,
@@ -272,6 +280,9 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
         }
     }
     for t in sextactic_points(curve) {
+        if straight_at(t) {
+            continue;
+        }
         if t > a && t < b && !near(&out, t) {
             out.push(Breakpoint {
                 t,
@@ -283,14 +294,57 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
     out
 }
 
+/// Options of [`optimal_spline_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplineOptions {
+    /// Compute the Cor. 5.2 prediction per piece (an adaptive integral of k, k', κ: costs more
+    /// than the spline itself on short curves such as glyph segments). Without it `predicted` is 0.
+    pub predict: bool,
+}
+
+impl Default for SplineOptions {
+    fn default() -> Self {
+        Self { predict: true }
+    }
+}
+
+/// The optimal spline of the given kind with options (see module docs; errors as
+/// [`optimal_parabolic_spline`]).
+pub fn optimal_spline_with(
+    curve: &impl ParamCurve,
+    tol: Tolerance,
+    kind: SplineKind,
+    opts: &SplineOptions,
+) -> Result<ConicSpline, GeomError> {
+    spline(curve, tol, kind, opts)
+}
+
+/// Size of the curve from 65 samples (largest distance from the start point; 0 for a point).
+fn rough_size(curve: &impl ParamCurve) -> Result<f64, GeomError> {
+    let (a, b) = curve.domain();
+    let p0 = curve.eval(a);
+    let mut m = 0.0f64;
+    for i in 0..=64 {
+        let p = curve.eval(a + (b - a) * i as f64 / 64.0);
+        if !p.is_finite() {
+            return Err(GeomError::NonFinite("curve point".into()));
+        }
+        m = m.max((p - p0).length());
+    }
+    Ok(m)
+}
+
 fn spline(
     curve: &impl ParamCurve,
     tol: Tolerance,
     kind: SplineKind,
+    opts: &SplineOptions,
 ) -> Result<ConicSpline, GeomError> {
     let (a, b) = curve.domain();
     if !(a.is_finite() && b.is_finite()) || b <= a {
-        return Err(GeomError::Invalid(format!("empty or invalid domain [{a}, {b}]")));
+        return Err(GeomError::Invalid(format!(
+            "empty or invalid domain [{a}, {b}]"
+        )));
     }
     let raw = match tol {
         Tolerance::Absolute(e) | Tolerance::Relative(e) => e,
@@ -299,15 +353,17 @@ fn spline(
         return Err(GeomError::NonFinite("tolerance".into()));
     }
     if raw <= 0.0 {
-        return Err(GeomError::Invalid(format!("tolerance must be > 0, got {raw}")));
+        return Err(GeomError::Invalid(format!(
+            "tolerance must be > 0, got {raw}"
+        )));
     }
-    let diag = bbox_diagonal(curve)?;
-    if !(diag > 0.0) {
+    let size = rough_size(curve)?;
+    if !(size > 0.0) {
         return Err(GeomError::Degenerate("the curve is a single point".into()));
     }
     let eps = match tol {
         Tolerance::Absolute(e) => e,
-        Tolerance::Relative(e) => e * diag,
+        Tolerance::Relative(e) => e * bbox_diagonal(curve)?,
     };
     let mut breaks = vec![Breakpoint {
         t: a,
@@ -325,11 +381,15 @@ fn spline(
         if t1 - t0 <= 1e-12 * (b - a) {
             continue;
         }
-        let straight = is_straight(curve, t0, t1, diag);
+        let straight = is_straight(curve, t0, t1, size);
         let (predicted, piece_arcs) = if straight {
             (0.0, vec![line_arc(curve, t0, t1)?])
         } else {
-            let p = predict_piece(curve, t0, t1, kind, eps);
+            let p = if opts.predict {
+                predict_piece(curve, t0, t1, kind, eps)
+            } else {
+                0.0
+            };
             (p, fit_piece(curve, t0, t1, kind, eps)?)
         };
         pieces.push(SplinePiece {
@@ -346,7 +406,13 @@ fn spline(
     let real: f64 = pieces.iter().map(|p| p.predicted).sum();
     let rounded: usize = pieces
         .iter()
-        .map(|p| if p.straight { 0 } else { p.predicted.ceil() as usize })
+        .map(|p| {
+            if p.straight {
+                0
+            } else {
+                p.predicted.ceil() as usize
+            }
+        })
         .sum();
     let max_hausdorff = arcs.iter().map(|a| a.hausdorff).fold(0.0f64, f64::max);
     if !max_hausdorff.is_finite() {
@@ -364,8 +430,8 @@ fn spline(
     })
 }
 
-/// Whether the curve is straight on [t0, t1]: every sample within 1e-12 of the bbox diagonal of
-/// the chord line.
+/// Whether the curve is straight on [t0, t1]: 65 samples within 1e-12 × (curve size) of the
+/// chord line.
 fn is_straight(curve: &impl ParamCurve, t0: f64, t1: f64, diag: f64) -> bool {
     let p0 = curve.eval(t0);
     let p1 = curve.eval(t1);
@@ -412,7 +478,9 @@ fn line_arc(curve: &impl ParamCurve, t0: f64, t1: f64) -> Result<SplineArc, Geom
 
 /// Cor. 5.2 for one affine spiral piece: c1 ∫|k|^(1/4) |κ|^(5/12) ds ε^(−1/4) (parabolic) or
 /// c2 ∫|k'|^(1/5) |κ|^(2/5) ds ε^(−1/5) (conic), by adaptive Gauss–Legendre in the parameter
-/// (ds = |f'| dt). Non-finite integrand values (at the piece's inflection ends) count as 0.
+/// (ds = |f'| dt), by tanh-sinh quadrature ([`tanh_sinh`]: the integrands vanish like |t − t*|^(1/5)
+/// at sextactic ends). Non-finite integrand values (at inflection ends) count as 0. A conic arc
+/// (k' ≡ 0 up to rounding) gives a tiny, rounding-level value.
 pub fn predict_piece(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> f64 {
     let f = |t: f64| {
         let d = curve.derivs(t, 5);
@@ -425,11 +493,62 @@ pub fn predict_piece(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind
         };
         if v.is_finite() { v } else { 0.0 }
     };
-    let j = integrate(f, t0, t1, 1e-11, 1e-300);
+    let j = tanh_sinh(f, t0, t1, 1e-12);
     match kind {
         SplineKind::Parabolic => c1() * j * eps.powf(-0.25),
         SplineKind::Conic => c2() * j * eps.powf(-0.2),
     }
+}
+
+/// ∫_a^b f by tanh-sinh (double exponential) quadrature: t = m + r tanh(π/2 sinh τ), halving the
+/// step in τ from 1/2 down to 1/128 until two levels agree to `rel_tol`; robust against algebraic
+/// end point singularities, never more than 2·3.2·128 + 1 ≈ 820 evaluations.
+pub fn tanh_sinh(f: impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64) -> f64 {
+    if a == b {
+        return 0.0;
+    }
+    let m = 0.5 * (a + b);
+    let r = 0.5 * (b - a);
+    let hp = 0.5 * std::f64::consts::PI;
+    let tmax = 3.2f64;
+    // Contribution of the node pair ±τ (and the centre for τ = 0).
+    let node = |tau: f64| -> f64 {
+        let u = hp * tau.sinh();
+        let ch = u.cosh();
+        let w = hp * tau.cosh() / (ch * ch);
+        // 1 − tanh(u) = 1 / (e^u cosh u), exact for large u.
+        let comp = 1.0 / (u.exp() * ch);
+        let (lo, hi) = (a + r * comp, b - r * comp);
+        if tau == 0.0 {
+            return w * f(m);
+        }
+        let mut s = 0.0;
+        if lo > a && lo < b {
+            s += w * f(lo);
+        }
+        if hi > a && hi < b {
+            s += w * f(hi);
+        }
+        s
+    };
+    let mut h = 0.5f64;
+    let n0 = (tmax / h) as i64;
+    let mut sum: f64 = (0..=n0).map(|k| node(k as f64 * h)).sum();
+    let mut prev = sum * h * r;
+    for _ in 0..6 {
+        h *= 0.5;
+        let n = (tmax / h) as i64;
+        sum += (0..=n)
+            .filter(|k| k % 2 == 1)
+            .map(|k| node(k as f64 * h))
+            .sum::<f64>();
+        let cur = sum * h * r;
+        if (cur - prev).abs() <= rel_tol * cur.abs() {
+            return cur;
+        }
+        prev = cur;
+    }
+    prev
 }
 
 /// A trial arc over [t0, t] and its distance.
@@ -719,7 +838,10 @@ pub fn fit_piece(
 
 /// The reported Hausdorff distance of an arc recomputed with [`arc_hausdorff`] (normal method with
 /// dense fallback) — used to re-certify stored arcs.
-pub fn recertify(curve: &impl ParamCurve, arc: &SplineArc) -> Result<(f64, HausdorffMethod), GeomError> {
+pub fn recertify(
+    curve: &impl ParamCurve,
+    arc: &SplineArc,
+) -> Result<(f64, HausdorffMethod), GeomError> {
     match &arc.arc {
         Some(a) => arc_hausdorff(curve, arc.t0, arc.t1, a).map(|r| (r.distance, r.method)),
         None => Ok((arc.hausdorff, HausdorffMethod::Dense)),

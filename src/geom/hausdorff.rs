@@ -97,7 +97,8 @@ pub fn displacement(f: &EndFrame, mu: f64, s: &CurveSample) -> Option<(f64, f64,
         return None;
     }
     // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v].
-    let grad_dot = |v: DVec2| x2 * det(f.t0, v) + x0 * det(f.t2, v) - 2.0 * mu * xm * det(f.chord, v);
+    let grad_dot =
+        |v: DVec2| x2 * det(f.t0, v) + x0 * det(f.t2, v) - 2.0 * mu * xm * det(f.chord, v);
     let dn = -s.kappa * s.speed * d; // d N' = −κ |α'| d T
     let num = grad_dot(s.d1 + s.tan * dn);
     let den = grad_dot(s.nrm);
@@ -323,7 +324,8 @@ pub fn rational_pieces(arc: &ConicArc) -> Result<Vec<RationalQuad>, GeomError> {
     let grad = f.t0.perp() * l2 + f.t2.perp() * l0 - f.chord.perp() * (2.0 * arc.mu * m);
     let mut tx = grad.perp();
     // Orient like the arc: towards the points of later rays.
-    let ahead = arc.point_on_ray(0.5 * span * (1.0 + 1e-6)) - arc.point_on_ray(0.5 * span * (1.0 - 1e-6));
+    let ahead =
+        arc.point_on_ray(0.5 * span * (1.0 + 1e-6)) - arc.point_on_ray(0.5 * span * (1.0 - 1e-6));
     if ahead.dot(tx) < 0.0 {
         tx = -tx;
     }
@@ -346,10 +348,8 @@ pub fn rational_pieces(arc: &ConicArc) -> Result<Vec<RationalQuad>, GeomError> {
 }
 
 /// Independent two-sided Hausdorff distance (reference for tests, fallback for the normal
-/// method): the arc as rational quadratic Bézier pieces and the curve are each sampled at `n`
-/// points; for every sample the nearest sample of the other side brackets the foot point, which
-/// is refined by Brent's method on (x(u) − p)·x'(u) = 0; the largest distance each way is then
-/// refined by golden-section search. Cost O(n²).
+/// method) between the curve on [t0, t1] and the arc, the arc taken as rational quadratic Bézier
+/// pieces ([`rational_pieces`]); see [`dense_hausdorff_fns`]. Cost O(n²).
 pub fn dense_hausdorff(
     curve: &impl ParamCurve,
     t0: f64,
@@ -357,12 +357,10 @@ pub fn dense_hausdorff(
     arc: &ConicArc,
     n: usize,
 ) -> Result<f64, GeomError> {
-    let n = n.max(8);
     let pieces = rational_pieces(arc)?;
-    // Curve side: parameter t; arc side: a global parameter v ∈ [0, k] over k pieces.
     let k = pieces.len() as f64;
     let arc_pt = |v: f64| -> (DVec2, DVec2) {
-        let i = (v.floor() as usize).min(pieces.len() - 1);
+        let i = (v.floor().max(0.0) as usize).min(pieces.len() - 1);
         let u = (v - i as f64).clamp(0.0, 1.0);
         (pieces[i].eval(u), pieces[i].deriv(u))
     };
@@ -370,12 +368,33 @@ pub fn dense_hausdorff(
         let d = curve.derivs(t, 1);
         (d[0], d[1])
     };
-    let cs: Vec<f64> = (0..=n).map(|i| t0 + (t1 - t0) * i as f64 / n as f64).collect();
-    let asx: Vec<f64> = (0..=n).map(|i| k * i as f64 / n as f64).collect();
-    let cp: Vec<DVec2> = cs.iter().map(|&t| crv_pt(t).0).collect();
-    let ap: Vec<DVec2> = asx.iter().map(|&v| arc_pt(v).0).collect();
-    if cp.iter().chain(ap.iter()).any(|p| !p.is_finite()) {
-        return Err(GeomError::NonFinite("curve or arc sample".into()));
+    dense_hausdorff_fns(&crv_pt, (t0, t1), &arc_pt, (0.0, k), n)
+}
+
+/// Two-sided Hausdorff distance between two parametric curves given as closures u ↦ (x(u), x'(u))
+/// on parameter intervals (piecewise smooth is fine). Each is sampled at `n` + 1 equally spaced
+/// parameters; for every sample the nearest sample of the other curve brackets the foot point,
+/// refined by Brent's method on (x(u) − p)·x'(u) = 0; the largest distance each way is then refined
+/// by golden-section search around the three largest samples. Cost O(n²) distance evaluations.
+/// Errors if a sample is not finite.
+pub fn dense_hausdorff_fns(
+    a: &dyn Fn(f64) -> (DVec2, DVec2),
+    (a0, a1): (f64, f64),
+    b: &dyn Fn(f64) -> (DVec2, DVec2),
+    (b0, b1): (f64, f64),
+    n: usize,
+) -> Result<f64, GeomError> {
+    let n = n.max(8);
+    let pa: Vec<f64> = (0..=n)
+        .map(|i| a0 + (a1 - a0) * i as f64 / n as f64)
+        .collect();
+    let pb: Vec<f64> = (0..=n)
+        .map(|i| b0 + (b1 - b0) * i as f64 / n as f64)
+        .collect();
+    let xa: Vec<DVec2> = pa.iter().map(|&t| a(t).0).collect();
+    let xb: Vec<DVec2> = pb.iter().map(|&t| b(t).0).collect();
+    if xa.iter().chain(xb.iter()).any(|p| !p.is_finite()) {
+        return Err(GeomError::NonFinite("curve sample".into()));
     }
     // Distance from p to the side given by (params, points, evaluator).
     fn dist_to(
@@ -400,39 +419,43 @@ pub fn dense_hausdorff(
         };
         let lo = best.saturating_sub(1);
         let hi = (best + 1).min(pts.len() - 1);
-        for (a, b) in [(lo, best), (best, hi)] {
-            if a == b {
+        for (i, j) in [(lo, best), (best, hi)] {
+            if i == j {
                 continue;
             }
-            let (ua, ub) = (params[a], params[b]);
+            let (ua, ub) = (params[i], params[j]);
             let (ga, gb) = (g(ua), g(ub));
-            if ga < 0.0 && gb > 0.0 {
-                if let Some(u) = brent_root(g, ua, ub, ga, gb, 1e-15 * (ub - ua).abs().max(1e-300), 100) {
-                    dmin = dmin.min((eval(u).0 - p).length());
-                }
+            if ga < 0.0
+                && gb > 0.0
+                && let Some(u) = brent_root(g, ua, ub, ga, gb, 1e-15 * (ub - ua).abs(), 100)
+            {
+                dmin = dmin.min((eval(u).0 - p).length());
             }
         }
         dmin
     }
     let mut h = 0.0f64;
-    // Each direction: sample maxima, then golden-section refinement around the best three.
     for side in 0..2 {
-        let (from_params, to_params, to_pts): (&[f64], &[f64], &[DVec2]) = if side == 0 {
-            (&cs, &asx, &ap)
+        let (from_params, from_eval, to_params, to_pts, to_eval): (
+            &[f64],
+            &dyn Fn(f64) -> (DVec2, DVec2),
+            &[f64],
+            &[DVec2],
+            &dyn Fn(f64) -> (DVec2, DVec2),
+        ) = if side == 0 {
+            (&pa, a, &pb, &xb, b)
         } else {
-            (&asx, &cs, &cp)
+            (&pb, b, &pa, &xa, a)
         };
-        let from_eval: &dyn Fn(f64) -> (DVec2, DVec2) = if side == 0 { &crv_pt } else { &arc_pt };
-        let to_eval: &dyn Fn(f64) -> (DVec2, DVec2) = if side == 0 { &arc_pt } else { &crv_pt };
         let dist = |u: f64| dist_to(from_eval(u).0, to_params, to_pts, to_eval);
         let vals: Vec<f64> = from_params.iter().map(|&u| dist(u)).collect();
         let mut order: Vec<usize> = (0..vals.len()).collect();
-        order.sort_by(|&a, &b| vals[b].total_cmp(&vals[a]));
+        order.sort_by(|&i, &j| vals[j].total_cmp(&vals[i]));
         for &i in order.iter().take(3) {
             h = h.max(vals[i]);
-            let a = from_params[i.saturating_sub(1)];
-            let b = from_params[(i + 1).min(from_params.len() - 1)];
-            h = h.max(golden_max(&dist, a, b, 60));
+            let lo = from_params[i.saturating_sub(1)];
+            let hi = from_params[(i + 1).min(from_params.len() - 1)];
+            h = h.max(golden_max(&dist, lo, hi, 60));
         }
     }
     if !h.is_finite() {
@@ -563,7 +586,12 @@ mod tests {
             f: move |t: f64, _o: usize| {
                 let mut d = [DVec2::ZERO; 7];
                 let (s, c) = t.sin_cos();
-                let base = [DVec2::new(c, s), DVec2::new(-s, c), DVec2::new(-c, -s), DVec2::new(s, -c)];
+                let base = [
+                    DVec2::new(c, s),
+                    DVec2::new(-s, c),
+                    DVec2::new(-c, -s),
+                    DVec2::new(s, -c),
+                ];
                 for k in 0..7 {
                     d[k] = base[k % 4] * r;
                 }
@@ -598,9 +626,17 @@ mod tests {
             assert!(ex.d_max.abs() < 1e-15, "{ex:?}");
             // For a circle the maximal normal displacement is at the middle (by symmetry and
             // convexity of the gap), and it equals the closed-form value there.
-            assert!((rep.distance - mid).abs() < 1e-9 * mid, "{a}: {} vs {mid}", rep.distance);
+            assert!(
+                (rep.distance - mid).abs() < 1e-9 * mid,
+                "{a}: {} vs {mid}",
+                rep.distance
+            );
             let dense = dense_hausdorff(&c, -a, a, &arc, 300).expect("ok");
-            assert!((dense - rep.distance).abs() < 1e-9 * rep.distance, "{dense} {}", rep.distance);
+            assert!(
+                (dense - rep.distance).abs() < 1e-9 * rep.distance,
+                "{dense} {}",
+                rep.distance
+            );
         }
     }
 

@@ -1,0 +1,559 @@
+//! Ghosh–Petitjean–Vegter optimal parabolic and conic splines: the paper's Table 1 and Table 2,
+//! certification by an independent dense Hausdorff computation, maximality of every breakpoint,
+//! equioscillation, conic reproduction, similarity invariance and the ε^(−1/4), ε^(−1/5) laws.
+
+use conica::geom::conic_spline::{
+    ArcType, BreakReason, ConicSpline, SplineKind, Tolerance, optimal_arc, optimal_conic_spline,
+    optimal_parabolic_spline, svg_path_data,
+};
+use conica::geom::curve::{Derivs, FnCurve};
+use conica::geom::hausdorff::dense_hausdorff;
+use conica::geom::{GeomError, ParamCurve};
+use glam::DVec2;
+use std::f64::consts::PI;
+
+/// (cos(ωt + kπ/2), sin(ωt + kπ/2)) ω^k: the k-th derivative of (cos ωt, sin ωt).
+fn e_deriv(w: f64, t: f64, k: usize) -> DVec2 {
+    let a = w * t + k as f64 * 0.5 * PI;
+    DVec2::new(a.cos(), a.sin()) * w.powi(k as i32)
+}
+
+/// The spiral (t cos t, t sin t), t ∈ [π/6, 2π] (GPV §6.1). Leibniz: (t e)^(k) = t e^(k) + k e^(k−1).
+fn spiral() -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (PI / 6.0, 2.0 * PI),
+        f: |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk = e_deriv(1.0, t, k) * t;
+                if k > 0 {
+                    *dk += e_deriv(1.0, t, k - 1) * k as f64;
+                }
+            }
+            d
+        },
+    }
+}
+
+/// Cayley's sextic 4 cos³(t/3) (cos t, sin t), t ∈ [−3π/4, 3π/4] (GPV §6.2). With
+/// 4 cos³(u) = 3 cos u + cos 3u it is 1/2 (1, 0) + 3/2 e(4t/3) + 3/2 e(2t/3) + 1/2 e(2t).
+fn cayley() -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (-0.75 * PI, 0.75 * PI),
+        f: |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk = e_deriv(4.0 / 3.0, t, k) * 1.5
+                    + e_deriv(2.0 / 3.0, t, k) * 1.5
+                    + e_deriv(2.0, t, k) * 0.5;
+            }
+            d[0] += DVec2::new(0.5, 0.0);
+            d
+        },
+    }
+}
+
+const EPS: [f64; 8] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+/// Ghosh–Petitjean–Vegter Table 1 (spiral): experimental = theoretical.
+const TABLE1_PAR: [usize; 8] = [5, 9, 15, 26, 46, 82, 145, 257];
+const TABLE1_CON: [usize; 8] = [3, 4, 6, 9, 13, 21, 32, 51];
+/// Table 2 (Cayley's sextic): parabolic exp. = th.; conic exp. 4 4 6 8 12 18 28 44, th. 2 4 6 ...
+const TABLE2_PAR: [usize; 8] = [6, 8, 14, 24, 44, 76, 134, 238];
+const TABLE2_CON_EXP: [usize; 8] = [4, 4, 6, 8, 12, 18, 28, 44];
+const TABLE2_CON_TH: [usize; 8] = [2, 4, 6, 8, 12, 18, 28, 44];
+
+/// Independent signed distances from the curve to the arc: for dense curve samples, the nearest
+/// point of the arc's rational quadratic Bézier pieces (foot point by bisection on
+/// (B(u) − p)·B'(u)), signed by the curve's left normal; the extremes refined by golden section.
+/// Returns (max, min).
+fn signed_extremes(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    arc: &conica::geom::conic_arc::ConicArc,
+) -> (f64, f64) {
+    let pieces = conica::geom::hausdorff::rational_pieces(arc).expect("pieces");
+    let m = 200;
+    let arc_samples: Vec<(usize, f64, DVec2)> = pieces
+        .iter()
+        .enumerate()
+        .flat_map(|(i, q)| {
+            (0..=m).map(move |j| (i, j as f64 / m as f64, q.eval(j as f64 / m as f64)))
+        })
+        .collect();
+    let signed = |t: f64| -> f64 {
+        let d = curve.derivs(t, 1);
+        let p = d[0];
+        let nrm = d[1].normalize().perp();
+        let (mut bi, mut bu, mut bd) = (0, 0.0, f64::INFINITY);
+        for &(i, u, x) in &arc_samples {
+            let dd = (x - p).length_squared();
+            if dd < bd {
+                (bi, bu, bd) = (i, u, dd);
+            }
+        }
+        let q = &pieces[bi];
+        let g = |u: f64| (q.eval(u) - p).dot(q.deriv(u));
+        let h = 1.0 / m as f64;
+        let (mut lo, mut hi) = ((bu - h).max(0.0), (bu + h).min(1.0));
+        let mut best = q.eval(bu);
+        if g(lo) < 0.0 && g(hi) > 0.0 {
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if g(mid) < 0.0 { lo = mid } else { hi = mid }
+            }
+            best = q.eval(0.5 * (lo + hi));
+        } else {
+            for u in [lo, hi] {
+                if (q.eval(u) - p).length() < (best - p).length() {
+                    best = q.eval(u);
+                }
+            }
+        }
+        let v = best - p;
+        v.length().copysign(v.dot(nrm))
+    };
+    let n = 400;
+    let ts: Vec<f64> = (0..=n)
+        .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+        .collect();
+    let vals: Vec<f64> = ts.iter().map(|&t| signed(t)).collect();
+    let refine = |sign: f64| -> f64 {
+        let (i, _) = vals
+            .iter()
+            .enumerate()
+            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
+            .expect("samples");
+        let (mut a, mut b) = (ts[i.saturating_sub(1)], ts[(i + 1).min(n)]);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        let mut best = sign * vals[i];
+        for _ in 0..80 {
+            let c = b - r * (b - a);
+            let d = a + r * (b - a);
+            let (fc, fd) = (sign * signed(c), sign * signed(d));
+            best = best.max(fc).max(fd);
+            if fc > fd { b = d } else { a = c }
+        }
+        sign * best.max(0.0)
+    };
+    (refine(1.0), refine(-1.0))
+}
+
+/// Certification, maximality and (conic) equioscillation of every arc, by computations
+/// independent of the code under test's displacement machinery.
+fn check_spline(curve: &impl ParamCurve, s: &ConicSpline, eps: f64, what: &str) {
+    assert!(s.max_hausdorff <= eps, "{what}: max {}", s.max_hausdorff);
+    for (i, a) in s.arcs.iter().enumerate() {
+        let arc = a.arc.expect("conic arc");
+        let dense = dense_hausdorff(curve, a.t0, a.t1, &arc, 400).expect("dense");
+        assert!(
+            dense <= eps * (1.0 + 1e-6),
+            "{what} arc {i}: dense {dense:e} > ε"
+        );
+        assert!(
+            (dense - a.hausdorff).abs() <= 1e-5 * eps,
+            "{what} arc {i}: dense {dense:e} vs reported {:e}",
+            a.hausdorff
+        );
+        // End tangency: the arc's ends and tangents are the curve's.
+        let d0 = curve.derivs(a.t0, 1);
+        let d1 = curve.derivs(a.t1, 1);
+        assert!((a.p0 - d0[0]).length() < 1e-12 && (a.p2 - d1[0]).length() < 1e-12);
+        assert!((a.tangent0 - d0[1].normalize()).length() < 1e-12);
+        assert!((a.tangent2 - d1[1].normalize()).length() < 1e-12);
+        if s.kind == SplineKind::Conic {
+            // Agreement to 1e-6 relative, above the rounding floor of the distance computation
+            // (10 ulp of the coordinates; it matters only for a piece's short last arc).
+            let (dmax, dmin) = signed_extremes(curve, a.t0, a.t1, &arc);
+            let scale = dmax.max(-dmin);
+            let floor = 10.0 * f64::EPSILON * a.p0.abs().max(a.p2.abs()).max_element();
+            assert!(
+                (dmax + dmin).abs() <= 1e-6 * scale + floor,
+                "{what} arc {i}: no equioscillation {dmax:e} {dmin:e}"
+            );
+            if a.hausdorff > 0.5 * eps {
+                assert!(
+                    (dmax + dmin).abs() <= 1e-6 * scale,
+                    "{what} arc {i}: {dmax:e} {dmin:e}"
+                );
+            }
+        }
+    }
+    // Maximality: every breakpoint found by the search (not a piece end) moved later by 1e-4 of
+    // its arc's span gives an optimal arc beyond ε (or none at all).
+    for p in &s.pieces {
+        let arcs: Vec<_> = s
+            .arcs
+            .iter()
+            .filter(|a| a.t0 >= p.t0 && a.t1 <= p.t1)
+            .collect();
+        for a in arcs.iter().take(arcs.len().saturating_sub(1)) {
+            let t = a.t1 + 1e-4 * (a.t1 - a.t0);
+            let h = optimal_arc(curve, a.t0, t, s.kind).map_or(f64::INFINITY, |x| x.1);
+            assert!(
+                h > eps,
+                "{what}: breakpoint {} not maximal ({h:e} ≤ {eps:e})",
+                a.t1
+            );
+        }
+    }
+}
+
+#[test]
+fn table_1_spiral_counts_predictions_and_certificates() {
+    let c = spiral();
+    for (i, &e) in EPS.iter().enumerate() {
+        let p = optimal_parabolic_spline(&c, Tolerance::Absolute(e)).expect("parabolic");
+        let q = optimal_conic_spline(&c, Tolerance::Absolute(e)).expect("conic");
+        assert_eq!(p.count, TABLE1_PAR[i], "parabolic ε = {e:e}: {}", show(&p));
+        assert_eq!(q.count, TABLE1_CON[i], "conic ε = {e:e}: {}", show(&q));
+        assert_eq!(
+            p.predicted.rounded, TABLE1_PAR[i],
+            "parabolic theory ε = {e:e}"
+        );
+        assert_eq!(q.predicted.rounded, TABLE1_CON[i], "conic theory ε = {e:e}");
+        // The spiral is one affine spiral: no split points.
+        assert_eq!(p.pieces.len(), 1);
+        check_spline(&c, &p, e, &format!("spiral parabolic {e:e}"));
+        check_spline(&c, &q, e, &format!("spiral conic {e:e}"));
+    }
+}
+
+#[test]
+fn table_2_cayley_counts_predictions_and_certificates() {
+    let c = cayley();
+    for (i, &e) in EPS.iter().enumerate() {
+        let p = optimal_parabolic_spline(&c, Tolerance::Absolute(e)).expect("parabolic");
+        let q = optimal_conic_spline(&c, Tolerance::Absolute(e)).expect("conic");
+        // The sextactic point t = 0 is found by the code and is the only split.
+        for s in [&p, &q] {
+            let inner: Vec<_> = s
+                .breaks
+                .iter()
+                .filter(|b| b.reason != BreakReason::Start && b.reason != BreakReason::End)
+                .collect();
+            assert_eq!(inner.len(), 1, "{:?}", s.breaks);
+            assert_eq!(inner[0].reason, BreakReason::Sextactic);
+            assert!(inner[0].t.abs() < 1e-9, "{}", inner[0].t);
+        }
+        assert_eq!(p.count, TABLE2_PAR[i], "parabolic ε = {e:e}: {}", show(&p));
+        assert_eq!(
+            p.predicted.rounded, TABLE2_PAR[i],
+            "parabolic theory ε = {e:e}"
+        );
+        assert_eq!(
+            q.predicted.rounded, TABLE2_CON_TH[i],
+            "conic theory ε = {e:e}"
+        );
+        if i == 0 {
+            // The one deviation: each half of the sextic turns by exactly π (the tangent angle is
+            // 4t/3 + π/2), so one half ellipse — parallel end tangents, no finite control point —
+            // covers it within 0.1, where the paper needed two arcs per half.
+            assert_eq!(q.count, 2);
+            assert!(q.count < TABLE2_CON_EXP[i]);
+            for a in &q.arcs {
+                assert_eq!(a.arc_type, ArcType::Ellipse);
+                assert!(a.bezier.is_none());
+                assert!(a.tangent0.dot(a.tangent2) < -1.0 + 1e-12);
+            }
+        } else {
+            assert_eq!(q.count, TABLE2_CON_EXP[i], "conic ε = {e:e}: {}", show(&q));
+        }
+        check_spline(&c, &p, e, &format!("cayley parabolic {e:e}"));
+        check_spline(&c, &q, e, &format!("cayley conic {e:e}"));
+    }
+}
+
+/// A curve mapped by x ↦ s R(θ) x + v (derivatives of order ≥ 1 are not translated).
+fn similar<C: ParamCurve>(
+    c: C,
+    s: f64,
+    th: f64,
+    v: DVec2,
+) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    let rot = DVec2::new(th.cos(), th.sin());
+    FnCurve {
+        domain: c.domain(),
+        f: move |t: f64, o: usize| {
+            let mut d = c.derivs(t, o);
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk = rot.rotate(*dk) * s + if k == 0 { v } else { DVec2::ZERO };
+            }
+            d
+        },
+    }
+}
+
+/// The curve traversed backwards: t ↦ c(a + b − t), k-th derivative times (−1)^k.
+fn reversed<C: ParamCurve>(c: C) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    let (a, b) = c.domain();
+    FnCurve {
+        domain: (a, b),
+        f: move |t: f64, o: usize| {
+            let mut d = c.derivs(a + b - t, o);
+            for (k, dk) in d.iter_mut().enumerate() {
+                if k % 2 == 1 {
+                    *dk = -*dk;
+                }
+            }
+            d
+        },
+    }
+}
+
+#[test]
+fn similarity_invariance_and_direction_of_traversal() {
+    let s = 37.5;
+    let moved = similar(spiral(), s, 1.1, DVec2::new(-250.0, 1234.0));
+    let back = reversed(spiral());
+    for (i, &e) in EPS.iter().enumerate().step_by(2) {
+        let p = optimal_parabolic_spline(&moved, Tolerance::Absolute(e * s)).expect("ok");
+        let q = optimal_conic_spline(&moved, Tolerance::Absolute(e * s)).expect("ok");
+        assert_eq!(p.count, TABLE1_PAR[i], "moved parabolic {e:e}");
+        assert_eq!(q.count, TABLE1_CON[i], "moved conic {e:e}");
+        assert!(p.max_hausdorff <= e * s && q.max_hausdorff <= e * s);
+        let p = optimal_parabolic_spline(&back, Tolerance::Absolute(e)).expect("ok");
+        let q = optimal_conic_spline(&back, Tolerance::Absolute(e)).expect("ok");
+        assert_eq!(p.count, TABLE1_PAR[i], "reversed parabolic {e:e}");
+        assert_eq!(q.count, TABLE1_CON[i], "reversed conic {e:e}");
+    }
+    // A relative tolerance is relative to the bounding box diagonal.
+    let abs = optimal_conic_spline(&moved, Tolerance::Absolute(1e-4 * s)).expect("ok");
+    let diag = abs.tolerance / 1e-4 / s; // 1, as a check of the bookkeeping
+    assert!((diag - 1.0).abs() < 1e-15);
+    let (lo, hi) = (0..=100000).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), i| {
+        let (a, b) = moved.domain();
+        let p = moved.eval(a + (b - a) * i as f64 / 100000.0);
+        (lo.min(p), hi.max(p))
+    });
+    let rel = optimal_conic_spline(&moved, Tolerance::Relative(1e-4 * s / (hi - lo).length()))
+        .expect("ok");
+    assert!(
+        (rel.tolerance / (1e-4 * s) - 1.0).abs() < 1e-6,
+        "{}",
+        rel.tolerance
+    );
+    assert_eq!(rel.count, abs.count);
+}
+
+#[test]
+fn scaling_laws_of_cor_5_2() {
+    let c = spiral();
+    let fit = |kind: SplineKind| -> f64 {
+        let pts: Vec<(f64, f64)> = EPS[4..]
+            .iter()
+            .map(|&e| {
+                let s = match kind {
+                    SplineKind::Parabolic => optimal_parabolic_spline(&c, Tolerance::Absolute(e)),
+                    SplineKind::Conic => optimal_conic_spline(&c, Tolerance::Absolute(e)),
+                }
+                .expect("ok");
+                (e.ln(), (s.count as f64).ln())
+            })
+            .collect();
+        let n = pts.len() as f64;
+        let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+        let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+        sxy / sxx
+    };
+    let sp = fit(SplineKind::Parabolic);
+    let sc = fit(SplineKind::Conic);
+    assert!((sp + 0.25).abs() <= 0.03 * 0.25, "parabolic slope {sp}");
+    assert!((sc + 0.2).abs() <= 0.03 * 0.2, "conic slope {sc}");
+}
+
+fn ellipse(a: f64, b: f64, t0: f64, t1: f64) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (t0, t1),
+        f: move |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            for (k, dk) in d.iter_mut().enumerate() {
+                let e = e_deriv(1.0, t, k);
+                *dk = DVec2::new(a * e.x, b * e.y);
+            }
+            d
+        },
+    }
+}
+
+fn hyperbola(a: f64, b: f64, t0: f64, t1: f64) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (t0, t1),
+        f: move |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            for (k, dk) in d.iter_mut().enumerate() {
+                let (c, s) = (t.cosh(), t.sinh());
+                *dk = if k % 2 == 0 {
+                    DVec2::new(a * c, b * s)
+                } else {
+                    DVec2::new(a * s, b * c)
+                };
+            }
+            d
+        },
+    }
+}
+
+fn parabola(t0: f64, t1: f64) -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (t0, t1),
+        f: |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            d[0] = DVec2::new(t, t * t);
+            d[1] = DVec2::new(1.0, 2.0 * t);
+            d[2] = DVec2::new(0.0, 2.0);
+            d
+        },
+    }
+}
+
+#[test]
+fn conics_are_reproduced() {
+    let moved_ellipse = similar(ellipse(3.0, 1.2, 0.3, 2.6), 2.0, 0.4, DVec2::new(5.0, -3.0));
+    let big_ellipse = ellipse(2.0, 0.7, -0.5, 4.4); // turns by more than π
+    let hyp = similar(
+        hyperbola(1.5, 0.8, -1.4, 1.1),
+        0.7,
+        -2.0,
+        DVec2::new(1.0, 2.0),
+    );
+    let par = similar(parabola(-2.0, 3.0), 1.3, 0.9, DVec2::new(-4.0, 0.5));
+    for &e in &EPS {
+        for (name, c, want) in [
+            (
+                "ellipse",
+                &moved_ellipse as &dyn ParamCurveDyn,
+                ArcType::Ellipse,
+            ),
+            ("ellipse > π", &big_ellipse, ArcType::Ellipse),
+            ("hyperbola", &hyp, ArcType::Hyperbola),
+        ] {
+            let s = c.conic(e);
+            assert_eq!(s.count, 1, "{name} ε = {e:e}");
+            assert_eq!(s.arcs[0].arc_type, want, "{name}");
+            assert!(s.max_hausdorff <= 1e-9, "{name}: {}", s.max_hausdorff);
+        }
+        let s = optimal_parabolic_spline(&par, Tolerance::Absolute(e)).expect("ok");
+        assert_eq!(s.count, 1, "parabola ε = {e:e}");
+        assert!(s.max_hausdorff <= 1e-10, "{}", s.max_hausdorff);
+        let s = optimal_conic_spline(&par, Tolerance::Absolute(e)).expect("ok");
+        assert_eq!(s.count, 1, "parabola (conic spline) ε = {e:e}");
+    }
+}
+
+/// Object-safe wrapper so that differently typed curves share a loop.
+trait ParamCurveDyn {
+    fn conic(&self, e: f64) -> ConicSpline;
+}
+impl<C: ParamCurve> ParamCurveDyn for C {
+    fn conic(&self, e: f64) -> ConicSpline {
+        optimal_conic_spline(self, Tolerance::Absolute(e)).expect("ok")
+    }
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let c = spiral();
+    for e in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(optimal_parabolic_spline(&c, Tolerance::Absolute(e)).is_err());
+        assert!(optimal_conic_spline(&c, Tolerance::Relative(e)).is_err());
+    }
+    let point = FnCurve {
+        domain: (0.0, 1.0),
+        f: |_t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            d[0] = DVec2::new(1.0, 2.0);
+            d
+        },
+    };
+    assert!(matches!(
+        optimal_conic_spline(&point, Tolerance::Absolute(1e-3)),
+        Err(GeomError::Degenerate(_))
+    ));
+    let empty = FnCurve {
+        domain: (1.0, 1.0),
+        f: |t: f64, o: usize| spiral().derivs(t, o),
+    };
+    assert!(optimal_conic_spline(&empty, Tolerance::Absolute(1e-3)).is_err());
+    let nan = FnCurve {
+        domain: (0.0, 1.0),
+        f: |_t: f64, _o: usize| [DVec2::NAN; 7],
+    };
+    assert!(optimal_parabolic_spline(&nan, Tolerance::Absolute(1e-3)).is_err());
+}
+
+#[test]
+fn straight_pieces_are_lines() {
+    let line = FnCurve {
+        domain: (0.0, 2.0),
+        f: |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            d[0] = DVec2::new(1.0 + 3.0 * t, -2.0 + t);
+            d[1] = DVec2::new(3.0, 1.0);
+            d
+        },
+    };
+    let s = optimal_conic_spline(&line, Tolerance::Absolute(1e-6)).expect("ok");
+    assert_eq!(s.count, 1);
+    assert_eq!(s.arcs[0].arc_type, ArcType::Line);
+    assert_eq!(svg_path_data(&s, 1e-7), "M 1 -2 L 7 0");
+}
+
+#[test]
+fn svg_path_data_follows_the_spline() {
+    // Parabolic: one Q per arc. Conic: A for ellipses, quadratics within ε/10 for hyperbolas.
+    let c = spiral();
+    let p = optimal_parabolic_spline(&c, Tolerance::Absolute(1e-3)).expect("ok");
+    let d = svg_path_data(&p, 1e-4);
+    assert!(d.starts_with("M "));
+    assert_eq!(d.matches('Q').count(), p.count);
+    let h = optimal_conic_spline(&hyperbola(1.5, 0.8, -1.4, 1.1), Tolerance::Absolute(1e-3))
+        .expect("ok");
+    let d = svg_path_data(&h, 1e-4);
+    // Every emitted quadratic lies within ε + ε/10 of the curve (distance to dense curve samples).
+    let nums: Vec<f64> = d
+        .split(|ch: char| ch.is_ascii_alphabetic() || ch.is_whitespace())
+        .filter(|x| !x.is_empty())
+        .map(|x| x.parse().expect("number"))
+        .collect();
+    assert!(d.matches('Q').count() >= 1);
+    let curve_pts: Vec<DVec2> = (0..=20000)
+        .map(|i| hyperbola(1.5, 0.8, -1.4, 1.1).eval(-1.4 + 2.5 * i as f64 / 20000.0))
+        .collect();
+    let mut start = DVec2::new(nums[0], nums[1]);
+    for q in nums[2..].chunks(4) {
+        let (p1, p2) = (DVec2::new(q[0], q[1]), DVec2::new(q[2], q[3]));
+        for j in 0..=20 {
+            let u = j as f64 / 20.0;
+            let x = start * (1.0 - u) * (1.0 - u) + p1 * 2.0 * u * (1.0 - u) + p2 * u * u;
+            let dist = curve_pts
+                .iter()
+                .map(|c| (*c - x).length())
+                .fold(f64::INFINITY, f64::min);
+            assert!(dist <= 1.1e-4 + 2e-4, "{dist}");
+        }
+        start = p2;
+    }
+    let cay = optimal_conic_spline(&cayley(), Tolerance::Absolute(0.1)).expect("ok");
+    let d = svg_path_data(&cay, 0.01);
+    assert_eq!(d.matches('A').count(), 4, "{d}"); // two half ellipses, each as two A commands
+}
+
+fn show(s: &ConicSpline) -> String {
+    format!(
+        "count {} predicted {:.4}/{} max_h {:e}",
+        s.count, s.predicted.real, s.predicted.rounded, s.max_hausdorff
+    )
+}
+
+#[test]
+#[ignore]
+fn explore() {
+    let c = ellipse(3.0, 1.2, 0.3, 2.6);
+    println!("{:?}", conica::geom::conic_spline::split_points(&c));
+    let q = optimal_conic_spline(&c, Tolerance::Absolute(1e-1)).expect("ok");
+    println!("ellipse {}", show(&q));
+}
