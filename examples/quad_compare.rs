@@ -107,44 +107,61 @@ fn main() -> anyhow::Result<()> {
         "| tol (units) | method | quadratics | max true error | segments over tol | segments not G1 at ends | µs / segment |"
     );
     println!("|---|---|---|---|---|---|---|");
-    let opts = SplineOptions { predict: false };
     for tol in [1.0, 0.1, 0.01] {
         let mut rows = Vec::new();
-        // Ours: time the conversion alone (best of 3), then measure.
-        let mut ours = Vec::new();
-        let mut best = f64::INFINITY;
-        for _ in 0..3 {
-            let t = Instant::now();
-            ours = cubics
-                .iter()
-                .map(|c| {
-                    optimal_spline_with(c, Tolerance::Absolute(tol), SplineKind::Parabolic, &opts)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            best = best.min(t.elapsed().as_secs_f64());
-        }
-        let ours_q: Vec<Quads> = ours
-            .iter()
-            .map(|s| {
-                s.arcs
+        // Ours, both modes: time the conversion alone (best of 3), then measure.
+        for (name, opts) in [
+            (
+                "conica GPV parabolic (split at sextactic)",
+                SplineOptions {
+                    predict: false,
+                    split_sextactic: true,
+                },
+            ),
+            (
+                "conica GPV parabolic (across sextactic)",
+                SplineOptions {
+                    predict: false,
+                    split_sextactic: false,
+                },
+            ),
+        ] {
+            let mut ours = Vec::new();
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t = Instant::now();
+                ours = cubics
                     .iter()
-                    .map(|a| match a.bezier {
-                        Some(b) => [a.p0, b.p1, a.p2],
-                        None => [a.p0, 0.5 * (a.p0 + a.p2), a.p2],
+                    .map(|c| {
+                        optimal_spline_with(
+                            c,
+                            Tolerance::Absolute(tol),
+                            SplineKind::Parabolic,
+                            &opts,
+                        )
                     })
-                    .collect()
-            })
-            .collect();
-        let reported_over = ours.iter().filter(|s| s.max_hausdorff > tol).count();
-        anyhow::ensure!(
-            reported_over == 0,
-            "a reported certificate exceeds the tolerance"
-        );
-        rows.push((
-            "conica (GPV parabolic)",
-            ours_q,
-            best / cubics.len() as f64 * 1e6,
-        ));
+                    .collect::<Result<Vec<_>, _>>()?;
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            let ours_q: Vec<Quads> = ours
+                .iter()
+                .map(|s| {
+                    s.arcs
+                        .iter()
+                        .map(|a| match a.bezier {
+                            Some(b) => [a.p0, b.p1, a.p2],
+                            None => [a.p0, 0.5 * (a.p0 + a.p2), a.p2],
+                        })
+                        .collect()
+                })
+                .collect();
+            let reported_over = ours.iter().filter(|s| s.max_hausdorff > tol).count();
+            anyhow::ensure!(
+                reported_over == 0,
+                "a reported certificate exceeds the tolerance"
+            );
+            rows.push((name, ours_q, best / cubics.len() as f64 * 1e6));
+        }
         // kurbo.
         let kc: Vec<CubicBez> = cubics
             .iter()

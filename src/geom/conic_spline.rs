@@ -234,6 +234,11 @@ fn bbox_diagonal(curve: &impl ParamCurve) -> Result<f64, GeomError> {
 
 /// Split points of the curve: joints, cusps, inflections, sextactic points (sorted, with reasons).
 pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
+    split_points_with(curve, true)
+}
+
+/// [`split_points`], optionally without the sextactic points.
+pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakpoint> {
     let (a, b) = curve.domain();
     let span = b - a;
     let mut out: Vec<Breakpoint> = Vec::new();
@@ -263,10 +268,16 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
         }
     }
     // Straight stretches (D ≡ 0): the sampled sign changes of D and dk/dr there are rounding.
-    let size = rough_size(curve).unwrap_or(0.0);
+    // (Polynomial pieces are handled exactly by `critical`.)
+    let poly = curve.bernstein_pieces().is_some();
+    let size = if poly {
+        0.0
+    } else {
+        rough_size(curve).unwrap_or(0.0)
+    };
     let straight_at = |t: f64| {
         let h = 1e-3 * span;
-        is_straight(curve, (t - h).max(a), (t + h).min(b), size)
+        !poly && is_straight(curve, (t - h).max(a), (t + h).min(b), size)
     };
     for t in inflections(curve) {
         if straight_at(t) {
@@ -279,7 +290,12 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
             });
         }
     }
-    for t in sextactic_points(curve) {
+    let sext = if sextactic {
+        sextactic_points(curve)
+    } else {
+        Vec::new()
+    };
+    for t in sext {
         if straight_at(t) {
             continue;
         }
@@ -300,11 +316,18 @@ pub struct SplineOptions {
     /// Compute the Cor. 5.2 prediction per piece (an adaptive integral of k, k', κ: costs more
     /// than the spline itself on short curves such as glyph segments). Without it `predicted` is 0.
     pub predict: bool,
+    /// Split at sextactic points (the paper's scheme: affine spirals, where Prop. 3.4 makes the
+    /// search exact). Without it the search runs across them: every arc is still certified, but a
+    /// breakpoint is only the first end found beyond which the distance exceeds ε.
+    pub split_sextactic: bool,
 }
 
 impl Default for SplineOptions {
     fn default() -> Self {
-        Self { predict: true }
+        Self {
+            predict: true,
+            split_sextactic: true,
+        }
     }
 }
 
@@ -321,6 +344,18 @@ pub fn optimal_spline_with(
 
 /// Size of the curve from 65 samples (largest distance from the start point; 0 for a point).
 fn rough_size(curve: &impl ParamCurve) -> Result<f64, GeomError> {
+    if let Some(pieces) = curve.bernstein_pieces() {
+        let p0 = pieces.first().and_then(|p| p.0.points().first().copied());
+        let p0 = p0.ok_or_else(|| GeomError::Invalid("empty path".into()))?;
+        let mut m = 0.0f64;
+        for q in pieces.iter().flat_map(|p| p.0.points().iter()) {
+            if !q.is_finite() {
+                return Err(GeomError::NonFinite("control point".into()));
+            }
+            m = m.max((*q - p0).length());
+        }
+        return Ok(m);
+    }
     let (a, b) = curve.domain();
     let p0 = curve.eval(a);
     let mut m = 0.0f64;
@@ -369,28 +404,32 @@ fn spline(
         t: a,
         reason: BreakReason::Start,
     }];
-    breaks.extend(split_points(curve));
+    breaks.extend(split_points_with(curve, opts.split_sextactic));
     breaks.push(Breakpoint {
         t: b,
         reason: BreakReason::End,
     });
     let mut pieces = Vec::new();
     let mut arcs = Vec::new();
+    let fast: Option<Vec<FastBezier>> = curve.bernstein_pieces().and_then(|ps| {
+        ps.iter()
+            .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
+            .collect()
+    });
     for w in breaks.windows(2) {
         let (t0, t1) = (w[0].t, w[1].t);
         if t1 - t0 <= 1e-12 * (b - a) {
             continue;
         }
-        let straight = is_straight(curve, t0, t1, size);
-        let (predicted, piece_arcs) = if straight {
-            (0.0, vec![line_arc(curve, t0, t1)?])
-        } else {
-            let p = if opts.predict {
-                predict_piece(curve, t0, t1, kind, eps)
-            } else {
-                0.0
-            };
-            (p, fit_piece(curve, t0, t1, kind, eps)?)
+        // Polynomial pieces: evaluate the one piece that covers [t0, t1] (its one-sided
+        // derivatives at joints, no allocation per evaluation).
+        let mid = 0.5 * (t0 + t1);
+        let piece_curve = fast
+            .as_ref()
+            .and_then(|f| f.iter().find(|p| p.t0 <= mid && mid <= p.t1));
+        let (predicted, piece_arcs, straight) = match piece_curve {
+            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts)?,
+            None => fit_or_line(curve, t0, t1, kind, eps, size, opts)?,
         };
         pieces.push(SplinePiece {
             t0,
@@ -428,6 +467,91 @@ fn spline(
         pieces,
         arcs,
     })
+}
+
+fn fit_or_line(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    kind: SplineKind,
+    eps: f64,
+    size: f64,
+    opts: &SplineOptions,
+) -> Result<(f64, Vec<SplineArc>, bool), GeomError> {
+    if is_straight(curve, t0, t1, size) {
+        return Ok((0.0, vec![line_arc(curve, t0, t1)?], true));
+    }
+    let p = if opts.predict {
+        predict_piece(curve, t0, t1, kind, eps)
+    } else {
+        0.0
+    };
+    Ok((p, fit_piece(curve, t0, t1, kind, eps)?, false))
+}
+
+/// A Bézier piece of degree ≤ 7 with its derivative control points precomputed: f^(k)(t) by de
+/// Casteljau on the k-th hodograph, scaled by (t1 − t0)^(−k) for the parameter t = t0 + u (t1 − t0).
+#[derive(Debug, Clone)]
+pub struct FastBezier {
+    /// Parameter of the piece's start.
+    pub t0: f64,
+    /// Parameter of the piece's end.
+    pub t1: f64,
+    hodo: [[DVec2; 8]; 7],
+    len: [usize; 7],
+}
+
+impl FastBezier {
+    /// `None` for degree > 7, no points, or an empty interval.
+    pub fn new(points: &[DVec2], t0: f64, t1: f64) -> Option<Self> {
+        if points.is_empty() || points.len() > 8 || !(t1 > t0) {
+            return None;
+        }
+        let mut hodo = [[DVec2::ZERO; 8]; 7];
+        let mut len = [0usize; 7];
+        let mut cur: Vec<DVec2> = points.to_vec();
+        for k in 0..7 {
+            len[k] = cur.len();
+            hodo[k][..cur.len()].copy_from_slice(&cur);
+            if cur.len() <= 1 {
+                // Higher hodographs are zero (len 0).
+                for l in len.iter_mut().skip(k + 1) {
+                    *l = 0;
+                }
+                break;
+            }
+            let d = (cur.len() - 1) as f64;
+            cur = cur.windows(2).map(|w| (w[1] - w[0]) * d).collect();
+        }
+        Some(Self { t0, t1, hodo, len })
+    }
+}
+
+impl ParamCurve for FastBezier {
+    fn domain(&self) -> (f64, f64) {
+        (self.t0, self.t1)
+    }
+    fn derivs(&self, t: f64, order: usize) -> super::curve::Derivs {
+        let h = self.t1 - self.t0;
+        let u = (t - self.t0) / h;
+        let mut out = [DVec2::ZERO; super::curve::MAX_DERIV + 1];
+        let mut scale = 1.0;
+        for k in 0..=order.min(super::curve::MAX_DERIV) {
+            let n = self.len[k];
+            if n == 0 {
+                break;
+            }
+            let mut b = self.hodo[k];
+            for level in 1..n {
+                for i in 0..n - level {
+                    b[i] += (b[i + 1] - b[i]) * u;
+                }
+            }
+            out[k] = b[0] * scale;
+            scale /= h;
+        }
+        out
+    }
 }
 
 /// Whether the curve is straight on [t0, t1]: 65 samples within 1e-12 × (curve size) of the
@@ -567,7 +691,7 @@ pub fn optimal_arc(
     t1: f64,
     kind: SplineKind,
 ) -> Option<(ConicArc, f64, Option<Extrema>)> {
-    trial(curve, t0, t1, kind).map(|t| (t.arc, t.h, t.extrema))
+    trial(curve, t0, t1, kind, f64::INFINITY).map(|t| (t.arc, t.h, t.extrema))
 }
 
 fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
@@ -581,7 +705,7 @@ fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, End
     Some((grid, f))
 }
 
-fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind) -> Option<Trial> {
+fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
     let (grid, f) = grid_for(curve, t0, t1)?;
     match kind {
         SplineKind::Parabolic => {
@@ -589,31 +713,53 @@ fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind) -> Option<
                 return None;
             }
             let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
-            Some(measure(curve, &grid, &f, arc))
+            Some(measure(curve, &grid, &f, arc, eps))
         }
-        SplineKind::Conic => optimal_conic(curve, &grid, &f),
+        SplineKind::Conic => optimal_conic(curve, &grid, &f, eps),
     }
 }
 
-fn measure(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame, arc: ConicArc) -> Trial {
+fn measure(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    arc: ConicArc,
+    eps: f64,
+) -> Trial {
     match normal_extrema(curve, grid, f, arc.mu) {
         Some(ex) => Trial {
             arc,
             h: ex.abs_max(),
             extrema: Some(ex),
         },
-        None => Trial {
-            arc,
-            h: dense_hausdorff(curve, grid.t0, grid.t1, &arc, 400).unwrap_or(f64::INFINITY),
-            extrema: None,
-        },
+        None => {
+            // The direct method is O(n²): a coarse pass first; a trial clearly beyond ε is
+            // rejected on it (only accepted arcs need the exact value for their certificate).
+            let coarse =
+                dense_hausdorff(curve, grid.t0, grid.t1, &arc, 24).unwrap_or(f64::INFINITY);
+            let h = if coarse > 2.0 * eps {
+                coarse
+            } else {
+                dense_hausdorff(curve, grid.t0, grid.t1, &arc, 400).unwrap_or(f64::INFINITY)
+            };
+            Trial {
+                arc,
+                h,
+                extrema: None,
+            }
+        }
     }
 }
 
 /// The equioscillating member of the pencil (Cor. 3.3): sense · (max d + min d) is increasing in
 /// μ (raising μ moves the conic towards the chord); its zero is bracketed between pencil members
 /// through interior curve points and found by Brent's method.
-fn optimal_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Option<Trial> {
+fn optimal_conic(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    eps: f64,
+) -> Option<Trial> {
     let (t0, t1) = (grid.t0, grid.t1);
     let g = |mu: f64| -> f64 {
         if !f.admits(mu) {
@@ -632,7 +778,7 @@ fn optimal_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Opt
     }
     if gm == 0.0 {
         let arc = ConicArc::from_frame(f, mid).ok()?;
-        return Some(measure(curve, grid, f, arc));
+        return Some(measure(curve, grid, f, arc, eps));
     }
     // Move the intersection point towards the end that changes the sign of g.
     let (mut lo, mut glo, mut hi, mut ghi) = (mid, gm, mid, gm);
@@ -672,7 +818,7 @@ fn optimal_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Opt
     }
     let mu = brent_root(g, lo, hi, glo, ghi, 1e-15 * lo.abs().max(hi.abs()), 200)?;
     let arc = ConicArc::from_frame(f, mu).ok()?;
-    Some(measure(curve, grid, f, arc))
+    Some(measure(curve, grid, f, arc, eps))
 }
 
 /// Where the normal method does not apply: minimise the direct distance over μ (golden section on
@@ -765,7 +911,7 @@ pub fn fit_piece(
     let mut t0 = a;
     let min_step = 1e-12 * (b - a);
     while b - t0 > min_step {
-        let whole = trial(curve, t0, b, kind);
+        let whole = trial(curve, t0, b, kind, eps);
         if let Some(tr) = &whole
             && tr.h <= eps
         {
@@ -807,7 +953,7 @@ pub fn fit_piece(
             if !(t < hi - margin) {
                 t = hi - margin;
             }
-            let tr = trial(curve, t0, t, kind);
+            let tr = trial(curve, t0, t, kind, eps);
             let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
             let new_side = if ok { 1 } else { -1 };
             repeat = if new_side == side { repeat + 1 } else { 0 };
