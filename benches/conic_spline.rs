@@ -102,10 +102,18 @@ fn bench(c: &mut Criterion) {
     });
     let segs = segments();
     if !segs.is_empty() {
-        let opts = SplineOptions { predict: false };
-        for tol in [1.0, 0.1, 0.01] {
+        for (mode, split_sextactic, tol) in [
+            ("split", true, 0.1),
+            ("split", true, 0.01),
+            ("across", false, 0.1),
+            ("across", false, 0.01),
+        ] {
+            let opts = SplineOptions {
+                predict: false,
+                split_sextactic,
+            };
             c.bench_function(
-                &format!("glyphs_{}_segments_parabolic_tol_{tol}", segs.len()),
+                &format!("glyphs_{}_segments_parabolic_{mode}_tol_{tol}", segs.len()),
                 |b| {
                     b.iter(|| {
                         for seg in &segs {

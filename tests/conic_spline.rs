@@ -548,12 +548,3 @@ fn show(s: &ConicSpline) -> String {
         s.count, s.predicted.real, s.predicted.rounded, s.max_hausdorff
     )
 }
-
-#[test]
-#[ignore]
-fn explore() {
-    let c = ellipse(3.0, 1.2, 0.3, 2.6);
-    println!("{:?}", conica::geom::conic_spline::split_points(&c));
-    let q = optimal_conic_spline(&c, Tolerance::Absolute(1e-1)).expect("ok");
-    println!("ellipse {}", show(&q));
-}

@@ -393,7 +393,7 @@ fn spline(
         )));
     }
     let size = rough_size(curve)?;
-    if !(size > 0.0) {
+    if size.is_nan() || size <= 0.0 {
         return Err(GeomError::Degenerate("the curve is a single point".into()));
     }
     let eps = match tol {
@@ -504,7 +504,7 @@ pub struct FastBezier {
 impl FastBezier {
     /// `None` for degree > 7, no points, or an empty interval.
     pub fn new(points: &[DVec2], t0: f64, t1: f64) -> Option<Self> {
-        if points.is_empty() || points.len() > 8 || !(t1 > t0) {
+        if points.is_empty() || points.len() > 8 || t1.is_nan() || t0.is_nan() || t1 <= t0 {
             return None;
         }
         let mut hodo = [[DVec2::ZERO; 8]; 7];
@@ -947,10 +947,10 @@ pub fn fit_piece(
                 t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
             };
             let margin = 0.5 * tol;
-            if !(t > lo + margin) {
+            if t.is_nan() || t <= lo + margin {
                 t = lo + margin;
             }
-            if !(t < hi - margin) {
+            if t >= hi - margin {
                 t = hi - margin;
             }
             let tr = trial(curve, t0, t, kind, eps);

@@ -79,7 +79,7 @@ pub fn displacement(f: &EndFrame, mu: f64, s: &CurveSample) -> Option<(f64, f64,
     let b = g0 * l2 + l0 * g2 - 2.0 * mu * m * gm;
     let a = g0 * g2 - mu * gm * gm;
     let disc = b * b - 4.0 * a * c;
-    if !(disc >= 0.0) {
+    if disc.is_nan() || disc < 0.0 {
         return None;
     }
     let q = b + b.signum() * disc.sqrt();
@@ -436,12 +436,13 @@ pub fn dense_hausdorff_fns(
     }
     let mut h = 0.0f64;
     for side in 0..2 {
+        type Eval<'a> = &'a dyn Fn(f64) -> (DVec2, DVec2);
         let (from_params, from_eval, to_params, to_pts, to_eval): (
             &[f64],
-            &dyn Fn(f64) -> (DVec2, DVec2),
+            Eval,
             &[f64],
             &[DVec2],
-            &dyn Fn(f64) -> (DVec2, DVec2),
+            Eval,
         ) = if side == 0 {
             (&pa, a, &pb, &xb, b)
         } else {
