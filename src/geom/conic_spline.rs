@@ -909,6 +909,7 @@ pub fn fit_piece(
     };
     let mut out = Vec::new();
     let mut t0 = a;
+    let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
     while b - t0 > min_step {
         let whole = trial(curve, t0, b, kind, eps);
@@ -926,14 +927,19 @@ pub fn fit_piece(
         let mut yhi = whole.map_or(f64::INFINITY, |t| (t.h / eps).ln());
         let mut side = 0i32; // +1 lo moved last, −1 hi moved last
         let mut repeat = 0;
-        for _ in 0..200 {
+        for it in 0..200 {
             let tol = BREAK_REL_TOL * (lo - t0).max(1e-3 * (hi - t0));
-            if hi - lo <= tol {
+            // Done when the bracket is tight, or when the feasible end is already at ε to within
+            // a relative 4e-9 (h ∝ span^p: lo is then within ~1e-9 of the span from the root).
+            if hi - lo <= tol || ylo >= -4e-9 {
                 break;
             }
             let xl = (lo - t0).ln();
             let xh = (hi - t0).ln();
-            let mut t = if !yhi.is_finite() {
+            let mut t = if it == 0 && prev_span > 0.0 && t0 + prev_span < hi {
+                // Neighbouring arcs have nearly the same span: try the previous one first.
+                t0 + prev_span
+            } else if !yhi.is_finite() {
                 0.5 * (lo + hi)
             } else if !ylo.is_finite() {
                 t0 + (xh - yhi / p).exp()
@@ -977,6 +983,7 @@ pub fn fit_piece(
             return Err(GeomError::NoConvergence(format!("stalled at t = {t0}")));
         }
         out.push(spline_arc(t0, lo, &tr, kind));
+        prev_span = lo - t0;
         t0 = lo;
     }
     Ok(out)
@@ -1075,6 +1082,91 @@ fn ellipse_svg(arc: &ConicArc) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tanh_sinh_handles_end_point_singularities() {
+        // ∫_0^1 x^(1/5) dx = 5/6; ∫_{-1}^{2} |x|^(1/4) dx = (4/5)(1 + 2^(5/4)) (interior kink).
+        let v = tanh_sinh(|x: f64| x.powf(0.2), 0.0, 1.0, 1e-13);
+        assert!((v - 5.0 / 6.0).abs() < 1e-12, "{v}");
+        let w = tanh_sinh(|x: f64| x.abs().powf(0.25), -1.0, 0.0, 1e-13)
+            + tanh_sinh(|x: f64| x.abs().powf(0.25), 0.0, 2.0, 1e-13);
+        assert!((w - 0.8 * (1.0 + 2f64.powf(1.25))).abs() < 1e-11, "{w}");
+        let s = tanh_sinh(|x: f64| x.sin(), 0.0, std::f64::consts::PI, 1e-14);
+        assert!((s - 2.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn fast_bezier_matches_the_core_bezier() {
+        let pts = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 3.0),
+            DVec2::new(4.0, -1.0),
+            DVec2::new(6.0, 2.0),
+            DVec2::new(7.5, 0.5),
+        ];
+        let b = super::super::bezier::Bezier::new(pts.clone()).expect("valid");
+        let f = FastBezier::new(&pts, 2.0, 5.0).expect("degree 4");
+        for i in 0..=10 {
+            let u = i as f64 / 10.0;
+            let want = b.derivs(u, 6);
+            let got = f.derivs(2.0 + 3.0 * u, 6);
+            for k in 0..=6 {
+                let scaled = want[k] / 3f64.powi(k as i32);
+                assert!(
+                    (got[k] - scaled).length() <= 1e-12 * (1.0 + scaled.length()),
+                    "{k}"
+                );
+            }
+        }
+        assert!(FastBezier::new(&pts, 1.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn json_has_the_cli_fields() {
+        let c = FastBezier::new(
+            &[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(1.0, 2.0),
+                DVec2::new(3.0, 2.0),
+                DVec2::new(4.0, 0.0),
+            ],
+            0.0,
+            1.0,
+        )
+        .expect("cubic");
+        let s = optimal_parabolic_spline(&c, Tolerance::Relative(1e-4)).expect("ok");
+        let v = serde_json::to_value(&s).expect("serialize");
+        for key in [
+            "count",
+            "predicted",
+            "max_hausdorff",
+            "pieces",
+            "breaks",
+            "arcs",
+        ] {
+            assert!(v.get(key).is_some(), "{key}");
+        }
+        assert!(v["predicted"]["real"].is_f64() && v["predicted"]["rounded"].is_u64());
+        let a = &v["arcs"][0];
+        for key in [
+            "type",
+            "t0",
+            "t1",
+            "p0",
+            "p2",
+            "tangent0",
+            "tangent2",
+            "conic",
+            "bezier",
+            "hausdorff",
+        ] {
+            assert!(a.get(key).is_some(), "{key}");
+        }
+        assert_eq!(a["type"], "parabola");
+        assert_eq!(a["conic"].as_array().map(|x| x.len()), Some(6));
+        assert!(a["bezier"]["p1"].is_array() && a["bezier"]["w"].is_f64());
+        assert_eq!(v["count"].as_u64(), Some(s.arcs.len() as u64));
+    }
 
     #[test]
     fn constants() {

@@ -18,7 +18,7 @@
 //! arc) and the foot α(s) is the nearest curve point to the arc point (|d| κ < 1): then the map
 //! s ↦ α(s) + d(s) N(s) covers the arc, every arc point is |d| from its foot, and every curve point
 //! is at most |d| from the arc. Those conditions are checked; where they fail the distance is
-//! computed directly by [`dense_hausdorff`] (nearest points by Newton-free bracketed foot-point
+//! computed directly by [`dense_hausdorff`] (nearest points by bracketed foot-point
 //! refinement on both curves).
 
 use glam::DVec2;
@@ -231,7 +231,7 @@ pub fn normal_extrema(
                     None => f64::NAN,
                 }
             };
-            let t = brent_root(g, a, b, da, db, 1e-10 * span, 60)?;
+            let t = brent_root(g, a, b, da, db, 1e-8 * span, 60)?;
             let s = CurveSample::new(curve, t)?;
             let (d, _, _) = displacement(f, mu, &s)?;
             last.0 = d;
