@@ -21,3 +21,6 @@ pub use any::AnyCurve;
 pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
 pub use curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
+pub mod conic_arc;
+pub mod conic_spline;
+pub mod hausdorff;
