@@ -4,3 +4,5 @@
 
 pub mod app;
 pub mod geom;
+#[cfg(feature = "gui")]
+pub mod render;

@@ -1,3 +1,5 @@
 //! The editor, file formats and the command line.
 
+#[cfg(feature = "gui")]
+pub mod canvas;
 pub mod cli;

@@ -1,0 +1,111 @@
+//! The bridge from egui to the GPU canvas: an `egui_wgpu::CallbackTrait` whose `prepare` uploads
+//! the scene (only when its revision changed) and the camera, and whose `paint` only draws.
+//!
+//! The long-lived [`Renderer`] (pipelines for the window's `render_state.target_format`) lives
+//! in egui-wgpu's callback resources; [`install`] puts it there once at app start. One canvas
+//! per frame (the camera uniform is shared).
+
+use std::sync::Arc;
+
+use egui_wgpu::{CallbackResources, CallbackTrait, RenderState, ScreenDescriptor};
+
+use crate::render::{Camera, RenderTarget, Renderer, Scene, Viewport};
+
+/// What the callback resources hold: the renderer and the revision of the scene it has.
+#[derive(Debug)]
+pub struct CanvasResources {
+    /// The renderer built for the window's target.
+    pub renderer: Renderer,
+    /// Revision of the uploaded scene (`None` before the first upload).
+    pub uploaded_revision: Option<u64>,
+}
+
+/// Builds the canvas renderer for the window's colour format (single-sampled, no depth: eframe's
+/// default) and stores it in the egui renderer's callback resources. Call once at app start.
+pub fn install(render_state: &RenderState) {
+    install_with(render_state, RenderTarget::new(render_state.target_format));
+}
+
+/// As [`install`], for a pass with MSAA or a depth buffer (match eframe's `NativeOptions`).
+pub fn install_with(render_state: &RenderState, target: RenderTarget) {
+    let renderer = Renderer::new(&render_state.device, target);
+    render_state
+        .renderer
+        .write()
+        .callback_resources
+        .insert(CanvasResources {
+            renderer,
+            uploaded_revision: None,
+        });
+}
+
+/// One frame's canvas: the scene (shared, re-uploaded only when `revision` changes), the camera
+/// and the canvas rectangle (egui points).
+#[derive(Clone, Debug)]
+pub struct CanvasCallback {
+    /// The scene to draw.
+    pub scene: Arc<Scene>,
+    /// Bumped by the app whenever `scene` changes.
+    pub revision: u64,
+    /// Pan and zoom (its `pixels_per_point` is replaced by the screen's).
+    pub camera: Camera,
+    /// The canvas rectangle in points (the paint callback's rect).
+    pub rect: egui::Rect,
+}
+
+impl CanvasCallback {
+    /// The paint callback shape for `ui.painter().add(...)`.
+    pub fn into_shape(self) -> egui::Shape {
+        let rect = self.rect;
+        egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, self))
+    }
+
+    /// The viewport egui sets for this callback (rounded and clamped to the screen exactly as
+    /// egui-wgpu does), in physical pixels.
+    pub fn viewport(&self, screen: &ScreenDescriptor) -> Viewport {
+        let v = egui::epaint::ViewportInPixels::from_points(
+            &self.rect,
+            screen.pixels_per_point,
+            screen.size_in_pixels,
+        );
+        Viewport {
+            origin: [v.left_px as f32, v.top_px as f32],
+            size: [v.width_px.max(1) as f32, v.height_px.max(1) as f32],
+        }
+    }
+}
+
+impl CallbackTrait for CanvasCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        screen_descriptor: &ScreenDescriptor,
+        _egui_encoder: &mut wgpu::CommandEncoder,
+        callback_resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(res) = callback_resources.get_mut::<CanvasResources>() else {
+            return Vec::new();
+        };
+        if res.uploaded_revision != Some(self.revision) {
+            res.renderer.upload(device, queue, &self.scene);
+            res.uploaded_revision = Some(self.revision);
+        }
+        let mut camera = self.camera;
+        camera.pixels_per_point = screen_descriptor.pixels_per_point;
+        res.renderer
+            .set_camera(queue, &camera, self.viewport(screen_descriptor));
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        callback_resources: &CallbackResources,
+    ) {
+        if let Some(res) = callback_resources.get::<CanvasResources>() {
+            res.renderer.draw(render_pass);
+        }
+    }
+}

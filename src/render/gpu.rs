@@ -1,0 +1,488 @@
+//! GPU data layouts (`#[repr(C)]`, bytemuck, sizes asserted) and the CPU side of building them
+//! from a [`Scene`]: the part of an upload that does not need a device, so it can be tested and
+//! benchmarked on its own.
+
+use bytemuck::{Pod, Zeroable};
+use glam::DVec2;
+
+use super::camera::{Camera, Viewport, grid_spacing, split_f64};
+use super::scene::{Cap, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle};
+use super::triangulate::triangulate;
+
+/// Per-frame camera uniform (group 0, binding 0).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuCamera {
+    /// Camera centre, high f32 parts.
+    pub centre_hi: [f32; 2],
+    /// Camera centre, low f32 parts.
+    pub centre_lo: [f32; 2],
+    /// Viewport size, physical px.
+    pub viewport_size: [f32; 2],
+    /// Viewport's top-left in the target, physical px.
+    pub viewport_origin: [f32; 2],
+    /// Physical px per document unit.
+    pub scale: f32,
+    /// Physical px per logical px.
+    pub pixels_per_point: f32,
+    /// 1 when the target is an sRGB format (shader outputs linear values).
+    pub srgb_target: u32,
+    /// Padding.
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuCamera>() == 48);
+
+impl GpuCamera {
+    /// The uniform for a camera, viewport and target kind. An invalid camera gives scale 0
+    /// (the shaders then draw nothing).
+    pub fn new(camera: &Camera, viewport: Viewport, srgb_target: bool) -> Self {
+        let valid = camera.is_valid();
+        let (cxh, cxl) = split_f64(camera.centre.x);
+        let (cyh, cyl) = split_f64(camera.centre.y);
+        GpuCamera {
+            centre_hi: [cxh, cyh],
+            centre_lo: [cxl, cyl],
+            viewport_size: viewport.size,
+            viewport_origin: viewport.origin,
+            scale: if valid { camera.scale() as f32 } else { 0.0 },
+            pixels_per_point: if valid { camera.pixels_per_point } else { 1.0 },
+            srgb_target: u32::from(srgb_target),
+            _pad: 0,
+        }
+    }
+}
+
+/// Per-frame grid uniform (group 0, binding 1).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuGrid {
+    /// Minor line colour (straight alpha).
+    pub minor_colour: [f32; 4],
+    /// Major line colour.
+    pub major_colour: [f32; 4],
+    /// Axis colour.
+    pub axis_colour: [f32; 4],
+    /// fract(centre / minor spacing), x and y.
+    pub minor_phase: [f32; 2],
+    /// fract(centre / major spacing).
+    pub major_phase: [f32; 2],
+    /// Screen position (physical px) of the y axis (x = 0) and of the x axis (y = 0), clamped.
+    pub axis_px: [f32; 2],
+    /// Minor and major spacing on screen, physical px.
+    pub spacing_px: [f32; 2],
+    /// Line width and axis width, physical px.
+    pub widths: [f32; 2],
+    /// Fade of the minor lines in [0, 1].
+    pub minor_alpha: f32,
+    /// 1 when the grid is drawn.
+    pub enabled: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuGrid>() == 96);
+
+fn fract(v: f64) -> f32 {
+    (v - v.floor()) as f32
+}
+
+impl GpuGrid {
+    /// The grid uniform for a camera (spacing chosen by [`grid_spacing`]).
+    pub fn new(grid: Option<&Grid>, camera: &Camera, viewport: Viewport) -> Self {
+        let Some(g) = grid.filter(|_| camera.is_valid()) else {
+            return GpuGrid::zeroed();
+        };
+        let ppp = f64::from(camera.pixels_per_point);
+        let scale = camera.scale();
+        let min_px = f64::from(g.min_spacing_px.max(1.0)) * ppp;
+        let minor = grid_spacing(scale, min_px);
+        let major = 10.0 * minor;
+        let c = camera.centre;
+        let axis = camera.pos_on_screen(
+            DVec2::ZERO,
+            DVec2::new(f64::from(viewport.size[0]), f64::from(viewport.size[1])),
+        );
+        let clamp = |v: f64| v.clamp(-1e6, 1e6) as f32;
+        // Minor lines fade in from the minimum spacing to 2.5× it.
+        let minor_alpha = (((minor * scale) / min_px - 1.0) / 1.5).clamp(0.0, 1.0) as f32;
+        GpuGrid {
+            minor_colour: g.minor.sanitized().to_array(),
+            major_colour: g.major.sanitized().to_array(),
+            axis_colour: g.axis.sanitized().to_array(),
+            minor_phase: [fract(c.x / minor), fract(c.y / minor)],
+            major_phase: [fract(c.x / major), fract(c.y / major)],
+            axis_px: [clamp(axis.x), clamp(axis.y)],
+            spacing_px: [(minor * scale) as f32, (major * scale) as f32],
+            widths: [
+                (f64::from(g.line_width.max(0.0)) * ppp) as f32,
+                (f64::from(g.axis_width.max(0.0)) * ppp) as f32,
+            ],
+            minor_alpha,
+            enabled: 1,
+        }
+    }
+}
+
+/// One polyline vertex (the stroke pipeline's per-instance data, bound four times at offsets of
+/// one vertex so instance i sees vertices i … i+3: previous, start, end, next).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuPoint {
+    /// Position, high f32 parts.
+    pub hi: [f32; 2],
+    /// Position, low f32 parts.
+    pub lo: [f32; 2],
+    /// Length along the polyline from its first vertex, document units (for dashes).
+    pub dist: f32,
+    /// Style slot (bits 0–7) and flags [`GpuPoint::SEPARATOR`], [`GpuPoint::GHOST`].
+    pub meta: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuPoint>() == 24);
+
+impl GpuPoint {
+    /// Not a vertex: ends the polyline before it.
+    pub const SEPARATOR: u32 = 1 << 8;
+    /// A neighbour only (closed loops): no segment starts or ends here.
+    pub const GHOST: u32 = 1 << 9;
+
+    fn separator() -> Self {
+        GpuPoint {
+            hi: [0.0; 2],
+            lo: [0.0; 2],
+            dist: 0.0,
+            meta: Self::SEPARATOR,
+        }
+    }
+
+    fn new(p: DVec2, dist: f64, slot: u32, flags: u32) -> Self {
+        let (xh, xl) = split_f64(p.x);
+        let (yh, yl) = split_f64(p.y);
+        GpuPoint {
+            hi: [xh, yh],
+            lo: [xl, yl],
+            dist: dist as f32,
+            meta: slot | flags,
+        }
+    }
+}
+
+/// A stroke style in the style table (a uniform array of [`STYLES_PER_CHUNK`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuStrokeStyle {
+    /// Colour (straight alpha; alpha already scaled for sub-pixel widths).
+    pub colour: [f32; 4],
+    /// Dash entries 0–3 (logical px).
+    pub dash_a: [f32; 4],
+    /// Dash entries 4–7.
+    pub dash_b: [f32; 4],
+    /// Half width (logical px, ≥ 0.5 physical px after scaling in the shader).
+    pub half_width: f32,
+    /// Dash offset (logical px).
+    pub dash_offset: f32,
+    /// Miter limit in half widths.
+    pub miter_limit: f32,
+    /// Bits 0–1 join (0 round, 1 miter), 2–3 cap (0 butt, 1 round, 2 square), 4–7 dash count.
+    pub flags: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuStrokeStyle>() == 64);
+
+/// Styles per uniform chunk: 256 × 64 B = 16 KiB, the smallest uniform binding wgpu guarantees.
+pub const STYLES_PER_CHUNK: usize = 256;
+
+impl GpuStrokeStyle {
+    /// The GPU form of a style (sanitised: NaN widths give nothing drawn, alpha 0).
+    pub fn new(style: &StrokeStyle) -> Self {
+        let mut colour = style.colour.sanitized();
+        let width = if style.width.is_finite() { style.width.max(0.0) } else { 0.0 };
+        if width == 0.0 {
+            colour.a = 0.0;
+        }
+        let mut dash = [0.0f32; 8];
+        let mut count = 0u32;
+        if let Some(p) = style.dash.as_ref().and_then(|d| d.normalized()) {
+            for (k, v) in p.iter().enumerate() {
+                dash[k] = *v;
+            }
+            count = p.len() as u32;
+        }
+        let offset = style
+            .dash
+            .as_ref()
+            .map(|d| if d.offset.is_finite() { d.offset } else { 0.0 })
+            .unwrap_or(0.0);
+        let join = match style.join {
+            Join::Round => 0,
+            Join::Miter => 1,
+        };
+        let cap = match style.cap {
+            Cap::Butt => 0,
+            Cap::Round => 1,
+            Cap::Square => 2,
+        };
+        let miter_limit = if style.miter_limit.is_finite() {
+            style.miter_limit.max(1.0)
+        } else {
+            4.0
+        };
+        GpuStrokeStyle {
+            colour: colour.to_array(),
+            dash_a: [dash[0], dash[1], dash[2], dash[3]],
+            dash_b: [dash[4], dash[5], dash[6], dash[7]],
+            half_width: 0.5 * width,
+            dash_offset: offset,
+            miter_limit,
+            flags: join | (cap << 2) | (count << 4),
+        }
+    }
+}
+
+/// One marker instance.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuMarker {
+    /// Position, high f32 parts.
+    pub hi: [f32; 2],
+    /// Position, low f32 parts.
+    pub lo: [f32; 2],
+    /// Size (logical px).
+    pub size: f32,
+    /// Rotation (radians, counter-clockwise on screen).
+    pub angle: f32,
+    /// Outline width (logical px).
+    pub outline_width: f32,
+    /// 0 circle, 1 square, 2 diamond, 3 cross, 4 arrowhead.
+    pub shape: u32,
+    /// Fill, packed RGBA8 (straight alpha, sRGB).
+    pub fill: u32,
+    /// Outline, packed RGBA8.
+    pub outline: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuMarker>() == 40);
+
+impl GpuMarker {
+    fn new(m: &Marker) -> Option<Self> {
+        if !m.pos.is_finite() || !(m.size.is_finite() && m.size > 0.0) {
+            return None;
+        }
+        let (xh, xl) = split_f64(m.pos.x);
+        let (yh, yl) = split_f64(m.pos.y);
+        Some(GpuMarker {
+            hi: [xh, yh],
+            lo: [xl, yl],
+            size: m.size,
+            angle: if m.angle.is_finite() { m.angle } else { 0.0 },
+            outline_width: if m.outline_width.is_finite() {
+                m.outline_width.max(0.0)
+            } else {
+                0.0
+            },
+            shape: match m.shape {
+                MarkerShape::Circle => 0,
+                MarkerShape::Square => 1,
+                MarkerShape::Diamond => 2,
+                MarkerShape::Cross => 3,
+                MarkerShape::Arrowhead => 4,
+            },
+            fill: m.fill.to_packed(),
+            outline: m.outline.to_packed(),
+        })
+    }
+}
+
+/// One vertex of a filled triangle.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuFillVertex {
+    /// Position, high f32 parts.
+    pub hi: [f32; 2],
+    /// Position, low f32 parts.
+    pub lo: [f32; 2],
+    /// Packed RGBA8 (straight alpha, sRGB).
+    pub colour: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuFillVertex>() == 20);
+
+/// A run of stroke instances drawn with one style chunk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StrokeBatch {
+    /// Index of the style chunk (its byte offset is `chunk · STYLES_PER_CHUNK · 64`).
+    pub chunk: u32,
+    /// First instance (= index of the "previous" vertex).
+    pub first_instance: u32,
+    /// Number of instances.
+    pub instance_count: u32,
+}
+
+/// Everything an upload writes to the GPU, built on the CPU.
+#[derive(Clone, Debug, Default)]
+pub struct SceneData {
+    /// Polyline vertices with separators (see [`GpuPoint`]).
+    pub points: Vec<GpuPoint>,
+    /// Style table, `STYLES_PER_CHUNK` per chunk (the last chunk padded).
+    pub styles: Vec<GpuStrokeStyle>,
+    /// Draw ranges.
+    pub batches: Vec<StrokeBatch>,
+    /// Marker instances.
+    pub markers: Vec<GpuMarker>,
+    /// Fill triangles (three vertices each).
+    pub fill: Vec<GpuFillVertex>,
+    /// The grid, copied for the per-frame uniform.
+    pub grid: Option<Grid>,
+}
+
+impl SceneData {
+    /// Builds the GPU arrays of a scene: splits polylines at non-finite points, drops repeated
+    /// vertices, assigns style slots (consecutive equal styles share one), triangulates polygons.
+    pub fn build(scene: &Scene) -> Self {
+        let mut data = SceneData {
+            grid: scene.grid.clone(),
+            ..SceneData::default()
+        };
+        let seg_estimate: usize = scene.strokes.iter().map(|s| s.points.len() + 4).sum();
+        data.points.reserve(seg_estimate + 2);
+        data.points.push(GpuPoint::separator());
+        let mut last_style: Option<&StrokeStyle> = None;
+        let mut slot: u32 = 0;
+        let mut chunk_start_instance = 0u32;
+        let mut runs: Vec<&[DVec2]> = Vec::new();
+        for stroke in &scene.strokes {
+            let style = GpuStrokeStyle::new(&stroke.style);
+            if style.colour[3] <= 0.0 {
+                continue;
+            }
+            if last_style != Some(&stroke.style) {
+                if !data.styles.is_empty() && data.styles.len() % STYLES_PER_CHUNK == 0 {
+                    // Close the batch of the full chunk: its instances end at the current point.
+                    let end = (data.points.len() as u32).saturating_sub(1);
+                    data.batches.push(StrokeBatch {
+                        chunk: (data.styles.len() / STYLES_PER_CHUNK - 1) as u32,
+                        first_instance: chunk_start_instance,
+                        instance_count: end.saturating_sub(chunk_start_instance),
+                    });
+                    chunk_start_instance = end;
+                }
+                slot = (data.styles.len() % STYLES_PER_CHUNK) as u32;
+                data.styles.push(style);
+                last_style = Some(&stroke.style);
+            }
+            runs.clear();
+            finite_runs(&stroke.points, &mut runs);
+            let closed = stroke.closed && runs.len() == 1;
+            for run in &runs {
+                push_run(&mut data.points, run, closed, stroke, slot);
+            }
+        }
+        data.points.push(GpuPoint::separator());
+        data.points.push(GpuPoint::separator());
+        if !data.styles.is_empty() {
+            let n_inst = (data.points.len() as u32).saturating_sub(3);
+            data.batches.push(StrokeBatch {
+                chunk: ((data.styles.len() - 1) / STYLES_PER_CHUNK) as u32,
+                first_instance: chunk_start_instance,
+                instance_count: n_inst.saturating_sub(chunk_start_instance),
+            });
+            let padded = data.styles.len().div_ceil(STYLES_PER_CHUNK) * STYLES_PER_CHUNK;
+            data.styles.resize(padded, GpuStrokeStyle::zeroed());
+        }
+        data.markers = scene.markers.iter().filter_map(GpuMarker::new).collect();
+        for poly in &scene.polygons {
+            push_polygon(&mut data.fill, poly);
+        }
+        data
+    }
+
+    /// Number of drawn stroke instances (segments plus the few separators between polylines).
+    pub fn instance_count(&self) -> u32 {
+        self.batches.iter().map(|b| b.instance_count).sum()
+    }
+}
+
+/// Maximal runs of finite points.
+fn finite_runs<'a>(pts: &'a [DVec2], out: &mut Vec<&'a [DVec2]>) {
+    let mut start = 0;
+    for (i, p) in pts.iter().enumerate() {
+        if !p.is_finite() {
+            if i > start {
+                out.push(&pts[start..i]);
+            }
+            start = i + 1;
+        }
+    }
+    if start < pts.len() {
+        out.push(&pts[start..]);
+    }
+}
+
+fn push_run(out: &mut Vec<GpuPoint>, run: &[DVec2], closed: bool, stroke: &Stroke, slot: u32) {
+    // Drop exact repeats (zero-length segments have no direction).
+    let mut pts: Vec<DVec2> = Vec::with_capacity(run.len() + 2);
+    for &p in run {
+        if pts.last() != Some(&p) {
+            pts.push(p);
+        }
+    }
+    if closed && pts.len() > 2 && pts.first() == pts.last() {
+        pts.pop();
+    }
+    match pts.len() {
+        0 => return,
+        1 => {
+            // A single point: a zero-length segment, drawn as a dot by round or square caps.
+            if stroke.style.cap == Cap::Butt {
+                return;
+            }
+            let p = GpuPoint::new(pts[0], 0.0, slot, 0);
+            out.extend_from_slice(&[p, p, GpuPoint::separator()]);
+            return;
+        }
+        _ => {}
+    }
+    let closed = closed && pts.len() > 2;
+    if closed {
+        // ghost(last), p0 … p(n−1), p0, ghost(p1): the closing segment p(n−1)→p0 has both
+        // neighbours, and so does p0→p1.
+        let n = pts.len();
+        let last = pts[n - 1];
+        let closing = (pts[0] - last).length();
+        out.push(GpuPoint::new(last, -closing, slot, GpuPoint::GHOST));
+        let mut dist = 0.0;
+        let mut prev = pts[0];
+        for &p in &pts {
+            dist += (p - prev).length();
+            out.push(GpuPoint::new(p, dist, slot, 0));
+            prev = p;
+        }
+        dist += closing;
+        out.push(GpuPoint::new(pts[0], dist, slot, 0));
+        dist += (pts[1] - pts[0]).length();
+        out.push(GpuPoint::new(pts[1], dist, slot, GpuPoint::GHOST));
+    } else {
+        let mut dist = 0.0;
+        let mut prev = pts[0];
+        for &p in &pts {
+            dist += (p - prev).length();
+            out.push(GpuPoint::new(p, dist, slot, 0));
+            prev = p;
+        }
+    }
+    out.push(GpuPoint::separator());
+}
+
+fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon) {
+    let fill: Rgba = poly.fill.sanitized();
+    if fill.a <= 0.0 {
+        return;
+    }
+    let pts: Vec<DVec2> = poly.points.iter().copied().filter(|p| p.is_finite()).collect();
+    let colour = fill.to_packed();
+    for tri in triangulate(&pts) {
+        for &i in &tri {
+            let p = pts[i];
+            let (xh, xl) = split_f64(p.x);
+            let (yh, yl) = split_f64(p.y);
+            out.push(GpuFillVertex {
+                hi: [xh, yh],
+                lo: [xl, yl],
+                colour,
+            });
+        }
+    }
+}
