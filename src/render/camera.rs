@@ -146,3 +146,59 @@ pub fn grid_spacing(scale: f64, min_px: f64) -> f64 {
     }
     10.0 * base
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_recovers_the_f64_to_about_48_bits() {
+        for v in [0.0, 1.0 / 3.0, 1000.123_456_789_012, -2000.456e3, 1e-30, 123_456_789.987_654_321] {
+            let (hi, lo) = split_f64(v);
+            let back = f64::from(hi) + f64::from(lo);
+            assert!((back - v).abs() <= v.abs() * 2f64.powi(-47) + 1e-300, "{v}: {back}");
+        }
+        assert_eq!(split_f64(f64::NAN), (0.0, 0.0));
+        assert_eq!(split_f64(1e300), (0.0, 0.0));
+    }
+
+    #[test]
+    fn screen_and_document_transforms_are_inverse() {
+        let cam = Camera {
+            centre: DVec2::new(3.5, -2.0),
+            zoom: 40.0,
+            pixels_per_point: 2.0,
+        };
+        let vp = DVec2::new(800.0, 600.0);
+        assert_eq!(cam.pos_on_screen(cam.centre, vp), DVec2::new(400.0, 300.0));
+        // One unit right is 80 physical px right; one unit up is 80 px up (y down on screen).
+        assert_eq!(cam.pos_on_screen(cam.centre + DVec2::new(1.0, 1.0), vp), DVec2::new(480.0, 220.0));
+        let p = DVec2::new(-7.25, 11.0);
+        let q = cam.pos_in_doc(cam.pos_on_screen(p, vp), vp);
+        assert!((q - p).length() < 1e-12);
+    }
+
+    #[test]
+    fn grid_spacing_is_the_smallest_nice_step_above_the_minimum() {
+        // 12 px minimum at 1 px/unit → 20 (10 is too small, 20 is the next of 1-2-5).
+        assert_eq!(grid_spacing(1.0, 12.0), 20.0);
+        assert_eq!(grid_spacing(1.0, 10.0), 10.0);
+        assert_eq!(grid_spacing(100.0, 12.0), 0.2);
+        assert!((grid_spacing(1e7, 12.0) - 2e-6).abs() < 1e-18);
+        assert_eq!(grid_spacing(0.001, 12.0), 20_000.0);
+        assert_eq!(grid_spacing(f64::NAN, 12.0), 1.0);
+        for k in -20..20 {
+            let scale = 1.37f64 * 10f64.powi(k);
+            let s = grid_spacing(scale, 12.0);
+            assert!(s * scale >= 12.0 * (1.0 - 1e-9) && s * scale < 12.0 * 2.5 + 1e-9, "scale {scale}: {s}");
+        }
+    }
+
+    #[test]
+    fn fit_frames_the_box() {
+        let cam = Camera::fit(DVec2::new(-1.0, 0.0), DVec2::new(3.0, 1.0), DVec2::new(440.0, 240.0), 20.0);
+        assert_eq!(cam.centre, DVec2::new(1.0, 0.5));
+        assert_eq!(cam.zoom, 100.0);
+        assert_eq!(Camera::fit(DVec2::ONE, DVec2::ONE, DVec2::new(100.0, 100.0), 0.0).zoom, 1.0);
+    }
+}

@@ -174,3 +174,80 @@ fn subdivide_points(
     subdivide_points(eval, (t0, p0), (tm, pm), tol, depth + 1, out)?;
     subdivide_points(eval, (tm, pm), (t1, p1), tol, depth + 1, out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::MAX_DERIV;
+    use crate::geom::curve::FnCurve;
+
+    /// A circle of radius r as a ParamCurve with exact derivatives.
+    fn circle(r: f64) -> FnCurve<impl Fn(f64, usize) -> [DVec2; MAX_DERIV + 1]> {
+        FnCurve {
+            domain: (0.0, std::f64::consts::TAU),
+            f: move |t: f64, _order: usize| {
+                let mut d = [DVec2::ZERO; MAX_DERIV + 1];
+                // d^k/dt^k (cos t, sin t) = (cos(t + kπ/2), sin(t + kπ/2))
+                for (k, dk) in d.iter_mut().enumerate() {
+                    let s = t + k as f64 * std::f64::consts::FRAC_PI_2;
+                    *dk = r * DVec2::new(s.cos(), s.sin());
+                }
+                d
+            },
+        }
+    }
+
+    /// Largest distance between a chord and a circle of radius r centred at 0 (the sagitta
+    /// r − √(r² − c²/4) of each chord), and the smallest radius of the vertices.
+    fn max_sagitta(pts: &[DVec2], r: f64) -> f64 {
+        pts.windows(2)
+            .map(|w| {
+                let c = (w[1] - w[0]).length();
+                r - (r * r - c * c / 4.0).max(0.0).sqrt()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn circle_is_within_tolerance_with_few_points() {
+        for &(r, tol) in &[(1.0, 1e-3), (1.0, 1e-6), (250.0, 0.1), (1e-3, 1e-7)] {
+            let pts = flatten_curve(&circle(r), tol).expect("flatten");
+            for p in &pts {
+                assert!((p.length() - r).abs() < 1e-12 * r.max(1.0), "vertex off the circle");
+            }
+            let err = max_sagitta(&pts, r);
+            assert!(err <= tol, "r {r} tol {tol}: error {err}");
+            // The fewest chords of sagitta ≤ tol: π / acos(1 − tol/r); bisection may use up to 2×.
+            let best = std::f64::consts::PI / (1.0 - tol / r).acos();
+            let n = (pts.len() - 1) as f64;
+            assert!(n >= best * 0.999 && n <= 2.2 * best + 16.0, "r {r} tol {tol}: {n} chords, optimum {best}");
+        }
+    }
+
+    #[test]
+    fn closure_flattening_meets_the_tolerance_on_a_parabola() {
+        // y = x² on [−1, 1]: the chord of [a, b] has its largest deviation (b − a)²/4 at the middle.
+        let tol = 1e-4;
+        let pts = flatten_fn(|t| DVec2::new(t, t * t), -1.0, 1.0, tol).expect("flatten");
+        for w in pts.windows(2) {
+            let h = w[1].x - w[0].x;
+            assert!(h * h / 4.0 <= tol * 1.000001, "chord [{}, {}] deviates {}", w[0].x, w[1].x, h * h / 4.0);
+        }
+        assert_eq!(pts.first(), Some(&DVec2::new(-1.0, 1.0)));
+        assert_eq!(pts.last(), Some(&DVec2::new(1.0, 1.0)));
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_nan() {
+        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 0.0, 1.0, 0.0), Err(GeomError::Invalid(_))));
+        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 1.0, 0.0, 0.1), Err(GeomError::Invalid(_))));
+        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 0.0, f64::NAN, 0.1), Err(GeomError::NonFinite(_))));
+        assert!(matches!(
+            flatten_fn(|t| DVec2::new(1.0 / (t - 0.5), 0.0), 0.0, 1.0, 0.1),
+            Err(GeomError::NonFinite(_))
+        ));
+        assert!(matches!(flatten_curve(&circle(1.0), f64::NAN), Err(GeomError::Invalid(_))));
+        assert_eq!(doc_tolerance(0.1, 0.0), f64::INFINITY);
+        assert_eq!(doc_tolerance(0.1, 1000.0), 1e-4);
+    }
+}

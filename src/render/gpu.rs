@@ -486,3 +486,96 @@ fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::scene::Rgba;
+
+    fn style(w: f32) -> StrokeStyle {
+        StrokeStyle::solid(w, Rgba::BLACK)
+    }
+
+    fn real_segments(d: &SceneData) -> usize {
+        // Instance i draws points[i+1] → points[i+2] unless either is a separator or ghost.
+        let skip = GpuPoint::SEPARATOR | GpuPoint::GHOST;
+        (0..d.points.len().saturating_sub(3))
+            .filter(|&i| (d.points[i + 1].meta | d.points[i + 2].meta) & skip == 0)
+            .count()
+    }
+
+    #[test]
+    fn polylines_split_at_non_finite_points_and_loops_close() {
+        let mut s = Scene::new();
+        s.polyline(
+            vec![DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 0.0), DVec2::Y, DVec2::ONE, DVec2::ONE],
+            style(2.0),
+        );
+        s.closed_loop(vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y], style(2.0));
+        let d = SceneData::build(&s);
+        // 1 + 1 (the repeated point dropped) + 4 (closed square) segments.
+        assert_eq!(real_segments(&d), 6);
+        assert_eq!(d.styles.len(), STYLES_PER_CHUNK);
+        assert_eq!(d.batches.len(), 1);
+        assert_eq!(d.batches[0].instance_count as usize, d.points.len() - 3);
+        assert!(d.points.iter().all(|p| p.hi[0].is_finite() && p.dist.is_finite()));
+        // The scene's count splits at the NaN too (it keeps the repeated point): 1 + 2 + 4.
+        assert_eq!(s.segment_count(), 7);
+    }
+
+    #[test]
+    fn more_than_256_styles_make_several_batches_covering_every_segment() {
+        let mut s = Scene::new();
+        for k in 0..600 {
+            let y = k as f64;
+            s.polyline(vec![DVec2::new(0.0, y), DVec2::new(1.0, y), DVec2::new(2.0, y)], style(1.0 + k as f32 * 0.01));
+        }
+        let d = SceneData::build(&s);
+        assert_eq!(d.batches.len(), 3);
+        assert_eq!(d.styles.len(), 3 * STYLES_PER_CHUNK);
+        // Batches tile the instance range without gaps or overlap.
+        let mut next = 0;
+        for b in &d.batches {
+            assert_eq!(b.first_instance, next);
+            next += b.instance_count;
+        }
+        assert_eq!(next as usize, d.points.len() - 3);
+        // Every drawn segment's style slot is that of its stroke within its chunk.
+        for b in &d.batches {
+            for i in b.first_instance..b.first_instance + b.instance_count {
+                let p0 = d.points[i as usize + 1];
+                if p0.meta & (GpuPoint::SEPARATOR | GpuPoint::GHOST) != 0 {
+                    continue;
+                }
+                let slot = (p0.meta & 255) as usize;
+                let k = p0.hi[1] as usize; // y = stroke index
+                assert_eq!(b.chunk as usize * STYLES_PER_CHUNK + slot, k);
+                let st = d.styles[b.chunk as usize * STYLES_PER_CHUNK + slot];
+                assert!((st.half_width - 0.5 * (1.0 + k as f32 * 0.01)).abs() < 1e-6);
+            }
+        }
+        assert_eq!(real_segments(&d), 1200);
+    }
+
+    #[test]
+    fn equal_consecutive_styles_share_a_slot_and_invisible_strokes_are_dropped() {
+        let mut s = Scene::new();
+        for _ in 0..1000 {
+            s.polyline(vec![DVec2::ZERO, DVec2::X], style(2.0));
+        }
+        s.polyline(vec![DVec2::ZERO, DVec2::X], StrokeStyle::solid(2.0, Rgba::BLACK.with_alpha(0.0)));
+        s.polyline(vec![DVec2::ZERO, DVec2::X], style(f32::NAN));
+        let d = SceneData::build(&s);
+        assert_eq!(d.styles.len(), STYLES_PER_CHUNK);
+        assert_eq!(real_segments(&d), 1000);
+    }
+
+    #[test]
+    fn dash_lengths_accumulate_in_document_units() {
+        let mut s = Scene::new();
+        s.polyline(vec![DVec2::ZERO, DVec2::new(3.0, 4.0), DVec2::new(3.0, 10.0)], style(1.0));
+        let d = SceneData::build(&s);
+        let dists: Vec<f32> = d.points.iter().filter(|p| p.meta & GpuPoint::SEPARATOR == 0).map(|p| p.dist).collect();
+        assert_eq!(dists, vec![0.0, 5.0, 11.0]);
+    }
+}

@@ -345,14 +345,24 @@ impl Scene {
         self
     }
 
-    /// Number of stroke segments (what the GPU draws as instances), after splitting at
-    /// non-finite points.
+    /// Number of stroke segments: each maximal run of finite points of an open stroke gives
+    /// (points − 1); a closed stroke without non-finite points gives one per point (before
+    /// repeated points are dropped).
     pub fn segment_count(&self) -> usize {
         self.strokes
             .iter()
             .map(|s| {
-                let finite = s.points.iter().filter(|p| p.is_finite()).count();
-                if s.closed { finite } else { finite.saturating_sub(1) }
+                let runs: Vec<usize> = s
+                    .points
+                    .split(|p| !p.is_finite())
+                    .map(<[DVec2]>::len)
+                    .filter(|&n| n > 0)
+                    .collect();
+                if s.closed && runs.len() == 1 && runs[0] > 2 {
+                    runs[0]
+                } else {
+                    runs.iter().map(|n| n - 1).sum()
+                }
             })
             .sum()
     }
