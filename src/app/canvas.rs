@@ -100,7 +100,7 @@ impl CallbackTrait for CanvasCallback {
 
     fn paint(
         &self,
-        _info: egui::PaintCallbackInfo,
+        _info: egui::epaint::PaintCallbackInfo,
         render_pass: &mut wgpu::RenderPass<'static>,
         callback_resources: &CallbackResources,
     ) {

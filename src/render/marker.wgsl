@@ -49,44 +49,38 @@ fn vs_main(@builtin(vertex_index) vi: u32, v: VsIn) -> VsOut {
 
 fn shape_sdf(shape: u32, q: vec2<f32>, r: f32) -> f32 {
     let aq = abs(q);
-    switch shape {
-        case 0u: {
-            return length(q) - r;
-        }
-        case 1u: {
-            return max(aq.x, aq.y) - r;
-        }
-        case 2u: {
-            return (aq.x + aq.y - r) * 0.70710678;
-        }
-        case 3u: {
-            let th = max(0.25 * r, 0.5);
-            return min(max(aq.x - r, aq.y - th), max(aq.x - th, aq.y - r));
-        }
-        default: {
-            // Arrowhead: tip at the origin pointing to +x, base at x = −2r, half width 0.8 r.
-            let n = vec2<f32>(0.37139068, 0.92847669);
-            return max(-q.x - 2.0 * r, max(dot(q, n), dot(q, vec2<f32>(n.x, -n.y))));
-        }
+    var s = length(q) - r; // 0: circle
+    if shape == 1u {
+        s = max(aq.x, aq.y) - r;
+    } else if shape == 2u {
+        s = (aq.x + aq.y - r) * 0.70710678;
+    } else if shape == 3u {
+        let th = max(0.25 * r, 0.5);
+        s = min(max(aq.x - r, aq.y - th), max(aq.x - th, aq.y - r));
+    } else if shape == 4u {
+        // Arrowhead: tip at the origin pointing to +x, base at x = −2r, half width 0.8 r.
+        let n = vec2<f32>(0.37139068, 0.92847669);
+        s = max(-q.x - 2.0 * r, max(dot(q, n), dot(q, vec2<f32>(n.x, -n.y))));
     }
+    return s;
 }
 
 @fragment
-fn fs_main(in: VsOut, @builtin(position) frag_coord: vec4<f32>) -> @location(0) vec4<f32> {
-    let x = frag_px(frag_coord);
-    let d = x - in.geom.xy;
+fn fs_main(v: VsOut) -> @location(0) vec4<f32> {
+    let x = frag_px(v.pos);
+    let d = x - v.geom.xy;
     // Screen y points down: a counter-clockwise angle θ has direction (cos θ, −sin θ).
-    let ex = vec2<f32>(in.rot.x, -in.rot.y);
-    let ey = vec2<f32>(in.rot.y, in.rot.x);
+    let ex = vec2<f32>(v.rot.x, -v.rot.y);
+    let ey = vec2<f32>(v.rot.y, v.rot.x);
     let q = vec2<f32>(dot(d, ex), dot(d, ey));
-    let r = in.geom.z;
-    let ow = in.geom.w;
-    let s = shape_sdf(in.ids.x, q, r);
-    let fill = premultiplied(unpack4x8unorm(in.ids.y), coverage(s));
+    let r = v.geom.z;
+    let ow = v.geom.w;
+    let s = shape_sdf(v.ids.x, q, r);
+    let fill = premultiplied(unpack4x8unorm(v.ids.y), coverage(s));
     var outline = vec4<f32>(0.0);
     if ow > 0.0 {
         let w = max(ow, 1.0);
-        outline = premultiplied(unpack4x8unorm(in.ids.z), coverage(abs(s) - 0.5 * w) * min(ow, 1.0));
+        outline = premultiplied(unpack4x8unorm(v.ids.z), coverage(abs(s) - 0.5 * w) * min(ow, 1.0));
     }
     let out = outline + fill * (1.0 - outline.a);
     if out.a <= 0.0 {

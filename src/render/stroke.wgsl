@@ -227,15 +227,15 @@ fn dash_dist(st: StrokeStyle, along: f32) -> f32 {
 }
 
 @fragment
-fn fs_main(in: VsOut, @builtin(position) frag_coord: vec4<f32>) -> @location(0) vec4<f32> {
-    let x = frag_px(frag_coord);
-    let a = in.ab.xy;
-    let b = in.ab.zw;
-    let prev = in.pn.xy;
-    let next = in.pn.zw;
-    let has_prev = (in.bits.y & HAS_PREV) != 0u;
-    let has_next = (in.bits.y & HAS_NEXT) != 0u;
-    let hw = in.info.x;
+fn fs_main(v: VsOut) -> @location(0) vec4<f32> {
+    let x = frag_px(v.pos);
+    let a = v.ab.xy;
+    let b = v.ab.zw;
+    let prev = v.pn.xy;
+    let next = v.pn.zw;
+    let has_prev = (v.bits.y & HAS_PREV) != 0u;
+    let has_next = (v.bits.y & HAS_NEXT) != 0u;
+    let hw = v.info.x;
 
     // Ownership (see the top of the file).
     let d_self = seg_dist(x, a, b);
@@ -246,7 +246,7 @@ fn fs_main(in: VsOut, @builtin(position) frag_coord: vec4<f32>) -> @location(0) 
         discard;
     }
 
-    let st = styles[in.bits.x];
+    let st = styles[v.bits.x];
     let join = st.flags & 3u;
     let cap = (st.flags >> 2u) & 3u;
     var cap_kind = END_ROUND;
@@ -283,11 +283,11 @@ fn fs_main(in: VsOut, @builtin(position) frag_coord: vec4<f32>) -> @location(0) 
 
     let count = (st.flags >> 4u) & 15u;
     if count > 0u {
-        let along = in.info.y + dot(x - a, u);
+        let along = v.info.y + dot(x - a, u);
         s = max(s, dash_dist(st, along));
     }
 
-    let cov = coverage(s) * in.info.z;
+    let cov = coverage(s) * v.info.z;
     if cov <= 0.0 {
         discard;
     }
