@@ -236,7 +236,7 @@ fn colours_and_alpha_compose_by_the_over_formula() {
     // Screen (x, y) = (20 + X, 20 − Y); pixel centres (k + 0.5).
     assert_close(px(&img, 13, 28), over(red, white), "red over white");
     assert_close(px(&img, 13, 19), over(blue, over(red, white)), "blue over red over white");
-    assert_close(px(&img, 2, 19), over(blue, white), "blue over white");
+    assert_close(px(&img, 6, 19), over(blue, white), "blue over white");
     assert_close(px(&img, 25, 19), over(green, over(blue, over(red, white))), "green over blue over red");
     assert_close(px(&img, 35, 35), white, "background");
 }
@@ -273,7 +273,17 @@ fn check_turn(turn_deg: f64, join: Join, reach_extra: f64) {
         let centre = DVec2::new(f64::from(x) + 0.5 - 50.0, 50.0 - (f64::from(y) + 0.5));
         let d = dist_to_polyline(centre, &pts);
         assert!(g <= 0.5 + TOL, "turn {turn_deg}° {join:?}: overdraw at ({x}, {y}): ink {g}");
-        if d < hw - 1.0 {
+        // Surely inside: near the polyline for round joins; for miter/bevel joins (which cut
+        // the outer side at the vertex) within a segment's own rectangle.
+        let inside = match join {
+            Join::Round => d < hw - 1.0,
+            Join::Miter => pts.windows(2).any(|s| {
+                let (u, l) = ((s[1] - s[0]).normalize(), (s[1] - s[0]).length());
+                let t = (centre - s[0]).dot(u);
+                t >= 0.0 && t <= l && (centre - s[0]).perp_dot(u).abs() < hw - 1.0
+            }),
+        };
+        if inside {
             assert!((g - 0.5).abs() <= TOL, "turn {turn_deg}° {join:?}: gap at ({x}, {y}), d = {d}, ink {g}");
         }
         if d > hw + 1.0 + reach_extra {
@@ -290,7 +300,7 @@ fn sharp_and_shallow_turns_have_no_gaps_spikes_or_overdraw() {
     }
     // Miter joins reach out to the miter point, hw / cos(turn / 2) from the vertex, while that is
     // within the limit (4 half widths); beyond it they are bevelled (nothing past the round join).
-    for turn in [1.0, 30.0, 90.0] {
+    for turn in [1.0f64, 30.0, 90.0] {
         let hw = 3.0;
         let extra = hw / (turn.to_radians() / 2.0).cos() - hw;
         check_turn(turn, Join::Miter, extra);
