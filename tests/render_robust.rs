@@ -138,7 +138,9 @@ fn rich_scene() -> Scene {
     let mut s = Scene::new();
     s.grid = Some(Grid::default());
     s.polygon(
-        vec![DVec2::new(-20.0, -10.0), DVec2::new(25.0, -15.0), DVec2::new(10.0, 20.0), DVec2::new(0.0, 5.0)],
+        // Vertices off the pixel lattice: edges through pixel centres are rasterisation ties that
+        // one-ulp differences between pipelines may break either way.
+        vec![DVec2::new(-20.13, -10.07), DVec2::new(25.21, -15.11), DVec2::new(10.37, 20.29), DVec2::new(0.17, 5.23)],
         Rgba::new(0.2, 0.6, 0.9, 0.35),
     );
     let curve: Vec<DVec2> = (0..200)
@@ -191,7 +193,12 @@ fn window_format_and_offscreen_format_give_the_same_image() {
     let b = win.render(&scene, &cam, 160, 120, Rgba::WHITE).expect("render");
     assert!(!all_white(&a));
     let d = max_diff(&a, &b);
-    assert!(d <= 1, "Bgra8Unorm vs Rgba8Unorm differ by {d}/255");
+    if d > 1 {
+        let _ = a.save("/tmp/fmt_rgba.png");
+        let _ = b.save("/tmp/fmt_bgra.png");
+        let bad: Vec<_> = a.enumerate_pixels().zip(b.pixels()).filter(|((_, _, p), q)| (0..4).any(|k| p[k].abs_diff(q[k]) > 1)).map(|((x, y, p), q)| (x, y, p.0, q.0)).take(8).collect();
+        panic!("Bgra8Unorm vs Rgba8Unorm differ by {d}/255 at {bad:?}");
+    }
 }
 
 #[test]
