@@ -56,7 +56,7 @@ fn canvas_in_egui_matches_the_offscreen_render() {
                 rect,
             };
             ui.ctx()
-                .layer_painter(LayerId::new(Order::Foreground, Id::new("canvas")))
+                .layer_painter(LayerId::new(Order::Foreground, Id::unique("canvas")))
                 .add(cb.into_shape());
         });
     harness.run();
