@@ -13,7 +13,9 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use conica::render::{Camera, RenderTarget, Renderer, Rgba, Scene, SceneData, StrokeStyle, Viewport, open_device};
+use conica::render::{
+    Camera, RenderTarget, Renderer, Rgba, Scene, SceneData, StrokeStyle, Viewport, open_device,
+};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use egui::epaint::{Mesh, Shape, TessellationOptions, Tessellator};
 use glam::DVec2;
@@ -30,7 +32,10 @@ fn polylines(n: usize) -> Vec<Vec<DVec2>> {
             (0..=per)
                 .map(|i| {
                     let t = i as f64 / per as f64;
-                    DVec2::new(-400.0 + 800.0 * t, -300.0 + 6.0 * k as f64 + 20.0 * (12.0 * t + k as f64).sin())
+                    DVec2::new(
+                        -400.0 + 800.0 * t,
+                        -300.0 + 6.0 * k as f64 + 20.0 * (12.0 * t + k as f64).sin(),
+                    )
                 })
                 .collect()
         })
@@ -40,7 +45,10 @@ fn polylines(n: usize) -> Vec<Vec<DVec2>> {
 fn scene(lines: &[Vec<DVec2>]) -> Scene {
     let mut s = Scene::new();
     for l in lines {
-        s.polyline(l.clone(), StrokeStyle::solid(1.5, Rgba::new(0.1, 0.2, 0.7, 0.9)));
+        s.polyline(
+            l.clone(),
+            StrokeStyle::solid(1.5, Rgba::new(0.1, 0.2, 0.7, 0.9)),
+        );
     }
     s
 }
@@ -78,7 +86,9 @@ fn benches(c: &mut Criterion) {
     assert_eq!(scene_100k.segment_count(), 100_000);
     {
         let mut g = c.benchmark_group("upload");
-        g.sample_size(30).measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1));
+        g.sample_size(30)
+            .measurement_time(Duration::from_secs(4))
+            .warm_up_time(Duration::from_secs(1));
         g.bench_function("build_and_upload_100k_segments", |b| {
             b.iter_custom(|iters| {
                 let mut total = Duration::ZERO;
@@ -97,7 +107,9 @@ fn benches(c: &mut Criterion) {
     }
 
     let mut g = c.benchmark_group("frame");
-    g.sample_size(20).measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1));
+    g.sample_size(20)
+        .measurement_time(Duration::from_secs(4))
+        .warm_up_time(Duration::from_secs(1));
     for n in [10_000usize, 100_000] {
         let lines = polylines(n);
         let s = scene(&lines);
@@ -108,10 +120,14 @@ fn benches(c: &mut Criterion) {
                 let mut total = Duration::ZERO;
                 for _ in 0..iters {
                     frame += 1;
-                    let cam = Camera::new(DVec2::new((frame % 50) as f64, 0.0), 1.0 + (frame % 7) as f64 * 0.01);
+                    let cam = Camera::new(
+                        DVec2::new((frame % 50) as f64, 0.0),
+                        1.0 + (frame % 7) as f64 * 0.01,
+                    );
                     let t0 = Instant::now();
                     renderer.set_camera(&queue, &cam, viewport);
-                    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+                    let mut enc = device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
                     {
                         let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                             label: None,
@@ -136,12 +152,16 @@ fn benches(c: &mut Criterion) {
             })
         });
         let mut tess = Tessellator::new(1.0, TessellationOptions::default(), [1, 1], Vec::new());
-        let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgba_unmultiplied(25, 50, 180, 230));
+        let stroke =
+            egui::Stroke::new(1.5, egui::Color32::from_rgba_unmultiplied(25, 50, 180, 230));
         let mut frame = 0u64;
         g.bench_with_input(BenchmarkId::new("egui_shape_line", n), &n, |b, _| {
             b.iter(|| {
                 frame += 1;
-                let cam = Camera::new(DVec2::new((frame % 50) as f64, 0.0), 1.0 + (frame % 7) as f64 * 0.01);
+                let cam = Camera::new(
+                    DVec2::new((frame % 50) as f64, 0.0),
+                    1.0 + (frame % 7) as f64 * 0.01,
+                );
                 let vp = DVec2::new(f64::from(W), f64::from(H));
                 let mut mesh = Mesh::default();
                 for l in &lines {

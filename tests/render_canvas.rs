@@ -6,7 +6,9 @@
 use std::sync::{Arc, Mutex};
 
 use conica::app::canvas::{CanvasCallback, CanvasResources, install};
-use conica::render::{Camera, Grid, Marker, MarkerShape, OffscreenRenderer, Rgba, Scene, StrokeStyle};
+use conica::render::{
+    Camera, Grid, Marker, MarkerShape, OffscreenRenderer, Rgba, Scene, StrokeStyle,
+};
 use egui::{Id, LayerId, Order};
 use glam::DVec2;
 
@@ -14,7 +16,12 @@ fn scene() -> Scene {
     let mut s = Scene::new();
     // An opaque backdrop so egui's transparent clear does not matter.
     s.polygon(
-        vec![DVec2::new(-500.0, -500.0), DVec2::new(500.0, -500.0), DVec2::new(500.0, 500.0), DVec2::new(-500.0, 500.0)],
+        vec![
+            DVec2::new(-500.0, -500.0),
+            DVec2::new(500.0, -500.0),
+            DVec2::new(500.0, 500.0),
+            DVec2::new(-500.0, 500.0),
+        ],
         Rgba::new(0.97, 0.96, 0.92, 1.0),
     );
     s.grid = Some(Grid::default());
@@ -25,7 +32,12 @@ fn scene() -> Scene {
         })
         .collect();
     s.closed_loop(pts, StrokeStyle::solid(3.0, Rgba::new(0.1, 0.3, 0.8, 0.7)));
-    s.marker(Marker::new(DVec2::new(30.0, 0.0), MarkerShape::Diamond, 9.0, Rgba::new(0.9, 0.2, 0.2, 1.0)));
+    s.marker(Marker::new(
+        DVec2::new(30.0, 0.0),
+        MarkerShape::Diamond,
+        9.0,
+        Rgba::new(0.9, 0.2, 0.2, 1.0),
+    ));
     s
 }
 
@@ -66,14 +78,19 @@ fn canvas_in_egui_matches_the_offscreen_render() {
 
     let mut off = OffscreenRenderer::with_format(format)
         .expect("no wgpu adapter: these tests need a (software) adapter — llvmpipe (GL/EGL) or lavapipe (Vulkan)");
-    let off_img = off.render(&scene, &camera, w, h, Rgba::WHITE).expect("render");
+    let off_img = off
+        .render(&scene, &camera, w, h, Rgba::WHITE)
+        .expect("render");
     let worst = egui_img
         .pixels()
         .zip(off_img.pixels())
         .flat_map(|(p, q)| (0..4).map(move |k| p[k].abs_diff(q[k])))
         .max()
         .unwrap_or(0);
-    assert!(worst <= 1, "egui canvas vs offscreen differ by {worst}/255 (format {format:?})");
+    assert!(
+        worst <= 1,
+        "egui canvas vs offscreen differ by {worst}/255 (format {format:?})"
+    );
     // Something was drawn (the stroke's blue is there).
     assert!(egui_img.pixels().any(|p| p[2] > 150 && p[0] < 120));
 

@@ -88,7 +88,10 @@ fn horizontal_3px_line_covers_exactly_the_expected_rows() {
 fn vertical_line_covers_the_expected_columns() {
     // x = 20 + 0.6 − 1.5 … 20 + 0.6 + 1.5 = [19.1, 22.1].
     let mut s = Scene::new();
-    s.polyline(vec![DVec2::new(0.6, -12.0), DVec2::new(0.6, 12.0)], black(3.0));
+    s.polyline(
+        vec![DVec2::new(0.6, -12.0), DVec2::new(0.6, 12.0)],
+        black(3.0),
+    );
     let img = render(&s, &unit_camera(), 40, 40);
     let expected = |col: u32| -> f64 {
         let (lo, hi) = (19.1f64, 22.1f64);
@@ -97,7 +100,11 @@ fn vertical_line_covers_the_expected_columns() {
     };
     for x in 0..40 {
         let got = ink(&img, x, 20);
-        assert!((got - expected(x)).abs() <= TOL, "col {x}: {got} vs {}", expected(x));
+        assert!(
+            (got - expected(x)).abs() <= TOL,
+            "col {x}: {got} vs {}",
+            expected(x)
+        );
     }
 }
 
@@ -116,7 +123,12 @@ fn centroid(img: &RgbaImage) -> (f64, f64, f64) {
 fn markers_are_centred_within_half_a_pixel() {
     let pos = DVec2::new(3.3, -2.7); // screen (23.3, 22.7) in a 48 × 48 image
     let want = (24.0 + 3.3, 24.0 + 2.7);
-    for shape in [MarkerShape::Circle, MarkerShape::Square, MarkerShape::Diamond, MarkerShape::Cross] {
+    for shape in [
+        MarkerShape::Circle,
+        MarkerShape::Square,
+        MarkerShape::Diamond,
+        MarkerShape::Cross,
+    ] {
         let mut s = Scene::new();
         let mut m = Marker::new(pos, shape, 11.0, Rgba::BLACK);
         m.outline_width = 0.0;
@@ -136,7 +148,10 @@ fn markers_are_centred_within_half_a_pixel() {
     s.marker(m);
     let (_, _, mass) = centroid(&render(&s, &unit_camera(), 48, 48));
     let area = std::f64::consts::PI * 5.5 * 5.5;
-    assert!((mass - area).abs() < 0.02 * area, "disc area {mass} vs {area}");
+    assert!(
+        (mass - area).abs() < 0.02 * area,
+        "disc area {mass} vs {area}"
+    );
     // Arrowhead pointing along +x with its tip at the position: the triangle (0,0),
     // (−size, ±0.4 size) has its centroid at x = −2 size / 3.
     let mut s = Scene::new();
@@ -144,7 +159,10 @@ fn markers_are_centred_within_half_a_pixel() {
     m.outline_width = 0.0;
     s.marker(m);
     let (cx, cy, _) = centroid(&render(&s, &unit_camera(), 48, 48));
-    assert!((cx - (want.0 - 8.0)).abs() <= 0.5 && (cy - want.1).abs() <= 0.5, "arrow ({cx}, {cy})");
+    assert!(
+        (cx - (want.0 - 8.0)).abs() <= 0.5 && (cy - want.1).abs() <= 0.5,
+        "arrow ({cx}, {cy})"
+    );
     // Rotated by 90° (counter-clockwise on screen) it points up: centroid below the tip.
     let mut s = Scene::new();
     let mut m = Marker::new(pos, MarkerShape::Arrowhead, 12.0, Rgba::BLACK);
@@ -152,7 +170,10 @@ fn markers_are_centred_within_half_a_pixel() {
     m.angle = std::f32::consts::FRAC_PI_2;
     s.marker(m);
     let (cx, cy, _) = centroid(&render(&s, &unit_camera(), 48, 48));
-    assert!((cx - want.0).abs() <= 0.5 && (cy - (want.1 + 8.0)).abs() <= 0.5, "arrow up ({cx}, {cy})");
+    assert!(
+        (cx - want.0).abs() <= 0.5 && (cy - (want.1 + 8.0)).abs() <= 0.5,
+        "arrow up ({cx}, {cy})"
+    );
 }
 
 #[test]
@@ -162,7 +183,9 @@ fn dashed_line_has_the_expected_on_off_runs() {
     let mut s = Scene::new();
     s.polyline(
         vec![DVec2::new(-48.0, -0.5), DVec2::new(48.0, -0.5)],
-        black(3.0).with_join_cap(Join::Round, Cap::Butt).dashed(Dash::new(6.0, 4.0)),
+        black(3.0)
+            .with_join_cap(Join::Round, Cap::Butt)
+            .dashed(Dash::new(6.0, 4.0)),
     );
     let img = render(&s, &unit_camera(), 100, 40);
     let mut runs: Vec<(bool, u32)> = Vec::new();
@@ -178,7 +201,9 @@ fn dashed_line_has_the_expected_on_off_runs() {
         }
     }
     // 96 px: nine full periods (6 on, 4 off) and a final 6 on.
-    let expect: Vec<(bool, u32)> = (0..19).map(|k| if k % 2 == 0 { (true, 6) } else { (false, 4) }).collect();
+    let expect: Vec<(bool, u32)> = (0..19)
+        .map(|k| if k % 2 == 0 { (true, 6) } else { (false, 4) })
+        .collect();
     assert_eq!(runs, expect);
     // Zoom does not change the pattern: the dashes are in screen pixels.
     let mut cam = unit_camera();
@@ -186,19 +211,28 @@ fn dashed_line_has_the_expected_on_off_runs() {
     let mut s = Scene::new();
     s.polyline(
         vec![DVec2::new(-12.0, -0.125), DVec2::new(12.0, -0.125)],
-        black(3.0).with_join_cap(Join::Round, Cap::Butt).dashed(Dash::new(6.0, 4.0)),
+        black(3.0)
+            .with_join_cap(Join::Round, Cap::Butt)
+            .dashed(Dash::new(6.0, 4.0)),
     );
     let img = render(&s, &cam, 100, 40);
     for x in 2..98 {
         let on = ((f64::from(x) + 0.5 - 2.0) % 10.0) < 6.0;
         let got = ink(&img, x, 20);
-        assert!((got - if on { 1.0 } else { 0.0 }).abs() <= TOL, "zoomed x = {x}: {got}");
+        assert!(
+            (got - if on { 1.0 } else { 0.0 }).abs() <= TOL,
+            "zoomed x = {x}: {got}"
+        );
     }
 }
 
 fn px(img: &RgbaImage, x: u32, y: u32) -> [f64; 3] {
     let p = img.get_pixel(x, y);
-    [f64::from(p[0]) / 255.0, f64::from(p[1]) / 255.0, f64::from(p[2]) / 255.0]
+    [
+        f64::from(p[0]) / 255.0,
+        f64::from(p[1]) / 255.0,
+        f64::from(p[2]) / 255.0,
+    ]
 }
 
 fn over(c: Rgba, below: [f64; 3]) -> [f64; 3] {
@@ -212,7 +246,10 @@ fn over(c: Rgba, below: [f64; 3]) -> [f64; 3] {
 
 fn assert_close(got: [f64; 3], want: [f64; 3], what: &str) {
     for k in 0..3 {
-        assert!((got[k] - want[k]).abs() <= TOL, "{what}: got {got:?}, want {want:?}");
+        assert!(
+            (got[k] - want[k]).abs() <= TOL,
+            "{what}: got {got:?}, want {want:?}"
+        );
     }
 }
 
@@ -224,10 +261,18 @@ fn colours_and_alpha_compose_by_the_over_formula() {
     let mut s = Scene::new();
     // A translucent red square [−10, 10]², a blue stroke across it, a green marker on top.
     s.polygon(
-        vec![DVec2::new(-10.0, -10.0), DVec2::new(10.0, -10.0), DVec2::new(10.0, 10.0), DVec2::new(-10.0, 10.0)],
+        vec![
+            DVec2::new(-10.0, -10.0),
+            DVec2::new(10.0, -10.0),
+            DVec2::new(10.0, 10.0),
+            DVec2::new(-10.0, 10.0),
+        ],
         red,
     );
-    s.polyline(vec![DVec2::new(-15.0, 0.5), DVec2::new(15.0, 0.5)], StrokeStyle::solid(5.0, blue));
+    s.polyline(
+        vec![DVec2::new(-15.0, 0.5), DVec2::new(15.0, 0.5)],
+        StrokeStyle::solid(5.0, blue),
+    );
     let mut m = Marker::new(DVec2::new(5.5, 0.5), MarkerShape::Square, 4.0, green);
     m.outline_width = 0.0;
     s.marker(m);
@@ -235,9 +280,17 @@ fn colours_and_alpha_compose_by_the_over_formula() {
     let white = [1.0; 3];
     // Screen (x, y) = (20 + X, 20 − Y); pixel centres (k + 0.5).
     assert_close(px(&img, 13, 28), over(red, white), "red over white");
-    assert_close(px(&img, 13, 19), over(blue, over(red, white)), "blue over red over white");
+    assert_close(
+        px(&img, 13, 19),
+        over(blue, over(red, white)),
+        "blue over red over white",
+    );
     assert_close(px(&img, 6, 19), over(blue, white), "blue over white");
-    assert_close(px(&img, 25, 19), over(green, over(blue, over(red, white))), "green over blue over red");
+    assert_close(
+        px(&img, 25, 19),
+        over(green, over(blue, over(red, white))),
+        "green over blue over red",
+    );
     assert_close(px(&img, 35, 35), white, "background");
 }
 
@@ -272,7 +325,10 @@ fn check_turn(turn_deg: f64, join: Join, reach_extra: f64) {
         max_ink = max_ink.max(g);
         let centre = DVec2::new(f64::from(x) + 0.5 - 50.0, 50.0 - (f64::from(y) + 0.5));
         let d = dist_to_polyline(centre, &pts);
-        assert!(g <= 0.5 + TOL, "turn {turn_deg}° {join:?}: overdraw at ({x}, {y}): ink {g}");
+        assert!(
+            g <= 0.5 + TOL,
+            "turn {turn_deg}° {join:?}: overdraw at ({x}, {y}): ink {g}"
+        );
         // Surely inside: near the polyline for round joins; for miter/bevel joins (which cut
         // the outer side at the vertex) within a segment's own rectangle.
         let inside = match join {
@@ -284,10 +340,16 @@ fn check_turn(turn_deg: f64, join: Join, reach_extra: f64) {
             }),
         };
         if inside {
-            assert!((g - 0.5).abs() <= TOL, "turn {turn_deg}° {join:?}: gap at ({x}, {y}), d = {d}, ink {g}");
+            assert!(
+                (g - 0.5).abs() <= TOL,
+                "turn {turn_deg}° {join:?}: gap at ({x}, {y}), d = {d}, ink {g}"
+            );
         }
         if d > hw + 1.0 + reach_extra {
-            assert!(g <= TOL, "turn {turn_deg}° {join:?}: spike at ({x}, {y}), d = {d}, ink {g}");
+            assert!(
+                g <= TOL,
+                "turn {turn_deg}° {join:?}: spike at ({x}, {y}), d = {d}, ink {g}"
+            );
         }
     }
     assert!((max_ink - 0.5).abs() <= TOL);
@@ -324,7 +386,11 @@ fn round_join_at_179_degrees_is_round_and_miter_at_90_reaches_the_corner() {
     // Pixel (52, 52) has its centre at b + (2.25, −2.75): inside the miter square (0.25 px from
     // its edge: coverage 0.75) but 3.55 px from b, outside the round join (coverage 0).
     let (sx, sy) = (52, 52);
-    assert!((ink(&img, sx, sy) - 0.75).abs() <= 0.05, "miter corner: {}", ink(&img, sx, sy));
+    assert!(
+        (ink(&img, sx, sy) - 0.75).abs() <= 0.05,
+        "miter corner: {}",
+        ink(&img, sx, sy)
+    );
     // The same with a round join leaves that corner pixel (outside the arc) empty.
     let mut s = Scene::new();
     s.polyline(
@@ -332,15 +398,26 @@ fn round_join_at_179_degrees_is_round_and_miter_at_90_reaches_the_corner() {
         black(2.0 * hw as f32),
     );
     let img = render(&s, &unit_camera(), 100, 100);
-    assert!(ink(&img, sx, sy) <= TOL, "round join filled the miter corner");
+    assert!(
+        ink(&img, sx, sy) <= TOL,
+        "round join filled the miter corner"
+    );
 }
 
 #[test]
 fn closed_loop_has_no_seam_and_no_caps() {
     // A square loop, translucent: every edge pixel at one blend, the start corner included.
     let mut s = Scene::new();
-    let sq = vec![DVec2::new(-20.25, -20.25), DVec2::new(20.25, -20.25), DVec2::new(20.25, 20.25), DVec2::new(-20.25, 20.25)];
-    s.closed_loop(sq.clone(), StrokeStyle::solid(4.0, Rgba::BLACK.with_alpha(0.5)));
+    let sq = vec![
+        DVec2::new(-20.25, -20.25),
+        DVec2::new(20.25, -20.25),
+        DVec2::new(20.25, 20.25),
+        DVec2::new(-20.25, 20.25),
+    ];
+    s.closed_loop(
+        sq.clone(),
+        StrokeStyle::solid(4.0, Rgba::BLACK.with_alpha(0.5)),
+    );
     let img = render(&s, &unit_camera(), 80, 80);
     let mut closed = sq.clone();
     closed.push(sq[0]);

@@ -12,9 +12,12 @@ use conica::render::{SHADERS, shader_source};
 fn validate(name: &str, src: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(src)
         .unwrap_or_else(|e| panic!("{name}: WGSL parse error:\n{}", e.emit_to_string(src)));
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{name}: validation error:\n{}", e.emit_to_string(src)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{name}: validation error:\n{}", e.emit_to_string(src)));
     module
 }
 
@@ -40,26 +43,45 @@ fn every_wgsl_file_validates_and_is_compiled() {
         .collect();
     let mut compiled: BTreeSet<String> = SHADERS.iter().map(|(n, _)| n.to_string()).collect();
     compiled.insert("common.wgsl".into());
-    assert_eq!(on_disk, compiled, "every WGSL file must be in SHADERS (or be the prelude)");
+    assert_eq!(
+        on_disk, compiled,
+        "every WGSL file must be in SHADERS (or be the prelude)"
+    );
     validate("common.wgsl", COMMON_WGSL);
     for (name, body) in SHADERS {
         // The embedded text is the file on disk.
         let disk = std::fs::read_to_string(dir.join(name)).expect("readable");
         assert_eq!(disk, body, "{name}");
         let module = validate(name, &shader_source(body));
-        let entry: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
-        assert!(entry.contains(&"vs_main") && entry.contains(&"fs_main"), "{name}: {entry:?}");
+        let entry: Vec<&str> = module
+            .entry_points
+            .iter()
+            .map(|e| e.name.as_str())
+            .collect();
+        assert!(
+            entry.contains(&"vs_main") && entry.contains(&"fs_main"),
+            "{name}: {entry:?}"
+        );
     }
 }
 
 #[test]
 fn wgsl_struct_layouts_match_the_rust_structs() {
     let common = validate("common.wgsl", COMMON_WGSL);
-    assert_eq!(struct_size(&common, "Camera") as usize, std::mem::size_of::<GpuCamera>());
+    assert_eq!(
+        struct_size(&common, "Camera") as usize,
+        std::mem::size_of::<GpuCamera>()
+    );
     let grid = validate("grid.wgsl", &shader_source(SHADERS[3].1));
-    assert_eq!(struct_size(&grid, "Grid") as usize, std::mem::size_of::<GpuGrid>());
+    assert_eq!(
+        struct_size(&grid, "Grid") as usize,
+        std::mem::size_of::<GpuGrid>()
+    );
     let stroke = validate("stroke.wgsl", &shader_source(SHADERS[0].1));
-    assert_eq!(struct_size(&stroke, "StrokeStyle") as usize, std::mem::size_of::<GpuStrokeStyle>());
+    assert_eq!(
+        struct_size(&stroke, "StrokeStyle") as usize,
+        std::mem::size_of::<GpuStrokeStyle>()
+    );
 }
 
 #[test]

@@ -2,7 +2,9 @@
 //! circle far from the origin (no f32 stair-stepping). Software adapter; fails without one.
 #![cfg(feature = "gui")]
 
-use conica::render::{Camera, OffscreenRenderer, Rgba, Scene, StrokeStyle, doc_tolerance, flatten_fn};
+use conica::render::{
+    Camera, OffscreenRenderer, Rgba, Scene, StrokeStyle, doc_tolerance, flatten_fn,
+};
 use glam::DVec2;
 use image::RgbaImage;
 
@@ -36,7 +38,10 @@ fn stroke_width_is_constant_on_screen_at_every_zoom() {
         for x in 8..56 {
             let sum: f64 = (0..64).map(|y| ink(&img, x, y)).sum();
             // Sampling a 30° edge on the pixel grid makes column sums vary by < 0.1 px.
-            assert!((sum - want).abs() < 0.15, "zoom {zoom}: column {x} ink {sum}, want {want}");
+            assert!(
+                (sum - want).abs() < 0.15,
+                "zoom {zoom}: column {x} ink {sum}, want {want}"
+            );
         }
         // Same sub-pixel placement on screen at every zoom: the same image.
         match &reference {
@@ -48,7 +53,10 @@ fn stroke_width_is_constant_on_screen_at_every_zoom() {
                     .map(|(a, b)| i32::from(a[0]).abs_diff(i32::from(b[0])))
                     .max()
                     .unwrap_or(0);
-                assert!(worst <= 2, "zoom {zoom}: differs from zoom 1 by {worst}/255");
+                assert!(
+                    worst <= 2,
+                    "zoom {zoom}: differs from zoom 1 by {worst}/255"
+                );
             }
         }
     }
@@ -67,7 +75,13 @@ fn deep_zoom_onto_a_circle_is_smooth() {
     let p = c + DVec2::new(phi.cos(), phi.sin());
     let tol = doc_tolerance(0.1, zoom);
     // Only the arc near the view (±0.001 rad ≈ 10 000 px) needs flattening.
-    let pts = flatten_fn(|t| c + DVec2::new(t.cos(), t.sin()), phi - 1e-3, phi + 1e-3, tol).expect("flatten");
+    let pts = flatten_fn(
+        |t| c + DVec2::new(t.cos(), t.sin()),
+        phi - 1e-3,
+        phi + 1e-3,
+        tol,
+    )
+    .expect("flatten");
     let mut s = Scene::new();
     s.polyline(pts, StrokeStyle::solid(3.0, Rgba::BLACK));
     let cam = Camera::new(p, zoom);
@@ -86,13 +100,19 @@ fn deep_zoom_onto_a_circle_is_smooth() {
             sx += g * (f64::from(x) + 0.5);
             sw += g;
         }
-        assert!((sw - want_extent).abs() < 0.15, "row {y}: extent {sw}, want {want_extent}");
+        assert!(
+            (sw - want_extent).abs() < 0.15,
+            "row {y}: extent {sw}, want {want_extent}"
+        );
         let cx = sx / sw;
         // Exact: the circle point whose screen y is the row centre, in f64.
         let doc_y = cam.pos_in_doc(DVec2::new(0.0, f64::from(y) + 0.5), vp).y;
         let theta = ((doc_y - c.y).clamp(-1.0, 1.0)).asin();
         let doc_x = c.x + theta.cos();
         let want_x = cam.pos_on_screen(DVec2::new(doc_x, doc_y), vp).x;
-        assert!((cx - want_x).abs() < 0.25, "row {y}: centre {cx}, exact {want_x}");
+        assert!(
+            (cx - want_x).abs() < 0.25,
+            "row {y}: centre {cx}, exact {want_x}"
+        );
     }
 }

@@ -99,8 +99,16 @@ impl Camera {
         }
         let size = (max - min).abs();
         let avail = (viewport_points - DVec2::splat(2.0 * margin)).max(DVec2::splat(1.0));
-        let zx = if size.x > 0.0 { avail.x / size.x } else { f64::INFINITY };
-        let zy = if size.y > 0.0 { avail.y / size.y } else { f64::INFINITY };
+        let zx = if size.x > 0.0 {
+            avail.x / size.x
+        } else {
+            f64::INFINITY
+        };
+        let zy = if size.y > 0.0 {
+            avail.y / size.y
+        } else {
+            f64::INFINITY
+        };
         let mut zoom = zx.min(zy);
         if !zoom.is_finite() || zoom <= 0.0 {
             zoom = 1.0;
@@ -153,10 +161,20 @@ mod tests {
 
     #[test]
     fn split_recovers_the_f64_to_about_48_bits() {
-        for v in [0.0, 1.0 / 3.0, 1000.123_456_789_012, -2000.456e3, 1e-30, 123_456_789.987_654_321] {
+        for v in [
+            0.0,
+            1.0 / 3.0,
+            1000.123_456_789_012,
+            -2000.456e3,
+            1e-30,
+            123_456_789.987_654_321,
+        ] {
             let (hi, lo) = split_f64(v);
             let back = f64::from(hi) + f64::from(lo);
-            assert!((back - v).abs() <= v.abs() * 2f64.powi(-47) + 1e-300, "{v}: {back}");
+            assert!(
+                (back - v).abs() <= v.abs() * 2f64.powi(-47) + 1e-300,
+                "{v}: {back}"
+            );
         }
         assert_eq!(split_f64(f64::NAN), (0.0, 0.0));
         assert_eq!(split_f64(1e300), (0.0, 0.0));
@@ -172,7 +190,10 @@ mod tests {
         let vp = DVec2::new(800.0, 600.0);
         assert_eq!(cam.pos_on_screen(cam.centre, vp), DVec2::new(400.0, 300.0));
         // One unit right is 80 physical px right; one unit up is 80 px up (y down on screen).
-        assert_eq!(cam.pos_on_screen(cam.centre + DVec2::new(1.0, 1.0), vp), DVec2::new(480.0, 220.0));
+        assert_eq!(
+            cam.pos_on_screen(cam.centre + DVec2::new(1.0, 1.0), vp),
+            DVec2::new(480.0, 220.0)
+        );
         let p = DVec2::new(-7.25, 11.0);
         let q = cam.pos_in_doc(cam.pos_on_screen(p, vp), vp);
         assert!((q - p).length() < 1e-12);
@@ -190,15 +211,26 @@ mod tests {
         for k in -20..20 {
             let scale = 1.37f64 * 10f64.powi(k);
             let s = grid_spacing(scale, 12.0);
-            assert!(s * scale >= 12.0 * (1.0 - 1e-9) && s * scale < 12.0 * 2.5 + 1e-9, "scale {scale}: {s}");
+            assert!(
+                s * scale >= 12.0 * (1.0 - 1e-9) && s * scale < 12.0 * 2.5 + 1e-9,
+                "scale {scale}: {s}"
+            );
         }
     }
 
     #[test]
     fn fit_frames_the_box() {
-        let cam = Camera::fit(DVec2::new(-1.0, 0.0), DVec2::new(3.0, 1.0), DVec2::new(440.0, 240.0), 20.0);
+        let cam = Camera::fit(
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(3.0, 1.0),
+            DVec2::new(440.0, 240.0),
+            20.0,
+        );
         assert_eq!(cam.centre, DVec2::new(1.0, 0.5));
         assert_eq!(cam.zoom, 100.0);
-        assert_eq!(Camera::fit(DVec2::ONE, DVec2::ONE, DVec2::new(100.0, 100.0), 0.0).zoom, 1.0);
+        assert_eq!(
+            Camera::fit(DVec2::ONE, DVec2::ONE, DVec2::new(100.0, 100.0), 0.0).zoom,
+            1.0
+        );
     }
 }

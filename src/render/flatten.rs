@@ -213,14 +213,20 @@ mod tests {
         for &(r, tol) in &[(1.0, 1e-3), (1.0, 1e-6), (250.0, 0.1), (1e-3, 1e-7)] {
             let pts = flatten_curve(&circle(r), tol).expect("flatten");
             for p in &pts {
-                assert!((p.length() - r).abs() < 1e-12 * r.max(1.0), "vertex off the circle");
+                assert!(
+                    (p.length() - r).abs() < 1e-12 * r.max(1.0),
+                    "vertex off the circle"
+                );
             }
             let err = max_sagitta(&pts, r);
             assert!(err <= tol, "r {r} tol {tol}: error {err}");
             // The fewest chords of sagitta ≤ tol: π / acos(1 − tol/r); bisection may use up to 2×.
             let best = std::f64::consts::PI / (1.0 - tol / r).acos();
             let n = (pts.len() - 1) as f64;
-            assert!(n >= best * 0.999 && n <= 2.2 * best + 16.0, "r {r} tol {tol}: {n} chords, optimum {best}");
+            assert!(
+                n >= best * 0.999 && n <= 2.2 * best + 16.0,
+                "r {r} tol {tol}: {n} chords, optimum {best}"
+            );
         }
     }
 
@@ -231,7 +237,13 @@ mod tests {
         let pts = flatten_fn(|t| DVec2::new(t, t * t), -1.0, 1.0, tol).expect("flatten");
         for w in pts.windows(2) {
             let h = w[1].x - w[0].x;
-            assert!(h * h / 4.0 <= tol * 1.000001, "chord [{}, {}] deviates {}", w[0].x, w[1].x, h * h / 4.0);
+            assert!(
+                h * h / 4.0 <= tol * 1.000001,
+                "chord [{}, {}] deviates {}",
+                w[0].x,
+                w[1].x,
+                h * h / 4.0
+            );
         }
         assert_eq!(pts.first(), Some(&DVec2::new(-1.0, 1.0)));
         assert_eq!(pts.last(), Some(&DVec2::new(1.0, 1.0)));
@@ -239,14 +251,26 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error_not_a_nan() {
-        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 0.0, 1.0, 0.0), Err(GeomError::Invalid(_))));
-        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 1.0, 0.0, 0.1), Err(GeomError::Invalid(_))));
-        assert!(matches!(flatten_fn(|t| DVec2::new(t, 0.0), 0.0, f64::NAN, 0.1), Err(GeomError::NonFinite(_))));
+        assert!(matches!(
+            flatten_fn(|t| DVec2::new(t, 0.0), 0.0, 1.0, 0.0),
+            Err(GeomError::Invalid(_))
+        ));
+        assert!(matches!(
+            flatten_fn(|t| DVec2::new(t, 0.0), 1.0, 0.0, 0.1),
+            Err(GeomError::Invalid(_))
+        ));
+        assert!(matches!(
+            flatten_fn(|t| DVec2::new(t, 0.0), 0.0, f64::NAN, 0.1),
+            Err(GeomError::NonFinite(_))
+        ));
         assert!(matches!(
             flatten_fn(|t| DVec2::new(1.0 / (t - 0.5), 0.0), 0.0, 1.0, 0.1),
             Err(GeomError::NonFinite(_))
         ));
-        assert!(matches!(flatten_curve(&circle(1.0), f64::NAN), Err(GeomError::Invalid(_))));
+        assert!(matches!(
+            flatten_curve(&circle(1.0), f64::NAN),
+            Err(GeomError::Invalid(_))
+        ));
         assert_eq!(doc_tolerance(0.1, 0.0), f64::INFINITY);
         assert_eq!(doc_tolerance(0.1, 1000.0), 1e-4);
     }

@@ -6,7 +6,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
 
 use super::camera::{Camera, Viewport, grid_spacing, split_f64};
-use super::scene::{Cap, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle};
+use super::scene::{
+    Cap, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle,
+};
 use super::triangulate::triangulate;
 
 /// Per-frame camera uniform (group 0, binding 0).
@@ -191,7 +193,11 @@ impl GpuStrokeStyle {
     /// The GPU form of a style (sanitised: NaN widths give nothing drawn, alpha 0).
     pub fn new(style: &StrokeStyle) -> Self {
         let mut colour = style.colour.sanitized();
-        let width = if style.width.is_finite() { style.width.max(0.0) } else { 0.0 };
+        let width = if style.width.is_finite() {
+            style.width.max(0.0)
+        } else {
+            0.0
+        };
         if width == 0.0 {
             colour.a = 0.0;
         }
@@ -471,7 +477,12 @@ fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon) {
     if fill.a <= 0.0 {
         return;
     }
-    let pts: Vec<DVec2> = poly.points.iter().copied().filter(|p| p.is_finite()).collect();
+    let pts: Vec<DVec2> = poly
+        .points
+        .iter()
+        .copied()
+        .filter(|p| p.is_finite())
+        .collect();
     let colour = fill.to_packed();
     for tri in triangulate(&pts) {
         for &i in &tri {
@@ -508,17 +519,31 @@ mod tests {
     fn polylines_split_at_non_finite_points_and_loops_close() {
         let mut s = Scene::new();
         s.polyline(
-            vec![DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 0.0), DVec2::Y, DVec2::ONE, DVec2::ONE],
+            vec![
+                DVec2::ZERO,
+                DVec2::X,
+                DVec2::new(f64::NAN, 0.0),
+                DVec2::Y,
+                DVec2::ONE,
+                DVec2::ONE,
+            ],
             style(2.0),
         );
-        s.closed_loop(vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y], style(2.0));
+        s.closed_loop(
+            vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y],
+            style(2.0),
+        );
         let d = SceneData::build(&s);
         // 1 + 1 (the repeated point dropped) + 4 (closed square) segments.
         assert_eq!(real_segments(&d), 6);
         assert_eq!(d.styles.len(), STYLES_PER_CHUNK);
         assert_eq!(d.batches.len(), 1);
         assert_eq!(d.batches[0].instance_count as usize, d.points.len() - 3);
-        assert!(d.points.iter().all(|p| p.hi[0].is_finite() && p.dist.is_finite()));
+        assert!(
+            d.points
+                .iter()
+                .all(|p| p.hi[0].is_finite() && p.dist.is_finite())
+        );
         // The scene's count splits at the NaN too (it keeps the repeated point): 1 + 2 + 4.
         assert_eq!(s.segment_count(), 7);
     }
@@ -528,7 +553,10 @@ mod tests {
         let mut s = Scene::new();
         for k in 0..600 {
             let y = k as f64;
-            s.polyline(vec![DVec2::new(0.0, y), DVec2::new(1.0, y), DVec2::new(2.0, y)], style(1.0 + k as f32 * 0.01));
+            s.polyline(
+                vec![DVec2::new(0.0, y), DVec2::new(1.0, y), DVec2::new(2.0, y)],
+                style(1.0 + k as f32 * 0.01),
+            );
         }
         let d = SceneData::build(&s);
         assert_eq!(d.batches.len(), 3);
@@ -563,7 +591,10 @@ mod tests {
         for _ in 0..1000 {
             s.polyline(vec![DVec2::ZERO, DVec2::X], style(2.0));
         }
-        s.polyline(vec![DVec2::ZERO, DVec2::X], StrokeStyle::solid(2.0, Rgba::BLACK.with_alpha(0.0)));
+        s.polyline(
+            vec![DVec2::ZERO, DVec2::X],
+            StrokeStyle::solid(2.0, Rgba::BLACK.with_alpha(0.0)),
+        );
         s.polyline(vec![DVec2::ZERO, DVec2::X], style(f32::NAN));
         let d = SceneData::build(&s);
         assert_eq!(d.styles.len(), STYLES_PER_CHUNK);
@@ -573,9 +604,17 @@ mod tests {
     #[test]
     fn dash_lengths_accumulate_in_document_units() {
         let mut s = Scene::new();
-        s.polyline(vec![DVec2::ZERO, DVec2::new(3.0, 4.0), DVec2::new(3.0, 10.0)], style(1.0));
+        s.polyline(
+            vec![DVec2::ZERO, DVec2::new(3.0, 4.0), DVec2::new(3.0, 10.0)],
+            style(1.0),
+        );
         let d = SceneData::build(&s);
-        let dists: Vec<f32> = d.points.iter().filter(|p| p.meta & GpuPoint::SEPARATOR == 0).map(|p| p.dist).collect();
+        let dists: Vec<f32> = d
+            .points
+            .iter()
+            .filter(|p| p.meta & GpuPoint::SEPARATOR == 0)
+            .map(|p| p.dist)
+            .collect();
         assert_eq!(dists, vec![0.0, 5.0, 11.0]);
     }
 }

@@ -23,7 +23,9 @@ pub use flatten::{doc_tolerance, flatten_curve, flatten_fn};
 pub use gpu::SceneData;
 pub use offscreen::{OffscreenRenderer, open_device};
 pub use renderer::{RenderTarget, Renderer, SHADERS, shader_source};
-pub use scene::{Cap, Dash, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle};
+pub use scene::{
+    Cap, Dash, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle,
+};
 
 /// Errors of the GPU canvas (never panics: no adapter, device loss and bad sizes come back here).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

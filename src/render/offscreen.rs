@@ -8,10 +8,10 @@ use std::time::Duration;
 use glam::DVec2;
 use image::RgbaImage;
 
+use super::RenderError;
 use super::camera::{Camera, Viewport};
 use super::renderer::{RenderTarget, Renderer};
 use super::scene::{Rgba, Scene};
-use super::RenderError;
 
 /// How long to wait for the GPU (software rasterisers are slow on big scenes).
 const WAIT: Duration = Duration::from_secs(120);
@@ -27,11 +27,16 @@ pub struct OffscreenRenderer {
 
 /// Opens a device on the first adapter wgpu offers (any backend, honouring `WGPU_BACKEND`),
 /// preferring a CPU (software) adapter when `prefer_software` is set.
-pub fn open_device(prefer_software: bool) -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {
-    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+pub fn open_device(
+    prefer_software: bool,
+) -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
     if adapters.is_empty() {
-        if let Ok(a) = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default())) {
+        if let Ok(a) =
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+        {
             adapters.push(a);
         }
     }
@@ -72,7 +77,10 @@ impl OffscreenRenderer {
     /// variants; images are returned as RGBA either way).
     pub fn with_format(format: wgpu::TextureFormat) -> Result<Self, RenderError> {
         use wgpu::TextureFormat as F;
-        if !matches!(format, F::Rgba8Unorm | F::Bgra8Unorm | F::Rgba8UnormSrgb | F::Bgra8UnormSrgb) {
+        if !matches!(
+            format,
+            F::Rgba8Unorm | F::Bgra8Unorm | F::Rgba8UnormSrgb | F::Bgra8UnormSrgb
+        ) {
             return Err(RenderError::Unsupported(format!("{format:?}")));
         }
         let (adapter, device, queue) = open_device(true)?;
@@ -266,7 +274,12 @@ impl OffscreenRenderer {
     /// free around it (the default camera for an empty scene).
     pub fn fit_camera(scene: &Scene, width: u32, height: u32, margin: f64) -> Camera {
         match scene.bounds() {
-            Some((lo, hi)) => Camera::fit(lo, hi, DVec2::new(f64::from(width), f64::from(height)), margin),
+            Some((lo, hi)) => Camera::fit(
+                lo,
+                hi,
+                DVec2::new(f64::from(width), f64::from(height)),
+                margin,
+            ),
             None => Camera::default(),
         }
     }

@@ -156,18 +156,28 @@ const fn point_attrs(slot: u32) -> [wgpu::VertexAttribute; 3] {
     ]
 }
 
-const POINT_ATTRS: [[wgpu::VertexAttribute; 3]; 4] =
-    [point_attrs(0), point_attrs(1), point_attrs(2), point_attrs(3)];
+const POINT_ATTRS: [[wgpu::VertexAttribute; 3]; 4] = [
+    point_attrs(0),
+    point_attrs(1),
+    point_attrs(2),
+    point_attrs(3),
+];
 
 const MARKER_ATTRS: [wgpu::VertexAttribute; 7] = wgpu::vertex_attr_array![
     0 => Float32x4, 1 => Float32, 2 => Float32, 3 => Float32, 4 => Uint32, 5 => Uint32, 6 => Uint32
 ];
 
-const FILL_ATTRS: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x4, 1 => Uint32];
+const FILL_ATTRS: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x4, 1 => Uint32];
 
 const STYLE_CHUNK_BYTES: u64 = (STYLES_PER_CHUNK * std::mem::size_of::<GpuStrokeStyle>()) as u64;
 
-fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
+fn uniform_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    dynamic: bool,
+    size: u64,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility,
@@ -206,7 +216,11 @@ impl Renderer {
         });
         let grid_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("conica grid"),
-            contents: bytemuck::bytes_of(&GpuGrid::new(None, &Camera::default(), Viewport::full(1, 1))),
+            contents: bytemuck::bytes_of(&GpuGrid::new(
+                None,
+                &Camera::default(),
+                Viewport::full(1, 1),
+            )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let frame_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -350,8 +364,13 @@ impl Renderer {
 
     /// Uploads prebuilt scene data, reusing buffers that are large enough.
     pub fn upload_data(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &SceneData) {
-        self.points.write(device, queue, bytemuck::cast_slice(&data.points));
-        if self.styles.write(device, queue, bytemuck::cast_slice(&data.styles)) || self.style_bg.is_none() {
+        self.points
+            .write(device, queue, bytemuck::cast_slice(&data.points));
+        if self
+            .styles
+            .write(device, queue, bytemuck::cast_slice(&data.styles))
+            || self.style_bg.is_none()
+        {
             self.style_bg = self.styles.buffer.as_ref().map(|buffer| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("conica stroke styles"),
@@ -367,8 +386,10 @@ impl Renderer {
                 })
             });
         }
-        self.markers.write(device, queue, bytemuck::cast_slice(&data.markers));
-        self.fill.write(device, queue, bytemuck::cast_slice(&data.fill));
+        self.markers
+            .write(device, queue, bytemuck::cast_slice(&data.markers));
+        self.fill
+            .write(device, queue, bytemuck::cast_slice(&data.fill));
         self.point_count = data.points.len() as u32;
         self.batches = data.batches.clone();
         self.marker_count = data.markers.len() as u32;

@@ -98,7 +98,11 @@ mod tests {
         let n = 200;
         let xs: Vec<f64> = (0..n).map(|i| i as f64 * 0.05).collect();
         let mut pts: Vec<DVec2> = xs.iter().map(|&x| DVec2::new(x, x.sin())).collect();
-        pts.extend(xs.iter().rev().map(|&x| DVec2::new(x, x.sin() + 1.0 + x * x / 10.0)));
+        pts.extend(
+            xs.iter()
+                .rev()
+                .map(|&x| DVec2::new(x, x.sin() + 1.0 + x * x / 10.0)),
+        );
         let shoelace: f64 = 0.5
             * (0..pts.len())
                 .map(|i| det(pts[i], pts[(i + 1) % pts.len()]))
