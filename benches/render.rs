@@ -103,6 +103,23 @@ fn benches(c: &mut Criterion) {
                 total
             })
         });
+        g.bench_function("build_only_100k_segments", |b| {
+            b.iter(|| black_box(SceneData::build(black_box(&scene_100k)).points.len()))
+        });
+        let data = SceneData::build(&scene_100k);
+        g.bench_function("upload_only_100k_segments", |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t0 = Instant::now();
+                    renderer.upload_data(&device, &queue, &data);
+                    queue.submit([]);
+                    total += t0.elapsed();
+                    wait(&device);
+                }
+                total
+            })
+        });
         g.finish();
     }
 
@@ -115,7 +132,45 @@ fn benches(c: &mut Criterion) {
         let s = scene(&lines);
         renderer.upload(&device, &queue, &s);
         let mut frame = 0u64;
-        g.bench_with_input(BenchmarkId::new("ours", n), &n, |b, _| {
+        g.bench_with_input(BenchmarkId::new("ours_record", n), &n, |b, _| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    frame += 1;
+                    let cam = Camera::new(
+                        DVec2::new((frame % 50) as f64, 0.0),
+                        1.0 + (frame % 7) as f64 * 0.01,
+                    );
+                    let t0 = Instant::now();
+                    renderer.set_camera(&queue, &cam, viewport);
+                    let mut enc = device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+                    {
+                        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                            label: None,
+                            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                                view: &view,
+                                resolve_target: None,
+                                depth_slice: None,
+                                ops: wgpu::Operations {
+                                    load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                                    store: wgpu::StoreOp::Store,
+                                },
+                            })],
+                            ..wgpu::RenderPassDescriptor::default()
+                        });
+                        renderer.draw(&mut pass);
+                    }
+                    let cmd = enc.finish();
+                    total += t0.elapsed();
+                    queue.submit([cmd]);
+                    wait(&device);
+                }
+                total
+            })
+        });
+        let mut frame = 0u64;
+        g.bench_with_input(BenchmarkId::new("ours_record_submit", n), &n, |b, _| {
             b.iter_custom(|iters| {
                 let mut total = Duration::ZERO;
                 for _ in 0..iters {

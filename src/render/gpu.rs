@@ -345,35 +345,48 @@ impl SceneData {
         let seg_estimate: usize = scene.strokes.iter().map(|s| s.points.len() + 4).sum();
         data.points.reserve(seg_estimate + 2);
         data.points.push(GpuPoint::separator());
-        let mut last_style: Option<&StrokeStyle> = None;
+        // The last style seen and whether it is visible (equal consecutive styles share a slot).
+        let mut last: Option<(&StrokeStyle, bool)> = None;
         let mut slot: u32 = 0;
         let mut chunk_start_instance = 0u32;
         let mut runs: Vec<&[DVec2]> = Vec::new();
         for stroke in &scene.strokes {
-            let style = GpuStrokeStyle::new(&stroke.style);
-            if style.colour[3] <= 0.0 {
-                continue;
-            }
-            if last_style != Some(&stroke.style) {
-                if !data.styles.is_empty() && data.styles.len() % STYLES_PER_CHUNK == 0 {
-                    // Close the batch of the full chunk: its instances end at the current point.
-                    let end = (data.points.len() as u32).saturating_sub(1);
-                    data.batches.push(StrokeBatch {
-                        chunk: (data.styles.len() / STYLES_PER_CHUNK - 1) as u32,
-                        first_instance: chunk_start_instance,
-                        instance_count: end.saturating_sub(chunk_start_instance),
-                    });
-                    chunk_start_instance = end;
+            let visible = match last {
+                Some((st, vis)) if *st == stroke.style => vis,
+                _ => {
+                    let style = GpuStrokeStyle::new(&stroke.style);
+                    let vis = style.colour[3] > 0.0;
+                    if vis {
+                        if !data.styles.is_empty() && data.styles.len() % STYLES_PER_CHUNK == 0 {
+                            // Close the batch of the full chunk: its instances end at the
+                            // current point.
+                            let end = (data.points.len() as u32).saturating_sub(1);
+                            data.batches.push(StrokeBatch {
+                                chunk: (data.styles.len() / STYLES_PER_CHUNK - 1) as u32,
+                                first_instance: chunk_start_instance,
+                                instance_count: end.saturating_sub(chunk_start_instance),
+                            });
+                            chunk_start_instance = end;
+                        }
+                        slot = (data.styles.len() % STYLES_PER_CHUNK) as u32;
+                        data.styles.push(style);
+                    }
+                    last = Some((&stroke.style, vis));
+                    vis
                 }
-                slot = (data.styles.len() % STYLES_PER_CHUNK) as u32;
-                data.styles.push(style);
-                last_style = Some(&stroke.style);
+            };
+            if !visible {
+                continue;
             }
             runs.clear();
             finite_runs(&stroke.points, &mut runs);
             let closed = stroke.closed && runs.len() == 1;
             for run in &runs {
-                push_run(&mut data.points, run, closed, stroke, slot);
+                if closed {
+                    push_closed_run(&mut data.points, run, stroke, slot);
+                } else {
+                    push_open_run(&mut data.points, run, stroke, slot);
+                }
             }
         }
         data.points.push(GpuPoint::separator());
@@ -417,58 +430,69 @@ fn finite_runs<'a>(pts: &'a [DVec2], out: &mut Vec<&'a [DVec2]>) {
     }
 }
 
-fn push_run(out: &mut Vec<GpuPoint>, run: &[DVec2], closed: bool, stroke: &Stroke, slot: u32) {
-    // Drop exact repeats (zero-length segments have no direction).
-    let mut pts: Vec<DVec2> = Vec::with_capacity(run.len() + 2);
+/// An open run: vertices (exact repeats dropped) and a separator; a single point becomes a
+/// zero-length segment (a dot for round and square caps, nothing for butt caps).
+fn push_open_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: u32) {
+    let start = out.len();
+    let mut dist = 0.0;
+    let mut prev: Option<DVec2> = None;
+    for &p in run {
+        if let Some(q) = prev {
+            if q == p {
+                continue;
+            }
+            dist += (p - q).length();
+        }
+        out.push(GpuPoint::new(p, dist, slot, 0));
+        prev = Some(p);
+    }
+    match out.len() - start {
+        0 => return,
+        1 => {
+            if stroke.style.cap == Cap::Butt {
+                out.truncate(start);
+                return;
+            }
+            let p = out[start];
+            out.push(p);
+        }
+        _ => {}
+    }
+    out.push(GpuPoint::separator());
+}
+
+/// A closed run: ghost(last), p0 … p(n−1), p0, ghost(p1), separator — the closing segment
+/// p(n−1)→p0 has both neighbours, and so does p0→p1. Fewer than three distinct points: drawn
+/// as an open run.
+fn push_closed_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: u32) {
+    let mut pts: Vec<DVec2> = Vec::with_capacity(run.len());
     for &p in run {
         if pts.last() != Some(&p) {
             pts.push(p);
         }
     }
-    if closed && pts.len() > 2 && pts.first() == pts.last() {
+    if pts.len() > 2 && pts.first() == pts.last() {
         pts.pop();
     }
-    match pts.len() {
-        0 => return,
-        1 => {
-            // A single point: a zero-length segment, drawn as a dot by round or square caps.
-            if stroke.style.cap == Cap::Butt {
-                return;
-            }
-            let p = GpuPoint::new(pts[0], 0.0, slot, 0);
-            out.extend_from_slice(&[p, p, GpuPoint::separator()]);
-            return;
-        }
-        _ => {}
+    if pts.len() < 3 {
+        push_open_run(out, &pts, stroke, slot);
+        return;
     }
-    let closed = closed && pts.len() > 2;
-    if closed {
-        // ghost(last), p0 … p(n−1), p0, ghost(p1): the closing segment p(n−1)→p0 has both
-        // neighbours, and so does p0→p1.
-        let n = pts.len();
-        let last = pts[n - 1];
-        let closing = (pts[0] - last).length();
-        out.push(GpuPoint::new(last, -closing, slot, GpuPoint::GHOST));
-        let mut dist = 0.0;
-        let mut prev = pts[0];
-        for &p in &pts {
-            dist += (p - prev).length();
-            out.push(GpuPoint::new(p, dist, slot, 0));
-            prev = p;
-        }
-        dist += closing;
-        out.push(GpuPoint::new(pts[0], dist, slot, 0));
-        dist += (pts[1] - pts[0]).length();
-        out.push(GpuPoint::new(pts[1], dist, slot, GpuPoint::GHOST));
-    } else {
-        let mut dist = 0.0;
-        let mut prev = pts[0];
-        for &p in &pts {
-            dist += (p - prev).length();
-            out.push(GpuPoint::new(p, dist, slot, 0));
-            prev = p;
-        }
+    let n = pts.len();
+    let last = pts[n - 1];
+    let closing = (pts[0] - last).length();
+    out.push(GpuPoint::new(last, -closing, slot, GpuPoint::GHOST));
+    let mut dist = 0.0;
+    let mut prev = pts[0];
+    for &p in &pts {
+        dist += (p - prev).length();
+        out.push(GpuPoint::new(p, dist, slot, 0));
+        prev = p;
     }
+    dist += closing;
+    out.push(GpuPoint::new(pts[0], dist, slot, 0));
+    dist += (pts[1] - pts[0]).length();
+    out.push(GpuPoint::new(pts[1], dist, slot, GpuPoint::GHOST));
     out.push(GpuPoint::separator());
 }
 
