@@ -4,7 +4,12 @@
 //!   (`egui::Shape::line` of the same polylines through epaint's tessellator) at 10 000 and
 //!   100 000 segments (ours ≥ 10× cheaper at 100 000).
 //!
-//! "CPU time per frame" of ours = camera uniform write + recording the render pass + submit, on
+//! Wall time is what criterion reports; `*_thread_cpu` variants report this thread's CPU time
+//! (from `/proc/thread-self/schedstat`, tick-granular, so only over many iterations) because the
+//! 2-core machine is shared and wall time includes waiting for a core.
+//!
+//! "CPU time per frame" of ours = camera uniform write + recording the render pass (+ submit in
+//! `ours_record_submit`), on
 //! the calling thread; the GPU's own work (on a software adapter: rasterising on other threads)
 //! is waited for outside the timed part. egui's = transforming the points to screen positions
 //! (egui shapes are in screen space, so a pan or zoom needs it) + `Shape::line` +
@@ -19,6 +24,15 @@ use conica::render::{
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use egui::epaint::{Mesh, Shape, TessellationOptions, Tessellator};
 use glam::DVec2;
+
+/// This thread's CPU time so far (Linux `/proc/thread-self/schedstat`, nanoseconds on the CPU),
+/// so that the budgets are checked in CPU time even on a loaded machine where wall time
+/// includes waiting for a core. `None` where the file is missing.
+fn thread_cpu() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
 
 const W: u32 = 1024;
 const H: u32 = 768;
@@ -98,6 +112,20 @@ fn benches(c: &mut Criterion) {
                     renderer.upload_data(&device, &queue, &data);
                     queue.submit([]);
                     total += t0.elapsed();
+                    wait(&device);
+                }
+                total
+            })
+        });
+        g.bench_function("build_and_upload_100k_segments_thread_cpu", |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t0 = thread_cpu().unwrap_or_default();
+                    let data = SceneData::build(black_box(&scene_100k));
+                    renderer.upload_data(&device, &queue, &data);
+                    queue.submit([]);
+                    total += thread_cpu().unwrap_or_default().saturating_sub(t0);
                     wait(&device);
                 }
                 total
@@ -232,6 +260,36 @@ fn benches(c: &mut Criterion) {
                 black_box(mesh.vertices.len())
             })
         });
+        g.bench_with_input(
+            BenchmarkId::new("egui_shape_line_thread_cpu", n),
+            &n,
+            |b, _| {
+                b.iter_custom(|iters| {
+                    let t0 = thread_cpu().unwrap_or_default();
+                    for _ in 0..iters {
+                        frame += 1;
+                        let cam = Camera::new(
+                            DVec2::new((frame % 50) as f64, 0.0),
+                            1.0 + (frame % 7) as f64 * 0.01,
+                        );
+                        let vp = DVec2::new(f64::from(W), f64::from(H));
+                        let mut mesh = Mesh::default();
+                        for l in &lines {
+                            let pts: Vec<egui::Pos2> = l
+                                .iter()
+                                .map(|&p| {
+                                    let q = cam.pos_on_screen(p, vp);
+                                    egui::pos2(q.x as f32, q.y as f32)
+                                })
+                                .collect();
+                            tess.tessellate_shape(Shape::line(pts, stroke), &mut mesh);
+                        }
+                        black_box(mesh.vertices.len());
+                    }
+                    thread_cpu().unwrap_or_default().saturating_sub(t0)
+                })
+            },
+        );
     }
     g.finish();
 }
