@@ -2,3 +2,8 @@
 
 pub mod cli;
 pub mod document;
+pub mod fileio;
+pub mod numfmt;
+pub mod project;
+pub mod svg_export;
+pub mod svg_import;
