@@ -1,0 +1,760 @@
+//! SVG export of curves and overlay layers as plain geometry.
+//!
+//! Exact primitives wherever SVG has them: line segments `L`, quadratic `Q` and cubic `C`
+//! Bézier segments, elliptic arcs `A` (a conic arc that is an ellipse), parabolic arcs as their
+//! exact `Q`, the uniform quadratic B-spline as its exact chain of `Q` between edge midpoints.
+//! Bézier curves of degree > 3, formula curves and hyperbolic arcs become cubic Hermite pieces
+//! (end points and end tangents of the curve) split in halves until the deviation sampled at 16
+//! parameters per piece is ≤ ε = tolerance × size (size: diagonal of the content's bounding box;
+//! default tolerance 1e-4); a comment in the file states the parameters and counts.
+//!
+//! Coordinates: the document is y-up; with [`ExportOptions::flip_y`] (default) a document point
+//! (x, y) is written as (x, −y), the convention of [`super::svg_import`]. Numbers go through
+//! [`super::numfmt`] (shortest round-trip, or a number of significant digits).
+
+use std::fmt::Write as _;
+
+use glam::{DMat2, DVec2};
+
+use super::document::Document;
+use super::numfmt::{NonFiniteNumber, Precision, write_number};
+use crate::geom::conic::ConicParam;
+use crate::geom::{AnyCurve, Bezier, ParamCurve};
+
+/// Default approximation tolerance relative to the content size.
+pub const DEFAULT_EXPORT_TOLERANCE: f64 = 1e-4;
+
+/// Deepest halving of one piece in the cubic approximation (2^24 pieces at most per curve).
+const MAX_SPLIT_DEPTH: u32 = 24;
+
+/// An sRGB colour with opacity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Colour {
+    /// Red, green, blue (0–255).
+    pub rgb: [u8; 3],
+    /// Opacity 0–1.
+    pub alpha: f64,
+}
+
+impl Colour {
+    /// Opaque black.
+    pub const BLACK: Colour = Colour {
+        rgb: [0, 0, 0],
+        alpha: 1.0,
+    };
+}
+
+/// How a layer is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Style {
+    /// Stroke colour.
+    pub stroke: Colour,
+    /// Stroke width in output pixels (converted to user units with the file's scale).
+    pub width_px: f64,
+    /// Fill colour (`None`: no fill).
+    pub fill: Option<Colour>,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Self {
+            stroke: Colour::BLACK,
+            width_px: 1.0,
+            fill: None,
+        }
+    }
+}
+
+/// One piece of geometry to export (document coordinates).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// A document curve (paths exactly; degree > 3 and formula curves approximated).
+    Curve(AnyCurve),
+    /// A polyline (the affine arc length polyline, an evolute polygon…).
+    Polyline {
+        /// Vertices.
+        points: Vec<DVec2>,
+        /// Add the closing edge.
+        closed: bool,
+    },
+    /// The uniform quadratic B-spline of control points d_0…d_m: the exact chain of quadratic
+    /// Béziers (mid(d_i, d_{i+1}), d_{i+1}, mid(d_{i+1}, d_{i+2})); closed: indices cyclic.
+    QuadBSpline {
+        /// Control points (at least 3).
+        control: Vec<DVec2>,
+        /// Cyclic.
+        closed: bool,
+    },
+    /// An arc θ ∈ [θ0, θ1] of a parametrised conic (ellipse → `A`, parabola → `Q`,
+    /// hyperbola → cubics within the tolerance).
+    ConicArc {
+        /// The conic.
+        param: ConicParam,
+        /// Start parameter.
+        theta0: f64,
+        /// End parameter.
+        theta1: f64,
+    },
+    /// Separate line segments (comb teeth, normals).
+    Segments(Vec<[DVec2; 2]>),
+}
+
+/// A named group of geometry with one style.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layer {
+    /// Name (written as the group's `id`, sanitised, and in a comment).
+    pub name: String,
+    /// Style.
+    pub style: Style,
+    /// The geometry.
+    pub items: Vec<Geometry>,
+}
+
+/// Export options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExportOptions {
+    /// Number formatting.
+    pub precision: Precision,
+    /// Approximation tolerance relative to the content size.
+    pub tolerance: f64,
+    /// Write document (x, y) as (x, −y).
+    pub flip_y: bool,
+    /// Margin around the content, relative to its larger side (the viewBox fits the content).
+    pub margin: f64,
+    /// An explicit viewBox (x, y, width, height) in output coordinates instead of the fitted one.
+    pub view_box: Option<[f64; 4]>,
+    /// Output width in pixels (height follows the viewBox's aspect).
+    pub width_px: f64,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        Self {
+            precision: Precision::Shortest,
+            tolerance: DEFAULT_EXPORT_TOLERANCE,
+            flip_y: true,
+            margin: 0.02,
+            view_box: None,
+            width_px: 800.0,
+        }
+    }
+}
+
+/// What the export did.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ExportStats {
+    /// `<path>` elements written.
+    pub paths: usize,
+    /// Bézier curves of degree > 3 approximated.
+    pub high_degree: usize,
+    /// Formula curves approximated.
+    pub formulas: usize,
+    /// Hyperbolic arcs approximated.
+    pub hyperbolic: usize,
+    /// Cubics written for those approximations.
+    pub approx_cubics: usize,
+    /// Largest sampled deviation of an approximation (document units).
+    pub max_deviation: f64,
+    /// The absolute tolerance ε (document units).
+    pub epsilon: f64,
+    /// The content size (bounding-box diagonal, document units).
+    pub size: f64,
+    /// The viewBox written.
+    pub view_box: [f64; 4],
+}
+
+/// Why an export failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExportError {
+    /// Nothing to export.
+    #[error("nothing to export: no geometry in the chosen layers")]
+    Empty,
+    /// A non-finite number.
+    #[error("{0}")]
+    NonFinite(#[from] NonFiniteNumber),
+    /// Bad input (option or geometry).
+    #[error("{0}")]
+    Invalid(String),
+    /// The approximation did not reach the tolerance.
+    #[error("cannot approximate {what} within ε = {eps:e}")]
+    NoConvergence {
+        /// Which item.
+        what: String,
+        /// The tolerance.
+        eps: f64,
+    },
+}
+
+/// The visible curves of a document as one layer.
+pub fn document_layer(doc: &Document, style: Style) -> Layer {
+    Layer {
+        name: "curves".into(),
+        style,
+        items: doc
+            .curves
+            .iter()
+            .filter(|c| c.visible)
+            .map(|c| Geometry::Curve(c.curve.clone()))
+            .collect(),
+    }
+}
+
+/// One output primitive in document coordinates.
+#[derive(Debug, Clone, Copy)]
+enum Prim {
+    Move(DVec2),
+    Line(DVec2),
+    Quad(DVec2, DVec2),
+    Cubic(DVec2, DVec2, DVec2),
+    /// Arc (radii, rotation in degrees in *output* coordinates, large, sweep, end).
+    Arc(DVec2, f64, bool, bool, DVec2),
+    Close,
+}
+
+struct Builder<'o> {
+    opts: &'o ExportOptions,
+    eps: f64,
+    stats: ExportStats,
+}
+
+/// Cubic Hermite pieces of f on [a, b] with |H(u) − f(t)| ≤ eps at 16 samples per piece.
+fn hermite_cubics(
+    f: &dyn Fn(f64) -> (DVec2, DVec2),
+    a: f64,
+    b: f64,
+    eps: f64,
+    out: &mut Vec<[DVec2; 4]>,
+    max_dev: &mut f64,
+    depth: u32,
+) -> bool {
+    let (p0, d0) = f(a);
+    let (p3, d3) = f(b);
+    let h = (b - a) / 3.0;
+    let c = [p0, p0 + d0 * h, p3 - d3 * h, p3];
+    if !c.iter().all(|p| p.is_finite()) {
+        return false;
+    }
+    let mut dev: f64 = 0.0;
+    for k in 1..16 {
+        let u = k as f64 / 16.0;
+        let q = crate::geom::bezier::de_casteljau(&c, u);
+        let (p, _) = f(a + u * (b - a));
+        dev = dev.max((q - p).length());
+    }
+    if dev <= eps {
+        *max_dev = max_dev.max(dev);
+        out.push(c);
+        return true;
+    }
+    if depth >= MAX_SPLIT_DEPTH {
+        return false;
+    }
+    let m = 0.5 * (a + b);
+    hermite_cubics(f, a, m, eps, out, max_dev, depth + 1)
+        && hermite_cubics(f, m, b, eps, out, max_dev, depth + 1)
+}
+
+impl Builder<'_> {
+    fn approx(
+        &mut self,
+        what: &str,
+        f: &dyn Fn(f64) -> (DVec2, DVec2),
+        cuts: &[f64],
+        prims: &mut Vec<Prim>,
+    ) -> Result<(), ExportError> {
+        let mut pieces = Vec::new();
+        let mut dev = 0.0;
+        for w in cuts.windows(2) {
+            if !hermite_cubics(f, w[0], w[1], self.eps, &mut pieces, &mut dev, 0) {
+                return Err(ExportError::NoConvergence {
+                    what: what.into(),
+                    eps: self.eps,
+                });
+            }
+        }
+        self.stats.max_deviation = self.stats.max_deviation.max(dev);
+        self.stats.approx_cubics += pieces.len();
+        if let Some(first) = pieces.first() {
+            prims.push(Prim::Move(first[0]));
+        }
+        for c in pieces {
+            prims.push(Prim::Cubic(c[1], c[2], c[3]));
+        }
+        Ok(())
+    }
+
+    fn curve(&mut self, c: &AnyCurve, prims: &mut Vec<Prim>) -> Result<(), ExportError> {
+        match c {
+            AnyCurve::Path { path } => {
+                let segs = path.segments();
+                prims.push(Prim::Move(path.start()));
+                let n = segs.len();
+                for (i, s) in segs.iter().enumerate() {
+                    let p = s.points();
+                    let last_closing_line =
+                        path.is_closed() && i + 1 == n && p.len() == 2 && n > 1 && p[0] != p[1];
+                    if last_closing_line {
+                        break;
+                    }
+                    prims.push(bezier_prim(p));
+                }
+                if path.is_closed() {
+                    prims.push(Prim::Close);
+                }
+            }
+            AnyCurve::Bezier { bezier } => {
+                let p = bezier.points();
+                if p.len() <= 4 {
+                    prims.push(Prim::Move(p[0]));
+                    prims.push(bezier_prim(p));
+                } else {
+                    self.stats.high_degree += 1;
+                    let b: &Bezier = bezier;
+                    let f = |u: f64| {
+                        let d = b.derivs_at(u, 1);
+                        (d[0], d[1])
+                    };
+                    // Split at least into degree pieces so every Hermite piece starts close.
+                    let k = b.degree();
+                    let cuts: Vec<f64> = (0..=k).map(|i| i as f64 / k as f64).collect();
+                    self.approx(&format!("a Bézier curve of degree {k}"), &f, &cuts, prims)?;
+                }
+            }
+            AnyCurve::Formula { formula } => {
+                self.stats.formulas += 1;
+                let (a, b) = formula.domain();
+                let mut cuts = vec![a];
+                let br = formula.breaks();
+                let steps = 8;
+                let mut pts = br.clone();
+                for i in 1..steps {
+                    pts.push(a + (b - a) * i as f64 / steps as f64);
+                }
+                pts.sort_by(f64::total_cmp);
+                cuts.extend(pts.into_iter().filter(|t| *t > a && *t < b));
+                cuts.push(b);
+                cuts.dedup();
+                let f = |t: f64| {
+                    let d = formula.derivs(t, 1);
+                    (d[0], d[1])
+                };
+                self.approx(&format!("the formula curve {}", formula.formula()), &f, &cuts, prims)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn conic_arc(
+        &mut self,
+        param: &ConicParam,
+        th0: f64,
+        th1: f64,
+        prims: &mut Vec<Prim>,
+    ) -> Result<(), ExportError> {
+        if !(th0.is_finite() && th1.is_finite()) || th0 == th1 {
+            return Err(ExportError::Invalid(format!(
+                "conic arc parameters {th0}..{th1} must be finite and different"
+            )));
+        }
+        match *param {
+            ConicParam::Ellipse { centre, u, v } => {
+                let flip = if self.opts.flip_y { -1.0 } else { 1.0 };
+                // Output-space matrix M' = F·[u v].
+                let m = DMat2::from_cols(
+                    DVec2::new(u.x, flip * u.y),
+                    DVec2::new(v.x, flip * v.y),
+                );
+                let q = m * m.transpose();
+                let (l1, e1, l2, _) =
+                    crate::geom::conic::sym_eigen(q.x_axis.x, q.y_axis.x, q.y_axis.y);
+                let rx = l1.max(0.0).sqrt();
+                let ry = l2.max(0.0).sqrt();
+                let det = m.determinant();
+                if !(ry > 1e-12 * rx) {
+                    // Degenerate (flat) ellipse: no A can represent it.
+                    let _ = centre;
+                    let f = |t: f64| (param.point(t), -u * t.sin() + v * t.cos());
+                    return self.approx("a flat elliptic arc", &f, &[th0, th1], prims);
+                }
+                let rot = e1.y.atan2(e1.x).to_degrees();
+                let total = th1 - th0;
+                let full = std::f64::consts::TAU;
+                let total = total.clamp(-full, full);
+                let n = ((total.abs() / (full / 3.0)).ceil() as usize).max(1);
+                prims.push(Prim::Move(param.point(th0)));
+                for i in 0..n {
+                    let b = if i + 1 == n {
+                        th0 + total
+                    } else {
+                        th0 + total * (i + 1) as f64 / n as f64
+                    };
+                    let piece = total / n as f64;
+                    let large = piece.abs() > std::f64::consts::PI;
+                    let sweep = det * piece > 0.0;
+                    prims.push(Prim::Arc(DVec2::new(rx, ry), rot, large, sweep, param.point(b)));
+                }
+            }
+            ConicParam::Parabola { origin, u, v } => {
+                let p = |t: f64| origin + u * t + v * (t * t);
+                let d = |t: f64| u + v * (2.0 * t);
+                let c = p(th0) + d(th0) * ((th1 - th0) * 0.5);
+                prims.push(Prim::Move(p(th0)));
+                prims.push(Prim::Quad(c, p(th1)));
+            }
+            ConicParam::Hyperbola { centre, u, v } => {
+                self.stats.hyperbolic += 1;
+                let f = |t: f64| {
+                    (
+                        centre + u * t.cosh() + v * t.sinh(),
+                        u * t.sinh() + v * t.cosh(),
+                    )
+                };
+                let cuts: Vec<f64> = (0..=4).map(|i| th0 + (th1 - th0) * i as f64 / 4.0).collect();
+                self.approx("a hyperbolic arc", &f, &cuts, prims)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn item(&mut self, g: &Geometry) -> Result<Vec<Prim>, ExportError> {
+        let mut prims = Vec::new();
+        match g {
+            Geometry::Curve(c) => self.curve(c, &mut prims)?,
+            Geometry::Polyline { points, closed } => {
+                if points.len() < 2 {
+                    return Err(ExportError::Invalid(format!(
+                        "a polyline needs 2 points, got {}",
+                        points.len()
+                    )));
+                }
+                prims.push(Prim::Move(points[0]));
+                for &p in &points[1..] {
+                    prims.push(Prim::Line(p));
+                }
+                if *closed {
+                    prims.push(Prim::Close);
+                }
+            }
+            Geometry::QuadBSpline { control, closed } => {
+                let n = control.len();
+                if n < 3 {
+                    return Err(ExportError::Invalid(format!(
+                        "a quadratic B-spline needs 3 control points, got {n}"
+                    )));
+                }
+                let mid = |i: usize, j: usize| (control[i % n] + control[j % n]) * 0.5;
+                let count = if *closed { n } else { n - 2 };
+                prims.push(Prim::Move(mid(0, 1)));
+                for i in 0..count {
+                    prims.push(Prim::Quad(control[(i + 1) % n], mid(i + 1, i + 2)));
+                }
+                if *closed {
+                    prims.push(Prim::Close);
+                }
+            }
+            Geometry::ConicArc {
+                param,
+                theta0,
+                theta1,
+            } => self.conic_arc(param, *theta0, *theta1, &mut prims)?,
+            Geometry::Segments(segs) => {
+                for s in segs {
+                    prims.push(Prim::Move(s[0]));
+                    prims.push(Prim::Line(s[1]));
+                }
+            }
+        }
+        Ok(prims)
+    }
+}
+
+fn bezier_prim(p: &[DVec2]) -> Prim {
+    match p.len() {
+        2 => Prim::Line(p[1]),
+        3 => Prim::Quad(p[1], p[2]),
+        _ => Prim::Cubic(p[1], p[2], p[3]),
+    }
+}
+
+/// A bounding box of a geometry item in document coordinates (exact for Bézier and polyline
+/// geometry, the control box for B-splines, 257 samples for formula curves and conic arcs:
+/// only used to fit the viewBox and to size the tolerance).
+fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    let mut add = |p: DVec2| {
+        if p.is_finite() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    };
+    match g {
+        Geometry::Curve(AnyCurve::Path { path }) => {
+            let (a, b) = path.bounding_box();
+            add(a);
+            add(b);
+        }
+        Geometry::Curve(AnyCurve::Bezier { bezier }) => {
+            let (a, b) = bezier.bounding_box();
+            add(a);
+            add(b);
+        }
+        Geometry::Curve(c @ AnyCurve::Formula { .. }) => {
+            let (a, b) = c.domain();
+            for i in 0..=256 {
+                add(c.eval(a + (b - a) * i as f64 / 256.0));
+            }
+        }
+        Geometry::Polyline { points, .. } | Geometry::QuadBSpline { control: points, .. } => {
+            points.iter().for_each(|&p| add(p))
+        }
+        Geometry::ConicArc {
+            param,
+            theta0,
+            theta1,
+        } => {
+            for i in 0..=256 {
+                add(param.point(theta0 + (theta1 - theta0) * i as f64 / 256.0));
+            }
+        }
+        Geometry::Segments(s) => s.iter().flatten().for_each(|&p| add(p)),
+    }
+    (lo.x <= hi.x).then_some((lo, hi))
+}
+
+fn colour_attr(c: Colour) -> String {
+    format!("#{:02x}{:02x}{:02x}", c.rgb[0], c.rgb[1], c.rgb[2])
+}
+
+fn sanitize_id(s: &str) -> String {
+    let mut out: String = s
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect();
+    if !out.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        out.insert(0, 'l');
+    }
+    out
+}
+
+fn comment_safe(s: &str) -> String {
+    s.replace("--", "- -")
+}
+
+/// Writes the layers as an SVG document; returns the text and what was done.
+pub fn export_svg(layers: &[Layer], opts: &ExportOptions) -> Result<(String, ExportStats), ExportError> {
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(ExportError::Invalid(format!(
+            "tolerance must be a positive number, got {}",
+            opts.tolerance
+        )));
+    }
+    if !(opts.width_px.is_finite() && opts.width_px > 0.0) {
+        return Err(ExportError::Invalid(format!("width must be positive, got {}", opts.width_px)));
+    }
+    if !(opts.margin.is_finite() && opts.margin >= 0.0) {
+        return Err(ExportError::Invalid(format!("margin must be ≥ 0, got {}", opts.margin)));
+    }
+    // Content bounds (document coordinates).
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for l in layers {
+        for g in &l.items {
+            if let Some((a, b)) = item_bounds(g) {
+                lo = lo.min(a);
+                hi = hi.max(b);
+            }
+        }
+    }
+    if lo.x > hi.x {
+        return Err(ExportError::Empty);
+    }
+    let size = (hi - lo).length();
+    let size_for_eps = if size > 0.0 { size } else { 1.0 };
+    let eps = opts.tolerance * size_for_eps;
+    let fy = if opts.flip_y { -1.0 } else { 1.0 };
+    let out_pt = |p: DVec2| DVec2::new(p.x, fy * p.y);
+    let vb = match opts.view_box {
+        Some(v) => {
+            if !(v.iter().all(|x| x.is_finite()) && v[2] > 0.0 && v[3] > 0.0) {
+                return Err(ExportError::Invalid(format!("invalid viewBox {v:?}")));
+            }
+            v
+        }
+        None => {
+            let a = out_pt(lo);
+            let b = out_pt(hi);
+            let (mn, mx) = (a.min(b), a.max(b));
+            let ext = (mx - mn).max_element();
+            let ext = if ext > 0.0 { ext } else { 1.0 };
+            let m = opts.margin * ext;
+            let w = (mx.x - mn.x + 2.0 * m).max(ext * 1e-6);
+            let h = (mx.y - mn.y + 2.0 * m).max(ext * 1e-6);
+            [mn.x - m, mn.y - m, w, h]
+        }
+    };
+    let width_px = opts.width_px;
+    let height_px = width_px * vb[3] / vb[2];
+    let units_per_px = vb[2] / width_px;
+
+    let mut b = Builder {
+        opts,
+        eps,
+        stats: ExportStats {
+            epsilon: eps,
+            size,
+            view_box: vb,
+            ..ExportStats::default()
+        },
+    };
+    let prec = opts.precision;
+    let mut body = String::new();
+    for layer in layers {
+        let st = layer.style;
+        if !(st.width_px.is_finite() && st.width_px >= 0.0) {
+            return Err(ExportError::Invalid(format!(
+                "layer {}: stroke width {} is not a non-negative number",
+                layer.name, st.width_px
+            )));
+        }
+        let _ = write!(body, "  <g id=\"{}\" stroke=\"{}\"", sanitize_id(&layer.name), colour_attr(st.stroke));
+        if st.stroke.alpha < 1.0 {
+            body.push_str(" stroke-opacity=\"");
+            write_number(&mut body, st.stroke.alpha.clamp(0.0, 1.0), Precision::Significant(4))?;
+            body.push('"');
+        }
+        body.push_str(" stroke-width=\"");
+        write_number(&mut body, st.width_px * units_per_px, prec)?;
+        body.push('"');
+        match st.fill {
+            Some(f) => {
+                let _ = write!(body, " fill=\"{}\"", colour_attr(f));
+                if f.alpha < 1.0 {
+                    body.push_str(" fill-opacity=\"");
+                    write_number(&mut body, f.alpha.clamp(0.0, 1.0), Precision::Significant(4))?;
+                    body.push('"');
+                }
+            }
+            None => body.push_str(" fill=\"none\""),
+        }
+        body.push_str(" stroke-linejoin=\"round\" stroke-linecap=\"round\">\n");
+        for g in &layer.items {
+            let prims = b.item(g)?;
+            if prims.is_empty() {
+                continue;
+            }
+            body.push_str("    <path d=\"");
+            write_prims(&mut body, &prims, &out_pt, prec)?;
+            body.push_str("\"/>\n");
+            b.stats.paths += 1;
+        }
+        body.push_str("  </g>\n");
+    }
+    let stats = b.stats;
+    let mut s = String::new();
+    s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = write!(s, "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"");
+    for (i, v) in vb.iter().enumerate() {
+        if i > 0 {
+            s.push(' ');
+        }
+        write_number(&mut s, *v, prec)?;
+    }
+    s.push_str("\" width=\"");
+    write_number(&mut s, width_px, Precision::Significant(6))?;
+    s.push_str("\" height=\"");
+    write_number(&mut s, height_px, Precision::Significant(6))?;
+    s.push_str("\">\n");
+    let numbers = match prec {
+        Precision::Shortest => "shortest round-trip decimals".to_string(),
+        Precision::Significant(d) => format!("{d} significant digits"),
+    };
+    let _ = writeln!(
+        s,
+        "  <!-- Conica export. Coordinates: document (x, y) written as (x, {}y); numbers: {numbers}. -->",
+        if opts.flip_y { "-" } else { "" }
+    );
+    let approx = stats.high_degree + stats.formulas + stats.hyperbolic;
+    if approx > 0 {
+        let _ = writeln!(
+            s,
+            "  <!-- Approximated by cubic Hermite pieces: {} Bézier curve(s) of degree > 3, {} formula curve(s), {} hyperbolic arc(s) -> {} cubic(s); tolerance {:e} x size {} = eps {:e} (16 samples per piece), largest sampled deviation {:e}. Everything else is exact (L, Q, C, A). -->",
+            stats.high_degree,
+            stats.formulas,
+            stats.hyperbolic,
+            stats.approx_cubics,
+            opts.tolerance,
+            stats.size,
+            stats.epsilon,
+            stats.max_deviation
+        );
+    } else {
+        s.push_str("  <!-- Exact primitives only (L, Q, C, A): nothing approximated. -->\n");
+    }
+    for l in layers {
+        let _ = writeln!(s, "  <!-- layer: {} -->", comment_safe(&l.name));
+    }
+    s.push_str(&body);
+    s.push_str("</svg>\n");
+    Ok((s, stats))
+}
+
+fn write_prims(
+    out: &mut String,
+    prims: &[Prim],
+    map: &dyn Fn(DVec2) -> DVec2,
+    prec: Precision,
+) -> Result<(), ExportError> {
+    let pt = |out: &mut String, p: DVec2| -> Result<(), ExportError> {
+        let q = map(p);
+        write_number(out, q.x, prec)?;
+        out.push(',');
+        write_number(out, q.y, prec)?;
+        Ok(())
+    };
+    for (i, p) in prims.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        match *p {
+            Prim::Move(a) => {
+                out.push('M');
+                pt(out, a)?;
+            }
+            Prim::Line(a) => {
+                out.push('L');
+                pt(out, a)?;
+            }
+            Prim::Quad(c, a) => {
+                out.push('Q');
+                pt(out, c)?;
+                out.push(' ');
+                pt(out, a)?;
+            }
+            Prim::Cubic(c1, c2, a) => {
+                out.push('C');
+                pt(out, c1)?;
+                out.push(' ');
+                pt(out, c2)?;
+                out.push(' ');
+                pt(out, a)?;
+            }
+            Prim::Arc(r, rot, large, sweep, a) => {
+                out.push('A');
+                write_number(out, r.x, prec)?;
+                out.push(',');
+                write_number(out, r.y, prec)?;
+                out.push(' ');
+                write_number(out, rot, prec)?;
+                out.push(' ');
+                out.push(if large { '1' } else { '0' });
+                out.push(' ');
+                out.push(if sweep { '1' } else { '0' });
+                out.push(' ');
+                pt(out, a)?;
+            }
+            Prim::Close => out.push('Z'),
+        }
+    }
+    Ok(())
+}
