@@ -672,7 +672,8 @@ pub fn arc_to_center(
 /// norm `scale`) so that `scale·r·e(|dtheta|/n) ≤ tol`; at least one per quarter turn.
 pub fn cubics_for_arc(dtheta: f64, r: f64, scale: f64, tol: f64) -> usize {
     let a = dtheta.abs();
-    let mut n = ((a / std::f64::consts::FRAC_PI_2).ceil() as usize).max(1);
+    // (the 1e-9 keeps a quarter turn that rounding made a hair longer at one piece)
+    let mut n = ((a / std::f64::consts::FRAC_PI_2 - 1e-9).ceil() as usize).max(1);
     while n < MAX_CUBICS_PER_ARC && scale * r * cubic_arc_error(a / n as f64) > tol {
         n += 1;
     }
@@ -963,11 +964,11 @@ impl<'a, 'input> Walker<'a, 'input> {
                 }
                 self.shape(n, &st)
             }
-            "defs" => self.report.skip(
-                &name,
-                id,
-                "definitions: not drawn directly (their shapes are imported where a <use> references them)",
-            ),
+            "defs" => {
+                for c in n.children().filter(|c| c.is_element()) {
+                    self.undrawn(c, "inside <defs>");
+                }
+            }
             "symbol" => self.report.skip(
                 &name,
                 id,
@@ -997,6 +998,22 @@ impl<'a, 'input> Walker<'a, 'input> {
             }
             _ => self.report.skip(&name, id, "element not supported: not imported"),
         }
+    }
+
+    /// Reports an element that is not rendered where it stands (children of `<defs>`).
+    fn undrawn(&mut self, n: roxmltree::Node<'a, 'input>, wher: &str) {
+        let name = qualified_name(&n);
+        let id = n.attribute("id");
+        let reason = match n.tag_name().name() {
+            "linearGradient" | "radialGradient" | "pattern" => "paint server (fill/stroke style): no geometry",
+            "filter" => "filter effect: not imported",
+            "clipPath" | "mask" => "clipping path / mask: not drawn, not applied",
+            "marker" => "marker: not drawn",
+            "style" => "style sheet: not applied",
+            "text" => "text is not imported",
+            _ => "not drawn directly (imported where a <use> references it)",
+        };
+        self.report.skip(&name, id, format!("{wher}: {reason}"));
     }
 
     /// A nested `<svg>` (or a `<symbol>` instanced by `<use>`): a new viewport.
