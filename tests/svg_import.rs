@@ -114,14 +114,17 @@ fn restyle(text: &str) -> String {
     out
 }
 
-/// All paths of a usvg tree in pixel space (absolute transform applied).
-fn collect(g: &usvg::Group, out: &mut Vec<tiny_skia::Path>) {
+/// All paths of a usvg tree in pixel space. The transform is accumulated from the group
+/// transforms on the way down (usvg 0.45's `abs_transform` counts a `use` translation twice for
+/// paths inside a `use` of a transformed element, e.g. openclipart-cartoon_tree_01).
+fn collect(g: &usvg::Group, ts: tiny_skia::Transform, out: &mut Vec<tiny_skia::Path>) {
+    let ts = ts.pre_concat(g.transform());
     for n in g.children() {
         match n {
-            usvg::Node::Group(g) => collect(g, out),
+            usvg::Node::Group(c) => collect(c, ts, out),
             usvg::Node::Path(p) => {
                 if p.is_visible() {
-                    if let Some(q) = p.data().clone().transform(p.abs_transform()) {
+                    if let Some(q) = p.data().clone().transform(ts) {
                         out.push(q);
                     }
                 }
@@ -135,7 +138,7 @@ fn collect(g: &usvg::Group, out: &mut Vec<tiny_skia::Path>) {
 fn raster(svg: &str, w: u32, h: u32, scale: f32) -> Vec<u8> {
     let tree = usvg::Tree::from_str(&restyle(svg), &usvg::Options::default()).expect("usvg");
     let mut paths = Vec::new();
-    collect(tree.root(), &mut paths);
+    collect(tree.root(), tiny_skia::Transform::identity(), &mut paths);
     let mut pm = tiny_skia::Pixmap::new(w, h).expect("pixmap");
     pm.fill(tiny_skia::Color::WHITE);
     let mut paint = tiny_skia::Paint::default();
@@ -197,6 +200,15 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
         let a = raster(&text, w, h, scale);
         let b = raster(&svg, w, h, scale);
         let d = compare(&a, &b);
+        if let Some(dir) = std::env::var_os("CONICA_RASTER_DUMP") {
+            for (tag, px) in [("orig", &a), ("export", &b)] {
+                let mut pm = tiny_skia::Pixmap::new(w, h).expect("pixmap");
+                for (o, g) in pm.pixels_mut().iter_mut().zip(px.iter()) {
+                    *o = tiny_skia::PremultipliedColorU8::from_rgba(*g, *g, *g, 255).expect("rgba");
+                }
+                pm.save_png(PathBuf::from(&dir).join(format!("{name}.{tag}.png"))).expect("png");
+            }
+        }
         lines.push(format!(
             "{name}: {} curves, {} skipped, {} arcs -> {} cubics; raster {w}x{h}: mean |diff| {:.5}% (over {} inked pixels {:.3}%)",
             imp.document.curves.len(),
@@ -212,6 +224,8 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
         }
         assert!(d.mean < 0.01, "{name}: mean difference {}", d.mean);
         assert!(d.inked > 0, "{name}: nothing drawn");
+        // Stricter: averaged over the inked pixels only, still within 5%.
+        assert!(d.inked_mean < 0.05, "{name}: mean difference over inked pixels {}", d.inked_mean);
     }
     println!("{}", lines.join("\n"));
 }
