@@ -89,10 +89,20 @@ fn svg_text() -> impl Strategy<Value = String> {
         "path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "g", "use", "svg",
         "symbol", "defs", "text", "switch",
     ]);
-    let el = (tag, proptest::collection::vec(attr, 0..4)).prop_map(|(t, a)| format!("<{t}{}/>", a.concat()));
-    let group = proptest::collection::vec(el, 0..6).prop_map(|v| format!("<g id=\"a\">{}</g>", v.concat()));
-    (proptest::collection::vec(group, 0..3), proptest::sample::select(vec!["", " viewBox=\"0 0 10 10\" width=\"2in\""]))
-        .prop_map(|(g, root)| format!("<svg xmlns=\"http://www.w3.org/2000/svg\"{root}>{}</svg>", g.concat()))
+    let el = (tag, proptest::collection::vec(attr, 0..4))
+        .prop_map(|(t, a)| format!("<{t}{}/>", a.concat()));
+    let group =
+        proptest::collection::vec(el, 0..6).prop_map(|v| format!("<g id=\"a\">{}</g>", v.concat()));
+    (
+        proptest::collection::vec(group, 0..3),
+        proptest::sample::select(vec!["", " viewBox=\"0 0 10 10\" width=\"2in\""]),
+    )
+        .prop_map(|(g, root)| {
+            format!(
+                "<svg xmlns=\"http://www.w3.org/2000/svg\"{root}>{}</svg>",
+                g.concat()
+            )
+        })
 }
 
 fn xml_escape(s: &str) -> String {
@@ -140,7 +150,11 @@ fn formula_text() -> impl Strategy<Value = String> {
 fn formula_parser_never_panics() {
     let n = cases(100_000);
     let start = std::time::Instant::now();
-    let strat = (formula_text(), formula_text(), proptest::sample::select(vec!["0, 1", "-pi, pi", "1, 0", "0, 1e300", "a, b", "0,"]));
+    let strat = (
+        formula_text(),
+        formula_text(),
+        proptest::sample::select(vec!["0, 1", "-pi, pi", "1, 0", "0, 1e300", "a, b", "0,"]),
+    );
     runner(n)
         .run(&strat, |(x, y, r)| {
             let text = format!("{x}; {y}");

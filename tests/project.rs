@@ -6,12 +6,13 @@ use std::time::{Duration, Instant};
 use conica::app::document::{CurveItem, Document, FitKind};
 use conica::app::fileio::{AutosaveLimiter, RecoveryStore, atomic_write, atomic_write_with};
 use conica::app::project::{
-    ProjectError, open_project_into, project_from_str, project_to_string, read_project, write_project,
+    ProjectError, open_project_into, project_from_str, project_to_string, read_project,
+    write_project,
 };
 use conica::app::svg_import::{ImportOptions, import_svg};
+use conica::geom::Bezier;
 use conica::geom::formula::FormulaCurve;
 use conica::geom::path::Path;
-use conica::geom::Bezier;
 use glam::DVec2;
 
 fn v(x: f64, y: f64) -> DVec2 {
@@ -20,7 +21,9 @@ fn v(x: f64, y: f64) -> DVec2 {
 
 /// A fresh, empty folder under the target directory (removed at the start of each run).
 fn scratch(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("project-tests").join(name);
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("project-tests")
+        .join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("mkdir");
     d
@@ -31,9 +34,16 @@ fn rich_document() -> Document {
     doc.curves.push(CurveItem {
         name: "quintic".into(),
         visible: true,
-        curve: Bezier::new(vec![v(0.1, 0.2), v(1.0 / 3.0, -7e-300), v(2.5, 1e22), v(-0.0, 3.0), v(4.0, 5.0), v(6.0, 0.0)])
-            .expect("b")
-            .into(),
+        curve: Bezier::new(vec![
+            v(0.1, 0.2),
+            v(1.0 / 3.0, -7e-300),
+            v(2.5, 1e22),
+            v(-0.0, 3.0),
+            v(4.0, 5.0),
+            v(6.0, 0.0),
+        ])
+        .expect("b")
+        .into(),
     });
     doc.curves.push(CurveItem {
         name: "path «ü»".into(),
@@ -51,7 +61,9 @@ fn rich_document() -> Document {
     doc.curves.push(CurveItem {
         name: "formula".into(),
         visible: true,
-        curve: FormulaCurve::parse("t^2 - 1; sin(3*t)/3", "-pi/2, 3*pi/4").expect("f").into(),
+        curve: FormulaCurve::parse("t^2 - 1; sin(3*t)/3", "-pi/2, 3*pi/4")
+            .expect("f")
+            .into(),
     });
     doc.overlays.curvature_comb = true;
     doc.overlays.comb_scale = 0.123456789012345;
@@ -77,13 +89,18 @@ fn project_document_project_is_byte_identical() {
 #[test]
 fn real_files_survive_the_project_round_trip() {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let d = [here.join("../shared/data"), PathBuf::from("/work/shared/data")]
-        .into_iter()
-        .find(|c| c.join("svg").is_dir())
-        .expect("shared/data");
+    let d = [
+        here.join("../shared/data"),
+        PathBuf::from("/work/shared/data"),
+    ]
+    .into_iter()
+    .find(|c| c.join("svg").is_dir())
+    .expect("shared/data");
     for f in ["svg/tango-edit-find.svg", "glyphs/NimbusRoman-Regular.svg"] {
         let text = std::fs::read_to_string(d.join(f)).expect("read");
-        let doc = import_svg(&text, &ImportOptions::default()).expect("import").document;
+        let doc = import_svg(&text, &ImportOptions::default())
+            .expect("import")
+            .document;
         let a = project_to_string(&doc).expect("write");
         let back = project_from_str(&a).expect("read");
         assert_eq!(back, doc, "{f}");
@@ -93,19 +110,29 @@ fn real_files_survive_the_project_round_trip() {
 
 #[test]
 fn newer_version_says_so() {
-    let text = project_to_string(&rich_document()).expect("write").replacen("\"version\": 1", "\"version\": 7", 1);
+    let text = project_to_string(&rich_document())
+        .expect("write")
+        .replacen("\"version\": 1", "\"version\": 7", 1);
     match project_from_str(&text) {
         Err(ProjectError::NewerVersion { found: 7, .. }) => {}
         other => panic!("{other:?}"),
     }
-    let msg = project_from_str(&text).err().expect("err").to_string();
+    let msg = project_from_str(&text).expect_err("err").to_string();
     assert!(msg.contains("version 7") && msg.contains("newer"), "{msg}");
 }
 
 #[test]
 fn missing_or_strange_version_is_an_error() {
-    for t in ["{\"document\": {\"curves\": []}}", "{\"version\": \"1\", \"document\": {}}", "{\"version\": -1}", "{\"version\": 0, \"document\": {\"curves\": []}}"] {
-        assert!(matches!(project_from_str(t), Err(ProjectError::BadVersion { .. })), "{t}");
+    for t in [
+        "{\"document\": {\"curves\": []}}",
+        "{\"version\": \"1\", \"document\": {}}",
+        "{\"version\": -1}",
+        "{\"version\": 0, \"document\": {\"curves\": []}}",
+    ] {
+        assert!(
+            matches!(project_from_str(t), Err(ProjectError::BadVersion { .. })),
+            "{t}"
+        );
     }
 }
 
@@ -125,7 +152,9 @@ fn broken_json_says_where() {
     let k = bad.find("\"points\"").expect("points");
     let line = bad[..k].matches('\n').count() + 1;
     match project_from_str(&bad) {
-        Err(ProjectError::Syntax { line: l, message, .. }) => {
+        Err(ProjectError::Syntax {
+            line: l, message, ..
+        }) => {
             // serde reports a validation error at the end of the offending object
             assert!(l >= line && l <= line + 10, "{l} vs {line}");
             assert!(message.contains("control points"), "{message}");
@@ -134,7 +163,10 @@ fn broken_json_says_where() {
     }
     // truncated file
     let t = project_to_string(&rich_document()).expect("w");
-    assert!(matches!(project_from_str(&t[..t.len() / 2]), Err(ProjectError::Syntax { .. })));
+    assert!(matches!(
+        project_from_str(&t[..t.len() / 2]),
+        Err(ProjectError::Syntax { .. })
+    ));
 }
 
 #[test]
@@ -144,7 +176,7 @@ fn a_failed_open_leaves_the_document_untouched() {
     std::fs::write(&bad, "{\"version\": 1, \"document\": {\"curves\": [}").expect("write");
     let mut doc = rich_document();
     let before = doc.clone();
-    let err = open_project_into(&bad, &mut doc).err().expect("error");
+    let err = open_project_into(&bad, &mut doc).expect_err("error");
     assert!(err.to_string().contains("bad.conica.json"), "{err}");
     assert_eq!(doc, before);
     // and a good one replaces it
@@ -158,7 +190,10 @@ fn a_failed_open_leaves_the_document_untouched() {
 fn saving_nan_settings_is_refused() {
     let mut doc = rich_document();
     doc.view.zoom = f64::NAN;
-    assert!(matches!(project_to_string(&doc), Err(ProjectError::NotFinite(_))));
+    assert!(matches!(
+        project_to_string(&doc),
+        Err(ProjectError::NotFinite(_))
+    ));
 }
 
 fn leftovers(dir: &std::path::Path) -> Vec<String> {
@@ -181,11 +216,14 @@ fn atomic_save_failure_keeps_the_old_file() {
         w.write_all(b"{\"version\": 1, \"docu")?;
         Err(std::io::Error::other("simulated: no space left on device"))
     });
-    let e = r.err().expect("must fail");
+    let e = r.expect_err("must fail");
     assert!(e.to_string().contains("simulated"), "{e}");
     assert_eq!(std::fs::read(&target).expect("read"), old);
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
-    assert_eq!(read_project(&target).expect("still readable"), rich_document());
+    assert_eq!(
+        read_project(&target).expect("still readable"),
+        rich_document()
+    );
     // Renaming onto a folder fails: the folder and its content stay.
     let sub = dir.join("folder");
     std::fs::create_dir(&sub).expect("mkdir");
@@ -215,7 +253,7 @@ fn read_only_folder_fails_cleanly() {
     if writable {
         assert_eq!(std::fs::read(&target).expect("r"), b"new");
     } else {
-        let e = r.err().expect("err").to_string();
+        let e = r.expect_err("err").to_string();
         assert!(e.contains("temporary"), "{e}");
         assert_eq!(std::fs::read(&target).expect("r"), b"old");
     }
@@ -240,8 +278,14 @@ fn recovery_copy_restores_the_document_exactly() {
     assert_eq!(list.len(), 1);
     assert_eq!(list[0].info.key, key);
     // a second document gets its own file; a corrupt file is reported, not hidden
-    store.write("untitled-2", &Document::default()).expect("write");
-    std::fs::write(store.path_for("broken"), "{\"key\":\"broken\",\"written_unix_s\":1}\n{\"version\": 1, \"document\": [").expect("w");
+    store
+        .write("untitled-2", &Document::default())
+        .expect("write");
+    std::fs::write(
+        store.path_for("broken"),
+        "{\"key\":\"broken\",\"written_unix_s\":1}\n{\"version\": 1, \"document\": [",
+    )
+    .expect("w");
     let (list, bad) = store.list().expect("list");
     assert_eq!(list.len(), 2);
     assert_eq!(bad.len(), 1);
@@ -257,7 +301,11 @@ fn recovery_copy_restores_the_document_exactly() {
 fn data_dir_store_is_under_the_data_folder() {
     if let Ok(s) = RecoveryStore::in_data_dir() {
         let p = s.path_for("x");
-        assert!(p.to_string_lossy().to_lowercase().contains("conica"), "{}", p.display());
+        assert!(
+            p.to_string_lossy().to_lowercase().contains("conica"),
+            "{}",
+            p.display()
+        );
         assert!(p.ends_with(p.file_name().expect("name")));
     }
 }

@@ -21,10 +21,14 @@ fn v(x: f64, y: f64) -> DVec2 {
 
 fn data_files() -> Vec<PathBuf> {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let d = [here.join("../shared/data"), here.join("shared/data"), PathBuf::from("/work/shared/data")]
-        .into_iter()
-        .find(|c| c.join("svg").is_dir())
-        .expect("shared/data");
+    let d = [
+        here.join("../shared/data"),
+        here.join("shared/data"),
+        PathBuf::from("/work/shared/data"),
+    ]
+    .into_iter()
+    .find(|c| c.join("svg").is_dir())
+    .expect("shared/data");
     let mut out: Vec<PathBuf> = std::fs::read_dir(d.join("svg"))
         .expect("dir")
         .flatten()
@@ -38,7 +42,9 @@ fn data_files() -> Vec<PathBuf> {
 }
 
 fn export_doc(doc: &Document, opts: &ExportOptions) -> String {
-    export_svg(&[document_layer(doc, Style::default())], opts).expect("export").0
+    export_svg(&[document_layer(doc, Style::default())], opts)
+        .expect("export")
+        .0
 }
 
 fn assert_same_geometry(a: &Document, b: &Document, rel: f64, what: &str) {
@@ -58,7 +64,10 @@ fn assert_same_geometry(a: &Document, b: &Document, rel: f64, what: &str) {
         for (s, t) in p.segments().iter().zip(q.segments()) {
             assert_eq!(s.degree(), t.degree(), "{what}: curve {i} degree");
             for (a, b) in s.points().iter().zip(t.points()) {
-                assert!((*a - *b).abs().max_element() <= rel * scale, "{what}: curve {i}: {a} vs {b}");
+                assert!(
+                    (*a - *b).abs().max_element() <= rel * scale,
+                    "{what}: curve {i}: {a} vs {b}"
+                );
             }
         }
     }
@@ -68,9 +77,13 @@ fn assert_same_geometry(a: &Document, b: &Document, rel: f64, what: &str) {
 fn svg_document_svg_document_keeps_every_coordinate() {
     for f in data_files() {
         let text = std::fs::read_to_string(&f).expect("read");
-        let d1 = import_svg(&text, &ImportOptions::default()).expect("import").document;
+        let d1 = import_svg(&text, &ImportOptions::default())
+            .expect("import")
+            .document;
         let s1 = export_doc(&d1, &ExportOptions::default());
-        let d2 = import_svg(&s1, &ImportOptions::default()).expect("reimport").document;
+        let d2 = import_svg(&s1, &ImportOptions::default())
+            .expect("reimport")
+            .document;
         // Shortest round-trip numbers: identical to the last bit (1e-12 relative is the bound
         // asked for; 0 is what we get).
         assert_same_geometry(&d1, &d2, 0.0, &f.display().to_string());
@@ -84,17 +97,28 @@ fn svg_document_svg_document_keeps_every_coordinate() {
 fn significant_digits_round_trip_within_their_precision() {
     for f in data_files().into_iter().take(4) {
         let text = std::fs::read_to_string(&f).expect("read");
-        let d1 = import_svg(&text, &ImportOptions::default()).expect("import").document;
-        let opts = ExportOptions { precision: Precision::Significant(8), ..ExportOptions::default() };
+        let d1 = import_svg(&text, &ImportOptions::default())
+            .expect("import")
+            .document;
+        let opts = ExportOptions {
+            precision: Precision::Significant(8),
+            ..ExportOptions::default()
+        };
         let s = export_doc(&d1, &opts);
-        let d2 = import_svg(&s, &ImportOptions::default()).expect("reimport").document;
+        let d2 = import_svg(&s, &ImportOptions::default())
+            .expect("reimport")
+            .document;
         assert_same_geometry(&d1, &d2, 1e-7, &f.display().to_string());
     }
 }
 
 fn path_doc(p: Path) -> Document {
     Document {
-        curves: vec![CurveItem { name: "c".into(), visible: true, curve: p.into() }],
+        curves: vec![CurveItem {
+            name: "c".into(),
+            visible: true,
+            curve: p.into(),
+        }],
         ..Document::default()
     }
 }
@@ -121,16 +145,25 @@ fn lines_quads_cubics_are_written_exactly() {
     ];
     let p = Path::from_beziers(segs, true).expect("path");
     let s = export_doc(&path_doc(p.clone()), &ExportOptions::default());
-    assert!(s.contains("d=\"M0,0 L1,0 Q2,-1 3,0 C4,-1 5,1 6,0 Z\""), "{s}");
+    assert!(
+        s.contains("d=\"M0,0 L1,0 Q2,-1 3,0 C4,-1 5,1 6,0 Z\""),
+        "{s}"
+    );
     assert!(s.contains("nothing approximated"));
-    let back = import_svg(&s, &ImportOptions::default()).expect("import").document;
+    let back = import_svg(&s, &ImportOptions::default())
+        .expect("import")
+        .document;
     assert_eq!(back.curves[0].curve, AnyCurve::from(p));
 }
 
 #[test]
 fn viewbox_fits_the_content_with_margin() {
     let p = Path::polyline(&[v(10., 20.), v(30., 60.)], false).expect("p");
-    let (s, st) = export_svg(&[document_layer(&path_doc(p), Style::default())], &ExportOptions::default()).expect("e");
+    let (s, st) = export_svg(
+        &[document_layer(&path_doc(p), Style::default())],
+        &ExportOptions::default(),
+    )
+    .expect("e");
     // content x 10..30, svg y -60..-20; extent 40, margin 2% = 0.8
     let vb = st.view_box;
     for (a, b) in vb.iter().zip([9.2, -60.8, 21.6, 41.6]) {
@@ -142,18 +175,37 @@ fn viewbox_fits_the_content_with_margin() {
 #[test]
 fn ellipse_arcs_are_elliptic_a_commands() {
     // A rotated ellipse with conjugate (non-orthogonal) semi-diameters.
-    let param = ConicParam::Ellipse { centre: v(1.0, 2.0), u: v(3.0, 1.0), v: v(-0.5, 2.0) };
+    let param = ConicParam::Ellipse {
+        centre: v(1.0, 2.0),
+        u: v(3.0, 1.0),
+        v: v(-0.5, 2.0),
+    };
     let (th0, th1) = (0.3, 0.3 + 5.5);
-    let layer = Layer { name: "conics".into(), style: Style::default(), items: vec![Geometry::ConicArc { param, theta0: th0, theta1: th1 }] };
+    let layer = Layer {
+        name: "conics".into(),
+        style: Style::default(),
+        items: vec![Geometry::ConicArc {
+            param,
+            theta0: th0,
+            theta1: th1,
+        }],
+    };
     let (s, st) = export_svg(&[layer], &ExportOptions::default()).expect("export");
     assert_eq!(st.approx_cubics, 0);
-    let d = s.split(" d=\"").nth(1).and_then(|r| r.split('"').next()).expect("d");
+    let d = s
+        .split(" d=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .expect("d");
     // 5.5 rad in pieces of at most 2π/3: three A commands, nothing else
     assert_eq!(d.matches('A').count(), 3, "{d}");
     assert!(!d.contains('C') && !d.contains('L'), "{d}");
     // Import it back (arcs → cubics within 1e-9 of the drawing) and check every point against
     // the implicit equation of the ellipse: q = M⁻¹(p − c) has |q| = 1.
-    let opts = ImportOptions { arc_tolerance: 1e-9, ..ImportOptions::default() };
+    let opts = ImportOptions {
+        arc_tolerance: 1e-9,
+        ..ImportOptions::default()
+    };
     let back = import_svg(&s, &opts).expect("import");
     let m = glam::DMat2::from_cols(v(3.0, 1.0), v(-0.5, 2.0)).inverse();
     let c = &back.document.curves[0].curve;
@@ -171,11 +223,27 @@ fn ellipse_arcs_are_elliptic_a_commands() {
 
 #[test]
 fn parabolic_arcs_are_exact_quadratics() {
-    let param = ConicParam::Parabola { origin: v(0.5, -1.0), u: v(1.0, 0.25), v: v(-0.2, 0.7) };
-    let layer = Layer { name: "p".into(), style: Style::default(), items: vec![Geometry::ConicArc { param, theta0: -1.0, theta1: 2.0 }] };
+    let param = ConicParam::Parabola {
+        origin: v(0.5, -1.0),
+        u: v(1.0, 0.25),
+        v: v(-0.2, 0.7),
+    };
+    let layer = Layer {
+        name: "p".into(),
+        style: Style::default(),
+        items: vec![Geometry::ConicArc {
+            param,
+            theta0: -1.0,
+            theta1: 2.0,
+        }],
+    };
     let (s, _) = export_svg(&[layer], &ExportOptions::default()).expect("export");
-    let back = import_svg(&s, &ImportOptions::default()).expect("import").document;
-    let AnyCurve::Path { path } = &back.curves[0].curve else { panic!() };
+    let back = import_svg(&s, &ImportOptions::default())
+        .expect("import")
+        .document;
+    let AnyCurve::Path { path } = &back.curves[0].curve else {
+        panic!()
+    };
     assert_eq!(path.len(), 1);
     let q = &path.segments()[0];
     assert_eq!(q.degree(), 2);
@@ -190,10 +258,21 @@ fn parabolic_arcs_are_exact_quadratics() {
 fn quadratic_bspline_is_its_exact_q_chain() {
     let d = vec![v(0., 0.), v(2., 3.), v(5., 3.), v(6., 0.), v(9., -1.)];
     for closed in [false, true] {
-        let layer = Layer { name: "bs".into(), style: Style::default(), items: vec![Geometry::QuadBSpline { control: d.clone(), closed }] };
+        let layer = Layer {
+            name: "bs".into(),
+            style: Style::default(),
+            items: vec![Geometry::QuadBSpline {
+                control: d.clone(),
+                closed,
+            }],
+        };
         let (s, _) = export_svg(&[layer], &ExportOptions::default()).expect("export");
-        let back = import_svg(&s, &ImportOptions::default()).expect("import").document;
-        let AnyCurve::Path { path } = &back.curves[0].curve else { panic!() };
+        let back = import_svg(&s, &ImportOptions::default())
+            .expect("import")
+            .document;
+        let AnyCurve::Path { path } = &back.curves[0].curve else {
+            panic!()
+        };
         let n = d.len();
         assert_eq!(path.len(), if closed { n } else { n - 2 });
         for (i, seg) in path.segments().iter().enumerate() {
@@ -213,21 +292,46 @@ fn sampled_distance(a: &dyn ParamCurve, b: &dyn ParamCurve, n: usize) -> f64 {
     let sa = sample(a, n);
     let sb = sample(b, 8 * n);
     sa.iter()
-        .map(|p| sb.iter().map(|q| (*p - *q).length()).fold(f64::INFINITY, f64::min))
+        .map(|p| {
+            sb.iter()
+                .map(|q| (*p - *q).length())
+                .fold(f64::INFINITY, f64::min)
+        })
         .fold(0.0, f64::max)
 }
 
 fn sample(c: &dyn ParamCurve, n: usize) -> Vec<DVec2> {
     let (a, b) = c.domain();
-    (0..=n).map(|i| c.eval(a + (b - a) * i as f64 / n as f64)).collect()
+    (0..=n)
+        .map(|i| c.eval(a + (b - a) * i as f64 / n as f64))
+        .collect()
 }
 
 #[test]
 fn high_degree_bezier_becomes_cubics_within_tolerance() {
-    let b = Bezier::new(vec![v(0., 0.), v(1., 4.), v(3., -2.), v(5., 5.), v(7., -1.), v(9., 2.), v(10., 0.)]).expect("b");
+    let b = Bezier::new(vec![
+        v(0., 0.),
+        v(1., 4.),
+        v(3., -2.),
+        v(5., 5.),
+        v(7., -1.),
+        v(9., 2.),
+        v(10., 0.),
+    ])
+    .expect("b");
     for tol in [1e-2, 1e-4, 1e-6] {
-        let doc = Document { curves: vec![CurveItem { name: "b".into(), visible: true, curve: b.clone().into() }], ..Document::default() };
-        let opts = ExportOptions { tolerance: tol, ..ExportOptions::default() };
+        let doc = Document {
+            curves: vec![CurveItem {
+                name: "b".into(),
+                visible: true,
+                curve: b.clone().into(),
+            }],
+            ..Document::default()
+        };
+        let opts = ExportOptions {
+            tolerance: tol,
+            ..ExportOptions::default()
+        };
         let (s, st) = export_svg(&[document_layer(&doc, Style::default())], &opts).expect("export");
         assert_eq!(st.high_degree, 1);
         assert!(s.contains("1 Bézier curve(s) of degree > 3"), "{s}");
@@ -235,13 +339,18 @@ fn high_degree_bezier_becomes_cubics_within_tolerance() {
         let (lo, hi) = b.bounding_box();
         let eps = tol * (hi - lo).length();
         assert!((st.epsilon - eps).abs() < 1e-12 * eps);
-        let back = import_svg(&s, &ImportOptions::default()).expect("import").document;
+        let back = import_svg(&s, &ImportOptions::default())
+            .expect("import")
+            .document;
         let c = &back.curves[0].curve;
         let d1 = sampled_distance(&b, c, 400);
         let d2 = sampled_distance(c, &b, 400);
         // sampling adds at most the sample spacing of the second curve (≈ length / 3200)
         let slack = 30.0 / 3200.0 * 0.5;
-        assert!(d1 <= eps + slack && d2 <= eps + slack, "tol {tol}: {d1} {d2} eps {eps}");
+        assert!(
+            d1 <= eps + slack && d2 <= eps + slack,
+            "tol {tol}: {d1} {d2} eps {eps}"
+        );
         // the Hermite pieces interpolate the curve: their joints lie on it
         let AnyCurve::Path { path } = c else { panic!() };
         assert!(path.len() >= 6);
@@ -251,16 +360,37 @@ fn high_degree_bezier_becomes_cubics_within_tolerance() {
 #[test]
 fn formula_and_hyperbola_are_approximated_and_said_so() {
     let f = FormulaCurve::parse("cos(t); sin(t)", "0, 2*pi").expect("formula");
-    let hyp = ConicParam::Hyperbola { centre: v(0., 0.), u: v(1., 0.), v: v(0., 1.) };
+    let hyp = ConicParam::Hyperbola {
+        centre: v(0., 0.),
+        u: v(1., 0.),
+        v: v(0., 1.),
+    };
     let layers = [
-        Layer { name: "f".into(), style: Style::default(), items: vec![Geometry::Curve(f.into())] },
-        Layer { name: "h".into(), style: Style::default(), items: vec![Geometry::ConicArc { param: hyp, theta0: -1.5, theta1: 1.5 }] },
+        Layer {
+            name: "f".into(),
+            style: Style::default(),
+            items: vec![Geometry::Curve(f.into())],
+        },
+        Layer {
+            name: "h".into(),
+            style: Style::default(),
+            items: vec![Geometry::ConicArc {
+                param: hyp,
+                theta0: -1.5,
+                theta1: 1.5,
+            }],
+        },
     ];
-    let opts = ExportOptions { tolerance: 1e-6, ..ExportOptions::default() };
+    let opts = ExportOptions {
+        tolerance: 1e-6,
+        ..ExportOptions::default()
+    };
     let (s, st) = export_svg(&layers, &opts).expect("export");
     assert_eq!((st.formulas, st.hyperbolic), (1, 1));
     assert!(s.contains("1 formula curve(s), 1 hyperbolic arc(s)"), "{s}");
-    let back = import_svg(&s, &ImportOptions::default()).expect("import").document;
+    let back = import_svg(&s, &ImportOptions::default())
+        .expect("import")
+        .document;
     let eps = st.epsilon;
     // circle: |p| = 1 within eps
     for p in sample(&back.curves[0].curve, 2000) {
@@ -277,12 +407,29 @@ fn formula_and_hyperbola_are_approximated_and_said_so() {
 fn layers_keep_their_style_and_segments() {
     let layer = Layer {
         name: "comb teeth".into(),
-        style: Style { stroke: Colour { rgb: [255, 0, 16], alpha: 0.5 }, width_px: 2.0, fill: None },
-        items: vec![Geometry::Segments(vec![[v(0., 0.), v(0., 1.)], [v(1., 0.), v(1., 2.)]])],
+        style: Style {
+            stroke: Colour {
+                rgb: [255, 0, 16],
+                alpha: 0.5,
+            },
+            width_px: 2.0,
+            fill: None,
+        },
+        items: vec![Geometry::Segments(vec![
+            [v(0., 0.), v(0., 1.)],
+            [v(1., 0.), v(1., 2.)],
+        ])],
     };
-    let opts = ExportOptions { width_px: 100.0, margin: 0.0, ..ExportOptions::default() };
+    let opts = ExportOptions {
+        width_px: 100.0,
+        margin: 0.0,
+        ..ExportOptions::default()
+    };
     let (s, st) = export_svg(&[layer], &opts).expect("export");
-    assert!(s.contains("stroke=\"#ff0010\"") && s.contains("stroke-opacity=\"0.5\""), "{s}");
+    assert!(
+        s.contains("stroke=\"#ff0010\"") && s.contains("stroke-opacity=\"0.5\""),
+        "{s}"
+    );
     // viewBox 1 wide, 100 px: 2 px = 0.02 user units
     assert_eq!(st.view_box[2], 1.0);
     assert!(s.contains("stroke-width=\"0.02\""), "{s}");
@@ -292,15 +439,35 @@ fn layers_keep_their_style_and_segments() {
 
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
-    let empty = Layer { name: "e".into(), style: Style::default(), items: vec![] };
-    assert_eq!(export_svg(&[empty], &ExportOptions::default()).err(), Some(ExportError::Empty));
+    let empty = Layer {
+        name: "e".into(),
+        style: Style::default(),
+        items: vec![],
+    };
+    assert_eq!(
+        export_svg(&[empty], &ExportOptions::default()).err(),
+        Some(ExportError::Empty)
+    );
     let p = Path::polyline(&[v(0., 0.), v(1., 1.)], false).expect("p");
     let doc = path_doc(p);
-    let bad_w = Style { width_px: f64::NAN, ..Style::default() };
+    let bad_w = Style {
+        width_px: f64::NAN,
+        ..Style::default()
+    };
     assert!(export_svg(&[document_layer(&doc, bad_w)], &ExportOptions::default()).is_err());
-    let bad_tol = ExportOptions { tolerance: 0.0, ..ExportOptions::default() };
+    let bad_tol = ExportOptions {
+        tolerance: 0.0,
+        ..ExportOptions::default()
+    };
     assert!(export_svg(&[document_layer(&doc, Style::default())], &bad_tol).is_err());
-    let short = Layer { name: "s".into(), style: Style::default(), items: vec![Geometry::QuadBSpline { control: vec![v(0., 0.), v(1., 1.)], closed: false }] };
+    let short = Layer {
+        name: "s".into(),
+        style: Style::default(),
+        items: vec![Geometry::QuadBSpline {
+            control: vec![v(0., 0.), v(1., 1.)],
+            closed: false,
+        }],
+    };
     assert!(export_svg(&[short], &ExportOptions::default()).is_err());
 }
 
@@ -310,11 +477,23 @@ fn hidden_curves_are_not_exported() {
     let b = Path::polyline(&[v(5., 5.), v(6., 6.)], false).expect("p");
     let doc = Document {
         curves: vec![
-            CurveItem { name: "a".into(), visible: true, curve: a.into() },
-            CurveItem { name: "b".into(), visible: false, curve: b.into() },
+            CurveItem {
+                name: "a".into(),
+                visible: true,
+                curve: a.into(),
+            },
+            CurveItem {
+                name: "b".into(),
+                visible: false,
+                curve: b.into(),
+            },
         ],
         ..Document::default()
     };
-    let (_, st) = export_svg(&[document_layer(&doc, Style::default())], &ExportOptions::default()).expect("e");
+    let (_, st) = export_svg(
+        &[document_layer(&doc, Style::default())],
+        &ExportOptions::default(),
+    )
+    .expect("e");
     assert_eq!(st.paths, 1);
 }

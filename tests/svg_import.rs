@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use conica::app::svg_export::{ExportOptions, Style, document_layer, export_svg};
 use conica::app::svg_import::{
-    ImportOptions, ImportSpace, PathSeg, arc_cubics, arc_to_center, ArcKind, cubic_arc_error,
+    ArcKind, ImportOptions, ImportSpace, PathSeg, arc_cubics, arc_to_center, cubic_arc_error,
     import_svg, parse_path_data,
 };
 use conica::geom::{AnyCurve, ParamCurve};
@@ -16,12 +16,13 @@ use resvg::usvg;
 
 fn data_dir() -> Option<PathBuf> {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for cand in [here.join("../shared/data"), here.join("shared/data"), PathBuf::from("/work/shared/data")] {
-        if cand.join("svg").is_dir() {
-            return Some(cand);
-        }
-    }
-    None
+    [
+        here.join("../shared/data"),
+        here.join("shared/data"),
+        PathBuf::from("/work/shared/data"),
+    ]
+    .into_iter()
+    .find(|c| c.join("svg").is_dir())
 }
 
 fn data_files() -> Vec<PathBuf> {
@@ -49,13 +50,32 @@ const XLINK_NS: &str = "http://www.w3.org/1999/xlink";
 
 /// Presentation attributes removed so that every shape gets the root's plain style.
 const STYLE_ATTRS: &[&str] = &[
-    "style", "class", "fill", "stroke", "stroke-width", "stroke-dasharray", "stroke-opacity",
-    "fill-opacity", "opacity", "filter", "clip-path", "mask", "marker-start", "marker-mid",
-    "marker-end", "marker", "vector-effect", "paint-order", "stroke-linejoin", "stroke-linecap",
+    "style",
+    "class",
+    "fill",
+    "stroke",
+    "stroke-width",
+    "stroke-dasharray",
+    "stroke-opacity",
+    "fill-opacity",
+    "opacity",
+    "filter",
+    "clip-path",
+    "mask",
+    "marker-start",
+    "marker-mid",
+    "marker-end",
+    "marker",
+    "vector-effect",
+    "paint-order",
+    "stroke-linejoin",
+    "stroke-linecap",
 ];
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('"', "&quot;")
 }
 
 /// Rewrites an SVG keeping only SVG-namespace elements and their geometric attributes, with
@@ -63,7 +83,10 @@ fn esc(s: &str) -> String {
 fn restyle(text: &str) -> String {
     let doc = roxmltree::Document::parse_with_options(
         text,
-        roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() },
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
     )
     .expect("xml");
     let mut out = String::new();
@@ -72,7 +95,10 @@ fn restyle(text: &str) -> String {
             return;
         }
         let tag = n.tag_name().name();
-        if matches!(tag, "style" | "script" | "text" | "title" | "desc" | "metadata") {
+        if matches!(
+            tag,
+            "style" | "script" | "text" | "title" | "desc" | "metadata"
+        ) {
             return;
         }
         out.push('<');
@@ -94,13 +120,20 @@ fn restyle(text: &str) -> String {
             out.push_str(&format!(" {}=\"{}\"", name, esc(a.value())));
         }
         let hidden = n.attribute("style").is_some_and(|s| {
-            s.split(';').any(|d| d.split_once(':').is_some_and(|(k, v)| k.trim() == "display" && v.trim() == "none"))
+            s.split(';').any(|d| {
+                d.split_once(':')
+                    .is_some_and(|(k, v)| k.trim() == "display" && v.trim() == "none")
+            })
         });
         if hidden {
             out.push_str(" display=\"none\"");
         }
         if let Some(v) = n.attribute("style").and_then(|s| {
-            s.split(';').find_map(|d| d.split_once(':').filter(|(k, _)| k.trim() == "visibility").map(|(_, v)| v.trim().to_string()))
+            s.split(';').find_map(|d| {
+                d.split_once(':')
+                    .filter(|(k, _)| k.trim() == "visibility")
+                    .map(|(_, v)| v.trim().to_string())
+            })
         }) {
             out.push_str(&format!(" visibility=\"{v}\""));
         }
@@ -123,10 +156,10 @@ fn collect(g: &usvg::Group, ts: tiny_skia::Transform, out: &mut Vec<tiny_skia::P
         match n {
             usvg::Node::Group(c) => collect(c, ts, out),
             usvg::Node::Path(p) => {
-                if p.is_visible() {
-                    if let Some(q) = p.data().clone().transform(ts) {
-                        out.push(q);
-                    }
+                if p.is_visible()
+                    && let Some(q) = p.data().clone().transform(ts)
+                {
+                    out.push(q);
                 }
             }
             _ => {}
@@ -144,7 +177,10 @@ fn raster(svg: &str, w: u32, h: u32, scale: f32) -> Vec<u8> {
     let mut paint = tiny_skia::Paint::default();
     paint.set_color(tiny_skia::Color::BLACK);
     paint.anti_alias = true;
-    let stroke = tiny_skia::Stroke { width: 1.0, ..Default::default() };
+    let stroke = tiny_skia::Stroke {
+        width: 1.0,
+        ..Default::default()
+    };
     for p in paths {
         if let Some(p) = p.transform(tiny_skia::Transform::from_scale(scale, scale)) {
             pm.stroke_path(&p, &paint, &stroke, tiny_skia::Transform::identity(), None);
@@ -181,9 +217,16 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
     let mut lines = Vec::new();
     for path in data_files() {
         let text = std::fs::read_to_string(&path).expect("read");
-        let opts = ImportOptions { space: ImportSpace::Pixels, ..ImportOptions::default() };
+        let opts = ImportOptions {
+            space: ImportSpace::Pixels,
+            ..ImportOptions::default()
+        };
         let imp = import_svg(&text, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
         assert!(!imp.document.curves.is_empty(), "{name}: no curves");
         let (vw, vh) = imp.report.viewport_px.expect("viewport");
         // Export in the same pixel frame.
@@ -192,11 +235,15 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
             width_px: vw,
             ..ExportOptions::default()
         };
-        let (svg, _) = export_svg(&[document_layer(&imp.document, Style::default())], &eo).expect("export");
+        let (svg, _) =
+            export_svg(&[document_layer(&imp.document, Style::default())], &eo).expect("export");
         let tree = usvg::Tree::from_str(&restyle(&text), &usvg::Options::default()).expect("usvg");
         let size = tree.size();
         let scale = 600.0 / size.width().max(size.height());
-        let (w, h) = ((size.width() * scale).ceil() as u32, (size.height() * scale).ceil() as u32);
+        let (w, h) = (
+            (size.width() * scale).ceil() as u32,
+            (size.height() * scale).ceil() as u32,
+        );
         let a = raster(&text, w, h, scale);
         let b = raster(&svg, w, h, scale);
         let d = compare(&a, &b);
@@ -206,7 +253,8 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
                 for (o, g) in pm.pixels_mut().iter_mut().zip(px.iter()) {
                     *o = tiny_skia::PremultipliedColorU8::from_rgba(*g, *g, *g, 255).expect("rgba");
                 }
-                pm.save_png(PathBuf::from(&dir).join(format!("{name}.{tag}.png"))).expect("png");
+                pm.save_png(PathBuf::from(&dir).join(format!("{name}.{tag}.png")))
+                    .expect("png");
             }
         }
         lines.push(format!(
@@ -220,12 +268,19 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
             d.inked_mean * 100.0
         ));
         for s in &imp.report.skipped {
-            lines.push(format!("    skipped <{}> {:?}: {}", s.element, s.id, s.reason));
+            lines.push(format!(
+                "    skipped <{}> {:?}: {}",
+                s.element, s.id, s.reason
+            ));
         }
         assert!(d.mean < 0.01, "{name}: mean difference {}", d.mean);
         assert!(d.inked > 0, "{name}: nothing drawn");
         // Stricter: averaged over the inked pixels only, still within 5%.
-        assert!(d.inked_mean < 0.05, "{name}: mean difference over inked pixels {}", d.inked_mean);
+        assert!(
+            d.inked_mean < 0.05,
+            "{name}: mean difference over inked pixels {}",
+            d.inked_mean
+        );
     }
     println!("{}", lines.join("\n"));
 }
@@ -242,7 +297,10 @@ fn files_with_text_gradients_metadata_report_them() {
         }
     }
     for el in ["radialGradient", "metadata", "text", "image"] {
-        assert!(reasons.iter().any(|r| r == el), "no file reported <{el}>: {reasons:?}");
+        assert!(
+            reasons.iter().any(|r| r == el),
+            "no file reported <{el}>: {reasons:?}"
+        );
     }
 }
 
@@ -264,7 +322,10 @@ fn paths_of(svg: &str, opts: &ImportOptions) -> Vec<conica::geom::path::Path> {
 }
 
 fn no_flip() -> ImportOptions {
-    ImportOptions { flip_y: false, ..ImportOptions::default() }
+    ImportOptions {
+        flip_y: false,
+        ..ImportOptions::default()
+    }
 }
 
 #[test]
@@ -308,7 +369,12 @@ fn circular_use_is_reported_not_followed() {
       <g id="a"><path d="M0 0 L1 1"/><use href="#a"/></g>
     </svg>"##;
     let imp = import_svg(svg, &no_flip()).expect("import");
-    assert!(imp.report.skipped.iter().any(|s| s.reason.contains("circular")));
+    assert!(
+        imp.report
+            .skipped
+            .iter()
+            .any(|s| s.reason.contains("circular"))
+    );
     assert!(!imp.document.curves.is_empty());
 }
 
@@ -319,7 +385,11 @@ fn units_and_viewbox_in_pixel_space() {
       <line x1="0" y1="0" x2="10" y2="5"/>
       <rect x="1in" y="0" width="1pt" height="1pc"/>
     </svg>"##;
-    let opts = ImportOptions { space: ImportSpace::Pixels, flip_y: false, ..ImportOptions::default() };
+    let opts = ImportOptions {
+        space: ImportSpace::Pixels,
+        flip_y: false,
+        ..ImportOptions::default()
+    };
     let imp = import_svg(svg, &opts).expect("import");
     let (w, h) = imp.report.viewport_px.expect("vp");
     assert!((w - 100.0 * 96.0 / 25.4).abs() < 1e-9);
@@ -377,19 +447,30 @@ fn circles_meet_the_stated_tolerance() {
         let svg = format!(
             r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100"><circle cx="7" cy="-3" r="{r}"/></svg>"#
         );
-        let opts = ImportOptions { flip_y: false, arc_tolerance: rel, ..ImportOptions::default() };
+        let opts = ImportOptions {
+            flip_y: false,
+            arc_tolerance: rel,
+            ..ImportOptions::default()
+        };
         let imp = import_svg(&svg, &opts).expect("import");
         let tol = rel * (2f64).sqrt() * 100.0;
         assert!((imp.report.arc_tolerance_abs - tol).abs() < 1e-12 * tol);
         let p = paths_of(&svg, &opts);
         assert!(p[0].is_closed());
         let dev = circle_dev(&p[0], DVec2::new(7.0, -3.0), r);
-        assert!(dev <= tol * (1.0 + 1e-6) + 1e-12 * r, "r {r} rel {rel}: dev {dev} > tol {tol}");
+        assert!(
+            dev <= tol * (1.0 + 1e-6) + 1e-12 * r,
+            "r {r} rel {rel}: dev {dev} > tol {tol}"
+        );
         // …and not absurdly many pieces: one fewer would break the bound.
         let n = imp.report.arc_cubics / 4;
         if n > 1 {
             let e = r * cubic_arc_error(std::f64::consts::FRAC_PI_2 / (n - 1) as f64);
-            assert!(e > tol, "r {r} rel {rel}: {n} pieces per quarter, {} would do ({e} ≤ {tol})", n - 1);
+            assert!(
+                e > tol,
+                "r {r} rel {rel}: {n} pieces per quarter, {} would do ({e} ≤ {tol})",
+                n - 1
+            );
         }
         assert!(imp.report.notes.iter().any(|n| n.contains("converted to")));
     }
@@ -408,17 +489,26 @@ fn ellipse_and_rounded_rect_stay_on_their_curves() {
         let q = p[0].eval(a + (b - a) * i as f64 / 2000.0);
         // implicit value error ≈ 2·dist/r: scale back to a distance estimate
         let v = ((q.x - 50.0) / 30.0).powi(2) + ((q.y - 40.0) / 10.0).powi(2) - 1.0;
-        assert!(v.abs() * 10.0 / 2.0 <= tol * 1.01, "ellipse point {q} off by {v}");
+        assert!(
+            v.abs() * 10.0 / 2.0 <= tol * 1.01,
+            "ellipse point {q} off by {v}"
+        );
     }
     // rounded rect: 4 lines + 4 arcs; ry defaults to rx
     let (lo, hi) = p[1].bounding_box();
-    assert!((lo - DVec2::new(10.0, 10.0)).length() < 1e-12 && (hi - DVec2::new(50.0, 30.0)).length() < 1e-12);
+    assert!(
+        (lo - DVec2::new(10.0, 10.0)).length() < 1e-12
+            && (hi - DVec2::new(50.0, 30.0)).length() < 1e-12
+    );
     let (a, b) = p[1].domain();
     for i in 0..=2000 {
         let q = p[1].eval(a + (b - a) * i as f64 / 2000.0);
         let c = DVec2::new(q.x.clamp(15.0, 45.0), q.y.clamp(15.0, 25.0));
         let d = (q - c).length();
-        let on_edge = (q.x - 10.0).abs() < 1e-9 || (q.x - 50.0).abs() < 1e-9 || (q.y - 10.0).abs() < 1e-9 || (q.y - 30.0).abs() < 1e-9;
+        let on_edge = (q.x - 10.0).abs() < 1e-9
+            || (q.x - 50.0).abs() < 1e-9
+            || (q.y - 10.0).abs() < 1e-9
+            || (q.y - 30.0).abs() < 1e-9;
         assert!(on_edge || (d - 5.0).abs() <= tol * 1.01, "rect point {q}");
     }
 }
@@ -435,7 +525,12 @@ fn polygon_closes_polyline_odd_count_reports() {
     assert_eq!(p[0].len(), 3);
     assert!(!p[1].is_closed());
     assert_eq!(p[1].len(), 1);
-    assert!(imp.report.skipped.iter().any(|s| s.id.as_deref() == Some("pl") && s.reason.contains("odd")));
+    assert!(
+        imp.report
+            .skipped
+            .iter()
+            .any(|s| s.id.as_deref() == Some("pl") && s.reason.contains("odd"))
+    );
 }
 
 #[test]
@@ -447,9 +542,20 @@ fn unsupported_elements_are_listed_never_dropped() {
         <path id="clipped" d="M0 0 L1 1" clip-path="url(#c)"/>
         </svg>"##;
     let imp = import_svg(svg, &no_flip()).expect("import");
-    for (el, id) in [("text", "t"), ("image", "im"), ("filter", "f"), ("linearGradient", "g"), ("inkscape:perspective", "ip"), ("path", "hidden"), ("path", "clipped")] {
+    for (el, id) in [
+        ("text", "t"),
+        ("image", "im"),
+        ("filter", "f"),
+        ("linearGradient", "g"),
+        ("inkscape:perspective", "ip"),
+        ("path", "hidden"),
+        ("path", "clipped"),
+    ] {
         assert!(
-            imp.report.skipped.iter().any(|s| s.element == el && s.id.as_deref() == Some(id)),
+            imp.report
+                .skipped
+                .iter()
+                .any(|s| s.element == el && s.id.as_deref() == Some(id)),
             "<{el} id={id}> not reported: {:?}",
             imp.report.skipped
         );
@@ -468,7 +574,13 @@ fn visibility_hidden_imports_invisible() {
 #[test]
 fn not_svg_and_bad_xml_are_errors() {
     assert!(import_svg("<html/>", &ImportOptions::default()).is_err());
-    assert!(import_svg("<svg xmlns=\"http://www.w3.org/2000/svg\">", &ImportOptions::default()).is_err());
+    assert!(
+        import_svg(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\">",
+            &ImportOptions::default()
+        )
+        .is_err()
+    );
     assert!(import_svg("", &ImportOptions::default()).is_err());
 }
 
@@ -481,7 +593,11 @@ fn ends(d: &str) -> Vec<Vec<DVec2>> {
     assert!(p.error.is_none(), "{d}: {:?}", p.error);
     p.subpaths
         .iter()
-        .map(|s| std::iter::once(s.start).chain(s.segments.iter().map(|g| g.end())).collect())
+        .map(|s| {
+            std::iter::once(s.start)
+                .chain(s.segments.iter().map(|g| g.end()))
+                .collect()
+        })
         .collect()
 }
 
@@ -491,17 +607,29 @@ fn v(x: f64, y: f64) -> DVec2 {
 
 #[test]
 fn implicit_lineto_after_moveto() {
-    assert_eq!(ends("M0 0L1 1 2 2"), vec![vec![v(0., 0.), v(1., 1.), v(2., 2.)]]);
-    assert_eq!(ends("M0 0 1 1 2 2"), vec![vec![v(0., 0.), v(1., 1.), v(2., 2.)]]);
+    assert_eq!(
+        ends("M0 0L1 1 2 2"),
+        vec![vec![v(0., 0.), v(1., 1.), v(2., 2.)]]
+    );
+    assert_eq!(
+        ends("M0 0 1 1 2 2"),
+        vec![vec![v(0., 0.), v(1., 1.), v(2., 2.)]]
+    );
     // relative moveto: implicit relative linetos
-    assert_eq!(ends("m1 1 1 1 1 1"), vec![vec![v(1., 1.), v(2., 2.), v(3., 3.)]]);
+    assert_eq!(
+        ends("m1 1 1 1 1 1"),
+        vec![vec![v(1., 1.), v(2., 2.), v(3., 3.)]]
+    );
 }
 
 #[test]
 fn relative_moveto_after_closepath() {
     // After z the current point is the subpath start (10,10); m is relative to it.
     let e = ends("M10 10 l5 0 l0 5 z m1 1 l1 0");
-    assert_eq!(e[0], vec![v(10., 10.), v(15., 10.), v(15., 15.), v(10., 10.)]);
+    assert_eq!(
+        e[0],
+        vec![v(10., 10.), v(15., 10.), v(15., 15.), v(10., 10.)]
+    );
     assert_eq!(e[1], vec![v(11., 11.), v(12., 11.)]);
     let p = parse_path_data("M10 10 l5 0 l0 5 z m1 1 l1 0");
     assert!(p.subpaths[0].closed && !p.subpaths[1].closed);
@@ -527,7 +655,12 @@ fn compact_arc_flags() {
     let p = parse_path_data("M0 0a5 5 0 1110 0");
     assert!(p.error.is_none(), "{:?}", p.error);
     match p.subpaths[0].segments[0] {
-        PathSeg::Arc { large_arc, sweep, to, .. } => {
+        PathSeg::Arc {
+            large_arc,
+            sweep,
+            to,
+            ..
+        } => {
             assert!(large_arc && sweep);
             assert_eq!(to, v(10.0, 0.0));
         }
@@ -537,13 +670,22 @@ fn compact_arc_flags() {
 
 #[test]
 fn arc_with_zero_radius_is_a_line() {
-    assert_eq!(arc_to_center(v(0., 0.), v(3., 4.), v(0., 5.), 0.0, false, true), ArcKind::Line);
-    assert_eq!(arc_to_center(v(0., 0.), v(3., 4.), v(5., 0.), 30.0, true, false), ArcKind::Line);
+    assert_eq!(
+        arc_to_center(v(0., 0.), v(3., 4.), v(0., 5.), 0.0, false, true),
+        ArcKind::Line
+    );
+    assert_eq!(
+        arc_to_center(v(0., 0.), v(3., 4.), v(5., 0.), 30.0, true, false),
+        ArcKind::Line
+    );
     let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A0 5 0 0 1 3 4"/></svg>"#;
     let p = paths_of(svg, &no_flip());
     assert_eq!(p[0].segments()[0].points(), &[v(0., 0.), v(3., 4.)]);
     // Identical end points: the arc is omitted.
-    assert_eq!(arc_to_center(v(1., 1.), v(1., 1.), v(5., 5.), 0.0, false, true), ArcKind::Omitted);
+    assert_eq!(
+        arc_to_center(v(1., 1.), v(1., 1.), v(5., 5.), 0.0, false, true),
+        ArcKind::Omitted
+    );
 }
 
 #[test]
@@ -554,7 +696,8 @@ fn out_of_range_flags_count_as_one() {
     let b = parse_path_data("M0 0 A10 10 0 1 1 20 0");
     assert_eq!(a.subpaths, b.subpaths);
     // negative radii are taken as absolute values
-    let s1 = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A-10 -10 0 0 1 20 0"/></svg>"#;
+    let s1 =
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A-10 -10 0 0 1 20 0"/></svg>"#;
     let s2 = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A10 10 0 0 1 20 0"/></svg>"#;
     assert_eq!(paths_of(s1, &no_flip()), paths_of(s2, &no_flip()));
 }
@@ -600,13 +743,15 @@ fn huge_radii_give_an_almost_straight_arc() {
         }
     }
     // Through the importer: finite, on the chord.
-    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A1e300 1e300 0 0 1 10 0"/></svg>"#;
+    let svg =
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A1e300 1e300 0 0 1 10 0"/></svg>"#;
     let p = paths_of(svg, &no_flip());
     assert_eq!(p[0].end(), v(10.0, 0.0));
     // A large-arc with huge radius goes all the way round a huge circle: still finite.
     let big = parse_path_data("M0 0 A1e300 1e300 0 1 1 10 0");
     assert!(big.error.is_none());
-    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A1e300 1e300 0 1 1 10 0"/></svg>"#;
+    let svg =
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A1e300 1e300 0 1 1 10 0"/></svg>"#;
     let imp = import_svg(svg, &no_flip()).expect("import");
     for c in &imp.document.curves {
         for q in c.curve.control_points() {
@@ -630,7 +775,10 @@ fn smooth_commands_reflect() {
 
 #[test]
 fn horizontal_vertical_relative_and_absolute() {
-    assert_eq!(ends("M1 2 H5 v3 h-2 V0")[0], vec![v(1., 2.), v(5., 2.), v(5., 5.), v(3., 5.), v(3., 0.)]);
+    assert_eq!(
+        ends("M1 2 H5 v3 h-2 V0")[0],
+        vec![v(1., 2.), v(5., 2.), v(5., 5.), v(3., 5.), v(3., 0.)]
+    );
 }
 
 #[test]
@@ -652,7 +800,12 @@ fn error_stops_and_keeps_what_parsed() {
     let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path id="bad" d="M0 0 L1 1 L2"/></svg>"#;
     let imp = import_svg(svg, &no_flip()).expect("import");
     assert_eq!(imp.document.curves.len(), 1);
-    let s = imp.report.skipped.iter().find(|s| s.id.as_deref() == Some("bad")).expect("reported");
+    let s = imp
+        .report
+        .skipped
+        .iter()
+        .find(|s| s.id.as_deref() == Some("bad"))
+        .expect("reported");
     assert!(s.reason.contains("column 13"), "{}", s.reason);
 }
 
@@ -663,7 +816,12 @@ fn lone_moveto_and_empty_data() {
     let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path id="m" d="M1 1"/></svg>"#;
     let imp = import_svg(svg, &no_flip()).expect("import");
     assert!(imp.document.curves.is_empty());
-    assert!(imp.report.skipped.iter().any(|s| s.id.as_deref() == Some("m")));
+    assert!(
+        imp.report
+            .skipped
+            .iter()
+            .any(|s| s.id.as_deref() == Some("m"))
+    );
 }
 
 #[test]
@@ -684,7 +842,14 @@ fn path_parser_agrees_with_svgtypes_on_real_files() {
     let mut checked = 0;
     for path in data_files() {
         let text = std::fs::read_to_string(&path).expect("read");
-        let doc = roxmltree::Document::parse_with_options(&text, roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() }).expect("xml");
+        let doc = roxmltree::Document::parse_with_options(
+            &text,
+            roxmltree::ParsingOptions {
+                allow_dtd: true,
+                ..Default::default()
+            },
+        )
+        .expect("xml");
         for n in doc.descendants().filter(|n| n.has_tag_name("path")) {
             let Some(d) = n.attribute("d") else { continue };
             let mine = parse_path_data(d);
@@ -718,7 +883,11 @@ fn path_parser_agrees_with_svgtypes_on_real_files() {
                 while j < theirs.len() && (theirs[j] - *p).length() > 1e-9 * (1.0 + p.length()) {
                     j += 1;
                 }
-                assert!(j < theirs.len(), "{}: point {p} not found in svgtypes' output", path.display());
+                assert!(
+                    j < theirs.len(),
+                    "{}: point {p} not found in svgtypes' output",
+                    path.display()
+                );
                 j += 1;
             }
             checked += 1;

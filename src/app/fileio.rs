@@ -125,7 +125,11 @@ where
 /// (Linux and other Unix), `~/Library/Application Support/Conica` (macOS),
 /// `%APPDATA%\Conica` (Windows).
 pub fn data_dir() -> Result<PathBuf, FileError> {
-    let env = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let env = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
     if cfg!(windows) {
         return env("APPDATA")
             .or_else(|| env("LOCALAPPDATA"))
@@ -199,7 +203,8 @@ impl RecoveryStore {
 
     /// The recovery file of `key`.
     pub fn path_for(&self, key: &str) -> PathBuf {
-        self.dir.join(format!("{:016x}{RECOVERY_SUFFIX}", fnv1a(key)))
+        self.dir
+            .join(format!("{:016x}{RECOVERY_SUFFIX}", fnv1a(key)))
     }
 
     /// Writes (atomically) the recovery copy of `doc` under `key`; returns its path.
@@ -212,7 +217,8 @@ impl RecoveryStore {
                 .duration_since(UNIX_EPOCH)
                 .map_or(0, |d| d.as_secs()),
         };
-        let header = serde_json::to_string(&info).map_err(|e| ProjectError::NotFinite(e.to_string()))?;
+        let header =
+            serde_json::to_string(&info).map_err(|e| ProjectError::NotFinite(e.to_string()))?;
         let path = self.path_for(key);
         // Line 1: the header; the rest: an ordinary project file.
         atomic_write_with(&path, |w| {
@@ -265,7 +271,7 @@ impl RecoveryStore {
                 Err(e) => bad.push(e),
             }
         }
-        good.sort_by(|a, b| b.info.written_unix_s.cmp(&a.info.written_unix_s));
+        good.sort_by_key(|e| std::cmp::Reverse(e.info.written_unix_s));
         Ok((good, bad))
     }
 }
@@ -274,10 +280,12 @@ impl RecoveryStore {
 pub fn read_recovery_file(path: &Path) -> Result<(RecoveryInfo, Document), ProjectError> {
     let text = fs::read_to_string(path).map_err(|e| io_err(path, "read", &e))?;
     let ctx = format!("{}: ", path.display());
-    let (head, body) = text.split_once('\n').ok_or_else(|| ProjectError::BadVersion {
-        message: "recovery file without a header line".into(),
-        context: ctx.clone(),
-    })?;
+    let (head, body) = text
+        .split_once('\n')
+        .ok_or_else(|| ProjectError::BadVersion {
+            message: "recovery file without a header line".into(),
+            context: ctx.clone(),
+        })?;
     let info: RecoveryInfo = serde_json::from_str(head).map_err(|e| ProjectError::Syntax {
         line: e.line(),
         column: e.column(),

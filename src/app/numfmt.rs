@@ -158,7 +158,7 @@ mod tests {
     fn significant_digits() {
         let f = |x, d| format_number(x, Precision::Significant(d)).expect("finite");
         assert_eq!(f(212.15999999999997, 6), "212.16");
-        assert_eq!(f(3.14159265, 3), "3.14");
+        assert_eq!(f(1.23456789, 3), "1.23");
         assert_eq!(f(0.000123456, 2), "0.00012");
         assert_eq!(f(999.96, 3), "1e3");
         assert_eq!(f(-0.0, 4), "0");

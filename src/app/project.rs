@@ -55,7 +55,9 @@ pub enum ProjectError {
         context: String,
     },
     /// Written by a newer Conica.
-    #[error("{context}the file has version {found}; this Conica reads version {PROJECT_VERSION} (it was written by a newer version)")]
+    #[error(
+        "{context}the file has version {found}; this Conica reads version {PROJECT_VERSION} (it was written by a newer version)"
+    )]
     NewerVersion {
         /// The version in the file.
         found: u64,

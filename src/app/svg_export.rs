@@ -338,7 +338,12 @@ impl Builder<'_> {
                     let d = formula.derivs(t, 1);
                     (d[0], d[1])
                 };
-                self.approx(&format!("the formula curve {}", formula.formula()), &f, &cuts, prims)?;
+                self.approx(
+                    &format!("the formula curve {}", formula.formula()),
+                    &f,
+                    &cuts,
+                    prims,
+                )?;
             }
         }
         Ok(())
@@ -360,17 +365,14 @@ impl Builder<'_> {
             ConicParam::Ellipse { centre, u, v } => {
                 let flip = if self.opts.flip_y { -1.0 } else { 1.0 };
                 // Output-space matrix M' = F·[u v].
-                let m = DMat2::from_cols(
-                    DVec2::new(u.x, flip * u.y),
-                    DVec2::new(v.x, flip * v.y),
-                );
+                let m = DMat2::from_cols(DVec2::new(u.x, flip * u.y), DVec2::new(v.x, flip * v.y));
                 let q = m * m.transpose();
                 let (l1, e1, l2, _) =
                     crate::geom::conic::sym_eigen(q.x_axis.x, q.y_axis.x, q.y_axis.y);
                 let rx = l1.max(0.0).sqrt();
                 let ry = l2.max(0.0).sqrt();
                 let det = m.determinant();
-                if !(ry > 1e-12 * rx) {
+                if ry.is_nan() || ry <= 1e-12 * rx {
                     // Degenerate (flat) ellipse: no A can represent it.
                     let _ = centre;
                     let f = |t: f64| (param.point(t), -u * t.sin() + v * t.cos());
@@ -391,7 +393,13 @@ impl Builder<'_> {
                     let piece = total / n as f64;
                     let large = piece.abs() > std::f64::consts::PI;
                     let sweep = det * piece > 0.0;
-                    prims.push(Prim::Arc(DVec2::new(rx, ry), rot, large, sweep, param.point(b)));
+                    prims.push(Prim::Arc(
+                        DVec2::new(rx, ry),
+                        rot,
+                        large,
+                        sweep,
+                        param.point(b),
+                    ));
                 }
             }
             ConicParam::Parabola { origin, u, v } => {
@@ -409,7 +417,9 @@ impl Builder<'_> {
                         u * t.sinh() + v * t.cosh(),
                     )
                 };
-                let cuts: Vec<f64> = (0..=4).map(|i| th0 + (th1 - th0) * i as f64 / 4.0).collect();
+                let cuts: Vec<f64> = (0..=4)
+                    .map(|i| th0 + (th1 - th0) * i as f64 / 4.0)
+                    .collect();
                 self.approx("a hyperbolic arc", &f, &cuts, prims)?;
             }
         }
@@ -505,9 +515,10 @@ fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
                 add(c.eval(a + (b - a) * i as f64 / 256.0));
             }
         }
-        Geometry::Polyline { points, .. } | Geometry::QuadBSpline { control: points, .. } => {
-            points.iter().for_each(|&p| add(p))
-        }
+        Geometry::Polyline { points, .. }
+        | Geometry::QuadBSpline {
+            control: points, ..
+        } => points.iter().for_each(|&p| add(p)),
         Geometry::ConicArc {
             param,
             theta0,
@@ -529,7 +540,13 @@ fn colour_attr(c: Colour) -> String {
 fn sanitize_id(s: &str) -> String {
     let mut out: String = s
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if !out.starts_with(|c: char| c.is_ascii_alphabetic()) {
         out.insert(0, 'l');
@@ -542,7 +559,10 @@ fn comment_safe(s: &str) -> String {
 }
 
 /// Writes the layers as an SVG document; returns the text and what was done.
-pub fn export_svg(layers: &[Layer], opts: &ExportOptions) -> Result<(String, ExportStats), ExportError> {
+pub fn export_svg(
+    layers: &[Layer],
+    opts: &ExportOptions,
+) -> Result<(String, ExportStats), ExportError> {
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
         return Err(ExportError::Invalid(format!(
             "tolerance must be a positive number, got {}",
@@ -550,10 +570,16 @@ pub fn export_svg(layers: &[Layer], opts: &ExportOptions) -> Result<(String, Exp
         )));
     }
     if !(opts.width_px.is_finite() && opts.width_px > 0.0) {
-        return Err(ExportError::Invalid(format!("width must be positive, got {}", opts.width_px)));
+        return Err(ExportError::Invalid(format!(
+            "width must be positive, got {}",
+            opts.width_px
+        )));
     }
     if !(opts.margin.is_finite() && opts.margin >= 0.0) {
-        return Err(ExportError::Invalid(format!("margin must be ≥ 0, got {}", opts.margin)));
+        return Err(ExportError::Invalid(format!(
+            "margin must be ≥ 0, got {}",
+            opts.margin
+        )));
     }
     // Content bounds (document coordinates).
     let mut lo = DVec2::splat(f64::INFINITY);
@@ -617,10 +643,19 @@ pub fn export_svg(layers: &[Layer], opts: &ExportOptions) -> Result<(String, Exp
                 layer.name, st.width_px
             )));
         }
-        let _ = write!(body, "  <g id=\"{}\" stroke=\"{}\"", sanitize_id(&layer.name), colour_attr(st.stroke));
+        let _ = write!(
+            body,
+            "  <g id=\"{}\" stroke=\"{}\"",
+            sanitize_id(&layer.name),
+            colour_attr(st.stroke)
+        );
         if st.stroke.alpha < 1.0 {
             body.push_str(" stroke-opacity=\"");
-            write_number(&mut body, st.stroke.alpha.clamp(0.0, 1.0), Precision::Significant(4))?;
+            write_number(
+                &mut body,
+                st.stroke.alpha.clamp(0.0, 1.0),
+                Precision::Significant(4),
+            )?;
             body.push('"');
         }
         body.push_str(" stroke-width=\"");
@@ -631,7 +666,11 @@ pub fn export_svg(layers: &[Layer], opts: &ExportOptions) -> Result<(String, Exp
                 let _ = write!(body, " fill=\"{}\"", colour_attr(f));
                 if f.alpha < 1.0 {
                     body.push_str(" fill-opacity=\"");
-                    write_number(&mut body, f.alpha.clamp(0.0, 1.0), Precision::Significant(4))?;
+                    write_number(
+                        &mut body,
+                        f.alpha.clamp(0.0, 1.0),
+                        Precision::Significant(4),
+                    )?;
                     body.push('"');
                 }
             }

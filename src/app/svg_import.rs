@@ -357,7 +357,10 @@ impl<'a> Lexer<'a> {
                 *out_of_range += 1;
                 Ok(v != 0.0)
             }
-            _ => Err(self.error(self.i, format!("expected an arc flag, found {}", self.found()))),
+            _ => Err(self.error(
+                self.i,
+                format!("expected an arc flag, found {}", self.found()),
+            )),
         }
     }
 }
@@ -415,7 +418,10 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
                 Some(p) => this = p,
             }
         } else {
-            fail!(lx.error(lx.i, format!("expected a command or a number, found {}", lx.found())));
+            fail!(lx.error(
+                lx.i,
+                format!("expected a command or a number, found {}", lx.found())
+            ));
         }
         first = false;
         let rel = this.is_ascii_lowercase();
@@ -629,7 +635,7 @@ pub fn arc_to_center(
     let mut ax = x1 / rx;
     let mut ay = y1 / ry;
     let lambda = ax * ax + ay * ay;
-    if !(lambda > 0.0) || !lambda.is_finite() {
+    if lambda.is_nan() || lambda <= 0.0 || !lambda.is_finite() {
         return ArcKind::Line;
     }
     let mut k = 0.0;
@@ -750,7 +756,14 @@ fn svg_transform(t: svgtypes::Transform) -> DAffine2 {
 }
 
 /// The viewBox → viewport map of `preserveAspectRatio` (SVG 1.1 §7.8).
-fn viewbox_map(vb: [f64; 4], par: svgtypes::AspectRatio, x: f64, y: f64, w: f64, h: f64) -> DAffine2 {
+fn viewbox_map(
+    vb: [f64; 4],
+    par: svgtypes::AspectRatio,
+    x: f64,
+    y: f64,
+    w: f64,
+    h: f64,
+) -> DAffine2 {
     use svgtypes::Align as A;
     let sx = w / vb[2];
     let sy = h / vb[3];
@@ -826,10 +839,10 @@ fn qualified_name(n: &roxmltree::Node) -> String {
 fn property<'a>(n: &roxmltree::Node<'a, '_>, name: &str) -> Option<String> {
     if let Some(style) = n.attribute("style") {
         for decl in style.split(';') {
-            if let Some((k, v)) = decl.split_once(':') {
-                if k.trim() == name {
-                    return Some(v.trim().trim_end_matches("!important").trim().to_string());
-                }
+            if let Some((k, v)) = decl.split_once(':')
+                && k.trim() == name
+            {
+                return Some(v.trim().trim_end_matches("!important").trim().to_string());
             }
         }
     }
@@ -837,7 +850,14 @@ fn property<'a>(n: &roxmltree::Node<'a, '_>, name: &str) -> Option<String> {
 }
 
 impl<'a, 'input> Walker<'a, 'input> {
-    fn length(&mut self, n: &roxmltree::Node, attr: &str, axis: Axis, st: &State, default: f64) -> f64 {
+    fn length(
+        &mut self,
+        n: &roxmltree::Node,
+        attr: &str,
+        axis: Axis,
+        st: &State,
+        default: f64,
+    ) -> f64 {
         let Some(s) = n.attribute(attr) else {
             return default;
         };
@@ -952,14 +972,14 @@ impl<'a, 'input> Walker<'a, 'input> {
             "use" => self.use_element(n, &st),
             "path" | "rect" | "circle" | "ellipse" | "line" | "polyline" | "polygon" => {
                 for attr in ["clip-path", "mask", "filter"] {
-                    if let Some(v) = property(&n, attr) {
-                        if v != "none" {
-                            self.report.skip(
-                                &name,
-                                id,
-                                format!("{attr}={v} ignored: geometry imported without it"),
-                            );
-                        }
+                    if let Some(v) = property(&n, attr)
+                        && v != "none"
+                    {
+                        self.report.skip(
+                            &name,
+                            id,
+                            format!("{attr}={v} ignored: geometry imported without it"),
+                        );
                     }
                 }
                 self.shape(n, &st)
@@ -1005,7 +1025,9 @@ impl<'a, 'input> Walker<'a, 'input> {
         let name = qualified_name(&n);
         let id = n.attribute("id");
         let reason = match n.tag_name().name() {
-            "linearGradient" | "radialGradient" | "pattern" => "paint server (fill/stroke style): no geometry",
+            "linearGradient" | "radialGradient" | "pattern" => {
+                "paint server (fill/stroke style): no geometry"
+            }
             "filter" => "filter effect: not imported",
             "clipPath" | "mask" => "clipping path / mask: not drawn, not applied",
             "marker" => "marker: not drawn",
@@ -1054,7 +1076,9 @@ impl<'a, 'input> Walker<'a, 'input> {
         self.report.notes.push(format!(
             "nested viewport <{}>{}: content imported unclipped",
             n.tag_name().name(),
-            n.attribute("id").map(|i| format!(" id=\"{i}\"")).unwrap_or_default()
+            n.attribute("id")
+                .map(|i| format!(" id=\"{i}\""))
+                .unwrap_or_default()
         ));
         self.children(n, &inner);
     }
@@ -1066,26 +1090,38 @@ impl<'a, 'input> Walker<'a, 'input> {
             .attribute((XLINK_NS, "href"))
             .or_else(|| n.attribute("href"));
         let Some(href) = href else {
-            self.report.skip(&name, id, "use without href: nothing to draw");
+            self.report
+                .skip(&name, id, "use without href: nothing to draw");
             return;
         };
         let Some(target_id) = href.trim().strip_prefix('#') else {
-            self.report.skip(&name, id, format!("reference {href} to another file: not followed"));
+            self.report.skip(
+                &name,
+                id,
+                format!("reference {href} to another file: not followed"),
+            );
             return;
         };
         let Some(&target) = self.ids.get(target_id) else {
-            self.report.skip(&name, id, format!("reference #{target_id} not found"));
+            self.report
+                .skip(&name, id, format!("reference #{target_id} not found"));
             return;
         };
         if self.use_stack.contains(&target.id()) || self.use_stack.len() >= MAX_USE_DEPTH {
-            self.report.skip(&name, id, format!("reference #{target_id} is circular: not drawn"));
+            self.report.skip(
+                &name,
+                id,
+                format!("reference #{target_id} is circular: not drawn"),
+            );
             return;
         }
         let x = self.length(&n, "x", Axis::X, st, 0.0);
         let y = self.length(&n, "y", Axis::Y, st, 0.0);
         let mut inner = st.clone();
         inner.ctm = st.ctm * DAffine2::from_translation(DVec2::new(x, y));
-        let label = id.map(str::to_string).unwrap_or_else(|| format!("use→{target_id}"));
+        let label = id
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("use→{target_id}"));
         inner.prefix = if st.prefix.is_empty() {
             label
         } else {
@@ -1095,7 +1131,8 @@ impl<'a, 'input> Walker<'a, 'input> {
         let tag = target.tag_name().name();
         if target.tag_name().namespace() == Some(SVG_NS) && (tag == "symbol" || tag == "svg") {
             if property(&target, "display").as_deref() == Some("none") && tag == "svg" {
-                self.report.skip(tag, Some(target_id), "display: none (not rendered)");
+                self.report
+                    .skip(tag, Some(target_id), "display: none (not rendered)");
             } else {
                 let w = n
                     .attribute("width")
@@ -1109,14 +1146,16 @@ impl<'a, 'input> Walker<'a, 'input> {
                         w.unwrap_or_else(|| {
                             self.length(&target, "width", Axis::X, st, st.viewport.x)
                         }),
-                        h.unwrap_or_else(|| self.length(&target, "height", Axis::Y, st, st.viewport.y)),
+                        h.unwrap_or_else(|| {
+                            self.length(&target, "height", Axis::Y, st, st.viewport.y)
+                        }),
                     )),
                 };
                 let mut s2 = inner.clone();
-                if let Some(t) = target.attribute("transform").filter(|_| tag == "symbol") {
-                    if let Ok(t) = svgtypes::Transform::from_str(t) {
-                        s2.ctm = inner.ctm * svg_transform(t);
-                    }
+                if let Some(t) = target.attribute("transform").filter(|_| tag == "symbol")
+                    && let Ok(t) = svgtypes::Transform::from_str(t)
+                {
+                    s2.ctm = inner.ctm * svg_transform(t);
                 }
                 self.nested_svg(target, &s2, size);
             }
@@ -1160,11 +1199,16 @@ impl<'a, 'input> Walker<'a, 'input> {
                 let w = self.length(&n, "width", Axis::X, st, 0.0);
                 let h = self.length(&n, "height", Axis::Y, st, 0.0);
                 if !(w > 0.0 && h > 0.0) {
-                    self.report.skip(&name, id, "rect of zero (or negative) size: not rendered");
+                    self.report
+                        .skip(&name, id, "rect of zero (or negative) size: not rendered");
                     return;
                 }
-                let rx_a = n.attribute("rx").map(|_| self.length(&n, "rx", Axis::X, st, 0.0));
-                let ry_a = n.attribute("ry").map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
+                let rx_a = n
+                    .attribute("rx")
+                    .map(|_| self.length(&n, "rx", Axis::X, st, 0.0));
+                let ry_a = n
+                    .attribute("ry")
+                    .map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
                 let valid = |v: Option<f64>| v.filter(|v| *v >= 0.0);
                 let (rx, ry) = match (valid(rx_a), valid(ry_a)) {
                     (None, None) => (0.0, 0.0),
@@ -1214,8 +1258,12 @@ impl<'a, 'input> Walker<'a, 'input> {
                     let r = self.length(&n, "r", Axis::Other, st, 0.0);
                     (r, r)
                 } else {
-                    let rx = n.attribute("rx").map(|_| self.length(&n, "rx", Axis::X, st, 0.0));
-                    let ry = n.attribute("ry").map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
+                    let rx = n
+                        .attribute("rx")
+                        .map(|_| self.length(&n, "rx", Axis::X, st, 0.0));
+                    let ry = n
+                        .attribute("ry")
+                        .map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
                     match (rx, ry) {
                         (Some(a), Some(b)) => (a, b),
                         (Some(a), None) => (a, a),
@@ -1224,7 +1272,8 @@ impl<'a, 'input> Walker<'a, 'input> {
                     }
                 };
                 if !(rx > 0.0 && ry > 0.0) {
-                    self.report.skip(&name, id, "zero (or negative) radius: not rendered");
+                    self.report
+                        .skip(&name, id, "zero (or negative) radius: not rendered");
                     return;
                 }
                 let arc = |to: DVec2| PathSeg::Arc {
@@ -1286,12 +1335,16 @@ impl<'a, 'input> Walker<'a, 'input> {
                     self.report.skip(
                         &name,
                         id,
-                        format!("points: {b}; the {} point(s) before it were imported", nums.len() / 2),
+                        format!(
+                            "points: {b}; the {} point(s) before it were imported",
+                            nums.len() / 2
+                        ),
                     );
                 }
                 let pts: Vec<DVec2> = nums.chunks(2).map(|c| DVec2::new(c[0], c[1])).collect();
                 if pts.len() < 2 {
-                    self.report.skip(&name, id, "fewer than two points: nothing to draw");
+                    self.report
+                        .skip(&name, id, "fewer than two points: nothing to draw");
                     return;
                 }
                 subpaths.push(Subpath {
@@ -1299,12 +1352,11 @@ impl<'a, 'input> Walker<'a, 'input> {
                     segments: pts[1..].iter().map(|&p| PathSeg::Line(p)).collect(),
                     closed: tag == "polygon",
                 });
-                if tag == "polygon" {
-                    if let Some(s) = subpaths.last_mut() {
-                        if pts[pts.len() - 1] != pts[0] {
-                            s.segments.push(PathSeg::Line(pts[0]));
-                        }
-                    }
+                if tag == "polygon"
+                    && let Some(s) = subpaths.last_mut()
+                    && pts[pts.len() - 1] != pts[0]
+                {
+                    s.segments.push(PathSeg::Line(pts[0]));
                 }
             }
             _ => {}
@@ -1326,11 +1378,15 @@ impl<'a, 'input> Walker<'a, 'input> {
                 Ok(None) => self.report.skip(
                     &name,
                     id,
-                    format!("subpath {} has no segments (a lone moveto): nothing to draw", k + 1),
+                    format!(
+                        "subpath {} has no segments (a lone moveto): nothing to draw",
+                        k + 1
+                    ),
                 ),
-                Err(e) => self
-                    .report
-                    .skip(&name, id, format!("subpath {} not imported: {e}", k + 1)),
+                Err(e) => {
+                    self.report
+                        .skip(&name, id, format!("subpath {} not imported: {e}", k + 1))
+                }
             }
         }
     }
@@ -1382,10 +1438,10 @@ fn remove_zero_lines(start: DVec2, segs: Vec<PathSeg>) -> Vec<PathSeg> {
     let mut cur = start;
     let mut out = Vec::with_capacity(segs.len());
     for s in segs {
-        if let PathSeg::Line(p) = s {
-            if p == cur {
-                continue;
-            }
+        if let PathSeg::Line(p) = s
+            && p == cur
+        {
+            continue;
         }
         cur = s.end();
         out.push(s);
@@ -1425,7 +1481,8 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
     // Root viewport.
     let vb = root.attribute("viewBox").and_then(parse_view_box);
     if root.attribute("viewBox").is_some() && vb.is_none() {
-        w.report.skip("svg", root.attribute("id"), "invalid viewBox: ignored");
+        w.report
+            .skip("svg", root.attribute("id"), "invalid viewBox: ignored");
     }
     let probe = State {
         ctm: DAffine2::IDENTITY,
@@ -1477,7 +1534,9 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
     let (ctm, size) = match opts.space {
         ImportSpace::UserUnits => (
             flip,
-            vb.map_or(DVec2::new(vw, vh).length(), |v| DVec2::new(v[2], v[3]).length()),
+            vb.map_or(DVec2::new(vw, vh).length(), |v| {
+                DVec2::new(v[2], v[3]).length()
+            }),
         ),
         ImportSpace::Pixels => (flip * to_px, DVec2::new(vw, vh).length()),
     };
