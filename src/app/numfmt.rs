@@ -2,8 +2,9 @@
 //!
 //! [`Precision::Shortest`] writes the shortest decimal that reads back to the same f64 (Rust's
 //! `{}` / `{:e}` formatting of f64 already produces the shortest round-trip digit string; this
-//! module only chooses between positional and exponent notation, whichever is shorter, so that
-//! `1e-300` is not written with 300 zeros). [`Precision::Significant`] rounds to a number of
+//! module only chooses between positional and exponent notation with JavaScript's rule,
+//! positional for 1e-6 ≤ |x| < 1e21 and exponent notation outside, so that `1e-300` is not
+//! written with 300 zeros). [`Precision::Significant`] rounds to a number of
 //! significant digits and drops trailing zeros. Output is valid SVG number syntax
 //! (`-?digits(.digits)?(e-?digits)?`): never `212.15999999999997` (that is not the shortest
 //! round-trip form of any f64 a user typed as 212.16), never `-0` (written `0`), never a leading
@@ -76,10 +77,11 @@ pub fn write_number(out: &mut String, x: f64, precision: Precision) -> Result<()
     if neg {
         out.push('-');
     }
-    if exponent.len() < positional.len() {
-        out.push_str(&exponent);
-    } else {
+    // JavaScript's Number-to-string rule: positional for 1e-6 ≤ |x| < 1e21, else exponent.
+    if (-6..=20).contains(&exp) {
         out.push_str(&positional);
+    } else {
+        out.push_str(&exponent);
     }
     Ok(())
 }
@@ -148,7 +150,10 @@ mod tests {
         assert_eq!(sh(-1.5e-7), "-1.5e-7");
         assert_eq!(sh(123456789.0), "123456789");
         assert_eq!(sh(1e5), "100000");
-        assert_eq!(sh(1e6), "1e6");
+        assert_eq!(sh(1e6), "1000000");
+        assert_eq!(sh(1e-6), "0.000001");
+        assert_eq!(sh(1e-7), "1e-7");
+        assert_eq!(sh(1e20), "100000000000000000000");
         assert_eq!(sh(f64::MIN_POSITIVE), "2.2250738585072014e-308");
         assert_eq!(sh(5e-324), "5e-324");
         assert_eq!(sh(f64::MAX), "1.7976931348623157e308");
@@ -160,9 +165,10 @@ mod tests {
         assert_eq!(f(212.15999999999997, 6), "212.16");
         assert_eq!(f(1.23456789, 3), "1.23");
         assert_eq!(f(0.000123456, 2), "0.00012");
-        assert_eq!(f(999.96, 3), "1e3");
+        assert_eq!(f(999.96, 3), "1000");
         assert_eq!(f(-0.0, 4), "0");
-        assert_eq!(f(1234.0, 1), "1e3");
+        assert_eq!(f(1234.0, 1), "1000");
+        assert_eq!(f(1.5e-300, 3), "1.5e-300");
         assert_eq!(f(1.0, 0), "1");
     }
 
@@ -181,10 +187,14 @@ mod tests {
                 let s = sh(x);
                 let back: f64 = s.parse().expect("parses");
                 proptest::prop_assert!(back == x, "{} -> {} -> {}", x, s, back);
-                // Never longer than Rust's own shortest forms.
-                let a = format!("{}", x).len();
-                let b = format!("{:e}", x).len();
-                proptest::prop_assert!(s.len() <= a.min(b));
+                // The same digits as Rust's own Display / LowerExp (a second implementation).
+                let y = if x == 0.0 { 0.0 } else { x };
+                let rust = if y != 0.0 && (y.abs() < 1e-6 || y.abs() >= 1e21) {
+                    format!("{:e}", y)
+                } else {
+                    format!("{}", y)
+                };
+                proptest::prop_assert_eq!(s, rust);
             }
         }
 

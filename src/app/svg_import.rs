@@ -1621,10 +1621,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn error_bound_matches_quarter_circle_value() {
-        // The classical maximum radial error of the 4/3·tan(π/8) quarter circle is ≈ 2.7e-4.
-        let e = cubic_arc_error(std::f64::consts::FRAC_PI_2);
-        assert!((e - 2.7e-4).abs() < 0.01e-4, "{e}");
+    fn error_bound_matches_sampled_radial_error() {
+        // The classical quarter-circle value is ≈ 2.7e-4; for each sweep the largest sampled
+        // | |p| − 1 | of the cubic must stay below the bound and come within 0.1% of it (the
+        // bound is tight).
+        assert!((cubic_arc_error(std::f64::consts::FRAC_PI_2) - 2.7e-4).abs() < 0.03e-4);
+        for beta in [0.1, 0.5, 1.0, std::f64::consts::FRAC_PI_2, 2.0] {
+            let arc = CenterArc {
+                m: DMat2::IDENTITY,
+                theta1: 0.0,
+                dtheta: beta,
+                radii: DVec2::ONE,
+            };
+            let c = arc_cubics(DVec2::X, DVec2::new(beta.cos(), beta.sin()), &arc, 1)[0];
+            let mut m: f64 = 0.0;
+            for k in 0..=20000 {
+                let p = crate::geom::bezier::de_casteljau(&c, k as f64 / 20000.0);
+                m = m.max((p.length() - 1.0).abs());
+            }
+            let e = cubic_arc_error(beta);
+            assert!(m <= e * (1.0 + 1e-9) + 1e-15, "β {beta}: {m} > {e}");
+            assert!(m >= 0.999 * e, "β {beta}: {m} ≪ {e}");
+        }
     }
 
     #[test]
