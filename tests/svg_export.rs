@@ -497,3 +497,119 @@ fn hidden_curves_are_not_exported() {
     .expect("e");
     assert_eq!(st.paths, 1);
 }
+
+// ----------------------------------------------------------------------------------------------
+// The documented cross-renderer check (docs/export-check.md): run by hand, needs Chromium.
+// ----------------------------------------------------------------------------------------------
+
+fn check_dir() -> PathBuf {
+    std::env::var_os("CONICA_EXPORT_CHECK_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export-check"))
+}
+
+/// Step 1: export every real file (600 px wide, 1 px black stroke) with an HTML page for each.
+#[test]
+#[ignore = "writes files for the manual Chromium/Inkscape check (docs/export-check.md)"]
+fn write_export_check_files() {
+    let dir = check_dir();
+    std::fs::create_dir_all(&dir).expect("mkdir");
+    for f in data_files() {
+        let text = std::fs::read_to_string(&f).expect("read");
+        let doc = import_svg(&text, &ImportOptions::default())
+            .expect("import")
+            .document;
+        let opts = ExportOptions {
+            width_px: 600.0,
+            ..ExportOptions::default()
+        };
+        let svg = export_doc(&doc, &opts);
+        let stem = f.file_stem().expect("stem").to_string_lossy().into_owned();
+        std::fs::write(dir.join(format!("{stem}.svg")), &svg).expect("write");
+        let html = format!(
+            "<!doctype html><html><body style=\"margin:0;background:#fff\"><img src=\"{stem}.svg\" style=\"display:block\"></body></html>\n"
+        );
+        std::fs::write(dir.join(format!("{stem}.html")), html).expect("write");
+    }
+}
+
+/// Step 3: compare each `NAME.chromium.png` (Chromium's headless screenshot) with resvg's
+/// render of `NAME.svg`; prints the mean absolute difference and fails above 1%.
+#[test]
+#[ignore = "needs the Chromium screenshots of docs/export-check.md"]
+fn compare_with_chromium_screenshots() {
+    let dir = check_dir();
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).expect("dir").flatten() {
+        let p = e.path();
+        let name = p.file_name().expect("n").to_string_lossy().into_owned();
+        let Some(stem) = name.strip_suffix(".chromium.png") else {
+            continue;
+        };
+        let shot = resvg::tiny_skia::Pixmap::load_png(&p).expect("png");
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).expect("svg");
+        let tree =
+            resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default()).expect("usvg");
+        let (w, h) = (
+            tree.size().width().ceil() as u32,
+            tree.size().height().ceil() as u32,
+        );
+        let mut pm = resvg::tiny_skia::Pixmap::new(w, h).expect("pixmap");
+        pm.fill(resvg::tiny_skia::Color::WHITE);
+        resvg::render(
+            &tree,
+            resvg::tiny_skia::Transform::identity(),
+            &mut pm.as_mut(),
+        );
+        let (cw, ch) = (w.min(shot.width()), h.min(shot.height()));
+        let mut sum = 0.0;
+        let mut inked = 0usize;
+        for y in 0..ch {
+            for x in 0..cw {
+                let a = pm.pixel(x, y).expect("px");
+                let b = shot.pixel(x, y).expect("px");
+                // grey level of the (opaque) pixels
+                let ga = f64::from(a.red()) + f64::from(a.green()) + f64::from(a.blue());
+                let gb = f64::from(b.red()) + f64::from(b.green()) + f64::from(b.blue());
+                sum += (ga - gb).abs() / (3.0 * 255.0);
+                if ga < 3.0 * 250.0 || gb < 3.0 * 250.0 {
+                    inked += 1;
+                }
+            }
+        }
+        let mean = sum / f64::from(cw * ch);
+        // The same after a 3×3 box blur of both: anti-aliasing of 1 px lines differs between
+        // the rasterisers (coverage of a line on a pixel edge), geometry does not.
+        let grey = |pm: &resvg::tiny_skia::Pixmap, x: u32, y: u32| -> f64 {
+            let c = pm.pixel(x, y).expect("px");
+            (f64::from(c.red()) + f64::from(c.green()) + f64::from(c.blue())) / (3.0 * 255.0)
+        };
+        let blur = |pm: &resvg::tiny_skia::Pixmap, x: u32, y: u32| -> f64 {
+            let mut t = 0.0;
+            for dy in 0..3 {
+                for dx in 0..3 {
+                    t += grey(pm, x + dx - 1, y + dy - 1);
+                }
+            }
+            t / 9.0
+        };
+        let mut bsum = 0.0;
+        for y in 1..ch - 1 {
+            for x in 1..cw - 1 {
+                bsum += (blur(&pm, x, y) - blur(&shot, x, y)).abs();
+            }
+        }
+        let bmean = bsum / f64::from((cw - 2) * (ch - 2));
+        println!(
+            "{stem}: resvg {w}x{h}, chromium {}x{}: mean |diff| {:.4}% (over {inked} inked pixels {:.2}%), after 3x3 blur {:.4}%",
+            shot.width(),
+            shot.height(),
+            mean * 100.0,
+            sum / inked.max(1) as f64 * 100.0,
+            bmean * 100.0
+        );
+        assert!(bmean < 0.01, "{stem}: {bmean}");
+        n += 1;
+    }
+    assert!(n > 0, "no screenshots in {}", dir.display());
+}
