@@ -853,27 +853,54 @@ fn path_parser_agrees_with_svgtypes_on_real_files() {
         for n in doc.descendants().filter(|n| n.has_tag_name("path")) {
             let Some(d) = n.attribute("d") else { continue };
             let mine = parse_path_data(d);
-            let mut theirs = Vec::new();
+            let mut theirs: Vec<DVec2> = Vec::new();
+            let mut start = v(0.0, 0.0);
+            // svgtypes may emit a MoveTo after ClosePath (for a drawing command after z) where
+            // our parser starts the next subpath itself: skip a MoveTo onto the current point
+            // right after a ClosePath.
+            let mut after_close = false;
             for s in svgtypes::SimplifyingPathParser::from(d) {
                 match s {
-                    Ok(svgtypes::SimplePathSegment::MoveTo { x, y }) => theirs.push(v(x, y)),
+                    Ok(svgtypes::SimplePathSegment::MoveTo { x, y }) => {
+                        if !(after_close && theirs.last() == Some(&v(x, y))) {
+                            theirs.push(v(x, y));
+                        }
+                        start = v(x, y);
+                        after_close = false;
+                    }
                     Ok(svgtypes::SimplePathSegment::LineTo { x, y })
                     | Ok(svgtypes::SimplePathSegment::Quadratic { x, y, .. })
-                    | Ok(svgtypes::SimplePathSegment::CurveTo { x, y, .. }) => theirs.push(v(x, y)),
-                    Ok(svgtypes::SimplePathSegment::ClosePath) => {}
+                    | Ok(svgtypes::SimplePathSegment::CurveTo { x, y, .. }) => {
+                        theirs.push(v(x, y));
+                        after_close = false;
+                    }
+                    Ok(svgtypes::SimplePathSegment::ClosePath) => {
+                        // z draws a line back to the start where the current point is elsewhere
+                        if theirs.last() != Some(&start) {
+                            theirs.push(start);
+                        }
+                        after_close = true;
+                    }
                     Err(_) => break,
                 }
             }
             let mut ours = Vec::new();
             for s in &mine.subpaths {
-                ours.push(s.start);
-                let n = s.segments.len();
-                for (k, g) in s.segments.iter().enumerate() {
-                    // The closing line that z adds has no point of its own in svgtypes' output.
-                    if s.closed && k + 1 == n && g.end() == s.start {
-                        continue;
-                    }
+                if !(ours.last() == Some(&s.start) && s.segments.is_empty()) {
+                    ours.push(s.start);
+                }
+                for g in &s.segments {
                     ours.push(g.end());
+                }
+            }
+            // Without arcs the two lists must be the same, point for point.
+            if !d.contains(['A', 'a']) {
+                assert_eq!(ours.len(), theirs.len(), "{}: {d}", path.display());
+                for (p, q) in ours.iter().zip(&theirs) {
+                    assert!(
+                        (*p - *q).length() <= 1e-9 * (1.0 + p.length()),
+                        "{p} vs {q}"
+                    );
                 }
             }
             // svgtypes splits arcs into cubics; compare the set of our end points in order
