@@ -552,7 +552,7 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
                     to: p,
                 });
             }
-            _ => unreachable!("command letters are checked above"),
+            _ => fail!(lx.error(lx.i, "internal: unknown command")),
         }
         last_cubic_ctrl = new_cubic_ctrl;
         last_quad_ctrl = new_quad_ctrl;
