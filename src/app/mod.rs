@@ -4,3 +4,8 @@
 pub mod canvas;
 pub mod cli;
 pub mod document;
+pub mod fileio;
+pub mod numfmt;
+pub mod project;
+pub mod svg_export;
+pub mod svg_import;
