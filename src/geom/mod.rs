@@ -15,6 +15,7 @@ pub mod invariants;
 pub mod jet;
 pub mod numeric;
 pub mod path;
+pub mod stroke;
 
 pub use any::AnyCurve;
 pub use bezier::Bezier;
