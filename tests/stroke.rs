@@ -6,7 +6,7 @@
 
 use conica::geom::bezier::Bezier;
 use conica::geom::curve::{GeomError, ParamCurve, det};
-use conica::geom::stroke::{StrokeFit, StrokeOptions, StrokeSample, fit_stroke};
+use conica::geom::stroke::{StrokeFit, StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
 use glam::DVec2;
 use std::f64::consts::PI;
 
@@ -417,4 +417,83 @@ fn residual_matches_the_smoothing_tolerance() {
         / pts.len() as f64;
     let rms = ms.sqrt();
     assert!(rms <= TOL * 1.02 && rms > 0.85 * TOL, "rms {rms}");
+}
+
+/// The quadratic Bézier arcs of the uniform quadratic B-spline of `x` (midpoint construction,
+/// Käferböck section 2.5), written out here.
+fn arcs(x: &[DVec2]) -> Vec<[DVec2; 3]> {
+    x.windows(3)
+        .map(|w| [0.5 * (w[0] + w[1]), w[1], 0.5 * (w[1] + w[2])])
+        .collect()
+}
+
+fn quad_eval(b: &[DVec2; 3], u: f64) -> DVec2 {
+    (1.0 - u) * (1.0 - u) * b[0] + 2.0 * u * (1.0 - u) * b[1] + u * u * b[2]
+}
+
+/// κ of a quadratic Bézier at u: B' = 2((1 − u)(b1 − b0) + u(b2 − b1)), B'' = 2(b2 − 2b1 + b0).
+fn quad_kappa(b: &[DVec2; 3], u: f64) -> f64 {
+    let d1 = 2.0 * ((1.0 - u) * (b[1] - b[0]) + u * (b[2] - b[1]));
+    let d2 = 2.0 * (b[2] - 2.0 * b[1] + b[0]);
+    det(d1, d2) / d1.length().powi(3)
+}
+
+fn check_bspline(name: &str, truth: &Truth, seed: u64, accuracy: f64) -> (usize, usize) {
+    let fit = fit_stroke(&truth.stroke(seed), &StrokeOptions::default()).expect("fit");
+    let out = stroke_bspline(&fit, accuracy).expect("bspline");
+    assert_eq!(out.runs.len(), fit.runs.len());
+    let mut count = 0;
+    for (run, rb) in fit.runs.iter().zip(&out.runs) {
+        let x = rb.spline.control();
+        count += x.len();
+        // A_i equal within each inflection-free piece.
+        let area = |i: usize| det(x[i] - x[i - 1], x[i + 1] - x[i]);
+        let mut joints = 0;
+        for &(first, last) in &rb.pieces {
+            let a: Vec<f64> = (first + 1..last).map(area).collect();
+            let big = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for v in &a {
+                assert!(
+                    (v - a[0]).abs() <= 1e-9 * big,
+                    "{name}: A_i {v} vs {}",
+                    a[0]
+                );
+            }
+            // Curvature continuity at every joint inside the piece: joint j joins arcs j − 1
+            // and j; both sides use areas of the piece when first + 1 ≤ j and j + 1 ≤ last − 1.
+            let q = arcs(x);
+            for j in (first + 1)..last.saturating_sub(1) {
+                let (l, r) = (quad_kappa(&q[j - 1], 1.0), quad_kappa(&q[j], 0.0));
+                let jump = (l - r).abs() / l.abs().max(r.abs());
+                assert!(jump < 1e-9, "{name}: curvature jump {jump} at joint {j}");
+                joints += 1;
+            }
+        }
+        assert!(joints > 0);
+        // Within the accuracy of the run's smooth curve (two-sided, brute force).
+        let bp: Vec<DVec2> = arcs(x)
+            .iter()
+            .flat_map(|b| (0..=16).map(move |i| quad_eval(b, i as f64 / 16.0)))
+            .collect();
+        let rp = curve_points(&run.path, 16);
+        let d = one_sided(&bp, &rp).max(one_sided(&rp, &bp));
+        assert!(
+            d <= accuracy * 1.05,
+            "{name}: B-spline distance {d} > {accuracy}"
+        );
+    }
+    println!(
+        "{name}: B-spline control points {count}, cubic path segments {} (control points {})",
+        fit.path.len(),
+        3 * fit.path.len() + 1
+    );
+    (count, 3 * fit.path.len() + 1)
+}
+
+#[test]
+fn bspline_output_is_g2_aal_and_accurate() {
+    check_bspline("circle", &circle(), 41, 0.5);
+    check_bspline("degree 8", &degree8(), 42, 0.5);
+    check_bspline("two inflections", &two_inflections(), 43, 0.5);
+    check_bspline("S with corner", &s_with_corner(), 44, 0.5);
 }

@@ -57,6 +57,12 @@ use super::critical::{inflections, sextactic_points};
 use super::curve::{GeomError, ParamCurve};
 use super::path::Path;
 
+mod output;
+pub use output::{
+    RunBSpline, StrokeBSpline, StrokeError, StrokeOutput, StrokeOutputKind, stroke_bspline,
+    stroke_output,
+};
+
 /// Order of the difference penalty.
 pub const PENALTY_ORDER: usize = 4;
 /// Rounds of foot-point reparametrisation after the chord-length fit.

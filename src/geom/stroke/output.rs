@@ -4,7 +4,7 @@
 use super::super::aal::{AalParams, affine_arc_length_polyline};
 use super::super::bspline::QuadraticBSpline;
 use super::super::critical::inflections;
-use super::super::curve::{GeomError, ParamCurve};
+use super::super::curve::GeomError;
 use super::super::path::Path;
 use super::{StrokeFit, hausdorff_distance};
 
@@ -98,7 +98,10 @@ fn extended(path: &Path, e0: f64, e1: f64) -> Result<Path, GeomError> {
 /// The B-spline of one run for n edges: the AAL polyline of the run extended by half an edge at
 /// each end (the quadratic B-spline starts and ends at the midpoints of the first and last
 /// edges), two rounds.
-fn run_bspline_for(run: &Path, edges: usize) -> Result<(QuadraticBSpline, Vec<(usize, usize)>), GeomError> {
+fn run_bspline_for(
+    run: &Path,
+    edges: usize,
+) -> Result<(QuadraticBSpline, Vec<(usize, usize)>), GeomError> {
     let mut ext = extended(run, 0.0, 0.0)?;
     let mut params = AalParams::new(edges);
     params.samples = None;
@@ -145,8 +148,10 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
     for run in &fit.runs {
         let path = &run.path;
         let nin = inflections(path).len();
-        let mut cache: std::collections::BTreeMap<usize, Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>> =
-            Default::default();
+        let mut cache: std::collections::BTreeMap<
+            usize,
+            Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>,
+        > = Default::default();
         let mut try_n = |n: usize| -> Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)> {
             cache
                 .entry(n)
@@ -198,9 +203,8 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                 None => break,
             }
         }
-        let (spline, pieces, distance) = try_n(hi).ok_or_else(|| {
-            GeomError::NoConvergence("B-spline search lost its candidate".into())
-        })?;
+        let (spline, pieces, distance) = try_n(hi)
+            .ok_or_else(|| GeomError::NoConvergence("B-spline search lost its candidate".into()))?;
         runs.push(RunBSpline {
             spline,
             edges: hi,
@@ -220,9 +224,9 @@ pub fn stroke_output(
 ) -> Result<StrokeOutput, StrokeError> {
     match kind {
         StrokeOutputKind::CubicPath => Ok(StrokeOutput::CubicPath(fit.path.clone())),
-        StrokeOutputKind::QuadraticBSpline => {
-            Ok(StrokeOutput::QuadraticBSpline(stroke_bspline(fit, accuracy)?))
-        }
+        StrokeOutputKind::QuadraticBSpline => Ok(StrokeOutput::QuadraticBSpline(stroke_bspline(
+            fit, accuracy,
+        )?)),
         StrokeOutputKind::ParabolicSpline | StrokeOutputKind::ConicSpline => {
             Err(StrokeError::ConicSplineUnavailable)
         }
