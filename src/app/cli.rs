@@ -3,13 +3,21 @@
 //! Errors go to stderr with a non-zero exit code; no input makes it panic.
 
 use std::io::Write;
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::DVec2;
 use serde_json::json;
 
+use crate::app::document::{CurveItem, Document, FitKind};
+use crate::app::layers::{LayerKind, build_layers, fit_curve, parse_layers};
+use crate::app::project::read_project;
+use crate::app::svg_export::{ExportOptions, Geometry, Layer, export_svg};
+use crate::app::svg_import::{ImportOptions, import_svg_file};
+use crate::app::{fileio, numfmt::Precision};
 use crate::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
+use crate::geom::conic_spline::ConicSpline;
 use crate::geom::critical::{cusps, inflections, sextactic_points};
 use crate::geom::formula::FormulaCurve;
 use crate::geom::invariants::{
@@ -59,17 +67,163 @@ enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
+        /// Also write the curve and the polyline as SVG.
+        #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
+        output: Option<PathBuf>,
+    },
+    /// The optimal parabolic or conic spline within a Hausdorff tolerance (Ghosh–Petitjean–Vegter).
+    Fit {
+        #[command(flatten)]
+        input: InputArgs,
+        /// Parabolic or conic arcs.
+        #[arg(long, value_enum, default_value_t = KindArg::Conic)]
+        kind: KindArg,
+        /// The Hausdorff tolerance ε (absolute, or relative with --relative).
+        #[arg(
+            long = "tolerance",
+            short = 't',
+            value_name = "EPS",
+            allow_hyphen_values = true
+        )]
+        tolerance: f64,
+        /// ε is relative to the diagonal of the curve's bounding box.
+        #[arg(long)]
+        relative: bool,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Also write the spline (with the curve) as SVG.
+        #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
+        output: Option<PathBuf>,
+    },
+    /// Write chosen layers of the document (all its visible curves) as SVG.
+    Export {
+        #[command(flatten)]
+        input: InputArgs,
+        #[command(flatten)]
+        layers: LayerArgs,
+        /// The SVG file to write.
+        #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
+        output: PathBuf,
+        /// Significant digits of the numbers (default: the shortest that reads back exactly).
+        #[arg(long, value_name = "D")]
+        precision: Option<u32>,
+        /// Tolerance, relative to the content's size, for what SVG cannot say exactly (Béziers of
+        /// degree > 3, formula curves, hyperbolic arcs).
+        #[arg(long, default_value_t = crate::app::svg_export::DEFAULT_EXPORT_TOLERANCE)]
+        approx_tolerance: f64,
+    },
+    /// Render chosen layers of the document to a PNG image (the canvas's offscreen renderer).
+    Render {
+        #[command(flatten)]
+        input: InputArgs,
+        #[command(flatten)]
+        layers: LayerArgs,
+        /// The PNG file to write.
+        #[arg(short = 'o', long = "output", value_name = "OUT.png")]
+        output: PathBuf,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 1200)]
+        width: u32,
+        /// Image height in pixels.
+        #[arg(long, default_value_t = 800)]
+        height: u32,
     },
 }
 
-/// One input curve.
+/// `--kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum KindArg {
+    /// Bitangent parabolic arcs.
+    Parabolic,
+    /// Optimal bitangent conic arcs (types may vary).
+    Conic,
+}
+
+impl From<KindArg> for FitKind {
+    fn from(k: KindArg) -> Self {
+        match k {
+            KindArg::Parabolic => FitKind::Parabolic,
+            KindArg::Conic => FitKind::Conic,
+        }
+    }
+}
+
+/// Which layers, and the settings of the computed ones (defaults: the document's).
+#[derive(Debug, Args)]
+struct LayerArgs {
+    /// Comma-separated: curve,polygon,polyline,bspline,conics,fit,comb,evolute.
+    #[arg(long, default_value = "curve")]
+    layers: String,
+    /// Polyline edges n (default: the document's, 60 for an inline curve).
+    #[arg(short = 'n', long = "edges")]
+    edges: Option<usize>,
+    /// Fit kind for the fit layer (default: the document's).
+    #[arg(long, value_enum)]
+    kind: Option<KindArg>,
+    /// Fit tolerance ε for the fit layer (default: the document's).
+    #[arg(long = "tolerance", value_name = "EPS", allow_hyphen_values = true)]
+    tolerance: Option<f64>,
+    /// The fit tolerance is relative to the curve's size (default: the document's setting).
+    #[arg(long)]
+    relative: bool,
+    /// The fit tolerance is absolute.
+    #[arg(long, conflicts_with = "relative")]
+    absolute: bool,
+}
+
+impl LayerArgs {
+    fn apply(&self, doc: &mut Document) -> Result<Vec<LayerKind>> {
+        if let Some(n) = self.edges {
+            if n < 2 {
+                bail!("--edges must be at least 2, got {n}");
+            }
+            doc.polyline.edges = n;
+            doc.polyline.samples = crate::geom::aal::default_samples(n);
+        }
+        if let Some(k) = self.kind {
+            doc.fit.kind = k.into();
+        }
+        if let Some(e) = self.tolerance {
+            check_eps(e)?;
+            doc.fit.epsilon = e;
+        }
+        if self.relative {
+            doc.fit.relative = true;
+        }
+        if self.absolute {
+            doc.fit.relative = false;
+        }
+        parse_layers(&self.layers)
+    }
+}
+
+fn check_eps(e: f64) -> Result<()> {
+    if !(e.is_finite() && e > 0.0) {
+        bail!("--tolerance must be a positive number, got {e}");
+    }
+    Ok(())
+}
+
+/// The input: one curve given inline, or a file (SVG or project) with `--curve N`.
 #[derive(Debug, Args)]
 pub struct InputArgs {
+    /// An SVG file or a project file (`*.conica.json`).
+    #[arg(value_name = "FILE")]
+    file: Option<PathBuf>,
+    /// Which curve of the file (0 = the first; `conica info FILE` lists them).
+    #[arg(long, value_name = "N")]
+    curve: Option<usize>,
     /// One Bézier curve of degree d: "x0,y0 x1,y1 ... xd,yd".
-    #[arg(long, allow_hyphen_values = true, conflicts_with = "expr")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["expr", "file"])]
     bezier: Option<String>,
     /// A formula curve "X(t); Y(t)" (needs --range).
-    #[arg(long, allow_hyphen_values = true, requires = "range")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        requires = "range",
+        conflicts_with = "file"
+    )]
     expr: Option<String>,
     /// The parameter range "A,B" of --expr; A and B may be expressions like pi/6 or -3*pi/4.
     #[arg(long, allow_hyphen_values = true)]
@@ -101,21 +255,91 @@ pub fn parse_bezier(text: &str) -> Result<Bezier> {
     Bezier::new(pts).map_err(|e| anyhow!("--bezier: {e}"))
 }
 
-impl InputArgs {
-    fn load(&self) -> Result<AnyCurve> {
-        if let Some(b) = &self.bezier {
-            return Ok(parse_bezier(b)?.into());
+/// Reads a document from an SVG or project file (by extension; `.svg`/`.svgz` are SVG). The
+/// SVG import report (what was skipped) is printed to stderr.
+pub fn read_document(path: &std::path::Path) -> Result<Document> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    if ext == "svg" {
+        let imp = import_svg_file(path, &ImportOptions::default())
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        let report = imp.report.to_string();
+        if !report.is_empty() {
+            eprint!("{}: import report:\n{report}", path.display());
         }
-        if let Some(e) = &self.expr {
+        Ok(imp.document)
+    } else {
+        read_project(path).map_err(|e| anyhow!("{e}"))
+    }
+}
+
+impl InputArgs {
+    /// The whole input as a document (one curve for --bezier/--expr; with --curve, that curve).
+    fn load_document(&self) -> Result<Document> {
+        if let Some(path) = &self.file {
+            let mut doc = read_document(path)?;
+            if doc.curves.is_empty() {
+                bail!("{}: the file holds no curves", path.display());
+            }
+            if let Some(n) = self.curve {
+                if n >= doc.curves.len() {
+                    bail!(
+                        "--curve {n}: {} holds {} curve(s), numbered 0..{}",
+                        path.display(),
+                        doc.curves.len(),
+                        doc.curves.len() - 1
+                    );
+                }
+                let mut item = doc.curves.swap_remove(n);
+                item.visible = true;
+                doc.curves = vec![item];
+            }
+            return Ok(doc);
+        }
+        if self.curve.is_some_and(|n| n > 0) {
+            bail!("--curve: an inline curve is curve 0");
+        }
+        let curve: AnyCurve = if let Some(b) = &self.bezier {
+            parse_bezier(b)?.into()
+        } else if let Some(e) = &self.expr {
             let range = self.range.as_deref().unwrap_or_default();
             let f =
                 FormulaCurve::parse(e, range).map_err(|err| anyhow!("--expr/--range: {err}"))?;
             f.validate().map_err(|err| anyhow!("--expr: {err}"))?;
-            return Ok(f.into());
+            f.into()
+        } else {
+            bail!(
+                "no input curve: give a FILE (SVG or project), --bezier \"x0,y0 x1,y1 ...\" or --expr \"X(t); Y(t)\" --range A,B"
+            )
+        };
+        Ok(Document {
+            curves: vec![CurveItem {
+                name: "curve".into(),
+                visible: true,
+                curve,
+            }],
+            ..Document::default()
+        })
+    }
+
+    /// One curve: the inline one, or `--curve N` of the file (the first when not given; a note
+    /// on stderr says so when the file holds more).
+    fn load(&self) -> Result<AnyCurve> {
+        let doc = self.load_document()?;
+        if self.file.is_some() && self.curve.is_none() && doc.curves.len() > 1 {
+            eprintln!(
+                "note: the file holds {} curves; using curve 0 (choose with --curve N)",
+                doc.curves.len()
+            );
         }
-        bail!(
-            "no input curve: give --bezier \"x0,y0 x1,y1 ...\" or --expr \"X(t); Y(t)\" --range A,B"
-        )
+        doc.curves
+            .into_iter()
+            .next()
+            .map(|c| c.curve)
+            .ok_or_else(|| anyhow!("no curve"))
     }
 }
 
@@ -225,6 +449,7 @@ fn run_command(cmd: Command) -> Result<()> {
             tolerance,
             skip,
             json,
+            output,
         } => {
             let curve = input.load()?;
             let mut params = AalParams::new(edges);
@@ -241,6 +466,28 @@ fn run_command(cmd: Command) -> Result<()> {
             params.skip = skip;
             let p = affine_arc_length_polyline(&curve, &params)
                 .map_err(|e| anyhow!("polyline: {e}"))?;
+            if let Some(path) = &output {
+                let layers = vec![
+                    Layer {
+                        name: "curve".into(),
+                        style: LayerKind::Curve.style(),
+                        items: vec![Geometry::Curve(curve.clone())],
+                    },
+                    Layer {
+                        name: "polyline".into(),
+                        style: LayerKind::Polyline.style(),
+                        items: vec![Geometry::Polyline {
+                            points: p.vertices.clone(),
+                            closed: false,
+                        }],
+                    },
+                ];
+                let note = format!(
+                    "affine arc length polyline: n = {edges} edges, {} samples, psi = {:e}",
+                    p.samples, p.psi
+                );
+                write_svg(path, &layers, &ExportOptions::default(), &[note])?;
+            }
             if json {
                 writeln!(out, "{}", serde_json::to_string(&polyline_json(&p))?)?;
             } else {
@@ -271,6 +518,246 @@ fn run_command(cmd: Command) -> Result<()> {
                 }
             }
         }
+        Command::Fit {
+            input,
+            kind,
+            tolerance,
+            relative,
+            json,
+            output,
+        } => {
+            check_eps(tolerance)?;
+            let curve = input.load()?;
+            let s = fit_curve(&curve, kind.into(), tolerance, relative)
+                .map_err(|e| anyhow!("fit: {e}"))?;
+            if let Some(path) = &output {
+                let layers = vec![
+                    Layer {
+                        name: "curve".into(),
+                        style: LayerKind::Curve.style(),
+                        items: vec![Geometry::Curve(curve.clone())],
+                    },
+                    Layer {
+                        name: "fit".into(),
+                        style: LayerKind::Fit.style(),
+                        items: vec![Geometry::Spline {
+                            arcs: s.arcs.clone(),
+                            hyperbola_tol: s.tolerance / 10.0,
+                        }],
+                    },
+                ];
+                let note = format!(
+                    "{} spline, epsilon = {:e} ({}): {} arcs, predicted {:.3} (rounded per piece {}), certified max Hausdorff {:e}",
+                    fit_kind_name(kind.into()),
+                    s.tolerance,
+                    if relative {
+                        "relative input"
+                    } else {
+                        "absolute"
+                    },
+                    s.count,
+                    s.predicted.real,
+                    s.predicted.rounded,
+                    s.max_hausdorff
+                );
+                write_svg(path, &layers, &ExportOptions::default(), &[note])?;
+            }
+            if json {
+                writeln!(out, "{}", serde_json::to_string(&fit_json(&s, &curve))?)?;
+            } else {
+                print_fit(&mut out, &s)?;
+            }
+        }
+        Command::Export {
+            input,
+            layers,
+            output,
+            precision,
+            approx_tolerance,
+        } => {
+            let mut doc = input.load_document()?;
+            let kinds = layers.apply(&mut doc)?;
+            let mut opts = ExportOptions {
+                tolerance: approx_tolerance,
+                ..ExportOptions::default()
+            };
+            if let Some(d) = precision {
+                if !(1..=17).contains(&d) {
+                    bail!("--precision must be 1..=17 significant digits, got {d}");
+                }
+                opts.precision = Precision::Significant(d);
+            }
+            let (ls, report) = build_layers(&doc, &kinds);
+            for w in &report.warnings {
+                eprintln!("warning: {w}");
+            }
+            let stats = write_svg(&output, &ls, &opts, &report.notes)?;
+            writeln!(
+                out,
+                "wrote {}: {} layer(s), {} path(s){}",
+                output.display(),
+                ls.len(),
+                stats.paths,
+                if stats.approx_cubics > 0 {
+                    format!(
+                        ", {} cubic(s) approximating within {:e} (max deviation {:e})",
+                        stats.approx_cubics, stats.epsilon, stats.max_deviation
+                    )
+                } else {
+                    String::new()
+                }
+            )?;
+            for n in &report.notes {
+                writeln!(out, "  {n}")?;
+            }
+        }
+        Command::Render {
+            input,
+            layers,
+            output,
+            width,
+            height,
+        } => {
+            let mut doc = input.load_document()?;
+            let kinds = layers.apply(&mut doc)?;
+            let (ls, report) = build_layers(&doc, &kinds);
+            for w in &report.warnings {
+                eprintln!("warning: {w}");
+            }
+            render_png(&output, &ls, width, height)?;
+            writeln!(out, "wrote {} ({width}×{height})", output.display())?;
+            for n in &report.notes {
+                writeln!(out, "  {n}")?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn fit_kind_name(k: FitKind) -> &'static str {
+    match k {
+        FitKind::Parabolic => "parabolic",
+        FitKind::Conic => "conic",
+    }
+}
+
+/// Exports `layers` to `path` atomically, with `notes` as comments.
+fn write_svg(
+    path: &std::path::Path,
+    layers: &[Layer],
+    opts: &ExportOptions,
+    notes: &[String],
+) -> Result<crate::app::svg_export::ExportStats> {
+    let (mut text, stats) = export_svg(layers, opts).map_err(|e| anyhow!("export: {e}"))?;
+    if !notes.is_empty() {
+        // After the XML declaration / first line: one comment per note.
+        let comments: String = notes
+            .iter()
+            .map(|n| format!("<!-- {} -->\n", n.replace("--", "- -")))
+            .collect();
+        match text.find("?>\n") {
+            Some(i) => text.insert_str(i + 3, &comments),
+            None => text.insert_str(0, &comments),
+        }
+    }
+    fileio::atomic_write(path, text.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+    Ok(stats)
+}
+
+#[cfg(feature = "gui")]
+fn render_png(path: &std::path::Path, layers: &[Layer], width: u32, height: u32) -> Result<()> {
+    use crate::render::{Camera, OffscreenRenderer, Rgba, doc_tolerance};
+    if !(1..=16384).contains(&width) || !(1..=16384).contains(&height) {
+        bail!("--width and --height must be 1..=16384 pixels, got {width}×{height}");
+    }
+    let Some((lo, hi)) = crate::app::layers::layers_bounds(layers) else {
+        bail!("nothing to render: the chosen layers are empty");
+    };
+    let camera = Camera::fit(
+        lo,
+        hi,
+        DVec2::new(f64::from(width), f64::from(height)),
+        24.0,
+    );
+    let tol = doc_tolerance(0.1, camera.scale());
+    let scene = crate::app::layers::scene_of_layers(layers, tol);
+    let mut r = OffscreenRenderer::new().map_err(|e| anyhow!("render: {e}"))?;
+    let img = r
+        .render(
+            &scene,
+            &camera,
+            width,
+            height,
+            Rgba::from_rgba8(255, 255, 255, 255),
+        )
+        .map_err(|e| anyhow!("render: {e}"))?;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| anyhow!("PNG encoding: {e}"))?;
+    fileio::atomic_write(path, bytes.get_ref()).map_err(|e| anyhow!("{e}"))?;
+    Ok(())
+}
+
+#[cfg(not(feature = "gui"))]
+fn render_png(_: &std::path::Path, _: &[Layer], _: u32, _: u32) -> Result<()> {
+    bail!("this build has no renderer (built without the `gui` feature)")
+}
+
+/// The `fit` report as JSON: count, predicted (real, rounded), max_hausdorff, pieces (with the
+/// reasons for their ends), breakpoints, and the arcs.
+pub fn fit_json(s: &ConicSpline, curve: &impl ParamCurve) -> serde_json::Value {
+    let arcs: Vec<serde_json::Value> = s
+        .arcs
+        .iter()
+        .map(|a| {
+            json!({
+                "type": a.arc_type,
+                "t0": a.t0, "t1": a.t1,
+                "p0": pt(a.p0), "p2": pt(a.p2),
+                "tangent0": pt(a.tangent0), "tangent2": pt(a.tangent2),
+                "conic": a.conic,
+                "bezier": a.bezier.map(|b| json!({"p1": pt(b.p1), "w": b.w})),
+                "hausdorff": a.hausdorff,
+            })
+        })
+        .collect();
+    json!({
+        "kind": s.kind,
+        "tolerance": s.tolerance,
+        "count": s.count,
+        "predicted": {"real": s.predicted.real, "rounded": s.predicted.rounded},
+        "max_hausdorff": s.max_hausdorff,
+        "pieces": s.pieces,
+        "breakpoints": s.breaks.iter().map(|b| json!({
+            "t": b.t, "reason": b.reason, "point": pt(curve.eval(b.t)),
+        })).collect::<Vec<_>>(),
+        "arcs": arcs,
+    })
+}
+
+fn print_fit(out: &mut impl Write, s: &ConicSpline) -> Result<()> {
+    writeln!(
+        out,
+        "{} arcs within ε = {:e}; predicted {:.3} (per piece rounded up: {}); certified max Hausdorff {:e}",
+        s.count, s.tolerance, s.predicted.real, s.predicted.rounded, s.max_hausdorff
+    )?;
+    writeln!(out, "pieces: {}", s.pieces.len())?;
+    for p in &s.pieces {
+        writeln!(out, "  {}", serde_json::to_string(p)?)?;
+    }
+    for (i, a) in s.arcs.iter().enumerate() {
+        writeln!(
+            out,
+            "  arc {i}: {} t = [{}, {}]  ({}, {}) → ({}, {})  hausdorff {:e}",
+            serde_json::to_value(a.arc_type)?.as_str().unwrap_or("?"),
+            a.t0,
+            a.t1,
+            a.p0.x,
+            a.p0.y,
+            a.p2.x,
+            a.p2.y,
+            a.hausdorff
+        )?;
     }
     Ok(())
 }

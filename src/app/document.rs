@@ -107,8 +107,8 @@ impl Default for PolylineSettings {
     fn default() -> Self {
         Self {
             edges: 60,
-            samples: 1000,
-            tolerance: 1e-12,
+            samples: crate::geom::aal::default_samples(60),
+            tolerance: crate::geom::aal::DEFAULT_TOLERANCE,
             skip: 2,
         }
     }

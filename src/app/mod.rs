@@ -5,6 +5,7 @@ pub mod canvas;
 pub mod cli;
 pub mod document;
 pub mod fileio;
+pub mod layers;
 pub mod numfmt;
 pub mod project;
 pub mod svg_export;

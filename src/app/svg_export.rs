@@ -19,6 +19,8 @@ use glam::{DMat2, DVec2};
 use super::document::Document;
 use super::numfmt::{NonFiniteNumber, Precision, write_number};
 use crate::geom::conic::ConicParam;
+use crate::geom::conic_arc::RationalQuad;
+use crate::geom::conic_spline::{ArcType, SplineArc};
 use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
 /// Default approximation tolerance relative to the content size.
@@ -97,6 +99,15 @@ pub enum Geometry {
     },
     /// Separate line segments (comb teeth, normals).
     Segments(Vec<[DVec2; 2]>),
+    /// A parabolic or conic spline (Ghosh–Petitjean–Vegter): lines `L`, parabolic arcs their
+    /// exact `Q`, elliptic arcs `A`, hyperbolic arcs quadratic Béziers within `hyperbola_tol`
+    /// (absolute; the rational quadratic halved until each half taken with weight 1 is that close).
+    Spline {
+        /// The arcs, in order.
+        arcs: Vec<SplineArc>,
+        /// Absolute tolerance for the hyperbolic arcs' quadratics (ε/10 of the fit).
+        hyperbola_tol: f64,
+    },
 }
 
 /// A named group of geometry with one style.
@@ -426,6 +437,111 @@ impl Builder<'_> {
         Ok(())
     }
 
+    fn spline(
+        &mut self,
+        arcs: &[SplineArc],
+        hyperbola_tol: f64,
+        prims: &mut Vec<Prim>,
+    ) -> Result<(), ExportError> {
+        if !(hyperbola_tol.is_finite() && hyperbola_tol > 0.0) {
+            return Err(ExportError::Invalid(format!(
+                "hyperbola tolerance must be a positive number, got {hyperbola_tol}"
+            )));
+        }
+        let mut cur: Option<DVec2> = None;
+        for a in arcs {
+            let joined = cur.is_some_and(|c| (c - a.p0).length() <= 1e-12 * (1.0 + a.p0.length()));
+            let mut sub = Vec::new();
+            match (a.arc_type, &a.arc) {
+                (ArcType::Line, _) | (_, None) => {
+                    sub.push(Prim::Move(a.p0));
+                    sub.push(Prim::Line(a.p2));
+                }
+                (ArcType::Parabola, Some(arc)) => match arc.rational_quad() {
+                    Some(q) => {
+                        sub.push(Prim::Move(a.p0));
+                        sub.push(Prim::Quad(q.p1, q.p2));
+                    }
+                    None => sub.push(Prim::Line(a.p2)),
+                },
+                (ArcType::Ellipse, Some(arc)) => {
+                    let conic = arc.implicit();
+                    let param = conic.parametrization(a.p0);
+                    match param {
+                        Some(param @ ConicParam::Ellipse { .. }) => {
+                            let full = std::f64::consts::TAU;
+                            let t0 = param.param_of(a.p0);
+                            let t2 = param.param_of(a.p2);
+                            let tm = param.param_of(arc.point_on_ray(0.5 * arc.ray_span()));
+                            let ccw = |t: f64| (t - t0).rem_euclid(full);
+                            let d = ccw(t2);
+                            // Go the way that passes the arc's middle point.
+                            let t1 = if ccw(tm) <= d {
+                                t0 + d
+                            } else {
+                                t0 - (full - d)
+                            };
+                            self.conic_arc(&param, t0, t1, &mut sub)?;
+                        }
+                        _ => {
+                            // Numerically not an ellipse: its rational quadratic halves.
+                            self.rational_quads(arc.rational_quad(), a, hyperbola_tol, &mut sub);
+                        }
+                    }
+                }
+                (ArcType::Hyperbola, Some(arc)) => {
+                    self.stats.hyperbolic += 1;
+                    self.rational_quads(arc.rational_quad(), a, hyperbola_tol, &mut sub);
+                }
+            }
+            // Continue the current subpath where the arc starts at its end.
+            if joined && matches!(sub.first(), Some(Prim::Move(_))) {
+                sub.remove(0);
+            } else if !matches!(sub.first(), Some(Prim::Move(_))) {
+                sub.insert(0, Prim::Move(a.p0));
+            }
+            prims.extend(sub);
+            cur = Some(a.p2);
+        }
+        Ok(())
+    }
+
+    /// A rational quadratic as polynomial quadratics within `tol` (halving; sampled deviation
+    /// with a margin of 1.5 over the midpoint deviation).
+    fn rational_quads(
+        &mut self,
+        q: Option<RationalQuad>,
+        a: &SplineArc,
+        tol: f64,
+        prims: &mut Vec<Prim>,
+    ) {
+        prims.push(Prim::Move(a.p0));
+        let Some(q) = q else {
+            prims.push(Prim::Line(a.p2));
+            return;
+        };
+        let mut stack = vec![(q, 0u32)];
+        let mut dev = 0.0f64;
+        while let Some((q, depth)) = stack.pop() {
+            let mut d = 0.0f64;
+            for i in 1..16 {
+                let u = f64::from(i) / 16.0;
+                let poly =
+                    q.p0 * ((1.0 - u) * (1.0 - u)) + q.p1 * (2.0 * u * (1.0 - u)) + q.p2 * (u * u);
+                d = d.max((q.eval(u) - poly).length());
+            }
+            if 1.5 * d <= tol || depth >= MAX_SPLIT_DEPTH {
+                dev = dev.max(d);
+                prims.push(Prim::Quad(q.p1, q.p2));
+            } else {
+                let (l, r) = q.split_half();
+                stack.push((r, depth + 1));
+                stack.push((l, depth + 1));
+            }
+        }
+        self.stats.max_deviation = self.stats.max_deviation.max(dev);
+    }
+
     fn item(&mut self, g: &Geometry) -> Result<Vec<Prim>, ExportError> {
         let mut prims = Vec::new();
         match g {
@@ -473,6 +589,10 @@ impl Builder<'_> {
                     prims.push(Prim::Line(s[1]));
                 }
             }
+            Geometry::Spline {
+                arcs,
+                hyperbola_tol,
+            } => self.spline(arcs, *hyperbola_tol, &mut prims)?,
         }
         Ok(prims)
     }
@@ -489,7 +609,7 @@ fn bezier_prim(p: &[DVec2]) -> Prim {
 /// A bounding box of a geometry item in document coordinates (exact for Bézier and polyline
 /// geometry, the control box for B-splines, 257 samples for formula curves and conic arcs:
 /// only used to fit the viewBox and to size the tolerance).
-fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
+pub fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     let mut add = |p: DVec2| {
@@ -529,6 +649,17 @@ fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
             }
         }
         Geometry::Segments(s) => s.iter().flatten().for_each(|&p| add(p)),
+        Geometry::Spline { arcs, .. } => {
+            for a in arcs {
+                match &a.arc {
+                    Some(arc) => arc.sample(32).into_iter().for_each(&mut add),
+                    None => {
+                        add(a.p0);
+                        add(a.p2);
+                    }
+                }
+            }
+        }
     }
     (lo.x <= hi.x).then_some((lo, hi))
 }

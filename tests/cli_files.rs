@@ -1,0 +1,419 @@
+//! End-to-end runs of `conica fit`, `export`, `render` and file input (`FILE --curve N`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn conica(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_conica"))
+        .args(args)
+        .output()
+        .expect("spawn conica");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("conica-cli-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+fn shared_data() -> PathBuf {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for p in [
+        here.join("../shared/data"),
+        here.join("shared/data"),
+        PathBuf::from("/work/shared/data"),
+    ] {
+        if p.is_dir() {
+            return p;
+        }
+    }
+    panic!("shared/data not found beside the repository");
+}
+
+/// The degree-8 default curve as a `--bezier` argument.
+fn default_bezier() -> String {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/default-degree8.json"),
+    )
+    .expect("asset");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    v["control_points"]
+        .as_array()
+        .expect("points")
+        .iter()
+        .map(|p| format!("{},{}", p[0], p[1]))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+const SPIRAL: &str = "t*cos(t); t*sin(t)";
+const SPIRAL_RANGE: &str = "pi/6, 2*pi";
+
+/// Every command in a path's data, with its numbers (absolute coordinates as written).
+fn path_commands(d: &str) -> Vec<svgtypes::PathSegment> {
+    svgtypes::PathParser::from(d)
+        .collect::<Result<Vec<_>, _>>()
+        .expect("valid path data")
+}
+
+fn svg_paths_by_group(svg: &str) -> Vec<(String, Vec<String>)> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g"))
+        .map(|g| {
+            let id = g.attribute("id").unwrap_or_default().to_string();
+            let ds = g
+                .descendants()
+                .filter(|n| n.has_tag_name("path"))
+                .filter_map(|p| p.attribute("d").map(str::to_string))
+                .collect();
+            (id, ds)
+        })
+        .collect()
+}
+
+#[test]
+fn fit_json_gives_table_1_counts_with_certified_arcs() {
+    // Ghosh–Petitjean–Vegter Table 1 (the spiral), ε = 1e-3: 15 parabolic, 6 conic arcs.
+    for (kind, expected) in [("parabolic", 15u64), ("conic", 6)] {
+        let svg = tmp(&format!("spiral-{kind}.svg"));
+        let (code, out, err) = conica(&[
+            "fit",
+            "--expr",
+            SPIRAL,
+            "--range",
+            SPIRAL_RANGE,
+            "--kind",
+            kind,
+            "--tolerance",
+            "1e-3",
+            "--json",
+            "-o",
+            svg.to_str().expect("utf-8 path"),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+        assert_eq!(v["count"].as_u64(), Some(expected), "{kind}");
+        let arcs = v["arcs"].as_array().expect("arcs");
+        assert_eq!(arcs.len() as u64, expected);
+        assert!(v["predicted"]["real"].as_f64().expect("real") > 0.0);
+        assert!(v["predicted"]["rounded"].as_u64().is_some());
+        assert!(!v["pieces"].as_array().expect("pieces").is_empty());
+        let mut max_h = 0.0f64;
+        let (a, b) = (std::f64::consts::PI / 6.0, 2.0 * std::f64::consts::PI);
+        let mut t_prev = a;
+        for (i, arc) in arcs.iter().enumerate() {
+            let h = arc["hausdorff"].as_f64().expect("hausdorff");
+            assert!(h <= 1e-3 * (1.0 + 1e-6), "{kind} arc {i}: {h}");
+            max_h = max_h.max(h);
+            let t0 = arc["t0"].as_f64().expect("t0");
+            let t1 = arc["t1"].as_f64().expect("t1");
+            assert!(
+                (t0 - t_prev).abs() < 1e-12 && t1 > t0,
+                "{kind} arc {i} range"
+            );
+            t_prev = t1;
+            // The arc's ends lie on the spiral at t0, t1 (closed form).
+            let p0 = &arc["p0"];
+            let (x, y) = (t0 * t0.cos(), t0 * t0.sin());
+            assert!((p0[0].as_f64().expect("x") - x).abs() < 1e-9);
+            assert!((p0[1].as_f64().expect("y") - y).abs() < 1e-9);
+            let ty = arc["type"].as_str().expect("type");
+            if kind == "parabolic" {
+                assert_eq!(ty, "parabola");
+            } else {
+                assert!(["parabola", "ellipse", "hyperbola", "line"].contains(&ty));
+            }
+            assert_eq!(arc["conic"].as_array().map(Vec::len), Some(6));
+        }
+        assert!((t_prev - b).abs() < 1e-12);
+        assert_eq!(v["max_hausdorff"].as_f64(), Some(max_h));
+
+        // The SVG: the curve and the fit; parabolic arcs are one exact `Q` each.
+        let text = std::fs::read_to_string(&svg).expect("svg written");
+        let groups = svg_paths_by_group(&text);
+        let fit = groups
+            .iter()
+            .find(|(id, _)| id == "fit")
+            .expect("fit group");
+        let cmds: Vec<_> = fit.1.iter().flat_map(|d| path_commands(d)).collect();
+        if kind == "parabolic" {
+            let quads = cmds
+                .iter()
+                .filter(|c| matches!(c, svgtypes::PathSegment::Quadratic { .. }))
+                .count();
+            assert_eq!(quads as u64, expected);
+        }
+        assert!(
+            text.contains(&format!("{expected} arcs")),
+            "comment states the count"
+        );
+    }
+}
+
+#[test]
+fn fit_rejects_bad_tolerances_and_degenerate_curves() {
+    for eps in ["0", "-1", "nan", "inf"] {
+        let (code, _, err) = conica(&["fit", "--bezier", "0,0 1,1 2,0", "--tolerance", eps]);
+        assert_ne!(code, 0, "ε = {eps}");
+        assert!(err.contains("tolerance"), "ε = {eps}: {err}");
+    }
+    let (code, _, err) = conica(&["fit", "--bezier", "1,1 1,1 1,1", "--tolerance", "0.1"]);
+    assert_ne!(code, 0);
+    assert!(err.starts_with("error:"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn file_input_with_curve_index() {
+    let glyphs = shared_data().join("glyphs/Cantarell-Regular.svg");
+    let g = glyphs.to_str().expect("utf-8");
+    let (code, out, err) = conica(&["info", g, "--curve", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["kind"], "path");
+    let (code, _, err) = conica(&["info", g, "--curve", "100000"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("--curve 100000") && err.contains("curve(s)"),
+        "{err}"
+    );
+    // Without --curve: the first curve, and a note on stderr.
+    let (code, _, err) = conica(&["info", g]);
+    assert_eq!(code, 0);
+    assert!(err.contains("using curve 0"), "{err}");
+    // A missing file and a broken project file: clear errors.
+    let (code, _, err) = conica(&["info", "/nonexistent/x.conica.json"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("/nonexistent/x.conica.json"), "{err}");
+    let broken = tmp("broken.conica.json");
+    std::fs::write(&broken, "{\"version\": 1, \"document\": {\"curves\": [").expect("write");
+    let (code, _, err) = conica(&["info", broken.to_str().expect("utf-8")]);
+    assert_ne!(code, 0);
+    assert!(err.contains("line 1"), "{err}");
+}
+
+#[test]
+fn export_writes_each_layer_with_exact_primitives() {
+    let out_svg = tmp("default.svg");
+    let bez = default_bezier();
+    let (code, out, err) = conica(&[
+        "export",
+        "--bezier",
+        &bez,
+        "-o",
+        out_svg.to_str().expect("utf-8"),
+        "--layers",
+        "curve,polygon,polyline,bspline,conics,fit,comb,evolute",
+        "-n",
+        "12",
+        "--kind",
+        "parabolic",
+        "--tolerance",
+        "1e-3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote"), "{out}");
+    let text = std::fs::read_to_string(&out_svg).expect("written");
+    let groups = svg_paths_by_group(&text);
+    for layer in [
+        "curve", "polygon", "polyline", "bspline", "conics", "fit", "comb", "evolute",
+    ] {
+        let g = groups.iter().find(|(id, _)| id == layer);
+        assert!(
+            g.is_some_and(|(_, ds)| !ds.is_empty()),
+            "layer {layer} missing in {text}"
+        );
+    }
+    // The polyline as `conica polyline` computes it, with the same n (y flipped in the file).
+    let (code, out, err) = conica(&["polyline", "--bezier", &bez, "-n", "12", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let verts: Vec<(f64, f64)> = v["vertices"]
+        .as_array()
+        .expect("vertices")
+        .iter()
+        .map(|p| (p[0].as_f64().expect("x"), p[1].as_f64().expect("y")))
+        .collect();
+    assert_eq!(verts.len(), 13);
+    let find = |name: &str| {
+        let (_, ds) = groups.iter().find(|(id, _)| id == name).expect("group");
+        ds.iter().flat_map(|d| path_commands(d)).collect::<Vec<_>>()
+    };
+    let poly = find("polyline");
+    let mut pts = Vec::new();
+    for c in &poly {
+        match *c {
+            svgtypes::PathSegment::MoveTo { abs: true, x, y }
+            | svgtypes::PathSegment::LineTo { abs: true, x, y } => pts.push((x, -y)),
+            ref other => panic!("unexpected polyline command {other:?}"),
+        }
+    }
+    assert_eq!(pts.len(), verts.len());
+    for (p, q) in pts.iter().zip(&verts) {
+        assert_eq!(p, q, "shortest round-trip numbers keep every bit");
+    }
+    // The B-spline is the exact chain of n − 1 quadratics between the edge midpoints, with the
+    // inner vertices as control points.
+    let bs = find("bspline");
+    let quads: Vec<_> = bs
+        .iter()
+        .filter_map(|c| match *c {
+            svgtypes::PathSegment::Quadratic {
+                abs: true,
+                x1,
+                y1,
+                x,
+                y,
+            } => Some(((x1, -y1), (x, -y))),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(quads.len(), 11);
+    for (i, (c, e)) in quads.iter().enumerate() {
+        let v1 = verts[i + 1];
+        let m = (
+            0.5 * (verts[i + 1].0 + verts[i + 2].0),
+            0.5 * (verts[i + 1].1 + verts[i + 2].1),
+        );
+        assert!((c.0 - v1.0).abs() < 1e-12 && (c.1 - v1.1).abs() < 1e-12);
+        assert!((e.0 - m.0).abs() < 1e-12 && (e.1 - m.1).abs() < 1e-12);
+    }
+    // The degree-8 curve is written as cubics within the stated tolerance, and the file says so.
+    assert!(text.contains("degree"), "approximation comment");
+    assert!(text.contains("n = 12"), "polyline parameters in a comment");
+
+    // --precision: at most that many significant digits.
+    let (code, _, err) = conica(&[
+        "export",
+        "--bezier",
+        &bez,
+        "-o",
+        out_svg.to_str().expect("utf-8"),
+        "--layers",
+        "polyline",
+        "-n",
+        "12",
+        "--precision",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out_svg).expect("written");
+    let groups = svg_paths_by_group(&text);
+    let (_, ds) = groups
+        .iter()
+        .find(|(id, _)| id == "polyline")
+        .expect("group");
+    for num in ds[0]
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .filter(|s| !s.is_empty())
+    {
+        let mantissa = num.split('e').next().unwrap_or_default();
+        let digits: String = mantissa
+            .chars()
+            .filter(char::is_ascii_digit)
+            .collect::<String>()
+            .trim_start_matches('0')
+            .to_string();
+        assert!(
+            digits.len() <= 4,
+            "{num} has more than 4 significant digits"
+        );
+    }
+    // Unknown layer: an error naming the choices.
+    let (code, _, err) = conica(&[
+        "export",
+        "--bezier",
+        &bez,
+        "-o",
+        out_svg.to_str().expect("utf-8"),
+        "--layers",
+        "curve,bogus",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("bogus") && err.contains("polyline"), "{err}");
+}
+
+#[test]
+fn export_of_a_real_file_keeps_its_curves() {
+    let src = shared_data().join("svg/openclipart-clock01.svg");
+    let out_svg = tmp("clock.svg");
+    let (code, _, err) = conica(&[
+        "export",
+        src.to_str().expect("utf-8"),
+        "-o",
+        out_svg.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("import report"),
+        "skipped elements are listed: {err}"
+    );
+    let (code, out, err) = conica(&["info", out_svg.to_str().expect("utf-8"), "--curve", "0"]);
+    assert_eq!(code, 0, "{err}: re-import of the export");
+    assert!(out.contains("kind: path"), "{out}");
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn render_writes_a_png_that_frames_the_curve() {
+    let png = tmp("default.png");
+    let bez = default_bezier();
+    let (w, h) = (320u32, 240u32);
+    let (code, out, err) = conica(&[
+        "render",
+        "--bezier",
+        &bez,
+        "-o",
+        png.to_str().expect("utf-8"),
+        "--width",
+        &w.to_string(),
+        "--height",
+        &h.to_string(),
+        "--layers",
+        "curve",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote"), "{out}");
+    let img = image::open(&png).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (w, h));
+    // Background white; the inked box is the curve's box fitted with a 24 px margin: it touches
+    // the margin on both sides of one axis and is centred on the other.
+    let mut lo = (u32::MAX, u32::MAX);
+    let mut hi = (0u32, 0u32);
+    for (x, y, p) in img.enumerate_pixels() {
+        if p[0] < 128 {
+            lo = (lo.0.min(x), lo.1.min(y));
+            hi = (hi.0.max(x), hi.1.max(y));
+        }
+    }
+    assert!(lo.0 <= hi.0, "nothing drawn");
+    let near = |a: u32, b: u32| (i64::from(a) - i64::from(b)).abs() <= 3;
+    let fills_x = near(lo.0, 24) && near(hi.0, w - 1 - 24);
+    let fills_y = near(lo.1, 24) && near(hi.1, h - 1 - 24);
+    assert!(fills_x || fills_y, "inked box {lo:?}..{hi:?}");
+    // The curve's aspect (its exact bounding box) is kept: the inked box has the same shape, to
+    // the stroke's width.
+    let pts: Vec<glam::DVec2> = bez
+        .split(' ')
+        .map(|p| {
+            let (x, y) = p.split_once(',').expect("x,y");
+            glam::DVec2::new(x.parse().expect("x"), y.parse().expect("y"))
+        })
+        .collect();
+    let (blo, bhi) = conica::geom::Bezier::new(pts)
+        .expect("bezier")
+        .bounding_box();
+    let scale = f64::min(
+        f64::from(w - 48) / (bhi.x - blo.x),
+        f64::from(h - 48) / (bhi.y - blo.y),
+    );
+    let (iw, ih) = (f64::from(hi.0 - lo.0), f64::from(hi.1 - lo.1));
+    assert!((iw - scale * (bhi.x - blo.x)).abs() <= 4.0, "width {iw}");
+    assert!((ih - scale * (bhi.y - blo.y)).abs() <= 4.0, "height {ih}");
+}
