@@ -23,6 +23,9 @@ use glam::DVec2;
 use kurbo::simplify::{SimplifyOptLevel, SimplifyOptions, simplify_bezpath};
 use kurbo::{BezPath, PathEl, Point};
 
+/// A test stroke's shape on [0, 1].
+type Shape = Box<dyn Fn(f64) -> DVec2>;
+
 /// xorshift64* with Box–Muller.
 struct Rng(u64);
 
@@ -85,10 +88,10 @@ fn from_kurbo(b: &BezPath) -> (Vec<Path>, usize) {
     let mut cur = DVec2::ZERO;
     let mut count = 0;
     let mut flush = |segs: &mut Vec<Bezier>| {
-        if !segs.is_empty() {
-            if let Ok(p) = Path::from_beziers(std::mem::take(segs), false) {
-                paths.push(p);
-            }
+        if !segs.is_empty()
+            && let Ok(p) = Path::from_beziers(std::mem::take(segs), false)
+        {
+            paths.push(p);
         }
     };
     for el in b.elements() {
@@ -164,7 +167,7 @@ fn main() -> anyhow::Result<()> {
         DVec2::new(150.0, -150.0),
         DVec2::new(300.0, 0.0),
     ])?;
-    let cases: Vec<(&str, Box<dyn Fn(f64) -> DVec2>)> = vec![
+    let cases: Vec<(&str, Shape)> = vec![
         (
             "circle r=80, 300°",
             Box::new(|t| {

@@ -126,6 +126,9 @@ fn run_bspline_for(
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
+/// One tried edge count: the spline, its inflection-free pieces and its distance to the run.
+type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
+
 /// The curvature-continuous quadratic B-splines of a fit (Käferböck sections 2.5, 4 and 4.4):
 /// for each corner-free run, the uniform quadratic B-spline whose control polygon is the affine
 /// arc length polyline of the run (via [`affine_arc_length_polyline`]; constant A_i on each
@@ -148,11 +151,8 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
     for run in &fit.runs {
         let path = &run.path;
         let nin = inflections(path).len();
-        let mut cache: std::collections::BTreeMap<
-            usize,
-            Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>,
-        > = Default::default();
-        let mut try_n = |n: usize| -> Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)> {
+        let mut cache: std::collections::BTreeMap<usize, Option<Trial>> = Default::default();
+        let mut try_n = |n: usize| -> Option<Trial> {
             cache
                 .entry(n)
                 .or_insert_with(|| {
@@ -162,9 +162,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                 })
                 .clone()
         };
-        let ok = |r: &Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>| {
-            r.as_ref().is_some_and(|r| r.2 <= accuracy)
-        };
+        let ok = |r: &Option<Trial>| r.as_ref().is_some_and(|r| r.2 <= accuracy);
         let n_min = 2 * (nin + 1) + 1;
         let mut lo = n_min - 1; // fails (or below the range)
         let mut hi = n_min;
