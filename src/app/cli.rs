@@ -164,7 +164,8 @@ struct LayerArgs {
     /// Fit tolerance ε for the fit layer (default: the document's).
     #[arg(long = "tolerance", value_name = "EPS", allow_hyphen_values = true)]
     tolerance: Option<f64>,
-    /// The fit tolerance is relative to the curve's size (default: the document's setting).
+    /// The fit tolerance is relative to the curve's size (a --tolerance given without it is
+    /// absolute; without --tolerance the document's setting holds).
     #[arg(long)]
     relative: bool,
     /// The fit tolerance is absolute.
@@ -187,6 +188,8 @@ impl LayerArgs {
         if let Some(e) = self.tolerance {
             check_eps(e)?;
             doc.fit.epsilon = e;
+            // As for `conica fit`: a tolerance given here is absolute unless --relative.
+            doc.fit.relative = false;
         }
         if self.relative {
             doc.fit.relative = true;

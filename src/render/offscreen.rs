@@ -25,19 +25,41 @@ pub struct OffscreenRenderer {
     adapter_info: wgpu::AdapterInfo,
 }
 
+fn instance_backends(b: &Option<wgpu::Backends>) -> wgpu::Backends {
+    b.unwrap_or(wgpu::Backends::all())
+}
+
 /// Opens a device on the first adapter wgpu offers (any backend, honouring `WGPU_BACKEND`),
 /// preferring a CPU (software) adapter when `prefer_software` is set.
 pub fn open_device(
     prefer_software: bool,
 ) -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {
-    let instance =
-        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-    let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
-    if adapters.is_empty()
-        && let Ok(a) =
-            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
-    {
-        adapters.push(a);
+    // Without WGPU_BACKEND: Vulkan/Metal/DX12 first, GL only when they offer nothing (probing
+    // EGL needlessly prints warnings about a missing Wayland session on X11 and headless machines).
+    let rounds: &[Option<wgpu::Backends>] = if std::env::var_os("WGPU_BACKEND").is_some() {
+        &[None]
+    } else {
+        &[Some(wgpu::Backends::PRIMARY), Some(wgpu::Backends::GL)]
+    };
+    let mut adapters = Vec::new();
+    for backends in rounds {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if let Some(b) = backends {
+            desc.backends = *b;
+        }
+        let instance = wgpu::Instance::new(desc);
+        adapters = pollster::block_on(instance.enumerate_adapters(instance_backends(backends)));
+        if adapters.is_empty()
+            && let Ok(a) = pollster::block_on(
+                instance.request_adapter(&wgpu::RequestAdapterOptions::default()),
+            )
+        {
+            adapters.push(a);
+        }
+        adapters.retain(|a| a.get_info().backend != wgpu::Backend::Noop);
+        if !adapters.is_empty() {
+            break;
+        }
     }
     adapters.sort_by_key(|a| {
         let info = a.get_info();
