@@ -538,12 +538,15 @@ fn write_export_check_files() {
 #[test]
 #[ignore = "needs the Chromium screenshots of docs/export-check.md"]
 fn compare_with_chromium_screenshots() {
+    // CONICA_EXPORT_CHECK_RENDERER=inkscape compares `NAME.inkscape.png` instead.
+    let renderer =
+        std::env::var("CONICA_EXPORT_CHECK_RENDERER").unwrap_or_else(|_| "chromium".into());
     let dir = check_dir();
     let mut n = 0;
     for e in std::fs::read_dir(&dir).expect("dir").flatten() {
         let p = e.path();
         let name = p.file_name().expect("n").to_string_lossy().into_owned();
-        let Some(stem) = name.strip_suffix(".chromium.png") else {
+        let Some(stem) = name.strip_suffix(&format!(".{renderer}.png")) else {
             continue;
         };
         let shot = resvg::tiny_skia::Pixmap::load_png(&p).expect("png");
@@ -601,7 +604,7 @@ fn compare_with_chromium_screenshots() {
         }
         let bmean = bsum / f64::from((cw - 2) * (ch - 2));
         println!(
-            "{stem}: resvg {w}x{h}, chromium {}x{}: mean |diff| {:.4}% (over {inked} inked pixels {:.2}%), after 3x3 blur {:.4}%",
+            "{stem}: resvg {w}x{h}, {renderer} {}x{}: mean |diff| {:.4}% (over {inked} inked pixels {:.2}%), after 3x3 blur {:.4}%",
             shot.width(),
             shot.height(),
             mean * 100.0,
