@@ -774,7 +774,7 @@ fn optimal_conic(
     let mid = mu_at(0.5)?;
     let gm = g(mid);
     if gm.is_nan() {
-        return fallback_conic(curve, grid, f);
+        return fallback_conic(curve, grid, f, eps);
     }
     if gm == 0.0 {
         let arc = ConicArc::from_frame(f, mid).ok()?;
@@ -804,11 +804,11 @@ fn optimal_conic(
         }
     }
     if !found {
-        return fallback_conic(curve, grid, f);
+        return fallback_conic(curve, grid, f, eps);
     }
     // g is increasing in μ: the bracket [lo, hi] has g(lo) ≤ 0 ≤ g(hi) after ordering.
     if lo == mid && hi == mid {
-        return fallback_conic(curve, grid, f);
+        return fallback_conic(curve, grid, f, eps);
     }
     if lo == mid {
         glo = gm;
@@ -823,40 +823,68 @@ fn optimal_conic(
 
 /// Where the normal method does not apply: minimise the direct distance over μ (golden section on
 /// log μ between the members through the points at 1% and 99% of the piece).
-fn fallback_conic(curve: &impl ParamCurve, grid: &PieceGrid, f: &EndFrame) -> Option<Trial> {
+fn fallback_conic(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    eps: f64,
+) -> Option<Trial> {
     let (t0, t1) = (grid.t0, grid.t1);
     let mu_at = |u: f64| f.mu_through(curve.eval(t0 + (t1 - t0) * u));
     let (m1, m2) = (mu_at(0.01)?, mu_at(0.99)?);
-    let (mut a, mut b) = (m1.min(m2).ln(), m1.max(m2).ln());
+    let (a0, b0) = (m1.min(m2).ln(), m1.max(m2).ln());
+    // Golden section in ln μ on a distance `h`; returns (ln μ, h).
+    let golden = |h: &dyn Fn(f64) -> f64, iterations: usize| -> (f64, f64) {
+        let (mut a, mut b) = (a0, b0);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        let mut c = b - r * (b - a);
+        let mut d = a + r * (b - a);
+        let (mut hc, mut hd) = (h(c), h(d));
+        for _ in 0..iterations {
+            if hc < hd {
+                b = d;
+                d = c;
+                hd = hc;
+                c = b - r * (b - a);
+                hc = h(c);
+            } else {
+                a = c;
+                c = d;
+                hc = hd;
+                d = a + r * (b - a);
+                hd = h(d);
+            }
+        }
+        if hc < hd { (c, hc) } else { (d, hd) }
+    };
+    // First on the coarse direct distance (24 samples a side, O(24²) per μ): it is a lower
+    // bound of the true distance (a sup over fewer points), so a best coarse value beyond 2ε
+    // proves the trial infeasible without the O(400²) evaluations per μ.
+    let coarse = |lm: f64| -> f64 {
+        match ConicArc::from_frame(f, lm.exp()) {
+            Ok(arc) => dense_hausdorff(curve, t0, t1, &arc, 24).unwrap_or(f64::INFINITY),
+            Err(_) => f64::INFINITY,
+        }
+    };
+    let (lm_coarse, h_coarse) = golden(&coarse, 25);
+    if h_coarse > 2.0 * eps {
+        let arc = ConicArc::from_frame(f, lm_coarse.exp()).ok()?;
+        return Some(Trial {
+            arc,
+            h: h_coarse,
+            extrema: None,
+        });
+    }
     let h = |lm: f64| -> f64 {
-        let mu = lm.exp();
-        match ConicArc::from_frame(f, mu) {
+        match ConicArc::from_frame(f, lm.exp()) {
             Ok(arc) => arc_hausdorff(curve, t0, t1, &arc)
                 .map(|r| r.distance)
                 .unwrap_or(f64::INFINITY),
             Err(_) => f64::INFINITY,
         }
     };
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let (mut hc, mut hd) = (h(c), h(d));
-    for _ in 0..60 {
-        if hc < hd {
-            b = d;
-            d = c;
-            hd = hc;
-            c = b - r * (b - a);
-            hc = h(c);
-        } else {
-            a = c;
-            c = d;
-            hc = hd;
-            d = a + r * (b - a);
-            hd = h(d);
-        }
-    }
-    let mu = if hc < hd { c.exp() } else { d.exp() };
+    let (lm, _) = golden(&h, 60);
+    let mu = lm.exp();
     let arc = ConicArc::from_frame(f, mu).ok()?;
     let rep = arc_hausdorff(curve, t0, t1, &arc).ok()?;
     Some(Trial {
