@@ -922,3 +922,21 @@ fn path_parser_agrees_with_svgtypes_on_real_files() {
     }
     assert!(checked > 100, "only {checked} paths");
 }
+
+#[test]
+fn relative_coordinates_that_overflow_are_an_error() {
+    // Found by the long fuzz run: 1e308 + 1e308 overflows to +inf in a relative command.
+    for d in [
+        "M1e308-865878.96h1e308",
+        "M1e308 0 l1e308 0",
+        "m1e308 1 m1e308 1",
+    ] {
+        let r = parse_path_data(d);
+        let e = r.error.as_ref().expect("an error");
+        assert!(e.message.contains("out of range"), "{d}: {}", e.message);
+        for s in &r.subpaths {
+            assert!(s.start.is_finite());
+            assert!(s.segments.iter().all(|g| g.is_finite()), "{d}");
+        }
+    }
+}

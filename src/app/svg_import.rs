@@ -190,6 +190,21 @@ pub enum PathSeg {
 }
 
 impl PathSeg {
+    /// Whether every number of the segment is finite (relative coordinates can overflow).
+    pub fn is_finite(&self) -> bool {
+        match *self {
+            PathSeg::Line(p) => p.is_finite(),
+            PathSeg::Quad(a, p) => a.is_finite() && p.is_finite(),
+            PathSeg::Cubic(a, b, p) => a.is_finite() && b.is_finite() && p.is_finite(),
+            PathSeg::Arc {
+                radii,
+                rotation_deg,
+                to,
+                ..
+            } => radii.is_finite() && rotation_deg.is_finite() && to.is_finite(),
+        }
+    }
+
     /// The end point.
     pub fn end(&self) -> DVec2 {
         match *self {
@@ -464,6 +479,9 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
         match upper {
             b'M' => {
                 let p = base + pt!();
+                if !p.is_finite() {
+                    fail!(lx.error(lx.i, "coordinate out of range (overflows f64)"));
+                }
                 if let Some(s) = sub.take() {
                     out.subpaths.push(s);
                 }
@@ -553,6 +571,11 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
                 });
             }
             _ => fail!(lx.error(lx.i, "internal: unknown command")),
+        }
+        if let Some(sg) = &seg
+            && !sg.is_finite()
+        {
+            fail!(lx.error(lx.i, "coordinate out of range (overflows f64)"));
         }
         last_cubic_ctrl = new_cubic_ctrl;
         last_quad_ctrl = new_quad_ctrl;
