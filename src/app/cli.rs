@@ -204,9 +204,12 @@ pub fn run() -> i32 {
                 1
             }
         },
+        #[cfg(feature = "gui")]
+        None => crate::app::editor::run_editor(cli.file),
+        #[cfg(not(feature = "gui"))]
         None => {
             eprintln!(
-                "the editor window is not part of this build yet; see `conica --help` for the command line"
+                "this build has no editor window (built without the `gui` feature); see `conica --help`"
             );
             let _ = cli.file;
             2

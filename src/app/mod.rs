@@ -4,3 +4,5 @@
 pub mod canvas;
 pub mod cli;
 pub mod document;
+#[cfg(feature = "gui")]
+pub mod editor;

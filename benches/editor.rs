@@ -1,0 +1,50 @@
+//! Editor budgets (issue 5), on the default document with every overlay on:
+//! - recomputing the derived geometry after moving one control point (≤ 4 ms median);
+//! - building the frame's scene (≤ 1 ms).
+
+use std::hint::black_box;
+
+use conica::app::editor::derived::DerivedCache;
+use conica::app::editor::scene::{SceneExtras, build_scene};
+use conica::app::editor::theme::{OverlayId, Palette, ThemeKind};
+use conica::app::editor::default_document;
+use conica::geom::AnyCurve;
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::DVec2;
+
+fn all_on() -> conica::app::document::Document {
+    let mut doc = default_document();
+    for id in OverlayId::ALL {
+        id.set(&mut doc.overlays, true);
+    }
+    doc
+}
+
+fn bench(c: &mut Criterion) {
+    let mut doc = all_on();
+    let scale = doc.view.zoom;
+    let mut cache = DerivedCache::new();
+    cache.update(&doc, scale, Some(0));
+    let mut flip = 1.0;
+    c.bench_function("editor/recompute_after_moving_one_point", |b| {
+        b.iter(|| {
+            if let AnyCurve::Bezier { bezier } = &mut doc.curves[0].curve {
+                bezier.points_mut()[4] += DVec2::new(1e-3 * flip, 0.0);
+            }
+            flip = -flip;
+            black_box(cache.update(&doc, scale, Some(0)));
+        })
+    });
+    let pal = Palette::of(ThemeKind::Dark);
+    let extras = SceneExtras {
+        selected_curve: Some(0),
+        selected_points: vec![4],
+        ..SceneExtras::default()
+    };
+    c.bench_function("editor/build_scene", |b| {
+        b.iter(|| black_box(build_scene(&doc, &cache, &extras, &pal, scale)))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

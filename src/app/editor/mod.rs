@@ -1,0 +1,747 @@
+//! The editor window: an eframe app with a GPU canvas (`crate::app::canvas`), tools, undo
+//! history, live analysis overlays and linked plots.
+//!
+//! One direction of flow per frame (see `ARCHITECTURE.md`): input goes to the active tool, the
+//! tool returns [`tools::Edit`]s, [`commands::History`] applies them to the [`Document`], the
+//! [`derived::DerivedCache`] recomputes what changed, and [`scene::build_scene`] turns the
+//! results into a `render::Scene`; panels only read (their changes are commands too).
+
+pub mod commands;
+pub mod derived;
+pub mod panels;
+pub mod plots;
+pub mod scene;
+pub mod theme;
+pub mod tools;
+pub mod worker;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use crate::app::canvas::{CanvasCallback, install};
+use crate::app::document::Document;
+use crate::render::{Camera, Scene};
+use commands::{Command, EditKind, History};
+use derived::DerivedCache;
+use plots::{HoverLink, PlotTab};
+use scene::SceneExtras;
+use theme::{Palette, ThemeKind};
+use tools::bezier::BezierTool;
+use tools::formula::FormulaDialog;
+use tools::pen::PenTool;
+use tools::select::SelectTool;
+use tools::{Edit, Selection, ToolCx, ToolKind, ViewXf};
+
+/// The embedded default document (`assets/default.conica.json`).
+pub const DEFAULT_DOCUMENT: &str = include_str!("../../../assets/default.conica.json");
+
+/// The default document; an empty one if the embedded file does not parse (a test checks it
+/// does).
+pub fn default_document() -> Document {
+    serde_json::from_str(DEFAULT_DOCUMENT).unwrap_or_default()
+}
+
+/// Settings remembered between runs (eframe storage; the window size eframe keeps itself).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// Light or dark.
+    pub theme: ThemeKind,
+    /// The open plot tab.
+    pub plot_tab: PlotTab,
+    /// Whether the plot panel is shown.
+    pub show_plots: bool,
+    /// Whether the side panel is shown.
+    pub show_side_panel: bool,
+    /// Whether the status bar shows the CPU time per frame.
+    pub show_frame_time: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            theme: ThemeKind::Dark,
+            plot_tab: PlotTab::AffineCurvature,
+            show_plots: true,
+            show_side_panel: true,
+            show_frame_time: false,
+        }
+    }
+}
+
+/// The key under which [`Settings`] are stored.
+pub const SETTINGS_KEY: &str = "conica-settings";
+
+/// Frame timing (CPU time spent in [`EditorApp::show`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameStats {
+    /// Last frame's CPU time in ms.
+    pub last_ms: f64,
+    /// Exponential mean in ms.
+    pub mean_ms: f64,
+    /// Frames seen.
+    pub frames: u64,
+}
+
+/// The editor's state.
+#[derive(Debug)]
+pub struct EditorApp {
+    /// The document.
+    pub doc: Document,
+    /// Undo history and revision.
+    pub history: History,
+    /// Derived geometry.
+    pub cache: DerivedCache,
+    /// Selection.
+    pub selection: Selection,
+    /// Active tool.
+    pub tool: ToolKind,
+    /// Select tool state.
+    pub select: SelectTool,
+    /// Bézier tool state.
+    pub bezier: BezierTool,
+    /// Pen tool state.
+    pub pen: PenTool,
+    /// Formula dialog.
+    pub formula: FormulaDialog,
+    /// Camera centre (document units).
+    pub centre: DVec2,
+    /// Points per document unit.
+    pub zoom: f64,
+    /// Settings.
+    pub settings: Settings,
+    /// The file the document came from.
+    pub path: Option<PathBuf>,
+    /// Shortcut help window.
+    pub show_help: bool,
+    /// Hover link shared by canvas and plots.
+    pub hover: Option<HoverLink>,
+    /// Polyline vertex under the cursor.
+    pub hovered_vertex: Option<(usize, usize)>,
+    /// Cursor position in the document.
+    pub cursor_doc: Option<DVec2>,
+    /// The canvas transform of the last frame.
+    pub last_xf: Option<ViewXf>,
+    /// The last scene and its revision.
+    scene: Arc<Scene>,
+    scene_revision: u64,
+    next_gesture: u64,
+    title: String,
+    fit_pending: bool,
+    applied_theme: Option<ThemeKind>,
+    /// Frame timing.
+    pub frame_stats: FrameStats,
+    /// Last error shown in the status bar.
+    pub status: Option<String>,
+    /// Whether a GPU canvas renderer is installed (no renderer: the canvas area stays empty).
+    pub has_renderer: bool,
+}
+
+impl EditorApp {
+    /// A new editor on `doc` (no renderer installed yet: see [`EditorApp::install_renderer`]).
+    pub fn new(doc: Document, path: Option<PathBuf>) -> Self {
+        let centre = DVec2::new(doc.view.center[0], doc.view.center[1]);
+        let zoom = if doc.view.zoom.is_finite() && doc.view.zoom > 0.0 {
+            doc.view.zoom
+        } else {
+            50.0
+        };
+        EditorApp {
+            doc,
+            history: History::new(),
+            cache: DerivedCache::new(),
+            selection: Selection {
+                curve: Some(0),
+                points: Vec::new(),
+            },
+            tool: ToolKind::Select,
+            select: SelectTool::default(),
+            bezier: BezierTool::default(),
+            pen: PenTool::default(),
+            formula: FormulaDialog::default(),
+            centre,
+            zoom,
+            settings: Settings::default(),
+            path,
+            show_help: false,
+            hover: None,
+            hovered_vertex: None,
+            cursor_doc: None,
+            last_xf: None,
+            scene: Arc::new(Scene::new()),
+            scene_revision: 0,
+            next_gesture: 0,
+            title: String::new(),
+            fit_pending: true,
+            applied_theme: None,
+            frame_stats: FrameStats::default(),
+            status: None,
+            has_renderer: false,
+        }
+    }
+
+    /// Puts the canvas renderer into egui-wgpu's callback resources.
+    pub fn install_renderer(&mut self, rs: &egui_wgpu::RenderState) {
+        install(rs);
+        self.has_renderer = true;
+    }
+
+    /// From eframe's creation context: settings from storage, renderer installed.
+    pub fn from_creation(cc: &eframe::CreationContext<'_>, doc: Document, path: Option<PathBuf>) -> Self {
+        let mut app = EditorApp::new(doc, path);
+        if let Some(st) = cc.storage
+            && let Some(s) = eframe::get_value::<Settings>(st, SETTINGS_KEY)
+        {
+            app.settings = s;
+        }
+        if let Some(rs) = &cc.wgpu_render_state {
+            app.install_renderer(rs);
+        }
+        app
+    }
+
+    /// The scene of the last frame.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The window title: "Conica — name" with " •" when there are unsaved changes.
+    pub fn title(&self) -> String {
+        let name = self
+            .path
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "Untitled".into());
+        let dot = if self.history.is_dirty() { " •" } else { "" };
+        format!("Conica — {name}{dot}")
+    }
+
+    /// Applies one edit through the history; a refused command shows in the status bar.
+    pub fn apply(&mut self, e: Edit) {
+        if let Err(err) = self.history.apply(&mut self.doc, e.command, e.kind, e.label) {
+            self.status = Some(err.to_string());
+        }
+        self.clamp_selection();
+    }
+
+    /// Applies a command as its own undo step.
+    pub fn apply_command(&mut self, command: Command, label: &'static str) {
+        self.apply(Edit {
+            command,
+            kind: EditKind::Discrete,
+            label,
+        });
+    }
+
+    fn clamp_selection(&mut self) {
+        if let Some(c) = self.selection.curve
+            && c >= self.doc.curves.len()
+        {
+            self.selection = Selection {
+                curve: self.doc.curves.len().checked_sub(1),
+                points: Vec::new(),
+            };
+        }
+        if let Some(c) = self.selection.curve {
+            let n = self.doc.curves[c].curve.control_points().len();
+            self.selection.points.retain(|&i| i < n);
+        }
+    }
+
+    /// Undo.
+    pub fn undo(&mut self) {
+        self.history.undo(&mut self.doc);
+        self.clamp_selection();
+    }
+
+    /// Redo.
+    pub fn redo(&mut self) {
+        self.history.redo(&mut self.doc);
+        self.clamp_selection();
+    }
+
+    /// Physical px per unit used for flattening (pixel ratio 1 until the first frame).
+    fn scale(&self, ppp: f32) -> f64 {
+        self.zoom * f64::from(ppp)
+    }
+
+    /// Zooms by `factor` keeping the document point under `anchor` (screen) fixed.
+    pub fn zoom_at(&mut self, xf: &ViewXf, anchor: egui::Pos2, factor: f64) {
+        if !(factor.is_finite() && factor > 0.0) {
+            return;
+        }
+        let new_zoom = (self.zoom * factor).clamp(1e-6, 1e12);
+        let before = xf.pos_in_doc(anchor);
+        let xf2 = ViewXf {
+            zoom: new_zoom,
+            ..*xf
+        };
+        let after = xf2.pos_in_doc(anchor);
+        self.zoom = new_zoom;
+        self.centre += before - after;
+    }
+
+    /// Frames every visible curve in the canvas rectangle (with a 40-point margin).
+    pub fn fit_to_content(&mut self, rect: egui::Rect) {
+        let Some((lo, hi)) = self.cache.bbox(&self.doc) else {
+            return;
+        };
+        let cam = Camera::fit(
+            lo,
+            hi,
+            DVec2::new(f64::from(rect.width()), f64::from(rect.height())),
+            40.0,
+        );
+        if cam.is_valid() {
+            self.centre = cam.centre;
+            self.zoom = cam.zoom;
+        }
+    }
+
+    /// Brings the cache up to date (pixel ratio `ppp`).
+    pub fn update_cache(&mut self, ppp: f32) -> bool {
+        let sel = self.selection.curve;
+        let scale = self.scale(ppp);
+        self.cache.update(&self.doc, scale, sel)
+    }
+
+    /// The scene extras of the current state.
+    pub fn scene_extras(&self) -> SceneExtras {
+        let mut ex = SceneExtras {
+            selected_curve: self.selection.curve,
+            selected_points: self.selection.points.clone(),
+            hovered_vertex: self.hovered_vertex,
+            selection_box: self.select.band,
+            ..SceneExtras::default()
+        };
+        if let Some(h) = self.hover
+            && let Some(Some(e)) = self.cache.entries.get(h.curve)
+            && let Some(s) = e
+                .smooth
+                .samples
+                .iter()
+                .min_by(|a, b| (a.t - h.t).abs().total_cmp(&(b.t - h.t).abs()))
+        {
+            ex.highlight = Some(s.point);
+        }
+        match self.tool {
+            ToolKind::Bezier => {
+                ex.preview_line = self.bezier.points.clone();
+                ex.preview_points = self.bezier.points.clone();
+            }
+            ToolKind::Pen => {
+                let (l, p) = self.pen.preview();
+                ex.preview_line = l;
+                ex.preview_points = p;
+            }
+            ToolKind::Select => {}
+        }
+        ex
+    }
+
+    /// Rebuilds the scene; bumps its revision only when it changed (so the GPU upload is
+    /// skipped on frames where nothing moved).
+    pub fn rebuild_scene(&mut self) {
+        let pal = Palette::of(self.settings.theme);
+        let s = scene::build_scene(&self.doc, &self.cache, &self.scene_extras(), &pal, self.zoom);
+        if *self.scene != s {
+            self.scene = Arc::new(s);
+            self.scene_revision += 1;
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context, rect: egui::Rect) {
+        let typing = ctx.egui_wants_keyboard_input();
+        let (undo, redo, help, fit, zin, zout, tool) = ctx.input_mut(|i| {
+            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
+                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            if typing {
+                return (undo, redo, false, false, false, false, None);
+            }
+            let help = i.key_pressed(egui::Key::F1) || i.key_pressed(egui::Key::Questionmark);
+            let fit = i.key_pressed(egui::Key::F);
+            let zin = i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals);
+            let zout = i.key_pressed(egui::Key::Minus);
+            let tool = if i.key_pressed(egui::Key::V) {
+                Some(ToolKind::Select)
+            } else if i.key_pressed(egui::Key::B) {
+                Some(ToolKind::Bezier)
+            } else if i.key_pressed(egui::Key::P) {
+                Some(ToolKind::Pen)
+            } else {
+                None
+            };
+            (undo, redo, help, fit, zin, zout, tool)
+        });
+        // Ctrl+Shift+Z is also Ctrl+Z with shift: consume the longer one first.
+        if redo {
+            self.redo();
+        } else if undo {
+            self.undo();
+        }
+        if help {
+            self.show_help = !self.show_help;
+        }
+        if fit {
+            self.fit_to_content(rect);
+        }
+        if let Some(xf) = self.last_xf {
+            let anchor = ctx.input(|i| i.pointer.hover_pos()).filter(|p| rect.contains(*p)).unwrap_or(rect.center());
+            if zin {
+                self.zoom_at(&xf, anchor, 1.25);
+            }
+            if zout {
+                self.zoom_at(&xf, anchor, 0.8);
+            }
+        }
+        if let Some(t) = tool {
+            self.set_tool(t);
+        }
+    }
+
+    /// Switches the tool (an unfinished Bézier or pen curve is dropped).
+    pub fn set_tool(&mut self, t: ToolKind) {
+        if t != self.tool {
+            self.bezier.points.clear();
+            self.pen.nodes.clear();
+            self.tool = t;
+        }
+    }
+
+    fn canvas(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let ppp = ui.ctx().pixels_per_point();
+        if self.fit_pending && rect.width() > 50.0 {
+            self.update_cache(ppp);
+            self.fit_to_content(rect);
+            self.fit_pending = false;
+        }
+        let mut xf = ViewXf {
+            rect,
+            centre: self.centre,
+            zoom: self.zoom,
+        };
+        // Pan: middle drag, or space + primary drag; trackpad scroll pans; wheel and pinch zoom.
+        let space = ui.input(|i| i.key_down(egui::Key::Space));
+        let pan_drag = response.dragged_by(egui::PointerButton::Middle)
+            || (space && response.dragged_by(egui::PointerButton::Primary));
+        if pan_drag {
+            let d = response.drag_delta();
+            self.centre -= DVec2::new(f64::from(d.x), -f64::from(d.y)) / self.zoom;
+        }
+        if response.hovered() {
+            let (events, zoom_delta, hover, command) = ui.input(|i| {
+                (i.events.clone(), i.zoom_delta(), i.pointer.hover_pos(), i.modifiers.command)
+            });
+            let anchor = hover.unwrap_or(rect.center());
+            if command || (zoom_delta - 1.0).abs() > 1e-6 {
+                if (zoom_delta - 1.0).abs() > 1e-6 {
+                    self.zoom_at(&xf, anchor, f64::from(zoom_delta));
+                }
+            } else {
+                for ev in events {
+                    if let egui::Event::MouseWheel { unit, delta, .. } = ev {
+                        match unit {
+                            egui::MouseWheelUnit::Point => {
+                                self.centre += DVec2::new(-f64::from(delta.x), f64::from(delta.y)) / self.zoom;
+                            }
+                            _ => {
+                                let f = 1.2f64.powf(f64::from(delta.y));
+                                self.zoom_at(&xf, anchor, f);
+                            }
+                        }
+                        xf.centre = self.centre;
+                        xf.zoom = self.zoom;
+                    }
+                }
+            }
+        }
+        xf.centre = self.centre;
+        xf.zoom = self.zoom;
+        self.last_xf = Some(xf);
+
+        // The active tool.
+        if !pan_drag && !space {
+            let osc_marker = self
+                .cache
+                .osculating
+                .as_ref()
+                .filter(|_| self.doc.overlays.osculating_conic)
+                .map(|o| (o.curve, o.point));
+            let mut cx = ToolCx {
+                doc: &self.doc,
+                cache: &self.cache,
+                xf,
+                response: &response,
+                selection: &mut self.selection,
+                edits: Vec::new(),
+                next_gesture: &mut self.next_gesture,
+                gesture_ended: false,
+            };
+            match self.tool {
+                ToolKind::Select => self.select.canvas(&mut cx, ui, osc_marker),
+                ToolKind::Bezier => self.bezier.canvas(&mut cx, ui),
+                ToolKind::Pen => self.pen.canvas(&mut cx, ui),
+            }
+            let (edits, ended) = (std::mem::take(&mut cx.edits), cx.gesture_ended);
+            for e in edits {
+                self.apply(e);
+            }
+            if ended {
+                self.history.end_gesture();
+            }
+        }
+
+        // Hover: cursor coordinates, the polyline vertex and the curve point under the cursor.
+        self.cursor_doc = response.hover_pos().map(|p| xf.pos_in_doc(p));
+        self.update_cache(ppp);
+        if let Some(p) = response.hover_pos() {
+            self.hovered_vertex = None;
+            let mut best: Option<(f32, HoverLink)> = None;
+            for (ci, (e, it)) in self.cache.entries.iter().zip(&self.doc.curves).enumerate() {
+                let Some(e) = e else { continue };
+                if !it.visible {
+                    continue;
+                }
+                if self.doc.overlays.aal_polyline
+                    && let Some(pl) = &e.polyline
+                {
+                    for (i, v) in pl.vertices.iter().enumerate() {
+                        if xf.pos_on_screen(*v).distance(p) < 6.0 {
+                            self.hovered_vertex = Some((ci, i));
+                        }
+                    }
+                }
+                for s in &e.smooth.samples {
+                    let d = xf.pos_on_screen(s.point).distance(p);
+                    if d < 12.0 && best.is_none_or(|b| d < b.0) {
+                        best = Some((d, HoverLink { curve: ci, t: s.t }));
+                    }
+                }
+            }
+            self.hover = best.map(|b| b.1);
+        }
+        self.rebuild_scene();
+        if self.has_renderer {
+            let cb = CanvasCallback {
+                scene: self.scene.clone(),
+                revision: self.scene_revision,
+                camera: Camera::new(self.centre, self.zoom),
+                rect,
+            };
+            ui.painter().add(cb.into_shape());
+        }
+        if self.cache.pending() {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    /// Draws the whole window into `ui` (eframe's root, or a kittest harness).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let started = Instant::now();
+        let ctx = ui.ctx().clone();
+        if self.applied_theme != Some(self.settings.theme) {
+            ctx.set_visuals(theme::visuals(self.settings.theme));
+            self.applied_theme = Some(self.settings.theme);
+        }
+        let rect_guess = self.last_xf.map(|x| x.rect).unwrap_or(ctx.content_rect());
+        self.shortcuts(&ctx, rect_guess);
+        // The history may have changed the document: refresh before panels read the cache.
+        self.update_cache(ctx.pixels_per_point());
+
+        egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
+        egui::Panel::bottom("conica-status").show(ui, |ui| panels::status_bar(self, ui));
+        if self.settings.show_plots {
+            egui::Panel::bottom("conica-plots")
+                .resizable(true)
+                .default_size(220.0)
+                .show(ui, |ui| panels::plot_panel(self, ui));
+        }
+        if self.settings.show_side_panel {
+            egui::Panel::left("conica-side")
+                .resizable(true)
+                .default_size(290.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| panels::side_panel(self, ui));
+                });
+        }
+        egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
+
+        if let Some(e) = self.formula.show(&ctx, self.doc.curves.len()) {
+            let idx = self.doc.curves.len();
+            self.apply(e);
+            self.selection = Selection {
+                curve: Some(idx),
+                points: Vec::new(),
+            };
+        }
+        panels::help_window(self, &ctx);
+
+        let title = self.title();
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+        let ms = started.elapsed().as_secs_f64() * 1e3;
+        let fs = &mut self.frame_stats;
+        fs.last_ms = ms;
+        fs.mean_ms = if fs.frames == 0 { ms } else { 0.9 * fs.mean_ms + 0.1 * ms };
+        fs.frames += 1;
+        if std::env::var_os("CONICA_FRAME_LOG").is_some() {
+            // For scripted runs (xdotool): where curve 0's middle control point is on screen.
+            let handle = self.last_xf.zip(self.doc.curves.first()).and_then(|(xf, it)| {
+                let cp = it.curve.control_points();
+                cp.get(cp.len() / 2).map(|p| xf.pos_on_screen(*p))
+            });
+            eprintln!(
+                "frame {} cpu {:.3} ms dt {:.3} ms handle {:?}",
+                fs.frames,
+                ms,
+                ctx.input(|i| i.unstable_dt) * 1e3,
+                handle.map(|p| (p.x, p.y))
+            );
+        }
+    }
+
+    /// Replaces the document (New/Open): a fresh history, the view fitted.
+    pub fn load_document(&mut self, doc: Document, path: Option<PathBuf>) {
+        let settings = self.settings.clone();
+        let has = self.has_renderer;
+        *self = EditorApp::new(doc, path);
+        self.settings = settings;
+        self.has_renderer = has;
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, SETTINGS_KEY, &self.settings);
+    }
+}
+
+/// A 64×64 application icon: an ellipse and its affine arc length polyline.
+pub fn app_icon() -> egui::IconData {
+    let (w, h) = (64u32, 64u32);
+    let mut rgba = vec![0u8; (w * h * 4) as usize];
+    let verts: Vec<DVec2> = (0..=12)
+        .map(|i| {
+            let t = i as f64 / 12.0 * std::f64::consts::TAU;
+            DVec2::new(32.0 + 26.0 * t.cos(), 32.0 + 18.0 * t.sin())
+        })
+        .collect();
+    for y in 0..h {
+        for x in 0..w {
+            let p = DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let q = (p - DVec2::new(32.0, 32.0)) / DVec2::new(26.0, 18.0);
+            let ell = ((q.length() - 1.0) * 20.0).abs();
+            let poly = verts
+                .windows(2)
+                .map(|s| crate::render::flatten::dist_to_segment(p, s[0], s[1]))
+                .fold(f64::INFINITY, f64::min);
+            let k = ((y * w + x) * 4) as usize;
+            let bg = [24u8, 26, 30, 255];
+            let mut c = bg;
+            if poly < 1.5 {
+                c = [40, 190, 90, 255];
+            }
+            if ell < 1.6 {
+                c = [235, 235, 240, 255];
+            }
+            rgba[k..k + 4].copy_from_slice(&c);
+        }
+    }
+    egui::IconData {
+        rgba,
+        width: w,
+        height: h,
+    }
+}
+
+/// Reads a document file (the `*.conica.json` document JSON). The files module will replace
+/// this with the versioned project format and SVG import.
+pub fn read_document(path: &std::path::Path) -> Result<Document, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Opens the editor window on `file` (or the default document); returns the exit code.
+pub fn run_editor(file: Option<PathBuf>) -> i32 {
+    let doc = match &file {
+        Some(p) => match read_document(p) {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 1;
+            }
+        },
+        None => default_document(),
+    };
+    let title = EditorApp::new(Document::default(), file.clone()).title();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title(title)
+            .with_app_id("conica")
+            .with_inner_size([1280.0, 820.0])
+            .with_icon(app_icon()),
+        ..Default::default()
+    };
+    let result = eframe::run_native(
+        "Conica",
+        options,
+        Box::new(move |cc| {
+            let app: Box<dyn eframe::App> = Box::new(EditorApp::from_creation(cc, doc, file));
+            Ok(app)
+        }),
+    );
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: cannot open the editor window: {e}");
+            1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_document_parses_with_two_curves() {
+        let d: Document = serde_json::from_str(DEFAULT_DOCUMENT).expect("default document");
+        assert_eq!(d.curves.len(), 2);
+        assert_eq!(d.curves[0].curve.degree(), Some(8));
+        assert!(d.overlays.aal_polyline);
+    }
+
+    #[test]
+    fn zoom_at_keeps_the_anchor() {
+        let mut app = EditorApp::new(default_document(), None);
+        let xf = ViewXf {
+            rect: egui::Rect::from_min_size(egui::pos2(10.0, 20.0), egui::vec2(800.0, 600.0)),
+            centre: app.centre,
+            zoom: app.zoom,
+        };
+        let anchor = egui::pos2(123.0, 456.0);
+        let before = xf.pos_in_doc(anchor);
+        app.zoom_at(&xf, anchor, 3.7);
+        let xf2 = ViewXf {
+            centre: app.centre,
+            zoom: app.zoom,
+            ..xf
+        };
+        let after = xf2.pos_in_doc(anchor);
+        assert!((before - after).length() < 1e-9, "{before} vs {after}");
+    }
+}

@@ -1,0 +1,446 @@
+//! Menu bar, side panel (tools, curve list, overlays with their legend colours, polyline and fit
+//! controls, read-outs), status bar, plot panel and the shortcut help. Panels only read the
+//! document; every change they make is a command.
+
+use super::EditorApp;
+use super::commands::{Command, EditKind};
+use super::plots::{self, PlotTab};
+use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
+use super::tools::select::with_point_after;
+use super::tools::{Edit, Selection, ToolKind};
+use crate::app::document::FitKind;
+use crate::geom::AnyCurve;
+
+/// The shortcut list shown by F1 / ?.
+pub const SHORTCUTS: &[(&str, &str)] = &[
+    ("V / B / P", "Select / Bézier / Pen tool"),
+    ("Click, Shift+click, drag on empty", "Select points, add to selection, box select"),
+    ("Drag a point", "Move it (one undo step)"),
+    ("Arrow keys (Shift: ×10)", "Nudge selected points by one pixel"),
+    ("Delete / Backspace", "Delete selected points (or the curve)"),
+    ("I / E", "Insert a point after the selection / elevate the degree"),
+    ("Enter or double-click", "Finish the Bézier or pen curve"),
+    ("Escape", "Cancel the curve being drawn"),
+    ("Middle drag, Space+drag, touchpad scroll", "Pan"),
+    ("Wheel, pinch, + / −", "Zoom at the cursor"),
+    ("F", "Fit to content"),
+    ("Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "Undo / redo"),
+    ("F1 or ?", "This help"),
+];
+
+/// The menu bar.
+pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| {
+            if ui.button("New").clicked() {
+                app.load_document(crate::app::document::Document::default(), None);
+                ui.close();
+            }
+            if ui.button("Default document").clicked() {
+                app.load_document(super::default_document(), None);
+                ui.close();
+            }
+            ui.label("Open, Save and SVG export come with the files module.");
+        });
+        ui.menu_button("Edit", |ui| {
+            let ul = app.history.undo_label().map(str::to_string);
+            if ui
+                .add_enabled(ul.is_some(), egui::Button::new(format!("Undo {}", ul.unwrap_or_default())))
+                .clicked()
+            {
+                app.undo();
+                ui.close();
+            }
+            if ui
+                .add_enabled(app.history.redo_len() > 0, egui::Button::new("Redo"))
+                .clicked()
+            {
+                app.redo();
+                ui.close();
+            }
+        });
+        ui.menu_button("View", |ui| {
+            ui.checkbox(&mut app.settings.show_side_panel, "Side panel");
+            ui.checkbox(&mut app.settings.show_plots, "Plots");
+            ui.checkbox(&mut app.settings.show_frame_time, "Frame time in the status bar");
+            ui.separator();
+            ui.radio_value(&mut app.settings.theme, ThemeKind::Dark, "Dark theme");
+            ui.radio_value(&mut app.settings.theme, ThemeKind::Light, "Light theme");
+            ui.separator();
+            if ui.button("Fit to content (F)").clicked()
+                && let Some(xf) = app.last_xf
+            {
+                app.fit_to_content(xf.rect);
+                ui.close();
+            }
+        });
+        ui.menu_button("Help", |ui| {
+            if ui.button("Keyboard shortcuts (F1)").clicked() {
+                app.show_help = true;
+                ui.close();
+            }
+        });
+    });
+}
+
+/// The status bar: cursor coordinates, zoom, background progress, frame time, messages.
+pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        match app.cursor_doc {
+            Some(p) => ui.monospace(format!("x {:>10.4}  y {:>10.4}", p.x, p.y)),
+            None => ui.monospace("x —  y —"),
+        };
+        ui.separator();
+        ui.monospace(format!("zoom {:.3} px/unit", app.zoom));
+        ui.separator();
+        ui.label(app.tool.label());
+        if let Some(p) = app.cache.progress() {
+            ui.separator();
+            ui.add(egui::ProgressBar::new(p).desired_width(120.0).text("computing…"));
+        }
+        if app.settings.show_frame_time {
+            ui.separator();
+            ui.monospace(format!("frame {:.2} ms", app.frame_stats.mean_ms));
+        }
+        if let Some(s) = &app.status {
+            ui.separator();
+            ui.colored_label(ui.visuals().warn_fg_color, s);
+        }
+    });
+}
+
+/// The plot panel with its tabs.
+pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        for t in PlotTab::ALL {
+            ui.selectable_value(&mut app.settings.plot_tab, t, t.label());
+        }
+    });
+    let ci = app.selection.curve.unwrap_or(0);
+    let entry = app.cache.entries.get(ci).and_then(|e| e.as_ref());
+    let pal = Palette::of(app.settings.theme);
+    let line = to_color32(pal.curve);
+    let pts = to_color32(pal.overlay(OverlayId::AalPolyline));
+    let hover = plots::show_plot(ui, entry, ci, app.settings.plot_tab, app.hover, line, pts);
+    if hover.is_some() {
+        app.hover = hover;
+    }
+}
+
+fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
+    let (r, p) = ui.allocate_painter(egui::vec2(14.0, 14.0), egui::Sense::hover());
+    p.rect_filled(r.rect.shrink(2.0), 2.0, c);
+}
+
+/// The side panel.
+pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.heading("Tools");
+    ui.horizontal_wrapped(|ui| {
+        for t in [ToolKind::Select, ToolKind::Bezier, ToolKind::Pen] {
+            if ui.selectable_label(app.tool == t, t.label()).clicked() {
+                app.set_tool(t);
+            }
+        }
+        if ui.button("Formula…").clicked() {
+            app.formula.open = true;
+        }
+    });
+    curve_list(app, ui);
+    selection_tools(app, ui);
+    ui.separator();
+    overlays(app, ui);
+    ui.separator();
+    polyline_controls(app, ui);
+    ui.separator();
+    fit_controls(app, ui);
+    readouts(app, ui);
+}
+
+fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.separator();
+    ui.heading("Curves");
+    let mut edits = Vec::new();
+    let mut select = None;
+    for (i, it) in app.doc.curves.iter().enumerate() {
+        ui.horizontal(|ui| {
+            let mut vis = it.visible;
+            if ui.checkbox(&mut vis, "").on_hover_text("Show / hide").changed() {
+                edits.push(Edit {
+                    command: Command::SetVisible {
+                        curve: i,
+                        visible: vis,
+                    },
+                    kind: EditKind::Discrete,
+                    label: "Show/hide curve",
+                });
+            }
+            let sel = app.selection.curve == Some(i);
+            let id = ui.id().with(("curve-name", i));
+            let mut name = ui
+                .data(|d| d.get_temp::<String>(id))
+                .unwrap_or_else(|| it.name.clone());
+            let r = ui.add(egui::TextEdit::singleline(&mut name).desired_width(140.0));
+            if r.changed() {
+                ui.data_mut(|d| d.insert_temp(id, name.clone()));
+            }
+            if r.gained_focus() || (sel && r.clicked()) || r.clicked() {
+                select = Some(i);
+            }
+            if r.lost_focus() {
+                ui.data_mut(|d| d.remove::<String>(id));
+                if name != it.name && !name.trim().is_empty() {
+                    edits.push(Edit {
+                        command: Command::Rename {
+                            curve: i,
+                            before: it.name.clone(),
+                            after: name.trim().to_string(),
+                        },
+                        kind: EditKind::Discrete,
+                        label: "Rename curve",
+                    });
+                }
+            }
+            if ui.selectable_label(sel, it.curve.kind_name()).clicked() {
+                select = Some(i);
+            }
+            if ui.small_button("🗑").on_hover_text("Delete curve").clicked() {
+                edits.push(Edit {
+                    command: Command::RemoveCurve {
+                        index: i,
+                        item: it.clone(),
+                    },
+                    kind: EditKind::Discrete,
+                    label: "Delete curve",
+                });
+            }
+        });
+    }
+    if let Some(i) = select {
+        app.selection = Selection {
+            curve: Some(i),
+            points: Vec::new(),
+        };
+    }
+    for e in edits {
+        app.apply(e);
+    }
+}
+
+fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(ci) = app.selection.curve else { return };
+    let Some(item) = app.doc.curves.get(ci) else { return };
+    let AnyCurve::Bezier { bezier } = &item.curve else { return };
+    let (insert_key, elevate_key) = if ui.ctx().egui_wants_keyboard_input() {
+        (false, false)
+    } else {
+        ui.input(|i| (i.key_pressed(egui::Key::I), i.key_pressed(egui::Key::E)))
+    };
+    let mut edit = None;
+    ui.horizontal(|ui| {
+        ui.label(format!("degree {}", bezier.degree()));
+        let after = app.selection.points.iter().max().copied();
+        let can_insert = after.and_then(|i| with_point_after(bezier, i));
+        if (ui
+            .add_enabled(can_insert.is_some(), egui::Button::new("Insert point"))
+            .clicked()
+            || insert_key)
+            && let Some(nb) = can_insert
+        {
+            edit = Some((nb, "Insert point"));
+        }
+        let elevated = bezier.elevate();
+        let can_elevate = elevated.degree() <= crate::geom::bezier::MAX_DEGREE;
+        if (ui.add_enabled(can_elevate, egui::Button::new("Elevate degree")).clicked() || elevate_key)
+            && can_elevate
+        {
+            edit = Some((elevated, "Elevate degree"));
+        }
+    });
+    if let Some((nb, label)) = edit {
+        let before = item.curve.clone();
+        app.apply(Edit {
+            command: Command::SetCurve {
+                curve: ci,
+                before,
+                after: nb.into(),
+            },
+            kind: EditKind::Discrete,
+            label,
+        });
+    }
+}
+
+fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.heading("Overlays");
+    let pal = Palette::of(app.settings.theme);
+    let before = app.doc.overlays.clone();
+    let mut o = before.clone();
+    let mut gesture = None;
+    let mut stopped = false;
+    for id in OverlayId::ALL {
+        ui.horizontal(|ui| {
+            legend_swatch(ui, to_color32(pal.overlay(id)));
+            let mut on = id.get(&o);
+            if ui.checkbox(&mut on, id.label()).changed() {
+                id.set(&mut o, on);
+            }
+        });
+        if id == OverlayId::CurvatureComb && o.curvature_comb {
+            ui.indent("comb", |ui| {
+                let r1 = ui.add(egui::Slider::new(&mut o.comb_scale, 0.01..=1.0).logarithmic(true).text("scale"));
+                let r2 = ui.add(egui::Slider::new(&mut o.comb_density, 10..=2000).logarithmic(true).text("density"));
+                if r1.dragged() || r2.dragged() {
+                    gesture = Some(ui.id().with("comb").value());
+                }
+                stopped |= r1.drag_stopped() || r2.drag_stopped();
+            });
+        }
+        if id == OverlayId::OsculatingConic && o.osculating_conic {
+            ui.indent("osc", |ui| {
+                let r = ui.add(egui::Slider::new(&mut o.osculating_at, 0.0..=1.0).text("at (fraction)"));
+                if r.dragged() {
+                    gesture = Some(ui.id().with("osc").value());
+                }
+                stopped |= r.drag_stopped();
+            });
+        }
+    }
+    ui.horizontal(|ui| {
+        legend_swatch(ui, to_color32(pal.sextactic));
+        ui.label("sextactic point (diamond)");
+    });
+    ui.add_enabled_ui(false, |ui| {
+        ui.checkbox(&mut o.discrete_conics.clone(), "Inner / outer / middle osculating conics")
+            .on_disabled_hover_text("needs the discrete osculating conics of geom::discrete (not on main yet)");
+        ui.checkbox(&mut o.bspline.clone(), "Quadratic B-spline, Chaikin")
+            .on_disabled_hover_text("needs geom::bspline / chaikin (not on main yet)");
+        ui.checkbox(&mut o.fit.clone(), "Parabolic / conic spline fit")
+            .on_disabled_hover_text("needs geom::conic_spline (not on main yet)");
+    });
+    if o != before {
+        let kind = gesture.map_or(EditKind::Discrete, EditKind::Gesture);
+        app.apply(Edit {
+            command: Command::SetOverlays {
+                before: Box::new(before),
+                after: Box::new(o),
+            },
+            kind,
+            label: "Change overlays",
+        });
+    }
+    if stopped {
+        app.history.end_gesture();
+    }
+}
+
+fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.heading("Polyline parameters");
+    let before = app.doc.polyline.clone();
+    let mut p = before.clone();
+    let mut dragging = false;
+    let r1 = ui.add(egui::Slider::new(&mut p.edges, 2..=400).logarithmic(true).text("n (edges)"));
+    let r2 = ui.add(egui::Slider::new(&mut p.samples, 10..=1_000_000).logarithmic(true).text("samples"));
+    let r3 = ui.add(
+        egui::Slider::new(&mut p.tolerance, 1e-15..=1e-2)
+            .logarithmic(true)
+            .text("golden-section tol."),
+    );
+    let r4 = ui.add(egui::Slider::new(&mut p.skip, 0..=10).text("l (skipped)"));
+    for r in [&r1, &r2, &r3, &r4] {
+        dragging |= r.dragged();
+    }
+    ui.small("Vertices at equal affine arc length; tol. and l take effect with geom::aal.");
+    if p != before {
+        let kind = if dragging {
+            EditKind::Gesture(ui.id().with("polyline").value())
+        } else {
+            EditKind::Discrete
+        };
+        app.apply(Edit {
+            command: Command::SetPolyline { before, after: p },
+            kind,
+            label: "Polyline settings",
+        });
+    }
+    if r1.drag_stopped() || r2.drag_stopped() || r3.drag_stopped() || r4.drag_stopped() {
+        app.history.end_gesture();
+    }
+}
+
+fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.heading("Spline fit");
+    let before = app.doc.fit.clone();
+    let mut f = before.clone();
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
+        ui.radio_value(&mut f.kind, FitKind::Conic, "conic");
+    });
+    let r = ui.add(egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1).logarithmic(true).text("ε"));
+    ui.checkbox(&mut f.relative, "ε relative to the curve's size");
+    ui.small("The fit itself needs geom::conic_spline (not on main yet): count, prediction and error appear here then.");
+    if f != before {
+        let kind = if r.dragged() {
+            EditKind::Gesture(ui.id().with("fit").value())
+        } else {
+            EditKind::Discrete
+        };
+        app.apply(Edit {
+            command: Command::SetFit { before, after: f },
+            kind,
+            label: "Fit settings",
+        });
+    }
+    if r.drag_stopped() {
+        app.history.end_gesture();
+    }
+}
+
+fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(ci) = app.selection.curve else { return };
+    let Some(Some(e)) = app.cache.entries.get(ci) else { return };
+    ui.separator();
+    ui.heading("Read-outs");
+    ui.label(format!(
+        "inflections {}, sextactic points {}",
+        e.smooth.inflections.len(),
+        e.smooth.sextactic.len()
+    ));
+    if let Some(p) = &e.polyline {
+        ui.label(format!(
+            "polyline: {} vertices, affine length {:.6}",
+            p.vertices.len(),
+            p.r.last().copied().unwrap_or(0.0)
+        ));
+    }
+    if let Some(o) = &app.cache.osculating {
+        ui.label(format!("osculating conic at t = {:.4}", o.t));
+        ui.monospace(format!(
+            "κ = {:.6}\nradius = {:.6}\nk = {:.6}\ntype: {}",
+            o.kappa,
+            o.radius,
+            o.k,
+            o.kind.map_or("— (inflection)".to_string(), |k| k.to_string())
+        ));
+    }
+    if let Some(h) = app.hover
+        && let Some(Some(e)) = app.cache.entries.get(h.curve)
+        && let Some(s) = e.smooth.samples.iter().min_by(|a, b| (a.t - h.t).abs().total_cmp(&(b.t - h.t).abs()))
+    {
+        ui.monospace(format!("hover: t = {:.4}  κ = {:.4}  k = {:.4}", s.t, s.kappa, s.k));
+    }
+}
+
+/// The keyboard shortcut help window.
+pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
+    let mut open = app.show_help;
+    egui::Window::new("Keyboard shortcuts").open(&mut open).show(ctx, |ui| {
+        egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+            for (k, what) in SHORTCUTS {
+                ui.monospace(*k);
+                ui.label(*what);
+                ui.end_row();
+            }
+        });
+    });
+    app.show_help = open;
+}

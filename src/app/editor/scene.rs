@@ -1,0 +1,201 @@
+//! Turns the document and the derived cache into the canvas's [`Scene`] (plain data; the GPU
+//! renderer draws it). Only reads; the order of layers is: comb fills, overlays, curves,
+//! control polygons, markers, tool previews.
+
+use glam::DVec2;
+
+use super::derived::DerivedCache;
+use super::theme::{OverlayId, Palette};
+use crate::app::document::Document;
+use crate::render::{Dash, Grid, Marker, MarkerShape, Rgba, Scene, StrokeStyle};
+
+/// What the scene is built from besides the document and the cache.
+#[derive(Debug, Clone, Default)]
+pub struct SceneExtras {
+    /// The selected curve.
+    pub selected_curve: Option<usize>,
+    /// Selected control points of the selected curve.
+    pub selected_points: Vec<usize>,
+    /// A point to highlight (linked hover from a plot or the canvas).
+    pub highlight: Option<DVec2>,
+    /// The polyline vertex under the cursor (curve, index).
+    pub hovered_vertex: Option<(usize, usize)>,
+    /// A tool's preview polyline (document units).
+    pub preview_line: Vec<DVec2>,
+    /// A tool's preview points.
+    pub preview_points: Vec<DVec2>,
+    /// The selection box corners.
+    pub selection_box: Option<(DVec2, DVec2)>,
+}
+
+/// Builds the scene. `zoom` is logical px per unit (for lengths given in pixels).
+pub fn build_scene(
+    doc: &Document,
+    cache: &DerivedCache,
+    extras: &SceneExtras,
+    pal: &Palette,
+    zoom: f64,
+) -> Scene {
+    let mut s = Scene::new();
+    s.grid = Some(Grid::default());
+    let ov = &doc.overlays;
+    for (ci, (item, entry)) in doc.curves.iter().zip(&cache.entries).enumerate() {
+        let Some(e) = entry else { continue };
+        if !item.visible {
+            continue;
+        }
+        let sm = &e.smooth;
+        let size = (sm.bbox.1 - sm.bbox.0).length().max(1e-12);
+        if ov.curvature_comb && !sm.comb.is_empty() {
+            let col = pal.overlay(OverlayId::CurvatureComb);
+            // Scale so that the largest tooth is comb_scale × the curve's size.
+            let kmax = sm.comb.iter().map(|c| c.kappa.abs()).fold(0.0, f64::max);
+            let scale = if kmax > 0.0 { ov.comb_scale * size / kmax } else { 0.0 };
+            let tips: Vec<DVec2> = sm
+                .comb
+                .iter()
+                .map(|c| c.point - scale * c.kappa * c.normal)
+                .collect();
+            for (c, tip) in sm.comb.iter().zip(&tips) {
+                s.polyline(vec![c.point, *tip], StrokeStyle::solid(1.0, col.with_alpha(0.6)));
+            }
+            s.polyline(tips, StrokeStyle::solid(1.5, col));
+        }
+        if ov.euclidean_evolute {
+            let col = pal.overlay(OverlayId::EuclideanEvolute);
+            for piece in &sm.evolute {
+                s.polyline(piece.clone(), StrokeStyle::solid(1.5, col));
+            }
+        }
+        if ov.affine_evolute {
+            let col = pal.overlay(OverlayId::AffineEvolute);
+            for piece in &sm.affine_evolute {
+                s.polyline(piece.clone(), StrokeStyle::solid(1.5, col).dashed(Dash::new(6.0, 3.0)));
+            }
+        }
+        if ov.affine_normals {
+            let col = pal.overlay(OverlayId::AffineNormals);
+            let len = 0.08 * size;
+            for (p, n) in &sm.affine_normals {
+                let l = n.length();
+                if l > 0.0 {
+                    let tip = *p + *n / l * len;
+                    s.polyline(vec![*p, tip], StrokeStyle::solid(1.2, col));
+                    let mut m = Marker::new(tip, MarkerShape::Arrowhead, 7.0, col);
+                    m.angle = (-(n.y).atan2(n.x)) as f32;
+                    m.outline_width = 0.0;
+                    s.marker(m);
+                }
+            }
+        }
+        if let Some(p) = e.polyline.as_deref().filter(|_| {
+            ov.aal_polyline || ov.discrete_normals || ov.discrete_evolute
+        }) {
+            if ov.aal_polyline {
+                let col = pal.overlay(OverlayId::AalPolyline);
+                s.polyline(p.vertices.clone(), StrokeStyle::solid(1.5, col));
+                for (i, v) in p.vertices.iter().enumerate() {
+                    let hov = extras.hovered_vertex == Some((ci, i));
+                    let mut m = Marker::new(
+                        *v,
+                        MarkerShape::Circle,
+                        if hov { 9.0 } else { 5.0 },
+                        if hov { pal.highlight } else { col },
+                    );
+                    m.outline_width = 0.0;
+                    s.marker(m);
+                }
+            }
+            if ov.discrete_normals {
+                let col = pal.overlay(OverlayId::DiscreteNormals);
+                for (x, n) in p.vertices.iter().zip(&p.normals) {
+                    if let Some(n) = n {
+                        // n_i is second-order small: draw it scaled to a readable length.
+                        let l = n.length();
+                        if l > 0.0 {
+                            s.polyline(
+                                vec![*x, *x + *n / l * 0.06 * size],
+                                StrokeStyle::solid(1.2, col),
+                            );
+                        }
+                    }
+                }
+            }
+            if ov.discrete_evolute {
+                let col = pal.overlay(OverlayId::DiscreteEvolute);
+                let pts: Vec<DVec2> = p.evolute.iter().flatten().copied().collect();
+                for q in &pts {
+                    let mut m = Marker::new(*q, MarkerShape::Diamond, 5.0, col);
+                    m.outline_width = 0.0;
+                    s.marker(m);
+                }
+            }
+        }
+        // The curve itself.
+        let selected = extras.selected_curve == Some(ci);
+        let col = if selected { pal.curve_selected } else { pal.curve };
+        s.polyline(
+            sm.flattened.clone(),
+            StrokeStyle::solid(if selected { 2.5 } else { 2.0 }, col),
+        );
+        if ov.control_polygon {
+            let cp = item.curve.control_points();
+            if cp.len() >= 2 {
+                let col = pal.overlay(OverlayId::ControlPolygon);
+                s.polyline(cp.clone(), StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)));
+                for (i, p) in cp.iter().enumerate() {
+                    let sel = selected && extras.selected_points.contains(&i);
+                    let mut m = Marker::new(
+                        *p,
+                        MarkerShape::Square,
+                        if sel { 9.0 } else { 7.0 },
+                        if sel { pal.handle_selected } else { pal.background },
+                    );
+                    m.outline = if sel { pal.handle_selected } else { pal.handle };
+                    m.outline_width = 1.5;
+                    s.marker(m);
+                }
+            }
+        }
+        if ov.critical_points {
+            for (_, p) in &sm.inflections {
+                s.marker(Marker::new(*p, MarkerShape::Circle, 10.0, pal.inflection));
+            }
+            for (_, p) in &sm.sextactic {
+                s.marker(Marker::new(*p, MarkerShape::Diamond, 10.0, pal.sextactic));
+            }
+        }
+    }
+    if let Some(o) = &cache.osculating
+        && ov.osculating_conic
+    {
+        let col = pal.overlay(OverlayId::OsculatingConic);
+        for piece in &o.pieces {
+            s.polyline(piece.clone(), StrokeStyle::solid(1.5, col));
+        }
+        let mut m = Marker::new(o.point, MarkerShape::Circle, 12.0, col);
+        m.outline = pal.curve;
+        s.marker(m);
+    }
+    if let Some(h) = extras.highlight {
+        let mut m = Marker::new(h, MarkerShape::Circle, 12.0, Rgba::TRANSPARENT);
+        m.outline = pal.highlight;
+        m.outline_width = 2.5;
+        s.marker(m);
+    }
+    if extras.preview_line.len() >= 2 {
+        s.polyline(
+            extras.preview_line.clone(),
+            StrokeStyle::solid(1.5, pal.preview).dashed(Dash::new(5.0, 4.0)),
+        );
+    }
+    for p in &extras.preview_points {
+        s.marker(Marker::new(*p, MarkerShape::Square, 7.0, pal.preview));
+    }
+    if let Some((a, b)) = extras.selection_box {
+        let corners = vec![a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)];
+        s.polygon(corners.clone(), pal.preview.with_alpha(0.12));
+        s.closed_loop(corners, StrokeStyle::solid(1.0, pal.preview));
+    }
+    s
+}

@@ -1,0 +1,66 @@
+//! The Bézier tool: each click adds a control point; Enter or a double-click finishes the curve
+//! (at least two points), Escape cancels.
+
+use glam::DVec2;
+
+use super::{Edit, ToolCx};
+use crate::app::document::CurveItem;
+use crate::app::editor::commands::{Command, EditKind};
+use crate::geom::Bezier;
+use crate::geom::bezier::MAX_DEGREE;
+
+/// Points placed so far.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BezierTool {
+    /// The control points clicked so far.
+    pub points: Vec<DVec2>,
+}
+
+impl BezierTool {
+    /// The curve the clicks so far describe (`None` below two points).
+    pub fn curve(&self) -> Option<Bezier> {
+        (self.points.len() >= 2).then(|| Bezier::new(self.points.clone()).ok()).flatten()
+    }
+
+    /// Handles one frame of input.
+    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        let r = cx.response;
+        let (enter, escape) = ui.input(|i| (i.key_pressed(egui::Key::Enter), i.key_pressed(egui::Key::Escape)));
+        if r.double_clicked() || enter {
+            self.finish(cx);
+            return;
+        }
+        if escape {
+            self.points.clear();
+            return;
+        }
+        if r.clicked()
+            && let Some(p) = r.interact_pointer_pos()
+            && self.points.len() <= MAX_DEGREE
+        {
+            self.points.push(cx.xf.pos_in_doc(p));
+        }
+    }
+
+    /// Adds the curve to the document (if it has two points) and starts afresh.
+    pub fn finish(&mut self, cx: &mut ToolCx<'_>) {
+        if let Some(b) = self.curve() {
+            let index = cx.doc.curves.len();
+            cx.edits.push(Edit {
+                command: Command::AddCurve {
+                    index,
+                    item: CurveItem {
+                        name: format!("Bézier {}", index + 1),
+                        visible: true,
+                        curve: b.into(),
+                    },
+                },
+                kind: EditKind::Discrete,
+                label: "Add Bézier curve",
+            });
+            cx.selection.curve = Some(index);
+            cx.selection.points.clear();
+        }
+        self.points.clear();
+    }
+}

@@ -1,0 +1,413 @@
+//! The editor driven through egui_kittest with the wgpu renderer on the software adapter: clicks,
+//! drags, keys and wheel events go in; the document, the derived cache, the scene and the
+//! rendered image are checked against direct computations.
+#![cfg(feature = "gui")]
+
+use conica::app::document::{Document, PolylineSettings};
+use conica::app::editor::derived::{BACKGROUND_SAMPLES, DerivedCache, equal_affine_length_polyline};
+use conica::app::editor::plots::{PlotTab, plot_data};
+use conica::app::editor::theme::{OverlayId, Palette};
+use conica::app::editor::tools::ToolKind;
+use conica::app::editor::worker::Worker;
+use conica::app::editor::{EditorApp, default_document};
+use conica::geom::formula::FormulaPart;
+use conica::geom::invariants::affine_curvature;
+use conica::geom::{AnyCurve, Bezier};
+use conica::render::Scene;
+use egui::{Event, Modifiers, PointerButton, Pos2, pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::DVec2;
+
+const W: f32 = 1280.0;
+const H: f32 = 800.0;
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let mut app = app;
+    app.install_renderer(&render_state);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(W, H))
+        .with_pixels_per_point(1.0)
+        .with_max_steps(40)
+        .renderer(renderer)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run_steps(3);
+    h
+}
+
+fn settle(h: &mut Harness<'static, EditorApp>) {
+    // Background jobs request repaints until they finish; 40 steps is plenty for these inputs.
+    h.run_steps(2);
+    let _ = h.try_run();
+}
+
+fn screen(h: &Harness<'static, EditorApp>, p: DVec2) -> Pos2 {
+    h.state().last_xf.expect("canvas shown").pos_on_screen(p)
+}
+
+fn doc_at(h: &Harness<'static, EditorApp>, p: Pos2) -> DVec2 {
+    h.state().last_xf.expect("canvas shown").pos_in_doc(p)
+}
+
+fn press(h: &mut Harness<'static, EditorApp>, p: Pos2, pressed: bool) {
+    h.event(Event::PointerButton {
+        pos: p,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    });
+}
+
+fn click(h: &mut Harness<'static, EditorApp>, p: Pos2) {
+    h.hover_at(p);
+    h.run_steps(1);
+    press(h, p, true);
+    h.run_steps(1);
+    press(h, p, false);
+    // Two steps of 0.25 s: the next click is no double-click.
+    h.run_steps(2);
+}
+
+/// A drag from a to b in `n` moves.
+fn drag(h: &mut Harness<'static, EditorApp>, a: Pos2, b: Pos2, n: usize) {
+    h.hover_at(a);
+    h.run_steps(1);
+    press(h, a, true);
+    h.run_steps(1);
+    for k in 1..=n {
+        let f = k as f32 / n as f32;
+        h.hover_at(a + (b - a) * f);
+        h.run_steps(1);
+    }
+    press(h, b, false);
+    h.run_steps(2);
+}
+
+fn bezier_of(doc: &Document, i: usize) -> Bezier {
+    match &doc.curves[i].curve {
+        AnyCurve::Bezier { bezier } => bezier.clone(),
+        other => panic!("curve {i} is a {}", other.kind_name()),
+    }
+}
+
+/// Test 1 and 5: dragging a control point moves the polyline and the plot; the results are those
+/// of a direct computation; undo restores the document exactly, redo re-applies, one step.
+#[test]
+fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let before_doc = h.state().doc.clone();
+    let before_poly = h.state().cache.entries[0]
+        .as_ref()
+        .and_then(|e| e.polyline.clone())
+        .expect("polyline of curve 0");
+    let before_plot = plot_data(h.state().cache.entries[0].as_ref().expect("entry"), PlotTab::AffineCurvature);
+    let p4 = bezier_of(&before_doc, 0).points()[4];
+    let a = screen(&h, p4);
+    let b = a + egui::vec2(30.0, -20.0);
+    let (da, db) = (doc_at(&h, a), doc_at(&h, b));
+    let undo_before = h.state().history.undo_len();
+    drag(&mut h, a, b, 6);
+    settle(&mut h);
+
+    let app = h.state();
+    // The document: point 4 moved by the pointer's displacement in document units.
+    let moved = bezier_of(&app.doc, 0);
+    let expect = p4 + (db - da);
+    assert!((moved.points()[4] - expect).length() < 1e-9, "{} vs {expect}", moved.points()[4]);
+    for (i, (p, q)) in moved.points().iter().zip(bezier_of(&before_doc, 0).points()).enumerate() {
+        if i != 4 {
+            assert_eq!(p, q, "point {i} must not move");
+        }
+    }
+    assert_eq!(app.history.undo_len(), undo_before + 1, "a drag is one undo step");
+
+    // The derived polyline equals a direct computation on the curve built from the expected points.
+    let mut pts = bezier_of(&before_doc, 0).points().to_vec();
+    pts[4] = moved.points()[4];
+    let direct_curve = Bezier::new(pts).expect("bezier");
+    let direct = equal_affine_length_polyline(&direct_curve, &app.doc.polyline, None).expect("direct");
+    let entry = app.cache.entries[0].as_ref().expect("entry");
+    let poly = entry.polyline.as_ref().expect("polyline");
+    assert_eq!(poly.vertices, direct.vertices);
+    let shift = poly
+        .vertices
+        .iter()
+        .zip(&before_poly.vertices)
+        .map(|(p, q)| (*p - *q).length())
+        .fold(0.0, f64::max);
+    assert!(shift > 1e-3, "vertices moved (max shift {shift})");
+
+    // The plot: its line is k at the samples (evaluated directly) and its points are κ^m_i.
+    let plot = plot_data(entry, PlotTab::AffineCurvature);
+    assert_ne!(plot.points, before_plot.points, "plot data changed");
+    for (s, xy) in entry.smooth.samples.iter().zip(&plot.line) {
+        let k = affine_curvature(&direct_curve, s.t);
+        assert!((xy[1] - k).abs() <= 1e-9 * k.abs().max(1.0), "k({}) = {} vs {k}", s.t, xy[1]);
+    }
+    let direct_points: Vec<[f64; 2]> =
+        direct.r.iter().zip(&direct.kappa_m).filter_map(|(r, k)| k.map(|k| [*r, k])).collect();
+    assert_eq!(plot.points, direct_points);
+
+    // Undo restores exactly; redo re-applies.
+    let after_doc = app.doc.clone();
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().doc, before_doc, "undo restores the document exactly");
+    assert_eq!(
+        h.state().cache.entries[0].as_ref().and_then(|e| e.polyline.as_deref()).map(|p| p.vertices.clone()),
+        Some(before_poly.vertices.clone())
+    );
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().doc, after_doc, "redo re-applies the drag");
+    assert!(h.state().title().ends_with(" •"), "unsaved marker: {}", h.state().title());
+}
+
+fn count_colour(scene: &Scene, c: conica::render::Rgba) -> usize {
+    scene.strokes.iter().filter(|s| s.style.colour == c || s.style.colour == c.with_alpha(0.6)).count()
+        + scene.markers.iter().filter(|m| m.fill == c).count()
+}
+
+/// Test 2: every overlay toggles on and off and draws.
+#[test]
+fn each_overlay_toggles_and_draws() {
+    let mut doc = default_document();
+    for id in OverlayId::ALL {
+        id.set(&mut doc.overlays, false);
+    }
+    let mut h = harness(EditorApp::new(doc, None));
+    let pal = Palette::of(h.state().settings.theme);
+    for id in OverlayId::ALL {
+        let col = pal.overlay(id);
+        assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off draws nothing");
+        // Toggle through the side panel's checkbox.
+        h.get_by_label(id.label()).click();
+        settle(&mut h);
+        assert!(id.get(&h.state().doc.overlays), "{id:?} switched on");
+        let n = count_colour(h.state().scene(), col);
+        if id == OverlayId::OsculatingConic {
+            assert!(h.state().cache.osculating.is_some());
+        }
+        assert!(n > 0, "{id:?} on draws");
+        h.get_by_label(id.label()).click();
+        settle(&mut h);
+        assert!(!id.get(&h.state().doc.overlays));
+        assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off again");
+    }
+    // And the image shows it: the polyline's green appears when it is on.
+    h.get_by_label(OverlayId::AalPolyline.label()).click();
+    settle(&mut h);
+    let img = h.render().expect("render");
+    let green = pal.overlay(OverlayId::AalPolyline);
+    let g = |v: f32| (v * 255.0).round() as i32;
+    let hits = img
+        .pixels()
+        .filter(|p| {
+            (i32::from(p[0]) - g(green.r)).abs() < 12
+                && (i32::from(p[1]) - g(green.g)).abs() < 12
+                && (i32::from(p[2]) - g(green.b)).abs() < 12
+        })
+        .count();
+    assert!(hits > 100, "polyline pixels on screen: {hits}");
+}
+
+/// Test 3 (partial): the ε slider is a document setting changed by an undoable command. The fit
+/// count itself needs `geom::conic_spline`, which is not on main yet.
+#[test]
+fn epsilon_change_is_an_undoable_command() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let e0 = h.state().doc.fit.epsilon;
+    let mut f = h.state().doc.fit.clone();
+    f.epsilon = 1e-5;
+    let before = h.state().doc.fit.clone();
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetFit { before, after: f },
+        "Fit settings",
+    );
+    settle(&mut h);
+    assert_eq!(h.state().doc.fit.epsilon, 1e-5);
+    h.state_mut().undo();
+    assert_eq!(h.state().doc.fit.epsilon, e0);
+}
+
+/// Test 4: the Bézier and pen tools create the curves their clicks describe; the formula dialog
+/// rejects `t*cos(t; t` naming the column.
+#[test]
+fn tools_create_the_curves_their_clicks_describe() {
+    let mut doc = default_document();
+    doc.curves.clear();
+    let mut h = harness(EditorApp::new(doc, None));
+    // Bézier: B, four clicks, Enter.
+    h.key_press(egui::Key::B);
+    h.run_steps(1);
+    assert_eq!(h.state().tool, ToolKind::Bezier);
+    let clicks = [pos2(500.0, 300.0), pos2(560.0, 200.0), pos2(650.0, 220.0), pos2(700.0, 330.0)];
+    let expect: Vec<DVec2> = clicks.iter().map(|p| doc_at(&h, *p)).collect();
+    for p in clicks {
+        click(&mut h, p);
+    }
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().doc.curves.len(), 1);
+    let b = bezier_of(&h.state().doc, 0);
+    assert_eq!(b.degree(), 3);
+    for (p, q) in b.points().iter().zip(&expect) {
+        assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
+    }
+
+    // Pen: click (corner), click-drag (smooth), click (corner), Enter.
+    h.key_press(egui::Key::P);
+    h.run_steps(1);
+    let (c0, c1, handle, c2) = (pos2(450.0, 500.0), pos2(600.0, 420.0), pos2(660.0, 400.0), pos2(760.0, 520.0));
+    let (a0, a1, hh, a2) = (doc_at(&h, c0), doc_at(&h, c1), doc_at(&h, handle), doc_at(&h, c2));
+    click(&mut h, c0);
+    drag(&mut h, c1, handle, 5);
+    click(&mut h, c2);
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().doc.curves.len(), 2);
+    let AnyCurve::Path { path } = &h.state().doc.curves[1].curve else {
+        panic!("pen makes a path")
+    };
+    assert_eq!(path.len(), 2);
+    // Segment 0: corner a0 (handle a third along the chord), smooth a1 with incoming handle the
+    // mirror image 2·a1 − hh; segment 1: outgoing handle hh, corner a2.
+    let s0 = path.segments()[0].points().to_vec();
+    let s1 = path.segments()[1].points().to_vec();
+    let want0 = [a0, a0 + (a1 - a0) / 3.0, 2.0 * a1 - hh, a1];
+    let want1 = [a1, hh, a2 - (a2 - a1) / 3.0, a2];
+    for (p, q) in s0.iter().zip(&want0).chain(s1.iter().zip(&want1)) {
+        assert!((*p - *q).length() < 1e-9, "{p} vs {q}");
+    }
+
+    // Formula dialog.
+    h.state_mut().formula.open = true;
+    h.state_mut().formula.formula = "t*cos(t; t".into();
+    h.run_steps(2);
+    let check = h.state().formula.check();
+    // The ';' that should have been ')' is the 8th character: column 7 (0-based).
+    assert_eq!("t*cos(t; t".find(';'), Some(7));
+    assert_eq!(check.at, Some((FormulaPart::Formula, 7)));
+    assert!(check.curve.is_none());
+    let shown = h.query_by_label_contains("column 7");
+    assert!(shown.is_some(), "the dialog shows the message with the column");
+}
+
+/// Test 6: zooming keeps the document point under the cursor; fit-to-content frames every curve.
+#[test]
+fn zoom_keeps_cursor_point_and_fit_frames_everything() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let p = pos2(700.0, 250.0);
+    h.hover_at(p);
+    h.run_steps(1);
+    let before = doc_at(&h, p);
+    let z0 = h.state().zoom;
+    h.event(Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Line,
+        delta: egui::vec2(0.0, 2.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: Modifiers::NONE,
+        source: egui::MouseWheelSource::Wheel,
+    });
+    h.run_steps(2);
+    let z1 = h.state().zoom;
+    assert!((z1 / z0 - 1.44).abs() < 1e-9, "two wheel lines zoom by 1.2²: {}", z1 / z0);
+    let after = doc_at(&h, p);
+    assert!((after - before).length() < 1e-6 / z1, "{before} → {after}");
+
+    // Pan far away, then F frames every curve inside the canvas.
+    h.state_mut().centre += DVec2::new(500.0, 500.0);
+    h.run_steps(1);
+    h.key_press(egui::Key::F);
+    h.run_steps(2);
+    let app = h.state();
+    let xf = app.last_xf.expect("xf");
+    for e in app.cache.entries.iter().flatten() {
+        for q in &e.smooth.flattened {
+            let s = xf.pos_on_screen(*q);
+            assert!(xf.rect.expand(0.5).contains(s), "{q} at {s:?} outside {:?}", xf.rect);
+        }
+    }
+    // The box touches the margin on one axis (it is framed, not just contained).
+    let (lo, hi) = app.cache.bbox(&app.doc).expect("bbox");
+    let (a, b) = (xf.pos_on_screen(lo), xf.pos_on_screen(hi));
+    let wx = (b.x - a.x).abs();
+    let wy = (b.y - a.y).abs();
+    assert!(
+        (wx - (xf.rect.width() - 80.0)).abs() < 0.5 || (wy - (xf.rect.height() - 80.0)).abs() < 0.5,
+        "framed: {wx} × {wy} in {:?}",
+        xf.rect
+    );
+}
+
+/// Test 7: a superseded worker result never overwrites the newer one.
+#[test]
+fn superseded_worker_result_is_dropped() {
+    let mut w: Worker<u32> = Worker::new();
+    let (release_tx, release_rx) = std::sync::mpsc::channel::<()>();
+    let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+    // Job 1 ignores cancellation and finishes only after job 2's result was accepted.
+    let g1 = w.submit(move |_| {
+        let _ = release_rx.recv();
+        let _ = done_tx.send(());
+        Some(1)
+    });
+    let g2 = w.submit(|_| Some(2));
+    assert!(g2 > g1);
+    let t0 = std::time::Instant::now();
+    while !w.poll() {
+        assert!(t0.elapsed().as_secs() < 10, "job 2 never arrived");
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    assert_eq!(w.latest(), Some(&(g2, 2)));
+    release_tx.send(()).expect("release");
+    done_rx.recv().expect("job 1 ran");
+    // Job 1's send follows its return; give it time, then poll repeatedly.
+    for _ in 0..50 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+        assert!(!w.poll(), "the old result must not be accepted");
+    }
+    assert_eq!(w.latest(), Some(&(g2, 2)));
+
+    // The same through the cache: two quick edits on background-sized polylines; the cache ends
+    // with the polyline of the last edit (a direct computation).
+    let mut doc = default_document();
+    doc.curves.truncate(1);
+    doc.polyline = PolylineSettings {
+        edges: 20,
+        samples: BACKGROUND_SAMPLES,
+        ..PolylineSettings::default()
+    };
+    let mut cache = DerivedCache::new();
+    cache.update(&doc, 25.0, Some(0));
+    let mut b = bezier_of(&doc, 0);
+    b.points_mut()[4] += DVec2::new(0.5, 0.0);
+    doc.curves[0].curve = b.clone().into();
+    cache.update(&doc, 25.0, Some(0));
+    b.points_mut()[4] += DVec2::new(0.5, 0.3);
+    doc.curves[0].curve = b.clone().into();
+    cache.update(&doc, 25.0, Some(0));
+    let t0 = std::time::Instant::now();
+    while cache.pending() {
+        assert!(t0.elapsed().as_secs() < 60, "background polyline never arrived");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        cache.update(&doc, 25.0, Some(0));
+    }
+    let direct = equal_affine_length_polyline(&b, &doc.polyline, None).expect("direct");
+    let got = cache.entries[0].as_ref().and_then(|e| e.polyline.clone()).expect("polyline");
+    assert_eq!(got.vertices, direct.vertices);
+}
+
+/// Test 8: the default document with its default overlays (snapshot reviewed and committed in
+/// tests/snapshots/editor_default.png).
+#[test]
+fn snapshot_of_the_default_document() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    settle(&mut h);
+    h.snapshot("editor_default");
+}
