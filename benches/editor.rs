@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
         ..SceneExtras::default()
     };
     c.bench_function("editor/build_scene", |b| {
-        b.iter(|| black_box(build_scene(&doc, &cache, &extras, &pal, scale)))
+        b.iter(|| black_box(build_scene(&doc, &cache, &extras, &pal)))
     });
 }
 

@@ -180,7 +180,10 @@ fn each_overlay_toggles_and_draws() {
     for id in OverlayId::ALL {
         id.set(&mut doc.overlays, false);
     }
-    let mut h = harness(EditorApp::new(doc, None));
+    let mut app = EditorApp::new(doc, None);
+    // The side panel gets the full height (every checkbox on screen).
+    app.settings.show_plots = false;
+    let mut h = harness(app);
     let pal = Palette::of(h.state().settings.theme);
     for id in OverlayId::ALL {
         let col = pal.overlay(id);

@@ -10,12 +10,16 @@ use glam::DVec2;
 use super::worker::{JobCtl, Worker};
 use crate::app::document::{Document, PolylineSettings};
 use crate::geom::critical::{inflections, sextactic_points};
-use crate::geom::discrete::{affine_evolute, discrete_affine_normals, affine_polyline_coords};
+use crate::geom::bspline::QuadraticBSpline;
+use crate::geom::discrete::{
+    OsculatingConics, affine_evolute, affine_polyline_coords, chaikin, discrete_affine_normals,
+    osculating_conics,
+};
 use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
 use crate::render::{doc_tolerance, flatten_curve};
 
 /// Parameter samples per curve for plots and sampled overlays.
@@ -337,6 +341,70 @@ pub fn osculating_readout(curve: &AnyCurve, index: usize, t: f64, size: f64) -> 
     }
 }
 
+/// Relative area tolerance for the discrete osculating conics of the editor's polyline (equal
+/// affine arc length sampling gives areas equal only to O(h); `geom::aal`'s exact polylines
+/// would pass 1e-9).
+pub const DISCRETE_AAL_TOL: f64 = 0.05;
+
+/// Polyline-derived curves that depend on overlay parameters.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiscreteExtras {
+    /// The uniform quadratic B-spline of the vertices, sampled.
+    pub bspline: Vec<DVec2>,
+    /// Chaikin levels 1..=L.
+    pub chaikin: Vec<Vec<DVec2>>,
+}
+
+/// The three discrete osculating conics at one vertex (Käferböck Theorem 2), sampled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteConicsReadout {
+    /// Curve index.
+    pub curve: usize,
+    /// Vertex index i (the quadruple x_{i−1}..x_{i+2}).
+    pub index: usize,
+    /// The conics and the quadruple's invariants.
+    pub conics: OsculatingConics,
+    /// Sampled inner, outer, middle conics.
+    pub pieces: [Vec<Vec<DVec2>>; 3],
+}
+
+/// Samples a conic near `near` within `reach` of it.
+pub fn sample_conic(conic: &Conic, near: DVec2, reach: f64) -> Vec<Vec<DVec2>> {
+    let Some(par) = conic.parametrization(near) else {
+        return Vec::new();
+    };
+    let th0 = par.param_of(near);
+    let (span, count) = match conic.kind() {
+        ConicKind::Ellipse => (std::f64::consts::PI, 400),
+        _ => (12.0, 2400),
+    };
+    let pts = par.sample(th0 - span, th0 + span, count);
+    split_pieces(
+        pts.into_iter().map(|q| ((q - near).length() < reach).then_some(q)),
+        near,
+        reach,
+    )
+}
+
+fn discrete_extras(p: &PolylineDerived, levels: u32) -> DiscreteExtras {
+    let bspline = QuadraticBSpline::new(p.vertices.clone())
+        .and_then(|b| b.to_quadratic_beziers())
+        .map(|segs| {
+            let mut out = Vec::new();
+            for (j, s) in segs.iter().enumerate() {
+                for k in usize::from(j > 0)..=16 {
+                    out.push(s.eval(k as f64 / 16.0));
+                }
+            }
+            out
+        })
+        .unwrap_or_default();
+    let chaikin = (1..=levels as usize)
+        .filter_map(|l| chaikin(&p.vertices, l).ok())
+        .collect();
+    DiscreteExtras { bspline, chaikin }
+}
+
 /// The cache entry of one curve.
 #[derive(Debug)]
 pub struct CurveEntry {
@@ -349,6 +417,9 @@ pub struct CurveEntry {
     pub polyline: Option<Arc<PolylineDerived>>,
     poly_key: Option<(AnyCurve, PolylineSettings)>,
     worker: Worker<PolylineDerived>,
+    /// B-spline and Chaikin levels of the polyline.
+    pub discrete: Option<Arc<DiscreteExtras>>,
+    discrete_key: Option<(usize, u32)>,
 }
 
 impl CurveEntry {
@@ -381,6 +452,11 @@ pub struct DerivedCache {
     osc_key: Option<(AnyCurve, f64)>,
     /// What was recomputed so far.
     pub stats: CacheStats,
+    /// The polyline vertex under the cursor (curve, index), set by the app before `update`.
+    pub hovered_vertex: Option<(usize, usize)>,
+    /// Discrete osculating conics at the hovered (or chosen) vertex.
+    pub discrete_conics: Option<DiscreteConicsReadout>,
+    dconic_key: Option<(usize, usize, usize)>,
     /// Bumped whenever anything in the cache changed.
     pub generation: u64,
 }
@@ -439,6 +515,8 @@ impl DerivedCache {
                             polyline: None,
                             poly_key: None,
                             worker: Worker::new(),
+                            discrete: None,
+                            discrete_key: None,
                         });
                     }
                 }
@@ -464,6 +542,13 @@ impl DerivedCache {
                 && let Some((_, r)) = e.worker.latest()
             {
                 e.polyline = Some(Arc::new(r.clone()));
+                changed = true;
+            }
+            let levels = doc.overlays.chaikin_levels.min(8);
+            let want_d = e.polyline.as_ref().map(|p| (Arc::as_ptr(p) as usize, levels));
+            if e.discrete_key != want_d {
+                e.discrete = e.polyline.as_deref().map(|p| Arc::new(discrete_extras(p, levels)));
+                e.discrete_key = want_d;
                 changed = true;
             }
         }
@@ -494,6 +579,41 @@ impl DerivedCache {
                 }
                 self.osc_key = None;
             }
+        }
+        // Discrete osculating conics at the hovered vertex or the chosen index.
+        let want = if doc.overlays.discrete_conics {
+            match self.hovered_vertex {
+                Some((ci, i)) => Some((ci, i)),
+                None => osc_curve.map(|ci| (ci, doc.overlays.discrete_conic_index)),
+            }
+        } else {
+            None
+        };
+        let key = want.and_then(|(ci, i)| {
+            let p = self.entries.get(ci)?.as_ref()?.polyline.as_ref()?;
+            Some((ci, i, Arc::as_ptr(p) as usize))
+        });
+        if key != self.dconic_key {
+            self.discrete_conics = key.and_then(|(ci, i, _)| {
+                let e = self.entries.get(ci)?.as_ref()?;
+                let p = e.polyline.as_ref()?;
+                let x = &p.vertices;
+                if i == 0 || i + 2 >= x.len() {
+                    return None;
+                }
+                let conics = osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], DISCRETE_AAL_TOL).ok()?;
+                let near = 0.5 * (x[i] + x[i + 1]);
+                let reach = 1.5 * (e.smooth.bbox.1 - e.smooth.bbox.0).length().max(1e-9);
+                let pieces = [conics.inner, conics.outer, conics.middle].map(|c| sample_conic(&c, near, reach));
+                Some(DiscreteConicsReadout {
+                    curve: ci,
+                    index: i,
+                    conics,
+                    pieces,
+                })
+            });
+            self.dconic_key = key;
+            changed = true;
         }
         if changed {
             self.generation += 1;

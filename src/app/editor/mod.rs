@@ -306,6 +306,7 @@ impl EditorApp {
     /// Brings the cache up to date (pixel ratio `ppp`).
     pub fn update_cache(&mut self, ppp: f32) -> bool {
         let sel = self.selection.curve;
+        self.cache.hovered_vertex = self.hovered_vertex;
         let scale = self.scale(ppp);
         self.cache.update(&self.doc, scale, sel)
     }
@@ -348,7 +349,7 @@ impl EditorApp {
     /// skipped on frames where nothing moved).
     pub fn rebuild_scene(&mut self) {
         let pal = Palette::of(self.settings.theme);
-        let s = scene::build_scene(&self.doc, &self.cache, &self.scene_extras(), &pal, self.zoom);
+        let s = scene::build_scene(&self.doc, &self.cache, &self.scene_extras(), &pal);
         if *self.scene != s {
             self.scene = Arc::new(s);
             self.scene_revision += 1;
@@ -358,9 +359,10 @@ impl EditorApp {
     fn shortcuts(&mut self, ctx: &egui::Context, rect: egui::Rect) {
         let typing = ctx.egui_wants_keyboard_input();
         let (undo, redo, help, fit, zin, zout, tool) = ctx.input_mut(|i| {
-            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+            // Redo first: `consume_key` matches logically (Ctrl+Z would also take Ctrl+Shift+Z).
             let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
                 || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
             if typing {
                 return (undo, redo, false, false, false, false, None);
             }
@@ -510,7 +512,7 @@ impl EditorApp {
                 if !it.visible {
                     continue;
                 }
-                if self.doc.overlays.aal_polyline
+                if (self.doc.overlays.aal_polyline || self.doc.overlays.discrete_conics)
                     && let Some(pl) = &e.polyline
                 {
                     for (i, v) in pl.vertices.iter().enumerate() {

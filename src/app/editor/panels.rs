@@ -175,7 +175,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
                 });
             }
             let sel = app.selection.curve == Some(i);
-            let id = ui.id().with(("curve-name", i));
+            let id = ui.scope_id().with(("curve-name", i));
             let mut name = ui
                 .data(|d| d.get_temp::<String>(id))
                 .unwrap_or_else(|| it.name.clone());
@@ -290,7 +290,7 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
                 let r1 = ui.add(egui::Slider::new(&mut o.comb_scale, 0.01..=1.0).logarithmic(true).text("scale"));
                 let r2 = ui.add(egui::Slider::new(&mut o.comb_density, 10..=2000).logarithmic(true).text("density"));
                 if r1.dragged() || r2.dragged() {
-                    gesture = Some(ui.id().with("comb").value());
+                    gesture = Some(ui.scope_id().with("comb").value());
                 }
                 stopped |= r1.drag_stopped() || r2.drag_stopped();
             });
@@ -299,9 +299,19 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.indent("osc", |ui| {
                 let r = ui.add(egui::Slider::new(&mut o.osculating_at, 0.0..=1.0).text("at (fraction)"));
                 if r.dragged() {
-                    gesture = Some(ui.id().with("osc").value());
+                    gesture = Some(ui.scope_id().with("osc").value());
                 }
                 stopped |= r.drag_stopped();
+            });
+        }
+        if id == OverlayId::DiscreteConics && o.discrete_conics {
+            ui.indent("dconics", |ui| {
+                ui.add(egui::Slider::new(&mut o.discrete_conic_index, 1..=400).text("vertex i (when not hovering)"));
+            });
+        }
+        if id == OverlayId::Chaikin && o.chaikin_levels > 0 {
+            ui.indent("chaikin", |ui| {
+                ui.add(egui::Slider::new(&mut o.chaikin_levels, 1..=6).text("levels"));
             });
         }
     }
@@ -310,10 +320,6 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("sextactic point (diamond)");
     });
     ui.add_enabled_ui(false, |ui| {
-        ui.checkbox(&mut o.discrete_conics.clone(), "Inner / outer / middle osculating conics")
-            .on_disabled_hover_text("needs the discrete osculating conics of geom::discrete (not on main yet)");
-        ui.checkbox(&mut o.bspline.clone(), "Quadratic B-spline, Chaikin")
-            .on_disabled_hover_text("needs geom::bspline / chaikin (not on main yet)");
         ui.checkbox(&mut o.fit.clone(), "Parabolic / conic spline fit")
             .on_disabled_hover_text("needs geom::conic_spline (not on main yet)");
     });
@@ -352,7 +358,7 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.small("Vertices at equal affine arc length; tol. and l take effect with geom::aal.");
     if p != before {
         let kind = if dragging {
-            EditKind::Gesture(ui.id().with("polyline").value())
+            EditKind::Gesture(ui.scope_id().with("polyline").value())
         } else {
             EditKind::Discrete
         };
@@ -380,7 +386,7 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.small("The fit itself needs geom::conic_spline (not on main yet): count, prediction and error appear here then.");
     if f != before {
         let kind = if r.dragged() {
-            EditKind::Gesture(ui.id().with("fit").value())
+            EditKind::Gesture(ui.scope_id().with("fit").value())
         } else {
             EditKind::Discrete
         };
@@ -420,6 +426,15 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             o.radius,
             o.k,
             o.kind.map_or("— (inflection)".to_string(), |k| k.to_string())
+        ));
+    }
+    if let Some(dc) = &app.cache.discrete_conics
+        && let Ok(k) = dc.conics.curvatures()
+    {
+        ui.label(format!("discrete conics at vertex {} (inner dotted, outer solid, middle dashed)", dc.index));
+        ui.monospace(format!(
+            "k_i = {:.6}  A = {:.4e}\nκ^i = {:.6}\nκ^o = {:.6}\nκ^m = {:.6}",
+            dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
         ));
     }
     if let Some(h) = app.hover

@@ -28,13 +28,12 @@ pub struct SceneExtras {
     pub selection_box: Option<(DVec2, DVec2)>,
 }
 
-/// Builds the scene. `zoom` is logical px per unit (for lengths given in pixels).
+/// Builds the scene (lengths of markers and strokes are in screen pixels; the renderer scales).
 pub fn build_scene(
     doc: &Document,
     cache: &DerivedCache,
     extras: &SceneExtras,
     pal: &Palette,
-    zoom: f64,
 ) -> Scene {
     let mut s = Scene::new();
     s.grid = Some(Grid::default());
@@ -131,6 +130,20 @@ pub fn build_scene(
                 }
             }
         }
+        if let Some(d) = e.discrete.as_deref() {
+            if ov.bspline && d.bspline.len() >= 2 {
+                s.polyline(d.bspline.clone(), StrokeStyle::solid(1.5, pal.overlay(OverlayId::BSpline)));
+            }
+            if ov.chaikin_levels > 0 {
+                let col = pal.overlay(OverlayId::Chaikin);
+                let n = d.chaikin.len().max(1) as f32;
+                for (l, pts) in d.chaikin.iter().enumerate() {
+                    let a = 0.35 + 0.65 * (l as f32 + 1.0) / n;
+                    let c = if l + 1 == d.chaikin.len() { col } else { col.with_alpha(a) };
+                    s.polyline(pts.clone(), StrokeStyle::solid(1.0, c));
+                }
+            }
+        }
         // The curve itself.
         let selected = extras.selected_curve == Some(ci);
         let col = if selected { pal.curve_selected } else { pal.curve };
@@ -176,6 +189,22 @@ pub fn build_scene(
         let mut m = Marker::new(o.point, MarkerShape::Circle, 12.0, col);
         m.outline = pal.curve;
         s.marker(m);
+    }
+    if let Some(dc) = &cache.discrete_conics
+        && ov.discrete_conics
+    {
+        let col = pal.overlay(OverlayId::DiscreteConics);
+        let dashes = [Some(Dash::new(3.0, 3.0)), None, Some(Dash::new(8.0, 3.0))];
+        for (pieces, dash) in dc.pieces.iter().zip(dashes) {
+            for piece in pieces {
+                let mut st = StrokeStyle::solid(1.3, col);
+                st.dash = dash.clone();
+                s.polyline(piece.clone(), st);
+            }
+        }
+        if let Some(c) = dc.conics.quad.centre {
+            s.marker(Marker::new(c, MarkerShape::Cross, 9.0, col));
+        }
     }
     if let Some(h) = extras.highlight {
         let mut m = Marker::new(h, MarkerShape::Circle, 12.0, Rgba::TRANSPARENT);

@@ -39,11 +39,17 @@ pub enum OverlayId {
     DiscreteNormals,
     /// Discrete affine evolute ξ_i.
     DiscreteEvolute,
+    /// Inner, outer and middle osculating conics at one polyline vertex.
+    DiscreteConics,
+    /// Uniform quadratic B-spline of the polyline.
+    BSpline,
+    /// Chaikin subdivision of the polyline.
+    Chaikin,
 }
 
 impl OverlayId {
     /// All overlays in panel order.
-    pub const ALL: [OverlayId; 10] = [
+    pub const ALL: [OverlayId; 13] = [
         OverlayId::ControlPolygon,
         OverlayId::CurvatureComb,
         OverlayId::EuclideanEvolute,
@@ -54,6 +60,9 @@ impl OverlayId {
         OverlayId::AalPolyline,
         OverlayId::DiscreteNormals,
         OverlayId::DiscreteEvolute,
+        OverlayId::DiscreteConics,
+        OverlayId::BSpline,
+        OverlayId::Chaikin,
     ];
 
     /// The label in the panel and legend.
@@ -69,6 +78,9 @@ impl OverlayId {
             OverlayId::AalPolyline => "Affine arc length polyline",
             OverlayId::DiscreteNormals => "Discrete affine normals nᵢ",
             OverlayId::DiscreteEvolute => "Discrete affine evolute ξᵢ",
+            OverlayId::DiscreteConics => "Inner / outer / middle osculating conics",
+            OverlayId::BSpline => "Quadratic B-spline of the polyline",
+            OverlayId::Chaikin => "Chaikin subdivision",
         }
     }
 
@@ -85,6 +97,9 @@ impl OverlayId {
             OverlayId::AalPolyline => o.aal_polyline,
             OverlayId::DiscreteNormals => o.discrete_normals,
             OverlayId::DiscreteEvolute => o.discrete_evolute,
+            OverlayId::DiscreteConics => o.discrete_conics,
+            OverlayId::BSpline => o.bspline,
+            OverlayId::Chaikin => o.chaikin_levels > 0,
         }
     }
 
@@ -101,6 +116,12 @@ impl OverlayId {
             OverlayId::AalPolyline => &mut o.aal_polyline,
             OverlayId::DiscreteNormals => &mut o.discrete_normals,
             OverlayId::DiscreteEvolute => &mut o.discrete_evolute,
+            OverlayId::DiscreteConics => &mut o.discrete_conics,
+            OverlayId::BSpline => &mut o.bspline,
+            OverlayId::Chaikin => {
+                o.chaikin_levels = if on { o.chaikin_levels.max(2) } else { 0 };
+                return;
+            }
         };
         *slot = on;
     }
@@ -172,6 +193,9 @@ impl Palette {
             OverlayId::AalPolyline => c(40, 190, 90),
             OverlayId::DiscreteNormals => c(120, 200, 40),
             OverlayId::DiscreteEvolute => c(200, 60, 120),
+            OverlayId::DiscreteConics => c(255, 110, 80),
+            OverlayId::BSpline => c(90, 200, 255),
+            OverlayId::Chaikin => c(200, 200, 90),
         }
     }
 }

@@ -25,7 +25,8 @@ impl BezierTool {
     /// Handles one frame of input.
     pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (enter, escape) = ui.input(|i| (i.key_pressed(egui::Key::Enter), i.key_pressed(egui::Key::Escape)));
+        let typing = ui.ctx().egui_wants_keyboard_input();
+        let (enter, escape) = ui.input(|i| (i.key_pressed(egui::Key::Enter) && !typing, i.key_pressed(egui::Key::Escape) && !typing));
         if r.double_clicked() || enter {
             self.finish(cx);
             return;

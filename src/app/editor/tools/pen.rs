@@ -79,10 +79,11 @@ impl PenTool {
     /// Handles one frame of input.
     pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
+        let typing = ui.ctx().egui_wants_keyboard_input();
         let (enter, escape, origin, pointer) = ui.input(|i| {
             (
-                i.key_pressed(egui::Key::Enter),
-                i.key_pressed(egui::Key::Escape),
+                i.key_pressed(egui::Key::Enter) && !typing,
+                i.key_pressed(egui::Key::Escape) && !typing,
                 i.pointer.press_origin(),
                 i.pointer.interact_pos(),
             )

@@ -306,6 +306,9 @@ impl SelectTool {
     }
 
     fn keys(&self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
         let Some(ci) = cx.selection.curve else { return };
         let Some(item) = cx.doc.curves.get(ci) else { return };
         let (nudge, delete) = ui.input(|i| {
