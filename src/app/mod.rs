@@ -9,3 +9,5 @@ pub mod numfmt;
 pub mod project;
 pub mod svg_export;
 pub mod svg_import;
+#[cfg(feature = "gui")]
+pub mod editor;
