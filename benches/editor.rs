@@ -4,7 +4,7 @@
 
 use std::hint::black_box;
 
-use conica::app::editor::derived::DerivedCache;
+use conica::app::editor::derived::{BackgroundPolicy, DerivedCache};
 use conica::app::editor::scene::{SceneExtras, build_scene};
 use conica::app::editor::theme::{OverlayId, Palette, ThemeKind};
 use conica::app::editor::default_document;
@@ -24,6 +24,8 @@ fn bench(c: &mut Criterion) {
     let mut doc = all_on();
     let scale = doc.view.zoom;
     let mut cache = DerivedCache::new();
+    // Everything on this thread: the benchmark measures the whole recomputation.
+    cache.policy = BackgroundPolicy::Never;
     cache.update(&doc, scale, Some(0));
     let mut flip = 1.0;
     c.bench_function("editor/recompute_after_moving_one_point", |b| {

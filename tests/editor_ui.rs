@@ -3,15 +3,17 @@
 //! rendered image are checked against direct computations.
 #![cfg(feature = "gui")]
 
-use conica::app::document::{Document, PolylineSettings};
-use conica::app::editor::derived::{BACKGROUND_SAMPLES, DerivedCache, equal_affine_length_polyline};
+use conica::app::document::{Document, FitKind, PolylineSettings};
+use conica::app::editor::derived::{BackgroundPolicy, DerivedCache};
 use conica::app::editor::plots::{PlotTab, plot_data};
 use conica::app::editor::theme::{OverlayId, Palette};
 use conica::app::editor::tools::ToolKind;
 use conica::app::editor::worker::Worker;
 use conica::app::editor::{EditorApp, default_document};
+use conica::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
+use conica::geom::conic_spline::{Tolerance, optimal_conic_spline, optimal_parabolic_spline};
 use conica::geom::formula::FormulaPart;
-use conica::geom::invariants::affine_curvature;
+use conica::geom::invariants::{affine_curvature, total_affine_arc_length};
 use conica::geom::{AnyCurve, Bezier};
 use conica::render::Scene;
 use egui::{Event, Modifiers, PointerButton, Pos2, pos2};
@@ -22,7 +24,21 @@ use glam::DVec2;
 const W: f32 = 1280.0;
 const H: f32 = 800.0;
 
+/// The polyline of `curve` computed directly by `geom::aal` with the document's settings (built
+/// here, not through the editor's conversion).
+fn direct_polyline(curve: &impl conica::geom::ParamCurve, st: &PolylineSettings) -> AalPolyline {
+    let mut p = AalParams::new(st.edges);
+    p.samples = st.samples;
+    p.tolerance = st.tolerance;
+    p.skip = st.skip;
+    affine_arc_length_polyline(curve, &p).expect("direct polyline")
+}
+
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    harness_sized(app, W, H)
+}
+
+fn harness_sized(app: EditorApp, w: f32, h: f32) -> Harness<'static, EditorApp> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -31,7 +47,7 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
     app.install_renderer(&render_state);
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
     let mut h = Harness::builder()
-        .with_size(egui::vec2(W, H))
+        .with_size(egui::vec2(w, h))
         .with_pixels_per_point(1.0)
         .with_max_steps(40)
         .renderer(renderer)
@@ -130,10 +146,15 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let mut pts = bezier_of(&before_doc, 0).points().to_vec();
     pts[4] = moved.points()[4];
     let direct_curve = Bezier::new(pts).expect("bezier");
-    let direct = equal_affine_length_polyline(&direct_curve, &app.doc.polyline, None).expect("direct");
+    let direct = direct_polyline(&direct_curve, &app.doc.polyline);
     let entry = app.cache.entries[0].as_ref().expect("entry");
     let poly = entry.polyline.as_ref().expect("polyline");
     assert_eq!(poly.vertices, direct.vertices);
+    // The scene draws exactly these vertices (the polyline stroke).
+    assert!(
+        app.scene().strokes.iter().any(|s| s.points == direct.vertices),
+        "the scene shows the moved polyline"
+    );
     let shift = poly
         .vertices
         .iter()
@@ -149,9 +170,16 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
         let k = affine_curvature(&direct_curve, s.t);
         assert!((xy[1] - k).abs() <= 1e-9 * k.abs().max(1.0), "k({}) = {} vs {k}", s.t, xy[1]);
     }
-    let direct_points: Vec<[f64; 2]> =
-        direct.r.iter().zip(&direct.kappa_m).filter_map(|(r, k)| k.map(|k| [*r, k])).collect();
-    assert_eq!(plot.points, direct_points);
+    let direct_k: Vec<f64> = direct.kappa_m.iter().flatten().copied().collect();
+    let plot_k: Vec<f64> = plot.points.iter().map(|p| p[1]).collect();
+    assert_eq!(plot_k, direct_k, "the plot's points are κ^m_i");
+    // x: affine arc length, increasing, ending near the total affine length (an independent
+    // adaptive integral of |det(f', f'')|^(1/3)).
+    let total = total_affine_arc_length(&direct_curve, 0.0, 1.0, 1e-10);
+    let line_end = plot.line.last().expect("line")[0];
+    assert!((line_end - total).abs() < 1e-4 * total, "r(1) = {line_end} vs {total}");
+    assert!(plot.points.windows(2).all(|w| w[0][0] < w[1][0]));
+    assert!(plot.points.iter().all(|p| p[0] > 0.0 && p[0] < total));
 
     // Undo restores exactly; redo re-applies.
     let after_doc = app.doc.clone();
@@ -183,7 +211,7 @@ fn each_overlay_toggles_and_draws() {
     let mut app = EditorApp::new(doc, None);
     // The side panel gets the full height (every checkbox on screen).
     app.settings.show_plots = false;
-    let mut h = harness(app);
+    let mut h = harness_sized(app, W, 1600.0);
     let pal = Palette::of(h.state().settings.theme);
     for id in OverlayId::ALL {
         let col = pal.overlay(id);
@@ -219,23 +247,78 @@ fn each_overlay_toggles_and_draws() {
     assert!(hits > 100, "polyline pixels on screen: {hits}");
 }
 
-/// Test 3 (partial): the ε slider is a document setting changed by an undoable command. The fit
-/// count itself needs `geom::conic_spline`, which is not on main yet.
+fn fit_count(h: &Harness<'static, EditorApp>, ci: usize) -> Option<usize> {
+    h.state().cache.entries[ci].as_ref()?.fit().map(|f| f.spline.count)
+}
+
+fn settle_jobs(h: &mut Harness<'static, EditorApp>) {
+    let t0 = std::time::Instant::now();
+    loop {
+        h.run_steps(1);
+        if !h.state().cache.pending() {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 120, "jobs never finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    h.run_steps(1);
+}
+
+/// Test 3: dragging the ε slider changes the fit's arc count to that of `geom`'s optimal spline
+/// for the ε the slider now holds (what `conica fit` computes).
 #[test]
-fn epsilon_change_is_an_undoable_command() {
-    let mut h = harness(EditorApp::new(default_document(), None));
-    let e0 = h.state().doc.fit.epsilon;
-    let mut f = h.state().doc.fit.clone();
-    f.epsilon = 1e-5;
+fn epsilon_slider_changes_the_fit_count_like_geom() {
+    let mut doc = default_document();
+    doc.overlays.fit = true;
+    let mut app = EditorApp::new(doc, None);
+    app.settings.show_plots = false;
+    let mut h = harness_sized(app, W, 1400.0);
+    settle_jobs(&mut h);
+    let mut counts = Vec::new();
+    for kind in [FitKind::Conic, FitKind::Parabolic] {
+        if kind == FitKind::Parabolic {
+            h.get_by_label("parabolic").click();
+            settle_jobs(&mut h);
+            assert_eq!(h.state().doc.fit.kind, FitKind::Parabolic);
+        }
+        let rect = h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").rect();
+        // Three positions along the slider (logarithmic: left is small ε).
+        for f in [0.85f32, 0.55, 0.3] {
+            let x0 = h.state().doc.fit.epsilon;
+            let handle = rect.left() + 6.0 + (rect.width() - 12.0) * 0.5;
+            let a = pos2(handle, rect.center().y);
+            let b = pos2(rect.left() + rect.width() * f, rect.center().y);
+            // Click at a then drag to b: the value follows the pointer.
+            drag(&mut h, a, b, 4);
+            settle_jobs(&mut h);
+            let eps = h.state().doc.fit.epsilon;
+            assert_ne!(eps, x0, "the slider moved ε");
+            let curve = &h.state().doc.curves[0].curve;
+            let tol = Tolerance::Relative(eps);
+            let direct = match kind {
+                FitKind::Conic => optimal_conic_spline(curve, tol),
+                FitKind::Parabolic => optimal_parabolic_spline(curve, tol),
+            }
+            .expect("direct fit");
+            assert_eq!(fit_count(&h, 0), Some(direct.count), "{kind:?} at ε = {eps}");
+            assert!(
+                h.state().cache.entries[0].as_ref().and_then(|e| e.fit()).map(|f| f.spline.max_hausdorff)
+                    == Some(direct.max_hausdorff)
+            );
+            counts.push((kind, eps, direct.count));
+        }
+    }
+    // Smaller ε, more arcs (strictly, over these decades).
+    for w in counts.windows(2) {
+        if w[0].0 == w[1].0 {
+            assert!(w[1].1 < w[0].1 && w[1].2 > w[0].2, "{counts:?}");
+        }
+    }
+    // The whole slider drag is undoable.
     let before = h.state().doc.fit.clone();
-    h.state_mut().apply_command(
-        conica::app::editor::commands::Command::SetFit { before, after: f },
-        "Fit settings",
-    );
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
-    assert_eq!(h.state().doc.fit.epsilon, 1e-5);
-    h.state_mut().undo();
-    assert_eq!(h.state().doc.fit.epsilon, e0);
+    assert_ne!(h.state().doc.fit, before);
 }
 
 /// Test 4: the Bézier and pen tools create the curves their clicks describe; the formula dialog
@@ -377,33 +460,55 @@ fn superseded_worker_result_is_dropped() {
     }
     assert_eq!(w.latest(), Some(&(g2, 2)));
 
-    // The same through the cache: two quick edits on background-sized polylines; the cache ends
-    // with the polyline of the last edit (a direct computation).
+    // The same through the cache, on worker threads: three quick edits of a polyline with many
+    // samples; while the jobs run, the cache shows only the first result or the last edit's (a
+    // direct computation), never an intermediate one.
     let mut doc = default_document();
     doc.curves.truncate(1);
     doc.polyline = PolylineSettings {
-        edges: 20,
-        samples: BACKGROUND_SAMPLES,
+        edges: 40,
+        samples: Some(40_000),
         ..PolylineSettings::default()
     };
     let mut cache = DerivedCache::new();
-    cache.update(&doc, 25.0, Some(0));
+    cache.policy = BackgroundPolicy::Always;
+    let wait = |cache: &mut DerivedCache, doc: &Document, seen: &mut Vec<Vec<DVec2>>| {
+        let t0 = std::time::Instant::now();
+        loop {
+            cache.update(doc, 25.0, Some(0));
+            if let Some(p) = cache.entries[0].as_ref().and_then(|e| e.polyline.clone())
+                && seen.last() != Some(&p.vertices)
+            {
+                seen.push(p.vertices.clone());
+            }
+            if !cache.pending() {
+                break;
+            }
+            assert!(t0.elapsed().as_secs() < 120, "background polyline never arrived");
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+    };
+    let mut seen = Vec::new();
+    wait(&mut cache, &doc, &mut seen);
+    assert_eq!(seen.len(), 1);
     let mut b = bezier_of(&doc, 0);
-    b.points_mut()[4] += DVec2::new(0.5, 0.0);
-    doc.curves[0].curve = b.clone().into();
-    cache.update(&doc, 25.0, Some(0));
-    b.points_mut()[4] += DVec2::new(0.5, 0.3);
-    doc.curves[0].curve = b.clone().into();
-    cache.update(&doc, 25.0, Some(0));
-    let t0 = std::time::Instant::now();
-    while cache.pending() {
-        assert!(t0.elapsed().as_secs() < 60, "background polyline never arrived");
-        std::thread::sleep(std::time::Duration::from_millis(5));
+    let mut intermediate = Vec::new();
+    for d in [DVec2::new(0.5, 0.0), DVec2::new(0.5, 0.3)] {
+        b.points_mut()[4] += d;
+        doc.curves[0].curve = b.clone().into();
         cache.update(&doc, 25.0, Some(0));
+        intermediate.push(direct_polyline(&b, &doc.polyline).vertices);
     }
-    let direct = equal_affine_length_polyline(&b, &doc.polyline, None).expect("direct");
+    b.points_mut()[4] += DVec2::new(-0.2, 0.4);
+    doc.curves[0].curve = b.clone().into();
+    wait(&mut cache, &doc, &mut seen);
+    let direct = direct_polyline(&b, &doc.polyline);
     let got = cache.entries[0].as_ref().and_then(|e| e.polyline.clone()).expect("polyline");
     assert_eq!(got.vertices, direct.vertices);
+    for v in &seen {
+        assert!(!intermediate.contains(v), "a superseded result was shown");
+    }
+    assert_eq!(seen.len(), 2, "first result, then the newest");
 }
 
 /// Test 8: the default document with its default overlays (snapshot reviewed and committed in

@@ -95,8 +95,8 @@ impl Default for Overlays {
 pub struct PolylineSettings {
     /// Number of edges n.
     pub edges: usize,
-    /// Samples |p| of the parabolic replacement curve.
-    pub samples: usize,
+    /// Samples |p| of the parabolic replacement curve (`None`: `geom::aal::default_samples`).
+    pub samples: Option<usize>,
     /// Golden-section stopping tolerance (relative to the search bracket).
     pub tolerance: f64,
     /// Values l left out of ψ next to an inflection.
@@ -107,8 +107,8 @@ impl Default for PolylineSettings {
     fn default() -> Self {
         Self {
             edges: 60,
-            samples: 1000,
-            tolerance: 1e-12,
+            samples: None,
+            tolerance: crate::geom::aal::DEFAULT_TOLERANCE,
             skip: 2,
         }
     }

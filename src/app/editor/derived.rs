@@ -1,19 +1,26 @@
 //! The derived-geometry cache: everything the overlays and plots show, per curve, recomputed
-//! only when that curve (or the settings it depends on) changed. Polylines whose cost is large
-//! (many samples) are computed on a [`Worker`] thread; the last good result stays until the new
-//! one is ready.
+//! only when that curve (or the settings it depends on) changed. The affine arc length polyline
+//! (`geom::aal`), the spline fit (`geom::conic_spline`) and ψ(t1) are [`Slot`]s: computed on the
+//! UI thread while that is quick, on a [`Worker`] thread once a run took longer than
+//! [`SYNC_BUDGET_MS`]; the last good result stays until the new one is ready, and a superseded
+//! result is dropped.
 
 use std::sync::Arc;
 
 use glam::DVec2;
 
-use super::worker::{JobCtl, Worker};
-use crate::app::document::{Document, PolylineSettings};
+use std::time::Instant;
+
+use super::worker::Worker;
+use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
+use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
+use crate::geom::conic_spline::{
+    ArcType, ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
+};
 use crate::geom::critical::{inflections, sextactic_points};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, affine_polyline_coords, chaikin, discrete_affine_normals,
-    osculating_conics,
+    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
 };
 use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
@@ -26,8 +33,6 @@ use crate::render::{doc_tolerance, flatten_curve};
 pub const PLOT_SAMPLES: usize = 400;
 /// Smooth affine normals drawn per curve.
 pub const NORMAL_COUNT: usize = 40;
-/// Polylines with at least this many samples are computed on the worker thread.
-pub const BACKGROUND_SAMPLES: usize = 50_000;
 
 /// One sample of the smooth curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,113 +74,165 @@ pub struct SmoothDerived {
     pub bbox: (DVec2, DVec2),
 }
 
-/// The affine arc length polyline of one curve and its discrete invariants.
+/// The affine arc length polyline of one curve (`geom::aal`, Käferböck section 4) and its
+/// discrete invariants.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolylineDerived {
     /// The settings it was computed for.
     pub settings: PolylineSettings,
     /// Vertices x_0..x_n.
     pub vertices: Vec<DVec2>,
-    /// Curve parameters of the vertices.
+    /// Curve parameters of the vertices (as `geom::aal` reports them).
     pub params: Vec<f64>,
-    /// Total affine arc length at each vertex.
+    /// The smooth curve's affine arc length at each vertex's parameter (the plot's x axis).
     pub r: Vec<f64>,
-    /// κ^m_i = k_i |A|^(−2/3) (Käferböck eq. (7)), with k_i from eq. (4).
+    /// κ^m_i = k_i |A|^(−2/3) (Käferböck eq. (7)).
     pub kappa_m: Vec<Option<f64>>,
     /// Discrete affine normals n_i.
     pub normals: Vec<Option<DVec2>>,
     /// Discrete affine evolute ξ_i.
     pub evolute: Vec<Option<DVec2>>,
+    /// The full result of `geom::aal::affine_arc_length_polyline`.
+    pub aal: AalPolyline,
 }
 
-/// The equal-affine-arc-length polyline of a curve: vertices x_i = f(t_i) with
-/// ∫_{a}^{t_i} |det(f', f'')|^(1/3) dt = i·S/n, S the total affine arc length (Käferböck
-/// section 4's starting point; the paper's construction then refines it to exactly equal
-/// areas A = det(x_i − x_{i−1}, x_{i+1} − x_i), which `geom::aal` implements — the editor uses
-/// that when it lands on main). The integral is Simpson's rule on `samples` cells; t_i by
-/// linear inversion within a cell. Each vertex's κ^m_i = k_i |Ā_i|^(−2/3), with k_i of
-/// Käferböck eq. (4) and Ā_i the mean of A_i and A_{i+1}.
-///
-/// Degenerate input: fewer than 2 edges or 2 samples, or a curve with zero total affine length
-/// (a straight line) → `None`; `None` also when cancelled.
-pub fn equal_affine_length_polyline(
-    curve: &impl ParamCurve,
-    settings: &PolylineSettings,
-    ctl: Option<&JobCtl>,
-) -> Option<PolylineDerived> {
-    let n = settings.edges;
-    let m = settings.samples;
-    if n < 2 || m < 2 {
-        return None;
-    }
-    let (a, b) = curve.domain();
-    let phi = |t: f64| {
-        let d = curve.derivs(t, 2);
-        det(d[1], d[2]).abs().cbrt()
+/// The `geom::aal` parameters of the document's polyline settings.
+pub fn aal_params(settings: &PolylineSettings) -> AalParams {
+    let mut p = AalParams::new(settings.edges);
+    p.samples = settings.samples;
+    p.tolerance = settings.tolerance;
+    p.skip = settings.skip;
+    p
+}
+
+/// Linear interpolation of the samples' total affine arc length at parameter `t` (clamped to
+/// the sampled range).
+pub fn r_at(samples: &[Sample], t: f64) -> f64 {
+    let Some(first) = samples.first() else {
+        return 0.0;
     };
-    let h = (b - a) / m as f64;
-    let mut cum = Vec::with_capacity(m + 1);
-    cum.push(0.0);
-    let mut f0 = phi(a);
-    for j in 0..m {
-        if j % 4096 == 0
-            && let Some(c) = ctl
-        {
-            if c.cancelled() {
-                return None;
-            }
-            c.set_progress(j as f32 / m as f32);
-        }
-        let t0 = a + h * j as f64;
-        let f1 = phi(t0 + 0.5 * h);
-        let f2 = phi(t0 + h);
-        let prev = cum[j];
-        cum.push(prev + h / 6.0 * (f0 + 4.0 * f1 + f2));
-        f0 = f2;
+    let i = samples.partition_point(|s| s.t < t);
+    if i == 0 {
+        return first.r;
     }
-    let total = cum[m];
-    if !(total.is_finite() && total > 0.0) {
-        return None;
-    }
-    let mut params = Vec::with_capacity(n + 1);
-    let mut r = Vec::with_capacity(n + 1);
-    let mut j = 0usize;
-    for i in 0..=n {
-        let target = total * i as f64 / n as f64;
-        while j + 1 < m && cum[j + 1] < target {
-            j += 1;
-        }
-        let (c0, c1) = (cum[j], cum[j + 1]);
-        let frac = if c1 > c0 {
-            ((target - c0) / (c1 - c0)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let t = if i == n { b } else { a + h * (j as f64 + frac) };
-        params.push(t);
-        r.push(target);
-    }
-    let vertices: Vec<DVec2> = params.iter().map(|&t| curve.eval(t)).collect();
-    let (aa, bb) = affine_polyline_coords(&vertices);
-    let mut kappa_m = vec![None; n + 1];
-    for i in 1..n.saturating_sub(1) {
-        if let (Some(ai), Some(ai1), Some(bi)) = (aa[i], aa[i + 1], bb[i]) {
-            let am = 0.5 * (ai + ai1);
-            // Across an inflection A changes sign: no curvature there.
-            if am != 0.0 && ai * ai1 > 0.0 {
-                let k = 2.0 - bi / am;
-                kappa_m[i] = Some(k * am.abs().powf(-2.0 / 3.0));
-            }
-        }
-    }
-    Some(PolylineDerived {
+    let Some(b) = samples.get(i) else {
+        return samples.last().map_or(0.0, |s| s.r);
+    };
+    let a = samples[i - 1];
+    let f = if b.t > a.t { (t - a.t) / (b.t - a.t) } else { 0.0 };
+    a.r + f * (b.r - a.r)
+}
+
+/// The affine arc length polyline of `curve` with the document's settings
+/// (`geom::aal::affine_arc_length_polyline`) and its discrete invariants; `samples` are the
+/// curve's smooth samples (for the vertices' affine arc length r). Errors are `geom`'s message.
+pub fn polyline_derived(
+    curve: &AnyCurve,
+    settings: &PolylineSettings,
+    samples: &[Sample],
+) -> Result<PolylineDerived, String> {
+    let aal = affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
+    let vertices = aal.vertices.clone();
+    Ok(PolylineDerived {
         settings: settings.clone(),
+        r: aal.params.iter().map(|&t| r_at(samples, t)).collect(),
+        params: aal.params.clone(),
+        kappa_m: aal.kappa_m.clone(),
         normals: discrete_affine_normals(&vertices),
         evolute: affine_evolute(&vertices),
         vertices,
-        params,
-        r,
-        kappa_m,
+        aal,
+    })
+}
+
+/// The spline fit of one curve (`geom::conic_spline`, Ghosh–Petitjean–Vegter) with its arcs
+/// sampled for drawing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitDerived {
+    /// The settings it was computed for.
+    pub settings: FitSettings,
+    /// The spline and its certificate.
+    pub spline: ConicSpline,
+    /// Each arc's type and points (arc ends exact).
+    pub arcs: Vec<(ArcType, Vec<DVec2>)>,
+}
+
+/// Points per drawn fitted arc.
+pub const ARC_SAMPLES: usize = 32;
+
+/// The tolerance of the document's fit settings.
+pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
+    if settings.relative {
+        Tolerance::Relative(settings.epsilon)
+    } else {
+        Tolerance::Absolute(settings.epsilon)
+    }
+}
+
+/// The optimal parabolic or conic spline of `curve` within the settings' ε
+/// (`optimal_parabolic_spline` / `optimal_conic_spline`, exactly as `geom` computes it).
+pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, String> {
+    let tol = fit_tolerance(settings);
+    let spline = match settings.kind {
+        FitKind::Parabolic => optimal_parabolic_spline(curve, tol),
+        FitKind::Conic => optimal_conic_spline(curve, tol),
+    }
+    .map_err(|e| e.to_string())?;
+    let arcs = spline
+        .arcs
+        .iter()
+        .map(|a| {
+            let pts = match &a.arc {
+                Some(arc) => arc.sample(ARC_SAMPLES),
+                None => vec![a.p0, a.p2],
+            };
+            (a.arc_type, pts)
+        })
+        .collect();
+    Ok(FitDerived {
+        settings: settings.clone(),
+        spline,
+        arcs,
+    })
+}
+
+/// ψ(t1) of the first piece of a curve's polyline around its optimum (Käferböck section 4.2,
+/// Fig. 11's companion): t1 over the golden section's initial bracket, the other pieces at their
+/// optimum.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PsiDerived {
+    /// (t1, ψ) pairs, t1 in the replacement curve's parameter.
+    pub points: Vec<[f64; 2]>,
+    /// The optimal t1 found by the golden section.
+    pub optimum: f64,
+}
+
+/// Points of the ψ(t1) plot.
+pub const PSI_POINTS: usize = 48;
+
+/// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] values over its initial bracket.
+pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
+    let pieces = &poly.aal.pieces;
+    let first = pieces.first().ok_or("no polyline piece")?;
+    let (lo, hi) = first.golden.initial_bracket;
+    let mut params = aal_params(&poly.settings);
+    let base: Vec<f64> = pieces.iter().map(|p| p.golden.t1).collect();
+    let mut points = Vec::with_capacity(PSI_POINTS + 1);
+    for i in 0..=PSI_POINTS {
+        let t1 = lo + (hi - lo) * i as f64 / PSI_POINTS as f64;
+        let mut fixed = base.clone();
+        fixed[0] = t1;
+        params.fixed_t1 = Some(fixed);
+        if let Ok(p) = affine_arc_length_polyline(curve, &params)
+            && let Some(q) = p.pieces.first()
+            && q.psi.is_finite()
+        {
+            points.push([t1, q.psi]);
+        }
+    }
+    Ok(PsiDerived {
+        points,
+        optimum: first.golden.t1,
     })
 }
 
@@ -341,10 +398,9 @@ pub fn osculating_readout(curve: &AnyCurve, index: usize, t: f64, size: f64) -> 
     }
 }
 
-/// Relative area tolerance for the discrete osculating conics of the editor's polyline (equal
-/// affine arc length sampling gives areas equal only to O(h); `geom::aal`'s exact polylines
-/// would pass 1e-9).
-pub const DISCRETE_AAL_TOL: f64 = 0.05;
+/// Relative area tolerance for the discrete osculating conics of the polyline (`geom::aal`
+/// builds A_i equal to rounding; quadruples across a piece boundary fail it).
+pub const DISCRETE_AAL_TOL: f64 = 1e-6;
 
 /// Polyline-derived curves that depend on overlay parameters.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -405,6 +461,187 @@ fn discrete_extras(p: &PolylineDerived, levels: u32) -> DiscreteExtras {
     DiscreteExtras { bspline, chaikin }
 }
 
+/// Where a slot's computation runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BackgroundPolicy {
+    /// On the UI thread while its last run took less than [`SYNC_BUDGET_MS`], else on a worker.
+    #[default]
+    Auto,
+    /// Always on a worker thread.
+    Always,
+    /// Always on the UI thread (benchmarks).
+    Never,
+}
+
+/// A computation that took longer than this (ms) runs on a worker thread next time.
+pub const SYNC_BUDGET_MS: f64 = 8.0;
+
+/// One cached computation: the key of the newest request, the last good result (kept while a
+/// newer one is computed), and the worker with at most one queued request. While a superseded
+/// job still occupies the worker thread, only the newest request waits (no pile-up of threads).
+#[derive(Debug)]
+pub struct Slot<K, R> {
+    key: Option<K>,
+    /// The last good result.
+    pub value: Option<Arc<R>>,
+    /// The last error (the newest request's).
+    pub error: Option<String>,
+    worker: Worker<(Result<R, String>, f64)>,
+    queued: Option<K>,
+    last_ms: f64,
+    /// Completed computations (synchronous or background).
+    pub runs: u64,
+}
+
+impl<K, R> Default for Slot<K, R>
+where
+    K: Clone + PartialEq + Send + 'static,
+    R: Send + 'static,
+{
+    fn default() -> Self {
+        Slot {
+            key: None,
+            value: None,
+            error: None,
+            worker: Worker::new(),
+            queued: None,
+            last_ms: 0.0,
+            runs: 0,
+        }
+    }
+}
+
+impl<K, R> Slot<K, R>
+where
+    K: Clone + PartialEq + Send + 'static,
+    R: Send + 'static,
+{
+    fn start(&mut self, key: K, compute: fn(&K) -> Result<R, String>) {
+        self.worker.submit(move |_ctl| {
+            let t0 = Instant::now();
+            let r = compute(&key);
+            Some((r, t0.elapsed().as_secs_f64() * 1e3))
+        });
+    }
+
+    /// Brings the slot up to date with `want` (`None`: nothing to compute, the value is
+    /// dropped). Returns true when the value or error changed.
+    pub fn update(
+        &mut self,
+        want: Option<K>,
+        policy: BackgroundPolicy,
+        compute: fn(&K) -> Result<R, String>,
+    ) -> bool {
+        let mut changed = false;
+        let Some(want) = want else {
+            if self.key.is_some() || self.value.is_some() {
+                self.worker.supersede();
+                self.queued = None;
+                self.key = None;
+                self.value = None;
+                self.error = None;
+                changed = true;
+            }
+            self.worker.poll();
+            return changed;
+        };
+        if self.key.as_ref() != Some(&want) {
+            self.key = Some(want.clone());
+            let background = match policy {
+                BackgroundPolicy::Always => true,
+                BackgroundPolicy::Never => false,
+                BackgroundPolicy::Auto => self.last_ms > SYNC_BUDGET_MS,
+            };
+            if background {
+                if self.worker.busy() {
+                    self.worker.supersede();
+                    self.queued = Some(want);
+                } else {
+                    self.start(want, compute);
+                }
+            } else {
+                self.worker.supersede();
+                self.queued = None;
+                let t0 = Instant::now();
+                let r = compute(&want);
+                self.last_ms = t0.elapsed().as_secs_f64() * 1e3;
+                self.set(r);
+                changed = true;
+            }
+        }
+        if self.worker.poll()
+            && let Some((_, (r, ms))) = self.worker.take_latest()
+        {
+            self.last_ms = ms;
+            self.set(r);
+            changed = true;
+        }
+        if !self.worker.busy()
+            && let Some(k) = self.queued.take()
+        {
+            self.start(k, compute);
+        }
+        changed
+    }
+
+    fn set(&mut self, r: Result<R, String>) {
+        self.runs += 1;
+        match r {
+            Ok(v) => {
+                self.value = Some(Arc::new(v));
+                self.error = None;
+            }
+            Err(e) => {
+                // The last good result stays on screen; the error is shown beside it.
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// Whether the newest request is still being computed.
+    pub fn pending(&self) -> bool {
+        self.worker.pending() || self.queued.is_some()
+    }
+
+    /// Progress of the running job.
+    pub fn progress(&self) -> Option<f32> {
+        if self.pending() {
+            Some(self.worker.progress().unwrap_or(0.0))
+        } else {
+            None
+        }
+    }
+
+    /// Duration of the last completed computation in ms.
+    pub fn last_ms(&self) -> f64 {
+        self.last_ms
+    }
+}
+
+type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
+
+fn compute_polyline(k: &PolyKey) -> Result<PolylineDerived, String> {
+    polyline_derived(&k.0, &k.1, &k.2.0.samples)
+}
+
+fn compute_fit(k: &(AnyCurve, FitSettings)) -> Result<FitDerived, String> {
+    fit_derived(&k.0, &k.1)
+}
+
+fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>)) -> Result<PsiDerived, String> {
+    psi_derived(&k.0, &k.1.0)
+}
+
+/// Identity of an `Arc` for cache keys (equal only to itself).
+#[derive(Debug, Clone)]
+pub struct ById<T>(pub Arc<T>);
+
+impl<T> PartialEq for ById<T> {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
 /// The cache entry of one curve.
 #[derive(Debug)]
 pub struct CurveEntry {
@@ -413,23 +650,34 @@ pub struct CurveEntry {
     key_density: usize,
     /// Smooth overlays.
     pub smooth: Arc<SmoothDerived>,
+    /// The affine arc length polyline.
+    pub poly: Slot<PolyKey, PolylineDerived>,
     /// The polyline (the last good one while a background job runs).
     pub polyline: Option<Arc<PolylineDerived>>,
-    poly_key: Option<(AnyCurve, PolylineSettings)>,
-    worker: Worker<PolylineDerived>,
+    /// The spline fit.
+    pub fit: Slot<(AnyCurve, FitSettings), FitDerived>,
+    /// ψ(t1) of the polyline's first piece.
+    pub psi: Slot<(AnyCurve, ById<PolylineDerived>), PsiDerived>,
     /// B-spline and Chaikin levels of the polyline.
     pub discrete: Option<Arc<DiscreteExtras>>,
     discrete_key: Option<(usize, u32)>,
 }
 
 impl CurveEntry {
-    /// Whether a background polyline job is running.
+    /// Whether a background job of this curve is running.
     pub fn pending(&self) -> bool {
-        self.worker.pending()
+        self.poly.pending() || self.fit.pending() || self.psi.pending()
     }
-    /// Progress of the background job.
+    /// Progress of the background jobs.
     pub fn progress(&self) -> Option<f32> {
-        self.worker.progress()
+        [self.poly.progress(), self.fit.progress(), self.psi.progress()]
+            .into_iter()
+            .flatten()
+            .reduce(f32::min)
+    }
+    /// The current fit.
+    pub fn fit(&self) -> Option<&FitDerived> {
+        self.fit.value.as_deref()
     }
 }
 
@@ -438,8 +686,6 @@ impl CurveEntry {
 pub struct CacheStats {
     /// Smooth recomputations.
     pub smooth: u64,
-    /// Polyline computations started (synchronous or background).
-    pub polyline: u64,
 }
 
 /// The per-curve cache.
@@ -457,6 +703,12 @@ pub struct DerivedCache {
     /// Discrete osculating conics at the hovered (or chosen) vertex.
     pub discrete_conics: Option<DiscreteConicsReadout>,
     dconic_key: Option<(usize, usize, usize)>,
+    /// Where slow computations run.
+    pub policy: BackgroundPolicy,
+    /// Compute ψ(t1) for this curve (the plot tab is open).
+    pub want_psi: Option<usize>,
+    /// Compute the fit even when its overlay is off (the Hausdorff plot is open).
+    pub want_fit: bool,
     /// Bumped whenever anything in the cache changed.
     pub generation: u64,
 }
@@ -484,19 +736,19 @@ impl DerivedCache {
     pub fn update(&mut self, doc: &Document, scale: f64, osc_curve: Option<usize>) -> bool {
         let tol = flatten_tolerance(scale);
         let mut changed = false;
+        let ov = &doc.overlays;
+        let policy = self.policy;
         self.entries.resize_with(doc.curves.len(), || None);
         for (i, item) in doc.curves.iter().enumerate() {
             let slot = &mut self.entries[i];
             let fresh = match slot {
                 Some(e) => {
-                    e.key_curve != item.curve
-                        || e.key_tol != tol
-                        || e.key_density != doc.overlays.comb_density
+                    e.key_curve != item.curve || e.key_tol != tol || e.key_density != ov.comb_density
                 }
                 None => true,
             };
             if fresh {
-                let smooth = Arc::new(smooth_derived(&item.curve, tol, doc.overlays.comb_density));
+                let smooth = Arc::new(smooth_derived(&item.curve, tol, ov.comb_density));
                 self.stats.smooth += 1;
                 changed = true;
                 match slot {
@@ -504,17 +756,18 @@ impl DerivedCache {
                         e.smooth = smooth;
                         e.key_curve = item.curve.clone();
                         e.key_tol = tol;
-                        e.key_density = doc.overlays.comb_density;
+                        e.key_density = ov.comb_density;
                     }
                     None => {
                         *slot = Some(CurveEntry {
                             key_curve: item.curve.clone(),
                             key_tol: tol,
-                            key_density: doc.overlays.comb_density,
+                            key_density: ov.comb_density,
                             smooth,
+                            poly: Slot::default(),
                             polyline: None,
-                            poly_key: None,
-                            worker: Worker::new(),
+                            fit: Slot::default(),
+                            psi: Slot::default(),
                             discrete: None,
                             discrete_key: None,
                         });
@@ -522,29 +775,34 @@ impl DerivedCache {
                 }
             }
             let Some(e) = slot.as_mut() else { continue };
-            let want = (item.curve.clone(), doc.polyline.clone());
-            if e.poly_key.as_ref() != Some(&want) {
-                self.stats.polyline += 1;
-                if doc.polyline.samples >= BACKGROUND_SAMPLES {
-                    let (c, st) = want.clone();
-                    e.worker
-                        .submit(move |ctl| equal_affine_length_polyline(&c, &st, Some(ctl)));
-                } else {
-                    // Cheap: compute now; a background job still running is superseded.
-                    e.worker.supersede();
-                    e.polyline =
-                        equal_affine_length_polyline(&item.curve, &doc.polyline, None).map(Arc::new);
-                    changed = true;
-                }
-                e.poly_key = Some(want);
-            }
-            if e.worker.poll()
-                && let Some((_, r)) = e.worker.latest()
-            {
-                e.polyline = Some(Arc::new(r.clone()));
+            let active = item.visible;
+            // The polyline depends on the curve and its settings; its r values on the samples,
+            // which change with the curve only (the flattening tolerance does not move them).
+            // (Always computed: the affine curvature plot shows κ^m_i.)
+            let poly_want = active
+                .then(|| (item.curve.clone(), doc.polyline.clone(), ById(e.smooth.clone())));
+            // Compare without the samples' identity (they follow the curve).
+            let poly_want = match (&poly_want, &e.poly.key) {
+                (Some(w), Some(k)) if w.0 == k.0 && w.1 == k.1 => Some(k.clone()),
+                _ => poly_want,
+            };
+            changed |= e.poly.update(poly_want, policy, compute_polyline);
+            let newest = e.poly.value.clone();
+            if e.polyline.as_ref().map(Arc::as_ptr) != newest.as_ref().map(Arc::as_ptr) {
+                e.polyline = newest;
                 changed = true;
             }
-            let levels = doc.overlays.chaikin_levels.min(8);
+            let fit_want = (active && (ov.fit || self.want_fit))
+                .then(|| (item.curve.clone(), doc.fit.clone()));
+            changed |= e.fit.update(fit_want, policy, compute_fit);
+            let psi_want = match (&e.polyline, self.want_psi) {
+                (Some(p), Some(ci)) if ci == i && active => {
+                    Some((item.curve.clone(), ById(p.clone())))
+                }
+                _ => None,
+            };
+            changed |= e.psi.update(psi_want, policy, compute_psi);
+            let levels = ov.chaikin_levels.min(8);
             let want_d = e.polyline.as_ref().map(|p| (Arc::as_ptr(p) as usize, levels));
             if e.discrete_key != want_d {
                 e.discrete = e.polyline.as_deref().map(|p| Arc::new(discrete_extras(p, levels)));
@@ -559,11 +817,13 @@ impl DerivedCache {
         // Osculating conic on the chosen curve.
         let osc = osc_curve.and_then(|ci| doc.curves.get(ci).map(|it| (ci, it)));
         match osc {
-            Some((ci, it)) if doc.overlays.osculating_conic => {
-                let key = (it.curve.clone(), doc.overlays.osculating_at);
-                if self.osc_key.as_ref() != Some(&key) || self.osculating.as_ref().map(|o| o.curve) != Some(ci) {
+            Some((ci, it)) if ov.osculating_conic => {
+                let key = (it.curve.clone(), ov.osculating_at);
+                if self.osc_key.as_ref() != Some(&key)
+                    || self.osculating.as_ref().map(|o| o.curve) != Some(ci)
+                {
                     let (a, b) = it.curve.domain();
-                    let t = a + (b - a) * doc.overlays.osculating_at.clamp(0.0, 1.0);
+                    let t = a + (b - a) * ov.osculating_at.clamp(0.0, 1.0);
                     let size = self.entries[ci]
                         .as_ref()
                         .map(|e| (e.smooth.bbox.1 - e.smooth.bbox.0).length())
@@ -581,10 +841,10 @@ impl DerivedCache {
             }
         }
         // Discrete osculating conics at the hovered vertex or the chosen index.
-        let want = if doc.overlays.discrete_conics {
+        let want = if ov.discrete_conics {
             match self.hovered_vertex {
                 Some((ci, i)) => Some((ci, i)),
-                None => osc_curve.map(|ci| (ci, doc.overlays.discrete_conic_index)),
+                None => osc_curve.map(|ci| (ci, ov.discrete_conic_index)),
             }
         } else {
             None
@@ -601,10 +861,12 @@ impl DerivedCache {
                 if i == 0 || i + 2 >= x.len() {
                     return None;
                 }
-                let conics = osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], DISCRETE_AAL_TOL).ok()?;
+                let conics =
+                    osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], DISCRETE_AAL_TOL).ok()?;
                 let near = 0.5 * (x[i] + x[i + 1]);
                 let reach = 1.5 * (e.smooth.bbox.1 - e.smooth.bbox.0).length().max(1e-9);
-                let pieces = [conics.inner, conics.outer, conics.middle].map(|c| sample_conic(&c, near, reach));
+                let pieces =
+                    [conics.inner, conics.outer, conics.middle].map(|c| sample_conic(&c, near, reach));
                 Some(DiscreteConicsReadout {
                     curve: ci,
                     index: i,
@@ -651,50 +913,3 @@ impl DerivedCache {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geom::Bezier;
-
-    #[test]
-    fn parabola_polyline_has_equal_areas_and_zero_curvature() {
-        // f(t) = (t, t²): det(f', f'') = 2, so the affine arc length is 2^(1/3) t: equal affine
-        // length means equal parameter steps, and a parabola's affine curvature is 0.
-        let b = Bezier::new(vec![DVec2::new(0.0, 0.0), DVec2::new(0.5, 0.0), DVec2::new(1.0, 1.0)])
-            .expect("bezier");
-        let st = PolylineSettings {
-            edges: 10,
-            samples: 200,
-            ..PolylineSettings::default()
-        };
-        let p = equal_affine_length_polyline(&b, &st, None).expect("polyline");
-        for (i, t) in p.params.iter().enumerate() {
-            assert!((t - i as f64 / 10.0).abs() < 1e-9, "t_{i} = {t}");
-        }
-        for k in p.kappa_m.iter().flatten() {
-            assert!(k.abs() < 1e-6, "κ^m = {k}");
-        }
-        assert!((p.r[10] - 2f64.cbrt()).abs() < 1e-9);
-    }
-
-    #[test]
-    fn circle_kappa_m_approaches_the_affine_curvature() {
-        // Unit circle: affine curvature k = 1 (|det| = 1, κ = 1: k = κ^(4/3) = 1).
-        let c = crate::geom::formula::FormulaCurve::parse("cos(t); sin(t)", "0, 2*pi").expect("formula");
-        let st = PolylineSettings {
-            edges: 200,
-            samples: 2000,
-            ..PolylineSettings::default()
-        };
-        let p = equal_affine_length_polyline(&c, &st, None).expect("polyline");
-        for k in p.kappa_m.iter().flatten() {
-            assert!((k - 1.0).abs() < 1e-3, "κ^m = {k}");
-        }
-    }
-
-    #[test]
-    fn straight_line_gives_none() {
-        let b = Bezier::new(vec![DVec2::ZERO, DVec2::new(1.0, 1.0)]).expect("bezier");
-        assert!(equal_affine_length_polyline(&b, &PolylineSettings::default(), None).is_none());
-    }
-}

@@ -122,6 +122,8 @@ pub struct EditorApp {
     pub hover: Option<HoverLink>,
     /// Polyline vertex under the cursor.
     pub hovered_vertex: Option<(usize, usize)>,
+    /// Fitted arc under the cursor (curve, arc).
+    pub hovered_arc: Option<(usize, usize)>,
     /// Cursor position in the document.
     pub cursor_doc: Option<DVec2>,
     /// The canvas transform of the last frame.
@@ -170,6 +172,7 @@ impl EditorApp {
             show_help: false,
             hover: None,
             hovered_vertex: None,
+            hovered_arc: None,
             cursor_doc: None,
             last_xf: None,
             scene: Arc::new(Scene::new()),
@@ -307,6 +310,10 @@ impl EditorApp {
     pub fn update_cache(&mut self, ppp: f32) -> bool {
         let sel = self.selection.curve;
         self.cache.hovered_vertex = self.hovered_vertex;
+        let plots = self.settings.show_plots;
+        self.cache.want_psi = (plots && self.settings.plot_tab == PlotTab::Psi)
+            .then_some(sel.unwrap_or(0));
+        self.cache.want_fit = plots && self.settings.plot_tab == PlotTab::Hausdorff;
         let scale = self.scale(ppp);
         self.cache.update(&self.doc, scale, sel)
     }
@@ -318,6 +325,7 @@ impl EditorApp {
             selected_points: self.selection.points.clone(),
             hovered_vertex: self.hovered_vertex,
             selection_box: self.select.band,
+            hovered_arc: self.hovered_arc,
             ..SceneExtras::default()
         };
         if let Some(h) = self.hover
@@ -530,7 +538,20 @@ impl EditorApp {
             }
             self.hover = best.map(|b| b.1);
         }
+        self.hovered_arc = self.hover.and_then(|h| {
+            if !self.doc.overlays.fit {
+                return None;
+            }
+            let f = self.cache.entries.get(h.curve)?.as_ref()?.fit()?;
+            f.spline
+                .arcs
+                .iter()
+                .position(|a| h.t >= a.t0.min(a.t1) && h.t <= a.t0.max(a.t1))
+                .map(|i| (h.curve, i))
+        });
         self.rebuild_scene();
+        let bg = Palette::of(self.settings.theme).background;
+        ui.painter().rect_filled(rect, 0.0, theme::to_color32(bg));
         if self.has_renderer {
             let cb = CanvasCallback {
                 scene: self.scene.clone(),

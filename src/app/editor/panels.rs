@@ -9,6 +9,7 @@ use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
 use super::tools::{Edit, Selection, ToolKind};
 use crate::app::document::FitKind;
+use crate::geom::conic_spline::ArcType;
 use crate::geom::AnyCurve;
 
 /// The shortcut list shown by F1 / ?.
@@ -319,10 +320,14 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         legend_swatch(ui, to_color32(pal.sextactic));
         ui.label("sextactic point (diamond)");
     });
-    ui.add_enabled_ui(false, |ui| {
-        ui.checkbox(&mut o.fit.clone(), "Parabolic / conic spline fit")
-            .on_disabled_hover_text("needs geom::conic_spline (not on main yet)");
-    });
+    if o.fit {
+        ui.horizontal_wrapped(|ui| {
+            for t in [ArcType::Parabola, ArcType::Ellipse, ArcType::Hyperbola, ArcType::Line] {
+                legend_swatch(ui, to_color32(pal.arc(t)));
+                ui.label(format!("{t:?}").to_lowercase());
+            }
+        });
+    }
     if o != before {
         let kind = gesture.map_or(EditKind::Discrete, EditKind::Gesture);
         app.apply(Edit {
@@ -345,7 +350,21 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut p = before.clone();
     let mut dragging = false;
     let r1 = ui.add(egui::Slider::new(&mut p.edges, 2..=400).logarithmic(true).text("n (edges)"));
-    let r2 = ui.add(egui::Slider::new(&mut p.samples, 10..=1_000_000).logarithmic(true).text("samples"));
+    let mut auto = p.samples.is_none();
+    let mut samples = p
+        .samples
+        .unwrap_or_else(|| crate::geom::aal::default_samples(p.edges));
+    let r2 = ui
+        .horizontal(|ui| {
+            let r = ui.add_enabled(
+                !auto,
+                egui::Slider::new(&mut samples, 10..=200_000).logarithmic(true).text("samples"),
+            );
+            ui.checkbox(&mut auto, "auto");
+            r
+        })
+        .inner;
+    p.samples = if auto { None } else { Some(samples.max(p.edges + 1)) };
     let r3 = ui.add(
         egui::Slider::new(&mut p.tolerance, 1e-15..=1e-2)
             .logarithmic(true)
@@ -355,7 +374,19 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     for r in [&r1, &r2, &r3, &r4] {
         dragging |= r.dragged();
     }
-    ui.small("Vertices at equal affine arc length; tol. and l take effect with geom::aal.");
+    if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
+        if let Some(err) = &e.poly.error {
+            ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {err}"));
+        } else if let Some(pl) = &e.polyline {
+            ui.small(format!(
+                "{} piece(s), ψ = {:.3e}, {} samples, {:.2} ms",
+                pl.aal.pieces.len(),
+                pl.aal.psi,
+                pl.aal.samples,
+                e.poly.last_ms()
+            ));
+        }
+    }
     if p != before {
         let kind = if dragging {
             EditKind::Gesture(ui.scope_id().with("polyline").value())
@@ -383,7 +414,25 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     let r = ui.add(egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1).logarithmic(true).text("ε"));
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
-    ui.small("The fit itself needs geom::conic_spline (not on main yet): count, prediction and error appear here then.");
+    if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
+        if let Some(err) = &e.fit.error {
+            ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {err}"));
+        }
+        if let Some(fd) = e.fit() {
+            let sp = &fd.spline;
+            ui.monospace(format!(
+                "arcs: {}   predicted: {} ({:.2})\nmax error: {:.3e}  (ε = {:.3e})",
+                sp.count, sp.predicted.rounded, sp.predicted.real, sp.max_hausdorff, sp.tolerance
+            ));
+            if e.fit.pending() {
+                ui.small("recomputing…");
+            }
+        } else if app.doc.overlays.fit && e.fit.pending() {
+            ui.small("computing the fit…");
+        } else if !app.doc.overlays.fit {
+            ui.small("Switch the fit overlay on to compute it.");
+        }
+    }
     if f != before {
         let kind = if r.dragged() {
             EditKind::Gesture(ui.scope_id().with("fit").value())
@@ -435,6 +484,15 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.monospace(format!(
             "k_i = {:.6}  A = {:.4e}\nκ^i = {:.6}\nκ^o = {:.6}\nκ^m = {:.6}",
             dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
+        ));
+    }
+    if let Some((ci, ai)) = app.hovered_arc
+        && let Some(Some(e)) = app.cache.entries.get(ci)
+        && let Some(a) = e.fit().and_then(|f| f.spline.arcs.get(ai))
+    {
+        ui.monospace(format!(
+            "hovered arc {ai}: {:?}, Hausdorff {:.3e}",
+            a.arc_type, a.hausdorff
         ));
     }
     if let Some(h) = app.hover

@@ -1,9 +1,9 @@
 //! The bottom plots (egui_plot): affine curvature k against affine arc length r with the
-//! polyline's κ^m_i as points (Käferböck Fig. 11), Euclidean curvature κ(s), and the tabs whose
-//! data comes from modules not yet on main (ψ(t1): `geom::aal`; Hausdorff per arc:
-//! `geom::conic_spline`). Hover is linked both ways through a curve parameter.
+//! polyline's κ^m_i as points (Käferböck Fig. 11), Euclidean curvature κ(s), ψ(t1) of the
+//! polyline's first piece around the golden section's optimum, and the Hausdorff error of each
+//! fitted arc against ε. Hover is linked both ways through a curve parameter.
 
-use egui_plot::{Line, Plot, Points, VLine};
+use egui_plot::{HLine, Line, Plot, Points, VLine};
 use serde::{Deserialize, Serialize};
 
 use super::derived::{CurveEntry, Sample};
@@ -83,7 +83,30 @@ pub fn plot_data(entry: &CurveEntry, tab: PlotTab) -> PlotData {
             line: sm.samples.iter().map(|s| [s.s, s.kappa]).filter(|p| fin(*p)).collect(),
             points: Vec::new(),
         },
-        PlotTab::Psi | PlotTab::Hausdorff => PlotData::default(),
+        PlotTab::Psi => PlotData {
+            line: entry
+                .psi
+                .value
+                .as_deref()
+                .map(|p| p.points.iter().copied().filter(|p| fin(*p)).collect())
+                .unwrap_or_default(),
+            points: Vec::new(),
+        },
+        PlotTab::Hausdorff => PlotData {
+            line: Vec::new(),
+            points: entry
+                .fit()
+                .map(|f| {
+                    f.spline
+                        .arcs
+                        .iter()
+                        .enumerate()
+                        .map(|(i, a)| [i as f64, a.hausdorff])
+                        .filter(|p| fin(*p))
+                        .collect()
+                })
+                .unwrap_or_default(),
+        },
     }
 }
 
@@ -160,42 +183,70 @@ pub fn show_plot(
         ui.label("No curve selected.");
         return None;
     };
-    match tab {
-        PlotTab::Psi => {
-            ui.label(
-                "ψ(t₁) needs the golden-section search of geom::aal (Käferböck section 4), which is \
-                 not on main yet; this tab fills in when it lands.",
-            );
-            return None;
-        }
-        PlotTab::Hausdorff => {
-            ui.label(
-                "The Hausdorff error per fitted arc needs geom::conic_spline \
-                 (Ghosh–Petitjean–Vegter), which is not on main yet.",
-            );
-            return None;
-        }
-        _ => {}
-    }
     let data = plot_data(entry, tab);
     let width = ui.available_width().max(1.0) as usize;
     let line = reduce_to_width(&data.line, width);
     let points = data.points;
     let (xname, yname) = match tab {
         PlotTab::Curvature => ("s", "κ"),
-        _ => ("r", "k"),
+        PlotTab::AffineCurvature => ("r", "k"),
+        PlotTab::Psi => ("t₁ (replacement curve parameter)", "ψ"),
+        PlotTab::Hausdorff => ("arc", "Hausdorff distance"),
     };
-    let link_x = link
-        .filter(|l| l.curve == ci)
-        .and_then(|l| x_of_t(&entry.smooth.samples, l.t, tab));
+    match tab {
+        PlotTab::Psi if entry.psi.value.is_none() => {
+            ui.label(entry.psi.error.as_deref().unwrap_or("computing ψ(t₁)…"));
+            return None;
+        }
+        PlotTab::Hausdorff if entry.fit().is_none() => {
+            ui.label(entry.fit.error.as_deref().unwrap_or("computing the fit…"));
+            return None;
+        }
+        _ => {}
+    }
+    let link_x = match tab {
+        PlotTab::AffineCurvature | PlotTab::Curvature => link
+            .filter(|l| l.curve == ci)
+            .and_then(|l| x_of_t(&entry.smooth.samples, l.t, tab)),
+        PlotTab::Hausdorff => link.filter(|l| l.curve == ci).and_then(|l| {
+            let f = entry.fit()?;
+            f.spline
+                .arcs
+                .iter()
+                .position(|a| l.t >= a.t0.min(a.t1) && l.t <= a.t0.max(a.t1))
+                .map(|i| i as f64)
+        }),
+        PlotTab::Psi => None,
+    };
+    let psi_opt = entry.psi.value.as_deref().map(|p| p.optimum);
+    let eps = entry.fit().map(|f| f.spline.tolerance);
     let resp = Plot::new(("conica-plot", tab as u8))
         .x_axis_label(xname)
         .y_axis_label(yname)
         .allow_scroll(false)
         .show(ui, |pu| {
-            pu.line(Line::new(if tab == PlotTab::Curvature { "κ(s)" } else { "k(r)" }, line).color(line_colour));
+            let name = match tab {
+                PlotTab::Curvature => "κ(s)",
+                PlotTab::AffineCurvature => "k(r)",
+                PlotTab::Psi => "ψ(t₁)",
+                PlotTab::Hausdorff => "",
+            };
+            if !line.is_empty() {
+                pu.line(Line::new(name, line).color(line_colour));
+            }
             if !points.is_empty() {
-                pu.points(Points::new("κᵐᵢ", points).radius(3.0).color(point_colour));
+                let pname = if tab == PlotTab::Hausdorff { "arc error" } else { "κᵐᵢ" };
+                pu.points(Points::new(pname, points).radius(3.0).color(point_colour));
+            }
+            if tab == PlotTab::Psi
+                && let Some(x) = psi_opt
+            {
+                pu.vline(VLine::new("optimal t₁", x).color(point_colour));
+            }
+            if tab == PlotTab::Hausdorff
+                && let Some(e) = eps
+            {
+                pu.hline(HLine::new("ε", e).color(egui::Color32::from_rgb(230, 80, 80)));
             }
             if let Some(x) = link_x {
                 pu.vline(VLine::new("hover", x).color(egui::Color32::from_rgb(255, 200, 0)));
@@ -205,7 +256,23 @@ pub fn show_plot(
     if resp.response.hovered()
         && let Some(p) = resp.inner
     {
-        return t_of_x(&entry.smooth.samples, p.x, tab).map(|t| HoverLink { curve: ci, t });
+        return match tab {
+            PlotTab::AffineCurvature | PlotTab::Curvature => {
+                t_of_x(&entry.smooth.samples, p.x, tab).map(|t| HoverLink { curve: ci, t })
+            }
+            PlotTab::Hausdorff => {
+                let f = entry.fit()?;
+                let i = p.x.round();
+                (i >= 0.0)
+                    .then(|| f.spline.arcs.get(i as usize))
+                    .flatten()
+                    .map(|a| HoverLink {
+                        curve: ci,
+                        t: 0.5 * (a.t0 + a.t1),
+                    })
+            }
+            PlotTab::Psi => None,
+        };
     }
     None
 }

@@ -26,6 +26,8 @@ pub struct SceneExtras {
     pub preview_points: Vec<DVec2>,
     /// The selection box corners.
     pub selection_box: Option<(DVec2, DVec2)>,
+    /// The fitted arc under the cursor (curve, arc index).
+    pub hovered_arc: Option<(usize, usize)>,
 }
 
 /// Builds the scene (lengths of markers and strokes are in screen pixels; the renderer scales).
@@ -142,6 +144,25 @@ pub fn build_scene(
                     let c = if l + 1 == d.chaikin.len() { col } else { col.with_alpha(a) };
                     s.polyline(pts.clone(), StrokeStyle::solid(1.0, c));
                 }
+            }
+        }
+        if ov.fit
+            && let Some(f) = e.fit()
+        {
+            for (ai, (ty, pts)) in f.arcs.iter().enumerate() {
+                let hov = extras.hovered_arc == Some((ci, ai));
+                s.polyline(
+                    pts.clone(),
+                    StrokeStyle::solid(if hov { 4.5 } else { 3.0 }, pal.arc(*ty)),
+                );
+            }
+            let col = pal.overlay(OverlayId::Fit);
+            let ends = f.spline.arcs.iter().map(|a| a.p0).chain(f.spline.arcs.last().map(|a| a.p2));
+            for p in ends {
+                let mut m = Marker::new(p, MarkerShape::Cross, 9.0, col);
+                m.angle = std::f32::consts::FRAC_PI_4;
+                m.outline_width = 0.0;
+                s.marker(m);
             }
         }
         // The curve itself.

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::app::document::Overlays;
+use crate::geom::conic_spline::ArcType;
 use crate::render::Rgba;
 
 /// Light or dark.
@@ -45,11 +46,13 @@ pub enum OverlayId {
     BSpline,
     /// Chaikin subdivision of the polyline.
     Chaikin,
+    /// The parabolic or conic spline fit (arcs coloured by type, breakpoints marked).
+    Fit,
 }
 
 impl OverlayId {
     /// All overlays in panel order.
-    pub const ALL: [OverlayId; 13] = [
+    pub const ALL: [OverlayId; 14] = [
         OverlayId::ControlPolygon,
         OverlayId::CurvatureComb,
         OverlayId::EuclideanEvolute,
@@ -63,6 +66,7 @@ impl OverlayId {
         OverlayId::DiscreteConics,
         OverlayId::BSpline,
         OverlayId::Chaikin,
+        OverlayId::Fit,
     ];
 
     /// The label in the panel and legend.
@@ -81,6 +85,7 @@ impl OverlayId {
             OverlayId::DiscreteConics => "Inner / outer / middle osculating conics",
             OverlayId::BSpline => "Quadratic B-spline of the polyline",
             OverlayId::Chaikin => "Chaikin subdivision",
+            OverlayId::Fit => "Parabolic / conic spline fit",
         }
     }
 
@@ -100,6 +105,7 @@ impl OverlayId {
             OverlayId::DiscreteConics => o.discrete_conics,
             OverlayId::BSpline => o.bspline,
             OverlayId::Chaikin => o.chaikin_levels > 0,
+            OverlayId::Fit => o.fit,
         }
     }
 
@@ -118,6 +124,7 @@ impl OverlayId {
             OverlayId::DiscreteEvolute => &mut o.discrete_evolute,
             OverlayId::DiscreteConics => &mut o.discrete_conics,
             OverlayId::BSpline => &mut o.bspline,
+            OverlayId::Fit => &mut o.fit,
             OverlayId::Chaikin => {
                 o.chaikin_levels = if on { o.chaikin_levels.max(2) } else { 0 };
                 return;
@@ -196,6 +203,18 @@ impl Palette {
             OverlayId::DiscreteConics => c(255, 110, 80),
             OverlayId::BSpline => c(90, 200, 255),
             OverlayId::Chaikin => c(200, 200, 90),
+            OverlayId::Fit => c(250, 250, 250).with_alpha(0.9),
+        }
+    }
+
+    /// The colour of a fitted arc of a type (the fit's legend).
+    pub fn arc(&self, t: ArcType) -> Rgba {
+        let c = |r, g, b| Rgba::from_rgba8(r, g, b, 255);
+        match t {
+            ArcType::Parabola => c(60, 200, 230),
+            ArcType::Ellipse => c(240, 170, 40),
+            ArcType::Hyperbola => c(230, 70, 160),
+            ArcType::Line => c(150, 150, 150),
         }
     }
 }

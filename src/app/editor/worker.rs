@@ -37,10 +37,11 @@ impl JobCtl {
 /// One kind of background computation producing `R`.
 #[derive(Debug)]
 pub struct Worker<R> {
-    tx: Sender<(u64, R)>,
-    rx: Receiver<(u64, R)>,
+    tx: Sender<(u64, Option<R>)>,
+    rx: Receiver<(u64, Option<R>)>,
     generation: u64,
-    running: Option<(u64, Arc<JobCtl>)>,
+    /// Jobs whose threads have not reported back yet (generation, control).
+    in_flight: Vec<(u64, Arc<JobCtl>)>,
     latest: Option<(u64, R)>,
 }
 
@@ -58,17 +59,21 @@ impl<R: Send + 'static> Worker<R> {
             tx,
             rx,
             generation: 0,
-            running: None,
+            in_flight: Vec::new(),
             latest: None,
         }
     }
 
-    /// Cancels the running job (if any) and starts `job` on a new thread. The job returns `None`
-    /// when it stopped because it was cancelled. Returns the new generation.
-    pub fn submit(&mut self, job: impl FnOnce(&JobCtl) -> Option<R> + Send + 'static) -> u64 {
-        if let Some((_, ctl)) = self.running.take() {
+    fn cancel_all(&mut self) {
+        for (_, ctl) in &self.in_flight {
             ctl.cancel.store(true, Ordering::Relaxed);
         }
+    }
+
+    /// Cancels the running jobs (if any) and starts `job` on a new thread. The job returns `None`
+    /// when it stopped because it was cancelled. Returns the new generation.
+    pub fn submit(&mut self, job: impl FnOnce(&JobCtl) -> Option<R> + Send + 'static) -> u64 {
+        self.cancel_all();
         self.generation += 1;
         let generation = self.generation;
         let ctl = Arc::new(JobCtl::default());
@@ -76,23 +81,20 @@ impl<R: Send + 'static> Worker<R> {
         let spawned = std::thread::Builder::new()
             .name(format!("conica-job-{generation}"))
             .spawn(move || {
-                if let Some(r) = job(&c) {
-                    // The receiver may be gone (app closing): nothing to do then.
-                    let _ = tx.send((generation, r));
-                }
+                let r = job(&c);
+                // The receiver may be gone (app closing): nothing to do then.
+                let _ = tx.send((generation, r));
             });
         if spawned.is_ok() {
-            self.running = Some((generation, ctl));
+            self.in_flight.push((generation, ctl));
         }
         generation
     }
 
-    /// Cancels the running job (if any) without starting another: its result will be dropped.
-    /// Used when the newest input is computed synchronously instead.
+    /// Cancels the running jobs (if any) without starting another: their results will be
+    /// dropped. Used when the newest input is computed synchronously instead, or queued.
     pub fn supersede(&mut self) {
-        if let Some((_, ctl)) = self.running.take() {
-            ctl.cancel.store(true, Ordering::Relaxed);
-        }
+        self.cancel_all();
         self.generation += 1;
     }
 
@@ -101,9 +103,11 @@ impl<R: Send + 'static> Worker<R> {
     pub fn poll(&mut self) -> bool {
         let mut accepted = false;
         while let Ok((g, r)) = self.rx.try_recv() {
-            if g == self.generation {
+            self.in_flight.retain(|(h, _)| *h != g);
+            if g == self.generation
+                && let Some(r) = r
+            {
                 self.latest = Some((g, r));
-                self.running = None;
                 accepted = true;
             }
         }
@@ -115,6 +119,11 @@ impl<R: Send + 'static> Worker<R> {
         self.latest.as_ref()
     }
 
+    /// Takes the last accepted result out.
+    pub fn take_latest(&mut self) -> Option<(u64, R)> {
+        self.latest.take()
+    }
+
     /// Newest generation submitted.
     pub fn generation(&self) -> u64 {
         self.generation
@@ -122,11 +131,19 @@ impl<R: Send + 'static> Worker<R> {
 
     /// Whether the newest job is still running.
     pub fn pending(&self) -> bool {
-        self.running.is_some()
+        self.in_flight.iter().any(|(g, _)| *g == self.generation)
     }
 
-    /// Progress of the running job (None when idle).
+    /// Whether any job (newest or superseded) still occupies a thread.
+    pub fn busy(&self) -> bool {
+        !self.in_flight.is_empty()
+    }
+
+    /// Progress of the newest running job (None when idle).
     pub fn progress(&self) -> Option<f32> {
-        self.running.as_ref().map(|(_, c)| c.progress())
+        self.in_flight
+            .iter()
+            .find(|(g, _)| *g == self.generation)
+            .map(|(_, c)| c.progress())
     }
 }
