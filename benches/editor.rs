@@ -4,10 +4,10 @@
 
 use std::hint::black_box;
 
+use conica::app::editor::default_document;
 use conica::app::editor::derived::{BackgroundPolicy, DerivedCache};
 use conica::app::editor::scene::{SceneExtras, build_scene};
 use conica::app::editor::theme::{OverlayId, Palette, ThemeKind};
-use conica::app::editor::default_document;
 use conica::geom::AnyCurve;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec2;

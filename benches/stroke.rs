@@ -34,7 +34,9 @@ fn stroke() -> Vec<StrokeSample> {
         let dir = if i < 1000 {
             DVec2::new(1.0, (80.0 / 120.0) * (x / 120.0).cos()).normalize()
         } else {
-            DVec2::new(-0.3, 1.0).normalize().rotate(DVec2::from_angle(0.002 * (i - 1000) as f64))
+            DVec2::new(-0.3, 1.0)
+                .normalize()
+                .rotate(DVec2::from_angle(0.002 * (i - 1000) as f64))
         };
         p += 3.0 * dir;
         x += 3.0 * dir.x;

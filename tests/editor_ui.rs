@@ -121,7 +121,10 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
         .as_ref()
         .and_then(|e| e.polyline.clone())
         .expect("polyline of curve 0");
-    let before_plot = plot_data(h.state().cache.entries[0].as_ref().expect("entry"), PlotTab::AffineCurvature);
+    let before_plot = plot_data(
+        h.state().cache.entries[0].as_ref().expect("entry"),
+        PlotTab::AffineCurvature,
+    );
     let p4 = bezier_of(&before_doc, 0).points()[4];
     let a = screen(&h, p4);
     let b = a + egui::vec2(30.0, -20.0);
@@ -134,13 +137,26 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     // The document: point 4 moved by the pointer's displacement in document units.
     let moved = bezier_of(&app.doc, 0);
     let expect = p4 + (db - da);
-    assert!((moved.points()[4] - expect).length() < 1e-9, "{} vs {expect}", moved.points()[4]);
-    for (i, (p, q)) in moved.points().iter().zip(bezier_of(&before_doc, 0).points()).enumerate() {
+    assert!(
+        (moved.points()[4] - expect).length() < 1e-9,
+        "{} vs {expect}",
+        moved.points()[4]
+    );
+    for (i, (p, q)) in moved
+        .points()
+        .iter()
+        .zip(bezier_of(&before_doc, 0).points())
+        .enumerate()
+    {
         if i != 4 {
             assert_eq!(p, q, "point {i} must not move");
         }
     }
-    assert_eq!(app.history.undo_len(), undo_before + 1, "a drag is one undo step");
+    assert_eq!(
+        app.history.undo_len(),
+        undo_before + 1,
+        "a drag is one undo step"
+    );
 
     // The derived polyline equals a direct computation on the curve built from the expected points.
     let mut pts = bezier_of(&before_doc, 0).points().to_vec();
@@ -152,7 +168,10 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     assert_eq!(poly.vertices, direct.vertices);
     // The scene draws exactly these vertices (the polyline stroke).
     assert!(
-        app.scene().strokes.iter().any(|s| s.points == direct.vertices),
+        app.scene()
+            .strokes
+            .iter()
+            .any(|s| s.points == direct.vertices),
         "the scene shows the moved polyline"
     );
     let shift = poly
@@ -168,7 +187,12 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     assert_ne!(plot.points, before_plot.points, "plot data changed");
     for (s, xy) in entry.smooth.samples.iter().zip(&plot.line) {
         let k = affine_curvature(&direct_curve, s.t);
-        assert!((xy[1] - k).abs() <= 1e-9 * k.abs().max(1.0), "k({}) = {} vs {k}", s.t, xy[1]);
+        assert!(
+            (xy[1] - k).abs() <= 1e-9 * k.abs().max(1.0),
+            "k({}) = {} vs {k}",
+            s.t,
+            xy[1]
+        );
     }
     let direct_k: Vec<f64> = direct.kappa_m.iter().flatten().copied().collect();
     let plot_k: Vec<f64> = plot.points.iter().map(|p| p[1]).collect();
@@ -177,7 +201,10 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     // adaptive integral of |det(f', f'')|^(1/3)).
     let total = total_affine_arc_length(&direct_curve, 0.0, 1.0, 1e-10);
     let line_end = plot.line.last().expect("line")[0];
-    assert!((line_end - total).abs() < 1e-4 * total, "r(1) = {line_end} vs {total}");
+    assert!(
+        (line_end - total).abs() < 1e-4 * total,
+        "r(1) = {line_end} vs {total}"
+    );
     assert!(plot.points.windows(2).all(|w| w[0][0] < w[1][0]));
     assert!(plot.points.iter().all(|p| p[0] > 0.0 && p[0] < total));
 
@@ -185,19 +212,34 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let after_doc = app.doc.clone();
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
-    assert_eq!(h.state().doc, before_doc, "undo restores the document exactly");
     assert_eq!(
-        h.state().cache.entries[0].as_ref().and_then(|e| e.polyline.as_deref()).map(|p| p.vertices.clone()),
+        h.state().doc,
+        before_doc,
+        "undo restores the document exactly"
+    );
+    assert_eq!(
+        h.state().cache.entries[0]
+            .as_ref()
+            .and_then(|e| e.polyline.as_deref())
+            .map(|p| p.vertices.clone()),
         Some(before_poly.vertices.clone())
     );
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
     settle(&mut h);
     assert_eq!(h.state().doc, after_doc, "redo re-applies the drag");
-    assert!(h.state().title().ends_with(" •"), "unsaved marker: {}", h.state().title());
+    assert!(
+        h.state().title().ends_with(" •"),
+        "unsaved marker: {}",
+        h.state().title()
+    );
 }
 
 fn count_colour(scene: &Scene, c: conica::render::Rgba) -> usize {
-    scene.strokes.iter().filter(|s| s.style.colour == c || s.style.colour == c.with_alpha(0.6)).count()
+    scene
+        .strokes
+        .iter()
+        .filter(|s| s.style.colour == c || s.style.colour == c.with_alpha(0.6))
+        .count()
         + scene.markers.iter().filter(|m| m.fill == c).count()
 }
 
@@ -215,7 +257,11 @@ fn each_overlay_toggles_and_draws() {
     let pal = Palette::of(h.state().settings.theme);
     for id in OverlayId::ALL {
         let col = pal.overlay(id);
-        assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off draws nothing");
+        assert_eq!(
+            count_colour(h.state().scene(), col),
+            0,
+            "{id:?} off draws nothing"
+        );
         // Toggle through the side panel's checkbox.
         h.get_by_label(id.label()).click();
         settle(&mut h);
@@ -248,7 +294,10 @@ fn each_overlay_toggles_and_draws() {
 }
 
 fn fit_count(h: &Harness<'static, EditorApp>, ci: usize) -> Option<usize> {
-    h.state().cache.entries[ci].as_ref()?.fit().map(|f| f.spline.count)
+    h.state().cache.entries[ci]
+        .as_ref()?
+        .fit()
+        .map(|f| f.spline.count)
 }
 
 fn settle_jobs(h: &mut Harness<'static, EditorApp>) {
@@ -281,7 +330,9 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
             settle_jobs(&mut h);
             assert_eq!(h.state().doc.fit.kind, FitKind::Parabolic);
         }
-        let rect = h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").rect();
+        let rect = h
+            .get_by_role_and_label(egui::accesskit::Role::Slider, "ε")
+            .rect();
         // Three positions along the slider (logarithmic: left is small ε).
         for f in [0.85f32, 0.55, 0.3] {
             let x0 = h.state().doc.fit.epsilon;
@@ -300,9 +351,16 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
                 FitKind::Parabolic => optimal_parabolic_spline(curve, tol),
             }
             .expect("direct fit");
-            assert_eq!(fit_count(&h, 0), Some(direct.count), "{kind:?} at ε = {eps}");
+            assert_eq!(
+                fit_count(&h, 0),
+                Some(direct.count),
+                "{kind:?} at ε = {eps}"
+            );
             assert!(
-                h.state().cache.entries[0].as_ref().and_then(|e| e.fit()).map(|f| f.spline.max_hausdorff)
+                h.state().cache.entries[0]
+                    .as_ref()
+                    .and_then(|e| e.fit())
+                    .map(|f| f.spline.max_hausdorff)
                     == Some(direct.max_hausdorff)
             );
             counts.push((kind, eps, direct.count));
@@ -332,7 +390,12 @@ fn tools_create_the_curves_their_clicks_describe() {
     h.key_press(egui::Key::B);
     h.run_steps(1);
     assert_eq!(h.state().tool, ToolKind::Bezier);
-    let clicks = [pos2(500.0, 300.0), pos2(560.0, 200.0), pos2(650.0, 220.0), pos2(700.0, 330.0)];
+    let clicks = [
+        pos2(500.0, 300.0),
+        pos2(560.0, 200.0),
+        pos2(650.0, 220.0),
+        pos2(700.0, 330.0),
+    ];
     let expect: Vec<DVec2> = clicks.iter().map(|p| doc_at(&h, *p)).collect();
     for p in clicks {
         click(&mut h, p);
@@ -349,8 +412,18 @@ fn tools_create_the_curves_their_clicks_describe() {
     // Pen: click (corner), click-drag (smooth), click (corner), Enter.
     h.key_press(egui::Key::P);
     h.run_steps(1);
-    let (c0, c1, handle, c2) = (pos2(450.0, 500.0), pos2(600.0, 420.0), pos2(660.0, 400.0), pos2(760.0, 520.0));
-    let (a0, a1, hh, a2) = (doc_at(&h, c0), doc_at(&h, c1), doc_at(&h, handle), doc_at(&h, c2));
+    let (c0, c1, handle, c2) = (
+        pos2(450.0, 500.0),
+        pos2(600.0, 420.0),
+        pos2(660.0, 400.0),
+        pos2(760.0, 520.0),
+    );
+    let (a0, a1, hh, a2) = (
+        doc_at(&h, c0),
+        doc_at(&h, c1),
+        doc_at(&h, handle),
+        doc_at(&h, c2),
+    );
     click(&mut h, c0);
     drag(&mut h, c1, handle, 5);
     click(&mut h, c2);
@@ -381,7 +454,10 @@ fn tools_create_the_curves_their_clicks_describe() {
     assert_eq!(check.at, Some((FormulaPart::Formula, 7)));
     assert!(check.curve.is_none());
     let shown = h.query_by_label_contains("column 7");
-    assert!(shown.is_some(), "the dialog shows the message with the column");
+    assert!(
+        shown.is_some(),
+        "the dialog shows the message with the column"
+    );
 }
 
 /// Test 6: zooming keeps the document point under the cursor; fit-to-content frames every curve.
@@ -402,7 +478,11 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     });
     h.run_steps(2);
     let z1 = h.state().zoom;
-    assert!((z1 / z0 - 1.44).abs() < 1e-9, "two wheel lines zoom by 1.2²: {}", z1 / z0);
+    assert!(
+        (z1 / z0 - 1.44).abs() < 1e-9,
+        "two wheel lines zoom by 1.2²: {}",
+        z1 / z0
+    );
     let after = doc_at(&h, p);
     assert!((after - before).length() < 1e-6 / z1, "{before} → {after}");
 
@@ -416,7 +496,11 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     for e in app.cache.entries.iter().flatten() {
         for q in &e.smooth.flattened {
             let s = xf.pos_on_screen(*q);
-            assert!(xf.rect.expand(0.5).contains(s), "{q} at {s:?} outside {:?}", xf.rect);
+            assert!(
+                xf.rect.expand(0.5).contains(s),
+                "{q} at {s:?} outside {:?}",
+                xf.rect
+            );
         }
     }
     // The box touches the margin on one axis (it is framed, not just contained).
@@ -484,7 +568,10 @@ fn superseded_worker_result_is_dropped() {
             if !cache.pending() {
                 break;
             }
-            assert!(t0.elapsed().as_secs() < 120, "background polyline never arrived");
+            assert!(
+                t0.elapsed().as_secs() < 120,
+                "background polyline never arrived"
+            );
             std::thread::sleep(std::time::Duration::from_millis(2));
         }
     };
@@ -503,7 +590,10 @@ fn superseded_worker_result_is_dropped() {
     doc.curves[0].curve = b.clone().into();
     wait(&mut cache, &doc, &mut seen);
     let direct = direct_polyline(&b, &doc.polyline);
-    let got = cache.entries[0].as_ref().and_then(|e| e.polyline.clone()).expect("polyline");
+    let got = cache.entries[0]
+        .as_ref()
+        .and_then(|e| e.polyline.clone())
+        .expect("polyline");
     assert_eq!(got.vertices, direct.vertices);
     for v in &seen {
         assert!(!intermediate.contains(v), "a superseded result was shown");

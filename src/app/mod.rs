@@ -4,10 +4,10 @@
 pub mod canvas;
 pub mod cli;
 pub mod document;
+#[cfg(feature = "gui")]
+pub mod editor;
 pub mod fileio;
 pub mod numfmt;
 pub mod project;
 pub mod svg_export;
 pub mod svg_import;
-#[cfg(feature = "gui")]
-pub mod editor;

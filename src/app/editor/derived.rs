@@ -14,11 +14,11 @@ use std::time::Instant;
 use super::worker::Worker;
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
+use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
     ArcType, ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
 };
 use crate::geom::critical::{inflections, sextactic_points};
-use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::discrete::{
     OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
 };
@@ -119,7 +119,11 @@ pub fn r_at(samples: &[Sample], t: f64) -> f64 {
         return samples.last().map_or(0.0, |s| s.r);
     };
     let a = samples[i - 1];
-    let f = if b.t > a.t { (t - a.t) / (b.t - a.t) } else { 0.0 };
+    let f = if b.t > a.t {
+        (t - a.t) / (b.t - a.t)
+    } else {
+        0.0
+    };
     a.r + f * (b.r - a.r)
 }
 
@@ -131,7 +135,8 @@ pub fn polyline_derived(
     settings: &PolylineSettings,
     samples: &[Sample],
 ) -> Result<PolylineDerived, String> {
-    let aal = affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
+    let aal =
+        affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
     let vertices = aal.vertices.clone();
     Ok(PolylineDerived {
         settings: settings.clone(),
@@ -311,11 +316,19 @@ pub fn smooth_derived(curve: &AnyCurve, flatten_tol: f64, comb_density: usize) -
             k: affine_curvature(curve, t),
         });
     }
-    let pts = |v: Vec<f64>| -> Vec<(f64, DVec2)> { v.into_iter().map(|t| (t, curve.eval(t))).collect() };
+    let pts =
+        |v: Vec<f64>| -> Vec<(f64, DVec2)> { v.into_iter().map(|t| (t, curve.eval(t))).collect() };
     let mid = 0.5 * (lo + hi);
-    let evolute = split_pieces(samples.iter().map(|sm| euclidean_evolute(curve, sm.t)), mid, size);
-    let affine_evolute =
-        split_pieces(samples.iter().map(|sm| smooth_affine_evolute(curve, sm.t)), mid, size);
+    let evolute = split_pieces(
+        samples.iter().map(|sm| euclidean_evolute(curve, sm.t)),
+        mid,
+        size,
+    );
+    let affine_evolute = split_pieces(
+        samples.iter().map(|sm| smooth_affine_evolute(curve, sm.t)),
+        mid,
+        size,
+    );
     let affine_normals = (0..=NORMAL_COUNT)
         .filter_map(|i| {
             let t = a + (b - a) * i as f64 / NORMAL_COUNT as f64;
@@ -375,7 +388,8 @@ pub fn osculating_readout(curve: &AnyCurve, index: usize, t: f64, size: f64) -> 
                     let reach = 2.0 * size.max(1e-9);
                     let pts = par.sample(th0 - span, th0 + span, count);
                     split_pieces(
-                        pts.into_iter().map(|q| ((q - point).length() < reach).then_some(q)),
+                        pts.into_iter()
+                            .map(|q| ((q - point).length() < reach).then_some(q)),
                         point,
                         reach,
                     )
@@ -436,7 +450,8 @@ pub fn sample_conic(conic: &Conic, near: DVec2, reach: f64) -> Vec<Vec<DVec2>> {
     };
     let pts = par.sample(th0 - span, th0 + span, count);
     split_pieces(
-        pts.into_iter().map(|q| ((q - near).length() < reach).then_some(q)),
+        pts.into_iter()
+            .map(|q| ((q - near).length() < reach).then_some(q)),
         near,
         reach,
     )
@@ -670,10 +685,14 @@ impl CurveEntry {
     }
     /// Progress of the background jobs.
     pub fn progress(&self) -> Option<f32> {
-        [self.poly.progress(), self.fit.progress(), self.psi.progress()]
-            .into_iter()
-            .flatten()
-            .reduce(f32::min)
+        [
+            self.poly.progress(),
+            self.fit.progress(),
+            self.psi.progress(),
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(f32::min)
     }
     /// The current fit.
     pub fn fit(&self) -> Option<&FitDerived> {
@@ -743,7 +762,9 @@ impl DerivedCache {
             let slot = &mut self.entries[i];
             let fresh = match slot {
                 Some(e) => {
-                    e.key_curve != item.curve || e.key_tol != tol || e.key_density != ov.comb_density
+                    e.key_curve != item.curve
+                        || e.key_tol != tol
+                        || e.key_density != ov.comb_density
                 }
                 None => true,
             };
@@ -779,8 +800,13 @@ impl DerivedCache {
             // The polyline depends on the curve and its settings; its r values on the samples,
             // which change with the curve only (the flattening tolerance does not move them).
             // (Always computed: the affine curvature plot shows κ^m_i.)
-            let poly_want = active
-                .then(|| (item.curve.clone(), doc.polyline.clone(), ById(e.smooth.clone())));
+            let poly_want = active.then(|| {
+                (
+                    item.curve.clone(),
+                    doc.polyline.clone(),
+                    ById(e.smooth.clone()),
+                )
+            });
             // Compare without the samples' identity (they follow the curve).
             let poly_want = match (&poly_want, &e.poly.key) {
                 (Some(w), Some(k)) if w.0 == k.0 && w.1 == k.1 => Some(k.clone()),
@@ -803,9 +829,15 @@ impl DerivedCache {
             };
             changed |= e.psi.update(psi_want, policy, compute_psi);
             let levels = ov.chaikin_levels.min(8);
-            let want_d = e.polyline.as_ref().map(|p| (Arc::as_ptr(p) as usize, levels));
+            let want_d = e
+                .polyline
+                .as_ref()
+                .map(|p| (Arc::as_ptr(p) as usize, levels));
             if e.discrete_key != want_d {
-                e.discrete = e.polyline.as_deref().map(|p| Arc::new(discrete_extras(p, levels)));
+                e.discrete = e
+                    .polyline
+                    .as_deref()
+                    .map(|p| Arc::new(discrete_extras(p, levels)));
                 e.discrete_key = want_d;
                 changed = true;
             }
@@ -862,11 +894,12 @@ impl DerivedCache {
                     return None;
                 }
                 let conics =
-                    osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], DISCRETE_AAL_TOL).ok()?;
+                    osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], DISCRETE_AAL_TOL)
+                        .ok()?;
                 let near = 0.5 * (x[i] + x[i + 1]);
                 let reach = 1.5 * (e.smooth.bbox.1 - e.smooth.bbox.0).length().max(1e-9);
-                let pieces =
-                    [conics.inner, conics.outer, conics.middle].map(|c| sample_conic(&c, near, reach));
+                let pieces = [conics.inner, conics.outer, conics.middle]
+                    .map(|c| sample_conic(&c, near, reach));
                 Some(DiscreteConicsReadout {
                     curve: ci,
                     index: i,
@@ -890,7 +923,12 @@ impl DerivedCache {
 
     /// Mean progress of the running background jobs.
     pub fn progress(&self) -> Option<f32> {
-        let p: Vec<f32> = self.entries.iter().flatten().filter_map(CurveEntry::progress).collect();
+        let p: Vec<f32> = self
+            .entries
+            .iter()
+            .flatten()
+            .filter_map(CurveEntry::progress)
+            .collect();
         (!p.is_empty()).then(|| p.iter().sum::<f32>() / p.len() as f32)
     }
 
@@ -912,4 +950,3 @@ impl DerivedCache {
         out
     }
 }
-

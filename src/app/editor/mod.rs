@@ -194,7 +194,11 @@ impl EditorApp {
     }
 
     /// From eframe's creation context: settings from storage, renderer installed.
-    pub fn from_creation(cc: &eframe::CreationContext<'_>, doc: Document, path: Option<PathBuf>) -> Self {
+    pub fn from_creation(
+        cc: &eframe::CreationContext<'_>,
+        doc: Document,
+        path: Option<PathBuf>,
+    ) -> Self {
         let mut app = EditorApp::new(doc, path);
         if let Some(st) = cc.storage
             && let Some(s) = eframe::get_value::<Settings>(st, SETTINGS_KEY)
@@ -226,7 +230,10 @@ impl EditorApp {
 
     /// Applies one edit through the history; a refused command shows in the status bar.
     pub fn apply(&mut self, e: Edit) {
-        if let Err(err) = self.history.apply(&mut self.doc, e.command, e.kind, e.label) {
+        if let Err(err) = self
+            .history
+            .apply(&mut self.doc, e.command, e.kind, e.label)
+        {
             self.status = Some(err.to_string());
         }
         self.clamp_selection();
@@ -311,8 +318,8 @@ impl EditorApp {
         let sel = self.selection.curve;
         self.cache.hovered_vertex = self.hovered_vertex;
         let plots = self.settings.show_plots;
-        self.cache.want_psi = (plots && self.settings.plot_tab == PlotTab::Psi)
-            .then_some(sel.unwrap_or(0));
+        self.cache.want_psi =
+            (plots && self.settings.plot_tab == PlotTab::Psi).then_some(sel.unwrap_or(0));
         self.cache.want_fit = plots && self.settings.plot_tab == PlotTab::Hausdorff;
         let scale = self.scale(ppp);
         self.cache.update(&self.doc, scale, sel)
@@ -368,8 +375,10 @@ impl EditorApp {
         let typing = ctx.egui_wants_keyboard_input();
         let (undo, redo, help, fit, zin, zout, tool) = ctx.input_mut(|i| {
             // Redo first: `consume_key` matches logically (Ctrl+Z would also take Ctrl+Shift+Z).
-            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
-                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            let redo = i.consume_key(
+                egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+                egui::Key::Z,
+            ) || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
             let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
             if typing {
                 return (undo, redo, false, false, false, false, None);
@@ -402,7 +411,10 @@ impl EditorApp {
             self.fit_to_content(rect);
         }
         if let Some(xf) = self.last_xf {
-            let anchor = ctx.input(|i| i.pointer.hover_pos()).filter(|p| rect.contains(*p)).unwrap_or(rect.center());
+            let anchor = ctx
+                .input(|i| i.pointer.hover_pos())
+                .filter(|p| rect.contains(*p))
+                .unwrap_or(rect.center());
             if zin {
                 self.zoom_at(&xf, anchor, 1.25);
             }
@@ -448,7 +460,12 @@ impl EditorApp {
         }
         if response.hovered() {
             let (events, zoom_delta, hover, command) = ui.input(|i| {
-                (i.events.clone(), i.zoom_delta(), i.pointer.hover_pos(), i.modifiers.command)
+                (
+                    i.events.clone(),
+                    i.zoom_delta(),
+                    i.pointer.hover_pos(),
+                    i.modifiers.command,
+                )
             });
             let anchor = hover.unwrap_or(rect.center());
             if command || (zoom_delta - 1.0).abs() > 1e-6 {
@@ -460,7 +477,8 @@ impl EditorApp {
                     if let egui::Event::MouseWheel { unit, delta, .. } = ev {
                         match unit {
                             egui::MouseWheelUnit::Point => {
-                                self.centre += DVec2::new(-f64::from(delta.x), f64::from(delta.y)) / self.zoom;
+                                self.centre +=
+                                    DVec2::new(-f64::from(delta.x), f64::from(delta.y)) / self.zoom;
                             }
                             _ => {
                                 let f = 1.2f64.powf(f64::from(delta.y));
@@ -615,14 +633,21 @@ impl EditorApp {
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let fs = &mut self.frame_stats;
         fs.last_ms = ms;
-        fs.mean_ms = if fs.frames == 0 { ms } else { 0.9 * fs.mean_ms + 0.1 * ms };
+        fs.mean_ms = if fs.frames == 0 {
+            ms
+        } else {
+            0.9 * fs.mean_ms + 0.1 * ms
+        };
         fs.frames += 1;
         if std::env::var_os("CONICA_FRAME_LOG").is_some() {
             // For scripted runs (xdotool): where curve 0's middle control point is on screen.
-            let handle = self.last_xf.zip(self.doc.curves.first()).and_then(|(xf, it)| {
-                let cp = it.curve.control_points();
-                cp.get(cp.len() / 2).map(|p| xf.pos_on_screen(*p))
-            });
+            let handle = self
+                .last_xf
+                .zip(self.doc.curves.first())
+                .and_then(|(xf, it)| {
+                    let cp = it.curve.control_points();
+                    cp.get(cp.len() / 2).map(|p| xf.pos_on_screen(*p))
+                });
             eprintln!(
                 "frame {} cpu {:.3} ms dt {:.3} ms handle {:?}",
                 fs.frames,

@@ -9,17 +9,29 @@ use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
 use super::tools::{Edit, Selection, ToolKind};
 use crate::app::document::FitKind;
-use crate::geom::conic_spline::ArcType;
 use crate::geom::AnyCurve;
+use crate::geom::conic_spline::ArcType;
 
 /// The shortcut list shown by F1 / ?.
 pub const SHORTCUTS: &[(&str, &str)] = &[
     ("V / B / P", "Select / Bézier / Pen tool"),
-    ("Click, Shift+click, drag on empty", "Select points, add to selection, box select"),
+    (
+        "Click, Shift+click, drag on empty",
+        "Select points, add to selection, box select",
+    ),
     ("Drag a point", "Move it (one undo step)"),
-    ("Arrow keys (Shift: ×10)", "Nudge selected points by one pixel"),
-    ("Delete / Backspace", "Delete selected points (or the curve)"),
-    ("I / E", "Insert a point after the selection / elevate the degree"),
+    (
+        "Arrow keys (Shift: ×10)",
+        "Nudge selected points by one pixel",
+    ),
+    (
+        "Delete / Backspace",
+        "Delete selected points (or the curve)",
+    ),
+    (
+        "I / E",
+        "Insert a point after the selection / elevate the degree",
+    ),
     ("Enter or double-click", "Finish the Bézier or pen curve"),
     ("Escape", "Cancel the curve being drawn"),
     ("Middle drag, Space+drag, touchpad scroll", "Pan"),
@@ -46,7 +58,10 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.menu_button("Edit", |ui| {
             let ul = app.history.undo_label().map(str::to_string);
             if ui
-                .add_enabled(ul.is_some(), egui::Button::new(format!("Undo {}", ul.unwrap_or_default())))
+                .add_enabled(
+                    ul.is_some(),
+                    egui::Button::new(format!("Undo {}", ul.unwrap_or_default())),
+                )
                 .clicked()
             {
                 app.undo();
@@ -63,7 +78,10 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.menu_button("View", |ui| {
             ui.checkbox(&mut app.settings.show_side_panel, "Side panel");
             ui.checkbox(&mut app.settings.show_plots, "Plots");
-            ui.checkbox(&mut app.settings.show_frame_time, "Frame time in the status bar");
+            ui.checkbox(
+                &mut app.settings.show_frame_time,
+                "Frame time in the status bar",
+            );
             ui.separator();
             ui.radio_value(&mut app.settings.theme, ThemeKind::Dark, "Dark theme");
             ui.radio_value(&mut app.settings.theme, ThemeKind::Light, "Light theme");
@@ -97,7 +115,11 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label(app.tool.label());
         if let Some(p) = app.cache.progress() {
             ui.separator();
-            ui.add(egui::ProgressBar::new(p).desired_width(120.0).text("computing…"));
+            ui.add(
+                egui::ProgressBar::new(p)
+                    .desired_width(120.0)
+                    .text("computing…"),
+            );
         }
         if app.settings.show_frame_time {
             ui.separator();
@@ -165,7 +187,11 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
     for (i, it) in app.doc.curves.iter().enumerate() {
         ui.horizontal(|ui| {
             let mut vis = it.visible;
-            if ui.checkbox(&mut vis, "").on_hover_text("Show / hide").changed() {
+            if ui
+                .checkbox(&mut vis, "")
+                .on_hover_text("Show / hide")
+                .changed()
+            {
                 edits.push(Edit {
                     command: Command::SetVisible {
                         curve: i,
@@ -180,7 +206,11 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
             let mut name = ui
                 .data(|d| d.get_temp::<String>(id))
                 .unwrap_or_else(|| it.name.clone());
-            let r = ui.add(egui::TextEdit::singleline(&mut name).desired_width(140.0));
+            let r = ui.add(
+                egui::TextEdit::singleline(&mut name)
+                    .hint_text("curve name")
+                    .desired_width(140.0),
+            );
             if r.changed() {
                 ui.data_mut(|d| d.insert_temp(id, name.clone()));
             }
@@ -204,7 +234,11 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
             if ui.selectable_label(sel, it.curve.kind_name()).clicked() {
                 select = Some(i);
             }
-            if ui.small_button("🗑").on_hover_text("Delete curve").clicked() {
+            if ui
+                .small_button("Delete")
+                .on_hover_text("Delete curve")
+                .clicked()
+            {
                 edits.push(Edit {
                     command: Command::RemoveCurve {
                         index: i,
@@ -228,9 +262,15 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.curve else { return };
-    let Some(item) = app.doc.curves.get(ci) else { return };
-    let AnyCurve::Bezier { bezier } = &item.curve else { return };
+    let Some(ci) = app.selection.curve else {
+        return;
+    };
+    let Some(item) = app.doc.curves.get(ci) else {
+        return;
+    };
+    let AnyCurve::Bezier { bezier } = &item.curve else {
+        return;
+    };
     let (insert_key, elevate_key) = if ui.ctx().egui_wants_keyboard_input() {
         (false, false)
     } else {
@@ -251,7 +291,10 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
         let elevated = bezier.elevate();
         let can_elevate = elevated.degree() <= crate::geom::bezier::MAX_DEGREE;
-        if (ui.add_enabled(can_elevate, egui::Button::new("Elevate degree")).clicked() || elevate_key)
+        if (ui
+            .add_enabled(can_elevate, egui::Button::new("Elevate degree"))
+            .clicked()
+            || elevate_key)
             && can_elevate
         {
             edit = Some((elevated, "Elevate degree"));
@@ -288,8 +331,16 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
         if id == OverlayId::CurvatureComb && o.curvature_comb {
             ui.indent("comb", |ui| {
-                let r1 = ui.add(egui::Slider::new(&mut o.comb_scale, 0.01..=1.0).logarithmic(true).text("scale"));
-                let r2 = ui.add(egui::Slider::new(&mut o.comb_density, 10..=2000).logarithmic(true).text("density"));
+                let r1 = ui.add(
+                    egui::Slider::new(&mut o.comb_scale, 0.01..=1.0)
+                        .logarithmic(true)
+                        .text("scale"),
+                );
+                let r2 = ui.add(
+                    egui::Slider::new(&mut o.comb_density, 10..=2000)
+                        .logarithmic(true)
+                        .text("density"),
+                );
                 if r1.dragged() || r2.dragged() {
                     gesture = Some(ui.scope_id().with("comb").value());
                 }
@@ -298,7 +349,8 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
         if id == OverlayId::OsculatingConic && o.osculating_conic {
             ui.indent("osc", |ui| {
-                let r = ui.add(egui::Slider::new(&mut o.osculating_at, 0.0..=1.0).text("at (fraction)"));
+                let r = ui
+                    .add(egui::Slider::new(&mut o.osculating_at, 0.0..=1.0).text("at (fraction)"));
                 if r.dragged() {
                     gesture = Some(ui.scope_id().with("osc").value());
                 }
@@ -307,7 +359,10 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
         if id == OverlayId::DiscreteConics && o.discrete_conics {
             ui.indent("dconics", |ui| {
-                ui.add(egui::Slider::new(&mut o.discrete_conic_index, 1..=400).text("vertex i (when not hovering)"));
+                ui.add(
+                    egui::Slider::new(&mut o.discrete_conic_index, 1..=400)
+                        .text("vertex i (when not hovering)"),
+                );
             });
         }
         if id == OverlayId::Chaikin && o.chaikin_levels > 0 {
@@ -322,7 +377,12 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     if o.fit {
         ui.horizontal_wrapped(|ui| {
-            for t in [ArcType::Parabola, ArcType::Ellipse, ArcType::Hyperbola, ArcType::Line] {
+            for t in [
+                ArcType::Parabola,
+                ArcType::Ellipse,
+                ArcType::Hyperbola,
+                ArcType::Line,
+            ] {
                 legend_swatch(ui, to_color32(pal.arc(t)));
                 ui.label(format!("{t:?}").to_lowercase());
             }
@@ -349,7 +409,11 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     let before = app.doc.polyline.clone();
     let mut p = before.clone();
     let mut dragging = false;
-    let r1 = ui.add(egui::Slider::new(&mut p.edges, 2..=400).logarithmic(true).text("n (edges)"));
+    let r1 = ui.add(
+        egui::Slider::new(&mut p.edges, 2..=400)
+            .logarithmic(true)
+            .text("n (edges)"),
+    );
     let mut auto = p.samples.is_none();
     let mut samples = p
         .samples
@@ -358,13 +422,19 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         .horizontal(|ui| {
             let r = ui.add_enabled(
                 !auto,
-                egui::Slider::new(&mut samples, 10..=200_000).logarithmic(true).text("samples"),
+                egui::Slider::new(&mut samples, 10..=200_000)
+                    .logarithmic(true)
+                    .text("samples"),
             );
             ui.checkbox(&mut auto, "auto");
             r
         })
         .inner;
-    p.samples = if auto { None } else { Some(samples.max(p.edges + 1)) };
+    p.samples = if auto {
+        None
+    } else {
+        Some(samples.max(p.edges + 1))
+    };
     let r3 = ui.add(
         egui::Slider::new(&mut p.tolerance, 1e-15..=1e-2)
             .logarithmic(true)
@@ -412,7 +482,11 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
         ui.radio_value(&mut f.kind, FitKind::Conic, "conic");
     });
-    let r = ui.add(egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1).logarithmic(true).text("ε"));
+    let r = ui.add(
+        egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1)
+            .logarithmic(true)
+            .text("ε"),
+    );
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
     if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
@@ -451,8 +525,12 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.curve else { return };
-    let Some(Some(e)) = app.cache.entries.get(ci) else { return };
+    let Some(ci) = app.selection.curve else {
+        return;
+    };
+    let Some(Some(e)) = app.cache.entries.get(ci) else {
+        return;
+    };
     ui.separator();
     ui.heading("Read-outs");
     ui.label(format!(
@@ -474,13 +552,17 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             o.kappa,
             o.radius,
             o.k,
-            o.kind.map_or("— (inflection)".to_string(), |k| k.to_string())
+            o.kind
+                .map_or("— (inflection)".to_string(), |k| k.to_string())
         ));
     }
     if let Some(dc) = &app.cache.discrete_conics
         && let Ok(k) = dc.conics.curvatures()
     {
-        ui.label(format!("discrete conics at vertex {} (inner dotted, outer solid, middle dashed)", dc.index));
+        ui.label(format!(
+            "discrete conics at vertex {} (inner dotted, outer solid, middle dashed)",
+            dc.index
+        ));
         ui.monospace(format!(
             "k_i = {:.6}  A = {:.4e}\nκ^i = {:.6}\nκ^o = {:.6}\nκ^m = {:.6}",
             dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
@@ -497,23 +579,32 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if let Some(h) = app.hover
         && let Some(Some(e)) = app.cache.entries.get(h.curve)
-        && let Some(s) = e.smooth.samples.iter().min_by(|a, b| (a.t - h.t).abs().total_cmp(&(b.t - h.t).abs()))
+        && let Some(s) = e
+            .smooth
+            .samples
+            .iter()
+            .min_by(|a, b| (a.t - h.t).abs().total_cmp(&(b.t - h.t).abs()))
     {
-        ui.monospace(format!("hover: t = {:.4}  κ = {:.4}  k = {:.4}", s.t, s.kappa, s.k));
+        ui.monospace(format!(
+            "hover: t = {:.4}  κ = {:.4}  k = {:.4}",
+            s.t, s.kappa, s.k
+        ));
     }
 }
 
 /// The keyboard shortcut help window.
 pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
     let mut open = app.show_help;
-    egui::Window::new("Keyboard shortcuts").open(&mut open).show(ctx, |ui| {
-        egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
-            for (k, what) in SHORTCUTS {
-                ui.monospace(*k);
-                ui.label(*what);
-                ui.end_row();
-            }
+    egui::Window::new("Keyboard shortcuts")
+        .open(&mut open)
+        .show(ctx, |ui| {
+            egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                for (k, what) in SHORTCUTS {
+                    ui.monospace(*k);
+                    ui.label(*what);
+                    ui.end_row();
+                }
+            });
         });
-    });
     app.show_help = open;
 }

@@ -36,7 +36,7 @@ impl PlotTab {
         match self {
             PlotTab::AffineCurvature => "Affine curvature k(r)",
             PlotTab::Curvature => "Curvature κ(s)",
-            PlotTab::Psi => "ψ(t₁)",
+            PlotTab::Psi => "ψ(t1)",
             PlotTab::Hausdorff => "Hausdorff per arc",
         }
     }
@@ -66,21 +66,37 @@ pub fn plot_data(entry: &CurveEntry, tab: PlotTab) -> PlotData {
     let fin = |p: [f64; 2]| p[0].is_finite() && p[1].is_finite();
     match tab {
         PlotTab::AffineCurvature => PlotData {
-            line: sm.samples.iter().map(|s| [s.r, s.k]).filter(|p| fin(*p)).collect(),
+            line: sm
+                .samples
+                .iter()
+                .map(|s| [s.r, s.k])
+                .filter(|p| fin(*p))
+                .collect(),
+            // κ^m_i belongs to the quadruple x_{i−1}..x_{i+2}: plotted at the middle of its
+            // central edge, (r_i + r_{i+1}) / 2.
             points: entry
                 .polyline
                 .as_deref()
                 .map(|p| {
-                    p.r.iter()
-                        .zip(&p.kappa_m)
-                        .filter_map(|(r, k)| k.map(|k| [*r, k]))
+                    p.kappa_m
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, k)| {
+                            let r = 0.5 * (p.r.get(i)? + p.r.get(i + 1)?);
+                            k.map(|k| [r, k])
+                        })
                         .filter(|p| fin(*p))
                         .collect()
                 })
                 .unwrap_or_default(),
         },
         PlotTab::Curvature => PlotData {
-            line: sm.samples.iter().map(|s| [s.s, s.kappa]).filter(|p| fin(*p)).collect(),
+            line: sm
+                .samples
+                .iter()
+                .map(|s| [s.s, s.kappa])
+                .filter(|p| fin(*p))
+                .collect(),
             points: Vec::new(),
         },
         PlotTab::Psi => PlotData {
@@ -150,7 +166,9 @@ pub fn reduce_to_width(pts: &[[f64; 2]], width: usize) -> Vec<[f64; 2]> {
 
 /// The x value of a parameter on a tab's axis (r or s), from the nearest sample.
 pub fn x_of_t(samples: &[Sample], t: f64, tab: PlotTab) -> Option<f64> {
-    let s = samples.iter().min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))?;
+    let s = samples
+        .iter()
+        .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))?;
     Some(match tab {
         PlotTab::Curvature => s.s,
         _ => s.r,
@@ -190,12 +208,12 @@ pub fn show_plot(
     let (xname, yname) = match tab {
         PlotTab::Curvature => ("s", "κ"),
         PlotTab::AffineCurvature => ("r", "k"),
-        PlotTab::Psi => ("t₁ (replacement curve parameter)", "ψ"),
+        PlotTab::Psi => ("t1 (replacement curve parameter)", "ψ"),
         PlotTab::Hausdorff => ("arc", "Hausdorff distance"),
     };
     match tab {
         PlotTab::Psi if entry.psi.value.is_none() => {
-            ui.label(entry.psi.error.as_deref().unwrap_or("computing ψ(t₁)…"));
+            ui.label(entry.psi.error.as_deref().unwrap_or("computing ψ(t1)…"));
             return None;
         }
         PlotTab::Hausdorff if entry.fit().is_none() => {
@@ -228,20 +246,24 @@ pub fn show_plot(
             let name = match tab {
                 PlotTab::Curvature => "κ(s)",
                 PlotTab::AffineCurvature => "k(r)",
-                PlotTab::Psi => "ψ(t₁)",
+                PlotTab::Psi => "ψ(t1)",
                 PlotTab::Hausdorff => "",
             };
             if !line.is_empty() {
                 pu.line(Line::new(name, line).color(line_colour));
             }
             if !points.is_empty() {
-                let pname = if tab == PlotTab::Hausdorff { "arc error" } else { "κᵐᵢ" };
+                let pname = if tab == PlotTab::Hausdorff {
+                    "arc error"
+                } else {
+                    "κ^m_i"
+                };
                 pu.points(Points::new(pname, points).radius(3.0).color(point_colour));
             }
             if tab == PlotTab::Psi
                 && let Some(x) = psi_opt
             {
-                pu.vline(VLine::new("optimal t₁", x).color(point_colour));
+                pu.vline(VLine::new("optimal t1", x).color(point_colour));
             }
             if tab == PlotTab::Hausdorff
                 && let Some(e) = eps

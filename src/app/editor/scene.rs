@@ -51,14 +51,21 @@ pub fn build_scene(
             let col = pal.overlay(OverlayId::CurvatureComb);
             // Scale so that the largest tooth is comb_scale × the curve's size.
             let kmax = sm.comb.iter().map(|c| c.kappa.abs()).fold(0.0, f64::max);
-            let scale = if kmax > 0.0 { ov.comb_scale * size / kmax } else { 0.0 };
+            let scale = if kmax > 0.0 {
+                ov.comb_scale * size / kmax
+            } else {
+                0.0
+            };
             let tips: Vec<DVec2> = sm
                 .comb
                 .iter()
                 .map(|c| c.point - scale * c.kappa * c.normal)
                 .collect();
             for (c, tip) in sm.comb.iter().zip(&tips) {
-                s.polyline(vec![c.point, *tip], StrokeStyle::solid(1.0, col.with_alpha(0.6)));
+                s.polyline(
+                    vec![c.point, *tip],
+                    StrokeStyle::solid(1.0, col.with_alpha(0.6)),
+                );
             }
             s.polyline(tips, StrokeStyle::solid(1.5, col));
         }
@@ -71,7 +78,10 @@ pub fn build_scene(
         if ov.affine_evolute {
             let col = pal.overlay(OverlayId::AffineEvolute);
             for piece in &sm.affine_evolute {
-                s.polyline(piece.clone(), StrokeStyle::solid(1.5, col).dashed(Dash::new(6.0, 3.0)));
+                s.polyline(
+                    piece.clone(),
+                    StrokeStyle::solid(1.5, col).dashed(Dash::new(6.0, 3.0)),
+                );
             }
         }
         if ov.affine_normals {
@@ -89,9 +99,11 @@ pub fn build_scene(
                 }
             }
         }
-        if let Some(p) = e.polyline.as_deref().filter(|_| {
-            ov.aal_polyline || ov.discrete_normals || ov.discrete_evolute
-        }) {
+        if let Some(p) = e
+            .polyline
+            .as_deref()
+            .filter(|_| ov.aal_polyline || ov.discrete_normals || ov.discrete_evolute)
+        {
             if ov.aal_polyline {
                 let col = pal.overlay(OverlayId::AalPolyline);
                 s.polyline(p.vertices.clone(), StrokeStyle::solid(1.5, col));
@@ -134,14 +146,21 @@ pub fn build_scene(
         }
         if let Some(d) = e.discrete.as_deref() {
             if ov.bspline && d.bspline.len() >= 2 {
-                s.polyline(d.bspline.clone(), StrokeStyle::solid(1.5, pal.overlay(OverlayId::BSpline)));
+                s.polyline(
+                    d.bspline.clone(),
+                    StrokeStyle::solid(1.5, pal.overlay(OverlayId::BSpline)),
+                );
             }
             if ov.chaikin_levels > 0 {
                 let col = pal.overlay(OverlayId::Chaikin);
                 let n = d.chaikin.len().max(1) as f32;
                 for (l, pts) in d.chaikin.iter().enumerate() {
                     let a = 0.35 + 0.65 * (l as f32 + 1.0) / n;
-                    let c = if l + 1 == d.chaikin.len() { col } else { col.with_alpha(a) };
+                    let c = if l + 1 == d.chaikin.len() {
+                        col
+                    } else {
+                        col.with_alpha(a)
+                    };
                     s.polyline(pts.clone(), StrokeStyle::solid(1.0, c));
                 }
             }
@@ -157,7 +176,12 @@ pub fn build_scene(
                 );
             }
             let col = pal.overlay(OverlayId::Fit);
-            let ends = f.spline.arcs.iter().map(|a| a.p0).chain(f.spline.arcs.last().map(|a| a.p2));
+            let ends = f
+                .spline
+                .arcs
+                .iter()
+                .map(|a| a.p0)
+                .chain(f.spline.arcs.last().map(|a| a.p2));
             for p in ends {
                 let mut m = Marker::new(p, MarkerShape::Cross, 9.0, col);
                 m.angle = std::f32::consts::FRAC_PI_4;
@@ -167,7 +191,11 @@ pub fn build_scene(
         }
         // The curve itself.
         let selected = extras.selected_curve == Some(ci);
-        let col = if selected { pal.curve_selected } else { pal.curve };
+        let col = if selected {
+            pal.curve_selected
+        } else {
+            pal.curve
+        };
         s.polyline(
             sm.flattened.clone(),
             StrokeStyle::solid(if selected { 2.5 } else { 2.0 }, col),
@@ -176,14 +204,21 @@ pub fn build_scene(
             let cp = item.curve.control_points();
             if cp.len() >= 2 {
                 let col = pal.overlay(OverlayId::ControlPolygon);
-                s.polyline(cp.clone(), StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)));
+                s.polyline(
+                    cp.clone(),
+                    StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)),
+                );
                 for (i, p) in cp.iter().enumerate() {
                     let sel = selected && extras.selected_points.contains(&i);
                     let mut m = Marker::new(
                         *p,
                         MarkerShape::Square,
                         if sel { 9.0 } else { 7.0 },
-                        if sel { pal.handle_selected } else { pal.background },
+                        if sel {
+                            pal.handle_selected
+                        } else {
+                            pal.background
+                        },
                     );
                     m.outline = if sel { pal.handle_selected } else { pal.handle };
                     m.outline_width = 1.5;

@@ -19,14 +19,21 @@ pub struct BezierTool {
 impl BezierTool {
     /// The curve the clicks so far describe (`None` below two points).
     pub fn curve(&self) -> Option<Bezier> {
-        (self.points.len() >= 2).then(|| Bezier::new(self.points.clone()).ok()).flatten()
+        (self.points.len() >= 2)
+            .then(|| Bezier::new(self.points.clone()).ok())
+            .flatten()
     }
 
     /// Handles one frame of input.
     pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
         let typing = ui.ctx().egui_wants_keyboard_input();
-        let (enter, escape) = ui.input(|i| (i.key_pressed(egui::Key::Enter) && !typing, i.key_pressed(egui::Key::Escape) && !typing));
+        let (enter, escape) = ui.input(|i| {
+            (
+                i.key_pressed(egui::Key::Enter) && !typing,
+                i.key_pressed(egui::Key::Escape) && !typing,
+            )
+        });
         if r.double_clicked() || enter {
             self.finish(cx);
             return;

@@ -42,7 +42,8 @@ pub struct FormulaCheck {
 impl FormulaDialog {
     /// Parses and validates the texts.
     pub fn check(&self) -> FormulaCheck {
-        match FormulaCurve::parse(&self.formula, &self.range).and_then(|c| c.validate().map(|()| c)) {
+        match FormulaCurve::parse(&self.formula, &self.range).and_then(|c| c.validate().map(|()| c))
+        {
             Ok(c) => FormulaCheck {
                 curve: Some(c),
                 message: None,
@@ -74,18 +75,20 @@ impl FormulaDialog {
             .open(&mut open)
             .resizable(false)
             .show(ctx, |ui| {
-                ui.label("x(t); y(t)");
+                let l1 = ui.label("x(t); y(t)");
                 ui.add(
                     egui::TextEdit::singleline(&mut self.formula)
                         .font(egui::TextStyle::Monospace)
                         .desired_width(320.0),
-                );
-                ui.label("Range a, b");
+                )
+                .labelled_by(l1.id);
+                let l2 = ui.label("Range a, b");
                 ui.add(
                     egui::TextEdit::singleline(&mut self.range)
                         .font(egui::TextStyle::Monospace)
                         .desired_width(320.0),
-                );
+                )
+                .labelled_by(l2.id);
                 let check = self.check();
                 if let Some(msg) = &check.message {
                     if let Some((part, col)) = check.at {
@@ -94,7 +97,11 @@ impl FormulaDialog {
                             _ => &self.formula,
                         };
                         let caret = format!("{}\n{}^", text.trim_end(), " ".repeat(col));
-                        ui.label(egui::RichText::new(caret).monospace().color(ui.visuals().error_fg_color));
+                        ui.label(
+                            egui::RichText::new(caret)
+                                .monospace()
+                                .color(ui.visuals().error_fg_color),
+                        );
                     }
                     ui.label(egui::RichText::new(msg).color(ui.visuals().error_fg_color));
                 }

@@ -124,7 +124,11 @@ pub fn screen_dist_to_polyline(xf: &ViewXf, p: egui::Pos2, pts: &[DVec2]) -> f32
         DVec2::new(f64::from(s.x), f64::from(s.y))
     };
     for w in pts.windows(2) {
-        best = best.min(crate::render::flatten::dist_to_segment(q, on(w[0]), on(w[1])));
+        best = best.min(crate::render::flatten::dist_to_segment(
+            q,
+            on(w[0]),
+            on(w[1]),
+        ));
     }
     if pts.len() == 1 {
         best = (on(pts[0]) - q).length();

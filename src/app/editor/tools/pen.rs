@@ -40,7 +40,10 @@ pub fn pen_segments(nodes: &[PenNode]) -> Vec<Bezier> {
             let (p, q) = (w[0], w[1]);
             let chord = q.pos - p.pos;
             let c1 = p.out.unwrap_or(p.pos + chord / 3.0);
-            let c2 = q.out.map(|o| 2.0 * q.pos - o).unwrap_or(q.pos - chord / 3.0);
+            let c2 = q
+                .out
+                .map(|o| 2.0 * q.pos - o)
+                .unwrap_or(q.pos - chord / 3.0);
             Bezier::new(vec![p.pos, c1, c2, q.pos]).ok()
         })
         .collect()
@@ -101,7 +104,10 @@ impl PenTool {
             && let Some(p0) = origin
         {
             let pos = cx.xf.pos_in_doc(p0);
-            self.nodes.push(PenNode { pos, out: Some(pos) });
+            self.nodes.push(PenNode {
+                pos,
+                out: Some(pos),
+            });
             self.dragging = true;
         }
         if self.dragging

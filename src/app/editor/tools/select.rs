@@ -45,7 +45,9 @@ pub fn hit_point(cx: &ToolCx<'_>, pos: egui::Pos2) -> Option<(usize, usize)> {
         .chain(0..cx.doc.curves.len())
         .collect();
     for ci in order {
-        let Some(it) = cx.doc.curves.get(ci) else { continue };
+        let Some(it) = cx.doc.curves.get(ci) else {
+            continue;
+        };
         if !it.visible {
             continue;
         }
@@ -121,17 +123,26 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 
 impl SelectTool {
     /// Handles one frame of input.
-    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui, osculating_marker: Option<(usize, DVec2)>) {
+    pub fn canvas(
+        &mut self,
+        cx: &mut ToolCx<'_>,
+        ui: &egui::Ui,
+        osculating_marker: Option<(usize, DVec2)>,
+    ) {
         let r = cx.response;
         let (shift, press_origin, pointer) = ui.input(|i| {
-            (i.modifiers.shift, i.pointer.press_origin(), i.pointer.interact_pos())
+            (
+                i.modifiers.shift,
+                i.pointer.press_origin(),
+                i.pointer.interact_pos(),
+            )
         });
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
             let start = cx.xf.pos_in_doc(p0);
-            let marker_hit = osculating_marker
-                .filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
+            let marker_hit =
+                osculating_marker.filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
             if let Some((ci, _)) = marker_hit {
                 cx.selection.curve = Some(ci);
                 let g = cx.new_gesture();
@@ -147,7 +158,12 @@ impl SelectTool {
                     }
                     cx.selection.points.push(pi);
                 }
-                let cps = cx.doc.curves.get(ci).map(|it| it.curve.control_points()).unwrap_or_default();
+                let cps = cx
+                    .doc
+                    .curves
+                    .get(ci)
+                    .map(|it| it.curve.control_points())
+                    .unwrap_or_default();
                 let origin = cx
                     .selection
                     .points
@@ -278,7 +294,8 @@ impl SelectTool {
             let better = match &best {
                 None => !idx.is_empty(),
                 Some((bc, bi)) => {
-                    idx.len() > bi.len() || (idx.len() == bi.len() && cx.selection.curve == Some(ci) && *bc != ci)
+                    idx.len() > bi.len()
+                        || (idx.len() == bi.len() && cx.selection.curve == Some(ci) && *bc != ci)
                 }
             };
             if better {
@@ -310,7 +327,9 @@ impl SelectTool {
             return;
         }
         let Some(ci) = cx.selection.curve else { return };
-        let Some(item) = cx.doc.curves.get(ci) else { return };
+        let Some(item) = cx.doc.curves.get(ci) else {
+            return;
+        };
         let (nudge, delete) = ui.input(|i| {
             let step = if i.modifiers.shift { 10.0 } else { 1.0 };
             let mut d = DVec2::ZERO;
