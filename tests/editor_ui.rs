@@ -609,3 +609,89 @@ fn snapshot_of_the_default_document() {
     settle(&mut h);
     h.snapshot("editor_default");
 }
+
+/// Issue 7, test 4: a drag with the pencil creates one curve of the chosen kind (a G2 quadratic
+/// B-spline: quadratic segments, C1 at every joint); undo removes it; re-fit with another
+/// accuracy changes its control-point count.
+#[test]
+fn pencil_stroke_makes_one_curve_undo_and_refit() {
+    let mut doc = default_document();
+    doc.curves.clear();
+    let mut h = harness(EditorApp::new(doc, None));
+    h.key_press(egui::Key::D);
+    h.run_steps(1);
+    assert_eq!(h.state().tool, ToolKind::Pencil);
+    h.state_mut().pencil.options.accuracy_px = 4.0;
+    // A half circle of radius 150 px, one pointer event per step.
+    let c = pos2(760.0, 380.0);
+    let at = |k: usize| {
+        let a = std::f32::consts::PI * k as f32 / 80.0;
+        c + egui::vec2(-150.0 * a.cos(), -150.0 * a.sin())
+    };
+    h.hover_at(at(0));
+    h.run_steps(1);
+    press(&mut h, at(0), true);
+    h.run_steps(1);
+    for k in 1..=80 {
+        h.hover_at(at(k));
+        h.run_steps(1);
+    }
+    press(&mut h, at(80), false);
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
+    let AnyCurve::Path { path } = &app.doc.curves[0].curve else {
+        panic!("the pencil makes a path")
+    };
+    assert!(
+        path.segments().iter().all(|s| s.degree() == 2),
+        "quadratic B-spline spans"
+    );
+    for w in path.segments().windows(2) {
+        let (a, b) = (w[0].points(), w[1].points());
+        assert!((a[2] - b[0]).length() < 1e-9);
+        // C1 at the joint: the control points are collinear with the joint as the midpoint.
+        let m = 0.5 * (a[1] + b[1]);
+        assert!(
+            (m - a[2]).length() < 1e-9 * (1.0 + a[2].length()),
+            "joint is the midpoint"
+        );
+    }
+    // The curve follows the stroke: every stroke point within accuracy + 2.5 × smoothing (an
+    // RMS target, so its maximum is larger) of the curve.
+    let o = app.pencil.options;
+    let bound = (o.accuracy_px + 2.5 * o.smoothing_px) as f32;
+    let xf = app.last_xf.expect("xf");
+    let flat = &app.cache.entries[0]
+        .as_ref()
+        .expect("entry")
+        .smooth
+        .flattened;
+    for k in 0..=80 {
+        let d = conica::app::editor::tools::screen_dist_to_polyline(&xf, at(k), flat);
+        assert!(
+            d < bound,
+            "stroke point {k} is {d} px from the curve (bound {bound})"
+        );
+    }
+    let n1 = app.pencil.kept.as_ref().expect("kept").control_points;
+    // Re-fit with a finer accuracy: more control points, one undo step.
+    h.state_mut().pencil.options.accuracy_px = 0.2;
+    let e = {
+        let st = h.state_mut();
+        let doc = st.doc.clone();
+        st.pencil.refit(&doc).expect("re-fit")
+    };
+    h.state_mut().apply(e);
+    h.run_steps(1);
+    let n2 = h.state().pencil.kept.as_ref().expect("kept").control_points;
+    assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert!(
+        h.state().doc.curves.is_empty(),
+        "undo removes the pencil curve"
+    );
+}

@@ -301,6 +301,11 @@ impl History {
         self.revision != self.saved_revision
     }
 
+    /// Marks the document as differing from any saved file (a recovered copy).
+    pub fn force_dirty(&mut self) {
+        self.saved_revision = u64::MAX;
+    }
+
     /// Records the current revision as saved.
     pub fn mark_saved(&mut self) {
         self.saved_revision = self.revision;

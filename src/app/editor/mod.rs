@@ -8,6 +8,7 @@
 
 pub mod commands;
 pub mod derived;
+pub mod files;
 pub mod panels;
 pub mod plots;
 pub mod scene;
@@ -33,6 +34,7 @@ use theme::{Palette, ThemeKind};
 use tools::bezier::BezierTool;
 use tools::formula::FormulaDialog;
 use tools::pen::PenTool;
+use tools::pencil::PencilTool;
 use tools::select::SelectTool;
 use tools::{Edit, Selection, ToolCx, ToolKind, ViewXf};
 
@@ -59,6 +61,8 @@ pub struct Settings {
     pub show_side_panel: bool,
     /// Whether the status bar shows the CPU time per frame.
     pub show_frame_time: bool,
+    /// Recently opened or saved files, most recent first.
+    pub recent: Vec<PathBuf>,
 }
 
 impl Default for Settings {
@@ -69,6 +73,7 @@ impl Default for Settings {
             show_plots: true,
             show_side_panel: true,
             show_frame_time: false,
+            recent: Vec::new(),
         }
     }
 }
@@ -106,6 +111,8 @@ pub struct EditorApp {
     pub bezier: BezierTool,
     /// Pen tool state.
     pub pen: PenTool,
+    /// Pencil tool state.
+    pub pencil: PencilTool,
     /// Formula dialog.
     pub formula: FormulaDialog,
     /// Camera centre (document units).
@@ -134,6 +141,7 @@ pub struct EditorApp {
     next_gesture: u64,
     title: String,
     fit_pending: bool,
+    quit_now: bool,
     applied_theme: Option<ThemeKind>,
     /// Frame timing.
     pub frame_stats: FrameStats,
@@ -141,6 +149,8 @@ pub struct EditorApp {
     pub status: Option<String>,
     /// Whether a GPU canvas renderer is installed (no renderer: the canvas area stays empty).
     pub has_renderer: bool,
+    /// Dialogs, prompts and recovery.
+    pub files: files::FileState,
 }
 
 impl EditorApp {
@@ -164,6 +174,7 @@ impl EditorApp {
             select: SelectTool::default(),
             bezier: BezierTool::default(),
             pen: PenTool::default(),
+            pencil: PencilTool::default(),
             formula: FormulaDialog::default(),
             centre,
             zoom,
@@ -180,10 +191,12 @@ impl EditorApp {
             next_gesture: 0,
             title: String::new(),
             fit_pending: true,
+            quit_now: false,
             applied_theme: None,
             frame_stats: FrameStats::default(),
             status: None,
             has_renderer: false,
+            files: files::FileState::default(),
         }
     }
 
@@ -207,6 +220,10 @@ impl EditorApp {
         }
         if let Some(rs) = &cc.wgpu_render_state {
             app.install_renderer(rs);
+        }
+        app.files = files::FileState::with_recovery();
+        if let Some(p) = &app.path {
+            files::push_recent(&mut app.settings.recent, p);
         }
         app
     }
@@ -355,6 +372,7 @@ impl EditorApp {
                 ex.preview_line = l;
                 ex.preview_points = p;
             }
+            ToolKind::Pencil => ex.preview_line = self.pencil.preview(),
             ToolKind::Select => {}
         }
         ex
@@ -373,6 +391,28 @@ impl EditorApp {
 
     fn shortcuts(&mut self, ctx: &egui::Context, rect: egui::Rect) {
         let typing = ctx.egui_wants_keyboard_input();
+        let (save_as, save, open, new) = ctx.input_mut(|i| {
+            (
+                i.consume_key(
+                    egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+                    egui::Key::S,
+                ),
+                i.consume_key(egui::Modifiers::COMMAND, egui::Key::S),
+                i.consume_key(egui::Modifiers::COMMAND, egui::Key::O),
+                i.consume_key(egui::Modifiers::COMMAND, egui::Key::N),
+            )
+        });
+        if save_as {
+            self.open_dialog(files::Purpose::SaveAs);
+        } else if save {
+            self.save();
+        }
+        if open {
+            self.open_dialog(files::Purpose::Open);
+        }
+        if new {
+            self.request(files::Discarding::New);
+        }
         let (undo, redo, help, fit, zin, zout, tool) = ctx.input_mut(|i| {
             // Redo first: `consume_key` matches logically (Ctrl+Z would also take Ctrl+Shift+Z).
             let redo = i.consume_key(
@@ -393,6 +433,8 @@ impl EditorApp {
                 Some(ToolKind::Bezier)
             } else if i.key_pressed(egui::Key::P) {
                 Some(ToolKind::Pen)
+            } else if i.key_pressed(egui::Key::D) {
+                Some(ToolKind::Pencil)
             } else {
                 None
             };
@@ -432,6 +474,7 @@ impl EditorApp {
         if t != self.tool {
             self.bezier.points.clear();
             self.pen.nodes.clear();
+            self.pencil.stroke.clear();
             self.tool = t;
         }
     }
@@ -517,6 +560,7 @@ impl EditorApp {
                 ToolKind::Select => self.select.canvas(&mut cx, ui, osc_marker),
                 ToolKind::Bezier => self.bezier.canvas(&mut cx, ui),
                 ToolKind::Pen => self.pen.canvas(&mut cx, ui),
+                ToolKind::Pencil => self.pencil.canvas(&mut cx, ui),
             }
             let (edits, ended) = (std::mem::take(&mut cx.edits), cx.gesture_ended);
             for e in edits {
@@ -624,6 +668,7 @@ impl EditorApp {
             };
         }
         panels::help_window(self, &ctx);
+        self.file_ui(&ctx);
 
         let title = self.title();
         if title != self.title {
@@ -649,10 +694,12 @@ impl EditorApp {
                     cp.get(cp.len() / 2).map(|p| xf.pos_on_screen(*p))
                 });
             eprintln!(
-                "frame {} cpu {:.3} ms dt {:.3} ms handle {:?}",
+                "frame {} t {:.3} s cpu {:.3} ms dt {:.3} ms revision {} handle {:?}",
                 fs.frames,
+                ctx.input(|i| i.time),
                 ms,
                 ctx.input(|i| i.unstable_dt) * 1e3,
+                self.history.revision(),
                 handle.map(|p| (p.x, p.y))
             );
         }
@@ -662,9 +709,250 @@ impl EditorApp {
     pub fn load_document(&mut self, doc: Document, path: Option<PathBuf>) {
         let settings = self.settings.clone();
         let has = self.has_renderer;
+        let mut files = std::mem::take(&mut self.files);
+        files.saved(self.path.as_deref());
         *self = EditorApp::new(doc, path);
         self.settings = settings;
         self.has_renderer = has;
+        self.files = files;
+        if let Some(p) = &self.path {
+            files::push_recent(&mut self.settings.recent, p);
+        }
+    }
+
+    /// Runs an action that replaces the document, asking first when there are unsaved changes.
+    pub fn request(&mut self, action: files::Discarding) {
+        if self.history.is_dirty() && !self.doc.curves.is_empty() {
+            self.files.confirm = Some(action);
+        } else {
+            self.perform(action);
+        }
+    }
+
+    fn perform(&mut self, action: files::Discarding) {
+        match action {
+            files::Discarding::New => self.load_document(Document::default(), None),
+            files::Discarding::Default => self.load_document(default_document(), None),
+            files::Discarding::Open(p) => self.open_path(&p),
+            files::Discarding::Recover(p) => match crate::app::fileio::read_recovery_file(&p) {
+                Ok((info, doc)) => {
+                    let path = (info.key != "untitled").then(|| PathBuf::from(&info.key));
+                    self.load_document(doc, path);
+                    // A recovered document is unsaved until the user saves it.
+                    self.history.force_dirty();
+                    if let Some(store) = &self.files.recovery {
+                        let _ = std::fs::remove_file(&p);
+                        let _ = store;
+                    }
+                }
+                Err(e) => self.status = Some(format!("cannot recover {}: {e}", p.display())),
+            },
+            files::Discarding::Quit => {
+                self.files.allow_close = true;
+                self.quit_now = true;
+            }
+        }
+    }
+
+    /// Opens a project or SVG file (no prompt).
+    pub fn open_path(&mut self, p: &std::path::Path) {
+        match files::open_file(p) {
+            Ok((doc, project)) => {
+                self.load_document(doc, project.then(|| p.to_path_buf()));
+                if !project {
+                    files::push_recent(&mut self.settings.recent, p);
+                    self.status = Some(format!("imported {}", p.display()));
+                }
+            }
+            Err(e) => self.status = Some(e),
+        }
+    }
+
+    /// Saves to the document's path, or asks for one. Returns true when written.
+    pub fn save(&mut self) -> bool {
+        match self.path.clone() {
+            Some(p) => self.save_to(&p),
+            None => {
+                self.open_dialog(files::Purpose::SaveAs);
+                false
+            }
+        }
+    }
+
+    /// Writes the project to `p` and makes it the document's path.
+    pub fn save_to(&mut self, p: &std::path::Path) -> bool {
+        let mut doc = self.doc.clone();
+        doc.view.center = [self.centre.x, self.centre.y];
+        doc.view.zoom = self.zoom;
+        match crate::app::project::write_project(p, &doc) {
+            Ok(()) => {
+                self.files.saved(self.path.as_deref());
+                self.path = Some(p.to_path_buf());
+                self.history.mark_saved();
+                files::push_recent(&mut self.settings.recent, p);
+                self.status = Some(format!("saved {}", p.display()));
+                true
+            }
+            Err(e) => {
+                self.status = Some(format!("cannot save: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Opens the in-app file dialog.
+    pub fn open_dialog(&mut self, purpose: files::Purpose) {
+        let dir = self
+            .path
+            .as_ref()
+            .and_then(|p| p.parent().map(PathBuf::from))
+            .or_else(|| std::env::current_dir().ok())
+            .unwrap_or_else(|| PathBuf::from("."));
+        let stem = self
+            .path
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "untitled.conica.json".into());
+        let name = match purpose {
+            files::Purpose::Open => String::new(),
+            files::Purpose::SaveAs => stem,
+            files::Purpose::ExportSvg => {
+                format!(
+                    "{}.svg",
+                    stem.trim_end_matches(".json").trim_end_matches(".conica")
+                )
+            }
+        };
+        self.files.dialog = Some(files::FileDialog::new(purpose, dir, name));
+    }
+
+    /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
+    fn file_ui(&mut self, ctx: &egui::Context) {
+        if let Some(d) = &mut self.files.dialog
+            && let Some(r) = d.show(ctx)
+        {
+            let purpose = d.purpose;
+            self.files.dialog = None;
+            if let Ok(p) = r {
+                match purpose {
+                    files::Purpose::Open => self.request(files::Discarding::Open(p)),
+                    files::Purpose::SaveAs => {
+                        self.save_to(&p);
+                    }
+                    files::Purpose::ExportSvg => match files::export_svg_file(&p, &self.doc) {
+                        Ok(()) => self.status = Some(format!("exported {}", p.display())),
+                        Err(e) => self.status = Some(format!("cannot export: {e}")),
+                    },
+                }
+            }
+        }
+        // Files dropped on the window.
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        if let Some(p) = dropped.into_iter().next() {
+            self.request(files::Discarding::Open(p));
+        }
+        // Closing the window with unsaved changes asks first.
+        if ctx.input(|i| i.viewport().close_requested())
+            && !self.files.allow_close
+            && self.history.is_dirty()
+            && !self.doc.curves.is_empty()
+        {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.files.confirm = Some(files::Discarding::Quit);
+        }
+        if let Some(action) = self.files.confirm.clone() {
+            let mut answer = None;
+            egui::Modal::new(egui::Id::unique("conica-unsaved")).show(ctx, |ui| {
+                ui.heading("Unsaved changes");
+                ui.label(format!(
+                    "{} has unsaved changes.",
+                    self.title().trim_start_matches("Conica — ")
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Save").clicked() {
+                        answer = Some(1);
+                    }
+                    if ui.button("Discard changes").clicked() {
+                        answer = Some(2);
+                    }
+                    if ui.button("Cancel").clicked() {
+                        answer = Some(0);
+                    }
+                });
+            });
+            match answer {
+                Some(1) => {
+                    if self.save() {
+                        self.files.confirm = None;
+                        self.perform(action);
+                    }
+                    // Without a path the Save As dialog opens; the action is dropped.
+                    if self.files.dialog.is_some() {
+                        self.files.confirm = None;
+                    }
+                }
+                Some(2) => {
+                    self.files.confirm = None;
+                    self.files.saved(self.path.as_deref());
+                    self.perform(action);
+                }
+                Some(_) => self.files.confirm = None,
+                None => {}
+            }
+        }
+        if self.quit_now {
+            self.quit_now = false;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        // Recovery copies found at start.
+        if !self.files.offered.is_empty() {
+            let mut pick = None;
+            let mut dismiss = false;
+            egui::Window::new("Recover unsaved work")
+                .collapsible(false)
+                .show(ctx, |ui| {
+                    ui.label("Conica found recovery copies of documents that were not saved:");
+                    for (i, e) in self.files.offered.iter().enumerate() {
+                        ui.horizontal(|ui| {
+                            ui.label(&e.info.key);
+                            if ui.button("Restore").clicked() {
+                                pick = Some(i);
+                            }
+                        });
+                    }
+                    if ui.button("Discard all").clicked() {
+                        dismiss = true;
+                    }
+                    if ui.button("Later").clicked() {
+                        pick = None;
+                        self.status = Some("recovery copies kept".into());
+                        dismiss = true;
+                    }
+                });
+            if let Some(i) = pick {
+                let e = self.files.offered.remove(i);
+                self.files.offered.clear();
+                self.request(files::Discarding::Recover(e.path));
+            } else if dismiss {
+                for e in std::mem::take(&mut self.files.offered) {
+                    let _ = std::fs::remove_file(&e.path);
+                }
+            }
+        }
+        self.files.autosave(
+            &self.doc,
+            self.path.as_deref(),
+            self.history.revision(),
+            self.history.is_dirty(),
+        );
     }
 }
 
@@ -716,24 +1004,17 @@ pub fn app_icon() -> egui::IconData {
     }
 }
 
-/// Reads a document file (the `*.conica.json` document JSON). The files module will replace
-/// this with the versioned project format and SVG import.
-pub fn read_document(path: &std::path::Path) -> Result<Document, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
-}
-
 /// Opens the editor window on `file` (or the default document); returns the exit code.
 pub fn run_editor(file: Option<PathBuf>) -> i32 {
-    let doc = match &file {
-        Some(p) => match read_document(p) {
-            Ok(d) => d,
+    let (doc, file) = match file {
+        Some(p) => match files::open_file(&p) {
+            Ok((d, project)) => (d, project.then_some(p)),
             Err(e) => {
-                eprintln!("error: {e}");
+                eprintln!("error: {}: {e}", p.display());
                 return 1;
             }
         },
-        None => default_document(),
+        None => (default_document(), None),
     };
     let title = EditorApp::new(Document::default(), file.clone()).title();
     let options = eframe::NativeOptions {

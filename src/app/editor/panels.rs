@@ -4,6 +4,7 @@
 
 use super::EditorApp;
 use super::commands::{Command, EditKind};
+use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
@@ -14,7 +15,7 @@ use crate::geom::conic_spline::ArcType;
 
 /// The shortcut list shown by F1 / ?.
 pub const SHORTCUTS: &[(&str, &str)] = &[
-    ("V / B / P", "Select / Bézier / Pen tool"),
+    ("V / B / P / D", "Select / Bézier / Pen / Pencil tool"),
     (
         "Click, Shift+click, drag on empty",
         "Select points, add to selection, box select",
@@ -38,6 +39,14 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Wheel, pinch, + / −", "Zoom at the cursor"),
     ("F", "Fit to content"),
     ("Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "Undo / redo"),
+    (
+        "Ctrl+N / Ctrl+O / Ctrl+S / Ctrl+Shift+S",
+        "New / open / save / save as",
+    ),
+    (
+        "Drop a file on the window",
+        "Open a project or import an SVG",
+    ),
     ("F1 or ?", "This help"),
 ];
 
@@ -45,15 +54,51 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
 pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
-            if ui.button("New").clicked() {
-                app.load_document(crate::app::document::Document::default(), None);
+            if ui.button("New (Ctrl+N)").clicked() {
+                app.request(Discarding::New);
                 ui.close();
             }
+            if ui.button("Open… (Ctrl+O)").clicked() {
+                app.open_dialog(Purpose::Open);
+                ui.close();
+            }
+            ui.menu_button("Open recent", |ui| {
+                if app.settings.recent.is_empty() {
+                    ui.label("(none)");
+                }
+                let mut pick = None;
+                for p in &app.settings.recent {
+                    if ui.button(p.display().to_string()).clicked() {
+                        pick = Some(p.clone());
+                    }
+                }
+                if let Some(p) = pick {
+                    app.request(Discarding::Open(p));
+                    ui.close();
+                }
+            });
             if ui.button("Default document").clicked() {
-                app.load_document(super::default_document(), None);
+                app.request(Discarding::Default);
                 ui.close();
             }
-            ui.label("Open, Save and SVG export come with the files module.");
+            ui.separator();
+            if ui.button("Save (Ctrl+S)").clicked() {
+                app.save();
+                ui.close();
+            }
+            if ui.button("Save as… (Ctrl+Shift+S)").clicked() {
+                app.open_dialog(Purpose::SaveAs);
+                ui.close();
+            }
+            if ui.button("Export SVG…").clicked() {
+                app.open_dialog(Purpose::ExportSvg);
+                ui.close();
+            }
+            ui.separator();
+            if ui.button("Quit").clicked() {
+                app.request(Discarding::Quit);
+                ui.close();
+            }
         });
         ui.menu_button("Edit", |ui| {
             let ul = app.history.undo_label().map(str::to_string);
@@ -159,7 +204,12 @@ fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Tools");
     ui.horizontal_wrapped(|ui| {
-        for t in [ToolKind::Select, ToolKind::Bezier, ToolKind::Pen] {
+        for t in [
+            ToolKind::Select,
+            ToolKind::Bezier,
+            ToolKind::Pen,
+            ToolKind::Pencil,
+        ] {
             if ui.selectable_label(app.tool == t, t.label()).clicked() {
                 app.set_tool(t);
             }
@@ -168,6 +218,9 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             app.formula.open = true;
         }
     });
+    if app.tool == ToolKind::Pencil {
+        pencil_options(app, ui);
+    }
     curve_list(app, ui);
     selection_tools(app, ui);
     ui.separator();
@@ -177,6 +230,40 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.separator();
     fit_controls(app, ui);
     readouts(app, ui);
+}
+
+fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
+    use super::tools::pencil::PencilOutput;
+    let o = &mut app.pencil.options;
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
+        ui.radio_value(&mut o.output, PencilOutput::CubicPath, "cubic path");
+    });
+    ui.add(
+        egui::Slider::new(&mut o.smoothing_px, 0.2..=10.0)
+            .logarithmic(true)
+            .text("smoothing (px)"),
+    );
+    ui.add_enabled(
+        o.output == PencilOutput::QuadraticBSpline,
+        egui::Slider::new(&mut o.accuracy_px, 0.1..=10.0)
+            .logarithmic(true)
+            .text("accuracy (px)"),
+    );
+    ui.horizontal(|ui| {
+        if let Some(k) = &app.pencil.kept {
+            ui.label(format!("last: {} control points", k.control_points));
+        }
+        let can = app.pencil.kept.is_some();
+        if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked()
+            && let Some(e) = app.pencil.refit(&app.doc)
+        {
+            app.apply(e);
+        }
+    });
+    if let Some(e) = &app.pencil.error {
+        ui.colored_label(ui.visuals().warn_fg_color, e);
+    }
 }
 
 fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {

@@ -4,6 +4,7 @@
 pub mod bezier;
 pub mod formula;
 pub mod pen;
+pub mod pencil;
 pub mod select;
 
 use glam::DVec2;
@@ -22,6 +23,8 @@ pub enum ToolKind {
     Bezier,
     /// Cubic paths.
     Pen,
+    /// Freehand strokes fitted to curves.
+    Pencil,
 }
 
 impl ToolKind {
@@ -31,6 +34,7 @@ impl ToolKind {
             ToolKind::Select => "Select (V)",
             ToolKind::Bezier => "Bézier (B)",
             ToolKind::Pen => "Pen (P)",
+            ToolKind::Pencil => "Pencil (D)",
         }
     }
 }

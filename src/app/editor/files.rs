@@ -1,0 +1,352 @@
+//! Files in the editor: New / Open / Save / Save As / Import SVG / Export SVG, recent files,
+//! drag-and-drop, the unsaved-changes prompt (before New, Open and closing the window), and
+//! recovery copies (`crate::app::fileio::RecoveryStore`, written by an `AutosaveLimiter`).
+//!
+//! File names are chosen in a small in-app dialog (a folder listing and a name field), which
+//! works the same on every platform and under Xvfb; the reading and writing is
+//! `crate::app::project`, `crate::app::svg_import` and `crate::app::svg_export`.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use crate::app::document::Document;
+use crate::app::fileio::{AutosaveLimiter, RecoveryEntry, RecoveryStore, atomic_write};
+use crate::app::project::{ProjectError, read_project};
+use crate::app::svg_export::{ExportOptions, Style, document_layer, export_svg};
+use crate::app::svg_import::{ImportOptions, import_svg_file};
+
+/// Most recent files remembered.
+pub const MAX_RECENT: usize = 8;
+
+/// Reads a file into a document: `.svg` through the SVG importer, anything else as a project
+/// file (a bare document JSON, like the embedded default, is accepted too). Returns the document
+/// and whether it came from a project file (an imported SVG has no project path to save to).
+pub fn open_file(path: &Path) -> Result<(Document, bool), String> {
+    let is_svg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        let imp = import_svg_file(path, &ImportOptions::default()).map_err(|e| e.to_string())?;
+        return Ok((imp.document, false));
+    }
+    match read_project(path) {
+        Ok(d) => Ok((d, true)),
+        Err(e @ ProjectError::BadVersion { .. }) => {
+            // A bare document (no version wrapper)?
+            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+            serde_json::from_str::<Document>(&text)
+                .map(|d| (d, true))
+                .map_err(|_| e.to_string())
+        }
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// Writes the document's curves as SVG.
+pub fn export_svg_file(path: &Path, doc: &Document) -> Result<(), String> {
+    let layer = document_layer(doc, Style::default());
+    let (text, _) = export_svg(&[layer], &ExportOptions::default()).map_err(|e| e.to_string())?;
+    atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+}
+
+/// What a file dialog is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// Open a project or SVG file.
+    Open,
+    /// Save the project under a new name.
+    SaveAs,
+    /// Export the curves as SVG.
+    ExportSvg,
+}
+
+impl Purpose {
+    fn title(self) -> &'static str {
+        match self {
+            Purpose::Open => "Open (project or SVG)",
+            Purpose::SaveAs => "Save project as",
+            Purpose::ExportSvg => "Export SVG",
+        }
+    }
+}
+
+/// The in-app file dialog.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileDialog {
+    /// What it is for.
+    pub purpose: Purpose,
+    /// The folder shown.
+    pub dir: PathBuf,
+    /// The file name typed or clicked.
+    pub name: String,
+    entries: Vec<(String, bool)>,
+    listed: Option<PathBuf>,
+}
+
+impl FileDialog {
+    /// A dialog in `dir` with a suggested name.
+    pub fn new(purpose: Purpose, dir: PathBuf, name: String) -> Self {
+        FileDialog {
+            purpose,
+            dir,
+            name,
+            entries: Vec::new(),
+            listed: None,
+        }
+    }
+
+    fn relist(&mut self) {
+        if self.listed.as_ref() == Some(&self.dir) {
+            return;
+        }
+        self.entries.clear();
+        if let Ok(rd) = std::fs::read_dir(&self.dir) {
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name.starts_with('.') {
+                    continue;
+                }
+                let is_dir = e.file_type().is_ok_and(|t| t.is_dir());
+                let wanted = is_dir
+                    || name.ends_with(".json")
+                    || (self.purpose != Purpose::SaveAs && name.ends_with(".svg"));
+                if wanted {
+                    self.entries.push((name, is_dir));
+                }
+            }
+        }
+        self.entries.sort_by(|a, b| {
+            b.1.cmp(&a.1)
+                .then_with(|| a.0.to_lowercase().cmp(&b.0.to_lowercase()))
+        });
+        self.listed = Some(self.dir.clone());
+    }
+
+    /// Shows the dialog; returns the chosen path once, `Err(())` when cancelled.
+    pub fn show(&mut self, ctx: &egui::Context) -> Option<Result<PathBuf, ()>> {
+        self.relist();
+        let mut out = None;
+        let mut open = true;
+        egui::Window::new(self.purpose.title())
+            .open(&mut open)
+            .collapsible(false)
+            .default_width(460.0)
+            .show(ctx, |ui| {
+                let l = ui.label("Folder");
+                let mut dir = self.dir.display().to_string();
+                if ui
+                    .add(egui::TextEdit::singleline(&mut dir).desired_width(440.0))
+                    .labelled_by(l.id)
+                    .changed()
+                {
+                    self.dir = PathBuf::from(dir);
+                }
+                ui.horizontal(|ui| {
+                    if ui.button("Up").clicked()
+                        && let Some(p) = self.dir.parent()
+                    {
+                        self.dir = p.to_path_buf();
+                    }
+                    if let Some(home) = std::env::var_os("HOME")
+                        && ui.button("Home").clicked()
+                    {
+                        self.dir = PathBuf::from(home);
+                    }
+                });
+                egui::ScrollArea::vertical()
+                    .max_height(260.0)
+                    .show(ui, |ui| {
+                        let mut go = None;
+                        for (name, is_dir) in &self.entries {
+                            let label = if *is_dir {
+                                format!("{name}/")
+                            } else {
+                                name.clone()
+                            };
+                            let r = ui.selectable_label(*name == self.name, label);
+                            if r.clicked() {
+                                if *is_dir {
+                                    go = Some(self.dir.join(name));
+                                } else {
+                                    self.name = name.clone();
+                                }
+                            }
+                            if r.double_clicked() && !*is_dir {
+                                out = Some(Ok(self.dir.join(name)));
+                            }
+                        }
+                        if let Some(d) = go {
+                            self.dir = d;
+                        }
+                    });
+                ui.horizontal(|ui| {
+                    let l = ui.label("Name");
+                    let r = ui
+                        .add(egui::TextEdit::singleline(&mut self.name).desired_width(300.0))
+                        .labelled_by(l.id);
+                    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                    let ok = match self.purpose {
+                        Purpose::Open => "Open",
+                        _ => "Save",
+                    };
+                    if (ui
+                        .add_enabled(!self.name.trim().is_empty(), egui::Button::new(ok))
+                        .clicked()
+                        || enter)
+                        && !self.name.trim().is_empty()
+                    {
+                        out = Some(Ok(self.dir.join(self.name.trim())));
+                    }
+                    if ui.button("Cancel").clicked() {
+                        out = Some(Err(()));
+                    }
+                });
+            });
+        if !open {
+            out = Some(Err(()));
+        }
+        out
+    }
+}
+
+/// An action that discards the current document and so asks first when it is unsaved.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Discarding {
+    /// A new empty document.
+    New,
+    /// The embedded default document.
+    Default,
+    /// Open a file.
+    Open(PathBuf),
+    /// Restore a recovery copy.
+    Recover(PathBuf),
+    /// Close the window.
+    Quit,
+}
+
+/// The editor's file state.
+#[derive(Debug)]
+pub struct FileState {
+    /// The open dialog.
+    pub dialog: Option<FileDialog>,
+    /// An action waiting for the unsaved-changes answer.
+    pub confirm: Option<Discarding>,
+    /// Where recovery copies go (`None` in tests and when no data folder exists).
+    pub recovery: Option<RecoveryStore>,
+    /// When to write them.
+    pub limiter: AutosaveLimiter,
+    /// Recovery copies found at start (offered once).
+    pub offered: Vec<RecoveryEntry>,
+    /// The window may close now (the user answered the prompt).
+    pub allow_close: bool,
+    last_revision: u64,
+}
+
+impl Default for FileState {
+    fn default() -> Self {
+        FileState {
+            dialog: None,
+            confirm: None,
+            recovery: None,
+            limiter: AutosaveLimiter::new(Duration::from_secs(30), Duration::from_secs(2)),
+            offered: Vec::new(),
+            allow_close: false,
+            last_revision: 0,
+        }
+    }
+}
+
+impl FileState {
+    /// Recovery in the user's data folder, with the copies found there offered.
+    pub fn with_recovery() -> Self {
+        let mut s = FileState::default();
+        if let Ok(store) = RecoveryStore::in_data_dir() {
+            if let Ok((found, _bad)) = store.list() {
+                s.offered = found;
+            }
+            s.recovery = Some(store);
+        }
+        s
+    }
+
+    /// The recovery key of a document path.
+    pub fn key(path: Option<&Path>) -> String {
+        path.map_or_else(|| "untitled".to_string(), |p| p.display().to_string())
+    }
+
+    /// Writes a recovery copy when the limiter says so.
+    pub fn autosave(&mut self, doc: &Document, path: Option<&Path>, revision: u64, dirty: bool) {
+        let Some(store) = &self.recovery else { return };
+        let now = Instant::now();
+        if revision != self.last_revision {
+            self.limiter.undo_boundary(now);
+            self.last_revision = revision;
+        }
+        if self.limiter.should_write(now, dirty) {
+            // A failed recovery write must not disturb editing; it is retried at the next
+            // boundary.
+            if store.write(&Self::key(path), doc).is_ok() {
+                self.limiter.written(now);
+            }
+        }
+    }
+
+    /// The document was saved or discarded: its recovery copy goes.
+    pub fn saved(&mut self, path: Option<&Path>) {
+        self.limiter.saved();
+        if let Some(store) = &self.recovery {
+            let _ = store.discard(&Self::key(path));
+        }
+    }
+}
+
+/// Adds `path` to the front of the recent list.
+pub fn push_recent(recent: &mut Vec<PathBuf>, path: &Path) {
+    recent.retain(|p| p != path);
+    recent.insert(0, path.to_path_buf());
+    recent.truncate(MAX_RECENT);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::project::write_project;
+
+    #[test]
+    fn recent_list_is_most_recent_first_without_duplicates() {
+        let mut r = Vec::new();
+        for p in ["a", "b", "a", "c"] {
+            push_recent(&mut r, Path::new(p));
+        }
+        assert_eq!(
+            r,
+            vec![PathBuf::from("c"), PathBuf::from("a"), PathBuf::from("b")]
+        );
+        for i in 0..20 {
+            push_recent(&mut r, Path::new(&format!("f{i}")));
+        }
+        assert_eq!(r.len(), MAX_RECENT);
+    }
+
+    #[test]
+    fn project_and_bare_document_and_svg_open() {
+        let dir = std::env::temp_dir().join(format!("conica-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let doc = super::super::default_document();
+        let p = dir.join("a.conica.json");
+        write_project(&p, &doc).expect("write");
+        assert_eq!(open_file(&p).expect("open"), (doc.clone(), true));
+        let bare = dir.join("bare.json");
+        std::fs::write(&bare, super::super::DEFAULT_DOCUMENT).expect("write");
+        assert_eq!(open_file(&bare).expect("open bare"), (doc.clone(), true));
+        let svg = dir.join("a.svg");
+        export_svg_file(&svg, &doc).expect("export");
+        let (imported, project) = open_file(&svg).expect("import");
+        assert!(!project);
+        assert_eq!(imported.curves.len(), doc.curves.len());
+        let bad = dir.join("bad.json");
+        std::fs::write(&bad, "{ nope").expect("write");
+        assert!(open_file(&bad).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

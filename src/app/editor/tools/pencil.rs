@@ -1,0 +1,230 @@
+//! The pencil (issue 7): press, drag, release records the pointer's path at full input
+//! resolution with time stamps; the stroke becomes a curve through `geom::stroke::fit_stroke`
+//! (smoothing spline with corners) and the chosen output: the curvature-continuous quadratic
+//! B-spline with affine arc length control polygons (`stroke_bspline`, stored as a path of
+//! quadratic Bézier segments, one per B-spline span) or the cubic path. The stroke samples are
+//! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
+//!
+//! Tolerances are in screen pixels at the zoom of the stroke.
+
+use glam::DVec2;
+
+use super::{Edit, ToolCx};
+use crate::app::document::CurveItem;
+use crate::app::editor::commands::{Command, EditKind};
+use crate::geom::path::Path;
+use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
+use crate::geom::{AnyCurve, Bezier};
+
+/// What the pencil produces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum PencilOutput {
+    /// G2 quadratic B-spline (AAL control polygon per inflection-free piece).
+    #[default]
+    QuadraticBSpline,
+    /// The smoothing spline's cubic path.
+    CubicPath,
+}
+
+/// The pencil's options (pixels).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PencilOptions {
+    /// The output kind.
+    pub output: PencilOutput,
+    /// Smoothing tolerance (residual RMS) in screen pixels.
+    pub smoothing_px: f64,
+    /// Accuracy of the B-spline against the smooth curve in screen pixels.
+    pub accuracy_px: f64,
+}
+
+impl Default for PencilOptions {
+    fn default() -> Self {
+        PencilOptions {
+            output: PencilOutput::QuadraticBSpline,
+            smoothing_px: 1.5,
+            accuracy_px: 1.0,
+        }
+    }
+}
+
+/// A finished stroke and what became of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeptStroke {
+    /// The samples (document units).
+    pub samples: Vec<StrokeSample>,
+    /// Points per document unit when it was drawn (tolerances are converted with it).
+    pub zoom: f64,
+    /// The curve made from it (its index when made; re-fit checks it is still that curve).
+    pub curve: usize,
+    /// That curve, to recognise it.
+    pub made: AnyCurve,
+    /// Control points of the result (on- and off-curve).
+    pub control_points: usize,
+}
+
+/// The pencil's state.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PencilTool {
+    /// Options.
+    pub options: PencilOptions,
+    /// The stroke being drawn.
+    pub stroke: Vec<StrokeSample>,
+    drawing: bool,
+    /// The last stroke turned into a curve.
+    pub kept: Option<KeptStroke>,
+    /// The last fit error.
+    pub error: Option<String>,
+}
+
+/// The curve of a stroke with the options, at `zoom` points per unit; also returns the number of
+/// control points (on- and off-curve).
+pub fn stroke_curve(
+    samples: &[StrokeSample],
+    options: &PencilOptions,
+    zoom: f64,
+) -> Result<(AnyCurve, usize), String> {
+    if !(zoom.is_finite() && zoom > 0.0) {
+        return Err("invalid zoom".into());
+    }
+    let opts = StrokeOptions {
+        smoothing_tolerance: options.smoothing_px / zoom,
+        corner_window: 10.0 / zoom,
+        ..StrokeOptions::default()
+    };
+    let fit = fit_stroke(samples, &opts).map_err(|e| e.to_string())?;
+    match options.output {
+        PencilOutput::CubicPath => {
+            let n = 1 + 3 * fit.path.segments().len();
+            Ok((AnyCurve::Path { path: fit.path }, n))
+        }
+        PencilOutput::QuadraticBSpline => {
+            let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
+            let count = b.control_point_count();
+            let mut segs: Vec<Bezier> = Vec::new();
+            for run in &b.runs {
+                let mut q = run
+                    .spline
+                    .to_quadratic_beziers()
+                    .map_err(|e| e.to_string())?;
+                // Runs meet at the stroke's corners: join them exactly there.
+                if let (Some(last), Some(first)) = (segs.last(), q.first_mut()) {
+                    let end = last.points()[last.points().len() - 1];
+                    first.points_mut()[0] = end;
+                }
+                segs.append(&mut q);
+            }
+            let path = Path::with_tolerance(segs, false, 1e-3).map_err(|e| e.to_string())?;
+            Ok((AnyCurve::Path { path }, count))
+        }
+    }
+}
+
+impl PencilTool {
+    /// The stroke drawn so far (for the preview).
+    pub fn preview(&self) -> Vec<DVec2> {
+        self.stroke.iter().map(|s| s.pos).collect()
+    }
+
+    /// Handles one frame of input.
+    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        let r = cx.response;
+        let (time, origin, moves) = ui.input(|i| {
+            let moves: Vec<egui::Pos2> = i
+                .events
+                .iter()
+                .filter_map(|e| match e {
+                    egui::Event::PointerMoved(p) => Some(*p),
+                    _ => None,
+                })
+                .collect();
+            (i.time, i.pointer.press_origin(), moves)
+        });
+        if r.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p0) = origin
+        {
+            self.stroke.clear();
+            self.drawing = true;
+            self.stroke.push(StrokeSample {
+                pos: cx.xf.pos_in_doc(p0),
+                time,
+            });
+        }
+        if self.drawing {
+            // Every pointer event of the frame, not only the last position.
+            for p in moves {
+                let pos = cx.xf.pos_in_doc(p);
+                if self.stroke.last().is_none_or(|s| s.pos != pos) {
+                    self.stroke.push(StrokeSample { pos, time });
+                }
+            }
+        }
+        if self.drawing && r.drag_stopped_by(egui::PointerButton::Primary) {
+            self.drawing = false;
+            let samples = std::mem::take(&mut self.stroke);
+            self.finish(cx, samples);
+        }
+    }
+
+    fn finish(&mut self, cx: &mut ToolCx<'_>, samples: Vec<StrokeSample>) {
+        let zoom = cx.xf.zoom;
+        match stroke_curve(&samples, &self.options, zoom) {
+            Ok((curve, count)) => {
+                let index = cx.doc.curves.len();
+                cx.edits.push(Edit {
+                    command: Command::AddCurve {
+                        index,
+                        item: CurveItem {
+                            name: format!("Pencil {}", index + 1),
+                            visible: true,
+                            curve: curve.clone(),
+                        },
+                    },
+                    kind: EditKind::Discrete,
+                    label: "Pencil stroke",
+                });
+                cx.selection.curve = Some(index);
+                cx.selection.points.clear();
+                self.kept = Some(KeptStroke {
+                    samples,
+                    zoom,
+                    curve: index,
+                    made: curve,
+                    control_points: count,
+                });
+                self.error = None;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Rebuilds the last pencil curve from its kept samples with the current options (the edit
+    /// replaces that curve; `None` when there is nothing to re-fit or the curve was changed).
+    pub fn refit(&mut self, doc: &crate::app::document::Document) -> Option<Edit> {
+        let kept = self.kept.as_mut()?;
+        let item = doc.curves.get(kept.curve)?;
+        if item.curve != kept.made {
+            self.error = Some("the pencil curve was edited or removed: nothing to re-fit".into());
+            return None;
+        }
+        match stroke_curve(&kept.samples, &self.options, kept.zoom) {
+            Ok((curve, count)) => {
+                kept.made = curve.clone();
+                kept.control_points = count;
+                self.error = None;
+                Some(Edit {
+                    command: Command::SetCurve {
+                        curve: kept.curve,
+                        before: item.curve.clone(),
+                        after: curve,
+                    },
+                    kind: EditKind::Discrete,
+                    label: "Re-fit pencil curve",
+                })
+            }
+            Err(e) => {
+                self.error = Some(e);
+                None
+            }
+        }
+    }
+}
