@@ -175,7 +175,7 @@ fn a_million_point_polyline_renders() {
     for y in 0..256u32 {
         for x in 0..256u32 {
             let d = DVec2::new(f64::from(x) + 0.5 - 128.0, f64::from(y) + 0.5 - 128.0).length();
-            if d < 4.0 || d > 125.0 {
+            if !(4.0..=125.0).contains(&d) {
                 assert!(
                     ink(&img, x, y) < 0.01,
                     "ink outside the spiral at ({x}, {y})"

@@ -35,7 +35,7 @@ fn check_args(t0: f64, t1: f64, tol: f64) -> Result<(), GeomError> {
     if t1 <= t0 {
         return Err(GeomError::Invalid(format!("empty domain [{t0}, {t1}]")));
     }
-    if !(tol > 0.0) || tol.is_nan() {
+    if tol.is_nan() || tol <= 0.0 {
         return Err(GeomError::Invalid(format!("tolerance {tol} must be > 0")));
     }
     Ok(())

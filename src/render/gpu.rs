@@ -265,7 +265,7 @@ const _: () = assert!(std::mem::size_of::<GpuMarker>() == 40);
 
 impl GpuMarker {
     fn new(m: &Marker) -> Option<Self> {
-        if !m.pos.is_finite() || !(m.size.is_finite() && m.size > 0.0) {
+        if !(m.pos.is_finite() && m.size.is_finite() && m.size > 0.0) {
             return None;
         }
         let (xh, xl) = split_f64(m.pos.x);
@@ -357,7 +357,7 @@ impl SceneData {
                     let style = GpuStrokeStyle::new(&stroke.style);
                     let vis = style.colour[3] > 0.0;
                     if vis {
-                        if !data.styles.is_empty() && data.styles.len() % STYLES_PER_CHUNK == 0 {
+                        if !data.styles.is_empty() && data.styles.len().is_multiple_of(STYLES_PER_CHUNK) {
                             // Close the batch of the full chunk: its instances end at the
                             // current point.
                             let end = (data.points.len() as u32).saturating_sub(1);

@@ -33,12 +33,11 @@ pub fn open_device(
     let instance =
         wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
-    if adapters.is_empty() {
-        if let Ok(a) =
+    if adapters.is_empty()
+        && let Ok(a) =
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
-        {
-            adapters.push(a);
-        }
+    {
+        adapters.push(a);
     }
     adapters.sort_by_key(|a| {
         let info = a.get_info();

@@ -133,7 +133,7 @@ impl Dash {
         }
         p.truncate(Self::MAX_ENTRIES);
         let period: f32 = p.iter().sum();
-        if p.is_empty() || !(period > 1e-3) {
+        if p.is_empty() || period.is_nan() || period <= 1e-3 {
             return None;
         }
         // All "off" zero: solid.

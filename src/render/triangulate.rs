@@ -20,7 +20,7 @@ pub fn triangulate(pts: &[DVec2]) -> Vec<[usize; 3]> {
         return Vec::new();
     }
     let area2: f64 = (0..n).map(|i| det(pts[i], pts[(i + 1) % n])).sum();
-    if !(area2.abs() > 0.0) {
+    if area2.is_nan() || area2 == 0.0 {
         return Vec::new();
     }
     let mut idx: Vec<usize> = if area2 > 0.0 {

@@ -123,6 +123,9 @@ fn run_bspline_for(
     Ok((QuadraticBSpline::new(poly.vertices)?, pieces))
 }
 
+/// One trial n of the B-spline search: the spline, its pieces and its measured distance.
+type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
+
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
@@ -148,11 +151,8 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
     for run in &fit.runs {
         let path = &run.path;
         let nin = inflections(path).len();
-        let mut cache: std::collections::BTreeMap<
-            usize,
-            Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>,
-        > = Default::default();
-        let mut try_n = |n: usize| -> Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)> {
+        let mut cache: std::collections::BTreeMap<usize, Option<Trial>> = Default::default();
+        let mut try_n = |n: usize| -> Option<Trial> {
             cache
                 .entry(n)
                 .or_insert_with(|| {
@@ -162,7 +162,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                 })
                 .clone()
         };
-        let ok = |r: &Option<(QuadraticBSpline, Vec<(usize, usize)>, f64)>| {
+        let ok = |r: &Option<Trial>| {
             r.as_ref().is_some_and(|r| r.2 <= accuracy)
         };
         let n_min = 2 * (nin + 1) + 1;
