@@ -695,3 +695,46 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         "undo removes the pencil curve"
     );
 }
+
+/// The unsaved-changes prompt guards New; F1 shows the shortcut help.
+#[test]
+fn unsaved_changes_prompt_and_help() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    assert!(h.state().title().starts_with("Conica — Untitled"));
+    assert!(!h.state().title().ends_with(" •"));
+    // A change makes the document dirty.
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 1,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    assert!(h.state().title().ends_with(" •"));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Unsaved changes").is_some(),
+        "the prompt is shown"
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.curves.len(), 2, "cancel keeps the document");
+    assert!(h.query_by_label("Unsaved changes").is_none());
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
+    h.run_steps(2);
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    assert!(h.state().doc.curves.is_empty(), "discard runs New");
+    assert!(!h.state().history.is_dirty());
+
+    assert!(h.query_by_label("Fit to content").is_none());
+    h.key_press(egui::Key::F1);
+    h.run_steps(2);
+    assert!(h.state().show_help);
+    assert!(
+        h.query_by_label("Fit to content").is_some(),
+        "the help lists the shortcuts"
+    );
+}

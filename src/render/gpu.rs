@@ -357,7 +357,9 @@ impl SceneData {
                     let style = GpuStrokeStyle::new(&stroke.style);
                     let vis = style.colour[3] > 0.0;
                     if vis {
-                        if !data.styles.is_empty() && data.styles.len().is_multiple_of(STYLES_PER_CHUNK) {
+                        if !data.styles.is_empty()
+                            && data.styles.len().is_multiple_of(STYLES_PER_CHUNK)
+                        {
                             // Close the batch of the full chunk: its instances end at the
                             // current point.
                             let end = (data.points.len() as u32).saturating_sub(1);

@@ -162,9 +162,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                 })
                 .clone()
         };
-        let ok = |r: &Option<Trial>| {
-            r.as_ref().is_some_and(|r| r.2 <= accuracy)
-        };
+        let ok = |r: &Option<Trial>| r.as_ref().is_some_and(|r| r.2 <= accuracy);
         let n_min = 2 * (nin + 1) + 1;
         let mut lo = n_min - 1; // fails (or below the range)
         let mut hi = n_min;
