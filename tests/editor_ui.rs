@@ -503,6 +503,12 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
             );
         }
     }
+    for it in &app.doc.curves {
+        for q in it.curve.control_points() {
+            let s = xf.pos_on_screen(q);
+            assert!(xf.rect.expand(0.5).contains(s), "control point {q} outside");
+        }
+    }
     // The box touches the margin on one axis (it is framed, not just contained).
     let (lo, hi) = app.cache.bbox(&app.doc).expect("bbox");
     let (a, b) = (xf.pos_on_screen(lo), xf.pos_on_screen(hi));

@@ -88,8 +88,16 @@ impl CallbackTrait for CanvasCallback {
             return Vec::new();
         };
         if res.uploaded_revision != Some(self.revision) {
+            let t0 = std::time::Instant::now();
             res.renderer.upload(device, queue, &self.scene);
             res.uploaded_revision = Some(self.revision);
+            if std::env::var_os("CONICA_FRAME_LOG").is_some() {
+                eprintln!(
+                    "upload revision {} {:.3} ms",
+                    self.revision,
+                    t0.elapsed().as_secs_f64() * 1e3
+                );
+            }
         }
         let mut camera = self.camera;
         camera.pixels_per_point = screen_descriptor.pixels_per_point;

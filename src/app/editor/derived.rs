@@ -932,7 +932,7 @@ impl DerivedCache {
         (!p.is_empty()).then(|| p.iter().sum::<f32>() / p.len() as f32)
     }
 
-    /// The bounding box of all visible curves.
+    /// The bounding box of all visible curves and their control points.
     pub fn bbox(&self, doc: &Document) -> Option<(DVec2, DVec2)> {
         let mut out: Option<(DVec2, DVec2)> = None;
         for (e, it) in self.entries.iter().zip(&doc.curves) {
@@ -940,7 +940,11 @@ impl DerivedCache {
                 if e.smooth.flattened.is_empty() {
                     continue;
                 }
-                let (lo, hi) = e.smooth.bbox;
+                let (mut lo, mut hi) = e.smooth.bbox;
+                for p in it.curve.control_points().iter().filter(|p| p.is_finite()) {
+                    lo = lo.min(*p);
+                    hi = hi.max(*p);
+                }
                 out = Some(match out {
                     Some((a, b)) => (a.min(lo), b.max(hi)),
                     None => (lo, hi),
