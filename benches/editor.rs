@@ -27,6 +27,12 @@ fn bench(c: &mut Criterion) {
     // Everything on this thread: the benchmark measures the whole recomputation.
     cache.policy = BackgroundPolicy::Never;
     cache.update(&doc, scale, Some(0));
+    // Every overlay's data is there (the benchmark measures real work).
+    for e in cache.entries.iter() {
+        let e = e.as_ref().expect("entry");
+        assert!(e.polyline.is_some() && e.fit().is_some() && e.discrete.is_some());
+    }
+    assert!(cache.osculating.is_some() && cache.discrete_conics.is_some());
     let mut flip = 1.0;
     c.bench_function("editor/recompute_after_moving_one_point", |b| {
         b.iter(|| {

@@ -641,6 +641,15 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     for k in 1..=80 {
         h.hover_at(at(k));
         h.run_steps(1);
+        if k == 40 {
+            // The live preview: the smooth curve of the stroke so far, near its samples.
+            let (raw, smooth) = h.state().pencil.preview();
+            assert_eq!(raw.len(), 41, "every pointer event is a sample");
+            assert!(smooth.len() >= 2, "a live preview curve while drawing");
+            let xf = h.state().last_xf.expect("xf");
+            let d = conica::app::editor::tools::screen_dist_to_polyline(&xf, at(20), &smooth);
+            assert!(d < 6.0, "preview within {d} px of the stroke");
+        }
     }
     press(&mut h, at(80), false);
     h.run_steps(2);

@@ -372,7 +372,11 @@ impl EditorApp {
                 ex.preview_line = l;
                 ex.preview_points = p;
             }
-            ToolKind::Pencil => ex.preview_line = self.pencil.preview(),
+            ToolKind::Pencil => {
+                let (raw, smooth) = self.pencil.preview();
+                ex.preview_line = raw;
+                ex.preview_curve = smooth;
+            }
             ToolKind::Select => {}
         }
         ex

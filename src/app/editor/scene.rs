@@ -24,6 +24,8 @@ pub struct SceneExtras {
     pub preview_line: Vec<DVec2>,
     /// A tool's preview points.
     pub preview_points: Vec<DVec2>,
+    /// A tool's preview of the curve it will make (solid).
+    pub preview_curve: Vec<DVec2>,
     /// The selection box corners.
     pub selection_box: Option<(DVec2, DVec2)>,
     /// The fitted arc under the cursor (curve, arc index).
@@ -272,6 +274,12 @@ pub fn build_scene(
         s.polyline(
             extras.preview_line.clone(),
             StrokeStyle::solid(1.5, pal.preview).dashed(Dash::new(5.0, 4.0)),
+        );
+    }
+    if extras.preview_curve.len() >= 2 {
+        s.polyline(
+            extras.preview_curve.clone(),
+            StrokeStyle::solid(2.0, pal.preview),
         );
     }
     for p in &extras.preview_points {

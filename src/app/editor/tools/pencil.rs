@@ -74,7 +74,13 @@ pub struct PencilTool {
     pub kept: Option<KeptStroke>,
     /// The last fit error.
     pub error: Option<String>,
+    /// The live preview: the smooth curve of the stroke so far, flattened, and the sample count
+    /// it was computed for.
+    live: Option<(usize, Vec<DVec2>)>,
 }
+
+/// Samples added to a stroke before the live preview is refitted.
+pub const PREVIEW_EVERY: usize = 6;
 
 /// The curve of a stroke with the options, at `zoom` points per unit; also returns the number of
 /// control points (on- and off-curve).
@@ -120,15 +126,34 @@ pub fn stroke_curve(
 }
 
 impl PencilTool {
-    /// The stroke drawn so far (for the preview).
-    pub fn preview(&self) -> Vec<DVec2> {
-        self.stroke.iter().map(|s| s.pos).collect()
+    /// The stroke drawn so far (for the preview) and, once there are enough samples, the smooth
+    /// curve it turns into (refitted every [`PREVIEW_EVERY`] samples while drawing).
+    pub fn preview(&self) -> (Vec<DVec2>, Vec<DVec2>) {
+        let raw = self.stroke.iter().map(|s| s.pos).collect();
+        let smooth = self.live.as_ref().map(|l| l.1.clone()).unwrap_or_default();
+        (raw, smooth)
+    }
+
+    fn update_live(&mut self, zoom: f64) {
+        let n = self.stroke.len();
+        if n < 8 || self.live.as_ref().is_some_and(|l| n < l.0 + PREVIEW_EVERY) {
+            return;
+        }
+        let opts = PencilOptions {
+            output: PencilOutput::CubicPath,
+            ..self.options
+        };
+        let pts = stroke_curve(&self.stroke, &opts, zoom)
+            .ok()
+            .and_then(|(c, _)| crate::render::flatten_curve(&c, 0.25 / zoom).ok())
+            .unwrap_or_default();
+        self.live = Some((n, pts));
     }
 
     /// Handles one frame of input.
     pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (time, origin, moves) = ui.input(|i| {
+        let (time, origin, moves, pressed, released) = ui.input(|i| {
             let moves: Vec<egui::Pos2> = i
                 .events
                 .iter()
@@ -137,12 +162,23 @@ impl PencilTool {
                     _ => None,
                 })
                 .collect();
-            (i.time, i.pointer.press_origin(), moves)
+            (
+                i.time,
+                i.pointer.press_origin(),
+                moves,
+                i.pointer.primary_pressed(),
+                i.pointer.primary_released(),
+            )
         });
-        if r.drag_started_by(egui::PointerButton::Primary)
-            && let Some(p0) = origin
+        // Recording starts at the press (not when egui recognises a drag, which is a few
+        // pixels later: those samples would be lost).
+        if pressed
+            && !self.drawing
+            && let Some(p0) = origin.filter(|p| cx.xf.rect.contains(*p))
+            && r.hovered()
         {
             self.stroke.clear();
+            self.live = None;
             self.drawing = true;
             self.stroke.push(StrokeSample {
                 pos: cx.xf.pos_in_doc(p0),
@@ -157,11 +193,16 @@ impl PencilTool {
                     self.stroke.push(StrokeSample { pos, time });
                 }
             }
+            self.update_live(cx.xf.zoom);
         }
-        if self.drawing && r.drag_stopped_by(egui::PointerButton::Primary) {
+        if self.drawing && released {
             self.drawing = false;
+            self.live = None;
             let samples = std::mem::take(&mut self.stroke);
-            self.finish(cx, samples);
+            // A click (or a tiny scribble) is no stroke.
+            if samples.len() >= 4 {
+                self.finish(cx, samples);
+            }
         }
     }
 
