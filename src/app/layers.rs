@@ -129,7 +129,7 @@ pub fn parse_layers(s: &str) -> Result<Vec<LayerKind>> {
 /// The affine arc length polyline parameters of the document's settings.
 pub fn aal_params(s: &PolylineSettings) -> AalParams {
     let mut p = AalParams::new(s.edges);
-    p.samples = Some(s.samples.max(s.edges + 1));
+    p.samples = s.samples.map(|m| m.max(s.edges + 1));
     p.tolerance = s.tolerance;
     p.skip = s.skip;
     p
@@ -291,7 +291,10 @@ pub fn build_layers(doc: &Document, kinds: &[LayerKind]) -> (Vec<Layer>, LayerRe
         report.notes.push(format!(
             "affine arc length polyline: n = {} edges, {} samples, golden-section tolerance {:e}, l = {}",
             doc.polyline.edges,
-            doc.polyline.samples.max(doc.polyline.edges + 1),
+            doc.polyline
+                .samples
+                .unwrap_or_else(|| crate::geom::aal::default_samples(doc.polyline.edges))
+                .max(doc.polyline.edges + 1),
             doc.polyline.tolerance,
             doc.polyline.skip
         ));

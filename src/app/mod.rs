@@ -4,6 +4,8 @@
 pub mod canvas;
 pub mod cli;
 pub mod document;
+#[cfg(feature = "gui")]
+pub mod editor;
 pub mod fileio;
 pub mod layers;
 pub mod numfmt;

@@ -123,6 +123,9 @@ fn run_bspline_for(
     Ok((QuadraticBSpline::new(poly.vertices)?, pieces))
 }
 
+/// One trial n of the B-spline search: the spline, its pieces and its measured distance.
+type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
+
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
