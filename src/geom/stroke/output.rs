@@ -129,9 +129,6 @@ type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
-/// One tried edge count: the spline, its inflection-free pieces and its distance to the run.
-type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
-
 /// The curvature-continuous quadratic B-splines of a fit (Käferböck sections 2.5, 4 and 4.4):
 /// for each corner-free run, the uniform quadratic B-spline whose control polygon is the affine
 /// arc length polyline of the run (via [`affine_arc_length_polyline`]; constant A_i on each
