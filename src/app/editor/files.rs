@@ -2,8 +2,9 @@
 //! drag-and-drop, the unsaved-changes prompt (before New, Open and closing the window), and
 //! recovery copies (`crate::app::fileio::RecoveryStore`, written by an `AutosaveLimiter`).
 //!
-//! File names are chosen in a small in-app dialog (a folder listing and a name field), which
-//! works the same on every platform and under Xvfb; the reading and writing is
+//! File names are chosen in the desktop's native dialog (rfd, through the XDG desktop portal)
+//! when the window runs in a desktop session, otherwise in a small in-app dialog (a folder listing
+//! and a name field) that works the same everywhere, under Xvfb and in the tests; the reading and writing is
 //! `crate::app::project`, `crate::app::svg_import` and `crate::app::svg_export`.
 
 use std::path::{Path, PathBuf};
@@ -61,7 +62,8 @@ pub enum Purpose {
 }
 
 impl Purpose {
-    fn title(self) -> &'static str {
+    /// The dialog's title.
+    pub fn title(self) -> &'static str {
         match self {
             Purpose::Open => "Open (project or SVG)",
             Purpose::SaveAs => "Save project as",

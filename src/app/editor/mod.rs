@@ -97,6 +97,10 @@ pub struct FrameStats {
 pub struct EditorApp {
     /// The document.
     pub doc: Document,
+    /// Use the desktop's native file dialogs (rfd, through the XDG desktop portal) rather than
+    /// the in-app dialog: set for the real window when a session bus is there; tests keep the
+    /// in-app dialog.
+    pub native_dialogs: bool,
     /// Undo history and revision.
     pub history: History,
     /// Derived geometry.
@@ -195,6 +199,7 @@ impl EditorApp {
             applied_theme: None,
             frame_stats: FrameStats::default(),
             status: None,
+            native_dialogs: false,
             has_renderer: false,
             files: files::FileState::default(),
         }
@@ -222,6 +227,8 @@ impl EditorApp {
             app.install_renderer(rs);
         }
         app.files = files::FileState::with_recovery();
+        app.native_dialogs = std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some()
+            && std::env::var_os("CONICA_INAPP_DIALOGS").is_none();
         if let Some(p) = &app.path {
             files::push_recent(&mut app.settings.recent, p);
         }
@@ -828,7 +835,42 @@ impl EditorApp {
                 )
             }
         };
+        if self.native_dialogs {
+            let mut d = rfd::FileDialog::new()
+                .set_title(purpose.title())
+                .set_directory(&dir);
+            if !name.is_empty() {
+                d = d.set_file_name(&name);
+            }
+            let picked = match purpose {
+                files::Purpose::Open => d
+                    .add_filter("Conica project or SVG", &["json", "svg"])
+                    .pick_file(),
+                files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
+                files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
+            };
+            // None: cancelled (or no portal answered; the in-app dialog stays available through
+            // CONICA_INAPP_DIALOGS=1).
+            if let Some(p) = picked {
+                self.dialog_chosen(purpose, p);
+            }
+            return;
+        }
         self.files.dialog = Some(files::FileDialog::new(purpose, dir, name));
+    }
+
+    /// Acts on a file chosen in a dialog.
+    fn dialog_chosen(&mut self, purpose: files::Purpose, p: PathBuf) {
+        match purpose {
+            files::Purpose::Open => self.request(files::Discarding::Open(p)),
+            files::Purpose::SaveAs => {
+                self.save_to(&p);
+            }
+            files::Purpose::ExportSvg => match files::export_svg_file(&p, &self.doc) {
+                Ok(()) => self.status = Some(format!("exported {}", p.display())),
+                Err(e) => self.status = Some(format!("cannot export: {e}")),
+            },
+        }
     }
 
     /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
@@ -839,16 +881,7 @@ impl EditorApp {
             let purpose = d.purpose;
             self.files.dialog = None;
             if let Ok(p) = r {
-                match purpose {
-                    files::Purpose::Open => self.request(files::Discarding::Open(p)),
-                    files::Purpose::SaveAs => {
-                        self.save_to(&p);
-                    }
-                    files::Purpose::ExportSvg => match files::export_svg_file(&p, &self.doc) {
-                        Ok(()) => self.status = Some(format!("exported {}", p.display())),
-                        Err(e) => self.status = Some(format!("cannot export: {e}")),
-                    },
-                }
+                self.dialog_chosen(purpose, p);
             }
         }
         // Files dropped on the window.
