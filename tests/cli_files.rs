@@ -417,3 +417,56 @@ fn render_writes_a_png_that_frames_the_curve() {
     assert!((iw - scale * (bhi.x - blo.x)).abs() <= 4.0, "width {iw}");
     assert!((ih - scale * (bhi.y - blo.y)).abs() <= 4.0, "height {ih}");
 }
+
+#[test]
+fn export_csv_of_a_circle_has_the_closed_forms() {
+    // Circle of radius R = 2: s = R t, r = R^(2/3) t, κ = 1/R, k = (R·R)^(−2/3) (the ellipse's
+    // (ab)^(−2/3)); the affine arc
+    // length polyline of a circle is affinely regular, so κ^m_i = k there too.
+    let csv = tmp("circle.csv");
+    let (code, _, err) = conica(&[
+        "export",
+        "--expr",
+        "2*cos(t); 2*sin(t)",
+        "--range",
+        "0, 3",
+        "-n",
+        "12",
+        "-o",
+        csv.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&csv).expect("written");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("source,index,t,s,r,kappa,k,kappa_m"));
+    let r23 = 2f64.powf(2.0 / 3.0);
+    let (mut curve_rows, mut poly_rows) = (0, 0);
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        assert_eq!(f.len(), 8, "{l}");
+        let v = |i: usize| f[i].parse::<f64>().expect("number");
+        let t = v(2);
+        assert!((v(3) - 2.0 * t).abs() < 1e-9, "s: {l}");
+        assert!((v(4) - r23 * t).abs() < 1e-9, "r: {l}");
+        assert!((v(5) - 0.5).abs() < 1e-9, "kappa: {l}");
+        assert!((v(6) - 1.0 / (r23 * r23)).abs() < 1e-9, "k: {l}");
+        match f[0] {
+            "curve" => {
+                curve_rows += 1;
+                assert!(f[7].is_empty());
+            }
+            "polyline" => {
+                poly_rows += 1;
+                if !f[7].is_empty() {
+                    let k = 1.0 / (r23 * r23);
+                    // Discretisation: κ^m_i − k = O(θ²) for edges turning by θ = 0.25 here
+                    // (measured 0.53 %).
+                    assert!((v(7) - k).abs() < 1e-2 * k, "kappa_m: {l}");
+                }
+            }
+            other => panic!("source {other}"),
+        }
+    }
+    assert_eq!(curve_rows, 1001);
+    assert_eq!(poly_rows, 13);
+}

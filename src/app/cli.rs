@@ -96,13 +96,14 @@ enum Command {
         #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
         output: Option<PathBuf>,
     },
-    /// Write chosen layers of the document (all its visible curves) as SVG.
+    /// Write chosen layers of the document (all its visible curves) as SVG, or with `-o OUT.csv`
+    /// the curvature data of one curve (t, s, r, κ, k and the polyline's κ^m_i).
     Export {
         #[command(flatten)]
         input: InputArgs,
         #[command(flatten)]
         layers: LayerArgs,
-        /// The SVG file to write.
+        /// The SVG (or CSV) file to write.
         #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
         output: PathBuf,
         /// Significant digits of the numbers (default: the shortest that reads back exactly).
@@ -579,6 +580,33 @@ fn run_command(cmd: Command) -> Result<()> {
         } => {
             let mut doc = input.load_document()?;
             let kinds = layers.apply(&mut doc)?;
+            let is_csv = output
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+            if is_csv {
+                // The curvature data of one curve (the first, or --curve N).
+                let Some(item) = doc.curves.iter().find(|c| c.visible) else {
+                    bail!("no visible curve to export");
+                };
+                let p = affine_arc_length_polyline(
+                    &item.curve,
+                    &crate::app::layers::aal_params(&doc.polyline),
+                );
+                if let Err(e) = &p {
+                    eprintln!("warning: no affine arc length polyline (κ^m rows left out): {e}");
+                }
+                let text =
+                    crate::app::curvature_csv::curvature_csv(&item.curve, 1000, p.as_ref().ok());
+                fileio::atomic_write(&output, text.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+                writeln!(
+                    out,
+                    "wrote {}: curvature data of curve '{}'",
+                    output.display(),
+                    item.name
+                )?;
+                return Ok(());
+            }
             let mut opts = ExportOptions {
                 tolerance: approx_tolerance,
                 ..ExportOptions::default()
