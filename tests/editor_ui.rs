@@ -753,3 +753,38 @@ fn unsaved_changes_prompt_and_help() {
         "the help lists the shortcuts"
     );
 }
+
+/// File > Export canvas as PNG renders the canvas's scene and view offscreen at the canvas's
+/// size; File > Export curvature data writes the selected curve's CSV.
+#[test]
+fn png_and_csv_exports_of_the_canvas_and_the_curve() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    settle(&mut h);
+    let dir = std::env::temp_dir().join(format!("conica-editor-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let png = dir.join("canvas.png");
+    h.state().export_png(&png).expect("png export");
+    let rect = h.state().last_xf.expect("canvas laid out").rect;
+    let img = image::open(&png).expect("a PNG").to_rgba8();
+    assert_eq!(
+        img.dimensions(),
+        (rect.width().round() as u32, rect.height().round() as u32)
+    );
+    // Not just background: the curves and overlays are drawn (more than one distinct colour in
+    // a good share of the pixels).
+    let bg = *img.get_pixel(0, 0);
+    let drawn = img.pixels().filter(|p| **p != bg).count();
+    assert!(
+        drawn > 1000,
+        "only {drawn} pixels differ from the background"
+    );
+    let csv = dir.join("curve.csv");
+    h.state().export_csv(&csv).expect("csv export");
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "source,index,t,s,r,kappa,k,kappa_m");
+    let curve_rows = lines.iter().filter(|l| l.starts_with("curve,")).count();
+    let poly_rows = lines.iter().filter(|l| l.starts_with("polyline,")).count();
+    assert_eq!(curve_rows, 1001);
+    assert_eq!(poly_rows, h.state().doc.polyline.edges + 1);
+}

@@ -38,7 +38,7 @@ pub fn curvature_csv(
     let mut out = String::with_capacity(64 * (n + 2));
     out.push_str(HEADER);
     out.push('\n');
-    let mut row =
+    let row =
         |out: &mut String, source: &str, index: usize, t: f64, s: f64, r: f64, km: Option<f64>| {
             let _ = write!(out, "{source},{index},");
             num(out, t);

@@ -59,6 +59,10 @@ pub enum Purpose {
     SaveAs,
     /// Export the curves as SVG.
     ExportSvg,
+    /// Export the selected curve's curvature data as CSV.
+    ExportCsv,
+    /// Export the canvas as a PNG image (offscreen renderer).
+    ExportPng,
 }
 
 impl Purpose {
@@ -68,6 +72,8 @@ impl Purpose {
             Purpose::Open => "Open (project or SVG)",
             Purpose::SaveAs => "Save project as",
             Purpose::ExportSvg => "Export SVG",
+            Purpose::ExportCsv => "Export curvature data (CSV)",
+            Purpose::ExportPng => "Export canvas as PNG",
         }
     }
 }

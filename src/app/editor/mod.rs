@@ -828,9 +828,14 @@ impl EditorApp {
         let name = match purpose {
             files::Purpose::Open => String::new(),
             files::Purpose::SaveAs => stem,
-            files::Purpose::ExportSvg => {
+            files::Purpose::ExportSvg | files::Purpose::ExportCsv | files::Purpose::ExportPng => {
+                let ext = match purpose {
+                    files::Purpose::ExportCsv => "csv",
+                    files::Purpose::ExportPng => "png",
+                    _ => "svg",
+                };
                 format!(
-                    "{}.svg",
+                    "{}.{ext}",
                     stem.trim_end_matches(".json").trim_end_matches(".conica")
                 )
             }
@@ -848,6 +853,8 @@ impl EditorApp {
                     .pick_file(),
                 files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
                 files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
+                files::Purpose::ExportCsv => d.add_filter("CSV", &["csv"]).save_file(),
+                files::Purpose::ExportPng => d.add_filter("PNG", &["png"]).save_file(),
             };
             // None: cancelled (or no portal answered; the in-app dialog stays available through
             // CONICA_INAPP_DIALOGS=1).
@@ -859,6 +866,45 @@ impl EditorApp {
         self.files.dialog = Some(files::FileDialog::new(purpose, dir, name));
     }
 
+    /// Writes the curvature data of the selected (else the first visible) curve as CSV
+    /// ([`crate::app::curvature_csv`]), with the document's polyline settings.
+    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), String> {
+        let item = self
+            .selection
+            .curve
+            .and_then(|i| self.doc.curves.get(i))
+            .or_else(|| self.doc.curves.iter().find(|c| c.visible))
+            .ok_or_else(|| "no curve to export".to_string())?;
+        let p = crate::geom::aal::affine_arc_length_polyline(
+            &item.curve,
+            &crate::app::layers::aal_params(&self.doc.polyline),
+        );
+        let text = crate::app::curvature_csv::curvature_csv(&item.curve, 1000, p.as_ref().ok());
+        crate::app::fileio::atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+    }
+
+    /// Renders the canvas's current scene and view offscreen (the same pipelines) into a PNG
+    /// of the canvas's size, written atomically.
+    pub fn export_png(&self, path: &std::path::Path) -> Result<(), String> {
+        let size = self
+            .last_xf
+            .map(|x| x.rect.size())
+            .unwrap_or(egui::vec2(1280.0, 800.0));
+        let (w, h) = (
+            size.x.round().max(1.0) as u32,
+            size.y.round().max(1.0) as u32,
+        );
+        let mut r = crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+        let bg = Palette::of(self.settings.theme).background;
+        let img = r
+            .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)
+            .map_err(|e| e.to_string())?;
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut bytes, image::ImageFormat::Png)
+            .map_err(|e| e.to_string())?;
+        crate::app::fileio::atomic_write(path, bytes.get_ref()).map_err(|e| e.to_string())
+    }
+
     /// Acts on a file chosen in a dialog.
     fn dialog_chosen(&mut self, purpose: files::Purpose, p: PathBuf) {
         match purpose {
@@ -867,6 +913,14 @@ impl EditorApp {
                 self.save_to(&p);
             }
             files::Purpose::ExportSvg => match files::export_svg_file(&p, &self.doc) {
+                Ok(()) => self.status = Some(format!("exported {}", p.display())),
+                Err(e) => self.status = Some(format!("cannot export: {e}")),
+            },
+            files::Purpose::ExportCsv => match self.export_csv(&p) {
+                Ok(()) => self.status = Some(format!("exported {}", p.display())),
+                Err(e) => self.status = Some(format!("cannot export: {e}")),
+            },
+            files::Purpose::ExportPng => match self.export_png(&p) {
                 Ok(()) => self.status = Some(format!("exported {}", p.display())),
                 Err(e) => self.status = Some(format!("cannot export: {e}")),
             },

@@ -94,6 +94,14 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.open_dialog(Purpose::ExportSvg);
                 ui.close();
             }
+            if ui.button("Export curvature data (CSV)…").clicked() {
+                app.open_dialog(Purpose::ExportCsv);
+                ui.close();
+            }
+            if ui.button("Export canvas as PNG…").clicked() {
+                app.open_dialog(Purpose::ExportPng);
+                ui.close();
+            }
             ui.separator();
             if ui.button("Quit").clicked() {
                 app.request(Discarding::Quit);
