@@ -753,3 +753,66 @@ fn unsaved_changes_prompt_and_help() {
         "the help lists the shortcuts"
     );
 }
+
+/// Save As through the file dialog writes a project that reads back equal; Open (after the
+/// unsaved-changes prompt) restores it; both land in the recent files; Export SVG writes a file
+/// the importer reads with every curve.
+#[test]
+fn save_as_open_and_export_through_the_file_dialog() {
+    use conica::app::editor::files::Purpose;
+    let dir = std::env::temp_dir().join(format!("conica-editor-ui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let mut h = harness(EditorApp::new(default_document(), None));
+    h.state_mut().open_dialog(Purpose::SaveAs);
+    if let Some(d) = h.state_mut().files.dialog.as_mut() {
+        d.dir = dir.clone();
+        d.name = "saved.conica.json".into();
+    }
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let path = dir.join("saved.conica.json");
+    assert!(h.state().files.dialog.is_none(), "the dialog closed");
+    let back = conica::app::project::read_project(&path).expect("the project was written");
+    assert_eq!(back.curves, h.state().doc.curves);
+    assert_eq!(h.state().path.as_deref(), Some(path.as_path()));
+    assert!(h.state().title().contains("saved.conica.json") && !h.state().title().ends_with(" •"));
+    assert_eq!(h.state().settings.recent.first(), Some(&path));
+
+    // Change the document, then open the saved file: the prompt comes first.
+    let saved = h.state().doc.curves.clone();
+    let mut b = bezier_of(&h.state().doc, 0);
+    let before = b.points()[2];
+    b.points_mut()[2] += DVec2::new(1.0, 1.0);
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::MovePoints {
+            curve: 0,
+            moves: vec![(2, before, b.points()[2])],
+        },
+        "Move",
+    );
+    h.run_steps(1);
+    assert_ne!(h.state().doc.curves, saved);
+    h.state_mut()
+        .request(conica::app::editor::files::Discarding::Open(path.clone()));
+    h.run_steps(2);
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.curves, saved, "the saved curves are back");
+    assert!(!h.state().history.is_dirty());
+
+    // Export SVG.
+    h.state_mut().open_dialog(Purpose::ExportSvg);
+    if let Some(d) = h.state_mut().files.dialog.as_mut() {
+        d.dir = dir.clone();
+        d.name = "out.svg".into();
+    }
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let (imported, project) =
+        conica::app::editor::files::open_file(&dir.join("out.svg")).expect("the SVG reads back");
+    assert!(!project);
+    assert_eq!(imported.curves.len(), saved.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}
