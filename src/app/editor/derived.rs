@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use super::worker::Worker;
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
+use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
     ArcType, ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
@@ -497,7 +497,7 @@ pub const SYNC_BUDGET_MS: f64 = 8.0;
 #[derive(Debug)]
 pub struct Slot<K, R> {
     key: Option<K>,
-    /// The last good result.
+    /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
     pub error: Option<String>,
@@ -541,10 +541,16 @@ where
 
     /// Brings the slot up to date with `want` (`None`: nothing to compute, the value is
     /// dropped). Returns true when the value or error changed.
+    ///
+    /// `cost_ratio` estimates how much longer the new request takes than the last completed one
+    /// (1 when unknown): with [`BackgroundPolicy::Auto`] it goes to the worker when
+    /// `last run × cost_ratio` exceeds [`SYNC_BUDGET_MS`], so a jump to a much finer setting
+    /// does not freeze the UI for one frame first.
     pub fn update(
         &mut self,
         want: Option<K>,
         policy: BackgroundPolicy,
+        cost_ratio: f64,
         compute: fn(&K) -> Result<R, String>,
     ) -> bool {
         let mut changed = false;
@@ -565,7 +571,14 @@ where
             let background = match policy {
                 BackgroundPolicy::Always => true,
                 BackgroundPolicy::Never => false,
-                BackgroundPolicy::Auto => self.last_ms > SYNC_BUDGET_MS,
+                BackgroundPolicy::Auto => {
+                    let r = if cost_ratio.is_finite() {
+                        cost_ratio.max(1.0)
+                    } else {
+                        1.0
+                    };
+                    self.last_ms * r > SYNC_BUDGET_MS
+                }
             };
             if background {
                 if self.worker.busy() {
@@ -607,7 +620,9 @@ where
                 self.error = None;
             }
             Err(e) => {
-                // The last good result stays on screen; the error is shown beside it.
+                // The input has no result (a straight curve has no polyline): nothing is shown
+                // but the message, rather than a stale result for another input.
+                self.value = None;
                 self.error = Some(e);
             }
         }
@@ -812,7 +827,20 @@ impl DerivedCache {
                 (Some(w), Some(k)) if w.0 == k.0 && w.1 == k.1 => Some(k.clone()),
                 _ => poly_want,
             };
-            changed |= e.poly.update(poly_want, policy, compute_polyline);
+            // Cost ∝ samples × edges (preprocessing and golden-section constructions).
+            let poly_ratio = match (&poly_want, &e.poly.key) {
+                (Some(w), Some(k)) => {
+                    let cost = |s: &PolylineSettings| {
+                        let n = s.edges.max(2) as f64;
+                        s.samples.unwrap_or_else(|| default_samples(s.edges)) as f64 * n
+                    };
+                    cost(&w.1) / cost(&k.1)
+                }
+                _ => 1.0,
+            };
+            changed |= e
+                .poly
+                .update(poly_want, policy, poly_ratio, compute_polyline);
             let newest = e.poly.value.clone();
             if e.polyline.as_ref().map(Arc::as_ptr) != newest.as_ref().map(Arc::as_ptr) {
                 e.polyline = newest;
@@ -820,14 +848,26 @@ impl DerivedCache {
             }
             let fit_want = (active && (ov.fit || self.want_fit))
                 .then(|| (item.curve.clone(), doc.fit.clone()));
-            changed |= e.fit.update(fit_want, policy, compute_fit);
+            // Arc count ∝ ε^(−1/4) (parabolic) or ε^(−1/5) (conic), Cor. 5.2.
+            let fit_ratio = match (&fit_want, &e.fit.key) {
+                (Some(w), Some(k)) if w.1.kind == k.1.kind && w.1.relative == k.1.relative => {
+                    let p = if w.1.kind == FitKind::Parabolic {
+                        0.25
+                    } else {
+                        0.2
+                    };
+                    (k.1.epsilon / w.1.epsilon).powf(p)
+                }
+                _ => 1.0,
+            };
+            changed |= e.fit.update(fit_want, policy, fit_ratio, compute_fit);
             let psi_want = match (&e.polyline, self.want_psi) {
                 (Some(p), Some(ci)) if ci == i && active => {
                     Some((item.curve.clone(), ById(p.clone())))
                 }
                 _ => None,
             };
-            changed |= e.psi.update(psi_want, policy, compute_psi);
+            changed |= e.psi.update(psi_want, policy, 1.0, compute_psi);
             let levels = ov.chaikin_levels.min(8);
             let want_d = e
                 .polyline
@@ -952,5 +992,88 @@ impl DerivedCache {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::time::Duration;
+
+    static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
+
+    /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
+    fn slow(k: &(u64, usize)) -> Result<usize, String> {
+        CALLS[k.1].fetch_add(1, Ordering::SeqCst);
+        std::thread::sleep(Duration::from_millis(k.0));
+        Ok(k.1)
+    }
+
+    fn wait(s: &mut Slot<(u64, usize), usize>, key: (u64, usize)) {
+        let t0 = Instant::now();
+        while s.pending() {
+            assert!(t0.elapsed().as_secs() < 20, "the job never finished");
+            std::thread::sleep(Duration::from_millis(1));
+            s.update(Some(key), BackgroundPolicy::Always, 1.0, slow);
+        }
+    }
+
+    #[test]
+    fn a_busy_slot_queues_only_the_newest_request() {
+        let mut s: Slot<(u64, usize), usize> = Slot::default();
+        s.update(Some((150, 1)), BackgroundPolicy::Always, 1.0, slow);
+        assert!(s.pending());
+        s.update(Some((0, 2)), BackgroundPolicy::Always, 1.0, slow);
+        s.update(Some((0, 3)), BackgroundPolicy::Always, 1.0, slow);
+        wait(&mut s, (0, 3));
+        assert_eq!(s.value.as_deref(), Some(&3));
+        assert_eq!(CALLS[1].load(Ordering::SeqCst), 1);
+        assert_eq!(
+            CALLS[2].load(Ordering::SeqCst),
+            0,
+            "a request superseded while queued never runs"
+        );
+        assert_eq!(CALLS[3].load(Ordering::SeqCst), 1);
+        assert_eq!(s.runs, 1, "job 1's late result was dropped");
+    }
+
+    #[test]
+    fn auto_policy_moves_slow_or_costlier_work_to_the_worker() {
+        let mut s: Slot<(u64, usize), usize> = Slot::default();
+        s.update(Some((0, 4)), BackgroundPolicy::Auto, 1.0, slow);
+        assert_eq!(s.value.as_deref(), Some(&4), "quick work is done at once");
+        assert!(!s.pending());
+        s.last_ms = 5.0;
+        s.update(Some((0, 5)), BackgroundPolicy::Auto, 1.0, slow);
+        assert_eq!(s.value.as_deref(), Some(&5));
+        s.last_ms = 5.0;
+        // Twice the cost of a 5 ms run exceeds the 8 ms budget: the worker takes it, the last
+        // good value stays meanwhile.
+        s.update(Some((30, 6)), BackgroundPolicy::Auto, 2.0, slow);
+        assert!(s.pending());
+        assert_eq!(s.value.as_deref(), Some(&5));
+        wait(&mut s, (30, 6));
+        assert_eq!(s.value.as_deref(), Some(&6));
+    }
+
+    #[test]
+    fn an_error_replaces_the_value_by_its_message() {
+        fn fails(_: &u8) -> Result<u8, String> {
+            Err("no".into())
+        }
+        fn ok(k: &u8) -> Result<u8, String> {
+            Ok(*k)
+        }
+        let mut s: Slot<u8, u8> = Slot::default();
+        s.update(Some(1), BackgroundPolicy::Never, 1.0, ok);
+        s.update(Some(2), BackgroundPolicy::Never, 1.0, fails);
+        assert!(s.value.is_none());
+        assert_eq!(s.error.as_deref(), Some("no"));
+        s.update(Some(3), BackgroundPolicy::Never, 1.0, ok);
+        assert_eq!(s.value.as_deref(), Some(&3));
+        assert!(s.error.is_none());
+        s.update(None, BackgroundPolicy::Never, 1.0, ok);
+        assert!(s.value.is_none() && s.error.is_none());
     }
 }
