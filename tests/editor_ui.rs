@@ -816,3 +816,75 @@ fn save_as_open_and_export_through_the_file_dialog() {
     assert_eq!(imported.curves.len(), saved.len());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Hover is linked: the canvas point under the cursor is marked in the scene and drives the plot's
+/// marker line; hovering the plot highlights the curve point with the plot's abscissa (further
+/// right on the k(r) plot, further along the curve). The light theme switches the visuals.
+#[test]
+fn hover_links_canvas_and_plot_and_theme_switches() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let s = h.state().cache.entries[0]
+        .as_ref()
+        .expect("entry")
+        .smooth
+        .samples[150];
+    let p = screen(&h, s.point);
+    h.hover_at(p);
+    h.run_steps(2);
+    let link = h.state().hover.expect("hovering the curve");
+    assert_eq!(link.curve, 0);
+    assert!(
+        (link.t - s.t).abs() <= 1.0 / 400.0 + 1e-12,
+        "t {} vs {}",
+        link.t,
+        s.t
+    );
+    let pal = Palette::of(h.state().settings.theme);
+    let marked = |h: &Harness<'static, EditorApp>| {
+        h.state()
+            .scene()
+            .markers
+            .iter()
+            .filter(|m| m.outline == pal.highlight)
+            .map(|m| m.pos)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        marked(&h),
+        vec![s.point],
+        "the hovered point is highlighted"
+    );
+
+    // The plot: two positions along its x axis, the right one further along the curve.
+    let y = H - 110.0;
+    let mut ts = Vec::new();
+    for x in [400.0, 900.0] {
+        h.hover_at(pos2(x, y));
+        h.run_steps(2);
+        let l = h.state().hover.expect("hovering the plot");
+        assert_eq!(l.curve, 0);
+        let samples = &h.state().cache.entries[0]
+            .as_ref()
+            .expect("entry")
+            .smooth
+            .samples;
+        let q = samples.iter().find(|s| s.t == l.t).expect("a sample").point;
+        assert_eq!(marked(&h), vec![q], "the canvas marks the plot's point");
+        ts.push(l.t);
+    }
+    assert!(ts[1] > ts[0], "{ts:?}");
+
+    // Light theme.
+    assert!(h.ctx.global_style().visuals.dark_mode);
+    h.state_mut().settings.theme = conica::app::editor::theme::ThemeKind::Light;
+    h.run_steps(2);
+    assert!(!h.ctx.global_style().visuals.dark_mode);
+    let img = h.render().expect("render");
+    let bg = Palette::of(conica::app::editor::theme::ThemeKind::Light).background;
+    let px = img.get_pixel(1100, 80);
+    let g = |v: f32| (v * 255.0).round() as i32;
+    assert!(
+        (i32::from(px[0]) - g(bg.r)).abs() <= 2 && (i32::from(px[2]) - g(bg.b)).abs() <= 2,
+        "light canvas background: {px:?}"
+    );
+}
