@@ -888,3 +888,101 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
         "light canvas background: {px:?}"
     );
 }
+
+/// Select tool: click selects a control point, shift-click adds one, a box selects what it
+/// encloses; arrow keys nudge by one pixel; Delete removes the selected points; Elevate degree
+/// keeps the curve (checked by evaluation) — each one undo step.
+#[test]
+fn select_nudge_delete_and_elevate() {
+    use conica::geom::ParamCurve;
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let b0 = bezier_of(&h.state().doc, 0);
+    let p3 = screen(&h, b0.points()[3]);
+    click(&mut h, p3);
+    assert_eq!(h.state().selection.curve, Some(0));
+    assert_eq!(h.state().selection.points, vec![3]);
+    // Shift-click adds point 5.
+    let p5 = screen(&h, b0.points()[5]);
+    h.hover_at(p5);
+    h.run_steps(1);
+    h.event(Event::ModifiersChanged(Modifiers::SHIFT));
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: p5,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::SHIFT,
+        });
+        h.run_steps(1);
+    }
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    h.run_steps(2);
+    let mut sel = h.state().selection.points.clone();
+    sel.sort_unstable();
+    assert_eq!(sel, vec![3, 5]);
+
+    // Nudge right: both move by exactly one pixel in document units.
+    let zoom = h.state().zoom;
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(1);
+    let b1 = bezier_of(&h.state().doc, 0);
+    for i in 0..b0.points().len() {
+        let d = b1.points()[i] - b0.points()[i];
+        let want = if i == 3 || i == 5 {
+            DVec2::new(1.0 / zoom, 0.0)
+        } else {
+            DVec2::ZERO
+        };
+        assert!((d - want).length() < 1e-12, "point {i} moved by {d}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+
+    // Box select around points 0 and 1 of curve 0 only.
+    let (q0, q1) = (screen(&h, b0.points()[0]), screen(&h, b0.points()[1]));
+    let lo = pos2(q0.x.min(q1.x) - 14.0, q0.y.min(q1.y) - 14.0);
+    let hi = pos2(q0.x.max(q1.x) + 14.0, q0.y.max(q1.y) + 14.0);
+    let inside: Vec<usize> = b0
+        .points()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| egui::Rect::from_two_pos(lo, hi).contains(screen(&h, **p)))
+        .map(|(i, _)| i)
+        .collect();
+    assert!(inside.contains(&0) && inside.contains(&1));
+    drag(&mut h, lo, hi, 4);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0, "a box drag moves nothing");
+    let mut sel = h.state().selection.points.clone();
+    sel.sort_unstable();
+    assert_eq!(sel, inside, "the box selects the points inside it");
+
+    // Delete them: a Bézier with the other points.
+    h.key_press(egui::Key::Delete);
+    h.run_steps(1);
+    let b2 = bezier_of(&h.state().doc, 0);
+    let want: Vec<DVec2> = b0
+        .points()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !inside.contains(i))
+        .map(|(_, p)| *p)
+        .collect();
+    assert_eq!(b2.points(), want.as_slice());
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+
+    // Elevate the degree: one more point, the same curve.
+    h.get_by_label("Elevate degree").click();
+    h.run_steps(2);
+    let b3 = bezier_of(&h.state().doc, 0);
+    assert_eq!(b3.degree(), b0.degree() + 1);
+    for k in 0..=20 {
+        let t = k as f64 / 20.0;
+        assert!((b3.eval(t) - b0.eval(t)).length() < 1e-12, "t = {t}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+}
