@@ -894,7 +894,6 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
 /// keeps the curve (checked by evaluation) — each one undo step.
 #[test]
 fn select_nudge_delete_and_elevate() {
-    use conica::geom::ParamCurve;
     let mut h = harness(EditorApp::new(default_document(), None));
     let b0 = bezier_of(&h.state().doc, 0);
     let p3 = screen(&h, b0.points()[3]);
