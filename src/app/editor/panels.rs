@@ -160,11 +160,17 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label(app.tool.label());
         if let Some(p) = app.cache.progress() {
             ui.separator();
-            ui.add(
-                egui::ProgressBar::new(p)
-                    .desired_width(120.0)
-                    .text("computing…"),
-            );
+            if p > 0.0 {
+                ui.add(
+                    egui::ProgressBar::new(p)
+                        .desired_width(120.0)
+                        .text("computing…"),
+                );
+            } else {
+                // geom's long computations report no fraction: a spinner says work is going on.
+                ui.add(egui::Spinner::new());
+                ui.label("computing…");
+            }
         }
         if app.settings.show_frame_time {
             ui.separator();
@@ -569,8 +575,10 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
         ui.radio_value(&mut f.kind, FitKind::Conic, "conic");
     });
+    // Relative: a fraction of the bounding-box diagonal; absolute: document units.
+    let range = if f.relative { 1e-8..=1e-1 } else { 1e-8..=1e4 };
     let r = ui.add(
-        egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1)
+        egui::Slider::new(&mut f.epsilon, range)
             .logarithmic(true)
             .text("ε"),
     );
