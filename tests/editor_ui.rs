@@ -985,3 +985,58 @@ fn select_nudge_delete_and_elevate() {
     h.run_steps(1);
     assert_eq!(bezier_of(&h.state().doc, 0), b0);
 }
+
+/// The ψ(t1) tab: ψ over the golden section's bracket, its smallest value at the optimum the
+/// polyline uses (no grid value below the polyline's own ψ); the Hausdorff tab: one point per
+/// fitted arc, each within ε, the fit's certificate their maximum.
+#[test]
+fn psi_and_hausdorff_tabs_show_consistent_data() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let tabs_top = h.get_by_label("ψ(t1)").rect().top();
+    h.get_by_label("ψ(t1)").click();
+    settle_jobs(&mut h);
+    assert_eq!(h.state().settings.plot_tab, PlotTab::Psi);
+    let e = h.state().cache.entries[0].as_ref().expect("entry");
+    let psi = e.psi.value.as_ref().expect("ψ computed");
+    let own = e.polyline.as_ref().expect("polyline").aal.pieces[0].psi;
+    assert!(
+        psi.points.len() > 40,
+        "{} of 49 values defined",
+        psi.points.len()
+    );
+    let (lo, hi) = e.polyline.as_ref().expect("polyline").aal.pieces[0]
+        .golden
+        .initial_bracket;
+    assert!(
+        psi.points
+            .iter()
+            .all(|p| p[0] >= lo - 1e-12 && p[0] <= hi + 1e-12)
+    );
+    for p in &psi.points {
+        assert!(
+            p[1] >= own * (1.0 - 1e-6),
+            "ψ({}) = {} below the optimum's {own}",
+            p[0],
+            p[1]
+        );
+    }
+    let data = plot_data(e, PlotTab::Psi);
+    assert_eq!(data.line, psi.points);
+
+    assert_eq!(
+        h.get_by_label("ψ(t1)").rect().top(),
+        tabs_top,
+        "the plot panel keeps its height"
+    );
+    h.get_by_label("Hausdorff per arc").click();
+    settle_jobs(&mut h);
+    assert_eq!(h.state().settings.plot_tab, PlotTab::Hausdorff);
+    let e = h.state().cache.entries[0].as_ref().expect("entry");
+    assert_eq!(e.fit.error, None);
+    let fit = e.fit().expect("the Hausdorff tab computes the fit");
+    let data = plot_data(e, PlotTab::Hausdorff);
+    assert_eq!(data.points.len(), fit.spline.count);
+    let max = data.points.iter().map(|p| p[1]).fold(0.0, f64::max);
+    assert_eq!(max, fit.spline.max_hausdorff);
+    assert!(max <= fit.spline.tolerance);
+}

@@ -202,8 +202,8 @@ pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerive
 }
 
 /// ψ(t1) of the first piece of a curve's polyline around its optimum (Käferböck section 4.2,
-/// Fig. 11's companion): t1 over the golden section's initial bracket, the other pieces at their
-/// optimum.
+/// Fig. 11's companion): t1 over a fifth of the golden section's initial bracket centred on the
+/// optimum, the other pieces at their optimum; values where the construction fails are left out.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PsiDerived {
     /// (t1, ψ) pairs, t1 in the replacement curve's parameter.
@@ -215,11 +215,16 @@ pub struct PsiDerived {
 /// Points of the ψ(t1) plot.
 pub const PSI_POINTS: usize = 48;
 
-/// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] values over its initial bracket.
+/// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
 pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
     let pieces = &poly.aal.pieces;
     let first = pieces.first().ok_or("no polyline piece")?;
-    let (lo, hi) = first.golden.initial_bracket;
+    // Around the optimum: a tenth of the golden section's initial bracket on each side (further
+    // out the construction often leaves the curve and ψ is undefined).
+    let (b0, b1) = first.golden.initial_bracket;
+    let w = 0.1 * (b1 - b0);
+    let opt = first.golden.t1;
+    let (lo, hi) = ((opt - w).max(b0), (opt + w).min(b1));
     let mut params = aal_params(&poly.settings);
     let base: Vec<f64> = pieces.iter().map(|p| p.golden.t1).collect();
     let mut points = Vec::with_capacity(PSI_POINTS + 1);

@@ -199,6 +199,8 @@ pub fn show_plot(
 ) -> Option<HoverLink> {
     let Some(entry) = entry else {
         ui.label("No curve selected.");
+        // Keep the panel's height (no jump when a plot appears).
+        ui.allocate_space(ui.available_size());
         return None;
     };
     let data = plot_data(entry, tab);
@@ -214,10 +216,12 @@ pub fn show_plot(
     match tab {
         PlotTab::Psi if entry.psi.value.is_none() => {
             ui.label(entry.psi.error.as_deref().unwrap_or("computing ψ(t1)…"));
+            ui.allocate_space(ui.available_size());
             return None;
         }
         PlotTab::Hausdorff if entry.fit().is_none() => {
             ui.label(entry.fit.error.as_deref().unwrap_or("computing the fit…"));
+            ui.allocate_space(ui.available_size());
             return None;
         }
         _ => {}
