@@ -701,10 +701,39 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     h.run_steps(1);
     let n2 = h.state().pencil.kept.as_ref().expect("kept").control_points;
     assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
-    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    // Re-fit as the optimal parabolic spline: its arcs, exactly those geom computes for the
+    // same stroke and tolerances.
+    h.state_mut().pencil.options.output =
+        conica::app::editor::tools::pencil::PencilOutput::ParabolicSpline;
+    h.state_mut().pencil.options.accuracy_px = 1.0;
+    let e = {
+        let st = h.state_mut();
+        let doc = st.doc.clone();
+        st.pencil.refit(&doc).expect("re-fit")
+    };
+    h.state_mut().apply(e);
     h.run_steps(1);
-    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
-    h.run_steps(1);
+    let kept = h.state().pencil.kept.clone().expect("kept");
+    let opts = conica::geom::stroke::StrokeOptions {
+        smoothing_tolerance: 1.5 / kept.zoom,
+        corner_window: 10.0 / kept.zoom,
+        ..Default::default()
+    };
+    let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
+    let direct = optimal_parabolic_spline(&fit.path, Tolerance::Absolute(1.0 / kept.zoom))
+        .expect("parabolic spline");
+    let AnyCurve::Path { path } = &h.state().doc.curves[0].curve else {
+        panic!("a path")
+    };
+    assert_eq!(path.segments().len(), direct.count);
+    for (s, a) in path.segments().iter().zip(&direct.arcs) {
+        assert_eq!(s.points()[0], a.p0);
+        assert!(s.degree() <= 2);
+    }
+    for _ in 0..3 {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+    }
     assert!(
         h.state().doc.curves.is_empty(),
         "undo removes the pencil curve"

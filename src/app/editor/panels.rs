@@ -241,8 +241,13 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
 fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
     use super::tools::pencil::PencilOutput;
     let o = &mut app.pencil.options;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
+        ui.radio_value(
+            &mut o.output,
+            PencilOutput::ParabolicSpline,
+            "parabolic spline",
+        );
         ui.radio_value(&mut o.output, PencilOutput::CubicPath, "cubic path");
     });
     ui.add(
@@ -251,7 +256,7 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("smoothing (px)"),
     );
     ui.add_enabled(
-        o.output == PencilOutput::QuadraticBSpline,
+        o.output != PencilOutput::CubicPath,
         egui::Slider::new(&mut o.accuracy_px, 0.1..=10.0)
             .logarithmic(true)
             .text("accuracy (px)"),

@@ -2,7 +2,8 @@
 //! resolution with time stamps; the stroke becomes a curve through `geom::stroke::fit_stroke`
 //! (smoothing spline with corners) and the chosen output: the curvature-continuous quadratic
 //! B-spline with affine arc length control polygons (`stroke_bspline`, stored as a path of
-//! quadratic Bézier segments, one per B-spline span) or the cubic path. The stroke samples are
+//! quadratic Bézier segments, one per B-spline span), the optimal parabolic spline within the
+//! accuracy (`geom::conic_spline`, its arcs exact quadratic Béziers) or the cubic path. The stroke samples are
 //! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
 //!
 //! Tolerances are in screen pixels at the zoom of the stroke.
@@ -12,6 +13,7 @@ use glam::DVec2;
 use super::{Edit, ToolCx};
 use crate::app::document::CurveItem;
 use crate::app::editor::commands::{Command, EditKind};
+use crate::geom::conic_spline::{ArcType, Tolerance, optimal_parabolic_spline};
 use crate::geom::path::Path;
 use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
 use crate::geom::{AnyCurve, Bezier};
@@ -24,6 +26,9 @@ pub enum PencilOutput {
     QuadraticBSpline,
     /// The smoothing spline's cubic path.
     CubicPath,
+    /// The optimal parabolic spline within the accuracy (Ghosh–Petitjean–Vegter): parabolic
+    /// arcs are quadratic Béziers, so the path is exact.
+    ParabolicSpline,
 }
 
 /// The pencil's options (pixels).
@@ -102,6 +107,28 @@ pub fn stroke_curve(
         PencilOutput::CubicPath => {
             let n = 1 + 3 * fit.path.segments().len();
             Ok((AnyCurve::Path { path: fit.path }, n))
+        }
+        PencilOutput::ParabolicSpline => {
+            let sp = optimal_parabolic_spline(
+                &fit.path,
+                Tolerance::Absolute(options.accuracy_px / zoom),
+            )
+            .map_err(|e| e.to_string())?;
+            let mut segs = Vec::with_capacity(sp.arcs.len());
+            for a in &sp.arcs {
+                let pts = match (a.arc_type, a.bezier) {
+                    (ArcType::Parabola, Some(b)) if (b.w - 1.0).abs() < 1e-9 => {
+                        vec![a.p0, b.p1, a.p2]
+                    }
+                    (ArcType::Line, _) => vec![a.p0, a.p2],
+                    (t, _) => return Err(format!("a parabolic spline arc of type {t:?}")),
+                };
+                segs.push(Bezier::new(pts).map_err(|e| e.to_string())?);
+            }
+            // On-curve points plus one control point per parabolic arc.
+            let count = 1 + segs.iter().map(|s| s.points().len() - 1).sum::<usize>();
+            let path = Path::with_tolerance(segs, false, 1e-6).map_err(|e| e.to_string())?;
+            Ok((AnyCurve::Path { path }, count))
         }
         PencilOutput::QuadraticBSpline => {
             let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
