@@ -744,9 +744,13 @@ impl EditorApp {
                     self.load_document(doc, path);
                     // A recovered document is unsaved until the user saves it.
                     self.history.force_dirty();
-                    if let Some(store) = &self.files.recovery {
-                        let _ = std::fs::remove_file(&p);
-                        let _ = store;
+                    // Loading discarded the previous document's copy (which may have been this
+                    // one): write the recovered document's copy again at once.
+                    if let Some(store) = &self.files.recovery
+                        && let Err(e) =
+                            store.write(&files::FileState::key(self.path.as_deref()), &self.doc)
+                    {
+                        self.status = Some(format!("cannot write the recovery copy: {e}"));
                     }
                 }
                 Err(e) => self.status = Some(format!("cannot recover {}: {e}", p.display())),
