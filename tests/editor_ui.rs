@@ -1069,3 +1069,51 @@ fn psi_and_hausdorff_tabs_show_consistent_data() {
     assert_eq!(max, fit.spline.max_hausdorff);
     assert!(max <= fit.spline.tolerance);
 }
+
+/// Recovery: a change writes a recovery copy; a new session offers it and Restore brings the
+/// changed document back (unsaved); saving removes the copy.
+#[test]
+fn recovery_copy_is_written_offered_and_restored() {
+    use conica::app::fileio::RecoveryStore;
+    let dir = std::env::temp_dir().join(format!("conica-recovery-ui-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut app = EditorApp::new(default_document(), None);
+    app.files.recovery = Some(RecoveryStore::at(&dir));
+    let mut h = harness(app);
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(2);
+    let changed = h.state().doc.clone();
+    let store = RecoveryStore::at(&dir);
+    let (found, bad) = store.list().expect("list");
+    assert!(bad.is_empty());
+    assert_eq!(found.len(), 1, "one recovery copy written");
+
+    let mut app = EditorApp::new(default_document(), None);
+    app.files.recovery = Some(RecoveryStore::at(&dir));
+    app.files.offered = found;
+    let mut h = harness(app);
+    assert!(h.query_by_label("Recover unsaved work").is_some());
+    h.get_by_label("Restore").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc, changed, "the changed document is back");
+    assert!(h.state().history.is_dirty(), "and unsaved");
+    assert!(h.query_by_label("Recover unsaved work").is_none());
+    assert_eq!(
+        store.list().expect("list").0.len(),
+        1,
+        "its copy stays until saved"
+    );
+    let p = dir.join("recovered.conica.json");
+    assert!(h.state_mut().save_to(&p));
+    assert!(
+        store.list().expect("list").0.is_empty(),
+        "saving removes the copy"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
