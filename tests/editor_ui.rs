@@ -486,6 +486,45 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     let after = doc_at(&h, p);
     assert!((after - before).length() < 1e-6 / z1, "{before} → {after}");
 
+    // Touchpad scroll pans by the scrolled points; middle drag pans with the pointer: the document
+    // point under the pointer stays under it.
+    let c0 = h.state().centre;
+    h.event(Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(30.0, -12.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: Modifiers::NONE,
+        source: egui::MouseWheelSource::Trackpad,
+    });
+    h.run_steps(2);
+    let z = h.state().zoom;
+    let d = h.state().centre - c0;
+    assert!(
+        (d - DVec2::new(-30.0 / z, -12.0 / z)).length() < 1e-9,
+        "scroll pan by {d}"
+    );
+    let a = pos2(800.0, 300.0);
+    let grabbed = doc_at(&h, a);
+    h.hover_at(a);
+    h.run_steps(1);
+    let button = |pressed, pos| Event::PointerButton {
+        pos,
+        button: PointerButton::Middle,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(button(true, a));
+    h.run_steps(1);
+    let b = pos2(700.0, 380.0);
+    for k in 1..=5 {
+        h.hover_at(a + (b - a) * (k as f32 / 5.0));
+        h.run_steps(1);
+    }
+    h.event(button(false, b));
+    h.run_steps(1);
+    let under = doc_at(&h, b);
+    assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
+
     // Pan far away, then F frames every curve inside the canvas.
     h.state_mut().centre += DVec2::new(500.0, 500.0);
     h.run_steps(1);
