@@ -695,7 +695,9 @@ pub struct CurveEntry {
     pub psi: Slot<(AnyCurve, ById<PolylineDerived>), PsiDerived>,
     /// B-spline and Chaikin levels of the polyline.
     pub discrete: Option<Arc<DiscreteExtras>>,
-    discrete_key: Option<(usize, u32)>,
+    /// (polyline run, levels) the extras were made for (a run count, not an address: a freed
+    /// result's address can be reused by the next).
+    discrete_key: Option<(u64, u32)>,
 }
 
 impl CurveEntry {
@@ -741,7 +743,7 @@ pub struct DerivedCache {
     pub hovered_vertex: Option<(usize, usize)>,
     /// Discrete osculating conics at the hovered (or chosen) vertex.
     pub discrete_conics: Option<DiscreteConicsReadout>,
-    dconic_key: Option<(usize, usize, usize)>,
+    dconic_key: Option<(usize, usize, u64)>,
     /// Where slow computations run.
     pub policy: BackgroundPolicy,
     /// Compute ψ(t1) for this curve (the plot tab is open).
@@ -874,10 +876,7 @@ impl DerivedCache {
             };
             changed |= e.psi.update(psi_want, policy, 1.0, compute_psi);
             let levels = ov.chaikin_levels.min(8);
-            let want_d = e
-                .polyline
-                .as_ref()
-                .map(|p| (Arc::as_ptr(p) as usize, levels));
+            let want_d = e.polyline.as_ref().map(|_| (e.poly.runs, levels));
             if e.discrete_key != want_d {
                 e.discrete = e
                     .polyline
@@ -927,8 +926,9 @@ impl DerivedCache {
             None
         };
         let key = want.and_then(|(ci, i)| {
-            let p = self.entries.get(ci)?.as_ref()?.polyline.as_ref()?;
-            Some((ci, i, Arc::as_ptr(p) as usize))
+            let e = self.entries.get(ci)?.as_ref()?;
+            e.polyline.as_ref()?;
+            Some((ci, i, e.poly.runs))
         });
         if key != self.dconic_key {
             self.discrete_conics = key.and_then(|(ci, i, _)| {
