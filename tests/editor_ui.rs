@@ -941,6 +941,11 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
         ts.push(l.t);
     }
     assert!(ts[1] > ts[0], "{ts:?}");
+    // Over the side panel: no hover, no highlight.
+    h.hover_at(pos2(150.0, 300.0));
+    h.run_steps(2);
+    assert!(h.state().hover.is_none());
+    assert!(marked(&h).is_empty());
 
     // Light theme.
     assert!(h.ctx.global_style().visuals.dark_mode);

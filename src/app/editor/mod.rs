@@ -125,8 +125,11 @@ pub struct EditorApp {
     pub path: Option<PathBuf>,
     /// Shortcut help window.
     pub show_help: bool,
-    /// Hover link shared by canvas and plots.
+    /// Hover link shared by canvas and plots (this frame's: `None` when the pointer is over
+    /// neither).
     pub hover: Option<HoverLink>,
+    /// Last frame's hover link (the plot, drawn before the canvas, shows it).
+    pub plot_link: Option<HoverLink>,
     /// Polyline vertex under the cursor.
     pub hovered_vertex: Option<(usize, usize)>,
     /// Fitted arc under the cursor (curve, arc).
@@ -182,6 +185,7 @@ impl EditorApp {
             path,
             show_help: false,
             hover: None,
+            plot_link: None,
             hovered_vertex: None,
             hovered_arc: None,
             cursor_doc: None,
@@ -578,8 +582,8 @@ impl EditorApp {
         // Hover: cursor coordinates, the polyline vertex and the curve point under the cursor.
         self.cursor_doc = response.hover_pos().map(|p| xf.pos_in_doc(p));
         self.update_cache(ppp);
+        self.hovered_vertex = None;
         if let Some(p) = response.hover_pos() {
-            self.hovered_vertex = None;
             let mut best: Option<(f32, HoverLink)> = None;
             for (ci, (e, it)) in self.cache.entries.iter().zip(&self.doc.curves).enumerate() {
                 let Some(e) = e else { continue };
@@ -645,6 +649,7 @@ impl EditorApp {
         // The history may have changed the document: refresh before panels read the cache.
         self.update_cache(ctx.pixels_per_point());
 
+        self.plot_link = self.hover.take();
         egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
         egui::Panel::bottom("conica-status").show(ui, |ui| panels::status_bar(self, ui));
         if self.settings.show_plots {

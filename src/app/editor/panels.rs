@@ -195,7 +195,15 @@ pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     let pal = Palette::of(app.settings.theme);
     let line = to_color32(pal.curve);
     let pts = to_color32(pal.overlay(OverlayId::AalPolyline));
-    let hover = plots::show_plot(ui, entry, ci, app.settings.plot_tab, app.hover, line, pts);
+    let hover = plots::show_plot(
+        ui,
+        entry,
+        ci,
+        app.settings.plot_tab,
+        app.plot_link,
+        line,
+        pts,
+    );
     if hover.is_some() {
         app.hover = hover;
     }
