@@ -694,14 +694,17 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
-    let AnyCurve::Path { path } = &app.doc.curves[0].curve else {
-        panic!("the pencil makes a path")
+    // A stroke without corners: the document's B-spline curve kind, curvature continuous.
+    let AnyCurve::BSpline { bspline } = &app.doc.curves[0].curve else {
+        panic!("the pencil makes a B-spline")
     };
+    assert!(conica::app::editor::scene::broken_joints(bspline).is_empty());
+    let spans = bspline.to_quadratic_beziers().expect("spans");
     assert!(
-        path.segments().iter().all(|s| s.degree() == 2),
+        spans.iter().all(|s| s.degree() == 2),
         "quadratic B-spline spans"
     );
-    for w in path.segments().windows(2) {
+    for w in spans.windows(2) {
         let (a, b) = (w[0].points(), w[1].points());
         assert!((a[2] - b[0]).length() < 1e-9);
         // C1 at the joint: the control points are collinear with the joint as the midpoint.
@@ -1159,5 +1162,106 @@ fn recovery_copy_is_written_offered_and_restored() {
         store.list().expect("list").0.is_empty(),
         "saving removes the copy"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 7's B-spline curve kind: editing a control point keeps it a quadratic B-spline and rings
+/// the joints that lost curvature continuity; "Restore AAL (re-fit)" makes every joint
+/// continuous again with the same number of control points, close to the edited curve; the
+/// SVG export is its chain of quadratic Béziers.
+#[test]
+fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
+    use conica::geom::ParamCurve;
+    use conica::geom::bspline::QuadraticBSpline;
+    // An AAL polygon of a circle arc: equal areas, so curvature continuous.
+    let ctrl: Vec<DVec2> = (0..=12)
+        .map(|i| {
+            let a = 0.3 * i as f64;
+            DVec2::new(5.0 * a.cos(), 5.0 * a.sin())
+        })
+        .collect();
+    let b = QuadraticBSpline::new(ctrl.clone()).expect("bspline");
+    assert!(conica::app::editor::scene::broken_joints(&b).is_empty());
+    let mut doc = default_document();
+    doc.curves.truncate(1);
+    doc.curves[0].curve = b.clone().into();
+    let mut app = EditorApp::new(doc, None);
+    // The read-outs (with the restore button) at the side panel's end are on screen.
+    app.settings.show_plots = false;
+    let mut h = harness_sized(app, W, 1600.0);
+    h.run_steps(2);
+    // Drag control point 6 outward through the UI.
+    let a = screen(&h, ctrl[6]);
+    drag(&mut h, a, a + egui::vec2(25.0, -15.0), 4);
+    let AnyCurve::BSpline { bspline: edited } = h.state().doc.curves[0].curve.clone() else {
+        panic!("still a B-spline")
+    };
+    assert_ne!(edited.control()[6], ctrl[6]);
+    let broken = conica::app::editor::scene::broken_joints(&edited);
+    // Point 6 enters the areas A_5, A_6, A_7; joint j compares A_j with A_{j+1}: joints 4..=7.
+    assert_eq!(
+        broken,
+        vec![4, 5, 6, 7],
+        "the joints next to the moved point"
+    );
+    let rings = h
+        .state()
+        .scene()
+        .markers
+        .iter()
+        .filter(|m| m.outline == Palette::of(h.state().settings.theme).broken_joint)
+        .count();
+    assert_eq!(rings, 4, "each is ringed");
+    assert!(
+        h.query_by_label_contains("not curvature continuous at 4 joint")
+            .is_some()
+    );
+
+    h.get_by_label("Restore AAL (re-fit)").click();
+    h.run_steps(2);
+    let AnyCurve::BSpline { bspline: fixed } = h.state().doc.curves[0].curve.clone() else {
+        panic!("still a B-spline")
+    };
+    assert_eq!(fixed.control().len(), ctrl.len());
+    assert!(conica::app::editor::scene::broken_joints(&fixed).is_empty());
+    assert!(fixed.max_relative_curvature_jump().expect("jumps") < 1e-8);
+    // Close to the edited curve: every point of one within 2 % of the size of the other.
+    let size = 10.0;
+    let (d0, d1) = fixed.domain();
+    let dense: Vec<DVec2> = (0..=400)
+        .map(|k| edited.eval(edited.domain().1 * k as f64 / 400.0))
+        .collect();
+    for k in 0..=100 {
+        let p = fixed.eval(d0 + (d1 - d0) * k as f64 / 100.0);
+        let d = dense
+            .iter()
+            .map(|q| (*q - p).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d < 0.02 * size,
+            "re-fitted point {p} is {d} from the edited curve"
+        );
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(
+        h.state().doc.curves[0].curve,
+        edited.clone().into(),
+        "restore is one undo step"
+    );
+
+    // SVG export: one quadratic per span.
+    let dir = std::env::temp_dir().join(format!("conica-bspline-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("b.svg");
+    conica::app::editor::files::export_svg_file(&p, &h.state().doc).expect("export");
+    let text = std::fs::read_to_string(&p).expect("read");
+    assert!(text.contains('Q'), "quadratic segments in the path data");
+    let (imported, _) = conica::app::editor::files::open_file(&p).expect("import");
+    let AnyCurve::Path { path } = &imported.curves[0].curve else {
+        panic!("imported as a path")
+    };
+    assert_eq!(path.segments().len(), edited.segment_count());
+    assert!(path.segments().iter().all(|s| s.degree() == 2));
     let _ = std::fs::remove_dir_all(&dir);
 }

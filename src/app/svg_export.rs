@@ -320,6 +320,16 @@ impl Builder<'_> {
                     self.approx(&format!("a Bézier curve of degree {k}"), &f, &cuts, prims)?;
                 }
             }
+            AnyCurve::BSpline { bspline } => {
+                // Its exact chain of quadratic Béziers: from the first edge's midpoint, each
+                // control point x_{i+1} to the next edge midpoint.
+                let c = bspline.control();
+                let mid = |i: usize| (c[i] + c[i + 1]) * 0.5;
+                prims.push(Prim::Move(mid(0)));
+                for i in 0..c.len() - 2 {
+                    prims.push(Prim::Quad(c[i + 1], mid(i + 1)));
+                }
+            }
             AnyCurve::Formula { formula } => {
                 self.stats.formulas += 1;
                 let (a, b) = formula.domain();
@@ -508,6 +518,10 @@ fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
             let (a, b) = bezier.bounding_box();
             add(a);
             add(b);
+        }
+        Geometry::Curve(AnyCurve::BSpline { bspline }) => {
+            // Inside the control polygon's hull.
+            bspline.control().iter().for_each(|&p| add(p));
         }
         Geometry::Curve(c @ AnyCurve::Formula { .. }) => {
             let (a, b) = c.domain();

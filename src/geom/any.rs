@@ -3,6 +3,7 @@
 use glam::{DAffine2, DVec2};
 
 use super::bezier::Bezier;
+use super::bspline::QuadraticBSpline;
 use super::curve::{Derivs, ParamCurve};
 use super::formula::FormulaCurve;
 use super::path::Path;
@@ -26,6 +27,13 @@ pub enum AnyCurve {
         /// The curve.
         formula: FormulaCurve,
     },
+    /// A uniform quadratic B-spline (its control polygon is editable; curvature continuous at
+    /// a joint iff the neighbouring areas A_j, A_{j+1} of the polygon are equal, Käferböck 2.5).
+    #[serde(rename = "bspline")]
+    BSpline {
+        /// The curve.
+        bspline: QuadraticBSpline,
+    },
 }
 
 impl From<Bezier> for AnyCurve {
@@ -37,6 +45,12 @@ impl From<Bezier> for AnyCurve {
 impl From<Path> for AnyCurve {
     fn from(path: Path) -> Self {
         AnyCurve::Path { path }
+    }
+}
+
+impl From<QuadraticBSpline> for AnyCurve {
+    fn from(bspline: QuadraticBSpline) -> Self {
+        AnyCurve::BSpline { bspline }
     }
 }
 
@@ -53,6 +67,7 @@ impl AnyCurve {
             AnyCurve::Bezier { .. } => "bezier",
             AnyCurve::Path { .. } => "path",
             AnyCurve::Formula { .. } => "formula",
+            AnyCurve::BSpline { .. } => "bspline",
         }
     }
 
@@ -77,6 +92,7 @@ impl AnyCurve {
                 pts
             }
             AnyCurve::Formula { .. } => Vec::new(),
+            AnyCurve::BSpline { bspline } => bspline.control().to_vec(),
         }
     }
 
@@ -87,6 +103,14 @@ impl AnyCurve {
             AnyCurve::Bezier { bezier } => Some(bezier.transformed(map).into()),
             AnyCurve::Path { path } => Some(path.transformed(map).into()),
             AnyCurve::Formula { .. } => None,
+            AnyCurve::BSpline { bspline } => {
+                let c = bspline
+                    .control()
+                    .iter()
+                    .map(|p| map.transform_point2(*p))
+                    .collect();
+                QuadraticBSpline::new(c).ok().map(Into::into)
+            }
         }
     }
 }
@@ -97,6 +121,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Bezier { bezier } => bezier.domain(),
             AnyCurve::Path { path } => path.domain(),
             AnyCurve::Formula { formula } => formula.domain(),
+            AnyCurve::BSpline { bspline } => bspline.domain(),
         }
     }
     fn derivs(&self, t: f64, order: usize) -> Derivs {
@@ -104,6 +129,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Bezier { bezier } => bezier.derivs(t, order),
             AnyCurve::Path { path } => path.derivs(t, order),
             AnyCurve::Formula { formula } => formula.derivs(t, order),
+            AnyCurve::BSpline { bspline } => bspline.derivs(t, order),
         }
     }
     fn breaks(&self) -> Vec<f64> {
@@ -111,6 +137,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Bezier { bezier } => bezier.breaks(),
             AnyCurve::Path { path } => path.breaks(),
             AnyCurve::Formula { formula } => formula.breaks(),
+            AnyCurve::BSpline { bspline } => bspline.breaks(),
         }
     }
     fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
@@ -118,6 +145,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Bezier { bezier } => bezier.bernstein_pieces(),
             AnyCurve::Path { path } => path.bernstein_pieces(),
             AnyCurve::Formula { formula } => formula.bernstein_pieces(),
+            AnyCurve::BSpline { bspline } => bspline.bernstein_pieces(),
         }
     }
 }

@@ -9,6 +9,7 @@
 use glam::DVec2;
 
 use crate::app::document::{CurveItem, Document, FitSettings, Overlays, PolylineSettings};
+use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::{AnyCurve, Bezier};
 
 /// One reversible change of the document.
@@ -121,6 +122,15 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
             let rebuilt = crate::geom::path::Path::from_beziers(segs, closed)
                 .map_err(|e| CommandError(e.to_string()))?;
             *path = rebuilt;
+            Ok(())
+        }
+        AnyCurve::BSpline { bspline } => {
+            let mut c = bspline.control().to_vec();
+            let slot = c
+                .get_mut(i)
+                .ok_or_else(|| CommandError(format!("no control point {i}")))?;
+            *slot = p;
+            *bspline = QuadraticBSpline::new(c).map_err(|e| CommandError(e.to_string()))?;
             Ok(())
         }
         AnyCurve::Formula { .. } => Err(CommandError("formula curves have no points".into())),

@@ -636,11 +636,48 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(ci) = app.selection.curve else {
         return;
     };
+    ui.separator();
+    ui.heading("Read-outs");
+    let mut restore = None;
+    if let Some(item) = app.doc.curves.get(ci)
+        && let AnyCurve::BSpline { bspline } = &item.curve
+    {
+        let broken = super::scene::broken_joints(bspline);
+        let jump = bspline.max_relative_curvature_jump().unwrap_or(f64::NAN);
+        if broken.is_empty() {
+            ui.label(format!(
+                "B-spline: curvature continuous at every joint (max jump {jump:.1e})"
+            ));
+        } else {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!(
+                    "B-spline: not curvature continuous at {} joint(s) (ringed; max jump {jump:.1e})",
+                    broken.len()
+                ),
+            );
+            if ui.button("Restore AAL (re-fit)").clicked() {
+                match super::tools::pencil::restore_aal(bspline) {
+                    Ok(nb) => restore = Some((item.curve.clone(), nb)),
+                    Err(e) => app.status = Some(format!("cannot re-fit: {e}")),
+                }
+            }
+        }
+    }
+    if let Some((before, nb)) = restore {
+        app.apply(Edit {
+            command: Command::SetCurve {
+                curve: ci,
+                before,
+                after: nb.into(),
+            },
+            kind: EditKind::Discrete,
+            label: "Restore AAL",
+        });
+    }
     let Some(Some(e)) = app.cache.entries.get(ci) else {
         return;
     };
-    ui.separator();
-    ui.heading("Read-outs");
     ui.label(format!(
         "inflections {}, sextactic points {}",
         e.smooth.inflections.len(),

@@ -32,6 +32,22 @@ pub struct SceneExtras {
     pub hovered_arc: Option<(usize, usize)>,
 }
 
+/// Relative curvature jump above which a B-spline joint counts as not curvature continuous.
+pub const JOINT_JUMP_TOL: f64 = 1e-9;
+
+/// The joints j (at the edge midpoint (x_j + x_{j+1}) / 2) of a quadratic B-spline whose two
+/// sides' curvatures differ by more than [`JOINT_JUMP_TOL`] relative, with the same sign.
+pub fn broken_joints(b: &crate::geom::bspline::QuadraticBSpline) -> Vec<usize> {
+    b.curvature_continuity()
+        .map(|v| {
+            v.iter()
+                .filter(|j| j.relative_jump > JOINT_JUMP_TOL && j.left * j.right > 0.0)
+                .map(|j| j.t as usize)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 /// Builds the scene (lengths of markers and strokes are in screen pixels; the renderer scales).
 pub fn build_scene(
     doc: &Document,
@@ -226,6 +242,25 @@ pub fn build_scene(
                     m.outline_width = 1.5;
                     s.marker(m);
                 }
+            }
+        }
+        // A B-spline's joints where it is not curvature continuous (its polygon's areas differ
+        // there, Käferböck 2.5); a sign change of the curvature (an inflection joint) is not
+        // marked.
+        if ov.control_polygon
+            && let crate::geom::AnyCurve::BSpline { bspline } = &item.curve
+        {
+            for j in broken_joints(bspline) {
+                let c = bspline.control();
+                let mut m = Marker::new(
+                    0.5 * (c[j] + c[j + 1]),
+                    MarkerShape::Circle,
+                    13.0,
+                    Rgba::TRANSPARENT,
+                );
+                m.outline = pal.broken_joint;
+                m.outline_width = 2.0;
+                s.marker(m);
             }
         }
         if ov.critical_points {

@@ -155,6 +155,8 @@ pub struct Palette {
     pub highlight: Rgba,
     /// Tool previews and the selection box.
     pub preview: Rgba,
+    /// B-spline joints that are not curvature continuous.
+    pub broken_joint: Rgba,
 }
 
 impl Palette {
@@ -171,6 +173,7 @@ impl Palette {
                 sextactic: Rgba::from_rgba8(80, 220, 120, 255),
                 highlight: Rgba::from_rgba8(255, 230, 0, 255),
                 preview: Rgba::from_rgba8(120, 180, 255, 220),
+                broken_joint: Rgba::from_rgba8(255, 120, 40, 255),
             },
             ThemeKind::Light => Palette {
                 background: Rgba::from_rgba8(250, 249, 245, 255),
@@ -182,6 +185,7 @@ impl Palette {
                 sextactic: Rgba::from_rgba8(20, 150, 60, 255),
                 highlight: Rgba::from_rgba8(230, 140, 0, 255),
                 preview: Rgba::from_rgba8(30, 100, 220, 220),
+                broken_joint: Rgba::from_rgba8(220, 90, 0, 255),
             },
         }
     }

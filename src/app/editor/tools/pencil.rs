@@ -1,8 +1,9 @@
 //! The pencil (issue 7): press, drag, release records the pointer's path at full input
 //! resolution with time stamps; the stroke becomes a curve through `geom::stroke::fit_stroke`
 //! (smoothing spline with corners) and the chosen output: the curvature-continuous quadratic
-//! B-spline with affine arc length control polygons (`stroke_bspline`, stored as a path of
-//! quadratic Bézier segments, one per B-spline span), the optimal parabolic spline within the
+//! B-spline with affine arc length control polygons (`stroke_bspline`; a stroke without corners
+//! becomes the document's B-spline curve kind, one with corners a path of its runs' quadratic
+//! Bézier spans), the optimal parabolic spline within the
 //! accuracy (`geom::conic_spline`, its arcs exact quadratic Béziers) or the cubic path. The stroke samples are
 //! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
 //!
@@ -13,10 +14,12 @@ use glam::DVec2;
 use super::{Edit, ToolCx};
 use crate::app::document::CurveItem;
 use crate::app::editor::commands::{Command, EditKind};
+use crate::geom::aal::{AalParams, affine_arc_length_polyline};
+use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{ArcType, Tolerance, optimal_parabolic_spline};
 use crate::geom::path::Path;
 use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
-use crate::geom::{AnyCurve, Bezier};
+use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
 /// What the pencil produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -133,6 +136,11 @@ pub fn stroke_curve(
         PencilOutput::QuadraticBSpline => {
             let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
             let count = b.control_point_count();
+            // One corner-free run: the B-spline curve kind itself (its control polygon is the
+            // AAL polyline, editable). Runs meeting at corners: their spans as one path.
+            if let [run] = b.runs.as_slice() {
+                return Ok((run.spline.clone().into(), count));
+            }
             let mut segs: Vec<Bezier> = Vec::new();
             for run in &b.runs {
                 let mut q = run
@@ -295,4 +303,31 @@ impl PencilTool {
             }
         }
     }
+}
+
+/// A quadratic B-spline with its end segments' parabolas continued by half a parameter unit at
+/// each end (the B-spline of a polygon through the curve's ends starts half an edge later).
+struct ExtendedBSpline<'a>(&'a QuadraticBSpline);
+
+impl ParamCurve for ExtendedBSpline<'_> {
+    fn domain(&self) -> (f64, f64) {
+        (-0.5, self.0.segment_count() as f64 + 0.5)
+    }
+    fn derivs(&self, t: f64, order: usize) -> crate::geom::Derivs {
+        self.0.derivs_at(t, order)
+    }
+    fn breaks(&self) -> Vec<f64> {
+        self.0.breaks()
+    }
+}
+
+/// Restores the AAL property of an edited B-spline (Käferböck 2.5, 4): the new control polygon
+/// is the affine arc length polyline (`geom::aal`, same number of edges, split at inflections)
+/// of the current curve continued half a span at both ends, so the new B-spline is curvature
+/// continuous at every joint inside each inflection-free piece and follows the edited curve.
+pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, String> {
+    let edges = b.control().len() - 1;
+    let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))
+        .map_err(|e| e.to_string())?;
+    QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
 }
