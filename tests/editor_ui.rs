@@ -486,6 +486,45 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     let after = doc_at(&h, p);
     assert!((after - before).length() < 1e-6 / z1, "{before} → {after}");
 
+    // Touchpad scroll pans by the scrolled points; middle drag pans with the pointer: the document
+    // point under the pointer stays under it.
+    let c0 = h.state().centre;
+    h.event(Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(30.0, -12.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: Modifiers::NONE,
+        source: egui::MouseWheelSource::Trackpad,
+    });
+    h.run_steps(2);
+    let z = h.state().zoom;
+    let d = h.state().centre - c0;
+    assert!(
+        (d - DVec2::new(-30.0 / z, -12.0 / z)).length() < 1e-9,
+        "scroll pan by {d}"
+    );
+    let a = pos2(800.0, 300.0);
+    let grabbed = doc_at(&h, a);
+    h.hover_at(a);
+    h.run_steps(1);
+    let button = |pressed, pos| Event::PointerButton {
+        pos,
+        button: PointerButton::Middle,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(button(true, a));
+    h.run_steps(1);
+    let b = pos2(700.0, 380.0);
+    for k in 1..=5 {
+        h.hover_at(a + (b - a) * (k as f32 / 5.0));
+        h.run_steps(1);
+    }
+    h.event(button(false, b));
+    h.run_steps(1);
+    let under = doc_at(&h, b);
+    assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
+
     // Pan far away, then F frames every curve inside the canvas.
     h.state_mut().centre += DVec2::new(500.0, 500.0);
     h.run_steps(1);
@@ -655,14 +694,17 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
-    let AnyCurve::Path { path } = &app.doc.curves[0].curve else {
-        panic!("the pencil makes a path")
+    // A stroke without corners: the document's B-spline curve kind, curvature continuous.
+    let AnyCurve::BSpline { bspline } = &app.doc.curves[0].curve else {
+        panic!("the pencil makes a B-spline")
     };
+    assert!(conica::app::editor::scene::broken_joints(bspline).is_empty());
+    let spans = bspline.to_quadratic_beziers().expect("spans");
     assert!(
-        path.segments().iter().all(|s| s.degree() == 2),
+        spans.iter().all(|s| s.degree() == 2),
         "quadratic B-spline spans"
     );
-    for w in path.segments().windows(2) {
+    for w in spans.windows(2) {
         let (a, b) = (w[0].points(), w[1].points());
         assert!((a[2] - b[0]).length() < 1e-9);
         // C1 at the joint: the control points are collinear with the joint as the midpoint.
@@ -701,10 +743,39 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     h.run_steps(1);
     let n2 = h.state().pencil.kept.as_ref().expect("kept").control_points;
     assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
-    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    // Re-fit as the optimal parabolic spline: its arcs, exactly those geom computes for the
+    // same stroke and tolerances.
+    h.state_mut().pencil.options.output =
+        conica::app::editor::tools::pencil::PencilOutput::ParabolicSpline;
+    h.state_mut().pencil.options.accuracy_px = 1.0;
+    let e = {
+        let st = h.state_mut();
+        let doc = st.doc.clone();
+        st.pencil.refit(&doc).expect("re-fit")
+    };
+    h.state_mut().apply(e);
     h.run_steps(1);
-    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
-    h.run_steps(1);
+    let kept = h.state().pencil.kept.clone().expect("kept");
+    let opts = conica::geom::stroke::StrokeOptions {
+        smoothing_tolerance: 1.5 / kept.zoom,
+        corner_window: 10.0 / kept.zoom,
+        ..Default::default()
+    };
+    let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
+    let direct = optimal_parabolic_spline(&fit.path, Tolerance::Absolute(1.0 / kept.zoom))
+        .expect("parabolic spline");
+    let AnyCurve::Path { path } = &h.state().doc.curves[0].curve else {
+        panic!("a path")
+    };
+    assert_eq!(path.segments().len(), direct.count);
+    for (s, a) in path.segments().iter().zip(&direct.arcs) {
+        assert_eq!(s.points()[0], a.p0);
+        assert!(s.degree() <= 2);
+    }
+    for _ in 0..3 {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+    }
     assert!(
         h.state().doc.curves.is_empty(),
         "undo removes the pencil curve"
@@ -787,4 +858,445 @@ fn png_and_csv_exports_of_the_canvas_and_the_curve() {
     let poly_rows = lines.iter().filter(|l| l.starts_with("polyline,")).count();
     assert_eq!(curve_rows, 1001);
     assert_eq!(poly_rows, h.state().doc.polyline.edges + 1);
+}
+
+/// Save As through the file dialog writes a project that reads back equal; Open (after the
+/// unsaved-changes prompt) restores it; both land in the recent files; Export SVG writes a file
+/// the importer reads with every curve.
+#[test]
+fn save_as_open_and_export_through_the_file_dialog() {
+    use conica::app::editor::files::Purpose;
+    let dir = std::env::temp_dir().join(format!("conica-editor-ui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let mut h = harness(EditorApp::new(default_document(), None));
+    h.state_mut().open_dialog(Purpose::SaveAs);
+    if let Some(d) = h.state_mut().files.dialog.as_mut() {
+        d.dir = dir.clone();
+        d.name = "saved.conica.json".into();
+    }
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let path = dir.join("saved.conica.json");
+    assert!(h.state().files.dialog.is_none(), "the dialog closed");
+    let back = conica::app::project::read_project(&path).expect("the project was written");
+    assert_eq!(back.curves, h.state().doc.curves);
+    assert_eq!(h.state().path.as_deref(), Some(path.as_path()));
+    assert!(h.state().title().contains("saved.conica.json") && !h.state().title().ends_with(" •"));
+    assert_eq!(h.state().settings.recent.first(), Some(&path));
+
+    // Change the document, then open the saved file: the prompt comes first.
+    let saved = h.state().doc.curves.clone();
+    let mut b = bezier_of(&h.state().doc, 0);
+    let before = b.points()[2];
+    b.points_mut()[2] += DVec2::new(1.0, 1.0);
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::MovePoints {
+            curve: 0,
+            moves: vec![(2, before, b.points()[2])],
+        },
+        "Move",
+    );
+    h.run_steps(1);
+    assert_ne!(h.state().doc.curves, saved);
+    h.state_mut()
+        .request(conica::app::editor::files::Discarding::Open(path.clone()));
+    h.run_steps(2);
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.curves, saved, "the saved curves are back");
+    assert!(!h.state().history.is_dirty());
+
+    // Export SVG.
+    h.state_mut().open_dialog(Purpose::ExportSvg);
+    if let Some(d) = h.state_mut().files.dialog.as_mut() {
+        d.dir = dir.clone();
+        d.name = "out.svg".into();
+    }
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let (imported, project) =
+        conica::app::editor::files::open_file(&dir.join("out.svg")).expect("the SVG reads back");
+    assert!(!project);
+    assert_eq!(imported.curves.len(), saved.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Hover is linked: the canvas point under the cursor is marked in the scene and drives the plot's
+/// marker line; hovering the plot highlights the curve point with the plot's abscissa (further
+/// right on the k(r) plot, further along the curve). The light theme switches the visuals.
+#[test]
+fn hover_links_canvas_and_plot_and_theme_switches() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let s = h.state().cache.entries[0]
+        .as_ref()
+        .expect("entry")
+        .smooth
+        .samples[150];
+    let p = screen(&h, s.point);
+    h.hover_at(p);
+    h.run_steps(2);
+    let link = h.state().hover.expect("hovering the curve");
+    assert_eq!(link.curve, 0);
+    assert!(
+        (link.t - s.t).abs() <= 1.0 / 400.0 + 1e-12,
+        "t {} vs {}",
+        link.t,
+        s.t
+    );
+    let pal = Palette::of(h.state().settings.theme);
+    let marked = |h: &Harness<'static, EditorApp>| {
+        h.state()
+            .scene()
+            .markers
+            .iter()
+            .filter(|m| m.outline == pal.highlight)
+            .map(|m| m.pos)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        marked(&h),
+        vec![s.point],
+        "the hovered point is highlighted"
+    );
+
+    // The plot: two positions along its x axis, the right one further along the curve.
+    let y = H - 110.0;
+    let mut ts = Vec::new();
+    for x in [400.0, 900.0] {
+        h.hover_at(pos2(x, y));
+        h.run_steps(2);
+        let l = h.state().hover.expect("hovering the plot");
+        assert_eq!(l.curve, 0);
+        let samples = &h.state().cache.entries[0]
+            .as_ref()
+            .expect("entry")
+            .smooth
+            .samples;
+        let q = samples.iter().find(|s| s.t == l.t).expect("a sample").point;
+        assert_eq!(marked(&h), vec![q], "the canvas marks the plot's point");
+        ts.push(l.t);
+    }
+    assert!(ts[1] > ts[0], "{ts:?}");
+    // Over the side panel: no hover, no highlight.
+    h.hover_at(pos2(150.0, 300.0));
+    h.run_steps(2);
+    assert!(h.state().hover.is_none());
+    assert!(marked(&h).is_empty());
+
+    // Light theme.
+    assert!(h.ctx.global_style().visuals.dark_mode);
+    h.state_mut().settings.theme = conica::app::editor::theme::ThemeKind::Light;
+    h.run_steps(2);
+    assert!(!h.ctx.global_style().visuals.dark_mode);
+    let img = h.render().expect("render");
+    let bg = Palette::of(conica::app::editor::theme::ThemeKind::Light).background;
+    let px = img.get_pixel(1100, 80);
+    let g = |v: f32| (v * 255.0).round() as i32;
+    assert!(
+        (i32::from(px[0]) - g(bg.r)).abs() <= 2 && (i32::from(px[2]) - g(bg.b)).abs() <= 2,
+        "light canvas background: {px:?}"
+    );
+}
+
+/// Select tool: click selects a control point, shift-click adds one, a box selects what it
+/// encloses; arrow keys nudge by one pixel; Delete removes the selected points; Elevate degree
+/// keeps the curve (checked by evaluation) — each one undo step.
+#[test]
+fn select_nudge_delete_and_elevate() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let b0 = bezier_of(&h.state().doc, 0);
+    let p3 = screen(&h, b0.points()[3]);
+    click(&mut h, p3);
+    assert_eq!(h.state().selection.curve, Some(0));
+    assert_eq!(h.state().selection.points, vec![3]);
+    // Shift-click adds point 5.
+    let p5 = screen(&h, b0.points()[5]);
+    h.hover_at(p5);
+    h.run_steps(1);
+    h.event(Event::ModifiersChanged(Modifiers::SHIFT));
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: p5,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::SHIFT,
+        });
+        h.run_steps(1);
+    }
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    h.run_steps(2);
+    let mut sel = h.state().selection.points.clone();
+    sel.sort_unstable();
+    assert_eq!(sel, vec![3, 5]);
+
+    // Nudge right: both move by exactly one pixel in document units.
+    let zoom = h.state().zoom;
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(1);
+    let b1 = bezier_of(&h.state().doc, 0);
+    for i in 0..b0.points().len() {
+        let d = b1.points()[i] - b0.points()[i];
+        let want = if i == 3 || i == 5 {
+            DVec2::new(1.0 / zoom, 0.0)
+        } else {
+            DVec2::ZERO
+        };
+        assert!((d - want).length() < 1e-12, "point {i} moved by {d}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+
+    // Box select around points 0 and 1 of curve 0 only.
+    let (q0, q1) = (screen(&h, b0.points()[0]), screen(&h, b0.points()[1]));
+    let lo = pos2(q0.x.min(q1.x) - 14.0, q0.y.min(q1.y) - 14.0);
+    let hi = pos2(q0.x.max(q1.x) + 14.0, q0.y.max(q1.y) + 14.0);
+    let inside: Vec<usize> = b0
+        .points()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| egui::Rect::from_two_pos(lo, hi).contains(screen(&h, **p)))
+        .map(|(i, _)| i)
+        .collect();
+    assert!(inside.contains(&0) && inside.contains(&1));
+    drag(&mut h, lo, hi, 4);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0, "a box drag moves nothing");
+    let mut sel = h.state().selection.points.clone();
+    sel.sort_unstable();
+    assert_eq!(sel, inside, "the box selects the points inside it");
+
+    // Delete them: a Bézier with the other points.
+    h.key_press(egui::Key::Delete);
+    h.run_steps(1);
+    let b2 = bezier_of(&h.state().doc, 0);
+    let want: Vec<DVec2> = b0
+        .points()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !inside.contains(i))
+        .map(|(_, p)| *p)
+        .collect();
+    assert_eq!(b2.points(), want.as_slice());
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+
+    // Elevate the degree: one more point, the same curve.
+    h.get_by_label("Elevate degree").click();
+    h.run_steps(2);
+    let b3 = bezier_of(&h.state().doc, 0);
+    assert_eq!(b3.degree(), b0.degree() + 1);
+    for k in 0..=20 {
+        let t = k as f64 / 20.0;
+        assert!((b3.eval(t) - b0.eval(t)).length() < 1e-12, "t = {t}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+}
+
+/// The ψ(t1) tab: ψ over the golden section's bracket, its smallest value at the optimum the
+/// polyline uses (no grid value below the polyline's own ψ); the Hausdorff tab: one point per
+/// fitted arc, each within ε, the fit's certificate their maximum.
+#[test]
+fn psi_and_hausdorff_tabs_show_consistent_data() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let tabs_top = h.get_by_label("ψ(t1)").rect().top();
+    h.get_by_label("ψ(t1)").click();
+    settle_jobs(&mut h);
+    assert_eq!(h.state().settings.plot_tab, PlotTab::Psi);
+    let e = h.state().cache.entries[0].as_ref().expect("entry");
+    let psi = e.psi.value.as_ref().expect("ψ computed");
+    let own = e.polyline.as_ref().expect("polyline").aal.pieces[0].psi;
+    assert!(
+        psi.points.len() > 40,
+        "{} of 49 values defined",
+        psi.points.len()
+    );
+    let (lo, hi) = e.polyline.as_ref().expect("polyline").aal.pieces[0]
+        .golden
+        .initial_bracket;
+    assert!(
+        psi.points
+            .iter()
+            .all(|p| p[0] >= lo - 1e-12 && p[0] <= hi + 1e-12)
+    );
+    for p in &psi.points {
+        assert!(
+            p[1] >= own * (1.0 - 1e-6),
+            "ψ({}) = {} below the optimum's {own}",
+            p[0],
+            p[1]
+        );
+    }
+    let data = plot_data(e, PlotTab::Psi);
+    assert_eq!(data.line, psi.points);
+
+    assert_eq!(
+        h.get_by_label("ψ(t1)").rect().top(),
+        tabs_top,
+        "the plot panel keeps its height"
+    );
+    h.get_by_label("Hausdorff per arc").click();
+    settle_jobs(&mut h);
+    assert_eq!(h.state().settings.plot_tab, PlotTab::Hausdorff);
+    let e = h.state().cache.entries[0].as_ref().expect("entry");
+    assert_eq!(e.fit.error, None);
+    let fit = e.fit().expect("the Hausdorff tab computes the fit");
+    let data = plot_data(e, PlotTab::Hausdorff);
+    assert_eq!(data.points.len(), fit.spline.count);
+    let max = data.points.iter().map(|p| p[1]).fold(0.0, f64::max);
+    assert_eq!(max, fit.spline.max_hausdorff);
+    assert!(max <= fit.spline.tolerance);
+}
+
+/// Recovery: a change writes a recovery copy; a new session offers it and Restore brings the
+/// changed document back (unsaved); saving removes the copy.
+#[test]
+fn recovery_copy_is_written_offered_and_restored() {
+    use conica::app::fileio::RecoveryStore;
+    let dir = std::env::temp_dir().join(format!("conica-recovery-ui-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut app = EditorApp::new(default_document(), None);
+    app.files.recovery = Some(RecoveryStore::at(&dir));
+    let mut h = harness(app);
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(2);
+    let changed = h.state().doc.clone();
+    let store = RecoveryStore::at(&dir);
+    let (found, bad) = store.list().expect("list");
+    assert!(bad.is_empty());
+    assert_eq!(found.len(), 1, "one recovery copy written");
+
+    let mut app = EditorApp::new(default_document(), None);
+    app.files.recovery = Some(RecoveryStore::at(&dir));
+    app.files.offered = found;
+    let mut h = harness(app);
+    assert!(h.query_by_label("Recover unsaved work").is_some());
+    h.get_by_label("Restore").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc, changed, "the changed document is back");
+    assert!(h.state().history.is_dirty(), "and unsaved");
+    assert!(h.query_by_label("Recover unsaved work").is_none());
+    assert_eq!(
+        store.list().expect("list").0.len(),
+        1,
+        "its copy stays until saved"
+    );
+    let p = dir.join("recovered.conica.json");
+    assert!(h.state_mut().save_to(&p));
+    assert!(
+        store.list().expect("list").0.is_empty(),
+        "saving removes the copy"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 7's B-spline curve kind: editing a control point keeps it a quadratic B-spline and rings
+/// the joints that lost curvature continuity; "Restore AAL (re-fit)" makes every joint
+/// continuous again with the same number of control points, close to the edited curve; the
+/// SVG export is its chain of quadratic Béziers.
+#[test]
+fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
+    use conica::geom::ParamCurve;
+    use conica::geom::bspline::QuadraticBSpline;
+    // An AAL polygon of a circle arc: equal areas, so curvature continuous.
+    let ctrl: Vec<DVec2> = (0..=12)
+        .map(|i| {
+            let a = 0.3 * i as f64;
+            DVec2::new(5.0 * a.cos(), 5.0 * a.sin())
+        })
+        .collect();
+    let b = QuadraticBSpline::new(ctrl.clone()).expect("bspline");
+    assert!(conica::app::editor::scene::broken_joints(&b).is_empty());
+    let mut doc = default_document();
+    doc.curves.truncate(1);
+    doc.curves[0].curve = b.clone().into();
+    let mut app = EditorApp::new(doc, None);
+    // The read-outs (with the restore button) at the side panel's end are on screen.
+    app.settings.show_plots = false;
+    let mut h = harness_sized(app, W, 1600.0);
+    h.run_steps(2);
+    // Drag control point 6 outward through the UI.
+    let a = screen(&h, ctrl[6]);
+    drag(&mut h, a, a + egui::vec2(25.0, -15.0), 4);
+    let AnyCurve::BSpline { bspline: edited } = h.state().doc.curves[0].curve.clone() else {
+        panic!("still a B-spline")
+    };
+    assert_ne!(edited.control()[6], ctrl[6]);
+    let broken = conica::app::editor::scene::broken_joints(&edited);
+    // Point 6 enters the areas A_5, A_6, A_7; joint j compares A_j with A_{j+1}: joints 4..=7.
+    assert_eq!(
+        broken,
+        vec![4, 5, 6, 7],
+        "the joints next to the moved point"
+    );
+    let rings = h
+        .state()
+        .scene()
+        .markers
+        .iter()
+        .filter(|m| m.outline == Palette::of(h.state().settings.theme).broken_joint)
+        .count();
+    assert_eq!(rings, 4, "each is ringed");
+    assert!(
+        h.query_by_label_contains("not curvature continuous at 4 joint")
+            .is_some()
+    );
+
+    h.get_by_label("Restore AAL (re-fit)").click();
+    h.run_steps(2);
+    let AnyCurve::BSpline { bspline: fixed } = h.state().doc.curves[0].curve.clone() else {
+        panic!("still a B-spline")
+    };
+    assert_eq!(fixed.control().len(), ctrl.len());
+    assert!(conica::app::editor::scene::broken_joints(&fixed).is_empty());
+    assert!(fixed.max_relative_curvature_jump().expect("jumps") < 1e-8);
+    // Close to the edited curve: every point of one within 2 % of the size of the other.
+    let size = 10.0;
+    let (d0, d1) = fixed.domain();
+    let dense: Vec<DVec2> = (0..=400)
+        .map(|k| edited.eval(edited.domain().1 * k as f64 / 400.0))
+        .collect();
+    for k in 0..=100 {
+        let p = fixed.eval(d0 + (d1 - d0) * k as f64 / 100.0);
+        let d = dense
+            .iter()
+            .map(|q| (*q - p).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d < 0.02 * size,
+            "re-fitted point {p} is {d} from the edited curve"
+        );
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(
+        h.state().doc.curves[0].curve,
+        edited.clone().into(),
+        "restore is one undo step"
+    );
+
+    // SVG export: one quadratic per span.
+    let dir = std::env::temp_dir().join(format!("conica-bspline-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("b.svg");
+    conica::app::editor::files::export_svg_file(&p, &h.state().doc).expect("export");
+    let text = std::fs::read_to_string(&p).expect("read");
+    assert!(text.contains('Q'), "quadratic segments in the path data");
+    let (imported, _) = conica::app::editor::files::open_file(&p).expect("import");
+    let AnyCurve::Path { path } = &imported.curves[0].curve else {
+        panic!("imported as a path")
+    };
+    assert_eq!(path.segments().len(), edited.segment_count());
+    assert!(path.segments().iter().all(|s| s.degree() == 2));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use super::worker::Worker;
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
+use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
     ArcType, ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
@@ -202,8 +202,8 @@ pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerive
 }
 
 /// ψ(t1) of the first piece of a curve's polyline around its optimum (Käferböck section 4.2,
-/// Fig. 11's companion): t1 over the golden section's initial bracket, the other pieces at their
-/// optimum.
+/// Fig. 11's companion): t1 over a fifth of the golden section's initial bracket centred on the
+/// optimum, the other pieces at their optimum; values where the construction fails are left out.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PsiDerived {
     /// (t1, ψ) pairs, t1 in the replacement curve's parameter.
@@ -215,11 +215,16 @@ pub struct PsiDerived {
 /// Points of the ψ(t1) plot.
 pub const PSI_POINTS: usize = 48;
 
-/// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] values over its initial bracket.
+/// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
 pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
     let pieces = &poly.aal.pieces;
     let first = pieces.first().ok_or("no polyline piece")?;
-    let (lo, hi) = first.golden.initial_bracket;
+    // Around the optimum: a tenth of the golden section's initial bracket on each side (further
+    // out the construction often leaves the curve and ψ is undefined).
+    let (b0, b1) = first.golden.initial_bracket;
+    let w = 0.1 * (b1 - b0);
+    let opt = first.golden.t1;
+    let (lo, hi) = ((opt - w).max(b0), (opt + w).min(b1));
     let mut params = aal_params(&poly.settings);
     let base: Vec<f64> = pieces.iter().map(|p| p.golden.t1).collect();
     let mut points = Vec::with_capacity(PSI_POINTS + 1);
@@ -497,7 +502,7 @@ pub const SYNC_BUDGET_MS: f64 = 8.0;
 #[derive(Debug)]
 pub struct Slot<K, R> {
     key: Option<K>,
-    /// The last good result.
+    /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
     pub error: Option<String>,
@@ -541,10 +546,16 @@ where
 
     /// Brings the slot up to date with `want` (`None`: nothing to compute, the value is
     /// dropped). Returns true when the value or error changed.
+    ///
+    /// `cost_ratio` estimates how much longer the new request takes than the last completed one
+    /// (1 when unknown): with [`BackgroundPolicy::Auto`] it goes to the worker when
+    /// `last run × cost_ratio` exceeds [`SYNC_BUDGET_MS`], so a jump to a much finer setting
+    /// does not freeze the UI for one frame first.
     pub fn update(
         &mut self,
         want: Option<K>,
         policy: BackgroundPolicy,
+        cost_ratio: f64,
         compute: fn(&K) -> Result<R, String>,
     ) -> bool {
         let mut changed = false;
@@ -565,7 +576,14 @@ where
             let background = match policy {
                 BackgroundPolicy::Always => true,
                 BackgroundPolicy::Never => false,
-                BackgroundPolicy::Auto => self.last_ms > SYNC_BUDGET_MS,
+                BackgroundPolicy::Auto => {
+                    let r = if cost_ratio.is_finite() {
+                        cost_ratio.max(1.0)
+                    } else {
+                        1.0
+                    };
+                    self.last_ms * r > SYNC_BUDGET_MS
+                }
             };
             if background {
                 if self.worker.busy() {
@@ -607,7 +625,9 @@ where
                 self.error = None;
             }
             Err(e) => {
-                // The last good result stays on screen; the error is shown beside it.
+                // The input has no result (a straight curve has no polyline): nothing is shown
+                // but the message, rather than a stale result for another input.
+                self.value = None;
                 self.error = Some(e);
             }
         }
@@ -675,7 +695,9 @@ pub struct CurveEntry {
     pub psi: Slot<(AnyCurve, ById<PolylineDerived>), PsiDerived>,
     /// B-spline and Chaikin levels of the polyline.
     pub discrete: Option<Arc<DiscreteExtras>>,
-    discrete_key: Option<(usize, u32)>,
+    /// (polyline run, levels) the extras were made for (a run count, not an address: a freed
+    /// result's address can be reused by the next).
+    discrete_key: Option<(u64, u32)>,
 }
 
 impl CurveEntry {
@@ -721,7 +743,7 @@ pub struct DerivedCache {
     pub hovered_vertex: Option<(usize, usize)>,
     /// Discrete osculating conics at the hovered (or chosen) vertex.
     pub discrete_conics: Option<DiscreteConicsReadout>,
-    dconic_key: Option<(usize, usize, usize)>,
+    dconic_key: Option<(usize, usize, u64)>,
     /// Where slow computations run.
     pub policy: BackgroundPolicy,
     /// Compute ψ(t1) for this curve (the plot tab is open).
@@ -812,7 +834,20 @@ impl DerivedCache {
                 (Some(w), Some(k)) if w.0 == k.0 && w.1 == k.1 => Some(k.clone()),
                 _ => poly_want,
             };
-            changed |= e.poly.update(poly_want, policy, compute_polyline);
+            // Cost ∝ samples × edges (preprocessing and golden-section constructions).
+            let poly_ratio = match (&poly_want, &e.poly.key) {
+                (Some(w), Some(k)) => {
+                    let cost = |s: &PolylineSettings| {
+                        let n = s.edges.max(2) as f64;
+                        s.samples.unwrap_or_else(|| default_samples(s.edges)) as f64 * n
+                    };
+                    cost(&w.1) / cost(&k.1)
+                }
+                _ => 1.0,
+            };
+            changed |= e
+                .poly
+                .update(poly_want, policy, poly_ratio, compute_polyline);
             let newest = e.poly.value.clone();
             if e.polyline.as_ref().map(Arc::as_ptr) != newest.as_ref().map(Arc::as_ptr) {
                 e.polyline = newest;
@@ -820,19 +855,28 @@ impl DerivedCache {
             }
             let fit_want = (active && (ov.fit || self.want_fit))
                 .then(|| (item.curve.clone(), doc.fit.clone()));
-            changed |= e.fit.update(fit_want, policy, compute_fit);
+            // Arc count ∝ ε^(−1/4) (parabolic) or ε^(−1/5) (conic), Cor. 5.2.
+            let fit_ratio = match (&fit_want, &e.fit.key) {
+                (Some(w), Some(k)) if w.1.kind == k.1.kind && w.1.relative == k.1.relative => {
+                    let p = if w.1.kind == FitKind::Parabolic {
+                        0.25
+                    } else {
+                        0.2
+                    };
+                    (k.1.epsilon / w.1.epsilon).powf(p)
+                }
+                _ => 1.0,
+            };
+            changed |= e.fit.update(fit_want, policy, fit_ratio, compute_fit);
             let psi_want = match (&e.polyline, self.want_psi) {
                 (Some(p), Some(ci)) if ci == i && active => {
                     Some((item.curve.clone(), ById(p.clone())))
                 }
                 _ => None,
             };
-            changed |= e.psi.update(psi_want, policy, compute_psi);
+            changed |= e.psi.update(psi_want, policy, 1.0, compute_psi);
             let levels = ov.chaikin_levels.min(8);
-            let want_d = e
-                .polyline
-                .as_ref()
-                .map(|p| (Arc::as_ptr(p) as usize, levels));
+            let want_d = e.polyline.as_ref().map(|_| (e.poly.runs, levels));
             if e.discrete_key != want_d {
                 e.discrete = e
                     .polyline
@@ -882,8 +926,9 @@ impl DerivedCache {
             None
         };
         let key = want.and_then(|(ci, i)| {
-            let p = self.entries.get(ci)?.as_ref()?.polyline.as_ref()?;
-            Some((ci, i, Arc::as_ptr(p) as usize))
+            let e = self.entries.get(ci)?.as_ref()?;
+            e.polyline.as_ref()?;
+            Some((ci, i, e.poly.runs))
         });
         if key != self.dconic_key {
             self.discrete_conics = key.and_then(|(ci, i, _)| {
@@ -952,5 +997,88 @@ impl DerivedCache {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::time::Duration;
+
+    static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
+
+    /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
+    fn slow(k: &(u64, usize)) -> Result<usize, String> {
+        CALLS[k.1].fetch_add(1, Ordering::SeqCst);
+        std::thread::sleep(Duration::from_millis(k.0));
+        Ok(k.1)
+    }
+
+    fn wait(s: &mut Slot<(u64, usize), usize>, key: (u64, usize)) {
+        let t0 = Instant::now();
+        while s.pending() {
+            assert!(t0.elapsed().as_secs() < 20, "the job never finished");
+            std::thread::sleep(Duration::from_millis(1));
+            s.update(Some(key), BackgroundPolicy::Always, 1.0, slow);
+        }
+    }
+
+    #[test]
+    fn a_busy_slot_queues_only_the_newest_request() {
+        let mut s: Slot<(u64, usize), usize> = Slot::default();
+        s.update(Some((150, 1)), BackgroundPolicy::Always, 1.0, slow);
+        assert!(s.pending());
+        s.update(Some((0, 2)), BackgroundPolicy::Always, 1.0, slow);
+        s.update(Some((0, 3)), BackgroundPolicy::Always, 1.0, slow);
+        wait(&mut s, (0, 3));
+        assert_eq!(s.value.as_deref(), Some(&3));
+        assert_eq!(CALLS[1].load(Ordering::SeqCst), 1);
+        assert_eq!(
+            CALLS[2].load(Ordering::SeqCst),
+            0,
+            "a request superseded while queued never runs"
+        );
+        assert_eq!(CALLS[3].load(Ordering::SeqCst), 1);
+        assert_eq!(s.runs, 1, "job 1's late result was dropped");
+    }
+
+    #[test]
+    fn auto_policy_moves_slow_or_costlier_work_to_the_worker() {
+        let mut s: Slot<(u64, usize), usize> = Slot::default();
+        s.update(Some((0, 4)), BackgroundPolicy::Auto, 1.0, slow);
+        assert_eq!(s.value.as_deref(), Some(&4), "quick work is done at once");
+        assert!(!s.pending());
+        s.last_ms = 5.0;
+        s.update(Some((0, 5)), BackgroundPolicy::Auto, 1.0, slow);
+        assert_eq!(s.value.as_deref(), Some(&5));
+        s.last_ms = 5.0;
+        // Twice the cost of a 5 ms run exceeds the 8 ms budget: the worker takes it, the last
+        // good value stays meanwhile.
+        s.update(Some((30, 6)), BackgroundPolicy::Auto, 2.0, slow);
+        assert!(s.pending());
+        assert_eq!(s.value.as_deref(), Some(&5));
+        wait(&mut s, (30, 6));
+        assert_eq!(s.value.as_deref(), Some(&6));
+    }
+
+    #[test]
+    fn an_error_replaces_the_value_by_its_message() {
+        fn fails(_: &u8) -> Result<u8, String> {
+            Err("no".into())
+        }
+        fn ok(k: &u8) -> Result<u8, String> {
+            Ok(*k)
+        }
+        let mut s: Slot<u8, u8> = Slot::default();
+        s.update(Some(1), BackgroundPolicy::Never, 1.0, ok);
+        s.update(Some(2), BackgroundPolicy::Never, 1.0, fails);
+        assert!(s.value.is_none());
+        assert_eq!(s.error.as_deref(), Some("no"));
+        s.update(Some(3), BackgroundPolicy::Never, 1.0, ok);
+        assert_eq!(s.value.as_deref(), Some(&3));
+        assert!(s.error.is_none());
+        s.update(None, BackgroundPolicy::Never, 1.0, ok);
+        assert!(s.value.is_none() && s.error.is_none());
     }
 }

@@ -168,11 +168,17 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label(app.tool.label());
         if let Some(p) = app.cache.progress() {
             ui.separator();
-            ui.add(
-                egui::ProgressBar::new(p)
-                    .desired_width(120.0)
-                    .text("computing…"),
-            );
+            if p > 0.0 {
+                ui.add(
+                    egui::ProgressBar::new(p)
+                        .desired_width(120.0)
+                        .text("computing…"),
+                );
+            } else {
+                // geom's long computations report no fraction: a spinner says work is going on.
+                ui.add(egui::Spinner::new());
+                ui.label("computing…");
+            }
         }
         if app.settings.show_frame_time {
             ui.separator();
@@ -197,7 +203,15 @@ pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     let pal = Palette::of(app.settings.theme);
     let line = to_color32(pal.curve);
     let pts = to_color32(pal.overlay(OverlayId::AalPolyline));
-    let hover = plots::show_plot(ui, entry, ci, app.settings.plot_tab, app.hover, line, pts);
+    let hover = plots::show_plot(
+        ui,
+        entry,
+        ci,
+        app.settings.plot_tab,
+        app.plot_link,
+        line,
+        pts,
+    );
     if hover.is_some() {
         app.hover = hover;
     }
@@ -243,8 +257,13 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
 fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
     use super::tools::pencil::PencilOutput;
     let o = &mut app.pencil.options;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
+        ui.radio_value(
+            &mut o.output,
+            PencilOutput::ParabolicSpline,
+            "parabolic spline",
+        );
         ui.radio_value(&mut o.output, PencilOutput::CubicPath, "cubic path");
     });
     ui.add(
@@ -253,7 +272,7 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("smoothing (px)"),
     );
     ui.add_enabled(
-        o.output == PencilOutput::QuadraticBSpline,
+        o.output != PencilOutput::CubicPath,
         egui::Slider::new(&mut o.accuracy_px, 0.1..=10.0)
             .logarithmic(true)
             .text("accuracy (px)"),
@@ -577,8 +596,10 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
         ui.radio_value(&mut f.kind, FitKind::Conic, "conic");
     });
+    // Relative: a fraction of the bounding-box diagonal; absolute: document units.
+    let range = if f.relative { 1e-8..=1e-1 } else { 1e-8..=1e4 };
     let r = ui.add(
-        egui::Slider::new(&mut f.epsilon, 1e-8..=1e-1)
+        egui::Slider::new(&mut f.epsilon, range)
             .logarithmic(true)
             .text("ε"),
     );
@@ -623,11 +644,48 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(ci) = app.selection.curve else {
         return;
     };
+    ui.separator();
+    ui.heading("Read-outs");
+    let mut restore = None;
+    if let Some(item) = app.doc.curves.get(ci)
+        && let AnyCurve::BSpline { bspline } = &item.curve
+    {
+        let broken = super::scene::broken_joints(bspline);
+        let jump = bspline.max_relative_curvature_jump().unwrap_or(f64::NAN);
+        if broken.is_empty() {
+            ui.label(format!(
+                "B-spline: curvature continuous at every joint (max jump {jump:.1e})"
+            ));
+        } else {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!(
+                    "B-spline: not curvature continuous at {} joint(s) (ringed; max jump {jump:.1e})",
+                    broken.len()
+                ),
+            );
+            if ui.button("Restore AAL (re-fit)").clicked() {
+                match super::tools::pencil::restore_aal(bspline) {
+                    Ok(nb) => restore = Some((item.curve.clone(), nb)),
+                    Err(e) => app.status = Some(format!("cannot re-fit: {e}")),
+                }
+            }
+        }
+    }
+    if let Some((before, nb)) = restore {
+        app.apply(Edit {
+            command: Command::SetCurve {
+                curve: ci,
+                before,
+                after: nb.into(),
+            },
+            kind: EditKind::Discrete,
+            label: "Restore AAL",
+        });
+    }
     let Some(Some(e)) = app.cache.entries.get(ci) else {
         return;
     };
-    ui.separator();
-    ui.heading("Read-outs");
     ui.label(format!(
         "inflections {}, sextactic points {}",
         e.smooth.inflections.len(),

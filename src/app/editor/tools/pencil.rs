@@ -1,8 +1,10 @@
 //! The pencil (issue 7): press, drag, release records the pointer's path at full input
 //! resolution with time stamps; the stroke becomes a curve through `geom::stroke::fit_stroke`
 //! (smoothing spline with corners) and the chosen output: the curvature-continuous quadratic
-//! B-spline with affine arc length control polygons (`stroke_bspline`, stored as a path of
-//! quadratic Bézier segments, one per B-spline span) or the cubic path. The stroke samples are
+//! B-spline with affine arc length control polygons (`stroke_bspline`; a stroke without corners
+//! becomes the document's B-spline curve kind, one with corners a path of its runs' quadratic
+//! Bézier spans), the optimal parabolic spline within the
+//! accuracy (`geom::conic_spline`, its arcs exact quadratic Béziers) or the cubic path. The stroke samples are
 //! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
 //!
 //! Tolerances are in screen pixels at the zoom of the stroke.
@@ -12,9 +14,12 @@ use glam::DVec2;
 use super::{Edit, ToolCx};
 use crate::app::document::CurveItem;
 use crate::app::editor::commands::{Command, EditKind};
+use crate::geom::aal::{AalParams, affine_arc_length_polyline};
+use crate::geom::bspline::QuadraticBSpline;
+use crate::geom::conic_spline::{ArcType, Tolerance, optimal_parabolic_spline};
 use crate::geom::path::Path;
 use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
-use crate::geom::{AnyCurve, Bezier};
+use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
 /// What the pencil produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -24,6 +29,9 @@ pub enum PencilOutput {
     QuadraticBSpline,
     /// The smoothing spline's cubic path.
     CubicPath,
+    /// The optimal parabolic spline within the accuracy (Ghosh–Petitjean–Vegter): parabolic
+    /// arcs are quadratic Béziers, so the path is exact.
+    ParabolicSpline,
 }
 
 /// The pencil's options (pixels).
@@ -103,9 +111,36 @@ pub fn stroke_curve(
             let n = 1 + 3 * fit.path.segments().len();
             Ok((AnyCurve::Path { path: fit.path }, n))
         }
+        PencilOutput::ParabolicSpline => {
+            let sp = optimal_parabolic_spline(
+                &fit.path,
+                Tolerance::Absolute(options.accuracy_px / zoom),
+            )
+            .map_err(|e| e.to_string())?;
+            let mut segs = Vec::with_capacity(sp.arcs.len());
+            for a in &sp.arcs {
+                let pts = match (a.arc_type, a.bezier) {
+                    (ArcType::Parabola, Some(b)) if (b.w - 1.0).abs() < 1e-9 => {
+                        vec![a.p0, b.p1, a.p2]
+                    }
+                    (ArcType::Line, _) => vec![a.p0, a.p2],
+                    (t, _) => return Err(format!("a parabolic spline arc of type {t:?}")),
+                };
+                segs.push(Bezier::new(pts).map_err(|e| e.to_string())?);
+            }
+            // On-curve points plus one control point per parabolic arc.
+            let count = 1 + segs.iter().map(|s| s.points().len() - 1).sum::<usize>();
+            let path = Path::with_tolerance(segs, false, 1e-6).map_err(|e| e.to_string())?;
+            Ok((AnyCurve::Path { path }, count))
+        }
         PencilOutput::QuadraticBSpline => {
             let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
             let count = b.control_point_count();
+            // One corner-free run: the B-spline curve kind itself (its control polygon is the
+            // AAL polyline, editable). Runs meeting at corners: their spans as one path.
+            if let [run] = b.runs.as_slice() {
+                return Ok((run.spline.clone().into(), count));
+            }
             let mut segs: Vec<Bezier> = Vec::new();
             for run in &b.runs {
                 let mut q = run
@@ -268,4 +303,31 @@ impl PencilTool {
             }
         }
     }
+}
+
+/// A quadratic B-spline with its end segments' parabolas continued by half a parameter unit at
+/// each end (the B-spline of a polygon through the curve's ends starts half an edge later).
+struct ExtendedBSpline<'a>(&'a QuadraticBSpline);
+
+impl ParamCurve for ExtendedBSpline<'_> {
+    fn domain(&self) -> (f64, f64) {
+        (-0.5, self.0.segment_count() as f64 + 0.5)
+    }
+    fn derivs(&self, t: f64, order: usize) -> crate::geom::Derivs {
+        self.0.derivs_at(t, order)
+    }
+    fn breaks(&self) -> Vec<f64> {
+        self.0.breaks()
+    }
+}
+
+/// Restores the AAL property of an edited B-spline (Käferböck 2.5, 4): the new control polygon
+/// is the affine arc length polyline (`geom::aal`, same number of edges, split at inflections)
+/// of the current curve continued half a span at both ends, so the new B-spline is curvature
+/// continuous at every joint inside each inflection-free piece and follows the edited curve.
+pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, String> {
+    let edges = b.control().len() - 1;
+    let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))
+        .map_err(|e| e.to_string())?;
+    QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
 }
