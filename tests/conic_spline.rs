@@ -548,3 +548,46 @@ fn show(s: &ConicSpline) -> String {
         s.count, s.predicted.real, s.predicted.rounded, s.max_hausdorff
     )
 }
+
+#[test]
+fn observed_fit_reports_progress_and_can_be_cancelled() {
+    use conica::geom::conic_spline::{SplineKind, SplineOptions, optimal_spline_observed};
+    let c = spiral();
+    let tol = Tolerance::Absolute(1e-5);
+    // Observing does not change the result.
+    let mut seen = Vec::new();
+    let s = optimal_spline_observed(
+        &c,
+        tol,
+        SplineKind::Conic,
+        &SplineOptions::default(),
+        &mut |f| {
+            seen.push(f);
+            true
+        },
+    )
+    .expect("fit");
+    let plain = optimal_conic_spline(&c, tol).expect("fit");
+    assert_eq!(s, plain);
+    // Progress lies in [0, 1], never decreases, starts at 0 and reaches the start of the last
+    // arc (the fraction of the domain covered before its search).
+    assert!(seen.windows(2).all(|w| w[1] >= w[0]), "monotone");
+    assert_eq!(seen.first().copied(), Some(0.0));
+    let (a, b) = c.domain();
+    let last_start = (s.arcs.last().expect("arcs").t0 - a) / (b - a);
+    assert!((seen.last().copied().expect("calls") - last_start).abs() < 1e-12);
+    // Stopping after 10 trials cancels the fit.
+    let mut calls = 0;
+    let r = optimal_spline_observed(
+        &c,
+        tol,
+        SplineKind::Conic,
+        &SplineOptions::default(),
+        &mut |_| {
+            calls += 1;
+            calls <= 10
+        },
+    );
+    assert_eq!(r, Err(GeomError::Cancelled));
+    assert_eq!(calls, 11);
+}

@@ -202,7 +202,13 @@ pub fn optimal_parabolic_spline(
     curve: &impl ParamCurve,
     tol: Tolerance,
 ) -> Result<ConicSpline, GeomError> {
-    spline(curve, tol, SplineKind::Parabolic, &SplineOptions::default())
+    spline(
+        curve,
+        tol,
+        SplineKind::Parabolic,
+        &SplineOptions::default(),
+        &mut |_| true,
+    )
 }
 
 /// The optimal conic spline of `curve` within `tol` (see module docs). Errors as
@@ -211,7 +217,13 @@ pub fn optimal_conic_spline(
     curve: &impl ParamCurve,
     tol: Tolerance,
 ) -> Result<ConicSpline, GeomError> {
-    spline(curve, tol, SplineKind::Conic, &SplineOptions::default())
+    spline(
+        curve,
+        tol,
+        SplineKind::Conic,
+        &SplineOptions::default(),
+        &mut |_| true,
+    )
 }
 
 /// Bounding box diagonal from a dense sample (extrema refined by the sample density only; used to
@@ -339,7 +351,21 @@ pub fn optimal_spline_with(
     kind: SplineKind,
     opts: &SplineOptions,
 ) -> Result<ConicSpline, GeomError> {
-    spline(curve, tol, kind, opts)
+    spline(curve, tol, kind, opts, &mut |_| true)
+}
+
+/// [`optimal_spline_with`] that reports its progress: `observe(f)` is called before every trial
+/// end of the search with the fraction f ∈ [0, 1] of the parameter domain already covered by
+/// accepted arcs; when it returns false the computation stops with [`GeomError::Cancelled`] (an
+/// editor cancels a fit whose inputs changed this way).
+pub fn optimal_spline_observed(
+    curve: &impl ParamCurve,
+    tol: Tolerance,
+    kind: SplineKind,
+    opts: &SplineOptions,
+    observe: &mut dyn FnMut(f64) -> bool,
+) -> Result<ConicSpline, GeomError> {
+    spline(curve, tol, kind, opts, observe)
 }
 
 /// Size of the curve from 65 samples (largest distance from the start point; 0 for a point).
@@ -374,6 +400,7 @@ fn spline(
     tol: Tolerance,
     kind: SplineKind,
     opts: &SplineOptions,
+    observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<ConicSpline, GeomError> {
     let (a, b) = curve.domain();
     if !(a.is_finite() && b.is_finite()) || b <= a {
@@ -427,9 +454,10 @@ fn spline(
         let piece_curve = fast
             .as_ref()
             .and_then(|f| f.iter().find(|p| p.t0 <= mid && mid <= p.t1));
+        let mut obs = |t: f64| observe(((t - a) / (b - a)).clamp(0.0, 1.0));
         let (predicted, piece_arcs, straight) = match piece_curve {
-            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts)?,
-            None => fit_or_line(curve, t0, t1, kind, eps, size, opts)?,
+            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts, &mut obs)?,
+            None => fit_or_line(curve, t0, t1, kind, eps, size, opts, &mut obs)?,
         };
         pieces.push(SplinePiece {
             t0,
@@ -477,6 +505,7 @@ fn fit_or_line(
     eps: f64,
     size: f64,
     opts: &SplineOptions,
+    observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<(f64, Vec<SplineArc>, bool), GeomError> {
     if is_straight(curve, t0, t1, size) {
         return Ok((0.0, vec![line_arc(curve, t0, t1)?], true));
@@ -486,7 +515,11 @@ fn fit_or_line(
     } else {
         0.0
     };
-    Ok((p, fit_piece(curve, t0, t1, kind, eps)?, false))
+    Ok((
+        p,
+        fit_piece_observed(curve, t0, t1, kind, eps, observe)?,
+        false,
+    ))
 }
 
 /// A Bézier piece of degree ≤ 7 with its derivative control points precomputed: f^(k)(t) by de
@@ -931,6 +964,19 @@ pub fn fit_piece(
     kind: SplineKind,
     eps: f64,
 ) -> Result<Vec<SplineArc>, GeomError> {
+    fit_piece_observed(curve, a, b, kind, eps, &mut |_| true)
+}
+
+/// [`fit_piece`], calling `observe(t0)` (the start of the arc being searched) before every trial;
+/// false stops with [`GeomError::Cancelled`].
+fn fit_piece_observed(
+    curve: &impl ParamCurve,
+    a: f64,
+    b: f64,
+    kind: SplineKind,
+    eps: f64,
+    observe: &mut dyn FnMut(f64) -> bool,
+) -> Result<Vec<SplineArc>, GeomError> {
     let p = match kind {
         SplineKind::Parabolic => 4.0,
         SplineKind::Conic => 5.0,
@@ -940,6 +986,9 @@ pub fn fit_piece(
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
     while b - t0 > min_step {
+        if !observe(t0) {
+            return Err(GeomError::Cancelled);
+        }
         let whole = trial(curve, t0, b, kind, eps);
         if let Some(tr) = &whole
             && tr.h <= eps
@@ -986,6 +1035,9 @@ pub fn fit_piece(
             }
             if t >= hi - margin {
                 t = hi - margin;
+            }
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
             }
             let tr = trial(curve, t0, t, kind, eps);
             let ok = tr.as_ref().is_some_and(|x| x.h <= eps);

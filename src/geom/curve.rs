@@ -110,4 +110,7 @@ pub enum GeomError {
     /// An iterative method did not reach its tolerance.
     #[error("no convergence: {0}")]
     NoConvergence(String),
+    /// The caller asked the computation to stop (its inputs changed).
+    #[error("cancelled")]
+    Cancelled,
 }

@@ -11,12 +11,12 @@ use glam::DVec2;
 
 use std::time::Instant;
 
-use super::worker::Worker;
+use super::worker::{JobCtl, Worker};
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
-    ArcType, ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
+    ArcType, ConicSpline, SplineKind, SplineOptions, Tolerance, optimal_spline_observed,
 };
 use crate::geom::critical::{inflections, sextactic_points};
 use crate::geom::discrete::{
@@ -177,12 +177,24 @@ pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
 /// The optimal parabolic or conic spline of `curve` within the settings' ε
 /// (`optimal_parabolic_spline` / `optimal_conic_spline`, exactly as `geom` computes it).
 pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, String> {
+    fit_derived_observed(curve, settings, &mut |_| true)
+}
+
+/// [`fit_derived`] with progress and cancellation
+/// ([`crate::geom::conic_spline::optimal_spline_observed`]: `observe(fraction)` returning false
+/// stops the search).
+pub fn fit_derived_observed(
+    curve: &AnyCurve,
+    settings: &FitSettings,
+    observe: &mut dyn FnMut(f64) -> bool,
+) -> Result<FitDerived, String> {
     let tol = fit_tolerance(settings);
-    let spline = match settings.kind {
-        FitKind::Parabolic => optimal_parabolic_spline(curve, tol),
-        FitKind::Conic => optimal_conic_spline(curve, tol),
-    }
-    .map_err(|e| e.to_string())?;
+    let kind = match settings.kind {
+        FitKind::Parabolic => SplineKind::Parabolic,
+        FitKind::Conic => SplineKind::Conic,
+    };
+    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)
+        .map_err(|e| e.to_string())?;
     let arcs = spline
         .arcs
         .iter()
@@ -536,10 +548,14 @@ where
     K: Clone + PartialEq + Send + 'static,
     R: Send + 'static,
 {
-    fn start(&mut self, key: K, compute: fn(&K) -> Result<R, String>) {
-        self.worker.submit(move |_ctl| {
+    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, String>) {
+        self.worker.submit(move |ctl| {
             let t0 = Instant::now();
-            let r = compute(&key);
+            let r = compute(&key, ctl);
+            if ctl.cancelled() {
+                // Superseded: its result would be dropped anyway.
+                return None;
+            }
             Some((r, t0.elapsed().as_secs_f64() * 1e3))
         });
     }
@@ -556,7 +572,7 @@ where
         want: Option<K>,
         policy: BackgroundPolicy,
         cost_ratio: f64,
-        compute: fn(&K) -> Result<R, String>,
+        compute: fn(&K, &JobCtl) -> Result<R, String>,
     ) -> bool {
         let mut changed = false;
         let Some(want) = want else {
@@ -596,7 +612,7 @@ where
                 self.worker.supersede();
                 self.queued = None;
                 let t0 = Instant::now();
-                let r = compute(&want);
+                let r = compute(&want, &JobCtl::default());
                 self.last_ms = t0.elapsed().as_secs_f64() * 1e3;
                 self.set(r);
                 changed = true;
@@ -655,15 +671,19 @@ where
 
 type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
 
-fn compute_polyline(k: &PolyKey) -> Result<PolylineDerived, String> {
+fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, String> {
     polyline_derived(&k.0, &k.1, &k.2.0.samples)
 }
 
-fn compute_fit(k: &(AnyCurve, FitSettings)) -> Result<FitDerived, String> {
-    fit_derived(&k.0, &k.1)
+fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, String> {
+    // Progress is the fraction of the domain covered by accepted arcs; a newer request cancels.
+    fit_derived_observed(&k.0, &k.1, &mut |f| {
+        ctl.set_progress(f as f32);
+        !ctl.cancelled()
+    })
 }
 
-fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>)) -> Result<PsiDerived, String> {
+fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>), _ctl: &JobCtl) -> Result<PsiDerived, String> {
     psi_derived(&k.0, &k.1.0)
 }
 
@@ -1009,7 +1029,7 @@ mod tests {
     static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
 
     /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
-    fn slow(k: &(u64, usize)) -> Result<usize, String> {
+    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, String> {
         CALLS[k.1].fetch_add(1, Ordering::SeqCst);
         std::thread::sleep(Duration::from_millis(k.0));
         Ok(k.1)
@@ -1064,10 +1084,10 @@ mod tests {
 
     #[test]
     fn an_error_replaces_the_value_by_its_message() {
-        fn fails(_: &u8) -> Result<u8, String> {
+        fn fails(_: &u8, _: &JobCtl) -> Result<u8, String> {
             Err("no".into())
         }
-        fn ok(k: &u8) -> Result<u8, String> {
+        fn ok(k: &u8, _: &JobCtl) -> Result<u8, String> {
             Ok(*k)
         }
         let mut s: Slot<u8, u8> = Slot::default();

@@ -175,7 +175,8 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                         .text("computing…"),
                 );
             } else {
-                // geom's long computations report no fraction: a spinner says work is going on.
+                // The fit reports the covered fraction of the domain; the polyline and ψ(t1) report
+                // none: a spinner says work is going on.
                 ui.add(egui::Spinner::new());
                 ui.label("computing…");
             }
