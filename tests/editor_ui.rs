@@ -1300,3 +1300,52 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
     assert!(path.segments().iter().all(|s| s.degree() == 2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// File > Import SVG adds the file's curves after the document's as one undo step and shows the
+/// import report (the clock drawing has elements the importer skips).
+#[test]
+fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let svg = [
+        here.join("../shared/data/svg/openclipart-clock01.svg"),
+        std::path::PathBuf::from("/work/shared/data/svg/openclipart-clock01.svg"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
+    .expect("shared/data beside the repository");
+    let direct = conica::app::svg_import::import_svg_file(
+        &svg,
+        &conica::app::svg_import::ImportOptions::default(),
+    )
+    .expect("import");
+    assert!(
+        !direct.report.skipped.is_empty(),
+        "the file has skipped elements"
+    );
+    let mut h = harness(EditorApp::new(default_document(), None));
+    settle(&mut h);
+    let before = h.state().doc.clone();
+    h.state_mut().import_svg(&svg);
+    settle(&mut h);
+    let doc = &h.state().doc;
+    assert_eq!(
+        doc.curves.len(),
+        before.curves.len() + direct.document.curves.len()
+    );
+    assert_eq!(&doc.curves[..before.curves.len()], &before.curves[..]);
+    assert_eq!(
+        &doc.curves[before.curves.len()..],
+        &direct.document.curves[..]
+    );
+    let report = h.state().import_report.clone().expect("a report is shown");
+    for s in &direct.report.skipped {
+        assert!(
+            report.contains(&s.element),
+            "{} missing in the report",
+            s.element
+        );
+    }
+    // One undo step removes them all.
+    h.state_mut().undo();
+    assert_eq!(h.state().doc, before);
+}

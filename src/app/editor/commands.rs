@@ -45,6 +45,13 @@ pub enum Command {
         /// The curve removed (for undo).
         item: CurveItem,
     },
+    /// Insert several curves at `index` (an SVG import: one undo step).
+    AddCurves {
+        /// Where the first goes.
+        index: usize,
+        /// The curves, in order.
+        items: Vec<CurveItem>,
+    },
     /// Rename a curve.
     Rename {
         /// Curve index.
@@ -188,6 +195,22 @@ impl Command {
                         return Err(CommandError(format!("no curve {index}")));
                     }
                     doc.curves.remove(*index);
+                }
+            }
+            Command::AddCurves { index, items } => {
+                if back {
+                    if *index + items.len() > doc.curves.len() {
+                        return Err(CommandError(format!(
+                            "no curves {index}..{}",
+                            index + items.len()
+                        )));
+                    }
+                    doc.curves.drain(*index..*index + items.len());
+                } else {
+                    if *index > doc.curves.len() {
+                        return Err(CommandError(format!("no slot {index}")));
+                    }
+                    doc.curves.splice(*index..*index, items.iter().cloned());
                 }
             }
             Command::Rename {

@@ -23,13 +23,23 @@ pub const MAX_RECENT: usize = 8;
 /// file (a bare document JSON, like the embedded default, is accepted too). Returns the document
 /// and whether it came from a project file (an imported SVG has no project path to save to).
 pub fn open_file(path: &Path) -> Result<(Document, bool), String> {
+    open_file_with_report(path).map(|(d, project, _)| (d, project))
+}
+
+/// [`open_file`] with the SVG import report (what was skipped or converted, and why; empty for
+/// project files and for SVG files imported whole).
+pub fn open_file_with_report(path: &Path) -> Result<(Document, bool, String), String> {
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if is_svg {
         let imp = import_svg_file(path, &ImportOptions::default()).map_err(|e| e.to_string())?;
-        return Ok((imp.document, false));
+        return Ok((imp.document, false, imp.report.to_string()));
     }
+    open_project_or_bare(path).map(|(d, p)| (d, p, String::new()))
+}
+
+fn open_project_or_bare(path: &Path) -> Result<(Document, bool), String> {
     match read_project(path) {
         Ok(d) => Ok((d, true)),
         Err(e @ ProjectError::BadVersion { .. }) => {
@@ -59,6 +69,8 @@ pub enum Purpose {
     SaveAs,
     /// Export the curves as SVG.
     ExportSvg,
+    /// Add the curves of an SVG file to the document.
+    ImportSvg,
     /// Export the selected curve's curvature data as CSV.
     ExportCsv,
     /// Export the canvas as a PNG image (offscreen renderer).
@@ -72,6 +84,7 @@ impl Purpose {
             Purpose::Open => "Open (project or SVG)",
             Purpose::SaveAs => "Save project as",
             Purpose::ExportSvg => "Export SVG",
+            Purpose::ImportSvg => "Import SVG (add its curves)",
             Purpose::ExportCsv => "Export curvature data (CSV)",
             Purpose::ExportPng => "Export canvas as PNG",
         }
@@ -194,7 +207,7 @@ impl FileDialog {
                         .labelled_by(l.id);
                     let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
                     let ok = match self.purpose {
-                        Purpose::Open => "Open",
+                        Purpose::Open | Purpose::ImportSvg => "Open",
                         _ => "Save",
                     };
                     if (ui

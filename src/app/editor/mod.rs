@@ -101,6 +101,8 @@ pub struct EditorApp {
     /// the in-app dialog: set for the real window when a session bus is there; tests keep the
     /// in-app dialog.
     pub native_dialogs: bool,
+    /// The last SVG import's report (what was skipped), shown until dismissed.
+    pub import_report: Option<String>,
     /// Undo history and revision.
     pub history: History,
     /// Derived geometry.
@@ -204,6 +206,7 @@ impl EditorApp {
             frame_stats: FrameStats::default(),
             status: None,
             native_dialogs: false,
+            import_report: None,
             has_renderer: false,
             files: files::FileState::default(),
         }
@@ -776,16 +779,47 @@ impl EditorApp {
 
     /// Opens a project or SVG file (no prompt).
     pub fn open_path(&mut self, p: &std::path::Path) {
-        match files::open_file(p) {
-            Ok((doc, project)) => {
+        match files::open_file_with_report(p) {
+            Ok((doc, project, report)) => {
                 self.load_document(doc, project.then(|| p.to_path_buf()));
                 if !project {
                     files::push_recent(&mut self.settings.recent, p);
                     self.status = Some(format!("imported {}", p.display()));
                 }
+                self.show_import_report(p, report);
             }
             Err(e) => self.status = Some(e),
         }
+    }
+
+    /// File > Import SVG: adds the file's curves after the document's (one undo step) and shows
+    /// what was skipped.
+    pub fn import_svg(&mut self, p: &std::path::Path) {
+        match crate::app::svg_import::import_svg_file(
+            p,
+            &crate::app::svg_import::ImportOptions::default(),
+        ) {
+            Ok(imp) => {
+                let n = imp.document.curves.len();
+                if n > 0 {
+                    self.apply_command(
+                        Command::AddCurves {
+                            index: self.doc.curves.len(),
+                            items: imp.document.curves,
+                        },
+                        "Import SVG",
+                    );
+                }
+                self.status = Some(format!("imported {n} curve(s) from {}", p.display()));
+                self.show_import_report(p, imp.report.to_string());
+            }
+            Err(e) => self.status = Some(format!("cannot import: {e}")),
+        }
+    }
+
+    fn show_import_report(&mut self, p: &std::path::Path, report: String) {
+        self.import_report =
+            (!report.trim().is_empty()).then(|| format!("{}\n\n{report}", p.display()));
     }
 
     /// Saves to the document's path, or asks for one. Returns true when written.
@@ -835,7 +869,7 @@ impl EditorApp {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "untitled.conica.json".into());
         let name = match purpose {
-            files::Purpose::Open => String::new(),
+            files::Purpose::Open | files::Purpose::ImportSvg => String::new(),
             files::Purpose::SaveAs => stem,
             files::Purpose::ExportSvg | files::Purpose::ExportCsv | files::Purpose::ExportPng => {
                 let ext = match purpose {
@@ -862,6 +896,7 @@ impl EditorApp {
                     .pick_file(),
                 files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
                 files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
+                files::Purpose::ImportSvg => d.add_filter("SVG", &["svg"]).pick_file(),
                 files::Purpose::ExportCsv => d.add_filter("CSV", &["csv"]).save_file(),
                 files::Purpose::ExportPng => d.add_filter("PNG", &["png"]).save_file(),
             };
@@ -925,6 +960,7 @@ impl EditorApp {
                 Ok(()) => self.status = Some(format!("exported {}", p.display())),
                 Err(e) => self.status = Some(format!("cannot export: {e}")),
             },
+            files::Purpose::ImportSvg => self.import_svg(&p),
             files::Purpose::ExportCsv => match self.export_csv(&p) {
                 Ok(()) => self.status = Some(format!("exported {}", p.display())),
                 Err(e) => self.status = Some(format!("cannot export: {e}")),
@@ -938,6 +974,25 @@ impl EditorApp {
 
     /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
     fn file_ui(&mut self, ctx: &egui::Context) {
+        if let Some(text) = self.import_report.clone() {
+            let mut close = false;
+            egui::Window::new("Import report")
+                .collapsible(false)
+                .show(ctx, |ui| {
+                    ui.label("Not imported (or converted), and why:");
+                    egui::ScrollArea::vertical()
+                        .max_height(300.0)
+                        .show(ui, |ui| {
+                            ui.monospace(text);
+                        });
+                    if ui.button("OK").clicked() {
+                        close = true;
+                    }
+                });
+            if close {
+                self.import_report = None;
+            }
+        }
         if let Some(d) = &mut self.files.dialog
             && let Some(r) = d.show(ctx)
         {

@@ -90,6 +90,10 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.open_dialog(Purpose::SaveAs);
                 ui.close();
             }
+            if ui.button("Import SVG… (add its curves)").clicked() {
+                app.open_dialog(Purpose::ImportSvg);
+                ui.close();
+            }
             if ui.button("Export SVG…").clicked() {
                 app.open_dialog(Purpose::ExportSvg);
                 ui.close();
