@@ -1349,3 +1349,39 @@ fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
     h.state_mut().undo();
     assert_eq!(h.state().doc, before);
 }
+
+/// File > Export SVG with overlays writes the curves and each overlay shown on the canvas as its
+/// own group, in the canvas's colour; hidden overlays are left out.
+#[test]
+fn svg_export_with_overlays_uses_the_canvas_colours() {
+    let mut doc = default_document();
+    doc.overlays.aal_polyline = true;
+    doc.overlays.control_polygon = true;
+    doc.overlays.curvature_comb = false;
+    let dir = std::env::temp_dir().join(format!("conica-editor-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("layers.svg");
+    let pal = Palette::of(conica::app::editor::theme::ThemeKind::Light);
+    conica::app::editor::files::export_svg_layers_file(&p, &doc, &pal).expect("export");
+    let text = std::fs::read_to_string(&p).expect("written");
+    let hex = |c: conica::render::Rgba| {
+        format!(
+            "#{:02x}{:02x}{:02x}",
+            (c.r * 255.0).round() as u8,
+            (c.g * 255.0).round() as u8,
+            (c.b * 255.0).round() as u8
+        )
+    };
+    for (id, colour) in [
+        ("curve", pal.curve),
+        ("polyline", pal.overlay(OverlayId::AalPolyline)),
+        ("polygon", pal.overlay(OverlayId::ControlPolygon)),
+    ] {
+        let tag = format!("<g id=\"{id}\" stroke=\"{}\"", hex(colour));
+        assert!(text.contains(&tag), "{tag} missing");
+    }
+    assert!(
+        !text.contains("<g id=\"comb\""),
+        "a hidden overlay is not exported"
+    );
+}

@@ -60,6 +60,64 @@ pub fn export_svg_file(path: &Path, doc: &Document) -> Result<(), String> {
     atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
+/// Writes the visible curves and the overlays shown on the canvas that SVG can hold (control
+/// polygons, curvature comb, Euclidean evolute, AAL polyline, its B-spline, the discrete
+/// osculating conics, the fit) as layers in the canvas's colours (`app::layers`).
+pub fn export_svg_layers_file(
+    path: &Path,
+    doc: &Document,
+    pal: &super::theme::Palette,
+) -> Result<(), String> {
+    use super::theme::OverlayId;
+    use crate::app::layers::{LayerKind, build_layers};
+    let o = &doc.overlays;
+    let mut kinds = vec![LayerKind::Curve];
+    for (on, k) in [
+        (o.control_polygon, LayerKind::Polygon),
+        (o.curvature_comb, LayerKind::Comb),
+        (o.euclidean_evolute, LayerKind::Evolute),
+        (o.aal_polyline, LayerKind::Polyline),
+        (o.bspline, LayerKind::BSpline),
+        (o.discrete_conics, LayerKind::Conics),
+        (o.fit, LayerKind::Fit),
+    ] {
+        if on {
+            kinds.push(k);
+        }
+    }
+    let (mut layers, report) = build_layers(doc, &kinds);
+    let colour = |c: crate::render::Rgba| crate::app::svg_export::Colour {
+        rgb: [c.r, c.g, c.b].map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
+        alpha: f64::from(c.a.clamp(0.0, 1.0)),
+    };
+    for l in &mut layers {
+        let id = match l.name.as_str() {
+            "polygon" => Some(OverlayId::ControlPolygon),
+            "comb" => Some(OverlayId::CurvatureComb),
+            "evolute" => Some(OverlayId::EuclideanEvolute),
+            "polyline" => Some(OverlayId::AalPolyline),
+            "bspline" => Some(OverlayId::BSpline),
+            "conics" => Some(OverlayId::DiscreteConics),
+            "fit" => Some(OverlayId::Fit),
+            _ => None,
+        };
+        l.style.stroke = colour(id.map_or(pal.curve, |id| pal.overlay(id)));
+    }
+    let (mut text, _) =
+        export_svg(&layers, &ExportOptions::default()).map_err(|e| e.to_string())?;
+    let comments: String = report
+        .notes
+        .iter()
+        .chain(&report.warnings)
+        .map(|n| format!("<!-- {} -->\n", n.replace("--", "- -")))
+        .collect();
+    match text.find("?>\n") {
+        Some(i) => text.insert_str(i + 3, &comments),
+        None => text.insert_str(0, &comments),
+    }
+    atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+}
+
 /// What a file dialog is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Purpose {
@@ -69,6 +127,8 @@ pub enum Purpose {
     SaveAs,
     /// Export the curves as SVG.
     ExportSvg,
+    /// Export the curves and the shown overlays as SVG layers.
+    ExportSvgLayers,
     /// Add the curves of an SVG file to the document.
     ImportSvg,
     /// Export the selected curve's curvature data as CSV.
@@ -84,6 +144,7 @@ impl Purpose {
             Purpose::Open => "Open (project or SVG)",
             Purpose::SaveAs => "Save project as",
             Purpose::ExportSvg => "Export SVG",
+            Purpose::ExportSvgLayers => "Export SVG with overlays",
             Purpose::ImportSvg => "Import SVG (add its curves)",
             Purpose::ExportCsv => "Export curvature data (CSV)",
             Purpose::ExportPng => "Export canvas as PNG",

@@ -871,7 +871,10 @@ impl EditorApp {
         let name = match purpose {
             files::Purpose::Open | files::Purpose::ImportSvg => String::new(),
             files::Purpose::SaveAs => stem,
-            files::Purpose::ExportSvg | files::Purpose::ExportCsv | files::Purpose::ExportPng => {
+            files::Purpose::ExportSvg
+            | files::Purpose::ExportSvgLayers
+            | files::Purpose::ExportCsv
+            | files::Purpose::ExportPng => {
                 let ext = match purpose {
                     files::Purpose::ExportCsv => "csv",
                     files::Purpose::ExportPng => "png",
@@ -897,6 +900,7 @@ impl EditorApp {
                 files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
                 files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
                 files::Purpose::ImportSvg => d.add_filter("SVG", &["svg"]).pick_file(),
+                files::Purpose::ExportSvgLayers => d.add_filter("SVG", &["svg"]).save_file(),
                 files::Purpose::ExportCsv => d.add_filter("CSV", &["csv"]).save_file(),
                 files::Purpose::ExportPng => d.add_filter("PNG", &["png"]).save_file(),
             };
@@ -961,6 +965,13 @@ impl EditorApp {
                 Err(e) => self.status = Some(format!("cannot export: {e}")),
             },
             files::Purpose::ImportSvg => self.import_svg(&p),
+            files::Purpose::ExportSvgLayers => {
+                let pal = Palette::of(self.settings.theme);
+                match files::export_svg_layers_file(&p, &self.doc, &pal) {
+                    Ok(()) => self.status = Some(format!("exported {}", p.display())),
+                    Err(e) => self.status = Some(format!("cannot export: {e}")),
+                }
+            }
             files::Purpose::ExportCsv => match self.export_csv(&p) {
                 Ok(()) => self.status = Some(format!("exported {}", p.display())),
                 Err(e) => self.status = Some(format!("cannot export: {e}")),

@@ -98,6 +98,10 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.open_dialog(Purpose::ExportSvg);
                 ui.close();
             }
+            if ui.button("Export SVG with overlays…").clicked() {
+                app.open_dialog(Purpose::ExportSvgLayers);
+                ui.close();
+            }
             if ui.button("Export curvature data (CSV)…").clicked() {
                 app.open_dialog(Purpose::ExportCsv);
                 ui.close();
