@@ -470,3 +470,25 @@ fn export_csv_of_a_circle_has_the_closed_forms() {
     assert_eq!(curve_rows, 1001);
     assert_eq!(poly_rows, 13);
 }
+
+#[test]
+fn exact_arcs_flag_keeps_svg_arcs_as_formula_curves() {
+    let svg = tmp("circle.svg");
+    std::fs::write(
+        &svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><circle cx="0" cy="0" r="2"/></svg>"#,
+    )
+    .expect("write");
+    let s = svg.to_str().expect("utf-8");
+    let (code, out, err) = conica(&["info", s, "--exact-arcs", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["kind"], "formula");
+    // Length of the exact circle: 2π r.
+    let len = v["length"].as_f64().expect("length");
+    assert!((len - 4.0 * std::f64::consts::PI).abs() < 1e-9, "{len}");
+    let (code, out, err) = conica(&["info", s, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["kind"], "path");
+}

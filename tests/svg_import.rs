@@ -940,3 +940,60 @@ fn relative_coordinates_that_overflow_are_an_error() {
         }
     }
 }
+
+#[test]
+fn exact_arcs_become_exact_ellipse_formulas() {
+    let opts = ImportOptions {
+        exact_arcs: true,
+        flip_y: false,
+        ..ImportOptions::default()
+    };
+    // A circle element: its four quarter arcs join into one formula curve on the circle.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><circle cx="3" cy="-2" r="5"/></svg>"#;
+    let imp = import_svg(svg, &opts).expect("import");
+    assert_eq!(imp.document.curves.len(), 1);
+    let c = &imp.document.curves[0].curve;
+    assert!(matches!(c, AnyCurve::Formula { .. }), "{c:?}");
+    let (a, b) = c.domain();
+    assert!(((b - a).abs() - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+    for i in 0..=64 {
+        let p = c.eval(a + (b - a) * f64::from(i) / 64.0);
+        assert!(((p - DVec2::new(3.0, -2.0)).length() - 5.0).abs() < 1e-12);
+    }
+    // A path: line, rotated elliptical arc, line → path, formula, path; the arc's ends are the
+    // path's points and every point satisfies the rotated ellipse's equation (radii 5, 3, 30°).
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M -4 0 L 0 0 A 5 3 30 0 1 6 2 L 6 8"/></svg>"#;
+    let imp = import_svg(svg, &opts).expect("import");
+    let curves: Vec<&AnyCurve> = imp.document.curves.iter().map(|c| &c.curve).collect();
+    assert_eq!(curves.len(), 3, "{curves:?}");
+    assert!(matches!(curves[0], AnyCurve::Path { .. }));
+    assert!(matches!(curves[2], AnyCurve::Path { .. }));
+    let arc = curves[1];
+    assert!(matches!(arc, AnyCurve::Formula { .. }));
+    let (a, b) = arc.domain();
+    assert!((arc.eval(a) - DVec2::new(0.0, 0.0)).length() < 1e-12);
+    assert!((arc.eval(b) - DVec2::new(6.0, 2.0)).length() < 1e-12);
+    // Centre from the SVG implementation notes (F.6.5), computed here independently.
+    let phi = 30f64.to_radians();
+    let (rx, ry) = (5.0, 3.0);
+    let (p1, p2) = (DVec2::new(0.0, 0.0), DVec2::new(6.0, 2.0));
+    let rot =
+        |v: DVec2, t: f64| DVec2::new(t.cos() * v.x - t.sin() * v.y, t.sin() * v.x + t.cos() * v.y);
+    let h = rot((p1 - p2) * 0.5, -phi);
+    let lam = (h.x / rx).powi(2) + (h.y / ry).powi(2);
+    assert!(lam < 1.0, "radii large enough");
+    let k = ((rx * rx * ry * ry - rx * rx * h.y * h.y - ry * ry * h.x * h.x)
+        / (rx * rx * h.y * h.y + ry * ry * h.x * h.x))
+        .sqrt();
+    // large-arc 0, sweep 1: the sign is −(fA == fS) → +.
+    let cp = DVec2::new(k * rx * h.y / ry, -k * ry * h.x / rx);
+    let centre = rot(cp, phi) + (p1 + p2) * 0.5;
+    for i in 0..=32 {
+        let p = arc.eval(a + (b - a) * f64::from(i) / 32.0);
+        let q = rot(p - centre, -phi);
+        let e = (q.x / rx).powi(2) + (q.y / ry).powi(2);
+        assert!((e - 1.0).abs() < 1e-12, "{e}");
+    }
+    // The report says the arcs were kept exact.
+    assert!(imp.report.notes.iter().any(|n| n.contains("kept exact")));
+}

@@ -217,6 +217,10 @@ pub struct InputArgs {
     /// Which curve of the file (0 = the first; `conica info FILE` lists them).
     #[arg(long, value_name = "N")]
     curve: Option<usize>,
+    /// SVG input: keep elliptical arcs exact (as formula curves) instead of converting them to
+    /// cubics within 1e-6 of the drawing's size.
+    #[arg(long)]
+    exact_arcs: bool,
     /// One Bézier curve of degree d: "x0,y0 x1,y1 ... xd,yd".
     #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["expr", "file"])]
     bezier: Option<String>,
@@ -260,15 +264,18 @@ pub fn parse_bezier(text: &str) -> Result<Bezier> {
 
 /// Reads a document from an SVG or project file (by extension; `.svg`/`.svgz` are SVG). The
 /// SVG import report (what was skipped) is printed to stderr.
-pub fn read_document(path: &std::path::Path) -> Result<Document> {
+pub fn read_document(path: &std::path::Path, exact_arcs: bool) -> Result<Document> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
     if ext == "svg" {
-        let imp = import_svg_file(path, &ImportOptions::default())
-            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        let opts = ImportOptions {
+            exact_arcs,
+            ..ImportOptions::default()
+        };
+        let imp = import_svg_file(path, &opts).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         let report = imp.report.to_string();
         if !report.is_empty() {
             eprint!("{}: import report:\n{report}", path.display());
@@ -283,7 +290,7 @@ impl InputArgs {
     /// The whole input as a document (one curve for --bezier/--expr; with --curve, that curve).
     fn load_document(&self) -> Result<Document> {
         if let Some(path) = &self.file {
-            let mut doc = read_document(path)?;
+            let mut doc = read_document(path, self.exact_arcs)?;
             if doc.curves.is_empty() {
                 bail!("{}: the file holds no curves", path.display());
             }

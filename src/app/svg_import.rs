@@ -64,6 +64,10 @@ pub struct ImportOptions {
     pub flip_y: bool,
     /// Arc-to-cubic tolerance relative to the drawing's size.
     pub arc_tolerance: f64,
+    /// Keep elliptical arcs exact: each becomes a formula curve c + N·(cos t, sin t) (consecutive
+    /// arcs of one ellipse, such as a `circle`, are joined into one), and the subpath is split
+    /// around it. Otherwise (default) arcs become cubics within `arc_tolerance`.
+    pub exact_arcs: bool,
 }
 
 impl Default for ImportOptions {
@@ -72,6 +76,7 @@ impl Default for ImportOptions {
             space: ImportSpace::UserUnits,
             flip_y: true,
             arc_tolerance: DEFAULT_ARC_TOLERANCE,
+            exact_arcs: false,
         }
     }
 }
@@ -842,6 +847,8 @@ struct Walker<'a, 'input> {
     curves: Vec<CurveItem>,
     /// Absolute tolerance in document units.
     tol: f64,
+    /// [`ImportOptions::exact_arcs`].
+    exact_arcs: bool,
     use_stack: Vec<roxmltree::NodeId>,
     counters: HashMap<String, usize>,
     em_used: bool,
@@ -1392,13 +1399,22 @@ impl<'a, 'input> Walker<'a, 'input> {
             } else {
                 base.clone()
             };
-            match self.subpath_to_path(&sp, &st.ctm) {
-                Ok(Some(path)) => self.curves.push(CurveItem {
-                    name: label,
-                    visible: !st.hidden,
-                    curve: path.into(),
-                }),
-                Ok(None) => self.report.skip(
+            match self.subpath_to_curves(&sp, &st.ctm) {
+                Ok(curves) if !curves.is_empty() => {
+                    let many = curves.len() > 1;
+                    for (j, curve) in curves.into_iter().enumerate() {
+                        self.curves.push(CurveItem {
+                            name: if many {
+                                format!("{label} ({})", j + 1)
+                            } else {
+                                label.clone()
+                            },
+                            visible: !st.hidden,
+                            curve,
+                        });
+                    }
+                }
+                Ok(_) => self.report.skip(
                     &name,
                     id,
                     format!(
@@ -1412,6 +1428,118 @@ impl<'a, 'input> Walker<'a, 'input> {
                 }
             }
         }
+    }
+
+    /// Converts a subpath (user units) into document curves through `ctm`: one path, or with
+    /// [`ImportOptions::exact_arcs`] paths and exact elliptic formula curves in order.
+    fn subpath_to_curves(
+        &mut self,
+        sp: &Subpath,
+        ctm: &DAffine2,
+    ) -> Result<Vec<crate::geom::AnyCurve>, String> {
+        if !self.exact_arcs {
+            return Ok(self
+                .subpath_to_path(sp, ctm)?
+                .map(|p| vec![p.into()])
+                .unwrap_or_default());
+        }
+        let mut out: Vec<crate::geom::AnyCurve> = Vec::new();
+        // Runs of non-arc segments become paths; arcs become formula curves (joined when
+        // consecutive arcs lie on one ellipse).
+        let mut run: Vec<PathSeg> = Vec::new();
+        let mut run_start = sp.start;
+        let mut cur = sp.start;
+        // (centre, N, t0, t1) of the pending arc in document coordinates.
+        let mut pending: Option<(DVec2, DMat2, f64, f64)> = None;
+        let flush_arc = |p: &mut Option<(DVec2, DMat2, f64, f64)>,
+                         out: &mut Vec<crate::geom::AnyCurve>|
+         -> Result<(), String> {
+            if let Some((c, n, t0, t1)) = p.take() {
+                out.push(exact_ellipse_arc(c, n, t0, t1)?.into());
+            }
+            Ok(())
+        };
+        for s in &sp.segments {
+            let arc = match *s {
+                PathSeg::Arc {
+                    radii,
+                    rotation_deg,
+                    large_arc,
+                    sweep,
+                    to,
+                } => match arc_to_center(cur, to, radii, rotation_deg, large_arc, sweep) {
+                    ArcKind::Arc(a) => Some(a),
+                    _ => None,
+                },
+                _ => None,
+            };
+            match arc {
+                Some(a) => {
+                    if !run.is_empty() {
+                        flush_arc(&mut pending, &mut out)?;
+                        let piece = Subpath {
+                            start: run_start,
+                            segments: std::mem::take(&mut run),
+                            closed: false,
+                        };
+                        if let Some(p) = self.subpath_to_path(&piece, ctm)? {
+                            out.push(p.into());
+                        }
+                    }
+                    let lin = ctm.matrix2;
+                    let centre = cur - a.m * DVec2::new(a.theta1.cos(), a.theta1.sin());
+                    let (c, n) = (ctm.transform_point2(centre), lin * a.m);
+                    let (t0, t1) = (a.theta1, a.theta1 + a.dtheta);
+                    let same = |pc: DVec2, pn: DMat2, pt1: f64| {
+                        let tol =
+                            1e-12 * (1.0 + n.x_axis.length() + n.y_axis.length() + c.length());
+                        (pc - c).length() <= tol
+                            && (pn.x_axis - n.x_axis).length() <= tol
+                            && (pn.y_axis - n.y_axis).length() <= tol
+                            && {
+                                // Angles continue modulo 2π (each arc's start is normalised).
+                                let tau = std::f64::consts::TAU;
+                                let d = t0 - pt1;
+                                (d - tau * (d / tau).round()).abs() <= 1e-12 * (1.0 + t0.abs())
+                            }
+                    };
+                    let joined = match pending {
+                        Some((pc, pn, pt0, pt1))
+                            if same(pc, pn, pt1) && (pt1 - pt0).signum() == a.dtheta.signum() =>
+                        {
+                            pending = Some((pc, pn, pt0, pt1 + a.dtheta));
+                            true
+                        }
+                        _ => false,
+                    };
+                    if !joined {
+                        flush_arc(&mut pending, &mut out)?;
+                        pending = Some((c, n, t0, t1));
+                    }
+                    self.report.arcs_converted += 1;
+                    run_start = s.end();
+                }
+                None => {
+                    if run.is_empty() {
+                        run_start = cur;
+                    }
+                    run.push(*s);
+                }
+            }
+            cur = s.end();
+        }
+        flush_arc(&mut pending, &mut out)?;
+        if !run.is_empty() {
+            let piece = Subpath {
+                start: run_start,
+                segments: run,
+                closed: false,
+            };
+            if let Some(p) = self.subpath_to_path(&piece, ctm)? {
+                out.push(p.into());
+            }
+        }
+        Ok(out)
     }
 
     /// Converts a subpath (user units) into a document path through `ctm`.
@@ -1457,6 +1585,37 @@ impl<'a, 'input> Walker<'a, 'input> {
     }
 }
 
+/// The exact elliptic arc c + N·(cos t, sin t), t from `t0` to `t1`, as a formula curve (numbers
+/// written as shortest round-trip decimals; a decreasing sweep is parametrised by s = −t).
+fn exact_ellipse_arc(
+    c: DVec2,
+    n: DMat2,
+    t0: f64,
+    t1: f64,
+) -> Result<crate::geom::formula::FormulaCurve, String> {
+    let (sgn, a, b) = if t1 >= t0 {
+        (1.0, t0, t1)
+    } else {
+        (-1.0, -t0, -t1)
+    };
+    let f = |v: f64| format!("({v:?})");
+    // sin(sgn·s) = sgn·sin(s).
+    let x = format!(
+        "{} + {}*cos(t) + {}*sin(t)",
+        f(c.x),
+        f(n.x_axis.x),
+        f(sgn * n.y_axis.x)
+    );
+    let y = format!(
+        "{} + {}*cos(t) + {}*sin(t)",
+        f(c.y),
+        f(n.x_axis.y),
+        f(sgn * n.y_axis.y)
+    );
+    crate::geom::formula::FormulaCurve::parse(&format!("{x}; {y}"), &format!("{a:?}, {b:?}"))
+        .map_err(|e| format!("exact arc: {e}"))
+}
+
 fn remove_zero_lines(start: DVec2, segs: Vec<PathSeg>) -> Vec<PathSeg> {
     let mut cur = start;
     let mut out = Vec::with_capacity(segs.len());
@@ -1497,6 +1656,7 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
         report: ImportReport::default(),
         curves: Vec::new(),
         tol: 0.0,
+        exact_arcs: opts.exact_arcs,
         use_stack: Vec::new(),
         counters: HashMap::new(),
         em_used: false,
@@ -1587,7 +1747,14 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
             .notes
             .push("em/ex lengths assume a 16 px font (1ex = 8 px)".to_string());
     }
-    if w.report.arcs_converted > 0 {
+    if w.report.arcs_converted > 0 && opts.exact_arcs {
+        w.report.notes.push(format!(
+            "{} elliptical arc(s) (circles, ellipses and rounded corners included) kept exact as \
+             formula curves c + N·(cos t, sin t) (consecutive arcs of one ellipse joined; their \
+             subpaths split around them)",
+            w.report.arcs_converted
+        ));
+    } else if w.report.arcs_converted > 0 {
         w.report.notes.push(format!(
             "{} elliptical arc(s) (circles, ellipses and rounded corners included) converted to {} \
              cubic Bézier segment(s) within {:e} document units ({:e} of the drawing size {}), \
