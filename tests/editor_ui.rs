@@ -1385,3 +1385,31 @@ fn svg_export_with_overlays_uses_the_canvas_colours() {
         "a hidden overlay is not exported"
     );
 }
+
+/// With "SVG arcs stay exact" on, Import SVG adds a circle as one exact formula curve.
+#[test]
+fn import_svg_with_exact_arcs_gives_an_exact_circle() {
+    let dir = std::env::temp_dir().join(format!("conica-editor-exact-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("c.svg");
+    std::fs::write(
+        &p,
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><circle cx="1" cy="1" r="3"/></svg>"#,
+    )
+    .expect("write");
+    let mut h = harness(EditorApp::new(default_document(), None));
+    h.state_mut().settings.exact_arcs = true;
+    let n = h.state().doc.curves.len();
+    h.state_mut().import_svg(&p);
+    let doc = &h.state().doc;
+    assert_eq!(doc.curves.len(), n + 1);
+    let c = &doc.curves[n].curve;
+    assert!(matches!(c, AnyCurve::Formula { .. }));
+    use conica::geom::ParamCurve;
+    let (a, b) = c.domain();
+    for i in 0..=16 {
+        let q = c.eval(a + (b - a) * f64::from(i) / 16.0);
+        // y is flipped on import: the centre is (1, −1).
+        assert!(((q - DVec2::new(1.0, -1.0)).length() - 3.0).abs() < 1e-12);
+    }
+}

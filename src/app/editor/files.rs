@@ -23,17 +23,24 @@ pub const MAX_RECENT: usize = 8;
 /// file (a bare document JSON, like the embedded default, is accepted too). Returns the document
 /// and whether it came from a project file (an imported SVG has no project path to save to).
 pub fn open_file(path: &Path) -> Result<(Document, bool), String> {
-    open_file_with_report(path).map(|(d, project, _)| (d, project))
+    open_file_with_report(path, false).map(|(d, project, _)| (d, project))
 }
 
 /// [`open_file`] with the SVG import report (what was skipped or converted, and why; empty for
 /// project files and for SVG files imported whole).
-pub fn open_file_with_report(path: &Path) -> Result<(Document, bool, String), String> {
+pub fn open_file_with_report(
+    path: &Path,
+    exact_arcs: bool,
+) -> Result<(Document, bool, String), String> {
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if is_svg {
-        let imp = import_svg_file(path, &ImportOptions::default()).map_err(|e| e.to_string())?;
+        let opts = ImportOptions {
+            exact_arcs,
+            ..ImportOptions::default()
+        };
+        let imp = import_svg_file(path, &opts).map_err(|e| e.to_string())?;
         return Ok((imp.document, false, imp.report.to_string()));
     }
     open_project_or_bare(path).map(|(d, p)| (d, p, String::new()))

@@ -63,6 +63,9 @@ pub struct Settings {
     pub show_frame_time: bool,
     /// Recently opened or saved files, most recent first.
     pub recent: Vec<PathBuf>,
+    /// SVG import keeps elliptical arcs exact (formula curves) instead of cubics.
+    #[serde(default)]
+    pub exact_arcs: bool,
 }
 
 impl Default for Settings {
@@ -74,6 +77,7 @@ impl Default for Settings {
             show_side_panel: true,
             show_frame_time: false,
             recent: Vec::new(),
+            exact_arcs: false,
         }
     }
 }
@@ -779,7 +783,7 @@ impl EditorApp {
 
     /// Opens a project or SVG file (no prompt).
     pub fn open_path(&mut self, p: &std::path::Path) {
-        match files::open_file_with_report(p) {
+        match files::open_file_with_report(p, self.settings.exact_arcs) {
             Ok((doc, project, report)) => {
                 self.load_document(doc, project.then(|| p.to_path_buf()));
                 if !project {
@@ -795,10 +799,11 @@ impl EditorApp {
     /// File > Import SVG: adds the file's curves after the document's (one undo step) and shows
     /// what was skipped.
     pub fn import_svg(&mut self, p: &std::path::Path) {
-        match crate::app::svg_import::import_svg_file(
-            p,
-            &crate::app::svg_import::ImportOptions::default(),
-        ) {
+        let opts = crate::app::svg_import::ImportOptions {
+            exact_arcs: self.settings.exact_arcs,
+            ..crate::app::svg_import::ImportOptions::default()
+        };
+        match crate::app::svg_import::import_svg_file(p, &opts) {
             Ok(imp) => {
                 let n = imp.document.curves.len();
                 if n > 0 {

@@ -90,6 +90,10 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.open_dialog(Purpose::SaveAs);
                 ui.close();
             }
+            ui.checkbox(
+                &mut app.settings.exact_arcs,
+                "SVG arcs stay exact (formula curves), not cubics",
+            );
             if ui.button("Import SVG… (add its curves)").clicked() {
                 app.open_dialog(Purpose::ImportSvg);
                 ui.close();
