@@ -326,3 +326,43 @@ fn straight_line_and_coincident_points() {
     assert_eq!(arc_length(&point, 0.0, 1.0, 1e-12), 0.0);
     assert!(!affine_curvature(&point, 0.5).is_finite());
 }
+
+#[test]
+fn noise_integrands_stop_within_the_split_budget() {
+    use conica::geom::numeric::{MAX_SPLITS, integrate};
+    // Rounding-level noise never meets a relative tolerance: the budget ends the subdivision.
+    let mut evals = 0usize;
+    let v = integrate(
+        |t| {
+            evals += 1;
+            let h = (t * 1e9).sin() * 43_758.545_312_3;
+            (h - h.floor() - 0.5) * 1e-15
+        },
+        0.0,
+        1.0,
+        1e-12,
+        0.0,
+    );
+    assert!(v.is_finite() && v.abs() < 1e-15);
+    // 10 points per rule; the whole interval, then two halves per popped interval.
+    assert!(
+        evals <= 10 + 20 * (2 * MAX_SPLITS + 1),
+        "{evals} evaluations"
+    );
+}
+
+#[test]
+fn straight_cubic_with_coincident_controls_has_near_zero_affine_length() {
+    // A line drawn as C p0 p0 p3 p3 (found in a real SVG): det(f', f'') is rounding noise.
+    let b = Bezier::new(vec![
+        DVec2::new(44.658248233489, 42.387114046755),
+        DVec2::new(44.658248233489, 42.387114046755),
+        DVec2::new(37.498547520129996, 36.226979923908),
+        DVec2::new(37.498547520129996, 36.226979923908),
+    ])
+    .expect("bezier");
+    let len = (b.eval(1.0) - b.eval(0.0)).length();
+    let r = total_affine_arc_length(&b, 0.0, 1.0, DEFAULT_ACCURACY);
+    assert!(r.is_finite() && r < 1e-3 * len.powf(2.0 / 3.0), "{r}");
+    assert!((arc_length(&b, 0.0, 1.0, DEFAULT_ACCURACY) - len).abs() < 1e-9 * len);
+}

@@ -59,9 +59,16 @@ fn gl_rule(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
         * h
 }
 
+/// The most intervals [`integrate`] splits (each split costs 20 evaluations).
+pub const MAX_SPLITS: usize = 1 << 14;
+
 /// ∫_a^b f by adaptive 10-point Gauss–Legendre: an interval is accepted when the rule on it and
 /// the sum over its two halves agree to `rel_tol` of the running total (or `abs_floor`). Exact for
 /// polynomials of degree ≤ 19 on each accepted interval; converges fast on smooth integrands.
+///
+/// At most [`MAX_SPLITS`] intervals are split: an integrand that is rounding noise (the affine
+/// arc length element of a straight curve, det(f', f'') ≈ 0) never meets a relative tolerance, and
+/// past the budget every remaining interval is accepted as it stands.
 pub fn integrate(
     mut f: impl FnMut(f64) -> f64,
     a: f64,
@@ -77,15 +84,17 @@ pub fn integrate(
     // Explicit stack: (a, b, estimate, depth).
     let mut stack = vec![(a, b, whole, 0u32)];
     let scale = whole.abs();
+    let mut splits = 0usize;
     while let Some((lo, hi, est, depth)) = stack.pop() {
         let mid = 0.5 * (lo + hi);
         let l = gl_rule(&mut f, lo, mid);
         let r = gl_rule(&mut f, mid, hi);
         let err = (l + r - est).abs();
         let tol = (rel_tol * scale).max(abs_floor) * ((hi - lo) / (b - a)).abs().max(1e-3);
-        if err <= tol || depth >= 40 || !err.is_finite() {
+        if err <= tol || depth >= 40 || !err.is_finite() || splits >= MAX_SPLITS {
             total += l + r;
         } else {
+            splits += 1;
             stack.push((lo, mid, l, depth + 1));
             stack.push((mid, hi, r, depth + 1));
         }
