@@ -591,3 +591,48 @@ fn observed_fit_reports_progress_and_can_be_cancelled() {
     assert_eq!(r, Err(GeomError::Cancelled));
     assert_eq!(calls, 11);
 }
+
+#[test]
+fn a_control_point_on_the_end_point_still_fits() {
+    // C p0 p0 p2 p3: f'(0) = 0, the curve leaves p0 in the direction of f''(0) = 6 (p2 − p0); at
+    // the end likewise for C p0 p1 p3 p3 with direction p3 − p1.
+    let cases = [
+        [(0.0, 0.0), (0.0, 0.0), (4.0, 6.0), (10.0, 5.0)],
+        [(0.0, 0.0), (3.0, 5.0), (10.0, 4.0), (10.0, 4.0)],
+    ];
+    for pts in cases {
+        let p: Vec<DVec2> = pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
+        let b = conica::geom::Bezier::new(p.clone()).expect("bezier");
+        for eps in [1e-2, 1e-4] {
+            for s in [
+                optimal_parabolic_spline(&b, Tolerance::Absolute(eps)).expect("parabolic"),
+                optimal_conic_spline(&b, Tolerance::Absolute(eps)).expect("conic"),
+            ] {
+                let first = s.arcs.first().expect("arcs");
+                let last = s.arcs.last().expect("arcs");
+                let t_start = if p[1] == p[0] {
+                    p[2] - p[0]
+                } else {
+                    p[1] - p[0]
+                };
+                let t_end = if p[2] == p[3] {
+                    p[3] - p[1]
+                } else {
+                    p[3] - p[2]
+                };
+                assert!((first.tangent0 - t_start.normalize()).length() < 1e-9);
+                assert!((last.tangent2 - t_end.normalize()).length() < 1e-9);
+                for a in &s.arcs {
+                    let arc = a.arc.as_ref().expect("conic arc");
+                    let d = dense_hausdorff(&b, a.t0, a.t1, arc, 400).expect("dense");
+                    assert!(d <= eps * (1.0 + 1e-6), "{d} > {eps}");
+                    assert!(
+                        (d - a.hausdorff).abs() <= 1e-4 * eps + 1e-3 * a.hausdorff,
+                        "{d} vs {}",
+                        a.hausdorff
+                    );
+                }
+            }
+        }
+    }
+}

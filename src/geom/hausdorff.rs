@@ -46,6 +46,31 @@ pub struct CurveSample {
 }
 
 impl CurveSample {
+    /// [`CurveSample::new`] at an end of a piece, where α' may vanish (a Bézier control point on
+    /// its end point): the unit tangent is then the limit direction side·α''/|α''| (`side` = +1
+    /// at the start, −1 at the end), with speed and curvature 0 (only the point and the tangent
+    /// of an end sample are used: the arc passes through it).
+    pub fn new_at_end(curve: &impl ParamCurve, t: f64, side: f64) -> Option<Self> {
+        if let Some(s) = Self::new(curve, t) {
+            return Some(s);
+        }
+        let d = curve.derivs(t, 2);
+        let acc = d[2].length();
+        if !(d[0].is_finite() && d[1] == DVec2::ZERO && acc > 0.0 && acc.is_finite()) {
+            return None;
+        }
+        let tan = d[2] * (side / acc);
+        Some(Self {
+            t,
+            p: d[0],
+            d1: d[1],
+            tan,
+            nrm: tan.perp(),
+            speed: 0.0,
+            kappa: 0.0,
+        })
+    }
+
     /// Evaluate α, α', α'' at t. `None` where the curve is singular (α' = 0) or not finite.
     pub fn new(curve: &impl ParamCurve, t: f64) -> Option<Self> {
         let d = curve.derivs(t, 2);
@@ -151,7 +176,13 @@ impl PieceGrid {
             } else {
                 t0 + (t1 - t0) * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / n as f64).cos())
             };
-            samples.push(CurveSample::new(curve, t)?);
+            samples.push(if i == 0 {
+                CurveSample::new_at_end(curve, t, 1.0)?
+            } else if i == n {
+                CurveSample::new_at_end(curve, t, -1.0)?
+            } else {
+                CurveSample::new(curve, t)?
+            });
         }
         Some(Self { t0, t1, samples })
     }
