@@ -477,21 +477,14 @@ fn run_command(cmd: Command) -> Result<()> {
             let p = affine_arc_length_polyline(&curve, &params)
                 .map_err(|e| anyhow!("polyline: {e}"))?;
             if let Some(path) = &output {
-                let layers = vec![
-                    Layer {
-                        name: "curve".into(),
-                        style: LayerKind::Curve.style(),
-                        items: vec![Geometry::Curve(curve.clone())],
+                let layers = curve_and_layer(
+                    &curve,
+                    LayerKind::Polyline,
+                    Geometry::Polyline {
+                        points: p.vertices.clone(),
+                        closed: false,
                     },
-                    Layer {
-                        name: "polyline".into(),
-                        style: LayerKind::Polyline.style(),
-                        items: vec![Geometry::Polyline {
-                            points: p.vertices.clone(),
-                            closed: false,
-                        }],
-                    },
-                ];
+                );
                 let note = format!(
                     "affine arc length polyline: n = {edges} edges, {} samples, psi = {:e}",
                     p.samples, p.psi
@@ -541,21 +534,14 @@ fn run_command(cmd: Command) -> Result<()> {
             let s = fit_curve(&curve, kind.into(), tolerance, relative)
                 .map_err(|e| anyhow!("fit: {e}"))?;
             if let Some(path) = &output {
-                let layers = vec![
-                    Layer {
-                        name: "curve".into(),
-                        style: LayerKind::Curve.style(),
-                        items: vec![Geometry::Curve(curve.clone())],
+                let layers = curve_and_layer(
+                    &curve,
+                    LayerKind::Fit,
+                    Geometry::Spline {
+                        arcs: s.arcs.clone(),
+                        hyperbola_tol: s.tolerance / 10.0,
                     },
-                    Layer {
-                        name: "fit".into(),
-                        style: LayerKind::Fit.style(),
-                        items: vec![Geometry::Spline {
-                            arcs: s.arcs.clone(),
-                            hyperbola_tol: s.tolerance / 10.0,
-                        }],
-                    },
-                ];
+                );
                 let note = format!(
                     "{} spline, epsilon = {:e} ({}): {} arcs, predicted {:.3} (rounded per piece {}), certified max Hausdorff {:e}",
                     fit_kind_name(kind.into()),
@@ -671,6 +657,22 @@ fn run_command(cmd: Command) -> Result<()> {
     Ok(())
 }
 
+/// The curve's layer and one computed layer (`polyline -o`, `fit -o`).
+fn curve_and_layer(curve: &AnyCurve, kind: LayerKind, item: Geometry) -> Vec<Layer> {
+    vec![
+        Layer {
+            name: LayerKind::Curve.name().into(),
+            style: LayerKind::Curve.style(),
+            items: vec![Geometry::Curve(curve.clone())],
+        },
+        Layer {
+            name: kind.name().into(),
+            style: kind.style(),
+            items: vec![item],
+        },
+    ]
+}
+
 fn fit_kind_name(k: FitKind) -> &'static str {
     match k {
         FitKind::Parabolic => "parabolic",
@@ -686,17 +688,7 @@ fn write_svg(
     notes: &[String],
 ) -> Result<crate::app::svg_export::ExportStats> {
     let (mut text, stats) = export_svg(layers, opts).map_err(|e| anyhow!("export: {e}"))?;
-    if !notes.is_empty() {
-        // After the XML declaration / first line: one comment per note.
-        let comments: String = notes
-            .iter()
-            .map(|n| format!("<!-- {} -->\n", n.replace("--", "- -")))
-            .collect();
-        match text.find("?>\n") {
-            Some(i) => text.insert_str(i + 3, &comments),
-            None => text.insert_str(0, &comments),
-        }
-    }
+    crate::app::svg_export::insert_comments(&mut text, notes);
     fileio::atomic_write(path, text.as_bytes()).map_err(|e| anyhow!("{e}"))?;
     Ok(stats)
 }
@@ -728,10 +720,8 @@ fn render_png(path: &std::path::Path, layers: &[Layer], width: u32, height: u32)
             Rgba::from_rgba8(255, 255, 255, 255),
         )
         .map_err(|e| anyhow!("render: {e}"))?;
-    let mut bytes = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut bytes, image::ImageFormat::Png)
-        .map_err(|e| anyhow!("PNG encoding: {e}"))?;
-    fileio::atomic_write(path, bytes.get_ref()).map_err(|e| anyhow!("{e}"))?;
+    let bytes = crate::render::encode_png(&img).map_err(|e| anyhow!("{e}"))?;
+    fileio::atomic_write(path, &bytes).map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }
 

@@ -16,7 +16,7 @@ use crate::app::document::{Document, FitKind, PolylineSettings};
 use crate::app::svg_export::{Colour, Geometry, Layer, Style};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
 use crate::geom::conic_spline::{
-    ConicSpline, SplineKind, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
+    ConicSpline, SplineKind, SplineOptions, Tolerance, optimal_spline_with,
 };
 use crate::geom::discrete::{OsculatingConic, osculating_conics};
 use crate::geom::invariants::{curvature_comb, euclidean_evolute};
@@ -135,18 +135,24 @@ pub fn aal_params(s: &PolylineSettings) -> AalParams {
     p
 }
 
-/// The fit of one curve with the document's fit settings.
-pub fn fit_curve(curve: &AnyCurve, kind: FitKind, eps: f64, relative: bool) -> Result<ConicSpline> {
-    let tol = if relative {
+/// ε as a tolerance: relative to the curve's bounding-box diagonal, or absolute.
+pub fn fit_tolerance(eps: f64, relative: bool) -> Tolerance {
+    if relative {
         Tolerance::Relative(eps)
     } else {
         Tolerance::Absolute(eps)
-    };
-    let r = match kind {
-        FitKind::Parabolic => optimal_parabolic_spline(curve, tol),
-        FitKind::Conic => optimal_conic_spline(curve, tol),
-    };
-    r.map_err(|e| anyhow::anyhow!("{e}"))
+    }
+}
+
+/// The optimal parabolic or conic spline of one curve (the CLI's and the export's fit).
+pub fn fit_curve(curve: &AnyCurve, kind: FitKind, eps: f64, relative: bool) -> Result<ConicSpline> {
+    optimal_spline_with(
+        curve,
+        fit_tolerance(eps, relative),
+        spline_kind(kind),
+        &SplineOptions::default(),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 /// The spline kind of a fit kind.

@@ -699,6 +699,19 @@ fn sanitize_id(s: &str) -> String {
     out
 }
 
+/// Adds one `<!-- note -->` line per note after the XML declaration of an exported file (or at
+/// its start), for the parameters and counts behind computed layers.
+pub fn insert_comments<'a>(text: &mut String, notes: impl IntoIterator<Item = &'a String>) {
+    let comments: String = notes
+        .into_iter()
+        .map(|n| format!("<!-- {} -->\n", comment_safe(n)))
+        .collect();
+    match text.find("?>\n") {
+        Some(i) => text.insert_str(i + 3, &comments),
+        None => text.insert_str(0, &comments),
+    }
+}
+
 fn comment_safe(s: &str) -> String {
     s.replace("--", "- -")
 }

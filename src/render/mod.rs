@@ -21,7 +21,7 @@ pub mod triangulate;
 pub use camera::{Camera, Viewport, grid_spacing, split_f64};
 pub use flatten::{doc_tolerance, flatten_curve, flatten_fn};
 pub use gpu::SceneData;
-pub use offscreen::{OffscreenRenderer, open_device};
+pub use offscreen::{OffscreenRenderer, encode_png, open_device};
 pub use renderer::{RenderTarget, Renderer, SHADERS, shader_source};
 pub use scene::{
     Cap, Dash, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle,

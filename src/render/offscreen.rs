@@ -1,7 +1,6 @@
 //! Offscreen rendering of a [`Scene`] to an RGBA image or a PNG file, with the same pipelines
 //! as the window (tests, `conica render`, the README's pictures).
 
-use std::path::Path;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -27,6 +26,14 @@ pub struct OffscreenRenderer {
 
 fn instance_backends(b: &Option<wgpu::Backends>) -> wgpu::Backends {
     b.unwrap_or(wgpu::Backends::all())
+}
+
+/// A rendered image as PNG bytes (the caller writes them, atomically).
+pub fn encode_png(img: &RgbaImage) -> Result<Vec<u8>, RenderError> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| RenderError::Io(format!("PNG encoding: {e}")))?;
+    Ok(bytes.into_inner())
 }
 
 /// Opens a device on the first adapter wgpu offers (any backend, honouring `WGPU_BACKEND`),
@@ -274,21 +281,6 @@ impl OffscreenRenderer {
         }
         RgbaImage::from_raw(width, height, pixels)
             .ok_or_else(|| RenderError::Gpu("readback size mismatch".into()))
-    }
-
-    /// Renders and writes a PNG.
-    pub fn render_png(
-        &mut self,
-        scene: &Scene,
-        camera: &Camera,
-        width: u32,
-        height: u32,
-        background: Rgba,
-        path: &Path,
-    ) -> Result<(), RenderError> {
-        let img = self.render(scene, camera, width, height, background)?;
-        img.save_with_format(path, image::ImageFormat::Png)
-            .map_err(|e| RenderError::Io(e.to_string()))
     }
 
     /// A camera that frames the scene's content in a `width × height` image with `margin` px

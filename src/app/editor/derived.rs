@@ -16,7 +16,7 @@ use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineKind, SplineOptions, Tolerance, optimal_spline_observed,
+    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
 };
 use crate::geom::critical::{inflections, sextactic_points};
 use crate::geom::discrete::{
@@ -167,11 +167,7 @@ pub const ARC_SAMPLES: usize = 32;
 
 /// The tolerance of the document's fit settings.
 pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
-    if settings.relative {
-        Tolerance::Relative(settings.epsilon)
-    } else {
-        Tolerance::Absolute(settings.epsilon)
-    }
+    crate::app::layers::fit_tolerance(settings.epsilon, settings.relative)
 }
 
 /// The optimal parabolic or conic spline of `curve` within the settings' ε
@@ -189,10 +185,7 @@ pub fn fit_derived_observed(
     observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<FitDerived, String> {
     let tol = fit_tolerance(settings);
-    let kind = match settings.kind {
-        FitKind::Parabolic => SplineKind::Parabolic,
-        FitKind::Conic => SplineKind::Conic,
-    };
+    let kind = crate::app::layers::spline_kind(settings.kind);
     let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)
         .map_err(|e| e.to_string())?;
     let arcs = spline

@@ -112,16 +112,7 @@ pub fn export_svg_layers_file(
     }
     let (mut text, _) =
         export_svg(&layers, &ExportOptions::default()).map_err(|e| e.to_string())?;
-    let comments: String = report
-        .notes
-        .iter()
-        .chain(&report.warnings)
-        .map(|n| format!("<!-- {} -->\n", n.replace("--", "- -")))
-        .collect();
-    match text.find("?>\n") {
-        Some(i) => text.insert_str(i + 3, &comments),
-        None => text.insert_str(0, &comments),
-    }
+    crate::app::svg_export::insert_comments(&mut text, report.notes.iter().chain(&report.warnings));
     atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 

@@ -952,10 +952,8 @@ impl EditorApp {
         let img = r
             .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)
             .map_err(|e| e.to_string())?;
-        let mut bytes = std::io::Cursor::new(Vec::new());
-        img.write_to(&mut bytes, image::ImageFormat::Png)
-            .map_err(|e| e.to_string())?;
-        crate::app::fileio::atomic_write(path, bytes.get_ref()).map_err(|e| e.to_string())
+        let bytes = crate::render::encode_png(&img).map_err(|e| e.to_string())?;
+        crate::app::fileio::atomic_write(path, &bytes).map_err(|e| e.to_string())
     }
 
     /// Acts on a file chosen in a dialog.
