@@ -510,16 +510,18 @@ pub fn scene_of_layers(layers: &[Layer], tol: f64) -> crate::render::Scene {
                 }
                 Geometry::Polyline { points, closed } => add(points.clone(), *closed),
                 Geometry::QuadBSpline { control, closed } => {
-                    let n = control.len();
-                    let count = if *closed { n } else { n.saturating_sub(2) };
-                    let mid = |i: usize, j: usize| (control[i % n] + control[j % n]) * 0.5;
-                    let mut pts = Vec::new();
-                    for i in 0..count {
-                        let (a, b, cc) = (mid(i, i + 1), control[(i + 1) % n], mid(i + 1, i + 2));
-                        let f = |u: f64| {
-                            a * ((1.0 - u) * (1.0 - u)) + b * (2.0 * u * (1.0 - u)) + cc * (u * u)
-                        };
-                        if let Ok(p) = flatten_fn(f, 0.0, 1.0, tol) {
+                    // The exact chain of quadratic Béziers (geom::bspline); a closed polygon
+                    // repeats its first two vertices.
+                    let mut ctrl = control.clone();
+                    if *closed && control.len() >= 2 {
+                        ctrl.extend_from_slice(&control[..2]);
+                    }
+                    let spans = crate::geom::bspline::QuadraticBSpline::new(ctrl)
+                        .and_then(|b| b.to_quadratic_beziers())
+                        .unwrap_or_default();
+                    let mut pts: Vec<DVec2> = Vec::new();
+                    for span in &spans {
+                        if let Ok(p) = flatten_curve(span, tol) {
                             if !pts.is_empty() {
                                 pts.pop();
                             }
