@@ -41,9 +41,64 @@ fn det_poly(p: &[DVec2], q: &[DVec2]) -> Vec<f64> {
     a.iter().zip(&b).map(|(x, y)| x - y).collect()
 }
 
-/// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1].
+/// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1] (of degree
+/// 2n − 3 for degree n; for a cubic from [`cubic_d_and_n`]).
 pub fn inflection_polynomial(b: &Bezier) -> Vec<f64> {
+    if let Some((d, _, _)) = cubic_d_and_n(b) {
+        return d.to_vec();
+    }
     det_poly(&b.derivative_points(1), &b.derivative_points(2))
+}
+
+/// Power-form coefficients (lowest first) of degree ≤ 3 to Bernstein coefficients of degree 3
+/// on [0, 1]: b_k = Σ_{i ≤ k} C(k, i) / C(3, i) c_i.
+fn power3_to_bernstein(c: [f64; 4]) -> [f64; 4] {
+    [
+        c[0],
+        c[0] + c[1] / 3.0,
+        c[0] + 2.0 * c[1] / 3.0 + c[2] / 3.0,
+        c[0] + c[1] + c[2] + c[3],
+    ]
+}
+
+/// For a cubic Bézier, D = det(f', f'') and the sextactic numerator N = 3 Q' D − 8 D' Q (module
+/// docs) in closed form, as degree-3 Bernstein coefficients, with the size of N's cancelling
+/// terms (as in [`sextactic_polynomial_and_scale`]). With f = a₀ + a₁u + a₂u² + a₃u³ and
+/// [x, y] = det(x, y): D = d₀ + d₁u + d₂u² with d₀ = 2[a₁, a₂], d₁ = 6[a₁, a₃],
+/// d₂ = 6[a₂, a₃]; E = det(f'', f''') = 12[a₂, a₃] = 2d₂ is constant, so
+/// Q = 9DE + 3DD'' − 5D'² = 24d₂D − 5D'² = q₀ + q₁u + q₂u² with q₀ = 24d₂d₀ − 5d₁²,
+/// q₁ = 4d₁d₂, q₂ = 4d₂²; and N is a cubic (its u³ coefficient 6q₂d₂ − 16d₂q₂). The general
+/// route multiplies Bernstein polynomials of degree 6 with allocations; this one is what the
+/// pencil's and the glyphs' many cubic segments need. `None` for other degrees.
+fn cubic_d_and_n(b: &Bezier) -> Option<([f64; 4], [f64; 4], f64)> {
+    let [p0, p1, p2, p3] = *b.points() else {
+        return None;
+    };
+    let a1 = 3.0 * (p1 - p0);
+    let a2 = 3.0 * (p2 - 2.0 * p1 + p0);
+    let a3 = p3 - 3.0 * p2 + 3.0 * p1 - p0;
+    let (d0, d1, d2) = (2.0 * det(a1, a2), 6.0 * det(a1, a3), 6.0 * det(a2, a3));
+    let (q0, q1, q2) = (24.0 * d2 * d0 - 5.0 * d1 * d1, 4.0 * d1 * d2, 4.0 * d2 * d2);
+    // 3 Q' D and 8 D' Q, power form.
+    let t1 = [
+        3.0 * q1 * d0,
+        3.0 * (q1 * d1 + 2.0 * q2 * d0),
+        3.0 * (q1 * d2 + 2.0 * q2 * d1),
+        6.0 * q2 * d2,
+    ];
+    let t2 = [
+        8.0 * d1 * q0,
+        8.0 * (d1 * q1 + 2.0 * d2 * q0),
+        8.0 * (d1 * q2 + 2.0 * d2 * q1),
+        16.0 * d2 * q2,
+    ];
+    let dn = power3_to_bernstein([d0, d1, d2, 0.0]);
+    let b1 = power3_to_bernstein(t1);
+    let b2 = power3_to_bernstein(t2);
+    let n = [b1[0] - b2[0], b1[1] - b2[1], b1[2] - b2[2], b1[3] - b2[3]];
+    let m = |p: &[f64]| p.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let size = m(&b1) + m(&b2) + m(&dn).powi(3);
+    Some((dn, n, size))
 }
 
 /// The numerator N(u) = 3 Q' D − 8 D' Q of dk/dt (see the module docs) as a Bernstein polynomial.
@@ -261,8 +316,13 @@ pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
     let mut out = Vec::new();
     if let Some(pieces) = c.bernstein_pieces() {
         for (b, t0, t1) in &pieces {
-            let (n, size) = sextactic_polynomial_and_scale(b);
-            let d = inflection_polynomial(b);
+            let (d, n, size) = match cubic_d_and_n(b) {
+                Some((d, n, size)) => (d.to_vec(), n.to_vec(), size),
+                None => {
+                    let (n, size) = sextactic_polynomial_and_scale(b);
+                    (inflection_polynomial(b), n, size)
+                }
+            };
             let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if dscale == 0.0 || nmax <= 1e-10 * size {
@@ -308,4 +368,41 @@ pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
     let cusp = cusps(c);
     out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > 1e-9 * span));
     sorted_unique(out, 1e-12 * span)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form for cubics against the general route (products of Bernstein
+    /// polynomials of degree 6): the same polynomials D and N, value by value.
+    #[test]
+    fn cubic_closed_form_matches_the_bernstein_products() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0
+        };
+        for _ in 0..200 {
+            let pts: Vec<DVec2> = (0..4).map(|_| DVec2::new(next(), next())).collect();
+            let Ok(b) = Bezier::new(pts) else { continue };
+            let (d, n, size) = cubic_d_and_n(&b).expect("a cubic");
+            let d_gen = det_poly(&b.derivative_points(1), &b.derivative_points(2));
+            let (n_gen, size_gen) = sextactic_polynomial_and_scale(&b);
+            let dmax = d_gen.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for i in 0..=20 {
+                let u = i as f64 / 20.0;
+                let (dv, dg) = (bernstein::eval(&d, u), bernstein::eval(&d_gen, u));
+                assert!((dv - dg).abs() <= 1e-12 * dmax, "D at {u}: {dv} vs {dg}");
+                let (nv, ng) = (bernstein::eval(&n, u), bernstein::eval(&n_gen, u));
+                assert!(
+                    (nv - ng).abs() <= 1e-11 * size_gen,
+                    "N at {u}: {nv} vs {ng}"
+                );
+            }
+            assert!(size > 0.1 * size_gen && size < 10.0 * size_gen);
+        }
+    }
 }

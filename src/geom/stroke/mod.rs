@@ -185,7 +185,9 @@ impl BandQr {
             }
             let (a, b) = (self.r[i][0], row[0]);
             if b != 0.0 {
-                let rho = a.hypot(b);
+                // a² + b² cannot overflow here: entries are basis values (≤ 1) and
+                // √λ-scaled stencils, far below 1e150.
+                let rho = (a * a + b * b).sqrt();
                 let (c, s) = (a / rho, b / rho);
                 for k in 0..W {
                     let (u, v) = (self.r[i][k], row[k]);
@@ -273,9 +275,21 @@ impl Spline {
         (0..4).map(|r| n[r] * self.ctrl[j + r]).sum()
     }
 
-    /// The Bézier control points of span j: the span's values at u = 0, 1/3, 2/3, 1 through
-    /// the inverse of the cubic Bernstein interpolation matrix (exact up to rounding).
+    /// The Bézier control points of span j. Inside (2 ≤ j ≤ m − 3, uniform knots around the
+    /// span) the classical conversion of a uniform cubic B-spline span: (c₀ + 4c₁ + c₂)/6,
+    /// (2c₁ + c₂)/3, (c₁ + 2c₂)/3, (c₁ + 4c₂ + c₃)/6. Near the clamped ends: the span's values at
+    /// u = 0, 1/3, 2/3, 1 through the inverse of the cubic Bernstein interpolation matrix (exact
+    /// up to rounding).
     fn bezier(&self, j: usize) -> [DVec2; 4] {
+        if j >= 2 && j + 3 <= self.m {
+            let c = &self.ctrl[j..j + 4];
+            return [
+                (c[0] + 4.0 * c[1] + c[2]) / 6.0,
+                (2.0 * c[1] + c[2]) / 3.0,
+                (c[1] + 2.0 * c[2]) / 3.0,
+                (c[1] + 4.0 * c[2] + c[3]) / 6.0,
+            ];
+        }
         let q: Vec<DVec2> = (0..4)
             .map(|i| {
                 let x = j as f64 + i as f64 / 3.0;
@@ -290,6 +304,26 @@ impl Spline {
             (2.0 * q[0] - 9.0 * q[1] + 18.0 * q[2] - 5.0 * q[3]) / 6.0,
             q[3],
         ]
+    }
+
+    /// Position and first two derivatives (with respect to t) at t, from the span's Bézier
+    /// points.
+    fn jet(&self, t: f64) -> (DVec2, DVec2, DVec2) {
+        let x = t / self.h;
+        let j = if x.is_nan() || x <= 0.0 {
+            0
+        } else {
+            (x.floor() as usize).min(self.m - 1)
+        };
+        let u = x - j as f64;
+        let [b0, b1, b2, b3] = self.bezier(j);
+        let v = 1.0 - u;
+        let f =
+            b0 * (v * v * v) + b1 * (3.0 * v * v * u) + b2 * (3.0 * v * u * u) + b3 * (u * u * u);
+        let (d0, d1, d2) = (b1 - b0, b2 - b1, b3 - b2);
+        let fp = (d0 * (v * v) + d1 * (2.0 * v * u) + d2 * (u * u)) * (3.0 / self.h);
+        let fpp = ((d1 - d0) * v + (d2 - d1) * u) * (6.0 / (self.h * self.h));
+        (f, fp, fpp)
     }
 
     fn beziers(&self) -> Result<Vec<Bezier>, GeomError> {
@@ -311,11 +345,8 @@ impl Spline {
             }
         }
         let mut t = best.1;
-        let eps = 1e-4 * self.h;
         for _ in 0..4 {
-            let f = self.eval(t);
-            let fp = (self.eval(t + eps) - self.eval(t - eps)) / (2.0 * eps);
-            let fpp = (self.eval(t + eps) - 2.0 * f + self.eval(t - eps)) / (eps * eps);
+            let (f, fp, fpp) = self.jet(t);
             let r = f - q;
             let den = fp.length_squared() + r.dot(fpp);
             if !(den > 0.0 && den.is_finite()) {
@@ -391,11 +422,18 @@ impl RunProblem {
 
     /// The data rows B c ≈ p reduced to R (fixed end coefficients moved to the right-hand side,
     /// plus one row c_k = v for each), and Σ of the squared basis values (the trace of BᵀB).
+    /// Rows go in by their first column (the samples' parameters are sorted), so each rotation
+    /// sequence ends within the band: O(rows · W²).
     fn data(&self) -> (BandQr, f64) {
         let n = self.ncoef();
         let mut qr = BandQr::new(n);
         let h = self.h();
         let mut trace = 0.0;
+        let mut unit = [0.0; W];
+        unit[0] = 1.0;
+        if let Some(v) = self.fix_start {
+            qr.add_row(0, unit, v);
+        }
         for (p, &t) in self.pts.iter().zip(&self.t) {
             let (j, b) = basis(self.m, t / h);
             let mut row = [0.0; W];
@@ -410,11 +448,6 @@ impl RunProblem {
                 }
             }
             qr.add_row(j, row, y);
-        }
-        let mut unit = [0.0; W];
-        unit[0] = 1.0;
-        if let Some(v) = self.fix_start {
-            qr.add_row(0, unit, v);
         }
         if let Some(v) = self.fix_end {
             qr.add_row(n - 1, unit, v);
@@ -433,57 +466,61 @@ impl RunProblem {
             .max(f64::MIN_POSITIVE)
     }
 
-    /// Adds the weighted penalty rows √(λ w_j) Δ^q c ≈ 0 to the data factor and solves.
-    fn solve(&self, data: &BandQr, lambda: f64) -> Option<Spline> {
+    /// The penalty rows √(λ w_j) Δ^q c ≈ 0 (and the parabola rows over stiffened lobes) with
+    /// first column j, for [`Self::solve`].
+    fn penalty_rows(&self, j: usize, lambda: f64, out: &mut Vec<([f64; W], DVec2)>) {
+        out.clear();
         let n = self.ncoef();
         let d = Self::stencil();
         let q = d.len();
-        let mut qr = data.clone();
-        for j in 0..n.saturating_sub(q - 1) {
+        if j + q <= n {
             let w = (lambda * self.weights[j.min(self.weights.len() - 1)]).sqrt();
             let mut row = [0.0; W];
+            // Fixed coefficients move w·d·v to the right-hand side.
+            let mut y = DVec2::ZERO;
             for (r, &dr) in d.iter().enumerate() {
-                let col = j + r;
-                let fixed = (col == 0 && self.fix_start.is_some())
-                    || (col == n - 1 && self.fix_end.is_some());
-                if !fixed {
-                    row[r] = w * dr;
-                }
-            }
-            // Fixed coefficients would move w·d·v to the right-hand side.
-            let mut y = DVec2::ZERO;
-            if let Some(v) = self.fix_start
-                && j == 0
-            {
-                y -= w * d[0] * v;
-            }
-            if let Some(v) = self.fix_end
-                && j + q == n
-            {
-                y -= w * d[q - 1] * v;
-            }
-            qr.add_row(j, row, y);
-        }
-        // The parabola penalty over stiffened lobes, Δ³ rows with the same relative scale
-        // (Σ d² = 20 for Δ³ against 70 for Δ⁴).
-        let d3 = [-1.0, 3.0, -3.0, 1.0];
-        for j in 0..n.saturating_sub(3) {
-            let w3 = self.weights3[j];
-            if w3 == 0.0 {
-                continue;
-            }
-            let w = (lambda * w3 * 70.0 / 20.0).sqrt();
-            let mut row = [0.0; W];
-            let mut y = DVec2::ZERO;
-            for (r, &dr) in d3.iter().enumerate() {
-                let col = j + r;
-                match (col, self.fix_start, self.fix_end) {
+                match (j + r, self.fix_start, self.fix_end) {
                     (0, Some(v), _) => y -= w * dr * v,
                     (c, _, Some(v)) if c == n - 1 => y -= w * dr * v,
                     _ => row[r] = w * dr,
                 }
             }
-            qr.add_row(j, row, y);
+            out.push((row, y));
+        }
+        // The parabola penalty over stiffened lobes, Δ³ rows with the same relative scale
+        // (Σ d² = 20 for Δ³ against 70 for Δ⁴).
+        let d3 = [-1.0, 3.0, -3.0, 1.0];
+        if j + 4 <= n && self.weights3[j] != 0.0 {
+            let w = (lambda * self.weights3[j] * 70.0 / 20.0).sqrt();
+            let mut row = [0.0; W];
+            let mut y = DVec2::ZERO;
+            for (r, &dr) in d3.iter().enumerate() {
+                match (j + r, self.fix_start, self.fix_end) {
+                    (0, Some(v), _) => y -= w * dr * v,
+                    (c, _, Some(v)) if c == n - 1 => y -= w * dr * v,
+                    _ => row[r] = w * dr,
+                }
+            }
+            out.push((row, y));
+        }
+    }
+
+    /// Solves the data rows (already reduced to their factor R) stacked with the weighted
+    /// penalty rows at λ. R's rows and the penalty rows go into a fresh factor in the order of
+    /// their first column, so every row's rotations end within the band (O(n · W²) per λ; a
+    /// penalty row added after all of R would travel to the last column).
+    fn solve(&self, data: &BandQr, lambda: f64) -> Option<Spline> {
+        let n = self.ncoef();
+        let mut qr = BandQr::new(n);
+        let mut rows = Vec::with_capacity(2);
+        for j in 0..n {
+            if data.filled[j] {
+                qr.add_row(j, data.r[j], data.y[j]);
+            }
+            self.penalty_rows(j, lambda, &mut rows);
+            for &(row, y) in &rows {
+                qr.add_row(j, row, y);
+            }
         }
         let ctrl = qr.solve()?;
         Some(Spline {
@@ -503,50 +540,146 @@ impl RunProblem {
         (sum / self.pts.len() as f64).sqrt()
     }
 
-    /// λ (relative to the trace ratio) with rms(λ) ≈ target, by bisection in log λ.
-    fn fit_lambda(&self, target: f64) -> Result<(Spline, f64, f64), GeomError> {
+    /// λ (relative to the trace ratio) with rms(λ) ≈ target: the largest residual ≤ target
+    /// within 1 %, found by the Illinois variant of regula falsi on ln rms against log₁₀ λ
+    /// (monotone increasing), bracketed from `guess` (log₁₀ λ of an earlier fit of the same run)
+    /// by doubling steps, or from the whole range [−12, 12] without one.
+    fn fit_lambda(&self, target: f64, guess: Option<f64>) -> Result<(Spline, f64, f64), GeomError> {
+        const RANGE: (f64, f64) = (-12.0, 12.0);
         let (data, tr_a) = self.data();
         let scale = tr_a / self.penalty_trace();
         let fail = || GeomError::Degenerate("smoothing system is singular".into());
-        let (mut lo, mut hi) = (-12.0f64, 12.0f64);
-        let at = |l: f64| -> Result<(Spline, f64), GeomError> {
-            let s = self.solve(&data, scale * 10f64.powf(l)).ok_or_else(fail)?;
-            let r = self.rms(&s);
-            Ok((s, r))
+        let h = self.h();
+        let bases: Vec<(usize, [f64; 4])> = self.t.iter().map(|&t| basis(self.m, t / h)).collect();
+        let rms = |s: &Spline| -> f64 {
+            let sum: f64 = self
+                .pts
+                .iter()
+                .zip(&bases)
+                .map(|(p, (j, b))| {
+                    let c = &s.ctrl[*j..*j + 4];
+                    (b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3] - *p).length_squared()
+                })
+                .sum();
+            (sum / self.pts.len() as f64).sqrt()
         };
-        // Very large λ can make the system numerically singular: back off.
-        let (s_hi, r_hi) = loop {
-            match at(hi) {
-                Ok(v) => break v,
-                Err(e) if hi - 2.0 < lo => return Err(e),
-                Err(_) => hi -= 2.0,
-            }
+        let at = |l: f64| -> Option<(Spline, f64)> {
+            let s = self.solve(&data, scale * 10f64.powf(l))?;
+            let r = rms(&s);
+            r.is_finite().then_some((s, r))
         };
-        if r_hi <= target {
-            return Ok((s_hi, 10f64.powf(hi), r_hi));
-        }
-        let (s_lo, r_lo) = at(lo)?;
-        if r_lo >= target {
-            return Ok((s_lo, 10f64.powf(lo), r_lo));
-        }
-        let mut best = (s_lo, lo, r_lo);
-        for _ in 0..40 {
-            let mid = 0.5 * (lo + hi);
-            let Ok((s, r)) = at(mid) else {
-                hi = mid;
-                continue;
-            };
-            if r <= target {
-                lo = mid;
-                best = (s, mid, r);
-                if target - r < 0.01 * target {
-                    break;
+        let g = |r: f64| (r / target).ln();
+        // Bracket: lo with rms ≤ target (or the range's lower end), hi above it.
+        let mut lo: (f64, f64, Option<Spline>);
+        let mut hi: (f64, f64);
+        if let Some(l0) = guess.filter(|l| l.is_finite()) {
+            let l0 = l0.clamp(RANGE.0, RANGE.1);
+            match at(l0) {
+                Some((s, r)) if r <= target => {
+                    lo = (l0, g(r), Some(s));
+                    let mut step = 0.5;
+                    loop {
+                        let l = (lo.0 + step).min(RANGE.1);
+                        match at(l) {
+                            Some((s, r)) if r <= target => {
+                                if l >= RANGE.1 {
+                                    return Ok((s, 10f64.powf(l), r));
+                                }
+                                lo = (l, g(r), Some(s));
+                            }
+                            Some((_, r)) => {
+                                hi = (l, g(r));
+                                break;
+                            }
+                            None => {
+                                hi = (l, f64::NAN);
+                                break;
+                            }
+                        }
+                        step *= 2.0;
+                    }
                 }
+                other => {
+                    hi = (l0, other.map_or(f64::NAN, |(_, r)| g(r)));
+                    let mut step = 0.5;
+                    loop {
+                        let l = (hi.0 - step).max(RANGE.0);
+                        match at(l) {
+                            Some((s, r)) if r <= target => {
+                                lo = (l, g(r), Some(s));
+                                break;
+                            }
+                            Some((s, r)) if l <= RANGE.0 => {
+                                return Ok((s, 10f64.powf(l), r));
+                            }
+                            Some((_, r)) => hi = (l, g(r)),
+                            None if l <= RANGE.0 => return Err(fail()),
+                            None => hi = (l, f64::NAN),
+                        }
+                        step *= 2.0;
+                    }
+                }
+            }
+        } else {
+            // Very large λ can make the system numerically singular: back off.
+            let mut top = RANGE.1;
+            let (s_hi, r_hi) = loop {
+                match at(top) {
+                    Some(v) => break v,
+                    None if top - 2.0 < RANGE.0 => return Err(fail()),
+                    None => top -= 2.0,
+                }
+            };
+            if r_hi <= target {
+                return Ok((s_hi, 10f64.powf(top), r_hi));
+            }
+            let (s_lo, r_lo) = at(RANGE.0).ok_or_else(fail)?;
+            if r_lo >= target {
+                return Ok((s_lo, 10f64.powf(RANGE.0), r_lo));
+            }
+            lo = (RANGE.0, g(r_lo), Some(s_lo));
+            hi = (top, g(r_hi));
+        }
+        // Illinois iteration; bisection where a value is missing.
+        let mut side = 0i8;
+        for _ in 0..60 {
+            if -lo.1 < 0.01 || hi.0 - lo.0 < 1e-9 {
+                break;
+            }
+            let l = if hi.1.is_finite() && lo.1.is_finite() && hi.1 > lo.1 {
+                let l = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+                let margin = 1e-3 * (hi.0 - lo.0);
+                l.clamp(lo.0 + margin, hi.0 - margin)
             } else {
-                hi = mid;
+                0.5 * (lo.0 + hi.0)
+            };
+            match at(l) {
+                Some((s, r)) if r <= target => {
+                    lo = (l, g(r), Some(s));
+                    if side == -1 {
+                        hi.1 *= 0.5;
+                    }
+                    side = -1;
+                }
+                Some((_, r)) => {
+                    hi = (l, g(r));
+                    if side == 1 {
+                        lo.1 *= 0.5;
+                    }
+                    side = 1;
+                }
+                None => {
+                    hi = (l, f64::NAN);
+                    side = 0;
+                }
             }
         }
-        Ok((best.0, 10f64.powf(best.1), best.2))
+        let s = match lo.2 {
+            Some(s) => s,
+            None => at(lo.0).ok_or_else(fail)?.0,
+        };
+        let r = rms(&s);
+        Ok((s, 10f64.powf(lo.0), r))
     }
 
     /// One Newton step of the foot-point projection for every sample parameter, kept sorted.
@@ -555,10 +688,7 @@ impl RunProblem {
         let h = self.h();
         for (p, t) in self.pts.iter().zip(self.t.iter_mut()) {
             for _ in 0..2 {
-                let eps = 1e-4 * h;
-                let f = s.eval(*t);
-                let fp = (s.eval(*t + eps) - s.eval(*t - eps)) / (2.0 * eps);
-                let fpp = (s.eval(*t + eps) - 2.0 * f + s.eval(*t - eps)) / (eps * eps);
+                let (f, fp, fpp) = s.jet(*t);
                 let r = f - *p;
                 let den = fp.length_squared() + r.dot(fpp);
                 if den > 0.0 && den.is_finite() {
@@ -594,7 +724,7 @@ fn fit_run(
     fix_end: Option<DVec2>,
     opts: &StrokeOptions,
     spacing: f64,
-) -> Result<(Vec<Bezier>, f64, f64, usize), GeomError> {
+) -> Result<RunFit, GeomError> {
     let mut t = Vec::with_capacity(pts.len());
     let mut s = 0.0;
     t.push(0.0);
@@ -607,7 +737,7 @@ fn fit_run(
     }
     let h = opts
         .knot_spacing
-        .unwrap_or((2.0 * spacing).max(4.0 * opts.smoothing_tolerance));
+        .unwrap_or((3.0 * spacing).max(6.0 * opts.smoothing_tolerance));
     // At least 1 interval; at most one per two samples so the system stays determined.
     let m = ((s / h).round() as usize).clamp(1, (pts.len() / 2).max(1));
     let mut prob = RunProblem {
@@ -621,10 +751,10 @@ fn fit_run(
         weights3: vec![0.0; m + 3],
     };
     let tol = opts.smoothing_tolerance;
-    let (mut spl, mut lambda, mut rms) = prob.fit_lambda(tol)?;
+    let (mut spl, mut lambda, mut rms) = prob.fit_lambda(tol, None)?;
     for _ in 0..REPARAM_ROUNDS {
         prob.reparametrise(&spl);
-        (spl, lambda, rms) = prob.fit_lambda(tol)?;
+        (spl, lambda, rms) = prob.fit_lambda(tol, Some(lambda.log10()))?;
     }
     // Lobe stiffening.
     let mut removed = 0;
@@ -653,14 +783,17 @@ fn fit_run(
         };
         (t0, t1.max(t0))
     };
-    for _ in 0..MAX_LOBE_ROUNDS {
+    // The final curve's segments and inflections (the last round's, kept for the caller).
+    let mut round = 0;
+    let (path, inf) = loop {
         let (t0, t1) = ends(&spl, &prob);
         let offset = (t0 / spl.h).floor();
         let path = Path::from_beziers(spl.trimmed_beziers(t0, t1)?, false)?;
         let inf = inflections(&path);
-        if inf.is_empty() {
-            break;
+        if inf.is_empty() || round == MAX_LOBE_ROUNDS {
+            break (path, inf);
         }
+        round += 1;
         let (t_a, t_b) = path.domain();
         let mut bounds = vec![t_a];
         bounds.extend(&inf);
@@ -688,17 +821,32 @@ fn fit_run(
             }
         }
         if !changed {
-            break;
+            break (path, inf);
         }
         // A system made singular by the stiffening keeps the previous curve.
         let Some(next) = prob.solve(&data, scale * lambda) else {
-            break;
+            break (path, inf);
         };
         spl = next;
         rms = prob.rms(&spl);
-    }
-    let (t0, t1) = ends(&spl, &prob);
-    Ok((spl.trimmed_beziers(t0, t1)?, lambda, rms, removed))
+    };
+    Ok(RunFit {
+        segments: path.segments().to_vec(),
+        inflections: inf,
+        lambda,
+        rms,
+        removed,
+    })
+}
+
+/// What [`fit_run`] returns.
+struct RunFit {
+    segments: Vec<Bezier>,
+    /// Inflections of the run's path (segment parameter, run-local).
+    inflections: Vec<f64>,
+    lambda: f64,
+    rms: f64,
+    removed: usize,
 }
 
 /// Corner sample indices (see the module docs, step 2).
@@ -833,12 +981,21 @@ pub fn fit_stroke(samples: &[StrokeSample], opts: &StrokeOptions) -> Result<Stro
     let mut runs = Vec::new();
     let mut segs: Vec<Bezier> = Vec::new();
     let mut corner_params = Vec::new();
+    // The runs' inflections (the whole path's, but for the curvature sign changes at corners).
+    let mut infl: Vec<f64> = Vec::new();
     for (k, w) in cuts.windows(2).enumerate() {
         let (a, b) = (w[0], w[1]);
         let fix_start = (k > 0).then_some(pts[a]);
         let fix_end = (k + 2 < cuts.len()).then_some(pts[b]);
-        let (bz, lambda, rms, lobes) = fit_run(&pts[a..=b], fix_start, fix_end, opts, spacing)?;
+        let RunFit {
+            segments: bz,
+            inflections: run_infl,
+            lambda,
+            rms,
+            removed: lobes,
+        } = fit_run(&pts[a..=b], fix_start, fix_end, opts, spacing)?;
         let t0 = segs.len() as f64;
+        infl.extend(run_infl.iter().map(|&t| t + t0));
         if k > 0 {
             corner_params.push(t0);
         }
@@ -855,10 +1012,7 @@ pub fn fit_stroke(samples: &[StrokeSample], opts: &StrokeOptions) -> Result<Stro
     let path = Path::from_beziers(segs, false)?;
     let span = path.domain().1;
     let near_corner = |t: f64| corner_params.iter().any(|&c| (c - t).abs() < 1e-9 * span);
-    let infl: Vec<f64> = inflections(&path)
-        .into_iter()
-        .filter(|&t| !near_corner(t))
-        .collect();
+    infl.retain(|&t| !near_corner(t));
     let sext: Vec<f64> = sextactic_points(&path)
         .into_iter()
         .filter(|&t| !near_corner(t))
