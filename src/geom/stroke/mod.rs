@@ -22,7 +22,8 @@
 //!    high-frequency cut-off is sharper than that of Δ³ (whose |f'''|² = κ'² + κ⁴ also shrinks
 //!    tight bends: with Δ³ the bias at a bend of radius ≈ 30 reached 3 units for a tolerance of
 //!    1, against 2 with Δ⁴). The least-squares problem is banded and solved by Givens QR of the
-//!    stacked rows (condition of the design, not its square). λ is chosen by bisection in log λ
+//!    stacked rows taken in order of their first column (condition of the design, not its
+//!    square; O(n) per λ). λ is chosen by regula falsi (Illinois) on ln RMS against log λ
 //!    so that the residual RMS √(mean |f(t_i) − p_i|²) equals the smoothing tolerance
 //!    ([`StrokeOptions::smoothing_tolerance`]; the residual is monotone in λ; when even the
 //!    largest λ, 1e12 relative to the traces, leaves a smaller residual, that one is used). Then
@@ -92,8 +93,9 @@ pub struct StrokeOptions {
     pub corner_angle: f64,
     /// Half-width w (arc length) of the corner window (> 0).
     pub corner_window: f64,
-    /// Knot spacing h of the smoothing spline; `None`: max(2 × mean sample spacing,
-    /// 4 × smoothing tolerance).
+    /// Knot spacing h of the smoothing spline; `None`: max(3 × mean sample spacing,
+    /// 6 × smoothing tolerance) (the penalty, not the knots, sets the smoothness; finer knots
+    /// only cost time).
     pub knot_spacing: Option<f64>,
 }
 
