@@ -209,17 +209,14 @@ fn main() -> anyhow::Result<()> {
             let t = Instant::now();
             let ours = stroke_bspline(&fit, acc)?;
             let ours_ms = t.elapsed().as_secs_f64() * 1e3;
-            let ours_paths: Vec<Path> = ours
+            // Per corner-free run against the run's smooth curve (the runs' B-splines meet at
+            // the corners only up to the accuracy, so they are not one path).
+            let ours_h = ours
                 .runs
                 .iter()
-                .filter_map(|r| {
-                    r.spline
-                        .to_quadratic_beziers()
-                        .ok()
-                        .and_then(|b| Path::from_beziers(b, false).ok())
-                })
-                .collect();
-            let ours_h = distance_to_union(&fit.path, &ours_paths);
+                .zip(&fit.runs)
+                .map(|(r, run)| hausdorff_distance(&r.spline, &run.path, 64))
+                .fold(0.0, f64::max);
             let els = to_kurbo(&fit.path);
             let opts = SimplifyOptions::default().opt_level(SimplifyOptLevel::Optimize);
             let t = Instant::now();

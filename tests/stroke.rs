@@ -497,3 +497,68 @@ fn bspline_output_is_g2_aal_and_accurate() {
     check_bspline("two inflections", &two_inflections(), 43, 0.5);
     check_bspline("S with corner", &s_with_corner(), 44, 0.5);
 }
+
+/// The parabolic and conic outputs: the optimal splines of the smooth curve within ε, certified
+/// by an independent dense two-sided distance (the arcs sampled against the smooth curve's
+/// polyline), conic no more arcs than parabolic.
+#[test]
+fn conic_spline_outputs_are_certified() {
+    use conica::geom::stroke::{StrokeOutput, StrokeOutputKind, stroke_output};
+    let fit = fit_stroke(&circle().stroke(45), &StrokeOptions::default()).expect("fit");
+    let eps = 0.5;
+    let mut counts = Vec::new();
+    for kind in [
+        StrokeOutputKind::ParabolicSpline,
+        StrokeOutputKind::ConicSpline,
+    ] {
+        let Ok(StrokeOutput::ConicSpline(sp)) = stroke_output(&fit, kind, eps) else {
+            panic!("{kind:?}: not a conic spline");
+        };
+        assert!(
+            sp.max_hausdorff <= eps * (1.0 + 1e-6),
+            "{kind:?}: {}",
+            sp.max_hausdorff
+        );
+        let rp = curve_points(&fit.path, 32);
+        let ap: Vec<DVec2> = sp
+            .arcs
+            .iter()
+            .flat_map(|a| match &a.arc {
+                Some(c) => c.sample(64),
+                None => (0..=64).map(|i| a.p0.lerp(a.p2, i as f64 / 64.0)).collect(),
+            })
+            .collect();
+        let d = one_sided(&ap, &rp).max(one_sided(&rp, &ap));
+        assert!(d <= eps * 1.02, "{kind:?}: dense distance {d}");
+        counts.push(sp.arcs.len());
+    }
+    assert!(
+        counts[1] <= counts[0],
+        "conic {} > parabolic {}",
+        counts[1],
+        counts[0]
+    );
+}
+
+/// The fit's inflections (collected run by run) are those of its whole path but for the
+/// curvature sign changes at corners: the core's `inflections` on the joined path.
+#[test]
+fn fit_inflections_are_the_whole_paths() {
+    for (truth, seed) in [(two_inflections(), 46), (s_with_corner(), 47)] {
+        let fit = fit_stroke(&truth.stroke(seed), &StrokeOptions::default()).expect("fit");
+        let span = fit.path.domain().1;
+        let whole: Vec<f64> = conica::geom::critical::inflections(&fit.path)
+            .into_iter()
+            .filter(|t| fit.corners.iter().all(|c| (c - t).abs() > 1e-9 * span))
+            .collect();
+        assert_eq!(
+            fit.inflections.len(),
+            whole.len(),
+            "{:?} vs {whole:?}",
+            fit.inflections
+        );
+        for (a, b) in fit.inflections.iter().zip(&whole) {
+            assert!((a - b).abs() < 1e-9 * span, "{a} vs {b}");
+        }
+    }
+}

@@ -46,8 +46,9 @@
 //! From a [`StrokeFit`] the outputs are: the cubic [`Path`] itself ([`StrokeFit::path`]); the
 //! curvature-continuous quadratic B-splines ([`stroke_bspline`]: per corner-free run an affine
 //! arc length polyline as control polygon, Käferböck section 4 with 4.4 at inflections); the
-//! parabolic/conic spline ([`stroke_output`] reports [`StrokeError::ConicSplineUnavailable`]
-//! until `geom::conic_spline` exists).
+//! optimal parabolic/conic spline within ε ([`stroke_output`], `geom::conic_spline`). The
+//! B-spline's control vertices lie on a *vertex curve* just outside the smooth curve, so that
+//! the B-spline itself (not its polygon) follows the curve to O(Δ⁴) (see `output.rs`).
 //!
 //! Units: everything is in the stroke's units (the editor converts its pixel tolerances).
 
