@@ -52,6 +52,22 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
+    if std::env::args().nth(2).as_deref() == Some("bspline") {
+        let Ok(fit) = fit_stroke(&samples, &opts) else {
+            return;
+        };
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(conica::geom::stroke::stroke_bspline(&fit, 0.5).ok());
+        }
+        println!("stroke_bspline: {:?} per call", t.elapsed() / n as u32);
+        if let Ok(b) = conica::geom::stroke::stroke_bspline(&fit, 0.5) {
+            for r in &b.runs {
+                println!("run: {} edges, distance {:.3}", r.edges, r.distance);
+            }
+        }
+        return;
+    }
     let t = std::time::Instant::now();
     for _ in 0..n {
         std::hint::black_box(fit_stroke(&samples, &opts).ok());

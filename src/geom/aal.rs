@@ -449,20 +449,33 @@ struct ArcTable {
 }
 
 impl ArcTable {
+    /// Adaptive panels on [ta, tb]. The first panels end at the curve's breaks (segment joints,
+    /// where ∛|det(f', f'')| may have a kink or a jump that no polynomial panel resolves: a
+    /// panel across one would be split 40 times), at least 8 of them.
     fn new<C: ParamCurve + ?Sized>(ev: &Eval<'_, C>, ta: f64, tb: f64) -> Result<Self, GeomError> {
-        let n0 = 8;
-        let mut stack: Vec<(Panel, usize)> = (0..n0)
-            .rev()
-            .map(|i| {
-                let a = ta + (tb - ta) * i as f64 / n0 as f64;
-                let b = if i + 1 == n0 {
-                    tb
+        let mut edges: Vec<f64> = match ev {
+            Eval::Bez(ps) => ps.iter().map(|p| p.t0).collect(),
+            Eval::Generic(c) => c.breaks(),
+        };
+        let eps = 1e-12 * (tb - ta).abs();
+        edges.retain(|&t| t.is_finite() && t > ta + eps && t < tb - eps);
+        edges.push(ta);
+        edges.push(tb);
+        edges.sort_by(f64::total_cmp);
+        edges.dedup();
+        let per = 8usize.div_ceil(edges.len() - 1);
+        let mut stack: Vec<(Panel, usize)> = Vec::new();
+        for w in edges.windows(2).rev() {
+            for i in (0..per).rev() {
+                let a = w[0] + (w[1] - w[0]) * i as f64 / per as f64;
+                let b = if i + 1 == per {
+                    w[1]
                 } else {
-                    ta + (tb - ta) * (i + 1) as f64 / n0 as f64
+                    w[0] + (w[1] - w[0]) * (i + 1) as f64 / per as f64
                 };
-                (Panel::new(ev, a, b), 0)
-            })
-            .collect();
+                stack.push((Panel::new(ev, a, b), 0));
+            }
+        }
         let estimate: f64 = stack.iter().map(|(p, _)| p.integral().abs()).sum();
         if !estimate.is_finite() {
             return Err(GeomError::NonFinite(

@@ -288,11 +288,31 @@ fn bspline_deviations(ext: &Path, shift: f64, poly: &AalPolyline) -> Vec<(f64, f
 }
 
 /// Rounds of the measured offset in [`run_bspline_for`] (each one a candidate).
-const OFFSET_ROUNDS: usize = 3;
+const OFFSET_ROUNDS: usize = 2;
 
 /// End matching stops when both B-spline ends are within this fraction of the accuracy of the
 /// run's ends (tangentially).
-const END_TOLERANCE: f64 = 0.02;
+const END_TOLERANCE: f64 = 0.05;
+
+/// Where [`matched_polyline`] starts: the extensions (e0, e1) and the Jacobian estimate of the
+/// end mismatches with respect to them; it leaves the best round's extensions there, so the
+/// next construction for the same run starts from them.
+#[derive(Clone, Copy, Debug)]
+struct EndState {
+    e: [f64; 2],
+    jac: [[f64; 2]; 2],
+}
+
+impl Default for EndState {
+    /// No extension; the Jacobian −1.5·I (extending one end by δ moves its B-spline end out by
+    /// about δ and lengthens every edge; measured on circles and fitted strokes).
+    fn default() -> Self {
+        Self {
+            e: [0.0; 2],
+            jac: [[-1.5, 0.0], [0.0, -1.5]],
+        }
+    }
+}
 
 /// Most rounds of end matching in [`run_bspline_for`].
 const END_ROUNDS: usize = 10;
@@ -306,6 +326,7 @@ const END_ROUNDS: usize = 10;
 fn matched_polyline(
     run: &Path,
     tol: f64,
+    state: &mut EndState,
     mut construct: impl FnMut(&Path, f64) -> Result<AalPolyline, GeomError>,
 ) -> Result<(AalPolyline, Path, f64), GeomError> {
     let (ta, tb) = run.domain();
@@ -319,11 +340,9 @@ fn matched_polyline(
             (hi - lo).length()
         })
         .sum::<f64>();
-    // Broyden's method on the two mismatches (d0, d1) as functions of the extensions (e0, e1),
-    // from the Jacobian −1.5·I (extending one end by δ moves its B-spline end out by about δ
-    // and lengthens every edge; measured on circles and fitted strokes).
-    let mut e = [0.0f64; 2];
-    let mut jac = [[-1.5, 0.0], [0.0, -1.5]];
+    // Broyden's method on the two mismatches (d0, d1) as functions of the extensions (e0, e1).
+    let mut e = state.e;
+    let mut jac = state.jac;
     let mut prev: Option<([f64; 2], [f64; 2])> = None;
     let mut best: Option<(f64, (AalPolyline, Path, f64))> = None;
     for _ in 0..END_ROUNDS {
@@ -348,6 +367,7 @@ fn matched_polyline(
         let done = miss <= tol.max(1e-9 * size);
         if best.as_ref().is_none_or(|b| miss < b.0) {
             best = Some((miss, (poly, ext, shift)));
+            state.e = e;
         }
         if done {
             break;
@@ -378,6 +398,7 @@ fn matched_polyline(
         };
         e = [(e[0] - step[0]).max(0.0), (e[1] - step[1]).max(0.0)];
     }
+    state.jac = jac;
     best.map(|b| b.1)
         .ok_or_else(|| GeomError::Degenerate("no AAL polyline for the run".into()))
 }
@@ -389,8 +410,10 @@ fn matched_polyline(
 fn run_bspline_for(run: &Path, edges: usize, tol: f64) -> Result<Vec<Candidate>, GeomError> {
     let mut params = AalParams::new(edges);
     params.samples = None;
-    let (poly, ext, shift) =
-        matched_polyline(run, tol, |ext, _| affine_arc_length_polyline(ext, &params))?;
+    let mut ends = EndState::default();
+    let (poly, ext, shift) = matched_polyline(run, tol, &mut ends, |ext, _| {
+        affine_arc_length_polyline(ext, &params)
+    })?;
     let pieces = poly.pieces.iter().map(|p| (p.first, p.last)).collect();
     // Offsets: minus the deviation of the inscribed polygon's B-spline.
     let mut offsets = Offsets::new(
@@ -401,7 +424,7 @@ fn run_bspline_for(run: &Path, edges: usize, tol: f64) -> Result<Vec<Candidate>,
     );
     let mut out = vec![(QuadraticBSpline::new(poly.vertices)?, pieces)];
     for round in 0..OFFSET_ROUNDS {
-        let Ok((p, ext, shift)) = matched_polyline(run, tol, |ext, shift| {
+        let Ok((p, ext, shift)) = matched_polyline(run, tol, &mut ends, |ext, shift| {
             let splits = split_params(ext);
             let g = vertex_path(ext, shift, &offsets)?;
             affine_arc_length_polyline_split(&g, &params, &splits)
@@ -436,6 +459,9 @@ type Candidate = (QuadraticBSpline, Vec<(usize, usize)>);
 /// One trial n of the B-spline search: the spline, its pieces and its measured distance.
 type Trial = (QuadraticBSpline, Vec<(usize, usize)>, f64);
 
+/// Up to this many edges the B-spline search tries every n below its candidate.
+const EXHAUSTIVE_EDGES: usize = 40;
+
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
@@ -448,9 +474,10 @@ const MEASURE_SAMPLES: usize = 24;
 /// B-spline cuts inside the curve by about Δ²/8 f_σσ) and AAL polylines inscribed in the
 /// vertex curve ([`vertex_path`]), whose B-splines follow the run to O(Δ⁴); both with their ends
 /// matched to the run's ([`matched_polyline`]). n is the smallest number of edges with
-/// Hausdorff distance ≤ `accuracy` to the run: doubling from a lower bound until the accuracy is
-/// met, bisection between the last failure and the first success, then a check that n − 1 and
-/// n − 2 fail too (if one passes, the search continues below it).
+/// Hausdorff distance ≤ `accuracy` to the run: growing from a lower bound by the O(n⁻⁴) error
+/// law until the accuracy is met, bisection between the last failure and the first success, then a check that n − 1 and
+/// n − 2 fail too (if one passes, the search continues below it); for n ≤ 40 every smaller n is
+/// tried as well.
 /// Errors: accuracy not finite or ≤ 0 ([`GeomError::Invalid`]); a run the AAL construction
 /// cannot handle (straight, cusp) ([`GeomError::Degenerate`]); no n up to 4096 meets the accuracy
 /// ([`GeomError::NoConvergence`]).
@@ -484,11 +511,24 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         };
         let ok = |r: &Option<Trial>| r.as_ref().is_some_and(|r| r.2 <= accuracy);
         let n_min = 2 * (nin + 1) + 1;
+        // Growth by the error law: the distance falls like n^(−4) (O(Δ⁴)), so from a failing n
+        // with distance d the next trial is n (d / accuracy)^(1/4) (5 % more), at least n + 1
+        // and at most 2n.
         let mut lo = n_min - 1; // fails (or below the range)
         let mut hi = n_min;
-        while !ok(&try_n(hi)) {
+        loop {
+            let t = try_n(hi);
+            if ok(&t) {
+                break;
+            }
             lo = hi;
-            hi *= 2;
+            let d = t.as_ref().map_or(f64::INFINITY, |t| t.2);
+            let grow = if d.is_finite() {
+                (1.05 * hi as f64 * (d / accuracy).powf(0.25)).ceil() as usize
+            } else {
+                2 * hi
+            };
+            hi = grow.clamp(hi + 1, 2 * hi);
             if hi > 4096 {
                 return Err(GeomError::NoConvergence(format!(
                     "no B-spline with ≤ 4096 edges within {accuracy}"
@@ -520,6 +560,14 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                 }
                 None => break,
             }
+        }
+        // The distance is not monotone in n (the edges are shared out among the pieces by
+        // rounding, the end matching settles differently): below [`EXHAUSTIVE_EDGES`] every
+        // smaller n is tried, so the count is the smallest there is.
+        if hi <= EXHAUSTIVE_EDGES
+            && let Some(n) = (n_min..hi).find(|&n| ok(&try_n(n)))
+        {
+            hi = n;
         }
         let (spline, pieces, distance) = try_n(hi)
             .ok_or_else(|| GeomError::NoConvergence("B-spline search lost its candidate".into()))?;
