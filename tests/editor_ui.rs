@@ -772,7 +772,30 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         assert_eq!(s.points()[0], a.p0);
         assert!(s.degree() <= 2);
     }
-    for _ in 0..3 {
+    // Re-fit as the optimal conic spline: the document's conic kind, the arcs geom computes.
+    h.state_mut().pencil.options.output =
+        conica::app::editor::tools::pencil::PencilOutput::ConicSpline;
+    let e = {
+        let st = h.state_mut();
+        let doc = st.doc.clone();
+        st.pencil.refit(&doc).expect("re-fit")
+    };
+    h.state_mut().apply(e);
+    h.run_steps(1);
+    let direct = conica::geom::conic_spline::optimal_conic_spline(
+        &fit.path,
+        Tolerance::Absolute(1.0 / kept.zoom),
+    )
+    .expect("conic spline");
+    let AnyCurve::Conic { conic } = &h.state().doc.curves[0].curve else {
+        panic!("a conic path")
+    };
+    assert_eq!(conic.pieces().len(), direct.count);
+    for (p, a) in conic.pieces().iter().zip(&direct.arcs) {
+        assert_eq!(p.start(), a.p0);
+        assert_eq!(p.arc_type(), a.arc_type);
+    }
+    for _ in 0..4 {
         h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
         h.run_steps(1);
     }

@@ -616,3 +616,60 @@ fn compare_with_chromium_screenshots() {
     }
     assert!(n > 0, "no screenshots in {}", dir.display());
 }
+
+/// The document's conic curve kind (an optimal conic spline kept as a curve): half an ellipse
+/// (one arc with parallel end tangents) and a parabolic arc export as exact `A` and `Q`, and
+/// import back onto the same ellipse; the curve survives a project file unchanged.
+#[test]
+fn conic_curve_kind_exports_exactly_and_round_trips() {
+    use conica::geom::conic_arc::{ConicArc, EndFrame};
+    use conica::geom::conic_path::{ConicPath, ConicPiece};
+    // Upper half of the ellipse x²/9 + y²/4 = 1, from (3, 0) to (−3, 0).
+    let f = EndFrame::new(v(3.0, 0.0), v(0.0, 1.0), v(-3.0, 0.0), v(0.0, -1.0)).expect("frame");
+    let mu = f.mu_through(v(0.0, 2.0)).expect("mu");
+    let half = ConicArc::from_frame(&f, mu).expect("arc");
+    let para = ConicArc::parabolic(v(-3.0, 0.0), v(0.0, -1.0), v(-1.0, -3.0), v(1.0, 0.0))
+        .expect("parabola");
+    let conic = ConicPath::new(vec![
+        ConicPiece::Arc { arc: half },
+        ConicPiece::Arc { arc: para },
+    ])
+    .expect("path");
+    let doc = Document {
+        curves: vec![CurveItem {
+            name: "c".into(),
+            visible: true,
+            curve: conic.clone().into(),
+        }],
+        ..Document::default()
+    };
+    let s = export_doc(&doc, &ExportOptions::default());
+    let d = s
+        .split(" d=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .expect("d");
+    assert!(d.contains('A') && d.contains('Q'), "{d}");
+    assert!(!d.contains('C'), "{d}");
+    let opts = ImportOptions {
+        arc_tolerance: 1e-9,
+        ..ImportOptions::default()
+    };
+    let back = import_svg(&s, &opts).expect("import");
+    let c = &back.document.curves[0].curve;
+    let (a, b) = c.domain();
+    let mut on_ellipse = 0;
+    for i in 0..=2000 {
+        let p = c.eval(a + (b - a) * i as f64 / 2000.0);
+        if p.y > 1e-9 {
+            let q = p.x * p.x / 9.0 + p.y * p.y / 4.0;
+            assert!((q - 1.0).abs() < 1e-7, "{p}: {q}");
+            on_ellipse += 1;
+        }
+    }
+    assert!(on_ellipse > 500);
+    // Project file round trip: the same pieces.
+    let json = serde_json::to_string(&doc.curves[0].curve).expect("json");
+    let again: AnyCurve = serde_json::from_str(&json).expect("parse");
+    assert_eq!(again, doc.curves[0].curve);
+}

@@ -19,7 +19,8 @@ use glam::{DMat2, DVec2};
 use super::document::Document;
 use super::numfmt::{NonFiniteNumber, Precision, write_number};
 use crate::geom::conic::ConicParam;
-use crate::geom::conic_arc::RationalQuad;
+use crate::geom::conic_arc::{ConicArc, RationalQuad};
+use crate::geom::conic_path::ConicPiece;
 use crate::geom::conic_spline::{ArcType, SplineArc};
 use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
@@ -341,6 +342,19 @@ impl Builder<'_> {
                     prims.push(Prim::Quad(c[i + 1], mid(i + 1)));
                 }
             }
+            AnyCurve::Conic { conic } => {
+                // Exact where SVG can say it; hyperbolic arcs within the export tolerance.
+                let pieces: Vec<ArcPiece> = conic
+                    .pieces()
+                    .iter()
+                    .map(|p| match p {
+                        ConicPiece::Line { p0, p2 } => (ArcType::Line, *p0, *p2, None),
+                        ConicPiece::Arc { arc } => (p.arc_type(), arc.p0, arc.p2, Some(*arc)),
+                    })
+                    .collect();
+                let eps = self.eps;
+                self.conic_pieces(&pieces, eps, prims)?;
+            }
             AnyCurve::Formula { formula } => {
                 self.stats.formulas += 1;
                 let (a, b) = formula.domain();
@@ -453,35 +467,50 @@ impl Builder<'_> {
         hyperbola_tol: f64,
         prims: &mut Vec<Prim>,
     ) -> Result<(), ExportError> {
+        let pieces: Vec<ArcPiece> = arcs
+            .iter()
+            .map(|a| (a.arc_type, a.p0, a.p2, a.arc))
+            .collect();
+        self.conic_pieces(&pieces, hyperbola_tol, prims)
+    }
+
+    /// Conic arcs and lines (type, start, end, pencil form): parabolic arcs as exact `Q`,
+    /// elliptic arcs as exact `A`, hyperbolic arcs as quadratics within `hyperbola_tol`.
+    fn conic_pieces(
+        &mut self,
+        arcs: &[ArcPiece],
+        hyperbola_tol: f64,
+        prims: &mut Vec<Prim>,
+    ) -> Result<(), ExportError> {
         if !(hyperbola_tol.is_finite() && hyperbola_tol > 0.0) {
             return Err(ExportError::Invalid(format!(
                 "hyperbola tolerance must be a positive number, got {hyperbola_tol}"
             )));
         }
         let mut cur: Option<DVec2> = None;
-        for a in arcs {
-            let joined = cur.is_some_and(|c| (c - a.p0).length() <= 1e-12 * (1.0 + a.p0.length()));
+        for &(arc_type, p0, p2, ref arc) in arcs {
+            let joined = cur.is_some_and(|c| (c - p0).length() <= 1e-12 * (1.0 + p0.length()));
             let mut sub = Vec::new();
-            match (a.arc_type, &a.arc) {
+            match (arc_type, arc) {
                 (ArcType::Line, _) | (_, None) => {
-                    sub.push(Prim::Move(a.p0));
-                    sub.push(Prim::Line(a.p2));
+                    sub.push(Prim::Move(p0));
+                    sub.push(Prim::Line(p2));
                 }
                 (ArcType::Parabola, Some(arc)) => match arc.rational_quad() {
                     Some(q) => {
-                        sub.push(Prim::Move(a.p0));
+                        sub.push(Prim::Move(p0));
                         sub.push(Prim::Quad(q.p1, q.p2));
                     }
-                    None => sub.push(Prim::Line(a.p2)),
+                    None => sub.push(Prim::Line(p2)),
                 },
                 (ArcType::Ellipse, Some(arc)) => {
                     let conic = arc.implicit();
-                    let param = conic.parametrization(a.p0);
+                    let param = conic.parametrization(p0);
                     match param {
                         Some(param @ ConicParam::Ellipse { .. }) => {
                             let full = std::f64::consts::TAU;
-                            let t0 = param.param_of(a.p0);
-                            let t2 = param.param_of(a.p2);
+                            let t0 = param.param_of(p0);
+                            let t2 = param.param_of(p2);
                             let tm = param.param_of(arc.point_on_ray(0.5 * arc.ray_span()));
                             let ccw = |t: f64| (t - t0).rem_euclid(full);
                             let d = ccw(t2);
@@ -495,23 +524,28 @@ impl Builder<'_> {
                         }
                         _ => {
                             // Numerically not an ellipse: its rational quadratic halves.
-                            self.rational_quads(arc.rational_quad(), a, hyperbola_tol, &mut sub);
+                            self.rational_quads(
+                                arc.rational_quad(),
+                                (p0, p2),
+                                hyperbola_tol,
+                                &mut sub,
+                            );
                         }
                     }
                 }
                 (ArcType::Hyperbola, Some(arc)) => {
                     self.stats.hyperbolic += 1;
-                    self.rational_quads(arc.rational_quad(), a, hyperbola_tol, &mut sub);
+                    self.rational_quads(arc.rational_quad(), (p0, p2), hyperbola_tol, &mut sub);
                 }
             }
             // Continue the current subpath where the arc starts at its end.
             if joined && matches!(sub.first(), Some(Prim::Move(_))) {
                 sub.remove(0);
             } else if !matches!(sub.first(), Some(Prim::Move(_))) {
-                sub.insert(0, Prim::Move(a.p0));
+                sub.insert(0, Prim::Move(p0));
             }
             prims.extend(sub);
-            cur = Some(a.p2);
+            cur = Some(p2);
         }
         Ok(())
     }
@@ -521,13 +555,13 @@ impl Builder<'_> {
     fn rational_quads(
         &mut self,
         q: Option<RationalQuad>,
-        a: &SplineArc,
+        (p0, p2): (DVec2, DVec2),
         tol: f64,
         prims: &mut Vec<Prim>,
     ) {
-        prims.push(Prim::Move(a.p0));
+        prims.push(Prim::Move(p0));
         let Some(q) = q else {
-            prims.push(Prim::Line(a.p2));
+            prims.push(Prim::Line(p2));
             return;
         };
         let mut stack = vec![(q, 0u32)];
@@ -608,6 +642,9 @@ impl Builder<'_> {
     }
 }
 
+/// A conic piece for `Builder::conic_pieces`: type, start, end, pencil form (`None`: a line).
+type ArcPiece = (ArcType, DVec2, DVec2, Option<ConicArc>);
+
 fn bezier_prim(p: &[DVec2]) -> Prim {
     match p.len() {
         2 => Prim::Line(p[1]),
@@ -642,6 +679,17 @@ pub fn item_bounds(g: &Geometry) -> Option<(DVec2, DVec2)> {
         Geometry::Curve(AnyCurve::BSpline { bspline }) => {
             // Inside the control polygon's hull.
             bspline.control().iter().for_each(|&p| add(p));
+        }
+        Geometry::Curve(AnyCurve::Conic { conic }) => {
+            for p in conic.pieces() {
+                match p {
+                    ConicPiece::Arc { arc } => arc.sample(32).into_iter().for_each(&mut add),
+                    ConicPiece::Line { p0, p2 } => {
+                        add(*p0);
+                        add(*p2);
+                    }
+                }
+            }
         }
         Geometry::Curve(c @ AnyCurve::Formula { .. }) => {
             let (a, b) = c.domain();

@@ -4,6 +4,7 @@ use glam::{DAffine2, DVec2};
 
 use super::bezier::Bezier;
 use super::bspline::QuadraticBSpline;
+use super::conic_path::ConicPath;
 use super::curve::{Derivs, ParamCurve};
 use super::formula::FormulaCurve;
 use super::path::Path;
@@ -34,6 +35,17 @@ pub enum AnyCurve {
         /// The curve.
         bspline: QuadraticBSpline,
     },
+    /// A chain of conic arcs and segments (an optimal conic spline kept as a curve).
+    Conic {
+        /// The curve.
+        conic: ConicPath,
+    },
+}
+
+impl From<ConicPath> for AnyCurve {
+    fn from(conic: ConicPath) -> Self {
+        AnyCurve::Conic { conic }
+    }
 }
 
 impl From<Bezier> for AnyCurve {
@@ -61,13 +73,14 @@ impl From<FormulaCurve> for AnyCurve {
 }
 
 impl AnyCurve {
-    /// "bezier", "path" or "formula".
+    /// "bezier", "path", "formula", "bspline" or "conic".
     pub fn kind_name(&self) -> &'static str {
         match self {
             AnyCurve::Bezier { .. } => "bezier",
             AnyCurve::Path { .. } => "path",
             AnyCurve::Formula { .. } => "formula",
             AnyCurve::BSpline { .. } => "bspline",
+            AnyCurve::Conic { .. } => "conic",
         }
     }
 
@@ -93,6 +106,7 @@ impl AnyCurve {
             }
             AnyCurve::Formula { .. } => Vec::new(),
             AnyCurve::BSpline { bspline } => bspline.control().to_vec(),
+            AnyCurve::Conic { conic } => conic.joints(),
         }
     }
 
@@ -111,6 +125,7 @@ impl AnyCurve {
                     .collect();
                 QuadraticBSpline::new(c).ok().map(Into::into)
             }
+            AnyCurve::Conic { conic } => conic.transformed(map).map(Into::into),
         }
     }
 }
@@ -122,6 +137,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Path { path } => path.domain(),
             AnyCurve::Formula { formula } => formula.domain(),
             AnyCurve::BSpline { bspline } => bspline.domain(),
+            AnyCurve::Conic { conic } => conic.domain(),
         }
     }
     fn derivs(&self, t: f64, order: usize) -> Derivs {
@@ -130,6 +146,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Path { path } => path.derivs(t, order),
             AnyCurve::Formula { formula } => formula.derivs(t, order),
             AnyCurve::BSpline { bspline } => bspline.derivs(t, order),
+            AnyCurve::Conic { conic } => conic.derivs(t, order),
         }
     }
     fn breaks(&self) -> Vec<f64> {
@@ -138,6 +155,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Path { path } => path.breaks(),
             AnyCurve::Formula { formula } => formula.breaks(),
             AnyCurve::BSpline { bspline } => bspline.breaks(),
+            AnyCurve::Conic { conic } => conic.breaks(),
         }
     }
     fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
@@ -146,6 +164,7 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Path { path } => path.bernstein_pieces(),
             AnyCurve::Formula { formula } => formula.bernstein_pieces(),
             AnyCurve::BSpline { bspline } => bspline.bernstein_pieces(),
+            AnyCurve::Conic { conic } => conic.bernstein_pieces(),
         }
     }
 }

@@ -98,7 +98,7 @@ impl RationalQuad {
 }
 
 /// A conic arc tangent to given lines at its two end points, in pencil form (see module docs).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConicArc {
     /// Start point P0.
     pub p0: DVec2,

@@ -23,5 +23,6 @@ pub use bezier::Bezier;
 pub use conic::{Conic, ConicKind};
 pub use curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
 pub mod conic_arc;
+pub mod conic_path;
 pub mod conic_spline;
 pub mod hausdorff;

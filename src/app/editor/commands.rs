@@ -141,6 +141,12 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
             Ok(())
         }
         AnyCurve::Formula { .. } => Err(CommandError("formula curves have no points".into())),
+        AnyCurve::Conic { conic } => {
+            *conic = conic
+                .with_joint_moved(i, p)
+                .map_err(|e| CommandError(e.to_string()))?;
+            Ok(())
+        }
     }
 }
 

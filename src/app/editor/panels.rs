@@ -277,6 +277,7 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             PencilOutput::ParabolicSpline,
             "parabolic spline",
         );
+        ui.radio_value(&mut o.output, PencilOutput::ConicSpline, "conic spline");
         ui.radio_value(&mut o.output, PencilOutput::CubicPath, "cubic path");
     });
     ui.add(

@@ -4,7 +4,8 @@
 //! B-spline with affine arc length control polygons (`stroke_bspline`; a stroke without corners
 //! becomes the document's B-spline curve kind, one with corners a path of its runs' quadratic
 //! Bézier spans), the optimal parabolic spline within the
-//! accuracy (`geom::conic_spline`, its arcs exact quadratic Béziers) or the cubic path. The stroke samples are
+//! accuracy (`geom::conic_spline`, its arcs exact quadratic Béziers), the optimal conic spline
+//! (the document's conic curve kind, `geom::conic_path`) or the cubic path. The stroke samples are
 //! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
 //!
 //! Tolerances are in screen pixels at the zoom of the stroke.
@@ -16,7 +17,10 @@ use crate::app::document::CurveItem;
 use crate::app::editor::commands::{Command, EditKind};
 use crate::geom::aal::{AalParams, affine_arc_length_polyline};
 use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{ArcType, Tolerance, optimal_parabolic_spline};
+use crate::geom::conic_path::{ConicPath, ConicPiece};
+use crate::geom::conic_spline::{
+    ArcType, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
+};
 use crate::geom::path::Path;
 use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
 use crate::geom::{AnyCurve, Bezier, ParamCurve};
@@ -32,6 +36,9 @@ pub enum PencilOutput {
     /// The optimal parabolic spline within the accuracy (Ghosh–Petitjean–Vegter): parabolic
     /// arcs are quadratic Béziers, so the path is exact.
     ParabolicSpline,
+    /// The optimal conic spline within the accuracy (Ghosh–Petitjean–Vegter), kept as the
+    /// document's conic curve kind (arcs in pencil form, exact).
+    ConicSpline,
 }
 
 /// The pencil's options (pixels).
@@ -132,6 +139,22 @@ pub fn stroke_curve(
             let count = 1 + segs.iter().map(|s| s.points().len() - 1).sum::<usize>();
             let path = Path::with_tolerance(segs, false, 1e-6).map_err(|e| e.to_string())?;
             Ok((AnyCurve::Path { path }, count))
+        }
+        PencilOutput::ConicSpline => {
+            let sp =
+                optimal_conic_spline(&fit.path, Tolerance::Absolute(options.accuracy_px / zoom))
+                    .map_err(|e| e.to_string())?;
+            let conic = ConicPath::from_spline(&sp).map_err(|e| e.to_string())?;
+            // On-curve points plus one shape point (control point or pencil parameter) per arc.
+            let count = 1 + conic
+                .pieces()
+                .iter()
+                .map(|p| match p {
+                    ConicPiece::Line { .. } => 1,
+                    ConicPiece::Arc { .. } => 2,
+                })
+                .sum::<usize>();
+            Ok((conic.into(), count))
         }
         PencilOutput::QuadraticBSpline => {
             let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
