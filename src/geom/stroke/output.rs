@@ -288,7 +288,7 @@ fn bspline_deviations(ext: &Path, shift: f64, poly: &AalPolyline) -> Vec<(f64, f
 }
 
 /// Rounds of the measured offset in [`run_bspline_for`] (each one a candidate).
-const OFFSET_ROUNDS: usize = 2;
+const OFFSET_ROUNDS: usize = 3;
 
 /// End matching stops when both B-spline ends are within this fraction of the accuracy of the
 /// run's ends (tangentially).
