@@ -1,5 +1,8 @@
 //! Profiling aid: the spiral's conic spline at ε = 1e-8 and the glyph segments at 0.1 units
 //! (`valgrind --tool=callgrind target/release/examples/prof_spline`).
+//!
+//! `prof_spline skip [EPS] [TOL] [split|across] [REPS]` fits only the glyph segments: at `TOL`
+//! font units (default 0.1), across sextactic points unless `split`, `REPS` times (default 1).
 
 use conica::geom::Bezier;
 use conica::geom::conic_spline::{
@@ -40,16 +43,27 @@ fn main() -> anyhow::Result<()> {
                     .collect()
             })
             .unwrap_or_default();
+        let arg = |i: usize| std::env::args().nth(i);
+        let tol: f64 = arg(3).and_then(|s| s.parse().ok()).unwrap_or(0.1);
         let opts = SplineOptions {
             predict: false,
-            split_sextactic: false,
+            split_sextactic: arg(4).as_deref() == Some("split"),
         };
+        let reps: usize = arg(5).and_then(|s| s.parse().ok()).unwrap_or(1);
         let t = std::time::Instant::now();
         let mut n = 0;
-        for seg in &segs {
-            n += optimal_spline_with(seg, Tolerance::Absolute(0.1), SplineKind::Parabolic, &opts)
+        for _ in 0..reps {
+            n = 0;
+            for seg in &segs {
+                n += optimal_spline_with(
+                    seg,
+                    Tolerance::Absolute(tol),
+                    SplineKind::Parabolic,
+                    &opts,
+                )
                 .map(|x| x.count)
                 .unwrap_or(0);
+            }
         }
         println!(
             "glyphs: {} segments, {n} arcs in {:?}",

@@ -23,7 +23,7 @@
 use glam::DVec2;
 
 use super::conic_arc::{ConicArc, EndFrame};
-use super::critical::{cusps, inflections, sextactic_points};
+use super::critical::critical_points;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
     Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
@@ -271,7 +271,8 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
         }
     }
     let near = |out: &[Breakpoint], t: f64| out.iter().any(|q| (q.t - t).abs() <= 1e-9 * span);
-    for t in cusps(curve) {
+    let (cusp, infl, sext) = critical_points(curve, sextactic);
+    for t in cusp {
         if t > a && t < b && !near(&out, t) {
             out.push(Breakpoint {
                 t,
@@ -291,7 +292,7 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
         let h = 1e-3 * span;
         !poly && is_straight(curve, (t - h).max(a), (t + h).min(b), size)
     };
-    for t in inflections(curve) {
+    for t in infl {
         if straight_at(t) {
             continue;
         }
@@ -302,11 +303,6 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
             });
         }
     }
-    let sext = if sextactic {
-        sextactic_points(curve)
-    } else {
-        Vec::new()
-    };
     for t in sext {
         if straight_at(t) {
             continue;
@@ -574,16 +570,39 @@ impl ParamCurve for FastBezier {
             if n == 0 {
                 break;
             }
-            let mut b = self.hodo[k];
-            for level in 1..n {
-                for i in 0..n - level {
-                    b[i] += (b[i + 1] - b[i]) * u;
-                }
-            }
-            out[k] = b[0] * scale;
+            out[k] = de_casteljau_small(&self.hodo[k], n, u) * scale;
             scale /= h;
         }
         out
+    }
+}
+
+/// The point at u of the Bézier with the first n ≤ 8 of the control points `b` (de Casteljau;
+/// unrolled for the degrees of glyph outlines, the same operations in the same order otherwise).
+#[inline]
+fn de_casteljau_small(b: &[DVec2; 8], n: usize, u: f64) -> DVec2 {
+    let lerp = |p: DVec2, q: DVec2| p + (q - p) * u;
+    match n {
+        1 => b[0],
+        2 => lerp(b[0], b[1]),
+        3 => {
+            let (p0, p1) = (lerp(b[0], b[1]), lerp(b[1], b[2]));
+            lerp(p0, p1)
+        }
+        4 => {
+            let (p0, p1, p2) = (lerp(b[0], b[1]), lerp(b[1], b[2]), lerp(b[2], b[3]));
+            let (q0, q1) = (lerp(p0, p1), lerp(p1, p2));
+            lerp(q0, q1)
+        }
+        _ => {
+            let mut w = *b;
+            for level in 1..n {
+                for i in 0..n - level {
+                    w[i] += (w[i + 1] - w[i]) * u;
+                }
+            }
+            w[0]
+        }
     }
 }
 
@@ -729,10 +748,9 @@ pub fn optimal_arc(
 
 fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
     let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)?;
-    let turning = grid.turning().abs();
     let f = grid.frame()?;
     // The frame's turning is in (0, 2π); the curve's must agree (it may exceed 2π).
-    if (turning - f.turning).abs() > 1e-6 {
+    if !grid.turning_is(&f) {
         return None;
     }
     Some((grid, f))
@@ -956,6 +974,31 @@ fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
 /// Relative parameter accuracy of each breakpoint (of the arc's span).
 const BREAK_REL_TOL: f64 = 1e-9;
 
+/// The value of ln(h/ε) the search's secant steps aim at: just inside ε, within the stopping test
+/// `ln(h/ε) ≥ −4e-9`, so that a step that lands where it aims ends the search.
+const SEARCH_TARGET: f64 = -2e-9;
+
+/// The whole remaining piece is tried first only when it is at most this many times the previous
+/// arc's span (a longer one is all but certain to be beyond ε; it is still tried when the search
+/// reaches its end).
+const WHOLE_FIRST_RATIO: f64 = 1.3;
+
+/// x at y = `target` from the points (x_i, y_i) (at most three, latest last): inverse quadratic
+/// interpolation through three, the secant through two, the power law y = p x + c through one.
+/// NaN where the y values do not separate the points.
+fn interpolate_x(pts: &[(f64, f64)], target: f64, p: f64) -> f64 {
+    match *pts {
+        [(xa, ya), (xb, yb), (xc, yc)] if ya != yb && yb != yc && ya != yc => {
+            xa * (target - yb) / (ya - yb) * (target - yc) / (ya - yc)
+                + xb * (target - ya) / (yb - ya) * (target - yc) / (yb - yc)
+                + xc * (target - ya) / (yc - ya) * (target - yb) / (yc - yb)
+        }
+        [.., (xa, ya), (xb, yb)] if ya != yb => xb + (target - yb) * (xb - xa) / (yb - ya),
+        [.., (xb, yb)] => xb + (target - yb) / p,
+        _ => f64::NAN,
+    }
+}
+
 /// Fit one affine spiral piece [a, b] from its start (see module docs).
 pub fn fit_piece(
     curve: &impl ParamCurve,
@@ -986,55 +1029,73 @@ fn fit_piece_observed(
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
     while b - t0 > min_step {
-        if !observe(t0) {
-            return Err(GeomError::Cancelled);
-        }
-        let whole = trial(curve, t0, b, kind, eps);
-        if let Some(tr) = &whole
-            && tr.h <= eps
-        {
-            out.push(spline_arc(t0, b, tr, kind));
-            break;
-        }
-        // lo: feasible (≤ ε), hi: not; log-distances for regula falsi (y = ln(h/ε)).
+        // lo: feasible (≤ ε), hi: not (known once tested: the whole remaining piece [t0, b] is
+        // only tested first when it is not much longer than the previous arc); y = ln(h/ε).
         let mut lo = t0;
         let mut ylo = f64::NEG_INFINITY;
         let mut best: Option<Trial> = None;
         let mut hi = b;
-        let mut yhi = whole.map_or(f64::INFINITY, |t| (t.h / eps).ln());
+        let mut yhi = f64::INFINITY;
+        let mut hi_known = false;
+        // The latest finite evaluations (x, y) = (ln(t − t0), ln(h/ε)), latest last.
+        let mut recent = [(f64::NAN, f64::NAN); 3];
+        let mut n_recent = 0usize;
+        let whole_first = prev_span <= 0.0 || b - t0 <= WHOLE_FIRST_RATIO * prev_span;
         let mut side = 0i32; // +1 lo moved last, −1 hi moved last
         let mut repeat = 0;
         for it in 0..200 {
             let tol = BREAK_REL_TOL * (lo - t0).max(1e-3 * (hi - t0));
             // Done when the bracket is tight, or when the feasible end is already at ε to within
             // a relative 4e-9 (h ∝ span^p: lo is then within ~1e-9 of the span from the root).
-            if hi - lo <= tol || ylo >= -4e-9 {
+            if lo == b || (hi_known && hi - lo <= tol) || ylo >= -4e-9 {
                 break;
             }
-            let xl = (lo - t0).ln();
-            let xh = (hi - t0).ln();
-            let mut t = if it == 0 && prev_span > 0.0 && t0 + prev_span < hi {
-                // Neighbouring arcs have nearly the same span: try the previous one first.
-                t0 + prev_span
-            } else if !yhi.is_finite() {
-                0.5 * (lo + hi)
-            } else if !ylo.is_finite() {
-                t0 + (xh - yhi / p).exp()
-            } else {
-                // Illinois: halve the retained end's y when one side moved twice.
-                let (yl, yh) = match (side, repeat >= 1) {
-                    (1, true) => (ylo, 0.5 * yhi),
-                    (-1, true) => (0.5 * ylo, yhi),
-                    _ => (ylo, yhi),
-                };
-                t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
-            };
             let margin = 0.5 * tol;
-            if t.is_nan() || t <= lo + margin {
-                t = lo + margin;
+            let inside = |t: f64| t > lo + margin && (t < hi - margin || (!hi_known && t <= hi));
+            // Trial ends: the whole piece, the previous arc's span, then inverse quadratic
+            // interpolation of x(y) through the three latest evaluations (the secant through two,
+            // the power law h ∝ span^p through one), aimed just below ε so that a step that lands
+            // where it aims ends the search; the bracket's regula falsi (Illinois) or bisection
+            // where that leaves the bracket, and always after a few steps.
+            let mut t = f64::NAN;
+            let next_prev = prev_span > 0.0 && t0 + prev_span < hi;
+            if it == 0 && whole_first {
+                t = b;
+            } else if (it == 0 || (it == 1 && whole_first)) && next_prev {
+                // Neighbouring arcs have nearly the same span.
+                t = t0 + prev_span;
+            } else if it < 8 && n_recent > 0 {
+                t = t0 + interpolate_x(&recent[3 - n_recent..], SEARCH_TARGET, p).exp();
             }
-            if t >= hi - margin {
-                t = hi - margin;
+            if !inside(t) {
+                let xl = (lo - t0).ln();
+                let xh = (hi - t0).ln();
+                t = if !hi_known {
+                    // Feasible so far: the power law from lo, or the whole piece.
+                    (t0 + (xl + (SEARCH_TARGET - ylo) / p).exp()).min(b)
+                } else if !yhi.is_finite() {
+                    0.5 * (lo + hi)
+                } else if !ylo.is_finite() {
+                    t0 + (xh - yhi / p).exp()
+                } else {
+                    // Illinois: halve the retained end's y when one side moved twice.
+                    let (yl, yh) = match (side, repeat >= 1) {
+                        (1, true) => (ylo, 0.5 * yhi),
+                        (-1, true) => (0.5 * ylo, yhi),
+                        _ => (ylo, yhi),
+                    };
+                    t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
+                };
+            }
+            if !hi_known && t >= b - margin {
+                t = b;
+            } else {
+                if t.is_nan() || t <= lo + margin {
+                    t = lo + margin;
+                }
+                if t >= hi - margin {
+                    t = hi - margin;
+                }
             }
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
@@ -1044,14 +1105,22 @@ fn fit_piece_observed(
             let new_side = if ok { 1 } else { -1 };
             repeat = if new_side == side { repeat + 1 } else { 0 };
             side = new_side;
+            let y = tr
+                .as_ref()
+                .map_or(f64::INFINITY, |x| (x.h.max(1e-300 * eps) / eps).ln());
+            if y.is_finite() {
+                recent.rotate_left(1);
+                recent[2] = ((t - t0).ln(), y);
+                n_recent = (n_recent + 1).min(3);
+            }
             if ok {
-                let tr = tr.ok_or_else(|| GeomError::NoConvergence("trial".into()))?;
                 lo = t;
-                ylo = (tr.h.max(1e-300 * eps) / eps).ln();
-                best = Some(tr);
+                ylo = y;
+                best = tr;
             } else {
                 hi = t;
-                yhi = tr.map_or(f64::INFINITY, |x| (x.h / eps).ln());
+                yhi = y;
+                hi_known = true;
             }
         }
         let Some(tr) = best else {

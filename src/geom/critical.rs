@@ -41,9 +41,85 @@ fn det_poly(p: &[DVec2], q: &[DVec2]) -> Vec<f64> {
     a.iter().zip(&b).map(|(x, y)| x - y).collect()
 }
 
-/// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1].
+/// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1] (of degree
+/// 2n − 3 for degree n; for a cubic from the closed form of [`CubicDets`]).
 pub fn inflection_polynomial(b: &Bezier) -> Vec<f64> {
+    if let Some(CubicDets { a, b, c }) = cubic_dets(b.points()) {
+        // D/18 = a (1−u)³ + (a + c)(1−u)² u + (b + c)(1−u) u² + b u³.
+        return vec![
+            18.0 * a,
+            18.0 * (a + c) / 3.0,
+            18.0 * (b + c) / 3.0,
+            18.0 * b,
+        ];
+    }
     det_poly(&b.derivative_points(1), &b.derivative_points(2))
+}
+
+/// For a cubic with control point differences A = P1 − P0, B = P2 − P1, C = P3 − P2: a = [A, B],
+/// b = [B, C], c = [A, C]. Then f' = 3 (A (1−u)² + 2 B u (1−u) + C u²), f'' = 6 ((B − A)(1−u) +
+/// (C − B) u), f''' = 6 (C − 2B + A), and
+///
+/// ```text
+///     D = det(f', f'') = 18 (a (1−u)² + c u (1−u) + b u²) = 18 (α + γ u + β u²),
+///     α = a,  γ = c − 2a,  β = a − c + b,     E = det(f'', f''') = D'' = 36 β (constant).
+/// ```
+#[derive(Debug, Clone, Copy)]
+struct CubicDets {
+    a: f64,
+    b: f64,
+    c: f64,
+}
+
+fn cubic_dets(p: &[DVec2]) -> Option<CubicDets> {
+    let [p0, p1, p2, p3] = *p else {
+        return None;
+    };
+    let (da, db, dc) = (p1 - p0, p2 - p1, p3 - p2);
+    Some(CubicDets {
+        a: det(da, db),
+        b: det(db, dc),
+        c: det(da, dc),
+    })
+}
+
+/// The sextactic points of a cubic in u ∈ (0, 1) (`None` for another degree). With D as in
+/// [`CubicDets`] (so D''' = 0, E' = 0, D'' = E): Q = 12 D E − 5 D'², Q' = 2 D' E and
+///
+/// ```text
+///     N = 3 Q' D − 8 D' Q = 10 D' (4 D'² − 9 D E) = 10 · 18 · 648 · (γ + 2βu) · R(u),
+///     R(u) = 2γ² − 9αβ − βγ u − β² u²,
+/// ```
+///
+/// whose roots are the vertex m of D and, where D has real roots m ± w, the points m ± 3w. The
+/// roots of the two factors are isolated in Bernstein form as those of the general N are; the
+/// test for N ≡ 0 (a parabola drawn as a cubic) compares with bounds of the same terms.
+fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
+    let CubicDets { a, b, c } = cubic_dets(p)?;
+    let (alpha, gamma, beta) = (a, c - 2.0 * a, a - c + b);
+    let d_bern = [18.0 * a, 9.0 * c, 18.0 * b];
+    let d1 = [18.0 * gamma, 18.0 * (gamma + 2.0 * beta)];
+    let r0 = 2.0 * gamma * gamma - 9.0 * alpha * beta;
+    let r = [r0, r0 - 0.5 * beta * gamma, r0 - beta * gamma - beta * beta];
+    let m = |q: &[f64]| q.iter().fold(0.0f64, |acc, x| acc.max(x.abs()));
+    let (md, md1, e) = (m(&d_bern), m(&d1), (36.0 * beta).abs());
+    // Bounds of the terms 3 Q' D = 6 D D' E and 8 D' Q = 8 D' (12 D E − 5 D'²), and of N.
+    let size = 6.0 * md * md1 * e + 8.0 * md1 * (12.0 * md * e + 5.0 * md1 * md1) + md.powi(3);
+    let nmax = 10.0 * 648.0 * md1 * m(&r);
+    let mut out = Vec::new();
+    if md == 0.0 || nmax <= 1e-10 * size {
+        return Some(out);
+    }
+    for u in bernstein::sign_change_roots(&d1, ROOT_TOL)
+        .into_iter()
+        .chain(bernstein::sign_change_roots(&r, ROOT_TOL))
+    {
+        if u > 0.0 && u < 1.0 && bernstein::eval(&d_bern, u).abs() > 1e-10 * md {
+            out.push(u);
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    Some(out)
 }
 
 /// The numerator N(u) = 3 Q' D − 8 D' Q of dk/dt (see the module docs) as a Bernstein polynomial.
@@ -203,6 +279,24 @@ fn de_len(h: &[DVec2], u: f64) -> f64 {
 /// All inflections: parameters where det(f', f'') changes sign (Käferböck 4.4, GPV section 6),
 /// sorted. Zeros at singular points (cusps) are excluded; a straight piece (D ≡ 0) has none.
 pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
+    inflections_excluding(c, &cusps(c))
+}
+
+/// Cusps, inflections and (when `sextactic`) sextactic points together, the cusps found once:
+/// the same lists as [`cusps`], [`inflections`] and [`sextactic_points`].
+pub fn critical_points(c: &impl ParamCurve, sextactic: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let cusp = cusps(c);
+    let infl = inflections_excluding(c, &cusp);
+    let sext = if sextactic {
+        sextactic_excluding(c, &cusp, Some(&infl))
+    } else {
+        Vec::new()
+    };
+    (cusp, infl, sext)
+}
+
+/// [`inflections`] with the cusps given.
+fn inflections_excluding(c: &impl ParamCurve, cusp: &[f64]) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let mut out = Vec::new();
     if let Some(pieces) = c.bernstein_pieces() {
@@ -247,7 +341,6 @@ pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
             ));
         }
     }
-    let cusp = cusps(c);
     let span = (tb - ta).abs();
     out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > 1e-9 * span));
     sorted_unique(out, 1e-12 * span)
@@ -256,11 +349,20 @@ pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
 /// All sextactic points: parameters where dk/dr changes sign (the osculating conic has 6-point
 /// contact; Ghosh–Petitjean–Vegter section 2.5), away from inflections and cusps, sorted.
 pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
+    sextactic_excluding(c, &cusps(c), None)
+}
+
+/// [`sextactic_points`] with the cusps given (and the inflections, if already known).
+fn sextactic_excluding(c: &impl ParamCurve, cusp: &[f64], infl: Option<&[f64]>) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let span = (tb - ta).abs();
     let mut out = Vec::new();
     if let Some(pieces) = c.bernstein_pieces() {
         for (b, t0, t1) in &pieces {
+            if let Some(us) = cubic_sextactic(b.points()) {
+                out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
+                continue;
+            }
             let (n, size) = sextactic_polynomial_and_scale(b);
             let d = inflection_polynomial(b);
             let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -302,10 +404,99 @@ pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
             ));
         }
         // Sign changes of dk/dr through the pole at an inflection are not sextactic points.
-        let infl = inflections(c);
+        let infl = match infl {
+            Some(v) => v.to_vec(),
+            None => inflections_excluding(c, cusp),
+        };
         out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > 1e-6 * span));
     }
-    let cusp = cusps(c);
     out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > 1e-9 * span));
     sorted_unique(out, 1e-12 * span)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random cubics (a linear congruential generator), coordinates in
+    /// [−50, 50], plus a parabola drawn as a cubic and a cubic with two inflections.
+    fn cubics() -> Vec<Vec<DVec2>> {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 100.0
+        };
+        let mut out: Vec<Vec<DVec2>> = (0..400)
+            .map(|_| (0..4).map(|_| DVec2::new(next(), next())).collect())
+            .collect();
+        // The parabola (0,0) (1,2) (2,0) as a cubic: 0, 2/3, 4/3, 2 on x; 0, 4/3, 4/3, 0 on y.
+        out.push(vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0 / 3.0, 4.0 / 3.0),
+            DVec2::new(4.0 / 3.0, 4.0 / 3.0),
+            DVec2::new(2.0, 0.0),
+        ]);
+        out.push(vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 8.0),
+            DVec2::new(-2.0, 8.0),
+            DVec2::new(8.0, 0.0),
+        ]);
+        out
+    }
+
+    #[test]
+    fn cubic_inflection_polynomial_is_the_bernstein_product() {
+        for p in cubics() {
+            let b = Bezier::new(p.clone()).expect("cubic");
+            let closed = inflection_polynomial(&b);
+            let product = det_poly(&b.derivative_points(1), &b.derivative_points(2));
+            let scale = product.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert_eq!(closed.len(), product.len());
+            for (x, y) in closed.iter().zip(&product) {
+                assert!(
+                    (x - y).abs() <= 1e-13 * scale,
+                    "{p:?}: {closed:?} vs {product:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cubic_sextactic_points_are_the_roots_of_the_general_numerator() {
+        let mut with_points = 0;
+        let mut three = 0;
+        for p in cubics() {
+            let b = Bezier::new(p.clone()).expect("cubic");
+            let fast = cubic_sextactic(&p).expect("cubic");
+            // The general numerator N = 3 Q' D − 8 D' Q from Bernstein products.
+            let (n, size) = sextactic_polynomial_and_scale(&b);
+            let d = det_poly(&b.derivative_points(1), &b.derivative_points(2));
+            let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let general: Vec<f64> = if nmax <= 1e-10 * size {
+                Vec::new()
+            } else {
+                bernstein::sign_change_roots(&n, ROOT_TOL)
+                    .into_iter()
+                    .filter(|&u| {
+                        u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > 1e-10 * dscale
+                    })
+                    .collect()
+            };
+            assert_eq!(fast.len(), general.len(), "{p:?}: {fast:?} vs {general:?}");
+            for (x, y) in fast.iter().zip(&general) {
+                assert!((x - y).abs() < 1e-9, "{p:?}: {fast:?} vs {general:?}");
+            }
+            with_points += usize::from(!fast.is_empty());
+            three += usize::from(fast.len() == 3);
+        }
+        // The sample exercises both factors.
+        assert!(with_points > 50 && three > 0, "{with_points} {three}");
+        // The parabola has none.
+        let parabola = &cubics()[400];
+        assert!(cubic_sextactic(parabola).expect("cubic").is_empty());
+    }
 }

@@ -168,13 +168,19 @@ impl PieceGrid {
     pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64, n: usize) -> Option<Self> {
         let n = n.max(4);
         let mut samples = Vec::with_capacity(n + 1);
+        // cos(π i / n), tabulated for the grid every trial arc uses.
+        let cos_table = (n == GRID_INTERVALS).then(grid_cosines);
         for i in 0..=n {
             let t = if i == 0 {
                 t0
             } else if i == n {
                 t1
             } else {
-                t0 + (t1 - t0) * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / n as f64).cos())
+                let c = match cos_table {
+                    Some(tab) => tab[i],
+                    None => (std::f64::consts::PI * i as f64 / n as f64).cos(),
+                };
+                t0 + (t1 - t0) * 0.5 * (1.0 - c)
             };
             samples.push(if i == 0 {
                 CurveSample::new_at_end(curve, t, 1.0)?
@@ -185,6 +191,62 @@ impl PieceGrid {
             });
         }
         Some(Self { t0, t1, samples })
+    }
+
+    /// Whether the curve's total turning over the piece ([`PieceGrid::turning`]) is the frame's
+    /// turning θ ∈ (0, 2π) (to 1e-6), i.e. whether the tangent turns by θ and not by θ + 2πk.
+    /// Where every grid step turns in the frame's sense by less than π/2 the turning is
+    /// monotone, and the count of quarter turns passed (tangent quadrants relative to T0)
+    /// decides: it stays below 4 exactly when the turning stays below 2π. Elsewhere the steps'
+    /// angles are summed.
+    pub fn turning_is(&self, f: &EndFrame) -> bool {
+        let Some(first) = self.samples.first() else {
+            return false;
+        };
+        let t0 = first.tan;
+        // Quadrant of v's angle from T0 in the frame's sense, half-open: [0, π/2) ↦ 0, ….
+        let quadrant = |v: DVec2| -> u32 {
+            let x = t0.dot(v);
+            let y = f.sense * det(t0, v);
+            if y >= 0.0 && x > 0.0 {
+                0
+            } else if x <= 0.0 && y > 0.0 {
+                1
+            } else if y <= 0.0 && x < 0.0 {
+                2
+            } else {
+                3
+            }
+        };
+        let mut passed = 0u32;
+        let mut q = 0u32;
+        let mut monotone = true;
+        for w in self.samples.windows(2) {
+            let (a, b) = (w[0].tan, w[1].tan);
+            if !(f.sense * det(a, b) >= 0.0 && a.dot(b) > 0.0) {
+                monotone = false;
+                break;
+            }
+            let qb = quadrant(b);
+            // A step below π/2 passes at most one quadrant boundary; a step back (rounding at
+            // a boundary) leaves the decision to the sum.
+            let step = (qb + 4 - q) % 4;
+            if step > 1 {
+                monotone = false;
+                break;
+            }
+            passed += step;
+            q = qb;
+        }
+        if monotone {
+            // The exact sum agrees with θ except near a whole turn (θ within 1e-6 of 0 or 2π),
+            // where the sum decides as before.
+            let near_whole = f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
+            if !near_whole {
+                return passed < 4;
+            }
+        }
+        (self.turning().abs() - f.turning).abs() <= 1e-6
     }
 
     /// Total turning of the curve over the piece (sum of the tangent angle steps; exact as long as
@@ -214,8 +276,20 @@ pub fn normal_extrema(
     mu: f64,
 ) -> Option<Extrema> {
     let n = grid.samples.len();
-    let mut vals: Vec<(f64, f64)> = Vec::with_capacity(n);
-    let mut prev_phi = 0.0f64;
+    let mut stack = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
+    let mut heap = Vec::new();
+    let vals: &mut [(f64, f64)] = if n <= stack.len() {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, (0.0, 0.0));
+        &mut heap
+    };
+    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
+    // arc's sense) must not decrease. Between two points in the closed upper half plane
+    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
+    // does not decrease); the angles themselves are compared otherwise.
+    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
+    let mut prev_v = f.t0; // φ = 0
     for (i, s) in grid.samples.iter().enumerate() {
         let (d, dd, x) = if i == 0 || i == n - 1 {
             (0.0, 0.0, s.p)
@@ -224,13 +298,15 @@ pub fn normal_extrema(
         };
         if i > 0 {
             let v = x - f.p0;
-            let phi = (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
-            if phi < prev_phi - 1e-12 {
+            let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
+            let quick =
+                upper(prev_v) && upper(v) && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
+            if !quick && angle(v) < angle(prev_v) - 1e-12 {
                 return None;
             }
-            prev_phi = phi;
+            prev_v = v;
         }
-        vals.push((d, dd));
+        vals[i] = (d, dd);
     }
     let span = grid.t1 - grid.t0;
     let mut ex = Extrema {
@@ -312,6 +388,18 @@ pub struct HausdorffReport {
 
 /// Number of grid intervals for the normal method.
 pub const GRID_INTERVALS: usize = 20;
+
+/// cos(π i / [`GRID_INTERVALS`]) for i = 0..=GRID_INTERVALS (computed once).
+fn grid_cosines() -> &'static [f64; GRID_INTERVALS + 1] {
+    static TABLE: std::sync::OnceLock<[f64; GRID_INTERVALS + 1]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut c = [0.0; GRID_INTERVALS + 1];
+        for (i, v) in c.iter_mut().enumerate() {
+            *v = (std::f64::consts::PI * i as f64 / GRID_INTERVALS as f64).cos();
+        }
+        c
+    })
+}
 
 /// Two-sided Hausdorff distance between the curve on [t0, t1] and the arc (normal method with the
 /// dense method as fallback). Errors for an invalid interval or a singular curve.
