@@ -26,8 +26,8 @@ use super::conic_arc::{ConicArc, EndFrame};
 use super::critical::critical_points;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
-    Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
-    dense_hausdorff, normal_extrema,
+    CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
+    dense_hausdorff, displacement, normal_extrema,
 };
 use super::invariants::affine_local;
 
@@ -564,6 +564,18 @@ impl ParamCurve for FastBezier {
         let h = self.t1 - self.t0;
         let u = (t - self.t0) / h;
         let mut out = [DVec2::ZERO; super::curve::MAX_DERIV + 1];
+        if self.len[0] == 4 && order <= 2 {
+            // A cubic (glyph outlines), up to f'': one de Casteljau triangle gives f, and f', f''
+            // from the differences of its second and first levels.
+            let p = &self.hodo[0];
+            let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
+            let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
+            let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
+            out[0] = lerp(b0, b1);
+            out[1] = (b1 - b0) * (3.0 / h);
+            out[2] = (a2 - a1 * 2.0 + a0) * (6.0 / (h * h));
+            return out;
+        }
         let mut scale = 1.0;
         for k in 0..=order.min(super::curve::MAX_DERIV) {
             let n = self.len[k];
@@ -754,6 +766,118 @@ fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, End
         return None;
     }
     Some((grid, f))
+}
+
+/// The outcome of [`quick_parabolic`].
+enum Quick {
+    /// The trial's answer: no admissible parabola (it would turn by π or more), or the
+    /// displacement at its extrema near the seeds (not a certificate).
+    Done(Option<Trial>),
+    /// The quick evaluation does not apply here: evaluate the full trial.
+    Unknown,
+}
+
+/// The parabolic trial over [t0, t1] evaluated only where it matters during the search: the
+/// bitangent parabola's displacement d at its local extrema, each found by the secant method on
+/// d' from a seed (the relative position u ∈ (0, 1) of an extremum of a neighbouring trial:
+/// extrema move little with the end). No grid, no check of the normal method's conditions:
+/// the search steers by it, and the breakpoint it finds is certified by the full [`trial`]
+/// (which must agree), so a missed extremum costs a repeated search, never a wrong arc. A
+/// trial beyond ε by an extremum that exists is beyond ε for the full trial too.
+fn quick_parabolic(curve: &impl ParamCurve, t0: f64, t1: f64, seeds: &[f64]) -> Quick {
+    let (Some(s0), Some(s1)) = (
+        CurveSample::new_at_end(curve, t0, 1.0),
+        CurveSample::new_at_end(curve, t1, -1.0),
+    ) else {
+        return Quick::Unknown;
+    };
+    let Ok(f) = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan) else {
+        return Quick::Unknown;
+    };
+    if f.turning >= std::f64::consts::PI {
+        return Quick::Done(None);
+    }
+    let Ok(arc) = ConicArc::from_frame(&f, f.mu_parabola) else {
+        return Quick::Unknown;
+    };
+    let span = t1 - t0;
+    let at = |t: f64| -> Option<(f64, f64, f64)> {
+        let s = CurveSample::new(curve, t)?;
+        let (d, dd, _) = displacement(&f, f.mu_parabola, &s)?;
+        Some((d, dd, s.kappa))
+    };
+    let mut ex = Extrema {
+        d_max: 0.0,
+        t_max: t0,
+        d_min: 0.0,
+        t_min: t0,
+    };
+    for &u in seeds {
+        if !(u > 0.0 && u < 1.0) {
+            return Quick::Unknown;
+        }
+        let mut ta = t0 + u * span;
+        let mut tb = ta + 1e-3 * span * if u < 0.5 { 1.0 } else { -1.0 };
+        let (Some((_, ga0, _)), Some((mut d, gb0, mut kappa))) = (at(ta), at(tb)) else {
+            return Quick::Unknown;
+        };
+        let (mut ga, mut gb) = (ga0, gb0);
+        let mut converged = false;
+        for _ in 0..12 {
+            if gb == 0.0 {
+                converged = true;
+                break;
+            }
+            if ga == gb {
+                break;
+            }
+            let tc = tb - gb * (tb - ta) / (gb - ga);
+            if !(tc > t0 + 1e-3 * span && tc < t1 - 1e-3 * span) {
+                break;
+            }
+            let Some((dc, gc, kc)) = at(tc) else {
+                return Quick::Unknown;
+            };
+            (ta, ga) = (tb, gb);
+            (tb, gb, d, kappa) = (tc, gc, dc, kc);
+            if (tb - ta).abs() <= 1e-9 * span {
+                converged = true;
+                break;
+            }
+        }
+        // The normal method's condition at the extremum (the foot is the nearest point).
+        if !converged || d * kappa >= 1.0 {
+            return Quick::Unknown;
+        }
+        if d > ex.d_max {
+            (ex.d_max, ex.t_max) = (d, tb);
+        }
+        if d < ex.d_min {
+            (ex.d_min, ex.t_min) = (d, tb);
+        }
+    }
+    Quick::Done(Some(Trial {
+        arc,
+        h: ex.abs_max(),
+        extrema: Some(ex),
+    }))
+}
+
+/// Relative positions in (0, 1) of a trial's interior displacement extrema over [t0, t1] (the
+/// seeds of [`quick_parabolic`]); none where the trial has no extrema.
+fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
+    let mut out = [0.0; 2];
+    let mut n = 0;
+    if let Some(ex) = tr.extrema {
+        for (d, t) in [(ex.d_max, ex.t_max), (ex.d_min, ex.t_min)] {
+            let u = (t - t0) / (t1 - t0);
+            if d != 0.0 && u > 0.0 && u < 1.0 {
+                out[n] = u;
+                n += 1;
+            }
+        }
+    }
+    (out, n)
 }
 
 fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
@@ -1028,7 +1152,13 @@ fn fit_piece_observed(
     let mut t0 = a;
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
+    // Parabolic searches steer by [`quick_parabolic`] once a trial has given the positions of
+    // the displacement extrema (`seeds`); the arc found is then certified by the full trial, and
+    // searched again with full trials only (`full_only`) where the two disagree.
+    let mut seeds = ([0.0f64; 2], 0usize);
+    let mut full_only = kind != SplineKind::Parabolic;
     while b - t0 > min_step {
+        let mut best_certified = true;
         // lo: feasible (≤ ε), hi: not (known once tested: the whole remaining piece [t0, b] is
         // only tested first when it is not much longer than the previous arc); y = ln(h/ε).
         let mut lo = t0;
@@ -1100,7 +1230,20 @@ fn fit_piece_observed(
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
-            let tr = trial(curve, t0, t, kind, eps);
+            let (tr, certified) = if !full_only && seeds.1 > 0 {
+                match quick_parabolic(curve, t0, t, &seeds.0[..seeds.1]) {
+                    Quick::Done(x) => (x, false),
+                    Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
+                }
+            } else {
+                (trial(curve, t0, t, kind, eps), true)
+            };
+            if let Some(x) = &tr {
+                let s = seeds_of(x, t0, t);
+                if s.1 > 0 {
+                    seeds = s;
+                }
+            }
             let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
             let new_side = if ok { 1 } else { -1 };
             repeat = if new_side == side { repeat + 1 } else { 0 };
@@ -1117,17 +1260,38 @@ fn fit_piece_observed(
                 lo = t;
                 ylo = y;
                 best = tr;
+                best_certified = certified;
             } else {
                 hi = t;
                 yhi = y;
                 hi_known = true;
             }
         }
-        let Some(tr) = best else {
+        let Some(mut tr) = best else {
             return Err(GeomError::NoConvergence(format!(
                 "no arc from t = {t0} is within ε = {eps}"
             )));
         };
+        if !best_certified {
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
+            }
+            // Agreement to 1e-9 ε: the same extremum (d itself carries rounding noise of ~1e-12
+            // relative from the cancellation in Q_μ(α) on short arcs).
+            match trial(curve, t0, lo, kind, eps) {
+                Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
+                _ => {
+                    // The quick evaluation missed something: this arc again, by full trials.
+                    full_only = true;
+                    continue;
+                }
+            }
+        }
+        full_only = kind != SplineKind::Parabolic;
+        let s = seeds_of(&tr, t0, lo);
+        if s.1 > 0 {
+            seeds = s;
+        }
         if lo - t0 <= min_step {
             return Err(GeomError::NoConvergence(format!("stalled at t = {t0}")));
         }
@@ -1268,6 +1432,22 @@ mod tests {
             }
         }
         assert!(FastBezier::new(&pts, 1.0, 1.0).is_none());
+        // Cubics up to f'' take their own path.
+        let cubic = pts[..4].to_vec();
+        let b = super::super::bezier::Bezier::new(cubic.clone()).expect("valid");
+        let f = FastBezier::new(&cubic, -1.0, 1.0).expect("cubic");
+        for i in 0..=10 {
+            let u = i as f64 / 10.0;
+            let want = b.derivs(u, 2);
+            let got = f.derivs(-1.0 + 2.0 * u, 2);
+            for k in 0..=2 {
+                let scaled = want[k] / 2f64.powi(k as i32);
+                assert!(
+                    (got[k] - scaled).length() <= 1e-13 * (1.0 + scaled.length()),
+                    "{k}"
+                );
+            }
+        }
     }
 
     #[test]
