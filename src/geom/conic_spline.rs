@@ -1153,9 +1153,10 @@ fn fit_piece_observed(
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
     // Parabolic searches steer by [`quick_parabolic`] once a trial has given the positions of
-    // the displacement extrema (`seeds`); the arc found is then certified by the full trial, and
-    // searched again with full trials only (`full_only`) where the two disagree.
-    let mut seeds = ([0.0f64; 2], 0usize);
+    // the displacement extrema (`seeds`: at first the middle, where a parabola's one extremum
+    // usually is); the arc found is then certified by the full trial, and searched again with
+    // full trials only (`full_only`) where the two disagree.
+    let mut seeds = ([0.5f64, 0.0], 1usize);
     let mut full_only = kind != SplineKind::Parabolic;
     while b - t0 > min_step {
         let mut best_certified = true;

@@ -116,17 +116,18 @@ pub fn displacement(f: &EndFrame, mu: f64, s: &CurveSample) -> Option<(f64, f64,
         -2.0 * c / q
     };
     let x = s.p + s.nrm * d;
-    let (x0, x2, xm) = f.lines(x);
+    // The lines are affine: L(α + d N) = L(α) + d [·, N].
+    let (x0, x2, xm) = (l0 + d * g0, l2 + d * g2, m + d * gm);
     // Wrong side of the chord (beyond the arc's ends): allow rounding-level violations only.
     if f.sense * xm > 1e-12 * f.chord_len {
         return None;
     }
-    // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v].
-    let grad_dot =
-        |v: DVec2| x2 * det(f.t0, v) + x0 * det(f.t2, v) - 2.0 * mu * xm * det(f.chord, v);
-    let dn = -s.kappa * s.speed * d; // d N' = −κ |α'| d T
-    let num = grad_dot(s.d1 + s.tan * dn);
-    let den = grad_dot(s.nrm);
+    // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v]; with α' = |α'| T and d N' = −κ |α'| d T
+    // the numerator is ∇Q(x)·T (|α'| − κ |α'| d).
+    let grad_dot = |v0: f64, v2: f64, vm: f64| x2 * v0 + x0 * v2 - 2.0 * mu * xm * vm;
+    let along = s.speed - s.kappa * s.speed * d;
+    let num = along * grad_dot(det(f.t0, s.tan), det(f.t2, s.tan), det(f.chord, s.tan));
+    let den = grad_dot(g0, g2, gm);
     let dd = if den != 0.0 { -num / den } else { 0.0 };
     Some((d, dd, x))
 }
