@@ -863,6 +863,19 @@ fn quick_parabolic(curve: &impl ParamCurve, t0: f64, t1: f64, seeds: &[f64]) -> 
     }))
 }
 
+/// |d| at the middle of [t0, t1] for the bitangent parabola (`None` where there is none or
+/// the normal misses it).
+fn mid_displacement(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<f64> {
+    let s0 = CurveSample::new_at_end(curve, t0, 1.0)?;
+    let s1 = CurveSample::new_at_end(curve, t1, -1.0)?;
+    let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).ok()?;
+    if f.turning >= std::f64::consts::PI {
+        return None;
+    }
+    let s = CurveSample::new(curve, 0.5 * (t0 + t1))?;
+    displacement(&f, f.mu_parabola, &s).map(|(d, _, _)| d.abs())
+}
+
 /// Relative positions in (0, 1) of a trial's interior displacement extrema over [t0, t1] (the
 /// seeds of [`quick_parabolic`]); none where the trial has no extrema.
 fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
@@ -1168,6 +1181,9 @@ fn fit_piece_observed(
         let mut hi = b;
         let mut yhi = f64::INFINITY;
         let mut hi_known = false;
+        // Whether hi's verdict is the full trial's (a quick trial's "no parabola" is: the same
+        // end frame decides both).
+        let mut hi_certified = true;
         // The latest finite evaluations (x, y) = (ln(t − t0), ln(h/ε)), latest last.
         let mut recent = [(f64::NAN, f64::NAN); 3];
         let mut n_recent = 0usize;
@@ -1231,7 +1247,11 @@ fn fit_piece_observed(
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
-            let (tr, certified) = if !full_only && seeds.1 > 0 {
+            // The whole piece is usually within ε when it is tried first: where the displacement
+            // at its middle is well inside ε, the full trial (the certificate) right away.
+            let likely_whole =
+                it == 0 && t == b && mid_displacement(curve, t0, b).is_some_and(|d| d <= 0.8 * eps);
+            let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole {
                 match quick_parabolic(curve, t0, t, &seeds.0[..seeds.1]) {
                     Quick::Done(x) => (x, false),
                     Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
@@ -1266,6 +1286,7 @@ fn fit_piece_observed(
                 hi = t;
                 yhi = y;
                 hi_known = true;
+                hi_certified = certified || tr.is_none();
             }
         }
         let Some(mut tr) = best else {
@@ -1273,6 +1294,17 @@ fn fit_piece_observed(
                 "no arc from t = {t0} is within ε = {eps}"
             )));
         };
+        // A breakpoint that the tight bracket ended (not h(lo) at ε) is maximal by hi's verdict:
+        // a quick one is confirmed by the full trial.
+        if lo < b && ylo < -4e-9 && !hi_certified {
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
+            }
+            if trial(curve, t0, hi, kind, eps).is_some_and(|x| x.h <= eps) {
+                full_only = true;
+                continue;
+            }
+        }
         if !best_certified {
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
