@@ -27,7 +27,7 @@ use super::critical::critical_points;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
     CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
-    dense_hausdorff, displacement, normal_extrema,
+    dense_hausdorff, displacement, normal_extrema, normal_extrema_hinted,
 };
 use super::invariants::affine_local;
 
@@ -840,7 +840,8 @@ fn quick_parabolic(curve: &impl ParamCurve, t0: f64, t1: f64, seeds: &[f64]) -> 
             };
             (ta, ga) = (tb, gb);
             (tb, gb, d, kappa) = (tc, gc, dc, kc);
-            if (tb - ta).abs() <= 1e-9 * span {
+            // d is stationary there: a step of 1e-7 of the span leaves it exact to ~1e-13.
+            if (tb - ta).abs() <= 1e-7 * span {
                 converged = true;
                 break;
             }
@@ -894,6 +895,19 @@ fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
 }
 
 fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
+    trial_hinted(curve, t0, t1, kind, eps, &[])
+}
+
+/// [`trial`] with hints for the refinement of the displacement extrema
+/// ([`super::hausdorff::normal_extrema_hinted`]; parabolic trials).
+fn trial_hinted(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    kind: SplineKind,
+    eps: f64,
+    hints: &[f64],
+) -> Option<Trial> {
     let (grid, f) = grid_for(curve, t0, t1)?;
     match kind {
         SplineKind::Parabolic => {
@@ -901,7 +915,7 @@ fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) 
                 return None;
             }
             let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
-            Some(measure(curve, &grid, &f, arc, eps))
+            Some(measure(curve, &grid, &f, arc, eps, hints))
         }
         SplineKind::Conic => optimal_conic(curve, &grid, &f, eps),
     }
@@ -913,8 +927,9 @@ fn measure(
     f: &EndFrame,
     arc: ConicArc,
     eps: f64,
+    hints: &[f64],
 ) -> Trial {
-    match normal_extrema(curve, grid, f, arc.mu) {
+    match normal_extrema_hinted(curve, grid, f, arc.mu, hints) {
         Some(ex) => Trial {
             arc,
             h: ex.abs_max(),
@@ -966,7 +981,7 @@ fn optimal_conic(
     }
     if gm == 0.0 {
         let arc = ConicArc::from_frame(f, mid).ok()?;
-        return Some(measure(curve, grid, f, arc, eps));
+        return Some(measure(curve, grid, f, arc, eps, &[]));
     }
     // Move the intersection point towards the end that changes the sign of g.
     let (mut lo, mut glo, mut hi, mut ghi) = (mid, gm, mid, gm);
@@ -1006,7 +1021,7 @@ fn optimal_conic(
     }
     let mu = brent_root(g, lo, hi, glo, ghi, 1e-15 * lo.abs().max(hi.abs()), 200)?;
     let arc = ConicArc::from_frame(f, mu).ok()?;
-    Some(measure(curve, grid, f, arc, eps))
+    Some(measure(curve, grid, f, arc, eps, &[]))
 }
 
 /// Where the normal method does not apply: minimise the direct distance over μ (golden section on
@@ -1311,7 +1326,17 @@ fn fit_piece_observed(
             }
             // Agreement to 1e-9 ε: the same extremum (d itself carries rounding noise of ~1e-12
             // relative from the cancellation in Q_μ(α) on short arcs).
-            match trial(curve, t0, lo, kind, eps) {
+            let hints: Vec<f64> = tr
+                .extrema
+                .iter()
+                .flat_map(|e| {
+                    [(e.d_max, e.t_max), (e.d_min, e.t_min)]
+                        .into_iter()
+                        .filter(|&(d, _)| d != 0.0)
+                        .map(|(_, t)| t)
+                })
+                .collect();
+            match trial_hinted(curve, t0, lo, kind, eps, &hints) {
                 Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
                 _ => {
                     // The quick evaluation missed something: this arc again, by full trials.

@@ -276,6 +276,20 @@ pub fn normal_extrema(
     f: &EndFrame,
     mu: f64,
 ) -> Option<Extrema> {
+    normal_extrema_hinted(curve, grid, f, mu, &[])
+}
+
+/// [`normal_extrema`] with `hints`: parameters near which extrema are expected (from an earlier
+/// evaluation of a nearby arc). A hint in a grid interval where d' changes sign replaces the
+/// refinement there when d' changes sign within 1e-8 of the span around it (so the result is
+/// as accurate as the refinement's); the grid decides where extrema are, as without hints.
+pub fn normal_extrema_hinted(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    mu: f64,
+    hints: &[f64],
+) -> Option<Extrema> {
     let n = grid.samples.len();
     let mut stack = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
     let mut heap = Vec::new();
@@ -339,7 +353,24 @@ pub fn normal_extrema(
                     None => f64::NAN,
                 }
             };
-            let t = brent_root(g, a, b, da, db, 1e-8 * span, 60)?;
+            // A hint inside the interval that brackets the root within 1e-8 of the span (Brent's
+            // accuracy here) is taken as it is.
+            let hinted = hints
+                .iter()
+                .copied()
+                .find(|&h| h > a && h < b)
+                .filter(|&h| {
+                    let delta = 0.5e-8 * span;
+                    let (gl, gr) = (g(h - delta), g(h + delta));
+                    gl.signum() == da.signum()
+                        && gr.signum() == -da.signum()
+                        && gl != 0.0
+                        && gr != 0.0
+                });
+            let t = match hinted {
+                Some(h) => h,
+                None => brent_root(g, a, b, da, db, 1e-8 * span, 60)?,
+            };
             let s = CurveSample::new(curve, t)?;
             let (d, _, _) = displacement(f, mu, &s)?;
             last.0 = d;
