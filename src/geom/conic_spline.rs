@@ -538,19 +538,19 @@ impl FastBezier {
         }
         let mut hodo = [[DVec2::ZERO; 8]; 7];
         let mut len = [0usize; 7];
-        let mut cur: Vec<DVec2> = points.to_vec();
-        for k in 0..7 {
-            len[k] = cur.len();
-            hodo[k][..cur.len()].copy_from_slice(&cur);
-            if cur.len() <= 1 {
-                // Higher hodographs are zero (len 0).
-                for l in len.iter_mut().skip(k + 1) {
-                    *l = 0;
-                }
+        hodo[0][..points.len()].copy_from_slice(points);
+        len[0] = points.len();
+        // The k-th hodograph from the (k−1)-th; higher ones of a point are zero (len 0).
+        for k in 1..7 {
+            let m = len[k - 1];
+            if m <= 1 {
                 break;
             }
-            let d = (cur.len() - 1) as f64;
-            cur = cur.windows(2).map(|w| (w[1] - w[0]) * d).collect();
+            let d = (m - 1) as f64;
+            for i in 0..m - 1 {
+                hodo[k][i] = (hodo[k - 1][i + 1] - hodo[k - 1][i]) * d;
+            }
+            len[k] = m - 1;
         }
         Some(Self { t0, t1, hodo, len })
     }
@@ -784,13 +784,19 @@ enum Quick {
 /// the search steers by it, and the breakpoint it finds is certified by the full [`trial`]
 /// (which must agree), so a missed extremum costs a repeated search, never a wrong arc. A
 /// trial beyond ε by an extremum that exists is beyond ε for the full trial too.
-fn quick_parabolic(curve: &impl ParamCurve, t0: f64, t1: f64, seeds: &[f64]) -> Quick {
-    let (Some(s0), Some(s1)) = (
-        CurveSample::new_at_end(curve, t0, 1.0),
-        CurveSample::new_at_end(curve, t1, -1.0),
-    ) else {
+///
+/// `start` is the end sample at t0 ([`CurveSample::new_at_end`], shared by the trials of a
+/// search).
+fn quick_parabolic(
+    curve: &impl ParamCurve,
+    start: Option<&CurveSample>,
+    t1: f64,
+    seeds: &[f64],
+) -> Quick {
+    let (Some(s0), Some(s1)) = (start, CurveSample::new_at_end(curve, t1, -1.0)) else {
         return Quick::Unknown;
     };
+    let t0 = s0.t;
     let Ok(f) = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan) else {
         return Quick::Unknown;
     };
@@ -866,8 +872,8 @@ fn quick_parabolic(curve: &impl ParamCurve, t0: f64, t1: f64, seeds: &[f64]) -> 
 
 /// |d| at the middle of [t0, t1] for the bitangent parabola (`None` where there is none or
 /// the normal misses it).
-fn mid_displacement(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<f64> {
-    let s0 = CurveSample::new_at_end(curve, t0, 1.0)?;
+fn mid_displacement(curve: &impl ParamCurve, s0: &CurveSample, t1: f64) -> Option<f64> {
+    let t0 = s0.t;
     let s1 = CurveSample::new_at_end(curve, t1, -1.0)?;
     let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).ok()?;
     if f.turning >= std::f64::consts::PI {
@@ -1188,6 +1194,11 @@ fn fit_piece_observed(
     let mut full_only = kind != SplineKind::Parabolic;
     while b - t0 > min_step {
         let mut best_certified = true;
+        let start = if full_only {
+            None
+        } else {
+            CurveSample::new_at_end(curve, t0, 1.0)
+        };
         // lo: feasible (≤ ε), hi: not (known once tested: the whole remaining piece [t0, b] is
         // only tested first when it is not much longer than the previous arc); y = ln(h/ε).
         let mut lo = t0;
@@ -1264,10 +1275,14 @@ fn fit_piece_observed(
             }
             // The whole piece is usually within ε when it is tried first: where the displacement
             // at its middle is well inside ε, the full trial (the certificate) right away.
-            let likely_whole =
-                it == 0 && t == b && mid_displacement(curve, t0, b).is_some_and(|d| d <= 0.8 * eps);
+            let likely_whole = it == 0
+                && t == b
+                && start
+                    .as_ref()
+                    .and_then(|s0| mid_displacement(curve, s0, b))
+                    .is_some_and(|d| d <= 0.8 * eps);
             let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole {
-                match quick_parabolic(curve, t0, t, &seeds.0[..seeds.1]) {
+                match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
                     Quick::Done(x) => (x, false),
                     Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
                 }

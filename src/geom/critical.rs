@@ -214,9 +214,17 @@ fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
 /// common roots of x'(u) and y'(u); for other curves local minima of |f'| that vanish to 1e-9 of
 /// the curve's typical speed.
 pub fn cusps(c: &impl ParamCurve) -> Vec<f64> {
+    cusps_in(c, c.bernstein_pieces().as_deref())
+}
+
+/// A curve's polynomial pieces ([`ParamCurve::bernstein_pieces`]), asked for once.
+type Pieces<'a> = Option<&'a [(Bezier, f64, f64)]>;
+
+/// [`cusps`] with the polynomial pieces given.
+fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
     let mut out = Vec::new();
-    if let Some(pieces) = c.bernstein_pieces() {
-        for (b, t0, t1) in pieces {
+    if let Some(pieces) = pieces {
+        for &(ref b, t0, t1) in pieces {
             let h = b.derivative_points(1);
             let scale = h.iter().fold(0.0f64, |m, p| m.max(p.length()));
             if scale == 0.0 {
@@ -279,16 +287,19 @@ fn de_len(h: &[DVec2], u: f64) -> f64 {
 /// All inflections: parameters where det(f', f'') changes sign (Käferböck 4.4, GPV section 6),
 /// sorted. Zeros at singular points (cusps) are excluded; a straight piece (D ≡ 0) has none.
 pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
-    inflections_excluding(c, &cusps(c))
+    let pieces = c.bernstein_pieces();
+    inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()))
 }
 
 /// Cusps, inflections and (when `sextactic`) sextactic points together, the cusps found once:
 /// the same lists as [`cusps`], [`inflections`] and [`sextactic_points`].
 pub fn critical_points(c: &impl ParamCurve, sextactic: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let cusp = cusps(c);
-    let infl = inflections_excluding(c, &cusp);
+    let pieces = c.bernstein_pieces();
+    let pieces = pieces.as_deref();
+    let cusp = cusps_in(c, pieces);
+    let infl = inflections_excluding(c, pieces, &cusp);
     let sext = if sextactic {
-        sextactic_excluding(c, &cusp, Some(&infl))
+        sextactic_excluding(c, pieces, &cusp, Some(&infl))
     } else {
         Vec::new()
     };
@@ -296,12 +307,12 @@ pub fn critical_points(c: &impl ParamCurve, sextactic: bool) -> (Vec<f64>, Vec<f
 }
 
 /// [`inflections`] with the cusps given.
-fn inflections_excluding(c: &impl ParamCurve, cusp: &[f64]) -> Vec<f64> {
+fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let mut out = Vec::new();
-    if let Some(pieces) = c.bernstein_pieces() {
+    if let Some(pieces) = pieces {
         let mut prev_end_sign: Option<f64> = None;
-        for (b, t0, t1) in &pieces {
+        for (b, t0, t1) in pieces {
             let d = inflection_polynomial(b);
             let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let (lo, hi) = b.control_box();
@@ -349,16 +360,22 @@ fn inflections_excluding(c: &impl ParamCurve, cusp: &[f64]) -> Vec<f64> {
 /// All sextactic points: parameters where dk/dr changes sign (the osculating conic has 6-point
 /// contact; Ghosh–Petitjean–Vegter section 2.5), away from inflections and cusps, sorted.
 pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
-    sextactic_excluding(c, &cusps(c), None)
+    let pieces = c.bernstein_pieces();
+    sextactic_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
 }
 
 /// [`sextactic_points`] with the cusps given (and the inflections, if already known).
-fn sextactic_excluding(c: &impl ParamCurve, cusp: &[f64], infl: Option<&[f64]>) -> Vec<f64> {
+fn sextactic_excluding(
+    c: &impl ParamCurve,
+    pieces: Pieces,
+    cusp: &[f64],
+    infl: Option<&[f64]>,
+) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let span = (tb - ta).abs();
     let mut out = Vec::new();
-    if let Some(pieces) = c.bernstein_pieces() {
-        for (b, t0, t1) in &pieces {
+    if let Some(pieces) = pieces {
+        for (b, t0, t1) in pieces {
             if let Some(us) = cubic_sextactic(b.points()) {
                 out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
                 continue;
@@ -406,7 +423,7 @@ fn sextactic_excluding(c: &impl ParamCurve, cusp: &[f64], infl: Option<&[f64]>) 
         // Sign changes of dk/dr through the pole at an inflection are not sextactic points.
         let infl = match infl {
             Some(v) => v.to_vec(),
-            None => inflections_excluding(c, cusp),
+            None => inflections_excluding(c, None, cusp),
         };
         out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > 1e-6 * span));
     }
