@@ -432,8 +432,8 @@ fn spline(
         t: b,
         reason: BreakReason::End,
     });
-    let mut pieces = Vec::new();
-    let mut arcs = Vec::new();
+    let mut pieces = Vec::with_capacity(breaks.len());
+    let mut arcs = Vec::with_capacity(2 * breaks.len());
     let fast: Option<Vec<FastBezier>> = curve.bernstein_pieces().and_then(|ps| {
         ps.iter()
             .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
@@ -1182,7 +1182,7 @@ fn fit_piece_observed(
         SplineKind::Parabolic => 4.0,
         SplineKind::Conic => 5.0,
     };
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(4);
     let mut t0 = a;
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
@@ -1281,7 +1281,10 @@ fn fit_piece_observed(
                     .as_ref()
                     .and_then(|s0| mid_displacement(curve, s0, b))
                     .is_some_and(|d| d <= 0.8 * eps);
-            let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole {
+            // Once the latest evaluation is within 1e-4 of ε (in ln h), the interpolated step
+            // all but always ends the search: take it with the full trial, which certifies it.
+            let likely_last = it >= 1 && n_recent > 0 && recent[2].1.abs() < 1e-4;
+            let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole && !likely_last {
                 match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
                     Quick::Done(x) => (x, false),
                     Quick::Unknown => (trial(curve, t0, t, kind, eps), true),

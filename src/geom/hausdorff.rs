@@ -330,15 +330,18 @@ pub fn normal_extrema_hinted(
         d_min: 0.0,
         t_min: grid.t0,
     };
+    let (mut kappa_max, mut kappa_min) = (0.0f64, 0.0f64);
     for i in 1..n - 1 {
         let (d, _) = vals[i];
         if d > ex.d_max {
             ex.d_max = d;
             ex.t_max = grid.samples[i].t;
+            kappa_max = grid.samples[i].kappa;
         }
         if d < ex.d_min {
             ex.d_min = d;
             ex.t_min = grid.samples[i].t;
+            kappa_min = grid.samples[i].kappa;
         }
     }
     // Refine every interior sign change of d' (intervals touching the ends: d' = 0 there).
@@ -346,7 +349,6 @@ pub fn normal_extrema_hinted(
         let (da, a) = (vals[i].1, grid.samples[i].t);
         let (db, b) = (vals[i + 1].1, grid.samples[i + 1].t);
         if (da > 0.0 && db <= 0.0) || (da < 0.0 && db >= 0.0) {
-            let mut last = (f64::NAN, f64::NAN);
             let g = |t: f64| -> f64 {
                 match CurveSample::new(curve, t).and_then(|s| displacement(f, mu, &s)) {
                     Some((_, dd, _)) => dd,
@@ -373,25 +375,19 @@ pub fn normal_extrema_hinted(
             };
             let s = CurveSample::new(curve, t)?;
             let (d, _, _) = displacement(f, mu, &s)?;
-            last.0 = d;
-            last.1 = t;
-            if last.0 > ex.d_max {
-                ex.d_max = last.0;
-                ex.t_max = last.1;
+            if d > ex.d_max {
+                (ex.d_max, ex.t_max, kappa_max) = (d, t, s.kappa);
             }
-            if last.0 < ex.d_min {
-                ex.d_min = last.0;
-                ex.t_min = last.1;
+            if d < ex.d_min {
+                (ex.d_min, ex.t_min, kappa_min) = (d, t, s.kappa);
             }
         }
     }
-    // The foot must be the nearest point: the arc point lies before the centre of curvature.
-    for (d, t) in [(ex.d_max, ex.t_max), (ex.d_min, ex.t_min)] {
-        if d != 0.0 {
-            let s = CurveSample::new(curve, t)?;
-            if d * s.kappa >= 1.0 {
-                return None;
-            }
+    // The foot must be the nearest point: the arc point lies before the centre of curvature
+    // (κ of the sample where each extremum was found).
+    for (d, kappa) in [(ex.d_max, kappa_max), (ex.d_min, kappa_min)] {
+        if d != 0.0 && d * kappa >= 1.0 {
+            return None;
         }
     }
     Some(ex)
