@@ -22,8 +22,9 @@
 
 use glam::DVec2;
 
+use super::bezier::Bezier;
 use super::conic_arc::{ConicArc, EndFrame};
-use super::critical::critical_points;
+use super::critical::critical_points_in;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
     CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
@@ -251,6 +252,15 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
 
 /// [`split_points`], optionally without the sextactic points.
 pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakpoint> {
+    split_points_in(curve, sextactic, curve.bernstein_pieces().as_deref())
+}
+
+/// [`split_points_with`] with the polynomial pieces given (`curve.bernstein_pieces()`).
+fn split_points_in(
+    curve: &impl ParamCurve,
+    sextactic: bool,
+    bern: Option<&[(Bezier, f64, f64)]>,
+) -> Vec<Breakpoint> {
     let (a, b) = curve.domain();
     let span = b - a;
     let mut out: Vec<Breakpoint> = Vec::new();
@@ -271,7 +281,7 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
         }
     }
     let near = |out: &[Breakpoint], t: f64| out.iter().any(|q| (q.t - t).abs() <= 1e-9 * span);
-    let (cusp, infl, sext) = critical_points(curve, sextactic);
+    let (cusp, infl, sext) = critical_points_in(curve, bern, sextactic);
     for t in cusp {
         if t > a && t < b && !near(&out, t) {
             out.push(Breakpoint {
@@ -282,11 +292,11 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
     }
     // Straight stretches (D ≡ 0): the sampled sign changes of D and dk/dr there are rounding.
     // (Polynomial pieces are handled exactly by `critical`.)
-    let poly = curve.bernstein_pieces().is_some();
+    let poly = bern.is_some();
     let size = if poly {
         0.0
     } else {
-        rough_size(curve).unwrap_or(0.0)
+        rough_size(curve, None).unwrap_or(0.0)
     };
     let straight_at = |t: f64| {
         let h = 1e-3 * span;
@@ -365,8 +375,11 @@ pub fn optimal_spline_observed(
 }
 
 /// Size of the curve from 65 samples (largest distance from the start point; 0 for a point).
-fn rough_size(curve: &impl ParamCurve) -> Result<f64, GeomError> {
-    if let Some(pieces) = curve.bernstein_pieces() {
+fn rough_size(
+    curve: &impl ParamCurve,
+    bern: Option<&[(Bezier, f64, f64)]>,
+) -> Result<f64, GeomError> {
+    if let Some(pieces) = bern {
         let p0 = pieces.first().and_then(|p| p.0.points().first().copied());
         let p0 = p0.ok_or_else(|| GeomError::Invalid("empty path".into()))?;
         let mut m = 0.0f64;
@@ -415,7 +428,8 @@ fn spline(
             "tolerance must be > 0, got {raw}"
         )));
     }
-    let size = rough_size(curve)?;
+    let bern = curve.bernstein_pieces();
+    let size = rough_size(curve, bern.as_deref())?;
     if size.is_nan() || size <= 0.0 {
         return Err(GeomError::Degenerate("the curve is a single point".into()));
     }
@@ -427,14 +441,18 @@ fn spline(
         t: a,
         reason: BreakReason::Start,
     }];
-    breaks.extend(split_points_with(curve, opts.split_sextactic));
+    breaks.extend(split_points_in(
+        curve,
+        opts.split_sextactic,
+        bern.as_deref(),
+    ));
     breaks.push(Breakpoint {
         t: b,
         reason: BreakReason::End,
     });
     let mut pieces = Vec::with_capacity(breaks.len());
     let mut arcs = Vec::with_capacity(2 * breaks.len());
-    let fast: Option<Vec<FastBezier>> = curve.bernstein_pieces().and_then(|ps| {
+    let fast: Option<Vec<FastBezier>> = bern.as_deref().and_then(|ps| {
         ps.iter()
             .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
             .collect()

@@ -110,7 +110,9 @@ fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
     if md == 0.0 || nmax <= 1e-10 * size {
         return Some(out);
     }
-    for u in bernstein::sign_change_roots(&d1, ROOT_TOL)
+    // The vertex of D: the root of the linear factor, where it changes sign.
+    let vertex = (d1[0] * d1[1] < 0.0).then(|| d1[0] / (d1[0] - d1[1]));
+    for u in vertex
         .into_iter()
         .chain(bernstein::sign_change_roots(&r, ROOT_TOL))
     {
@@ -294,8 +296,15 @@ pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
 /// Cusps, inflections and (when `sextactic`) sextactic points together, the cusps found once:
 /// the same lists as [`cusps`], [`inflections`] and [`sextactic_points`].
 pub fn critical_points(c: &impl ParamCurve, sextactic: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let pieces = c.bernstein_pieces();
-    let pieces = pieces.as_deref();
+    critical_points_in(c, c.bernstein_pieces().as_deref(), sextactic)
+}
+
+/// [`critical_points`] with the polynomial pieces given (`c.bernstein_pieces()`).
+pub(crate) fn critical_points_in(
+    c: &impl ParamCurve,
+    pieces: Option<&[(Bezier, f64, f64)]>,
+    sextactic: bool,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let cusp = cusps_in(c, pieces);
     let infl = inflections_excluding(c, pieces, &cusp);
     let sext = if sextactic {
