@@ -4,9 +4,13 @@
 //! then into affine spirals at the sextactic points (dk/dr = 0). On each affine spiral the arcs
 //! are found one after another from the start: the next breakpoint is the farthest end t whose
 //! optimal bitangent arc over [t_i, t] is within ε. By Prop. 3.4 (and its parabolic remark) that
-//! distance increases with t, so the end is found by a bracketing search (regula falsi in
-//! log(distance) against log(t − t_i), with bisection where a trial arc is infeasible), after first
-//! testing the whole remaining piece.
+//! distance increases with t, so the end is found by a bracketed search in y = ln(h/ε) against
+//! x = ln(t − t_i): the whole remaining piece (first when it is not much longer than the previous
+//! arc), the previous arc's span, then inverse quadratic interpolation / secant steps aimed just
+//! inside ε, with regula falsi (Illinois) or bisection as the safeguard; the breakpoint is within
+//! ~1e-9 of its span of the root. Parabolic searches steer by quick trials (the displacement at
+//! its extrema only, found from those of the neighbouring trial) and certify the breakpoint with
+//! the full trial, which must agree (else that arc is searched again by full trials).
 //!
 //! * **Parabolic**: the bitangent parabola is unique (μ = μ_p of [`super::conic_arc`]); infeasible
 //!   when the piece turns by π or more.
@@ -1589,6 +1593,47 @@ mod tests {
         assert_eq!(a["conic"].as_array().map(|x| x.len()), Some(6));
         assert!(a["bezier"]["p1"].is_array() && a["bezier"]["w"].is_f64());
         assert_eq!(v["count"].as_u64(), Some(s.arcs.len() as u64));
+    }
+
+    #[test]
+    fn quick_parabolic_trial_agrees_with_the_full_trial() {
+        // An inflection-free cubic; sub-arcs of several lengths from several starts.
+        let c = FastBezier::new(
+            &[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(30.0, 80.0),
+                DVec2::new(110.0, 90.0),
+                DVec2::new(140.0, 20.0),
+            ],
+            0.0,
+            1.0,
+        )
+        .expect("cubic");
+        let mut compared = 0;
+        for &t0 in &[0.0, 0.2, 0.45] {
+            let start = CurveSample::new_at_end(&c, t0, 1.0).expect("regular");
+            for &len in &[0.02, 0.1, 0.3, 0.5] {
+                let t1 = t0 + len;
+                let full = trial(&c, t0, t1, SplineKind::Parabolic, 1.0);
+                match quick_parabolic(&c, Some(&start), t1, &[0.5]) {
+                    Quick::Done(Some(q)) => {
+                        let f = full.expect("full trial");
+                        // Relative 1e-9 above the rounding floor of d (cancellation in Q_μ(α):
+                        // ~1e-16 of the coordinates, amplified on short arcs).
+                        assert!(
+                            (q.h - f.h).abs() <= 1e-9 * f.h + 1e-14 * 140.0,
+                            "[{t0}, {t1}]: quick {} vs full {}",
+                            q.h,
+                            f.h
+                        );
+                        compared += 1;
+                    }
+                    Quick::Done(None) => assert!(full.is_none(), "[{t0}, {t1}]"),
+                    Quick::Unknown => {}
+                }
+            }
+        }
+        assert!(compared >= 8, "{compared}");
     }
 
     #[test]
