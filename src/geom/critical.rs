@@ -42,7 +42,7 @@ fn det_poly(p: &[DVec2], q: &[DVec2]) -> Vec<f64> {
 }
 
 /// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1] (of degree
-/// 2n − 3 for degree n; for a cubic from the closed form of [`CubicDets`]).
+/// 2n − 3 for degree n; for a cubic in closed form: see `CubicDets`).
 pub fn inflection_polynomial(b: &Bezier) -> Vec<f64> {
     if let Some(CubicDets { a, b, c }) = cubic_dets(b.points()) {
         // D/18 = a (1−u)³ + (a + c)(1−u)² u + (b + c)(1−u) u² + b u³.
