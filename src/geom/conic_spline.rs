@@ -4,9 +4,13 @@
 //! then into affine spirals at the sextactic points (dk/dr = 0). On each affine spiral the arcs
 //! are found one after another from the start: the next breakpoint is the farthest end t whose
 //! optimal bitangent arc over [t_i, t] is within ε. By Prop. 3.4 (and its parabolic remark) that
-//! distance increases with t, so the end is found by a bracketing search (regula falsi in
-//! log(distance) against log(t − t_i), with bisection where a trial arc is infeasible), after first
-//! testing the whole remaining piece.
+//! distance increases with t, so the end is found by a bracketed search in y = ln(h/ε) against
+//! x = ln(t − t_i): the whole remaining piece (first when it is not much longer than the previous
+//! arc), the previous arc's span, then inverse quadratic interpolation / secant steps aimed just
+//! inside ε, with regula falsi (Illinois) or bisection as the safeguard; the breakpoint is within
+//! ~1e-9 of its span of the root. Parabolic searches steer by quick trials (the displacement at
+//! its extrema only, found from those of the neighbouring trial) and certify the breakpoint with
+//! the full trial, which must agree (else that arc is searched again by full trials).
 //!
 //! * **Parabolic**: the bitangent parabola is unique (μ = μ_p of [`super::conic_arc`]); infeasible
 //!   when the piece turns by π or more.
@@ -22,12 +26,13 @@
 
 use glam::DVec2;
 
+use super::bezier::Bezier;
 use super::conic_arc::{ConicArc, EndFrame};
-use super::critical::{cusps, inflections, sextactic_points};
+use super::critical::critical_points_in;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
-    Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
-    dense_hausdorff, normal_extrema,
+    CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
+    dense_hausdorff, displacement, normal_extrema, normal_extrema_hinted,
 };
 use super::invariants::affine_local;
 
@@ -251,6 +256,15 @@ pub fn split_points(curve: &impl ParamCurve) -> Vec<Breakpoint> {
 
 /// [`split_points`], optionally without the sextactic points.
 pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakpoint> {
+    split_points_in(curve, sextactic, curve.bernstein_pieces().as_deref())
+}
+
+/// [`split_points_with`] with the polynomial pieces given (`curve.bernstein_pieces()`).
+fn split_points_in(
+    curve: &impl ParamCurve,
+    sextactic: bool,
+    bern: Option<&[(Bezier, f64, f64)]>,
+) -> Vec<Breakpoint> {
     let (a, b) = curve.domain();
     let span = b - a;
     let mut out: Vec<Breakpoint> = Vec::new();
@@ -271,7 +285,8 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
         }
     }
     let near = |out: &[Breakpoint], t: f64| out.iter().any(|q| (q.t - t).abs() <= 1e-9 * span);
-    for t in cusps(curve) {
+    let (cusp, infl, sext) = critical_points_in(curve, bern, sextactic);
+    for t in cusp {
         if t > a && t < b && !near(&out, t) {
             out.push(Breakpoint {
                 t,
@@ -281,17 +296,17 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
     }
     // Straight stretches (D ≡ 0): the sampled sign changes of D and dk/dr there are rounding.
     // (Polynomial pieces are handled exactly by `critical`.)
-    let poly = curve.bernstein_pieces().is_some();
+    let poly = bern.is_some();
     let size = if poly {
         0.0
     } else {
-        rough_size(curve).unwrap_or(0.0)
+        rough_size(curve, None).unwrap_or(0.0)
     };
     let straight_at = |t: f64| {
         let h = 1e-3 * span;
         !poly && is_straight(curve, (t - h).max(a), (t + h).min(b), size)
     };
-    for t in inflections(curve) {
+    for t in infl {
         if straight_at(t) {
             continue;
         }
@@ -302,11 +317,6 @@ pub fn split_points_with(curve: &impl ParamCurve, sextactic: bool) -> Vec<Breakp
             });
         }
     }
-    let sext = if sextactic {
-        sextactic_points(curve)
-    } else {
-        Vec::new()
-    };
     for t in sext {
         if straight_at(t) {
             continue;
@@ -369,8 +379,11 @@ pub fn optimal_spline_observed(
 }
 
 /// Size of the curve from 65 samples (largest distance from the start point; 0 for a point).
-fn rough_size(curve: &impl ParamCurve) -> Result<f64, GeomError> {
-    if let Some(pieces) = curve.bernstein_pieces() {
+fn rough_size(
+    curve: &impl ParamCurve,
+    bern: Option<&[(Bezier, f64, f64)]>,
+) -> Result<f64, GeomError> {
+    if let Some(pieces) = bern {
         let p0 = pieces.first().and_then(|p| p.0.points().first().copied());
         let p0 = p0.ok_or_else(|| GeomError::Invalid("empty path".into()))?;
         let mut m = 0.0f64;
@@ -419,7 +432,8 @@ fn spline(
             "tolerance must be > 0, got {raw}"
         )));
     }
-    let size = rough_size(curve)?;
+    let bern = curve.bernstein_pieces();
+    let size = rough_size(curve, bern.as_deref())?;
     if size.is_nan() || size <= 0.0 {
         return Err(GeomError::Degenerate("the curve is a single point".into()));
     }
@@ -431,14 +445,18 @@ fn spline(
         t: a,
         reason: BreakReason::Start,
     }];
-    breaks.extend(split_points_with(curve, opts.split_sextactic));
+    breaks.extend(split_points_in(
+        curve,
+        opts.split_sextactic,
+        bern.as_deref(),
+    ));
     breaks.push(Breakpoint {
         t: b,
         reason: BreakReason::End,
     });
-    let mut pieces = Vec::new();
-    let mut arcs = Vec::new();
-    let fast: Option<Vec<FastBezier>> = curve.bernstein_pieces().and_then(|ps| {
+    let mut pieces = Vec::with_capacity(breaks.len());
+    let mut arcs = Vec::with_capacity(2 * breaks.len());
+    let fast: Option<Vec<FastBezier>> = bern.as_deref().and_then(|ps| {
         ps.iter()
             .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
             .collect()
@@ -542,19 +560,19 @@ impl FastBezier {
         }
         let mut hodo = [[DVec2::ZERO; 8]; 7];
         let mut len = [0usize; 7];
-        let mut cur: Vec<DVec2> = points.to_vec();
-        for k in 0..7 {
-            len[k] = cur.len();
-            hodo[k][..cur.len()].copy_from_slice(&cur);
-            if cur.len() <= 1 {
-                // Higher hodographs are zero (len 0).
-                for l in len.iter_mut().skip(k + 1) {
-                    *l = 0;
-                }
+        hodo[0][..points.len()].copy_from_slice(points);
+        len[0] = points.len();
+        // The k-th hodograph from the (k−1)-th; higher ones of a point are zero (len 0).
+        for k in 1..7 {
+            let m = len[k - 1];
+            if m <= 1 {
                 break;
             }
-            let d = (cur.len() - 1) as f64;
-            cur = cur.windows(2).map(|w| (w[1] - w[0]) * d).collect();
+            let d = (m - 1) as f64;
+            for i in 0..m - 1 {
+                hodo[k][i] = (hodo[k - 1][i + 1] - hodo[k - 1][i]) * d;
+            }
+            len[k] = m - 1;
         }
         Some(Self { t0, t1, hodo, len })
     }
@@ -568,22 +586,57 @@ impl ParamCurve for FastBezier {
         let h = self.t1 - self.t0;
         let u = (t - self.t0) / h;
         let mut out = [DVec2::ZERO; super::curve::MAX_DERIV + 1];
+        if self.len[0] == 4 && order <= 2 {
+            // A cubic (glyph outlines), up to f'': one de Casteljau triangle gives f, and f', f''
+            // from the differences of its second and first levels.
+            let p = &self.hodo[0];
+            let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
+            let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
+            let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
+            out[0] = lerp(b0, b1);
+            out[1] = (b1 - b0) * (3.0 / h);
+            out[2] = (a2 - a1 * 2.0 + a0) * (6.0 / (h * h));
+            return out;
+        }
         let mut scale = 1.0;
         for k in 0..=order.min(super::curve::MAX_DERIV) {
             let n = self.len[k];
             if n == 0 {
                 break;
             }
-            let mut b = self.hodo[k];
-            for level in 1..n {
-                for i in 0..n - level {
-                    b[i] += (b[i + 1] - b[i]) * u;
-                }
-            }
-            out[k] = b[0] * scale;
+            out[k] = de_casteljau_small(&self.hodo[k], n, u) * scale;
             scale /= h;
         }
         out
+    }
+}
+
+/// The point at u of the Bézier with the first n ≤ 8 of the control points `b` (de Casteljau;
+/// unrolled for the degrees of glyph outlines, the same operations in the same order otherwise).
+#[inline]
+fn de_casteljau_small(b: &[DVec2; 8], n: usize, u: f64) -> DVec2 {
+    let lerp = |p: DVec2, q: DVec2| p + (q - p) * u;
+    match n {
+        1 => b[0],
+        2 => lerp(b[0], b[1]),
+        3 => {
+            let (p0, p1) = (lerp(b[0], b[1]), lerp(b[1], b[2]));
+            lerp(p0, p1)
+        }
+        4 => {
+            let (p0, p1, p2) = (lerp(b[0], b[1]), lerp(b[1], b[2]), lerp(b[2], b[3]));
+            let (q0, q1) = (lerp(p0, p1), lerp(p1, p2));
+            lerp(q0, q1)
+        }
+        _ => {
+            let mut w = *b;
+            for level in 1..n {
+                for i in 0..n - level {
+                    w[i] += (w[i + 1] - w[i]) * u;
+                }
+            }
+            w[0]
+        }
     }
 }
 
@@ -729,16 +782,160 @@ pub fn optimal_arc(
 
 fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
     let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)?;
-    let turning = grid.turning().abs();
     let f = grid.frame()?;
     // The frame's turning is in (0, 2π); the curve's must agree (it may exceed 2π).
-    if (turning - f.turning).abs() > 1e-6 {
+    if !grid.turning_is(&f) {
         return None;
     }
     Some((grid, f))
 }
 
+/// The outcome of [`quick_parabolic`].
+enum Quick {
+    /// The trial's answer: no admissible parabola (it would turn by π or more), or the
+    /// displacement at its extrema near the seeds (not a certificate).
+    Done(Option<Trial>),
+    /// The quick evaluation does not apply here: evaluate the full trial.
+    Unknown,
+}
+
+/// The parabolic trial over [t0, t1] evaluated only where it matters during the search: the
+/// bitangent parabola's displacement d at its local extrema, each found by the secant method on
+/// d' from a seed (the relative position u ∈ (0, 1) of an extremum of a neighbouring trial:
+/// extrema move little with the end). No grid, no check of the normal method's conditions:
+/// the search steers by it, and the breakpoint it finds is certified by the full [`trial`]
+/// (which must agree), so a missed extremum costs a repeated search, never a wrong arc. A
+/// trial beyond ε by an extremum that exists is beyond ε for the full trial too.
+///
+/// `start` is the end sample at t0 ([`CurveSample::new_at_end`], shared by the trials of a
+/// search).
+fn quick_parabolic(
+    curve: &impl ParamCurve,
+    start: Option<&CurveSample>,
+    t1: f64,
+    seeds: &[f64],
+) -> Quick {
+    let (Some(s0), Some(s1)) = (start, CurveSample::new_at_end(curve, t1, -1.0)) else {
+        return Quick::Unknown;
+    };
+    let t0 = s0.t;
+    let Ok(f) = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan) else {
+        return Quick::Unknown;
+    };
+    if f.turning >= std::f64::consts::PI {
+        return Quick::Done(None);
+    }
+    let Ok(arc) = ConicArc::from_frame(&f, f.mu_parabola) else {
+        return Quick::Unknown;
+    };
+    let span = t1 - t0;
+    let at = |t: f64| -> Option<(f64, f64, f64)> {
+        let s = CurveSample::new(curve, t)?;
+        let (d, dd, _) = displacement(&f, f.mu_parabola, &s)?;
+        Some((d, dd, s.kappa))
+    };
+    let mut ex = Extrema {
+        d_max: 0.0,
+        t_max: t0,
+        d_min: 0.0,
+        t_min: t0,
+    };
+    for &u in seeds {
+        if !(u > 0.0 && u < 1.0) {
+            return Quick::Unknown;
+        }
+        let mut ta = t0 + u * span;
+        let mut tb = ta + 1e-3 * span * if u < 0.5 { 1.0 } else { -1.0 };
+        let (Some((_, ga0, _)), Some((mut d, gb0, mut kappa))) = (at(ta), at(tb)) else {
+            return Quick::Unknown;
+        };
+        let (mut ga, mut gb) = (ga0, gb0);
+        let mut converged = false;
+        for _ in 0..12 {
+            if gb == 0.0 {
+                converged = true;
+                break;
+            }
+            if ga == gb {
+                break;
+            }
+            let tc = tb - gb * (tb - ta) / (gb - ga);
+            if !(tc > t0 + 1e-3 * span && tc < t1 - 1e-3 * span) {
+                break;
+            }
+            let Some((dc, gc, kc)) = at(tc) else {
+                return Quick::Unknown;
+            };
+            (ta, ga) = (tb, gb);
+            (tb, gb, d, kappa) = (tc, gc, dc, kc);
+            // d is stationary there: a step of 1e-7 of the span leaves it exact to ~1e-13.
+            if (tb - ta).abs() <= 1e-7 * span {
+                converged = true;
+                break;
+            }
+        }
+        // The normal method's condition at the extremum (the foot is the nearest point).
+        if !converged || d * kappa >= 1.0 {
+            return Quick::Unknown;
+        }
+        if d > ex.d_max {
+            (ex.d_max, ex.t_max) = (d, tb);
+        }
+        if d < ex.d_min {
+            (ex.d_min, ex.t_min) = (d, tb);
+        }
+    }
+    Quick::Done(Some(Trial {
+        arc,
+        h: ex.abs_max(),
+        extrema: Some(ex),
+    }))
+}
+
+/// |d| at the middle of [t0, t1] for the bitangent parabola (`None` where there is none or
+/// the normal misses it).
+fn mid_displacement(curve: &impl ParamCurve, s0: &CurveSample, t1: f64) -> Option<f64> {
+    let t0 = s0.t;
+    let s1 = CurveSample::new_at_end(curve, t1, -1.0)?;
+    let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).ok()?;
+    if f.turning >= std::f64::consts::PI {
+        return None;
+    }
+    let s = CurveSample::new(curve, 0.5 * (t0 + t1))?;
+    displacement(&f, f.mu_parabola, &s).map(|(d, _, _)| d.abs())
+}
+
+/// Relative positions in (0, 1) of a trial's interior displacement extrema over [t0, t1] (the
+/// seeds of [`quick_parabolic`]); none where the trial has no extrema.
+fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
+    let mut out = [0.0; 2];
+    let mut n = 0;
+    if let Some(ex) = tr.extrema {
+        for (d, t) in [(ex.d_max, ex.t_max), (ex.d_min, ex.t_min)] {
+            let u = (t - t0) / (t1 - t0);
+            if d != 0.0 && u > 0.0 && u < 1.0 {
+                out[n] = u;
+                n += 1;
+            }
+        }
+    }
+    (out, n)
+}
+
 fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
+    trial_hinted(curve, t0, t1, kind, eps, &[])
+}
+
+/// [`trial`] with hints for the refinement of the displacement extrema
+/// ([`super::hausdorff::normal_extrema_hinted`]; parabolic trials).
+fn trial_hinted(
+    curve: &impl ParamCurve,
+    t0: f64,
+    t1: f64,
+    kind: SplineKind,
+    eps: f64,
+    hints: &[f64],
+) -> Option<Trial> {
     let (grid, f) = grid_for(curve, t0, t1)?;
     match kind {
         SplineKind::Parabolic => {
@@ -746,7 +943,7 @@ fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) 
                 return None;
             }
             let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
-            Some(measure(curve, &grid, &f, arc, eps))
+            Some(measure(curve, &grid, &f, arc, eps, hints))
         }
         SplineKind::Conic => optimal_conic(curve, &grid, &f, eps),
     }
@@ -758,8 +955,9 @@ fn measure(
     f: &EndFrame,
     arc: ConicArc,
     eps: f64,
+    hints: &[f64],
 ) -> Trial {
-    match normal_extrema(curve, grid, f, arc.mu) {
+    match normal_extrema_hinted(curve, grid, f, arc.mu, hints) {
         Some(ex) => Trial {
             arc,
             h: ex.abs_max(),
@@ -811,7 +1009,7 @@ fn optimal_conic(
     }
     if gm == 0.0 {
         let arc = ConicArc::from_frame(f, mid).ok()?;
-        return Some(measure(curve, grid, f, arc, eps));
+        return Some(measure(curve, grid, f, arc, eps, &[]));
     }
     // Move the intersection point towards the end that changes the sign of g.
     let (mut lo, mut glo, mut hi, mut ghi) = (mid, gm, mid, gm);
@@ -851,7 +1049,7 @@ fn optimal_conic(
     }
     let mu = brent_root(g, lo, hi, glo, ghi, 1e-15 * lo.abs().max(hi.abs()), 200)?;
     let arc = ConicArc::from_frame(f, mu).ok()?;
-    Some(measure(curve, grid, f, arc, eps))
+    Some(measure(curve, grid, f, arc, eps, &[]))
 }
 
 /// Where the normal method does not apply: minimise the direct distance over μ (golden section on
@@ -956,6 +1154,31 @@ fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
 /// Relative parameter accuracy of each breakpoint (of the arc's span).
 const BREAK_REL_TOL: f64 = 1e-9;
 
+/// The value of ln(h/ε) the search's secant steps aim at: just inside ε, within the stopping test
+/// `ln(h/ε) ≥ −4e-9`, so that a step that lands where it aims ends the search.
+const SEARCH_TARGET: f64 = -2e-9;
+
+/// The whole remaining piece is tried first only when it is at most this many times the previous
+/// arc's span (a longer one is all but certain to be beyond ε; it is still tried when the search
+/// reaches its end).
+const WHOLE_FIRST_RATIO: f64 = 1.3;
+
+/// x at y = `target` from the points (x_i, y_i) (at most three, latest last): inverse quadratic
+/// interpolation through three, the secant through two, the power law y = p x + c through one.
+/// NaN where the y values do not separate the points.
+fn interpolate_x(pts: &[(f64, f64)], target: f64, p: f64) -> f64 {
+    match *pts {
+        [(xa, ya), (xb, yb), (xc, yc)] if ya != yb && yb != yc && ya != yc => {
+            xa * (target - yb) / (ya - yb) * (target - yc) / (ya - yc)
+                + xb * (target - ya) / (yb - ya) * (target - yc) / (yb - yc)
+                + xc * (target - ya) / (yc - ya) * (target - yb) / (yc - yb)
+        }
+        [.., (xa, ya), (xb, yb)] if ya != yb => xb + (target - yb) * (xb - xa) / (yb - ya),
+        [.., (xb, yb)] => xb + (target - yb) / p,
+        _ => f64::NAN,
+    }
+}
+
 /// Fit one affine spiral piece [a, b] from its start (see module docs).
 pub fn fit_piece(
     curve: &impl ParamCurve,
@@ -981,84 +1204,192 @@ fn fit_piece_observed(
         SplineKind::Parabolic => 4.0,
         SplineKind::Conic => 5.0,
     };
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(4);
     let mut t0 = a;
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
+    // Parabolic searches steer by [`quick_parabolic`] once a trial has given the positions of
+    // the displacement extrema (`seeds`: at first the middle, where a parabola's one extremum
+    // usually is); the arc found is then certified by the full trial, and searched again with
+    // full trials only (`full_only`) where the two disagree.
+    let mut seeds = ([0.5f64, 0.0], 1usize);
+    let mut full_only = kind != SplineKind::Parabolic;
     while b - t0 > min_step {
-        if !observe(t0) {
-            return Err(GeomError::Cancelled);
-        }
-        let whole = trial(curve, t0, b, kind, eps);
-        if let Some(tr) = &whole
-            && tr.h <= eps
-        {
-            out.push(spline_arc(t0, b, tr, kind));
-            break;
-        }
-        // lo: feasible (≤ ε), hi: not; log-distances for regula falsi (y = ln(h/ε)).
+        let mut best_certified = true;
+        let start = if full_only {
+            None
+        } else {
+            CurveSample::new_at_end(curve, t0, 1.0)
+        };
+        // lo: feasible (≤ ε), hi: not (known once tested: the whole remaining piece [t0, b] is
+        // only tested first when it is not much longer than the previous arc); y = ln(h/ε).
         let mut lo = t0;
         let mut ylo = f64::NEG_INFINITY;
         let mut best: Option<Trial> = None;
         let mut hi = b;
-        let mut yhi = whole.map_or(f64::INFINITY, |t| (t.h / eps).ln());
+        let mut yhi = f64::INFINITY;
+        let mut hi_known = false;
+        // Whether hi's verdict is the full trial's (a quick trial's "no parabola" is: the same
+        // end frame decides both).
+        let mut hi_certified = true;
+        // The latest finite evaluations (x, y) = (ln(t − t0), ln(h/ε)), latest last.
+        let mut recent = [(f64::NAN, f64::NAN); 3];
+        let mut n_recent = 0usize;
+        let whole_first = prev_span <= 0.0 || b - t0 <= WHOLE_FIRST_RATIO * prev_span;
         let mut side = 0i32; // +1 lo moved last, −1 hi moved last
         let mut repeat = 0;
         for it in 0..200 {
             let tol = BREAK_REL_TOL * (lo - t0).max(1e-3 * (hi - t0));
             // Done when the bracket is tight, or when the feasible end is already at ε to within
             // a relative 4e-9 (h ∝ span^p: lo is then within ~1e-9 of the span from the root).
-            if hi - lo <= tol || ylo >= -4e-9 {
+            if lo == b || (hi_known && hi - lo <= tol) || ylo >= -4e-9 {
                 break;
             }
-            let xl = (lo - t0).ln();
-            let xh = (hi - t0).ln();
-            let mut t = if it == 0 && prev_span > 0.0 && t0 + prev_span < hi {
-                // Neighbouring arcs have nearly the same span: try the previous one first.
-                t0 + prev_span
-            } else if !yhi.is_finite() {
-                0.5 * (lo + hi)
-            } else if !ylo.is_finite() {
-                t0 + (xh - yhi / p).exp()
-            } else {
-                // Illinois: halve the retained end's y when one side moved twice.
-                let (yl, yh) = match (side, repeat >= 1) {
-                    (1, true) => (ylo, 0.5 * yhi),
-                    (-1, true) => (0.5 * ylo, yhi),
-                    _ => (ylo, yhi),
-                };
-                t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
-            };
             let margin = 0.5 * tol;
-            if t.is_nan() || t <= lo + margin {
-                t = lo + margin;
+            let inside = |t: f64| t > lo + margin && (t < hi - margin || (!hi_known && t <= hi));
+            // Trial ends: the whole piece, the previous arc's span, then inverse quadratic
+            // interpolation of x(y) through the three latest evaluations (the secant through two,
+            // the power law h ∝ span^p through one), aimed just below ε so that a step that lands
+            // where it aims ends the search; the bracket's regula falsi (Illinois) or bisection
+            // where that leaves the bracket, and always after a few steps.
+            let mut t = f64::NAN;
+            let next_prev = prev_span > 0.0 && t0 + prev_span < hi;
+            if it == 0 && whole_first {
+                t = b;
+            } else if (it == 0 || (it == 1 && whole_first)) && next_prev {
+                // Neighbouring arcs have nearly the same span.
+                t = t0 + prev_span;
+            } else if it < 8 && n_recent > 0 {
+                t = t0 + interpolate_x(&recent[3 - n_recent..], SEARCH_TARGET, p).exp();
             }
-            if t >= hi - margin {
-                t = hi - margin;
+            if !inside(t) {
+                let xl = (lo - t0).ln();
+                let xh = (hi - t0).ln();
+                t = if !hi_known {
+                    // Feasible so far: the power law from lo, or the whole piece.
+                    (t0 + (xl + (SEARCH_TARGET - ylo) / p).exp()).min(b)
+                } else if !yhi.is_finite() {
+                    0.5 * (lo + hi)
+                } else if !ylo.is_finite() {
+                    t0 + (xh - yhi / p).exp()
+                } else {
+                    // Illinois: halve the retained end's y when one side moved twice.
+                    let (yl, yh) = match (side, repeat >= 1) {
+                        (1, true) => (ylo, 0.5 * yhi),
+                        (-1, true) => (0.5 * ylo, yhi),
+                        _ => (ylo, yhi),
+                    };
+                    t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
+                };
+            }
+            if !hi_known && t >= b - margin {
+                t = b;
+            } else {
+                if t.is_nan() || t <= lo + margin {
+                    t = lo + margin;
+                }
+                if t >= hi - margin {
+                    t = hi - margin;
+                }
             }
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
-            let tr = trial(curve, t0, t, kind, eps);
+            // The whole piece is usually within ε when it is tried first: where the displacement
+            // at its middle is well inside ε, the full trial (the certificate) right away.
+            let likely_whole = it == 0
+                && t == b
+                && start
+                    .as_ref()
+                    .and_then(|s0| mid_displacement(curve, s0, b))
+                    .is_some_and(|d| d <= 0.8 * eps);
+            // Once the latest evaluation is within 1e-4 of ε (in ln h), the interpolated step
+            // all but always ends the search: take it with the full trial, which certifies it.
+            let likely_last = it >= 1 && n_recent > 0 && recent[2].1.abs() < 1e-4;
+            let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole && !likely_last {
+                match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
+                    Quick::Done(x) => (x, false),
+                    Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
+                }
+            } else {
+                (trial(curve, t0, t, kind, eps), true)
+            };
+            if let Some(x) = &tr {
+                let s = seeds_of(x, t0, t);
+                if s.1 > 0 {
+                    seeds = s;
+                }
+            }
             let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
             let new_side = if ok { 1 } else { -1 };
             repeat = if new_side == side { repeat + 1 } else { 0 };
             side = new_side;
+            let y = tr
+                .as_ref()
+                .map_or(f64::INFINITY, |x| (x.h.max(1e-300 * eps) / eps).ln());
+            if y.is_finite() {
+                recent.rotate_left(1);
+                recent[2] = ((t - t0).ln(), y);
+                n_recent = (n_recent + 1).min(3);
+            }
             if ok {
-                let tr = tr.ok_or_else(|| GeomError::NoConvergence("trial".into()))?;
                 lo = t;
-                ylo = (tr.h.max(1e-300 * eps) / eps).ln();
-                best = Some(tr);
+                ylo = y;
+                best = tr;
+                best_certified = certified;
             } else {
                 hi = t;
-                yhi = tr.map_or(f64::INFINITY, |x| (x.h / eps).ln());
+                yhi = y;
+                hi_known = true;
+                hi_certified = certified || tr.is_none();
             }
         }
-        let Some(tr) = best else {
+        let Some(mut tr) = best else {
             return Err(GeomError::NoConvergence(format!(
                 "no arc from t = {t0} is within ε = {eps}"
             )));
         };
+        // A breakpoint that the tight bracket ended (not h(lo) at ε) is maximal by hi's verdict:
+        // a quick one is confirmed by the full trial.
+        if lo < b && ylo < -4e-9 && !hi_certified {
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
+            }
+            if trial(curve, t0, hi, kind, eps).is_some_and(|x| x.h <= eps) {
+                full_only = true;
+                continue;
+            }
+        }
+        if !best_certified {
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
+            }
+            // Agreement to 1e-9 ε: the same extremum (d itself carries rounding noise of ~1e-12
+            // relative from the cancellation in Q_μ(α) on short arcs).
+            let hints: Vec<f64> = tr
+                .extrema
+                .iter()
+                .flat_map(|e| {
+                    [(e.d_max, e.t_max), (e.d_min, e.t_min)]
+                        .into_iter()
+                        .filter(|&(d, _)| d != 0.0)
+                        .map(|(_, t)| t)
+                })
+                .collect();
+            match trial_hinted(curve, t0, lo, kind, eps, &hints) {
+                Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
+                _ => {
+                    // The quick evaluation missed something: this arc again, by full trials.
+                    full_only = true;
+                    continue;
+                }
+            }
+        }
+        full_only = kind != SplineKind::Parabolic;
+        let s = seeds_of(&tr, t0, lo);
+        if s.1 > 0 {
+            seeds = s;
+        }
         if lo - t0 <= min_step {
             return Err(GeomError::NoConvergence(format!("stalled at t = {t0}")));
         }
@@ -1199,6 +1530,22 @@ mod tests {
             }
         }
         assert!(FastBezier::new(&pts, 1.0, 1.0).is_none());
+        // Cubics up to f'' take their own path.
+        let cubic = pts[..4].to_vec();
+        let b = super::super::bezier::Bezier::new(cubic.clone()).expect("valid");
+        let f = FastBezier::new(&cubic, -1.0, 1.0).expect("cubic");
+        for i in 0..=10 {
+            let u = i as f64 / 10.0;
+            let want = b.derivs(u, 2);
+            let got = f.derivs(-1.0 + 2.0 * u, 2);
+            for k in 0..=2 {
+                let scaled = want[k] / 2f64.powi(k as i32);
+                assert!(
+                    (got[k] - scaled).length() <= 1e-13 * (1.0 + scaled.length()),
+                    "{k}"
+                );
+            }
+        }
     }
 
     #[test]
@@ -1246,6 +1593,47 @@ mod tests {
         assert_eq!(a["conic"].as_array().map(|x| x.len()), Some(6));
         assert!(a["bezier"]["p1"].is_array() && a["bezier"]["w"].is_f64());
         assert_eq!(v["count"].as_u64(), Some(s.arcs.len() as u64));
+    }
+
+    #[test]
+    fn quick_parabolic_trial_agrees_with_the_full_trial() {
+        // An inflection-free cubic; sub-arcs of several lengths from several starts.
+        let c = FastBezier::new(
+            &[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(30.0, 80.0),
+                DVec2::new(110.0, 90.0),
+                DVec2::new(140.0, 20.0),
+            ],
+            0.0,
+            1.0,
+        )
+        .expect("cubic");
+        let mut compared = 0;
+        for &t0 in &[0.0, 0.2, 0.45] {
+            let start = CurveSample::new_at_end(&c, t0, 1.0).expect("regular");
+            for &len in &[0.02, 0.1, 0.3, 0.5] {
+                let t1 = t0 + len;
+                let full = trial(&c, t0, t1, SplineKind::Parabolic, 1.0);
+                match quick_parabolic(&c, Some(&start), t1, &[0.5]) {
+                    Quick::Done(Some(q)) => {
+                        let f = full.expect("full trial");
+                        // Relative 1e-9 above the rounding floor of d (cancellation in Q_μ(α):
+                        // ~1e-16 of the coordinates, amplified on short arcs).
+                        assert!(
+                            (q.h - f.h).abs() <= 1e-9 * f.h + 1e-14 * 140.0,
+                            "[{t0}, {t1}]: quick {} vs full {}",
+                            q.h,
+                            f.h
+                        );
+                        compared += 1;
+                    }
+                    Quick::Done(None) => assert!(full.is_none(), "[{t0}, {t1}]"),
+                    Quick::Unknown => {}
+                }
+            }
+        }
+        assert!(compared >= 8, "{compared}");
     }
 
     #[test]

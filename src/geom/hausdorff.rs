@@ -116,17 +116,18 @@ pub fn displacement(f: &EndFrame, mu: f64, s: &CurveSample) -> Option<(f64, f64,
         -2.0 * c / q
     };
     let x = s.p + s.nrm * d;
-    let (x0, x2, xm) = f.lines(x);
+    // The lines are affine: L(α + d N) = L(α) + d [·, N].
+    let (x0, x2, xm) = (l0 + d * g0, l2 + d * g2, m + d * gm);
     // Wrong side of the chord (beyond the arc's ends): allow rounding-level violations only.
     if f.sense * xm > 1e-12 * f.chord_len {
         return None;
     }
-    // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v].
-    let grad_dot =
-        |v: DVec2| x2 * det(f.t0, v) + x0 * det(f.t2, v) - 2.0 * mu * xm * det(f.chord, v);
-    let dn = -s.kappa * s.speed * d; // d N' = −κ |α'| d T
-    let num = grad_dot(s.d1 + s.tan * dn);
-    let den = grad_dot(s.nrm);
+    // ∇Q(x)·v = L2(x)[T0,v] + L0(x)[T2,v] − 2μ M(x)[ĉ,v]; with α' = |α'| T and d N' = −κ |α'| d T
+    // the numerator is ∇Q(x)·T (|α'| − κ |α'| d).
+    let grad_dot = |v0: f64, v2: f64, vm: f64| x2 * v0 + x0 * v2 - 2.0 * mu * xm * vm;
+    let along = s.speed - s.kappa * s.speed * d;
+    let num = along * grad_dot(det(f.t0, s.tan), det(f.t2, s.tan), det(f.chord, s.tan));
+    let den = grad_dot(g0, g2, gm);
     let dd = if den != 0.0 { -num / den } else { 0.0 };
     Some((d, dd, x))
 }
@@ -168,13 +169,19 @@ impl PieceGrid {
     pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64, n: usize) -> Option<Self> {
         let n = n.max(4);
         let mut samples = Vec::with_capacity(n + 1);
+        // cos(π i / n), tabulated for the grid every trial arc uses.
+        let cos_table = (n == GRID_INTERVALS).then(grid_cosines);
         for i in 0..=n {
             let t = if i == 0 {
                 t0
             } else if i == n {
                 t1
             } else {
-                t0 + (t1 - t0) * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / n as f64).cos())
+                let c = match cos_table {
+                    Some(tab) => tab[i],
+                    None => (std::f64::consts::PI * i as f64 / n as f64).cos(),
+                };
+                t0 + (t1 - t0) * 0.5 * (1.0 - c)
             };
             samples.push(if i == 0 {
                 CurveSample::new_at_end(curve, t, 1.0)?
@@ -185,6 +192,62 @@ impl PieceGrid {
             });
         }
         Some(Self { t0, t1, samples })
+    }
+
+    /// Whether the curve's total turning over the piece ([`PieceGrid::turning`]) is the frame's
+    /// turning θ ∈ (0, 2π) (to 1e-6), i.e. whether the tangent turns by θ and not by θ + 2πk.
+    /// Where every grid step turns in the frame's sense by less than π/2 the turning is
+    /// monotone, and the count of quarter turns passed (tangent quadrants relative to T0)
+    /// decides: it stays below 4 exactly when the turning stays below 2π. Elsewhere the steps'
+    /// angles are summed.
+    pub fn turning_is(&self, f: &EndFrame) -> bool {
+        let Some(first) = self.samples.first() else {
+            return false;
+        };
+        let t0 = first.tan;
+        // Quadrant of v's angle from T0 in the frame's sense, half-open: [0, π/2) ↦ 0, ….
+        let quadrant = |v: DVec2| -> u32 {
+            let x = t0.dot(v);
+            let y = f.sense * det(t0, v);
+            if y >= 0.0 && x > 0.0 {
+                0
+            } else if x <= 0.0 && y > 0.0 {
+                1
+            } else if y <= 0.0 && x < 0.0 {
+                2
+            } else {
+                3
+            }
+        };
+        let mut passed = 0u32;
+        let mut q = 0u32;
+        let mut monotone = true;
+        for w in self.samples.windows(2) {
+            let (a, b) = (w[0].tan, w[1].tan);
+            if !(f.sense * det(a, b) >= 0.0 && a.dot(b) > 0.0) {
+                monotone = false;
+                break;
+            }
+            let qb = quadrant(b);
+            // A step below π/2 passes at most one quadrant boundary; a step back (rounding at
+            // a boundary) leaves the decision to the sum.
+            let step = (qb + 4 - q) % 4;
+            if step > 1 {
+                monotone = false;
+                break;
+            }
+            passed += step;
+            q = qb;
+        }
+        if monotone {
+            // The exact sum agrees with θ except near a whole turn (θ within 1e-6 of 0 or 2π),
+            // where the sum decides as before.
+            let near_whole = f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
+            if !near_whole {
+                return passed < 4;
+            }
+        }
+        (self.turning().abs() - f.turning).abs() <= 1e-6
     }
 
     /// Total turning of the curve over the piece (sum of the tangent angle steps; exact as long as
@@ -213,9 +276,35 @@ pub fn normal_extrema(
     f: &EndFrame,
     mu: f64,
 ) -> Option<Extrema> {
+    normal_extrema_hinted(curve, grid, f, mu, &[])
+}
+
+/// [`normal_extrema`] with `hints`: parameters near which extrema are expected (from an earlier
+/// evaluation of a nearby arc). A hint in a grid interval where d' changes sign replaces the
+/// refinement there when d' changes sign within 1e-8 of the span around it (so the result is
+/// as accurate as the refinement's); the grid decides where extrema are, as without hints.
+pub fn normal_extrema_hinted(
+    curve: &impl ParamCurve,
+    grid: &PieceGrid,
+    f: &EndFrame,
+    mu: f64,
+    hints: &[f64],
+) -> Option<Extrema> {
     let n = grid.samples.len();
-    let mut vals: Vec<(f64, f64)> = Vec::with_capacity(n);
-    let mut prev_phi = 0.0f64;
+    let mut stack = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
+    let mut heap = Vec::new();
+    let vals: &mut [(f64, f64)] = if n <= stack.len() {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, (0.0, 0.0));
+        &mut heap
+    };
+    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
+    // arc's sense) must not decrease. Between two points in the closed upper half plane
+    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
+    // does not decrease); the angles themselves are compared otherwise.
+    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
+    let mut prev_v = f.t0; // φ = 0
     for (i, s) in grid.samples.iter().enumerate() {
         let (d, dd, x) = if i == 0 || i == n - 1 {
             (0.0, 0.0, s.p)
@@ -224,13 +313,15 @@ pub fn normal_extrema(
         };
         if i > 0 {
             let v = x - f.p0;
-            let phi = (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
-            if phi < prev_phi - 1e-12 {
+            let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
+            let quick =
+                upper(prev_v) && upper(v) && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
+            if !quick && angle(v) < angle(prev_v) - 1e-12 {
                 return None;
             }
-            prev_phi = phi;
+            prev_v = v;
         }
-        vals.push((d, dd));
+        vals[i] = (d, dd);
     }
     let span = grid.t1 - grid.t0;
     let mut ex = Extrema {
@@ -239,15 +330,18 @@ pub fn normal_extrema(
         d_min: 0.0,
         t_min: grid.t0,
     };
+    let (mut kappa_max, mut kappa_min) = (0.0f64, 0.0f64);
     for i in 1..n - 1 {
         let (d, _) = vals[i];
         if d > ex.d_max {
             ex.d_max = d;
             ex.t_max = grid.samples[i].t;
+            kappa_max = grid.samples[i].kappa;
         }
         if d < ex.d_min {
             ex.d_min = d;
             ex.t_min = grid.samples[i].t;
+            kappa_min = grid.samples[i].kappa;
         }
     }
     // Refine every interior sign change of d' (intervals touching the ends: d' = 0 there).
@@ -255,35 +349,45 @@ pub fn normal_extrema(
         let (da, a) = (vals[i].1, grid.samples[i].t);
         let (db, b) = (vals[i + 1].1, grid.samples[i + 1].t);
         if (da > 0.0 && db <= 0.0) || (da < 0.0 && db >= 0.0) {
-            let mut last = (f64::NAN, f64::NAN);
             let g = |t: f64| -> f64 {
                 match CurveSample::new(curve, t).and_then(|s| displacement(f, mu, &s)) {
                     Some((_, dd, _)) => dd,
                     None => f64::NAN,
                 }
             };
-            let t = brent_root(g, a, b, da, db, 1e-8 * span, 60)?;
+            // A hint inside the interval that brackets the root within 1e-8 of the span (Brent's
+            // accuracy here) is taken as it is.
+            let hinted = hints
+                .iter()
+                .copied()
+                .find(|&h| h > a && h < b)
+                .filter(|&h| {
+                    let delta = 0.5e-8 * span;
+                    let (gl, gr) = (g(h - delta), g(h + delta));
+                    gl.signum() == da.signum()
+                        && gr.signum() == -da.signum()
+                        && gl != 0.0
+                        && gr != 0.0
+                });
+            let t = match hinted {
+                Some(h) => h,
+                None => brent_root(g, a, b, da, db, 1e-8 * span, 60)?,
+            };
             let s = CurveSample::new(curve, t)?;
             let (d, _, _) = displacement(f, mu, &s)?;
-            last.0 = d;
-            last.1 = t;
-            if last.0 > ex.d_max {
-                ex.d_max = last.0;
-                ex.t_max = last.1;
+            if d > ex.d_max {
+                (ex.d_max, ex.t_max, kappa_max) = (d, t, s.kappa);
             }
-            if last.0 < ex.d_min {
-                ex.d_min = last.0;
-                ex.t_min = last.1;
+            if d < ex.d_min {
+                (ex.d_min, ex.t_min, kappa_min) = (d, t, s.kappa);
             }
         }
     }
-    // The foot must be the nearest point: the arc point lies before the centre of curvature.
-    for (d, t) in [(ex.d_max, ex.t_max), (ex.d_min, ex.t_min)] {
-        if d != 0.0 {
-            let s = CurveSample::new(curve, t)?;
-            if d * s.kappa >= 1.0 {
-                return None;
-            }
+    // The foot must be the nearest point: the arc point lies before the centre of curvature
+    // (κ of the sample where each extremum was found).
+    for (d, kappa) in [(ex.d_max, kappa_max), (ex.d_min, kappa_min)] {
+        if d != 0.0 && d * kappa >= 1.0 {
+            return None;
         }
     }
     Some(ex)
@@ -312,6 +416,18 @@ pub struct HausdorffReport {
 
 /// Number of grid intervals for the normal method.
 pub const GRID_INTERVALS: usize = 20;
+
+/// cos(π i / [`GRID_INTERVALS`]) for i = 0..=GRID_INTERVALS (computed once).
+fn grid_cosines() -> &'static [f64; GRID_INTERVALS + 1] {
+    static TABLE: std::sync::OnceLock<[f64; GRID_INTERVALS + 1]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut c = [0.0; GRID_INTERVALS + 1];
+        for (i, v) in c.iter_mut().enumerate() {
+            *v = (std::f64::consts::PI * i as f64 / GRID_INTERVALS as f64).cos();
+        }
+        c
+    })
+}
 
 /// Two-sided Hausdorff distance between the curve on [t0, t1] and the arc (normal method with the
 /// dense method as fallback). Errors for an invalid interval or a singular curve.
