@@ -177,7 +177,9 @@ impl BandQr {
         let n = self.r.len();
         let mut i = start;
         while i < n {
-            if row.iter().all(|&v| v == 0.0) {
+            // Rows taken in order of their first column end within the band (after W steps the
+            // row is exactly zero); the test only runs where that could fail.
+            if (!self.filled[i] || i >= start + W) && row.iter().all(|&v| v == 0.0) {
                 return;
             }
             if !self.filled[i] {
@@ -186,23 +188,27 @@ impl BandQr {
                 self.filled[i] = true;
                 return;
             }
-            let (a, b) = (self.r[i][0], row[0]);
+            let ri = &mut self.r[i];
+            let (a, b) = (ri[0], row[0]);
+            let mut next = [0.0; W];
             if b != 0.0 {
                 // a² + b² cannot overflow here: entries are basis values (≤ 1) and
                 // √λ-scaled stencils, far below 1e150.
                 let rho = (a * a + b * b).sqrt();
                 let (c, s) = (a / rho, b / rho);
-                for k in 0..W {
-                    let (u, v) = (self.r[i][k], row[k]);
-                    self.r[i][k] = c * u + s * v;
-                    row[k] = -s * u + c * v;
+                ri[0] = rho;
+                for k in 1..W {
+                    let (u, v) = (ri[k], row[k]);
+                    ri[k] = c * u + s * v;
+                    next[k - 1] = c * v - s * u;
                 }
                 let (u, v) = (self.y[i], y);
                 self.y[i] = c * u + s * v;
-                y = -s * u + c * v;
+                y = c * v - s * u;
+            } else {
+                next[..W - 1].copy_from_slice(&row[1..]);
             }
-            row.rotate_left(1);
-            row[W - 1] = 0.0;
+            row = next;
             i += 1;
         }
     }
