@@ -9,7 +9,8 @@ use super::curve::{Derivs, ParamCurve};
 use super::formula::FormulaCurve;
 use super::path::Path;
 
-/// A Bézier curve, a path of line/quadratic/cubic segments, or a formula curve.
+/// A Bézier curve, a path of line/quadratic/cubic segments, a formula curve, a uniform quadratic
+/// B-spline or a chain of conic arcs.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum AnyCurve {
