@@ -4,11 +4,11 @@
 
 use conica::geom::conic_spline::{
     ArcType, BreakReason, ConicSpline, SplineKind, Tolerance, optimal_arc, optimal_conic_spline,
-    optimal_parabolic_spline, svg_path_data,
+    optimal_parabolic_spline,
 };
 use conica::geom::curve::{Derivs, FnCurve};
 use conica::geom::hausdorff::dense_hausdorff;
-use conica::geom::{GeomError, ParamCurve};
+use conica::geom::{AnyCurve, GeomError, ParamCurve};
 use glam::DVec2;
 use std::f64::consts::PI;
 
@@ -499,47 +499,80 @@ fn straight_pieces_are_lines() {
     let s = optimal_conic_spline(&line, Tolerance::Absolute(1e-6)).expect("ok");
     assert_eq!(s.count, 1);
     assert_eq!(s.arcs[0].arc_type, ArcType::Line);
-    assert_eq!(svg_path_data(&s, 1e-7), "M 1 -2 L 7 0");
+    // Exported as one straight segment (the SVG round trip gives the document's coordinates).
+    let back = exported_back(&s, 1e-7);
+    let AnyCurve::Path { path } = &back else {
+        panic!("a path")
+    };
+    assert_eq!(path.len(), 1);
+    assert_eq!(
+        path.segments()[0].points(),
+        &[DVec2::new(1.0, -2.0), DVec2::new(7.0, 0.0)]
+    );
+}
+
+/// The spline through the app's SVG writer (`Geometry::Spline`), as path data and read back.
+fn exported(s: &ConicSpline, hyperbola_tol: f64) -> (String, AnyCurve) {
+    use conica::app::svg_export::{ExportOptions, Geometry, Layer, Style, export_svg};
+    use conica::app::svg_import::{ImportOptions, import_svg};
+    let layer = Layer {
+        name: "spline".into(),
+        style: Style::default(),
+        items: vec![Geometry::Spline {
+            arcs: s.arcs.clone(),
+            hyperbola_tol,
+        }],
+    };
+    let (svg, _) = export_svg(&[layer], &ExportOptions::default()).expect("export");
+    let d = svg
+        .split(" d=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .expect("path data")
+        .to_string();
+    let opts = ImportOptions {
+        arc_tolerance: 1e-9,
+        ..ImportOptions::default()
+    };
+    let back = import_svg(&svg, &opts).expect("import").document;
+    (d, back.curves[0].curve.clone())
+}
+
+fn exported_back(s: &ConicSpline, hyperbola_tol: f64) -> AnyCurve {
+    exported(s, hyperbola_tol).1
 }
 
 #[test]
-fn svg_path_data_follows_the_spline() {
+fn svg_export_follows_the_spline() {
     // Parabolic: one Q per arc. Conic: A for ellipses, quadratics within ε/10 for hyperbolas.
     let c = spiral();
     let p = optimal_parabolic_spline(&c, Tolerance::Absolute(1e-3)).expect("ok");
-    let d = svg_path_data(&p, 1e-4);
-    assert!(d.starts_with("M "));
+    let (d, _) = exported(&p, 1e-4);
+    assert!(d.starts_with('M'));
     assert_eq!(d.matches('Q').count(), p.count);
     let h = optimal_conic_spline(&hyperbola(1.5, 0.8, -1.4, 1.1), Tolerance::Absolute(1e-3))
         .expect("ok");
-    let d = svg_path_data(&h, 1e-4);
-    // Every emitted quadratic lies within ε + ε/10 of the curve (distance to dense curve samples).
-    let nums: Vec<f64> = d
-        .split(|ch: char| ch.is_ascii_alphabetic() || ch.is_whitespace())
-        .filter(|x| !x.is_empty())
-        .map(|x| x.parse().expect("number"))
-        .collect();
-    assert!(d.matches('Q').count() >= 1);
+    let (d, back) = exported(&h, 1e-4);
+    assert!(d.matches('Q').count() >= 1 && !d.contains('C'), "{d}");
+    // Every point of the exported quadratics lies within ε + ε/10 of the curve (distance to
+    // dense curve samples).
     let curve_pts: Vec<DVec2> = (0..=20000)
         .map(|i| hyperbola(1.5, 0.8, -1.4, 1.1).eval(-1.4 + 2.5 * i as f64 / 20000.0))
         .collect();
-    let mut start = DVec2::new(nums[0], nums[1]);
-    for q in nums[2..].chunks(4) {
-        let (p1, p2) = (DVec2::new(q[0], q[1]), DVec2::new(q[2], q[3]));
-        for j in 0..=20 {
-            let u = j as f64 / 20.0;
-            let x = start * (1.0 - u) * (1.0 - u) + p1 * 2.0 * u * (1.0 - u) + p2 * u * u;
-            let dist = curve_pts
-                .iter()
-                .map(|c| (*c - x).length())
-                .fold(f64::INFINITY, f64::min);
-            assert!(dist <= 1.1e-4 + 2e-4, "{dist}");
-        }
-        start = p2;
+    let (a, b) = back.domain();
+    let n = 20 * (b - a).round().max(1.0) as usize;
+    for j in 0..=n {
+        let x = back.eval(a + (b - a) * j as f64 / n as f64);
+        let dist = curve_pts
+            .iter()
+            .map(|c| (*c - x).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(dist <= 1.1e-4 + 2e-4, "{dist}");
     }
     let cay = optimal_conic_spline(&cayley(), Tolerance::Absolute(0.1)).expect("ok");
-    let d = svg_path_data(&cay, 0.01);
-    assert_eq!(d.matches('A').count(), 4, "{d}"); // two half ellipses, each as two A commands
+    let (d, _) = exported(&cay, 0.01);
+    // Two half ellipses, each as two A commands (pieces of at most 2π/3 of the ellipse's angle).
+    assert_eq!(d.matches('A').count(), 4, "{d}");
 }
 
 fn show(s: &ConicSpline) -> String {
