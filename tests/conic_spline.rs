@@ -669,3 +669,26 @@ fn a_control_point_on_the_end_point_still_fits() {
         }
     }
 }
+
+/// A zero-length segment inside a path (drawing programs write `L` to the current point, as
+/// tango-edit-find.svg does) is no piece of the curve: the fit equals that of the path without
+/// it.
+#[test]
+fn zero_length_segments_are_skipped() {
+    use conica::geom::Bezier;
+    use conica::geom::path::Path;
+    let v = DVec2::new;
+    let a = Bezier::new(vec![v(0.0, 0.0), v(1.0, 2.0), v(3.0, 2.5), v(4.0, 1.0)]).expect("a");
+    let b = Bezier::new(vec![v(4.0, 1.0), v(5.0, -0.5), v(6.0, -1.0), v(8.0, 0.0)]).expect("b");
+    let dot = Bezier::new(vec![v(4.0, 1.0), v(4.0, 1.0)]).expect("dot");
+    let with = Path::from_beziers(vec![a.clone(), dot, b.clone()], false).expect("path");
+    let without = Path::from_beziers(vec![a, b], false).expect("path");
+    for tol in [1e-2, 1e-4] {
+        for fit in [optimal_parabolic_spline, optimal_conic_spline] {
+            let s1 = fit(&with, Tolerance::Absolute(tol)).expect("fits with the dot");
+            let s2 = fit(&without, Tolerance::Absolute(tol)).expect("fits");
+            assert_eq!(s1.count, s2.count);
+            assert!((s1.max_hausdorff - s2.max_hausdorff).abs() <= 1e-9 * tol);
+        }
+    }
+}

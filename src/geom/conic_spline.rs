@@ -466,6 +466,15 @@ fn spline(
         if t1 - t0 <= 1e-12 * (b - a) {
             continue;
         }
+        // A piece that is a single point (a zero-length segment of a path, as drawing programs
+        // write them: `L` to the current point) has no geometry to approximate.
+        let p0 = curve.eval(t0);
+        if (1..=8).all(|i| {
+            let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
+            (curve.eval(t) - p0).length() <= 1e-12 * size
+        }) {
+            continue;
+        }
         // Polynomial pieces: evaluate the one piece that covers [t0, t1] (its one-sided
         // derivatives at joints, no allocation per evaluation).
         let mid = 0.5 * (t0 + t1);
