@@ -1,0 +1,52 @@
+//! Robustness sweep: every curve of every SVG file in `../shared/data/svg` fitted by the optimal
+//! parabolic and conic splines at relative tolerances 1e-2, 1e-3 and 1e-4; prints every failure
+//! and the totals.
+//!
+//! ```text
+//! cargo run --release --example sweep_fit [DIR]
+//! ```
+use conica::app::svg_import::{ImportOptions, import_svg};
+use conica::geom::conic_spline::{Tolerance, optimal_conic_spline, optimal_parabolic_spline};
+
+fn main() -> anyhow::Result<()> {
+    let dir = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "../shared/data/svg".into());
+    let mut files: Vec<_> = std::fs::read_dir(&dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    files.sort();
+    let (mut fits, mut failures) = (0usize, 0usize);
+    let t = std::time::Instant::now();
+    for f in &files {
+        let text = std::fs::read_to_string(f)?;
+        let doc = import_svg(&text, &ImportOptions::default())?.document;
+        for (i, c) in doc.curves.iter().enumerate() {
+            for tol in [1e-2, 1e-3, 1e-4] {
+                for (kind, r) in [
+                    (
+                        "parabolic",
+                        optimal_parabolic_spline(&c.curve, Tolerance::Relative(tol)),
+                    ),
+                    (
+                        "conic",
+                        optimal_conic_spline(&c.curve, Tolerance::Relative(tol)),
+                    ),
+                ] {
+                    fits += 1;
+                    if let Err(e) = r {
+                        failures += 1;
+                        println!("{} curve {i} {kind} {tol}: {e}", f.display());
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "{fits} fits of {} files, {failures} failures, {:.1} s",
+        files.len(),
+        t.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
