@@ -691,7 +691,15 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         }
     }
     press(&mut h, at(80), false);
-    h.run_steps(2);
+    h.run_steps(1);
+    // The curve is fitted on a background thread; the window keeps running meanwhile.
+    let t0 = std::time::Instant::now();
+    while h.state().pencil.fitting() {
+        assert!(t0.elapsed().as_secs() < 60, "the pencil fit never finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.run_steps(1);
+    }
+    h.run_steps(1);
     let app = h.state();
     assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
     // A stroke without corners: the document's B-spline curve kind, curvature continuous.

@@ -578,6 +578,8 @@ impl EditorApp {
                 next_gesture: &mut self.next_gesture,
                 gesture_ended: false,
             };
+            // Finished pencil strokes land whatever tool is active by then.
+            self.pencil.poll_jobs(&mut cx, ui);
             match self.tool {
                 ToolKind::Select => self.select.canvas(&mut cx, ui, osc_marker),
                 ToolKind::Bezier => self.bezier.canvas(&mut cx, ui),

@@ -292,10 +292,13 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("accuracy (px)"),
     );
     ui.horizontal(|ui| {
-        if let Some(k) = &app.pencil.kept {
+        if app.pencil.fitting() {
+            ui.spinner();
+            ui.label("fitting the stroke…");
+        } else if let Some(k) = &app.pencil.kept {
             ui.label(format!("last: {} control points", k.control_points));
         }
-        let can = app.pencil.kept.is_some();
+        let can = app.pencil.kept.is_some() && !app.pencil.fitting();
         if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked()
             && let Some(e) = app.pencil.refit(&app.doc)
         {

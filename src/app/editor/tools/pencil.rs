@@ -8,6 +8,10 @@
 //! (the document's conic curve kind, `geom::conic_path`) or the cubic path. The stroke samples are
 //! kept, so "Re-fit" rebuilds the last pencil curve with other tolerances (one undo step each).
 //!
+//! A finished stroke is fitted on a background thread (the window keeps drawing; the options
+//! panel shows a spinner); its curve is added, as one undo step, when the fit is done, in
+//! drawing order. Re-fit runs on the UI thread (a button press, not a stroke).
+//!
 //! Tolerances are in screen pixels at the zoom of the stroke.
 
 use glam::DVec2;
@@ -92,6 +96,61 @@ pub struct PencilTool {
     /// The live preview: the smooth curve of the stroke so far, flattened, and the sample count
     /// it was computed for.
     live: Option<(usize, Vec<DVec2>)>,
+    /// Finished strokes being turned into curves on background threads, oldest first (their
+    /// curves are added in drawing order).
+    jobs: std::collections::VecDeque<PencilJob>,
+}
+
+/// The result of a background pencil fit.
+type FitResult = Result<(AnyCurve, usize), String>;
+
+/// A finished stroke whose curve a background thread computes (the B-spline search takes
+/// 10–100 ms on ordinary strokes and about a second on very long ones: the window keeps
+/// drawing meanwhile).
+#[derive(Debug, Clone)]
+struct PencilJob {
+    samples: Vec<StrokeSample>,
+    zoom: f64,
+    result: std::sync::Arc<std::sync::Mutex<Option<FitResult>>>,
+}
+
+impl PartialEq for PencilJob {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.result, &other.result)
+    }
+}
+
+impl PencilJob {
+    fn start(samples: Vec<StrokeSample>, options: PencilOptions, zoom: f64) -> Self {
+        let result = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let slot = std::sync::Arc::clone(&result);
+        let s = samples.clone();
+        let spawned = std::thread::Builder::new()
+            .name("pencil fit".into())
+            .spawn(move || {
+                let r = stroke_curve(&s, &options, zoom);
+                if let Ok(mut g) = slot.lock() {
+                    *g = Some(r);
+                }
+            });
+        if spawned.is_err() {
+            // No thread to be had: compute here rather than lose the stroke.
+            let r = stroke_curve(&samples, &options, zoom);
+            if let Ok(mut g) = result.lock() {
+                *g = Some(r);
+            }
+        }
+        Self {
+            samples,
+            zoom,
+            result,
+        }
+    }
+
+    /// The result once the thread has finished (taken: a second call gives `None`).
+    fn take(&self) -> Option<FitResult> {
+        self.result.lock().ok().and_then(|mut g| g.take())
+    }
 }
 
 /// Samples added to a stroke before the live preview is refitted.
@@ -208,6 +267,27 @@ impl PencilTool {
         self.live = Some((n, pts));
     }
 
+    /// Whether finished strokes are still being fitted.
+    pub fn fitting(&self) -> bool {
+        !self.jobs.is_empty()
+    }
+
+    /// Adds the curves of finished background fits, in drawing order; keeps the window
+    /// repainting while any is running.
+    pub fn poll_jobs(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        while let Some(job) = self.jobs.front() {
+            let Some(result) = job.take() else {
+                ui.ctx()
+                    .request_repaint_after(std::time::Duration::from_millis(15));
+                return;
+            };
+            let Some(job) = self.jobs.pop_front() else {
+                return;
+            };
+            self.finished(cx, job.samples, job.zoom, result);
+        }
+    }
+
     /// Handles one frame of input.
     pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
@@ -264,9 +344,21 @@ impl PencilTool {
         }
     }
 
+    /// Starts the background fit of a finished stroke.
     fn finish(&mut self, cx: &mut ToolCx<'_>, samples: Vec<StrokeSample>) {
-        let zoom = cx.xf.zoom;
-        match stroke_curve(&samples, &self.options, zoom) {
+        self.jobs
+            .push_back(PencilJob::start(samples, self.options, cx.xf.zoom));
+    }
+
+    /// A finished stroke's curve: added to the document (one undo step) and kept for re-fit.
+    fn finished(
+        &mut self,
+        cx: &mut ToolCx<'_>,
+        samples: Vec<StrokeSample>,
+        zoom: f64,
+        result: FitResult,
+    ) {
+        match result {
             Ok((curve, count)) => {
                 let index = cx.doc.curves.len();
                 cx.edits.push(Edit {
