@@ -78,10 +78,26 @@ impl ConicPiece {
                 }
             }
             ConicPiece::Arc { arc } => {
-                let [x, y] = arc_jet(arc, u);
-                let (xs, ys) = (x.derivatives(), y.derivatives());
-                for (k, o) in out.iter_mut().enumerate().take(order.min(MAX_DERIV) + 1) {
-                    *o = DVec2::new(xs[k], ys[k]);
+                // Only as many Taylor coefficients as asked for (the drawing and the overlays
+                // mostly want f and f'; the jet costs N² per product).
+                let mut put = |xs: &[f64], ys: &[f64]| {
+                    for (k, o) in out.iter_mut().enumerate().take(xs.len().min(order + 1)) {
+                        *o = DVec2::new(xs[k], ys[k]);
+                    }
+                };
+                match order {
+                    0 | 1 => {
+                        let [x, y] = arc_jet::<2>(arc, u);
+                        put(&x.derivatives(), &y.derivatives());
+                    }
+                    2 => {
+                        let [x, y] = arc_jet::<3>(arc, u);
+                        put(&x.derivatives(), &y.derivatives());
+                    }
+                    _ => {
+                        let [x, y] = arc_jet::<{ MAX_DERIV + 1 }>(arc, u);
+                        put(&x.derivatives(), &y.derivatives());
+                    }
                 }
             }
         }
@@ -89,12 +105,12 @@ impl ConicPiece {
     }
 }
 
-/// The Taylor jets of x(u) and y(u) of an arc (u ∈ [0, 1] ↦ φ = u φ_c), to order 6:
+/// The Taylor jets of x(u) and y(u) of an arc (u ∈ [0, 1] ↦ φ = u φ_c), N coefficients:
 /// [`ConicArc::point_on_ray`] evaluated on jets.
-fn arc_jet(arc: &ConicArc, u: f64) -> [Taylor<7>; 2] {
+fn arc_jet<const N: usize>(arc: &ConicArc, u: f64) -> [Taylor<N>; 2] {
     let f = arc.frame();
     let span = arc.ray_span();
-    let phi = Taylor::<7>::variable(u) * (f.sense * span);
+    let phi = Taylor::<N>::variable(u) * (f.sense * span);
     let (s, c) = phi.sin_cos();
     let vx = c * f.t0.x - s * f.t0.y;
     let vy = s * f.t0.x + c * f.t0.y;

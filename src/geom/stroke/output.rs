@@ -153,17 +153,17 @@ impl Offsets {
         }
     }
 
-    /// o, o', o'' at t.
-    fn eval(&self, t: f64) -> [f64; 3] {
+    /// o and o' at t.
+    fn eval(&self, t: f64) -> [f64; 2] {
         let n = self.t.len();
         if n == 0 {
-            return [0.0; 3];
+            return [0.0; 2];
         }
         if n == 1 || t <= self.t[0] {
-            return [self.o[0], 0.0, 0.0];
+            return [self.o[0], 0.0];
         }
         if t >= self.t[n - 1] {
-            return [self.o[n - 1], 0.0, 0.0];
+            return [self.o[n - 1], 0.0];
         }
         let j = self.t.partition_point(|&x| x <= t).clamp(1, n - 1) - 1;
         let h = self.t[j + 1] - self.t[j];
@@ -180,17 +180,13 @@ impl Offsets {
             + m0 * (3.0 * u2 - 4.0 * u + 1.0)
             + p1 * (-6.0 * u2 + 6.0 * u)
             + m1 * (3.0 * u2 - 2.0 * u);
-        let dd = p0 * (12.0 * u - 6.0)
-            + m0 * (6.0 * u - 4.0)
-            + p1 * (-12.0 * u + 6.0)
-            + m1 * (6.0 * u - 2.0);
-        [v, d / h, dd / (h * h)]
+        [v, d / h]
     }
 }
 
 /// The curve on which the control vertices go so that the B-spline follows f instead of
-/// cutting inside it (the *vertex curve*): g = f + o(t) N(t), N = J f'/|f'| the left unit normal (J the rotation by
-/// +90°), o a smooth signed offset ([`Offsets`]).
+/// cutting inside it (the *vertex curve*): g = f + o(t) N(t), N = J f'/|f'| the left unit
+/// normal (J the rotation by +90°), o a smooth signed offset ([`Offsets`]).
 ///
 /// Why: the uniform quadratic B-spline of x_i = f(σ_i), σ_i = iΔ (σ affine arc length), passes
 /// through the edge midpoints (x_i + x_{i+1})/2 and, at mid-span, through
@@ -214,7 +210,7 @@ impl Offsets {
 fn vertex_path(f: &Path, shift: f64, offsets: &Offsets) -> Result<Path, GeomError> {
     let at = |seg: &Bezier, t: f64, u: f64| -> (DVec2, DVec2) {
         let d = seg.derivs(u, 2);
-        let [o, o1, _] = offsets.eval(t - shift);
+        let [o, o1] = offsets.eval(t - shift);
         let (f1, f2) = (d[1], d[2]);
         let sp = f1.length();
         if sp.is_nan() || sp <= 0.0 {
@@ -611,7 +607,7 @@ mod tests {
 
     #[test]
     fn offsets_interpolate_and_reproduce_lines() {
-        // Samples of a line: Catmull–Rom reproduces it exactly, with its slope and o'' = 0.
+        // Samples of a line: Catmull–Rom reproduces it exactly, with its slope.
         let line = |t: f64| 0.3 * t - 2.0;
         let o = Offsets::new(
             (0..8)
@@ -620,9 +616,9 @@ mod tests {
         );
         for k in 0..=34 {
             let t = 0.1 + k as f64 * 0.12;
-            let [v, d, dd] = o.eval(t);
+            let [v, d] = o.eval(t);
             assert!((v - line(t)).abs() < 1e-12, "{t}: {v}");
-            assert!((d - 0.3).abs() < 1e-12 && dd.abs() < 1e-9);
+            assert!((d - 0.3).abs() < 1e-12);
         }
         // Nonlinear samples are interpolated; beyond the ends the value is held.
         let o = Offsets::new(vec![(2.0, 1.0), (0.0, 0.0), (1.0, 4.0), (1.0 + 1e-12, 4.0)]);

@@ -22,11 +22,11 @@ use crate::app::editor::commands::{Command, EditKind};
 use crate::geom::aal::{AalParams, affine_arc_length_polyline};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_path::{ConicPath, ConicPiece};
-use crate::geom::conic_spline::{
-    ArcType, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
-};
+use crate::geom::conic_spline::ArcType;
 use crate::geom::path::Path;
-use crate::geom::stroke::{StrokeOptions, StrokeSample, fit_stroke, stroke_bspline};
+use crate::geom::stroke::{
+    StrokeOptions, StrokeOutput, StrokeOutputKind, StrokeSample, fit_stroke, stroke_output,
+};
 use crate::geom::{AnyCurve, Bezier, ParamCurve};
 
 /// What the pencil produces.
@@ -172,17 +172,20 @@ pub fn stroke_curve(
         ..StrokeOptions::default()
     };
     let fit = fit_stroke(samples, &opts).map_err(|e| e.to_string())?;
-    match options.output {
-        PencilOutput::CubicPath => {
-            let n = 1 + 3 * fit.path.segments().len();
-            Ok((AnyCurve::Path { path: fit.path }, n))
+    let kind = match options.output {
+        PencilOutput::CubicPath => StrokeOutputKind::CubicPath,
+        PencilOutput::QuadraticBSpline => StrokeOutputKind::QuadraticBSpline,
+        PencilOutput::ParabolicSpline => StrokeOutputKind::ParabolicSpline,
+        PencilOutput::ConicSpline => StrokeOutputKind::ConicSpline,
+    };
+    let out = stroke_output(&fit, kind, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
+    match out {
+        StrokeOutput::CubicPath(path) => {
+            let n = 1 + 3 * path.segments().len();
+            Ok((AnyCurve::Path { path }, n))
         }
-        PencilOutput::ParabolicSpline => {
-            let sp = optimal_parabolic_spline(
-                &fit.path,
-                Tolerance::Absolute(options.accuracy_px / zoom),
-            )
-            .map_err(|e| e.to_string())?;
+        StrokeOutput::ConicSpline(sp) if options.output == PencilOutput::ParabolicSpline => {
+            // Parabolic arcs are exact quadratic Béziers: the spline is a path.
             let mut segs = Vec::with_capacity(sp.arcs.len());
             for a in &sp.arcs {
                 let pts = match (a.arc_type, a.bezier) {
@@ -199,10 +202,7 @@ pub fn stroke_curve(
             let path = Path::with_tolerance(segs, false, 1e-6).map_err(|e| e.to_string())?;
             Ok((AnyCurve::Path { path }, count))
         }
-        PencilOutput::ConicSpline => {
-            let sp =
-                optimal_conic_spline(&fit.path, Tolerance::Absolute(options.accuracy_px / zoom))
-                    .map_err(|e| e.to_string())?;
+        StrokeOutput::ConicSpline(sp) => {
             let conic = ConicPath::from_spline(&sp).map_err(|e| e.to_string())?;
             // On-curve points plus one shape point (control point or pencil parameter) per arc.
             let count = 1 + conic
@@ -215,8 +215,7 @@ pub fn stroke_curve(
                 .sum::<usize>();
             Ok((conic.into(), count))
         }
-        PencilOutput::QuadraticBSpline => {
-            let b = stroke_bspline(&fit, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
+        StrokeOutput::QuadraticBSpline(b) => {
             let count = b.control_point_count();
             // One corner-free run: the B-spline curve kind itself (its control polygon is the
             // AAL polyline, editable). Runs meeting at corners: their spans as one path.
