@@ -94,25 +94,17 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 &mut app.settings.exact_arcs,
                 "SVG arcs stay exact (formula curves), not cubics",
             );
-            if ui.button("Import SVG… (add its curves)").clicked() {
-                app.open_dialog(Purpose::ImportSvg);
-                ui.close();
-            }
-            if ui.button("Export SVG…").clicked() {
-                app.open_dialog(Purpose::ExportSvg);
-                ui.close();
-            }
-            if ui.button("Export SVG with overlays…").clicked() {
-                app.open_dialog(Purpose::ExportSvgLayers);
-                ui.close();
-            }
-            if ui.button("Export curvature data (CSV)…").clicked() {
-                app.open_dialog(Purpose::ExportCsv);
-                ui.close();
-            }
-            if ui.button("Export canvas as PNG…").clicked() {
-                app.open_dialog(Purpose::ExportPng);
-                ui.close();
+            for (label, purpose) in [
+                ("Import SVG… (add its curves)", Purpose::ImportSvg),
+                ("Export SVG…", Purpose::ExportSvg),
+                ("Export SVG with overlays…", Purpose::ExportSvgLayers),
+                ("Export curvature data (CSV)…", Purpose::ExportCsv),
+                ("Export canvas as PNG…", Purpose::ExportPng),
+            ] {
+                if ui.button(label).clicked() {
+                    app.open_dialog(purpose);
+                    ui.close();
+                }
             }
             ui.separator();
             if ui.button("Quit").clicked() {
