@@ -2,6 +2,9 @@
 //! ε = 1e-8: parabolic ≤ 20 ms, conic ≤ 100 ms; and the glyph segments per segment (parabolic,
 //! 0.1 and 0.01 font units, without the Cor. 5.2 prediction) for the peer comparison.
 
+#[path = "../examples/common/glyphs.rs"]
+mod glyphs;
+
 use std::f64::consts::PI;
 use std::hint::black_box;
 
@@ -36,31 +39,9 @@ fn spiral() -> FnCurve<impl Fn(f64, usize) -> Derivs> {
     }
 }
 
+/// The glyph segments (empty when the data file is missing: the glyph benchmarks are skipped).
 fn segments() -> Vec<Bezier> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/glyphs/segments.json"
-    );
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
-    v["segments"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|s| {
-                    let p: Vec<f64> = s["p"]
-                        .as_array()?
-                        .iter()
-                        .filter_map(|x| x.as_f64())
-                        .collect();
-                    let pts = p.chunks(2).map(|c| DVec2::new(c[0], c[1])).collect();
-                    Bezier::new(pts).ok()
-                })
-                .collect()
-        })
-        .unwrap_or_default()
+    glyphs::glyph_segments(glyphs::SEGMENTS_JSON).unwrap_or_default()
 }
 
 fn bench(c: &mut Criterion) {

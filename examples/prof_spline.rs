@@ -4,7 +4,9 @@
 //! `prof_spline skip [EPS] [TOL] [split|across] [REPS]` fits only the glyph segments: at `TOL`
 //! font units (default 0.1), across sextactic points unless `split`, `REPS` times (default 1).
 
-use conica::geom::Bezier;
+#[path = "common/glyphs.rs"]
+mod glyphs;
+
 use conica::geom::conic_spline::{
     SplineKind, SplineOptions, Tolerance, optimal_conic_spline, optimal_spline_with,
 };
@@ -25,24 +27,7 @@ fn main() -> anyhow::Result<()> {
         println!("conic {}: {} arcs in {:?}", eps, s.count, t.elapsed());
     }
     if what == "glyphs" || what == "skip" {
-        let text = std::fs::read_to_string("../shared/data/glyphs/segments.json")?;
-        let v: serde_json::Value = serde_json::from_str(&text)?;
-        let segs: Vec<Bezier> = v["segments"]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|s| {
-                        let p: Vec<f64> = s["p"]
-                            .as_array()?
-                            .iter()
-                            .filter_map(|x| x.as_f64())
-                            .collect();
-                        Bezier::new(p.chunks(2).map(|c| glam::DVec2::new(c[0], c[1])).collect())
-                            .ok()
-                    })
-                    .collect()
-            })
-            .unwrap_or_default();
+        let segs = glyphs::glyph_segments(glyphs::SEGMENTS_JSON)?;
         let arg = |i: usize| std::env::args().nth(i);
         let tol: f64 = arg(3).and_then(|s| s.parse().ok()).unwrap_or(0.1);
         let opts = SplineOptions {

@@ -15,6 +15,9 @@
 
 use std::time::Instant;
 
+#[path = "common/glyphs.rs"]
+mod glyphs;
+
 use anyhow::Context;
 use conica::geom::Bezier;
 use conica::geom::ParamCurve;
@@ -74,26 +77,12 @@ fn main() -> anyhow::Result<()> {
     let seg_path = args
         .get(1)
         .cloned()
-        .unwrap_or_else(|| "../shared/data/glyphs/segments.json".into());
+        .unwrap_or_else(|| glyphs::SEGMENTS_JSON.into());
     let cu2qu_path = args
         .get(2)
         .cloned()
         .unwrap_or_else(|| "target/cu2qu_splines.json".into());
-    let text = std::fs::read_to_string(&seg_path).with_context(|| seg_path.clone())?;
-    let v: serde_json::Value = serde_json::from_str(&text)?;
-    let mut cubics = Vec::new();
-    for s in v["segments"].as_array().context("segments")? {
-        let p: Vec<f64> = s["p"]
-            .as_array()
-            .context("p")?
-            .iter()
-            .filter_map(|x| x.as_f64())
-            .collect();
-        anyhow::ensure!(p.len() == 8, "cubic segment with {} numbers", p.len());
-        cubics.push(Bezier::new(
-            p.chunks(2).map(|c| DVec2::new(c[0], c[1])).collect(),
-        )?);
-    }
+    let cubics = glyphs::glyph_segments(&seg_path)?;
     let cu2qu: Option<serde_json::Value> = std::fs::read_to_string(&cu2qu_path)
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());
