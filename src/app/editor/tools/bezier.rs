@@ -3,9 +3,7 @@
 
 use glam::DVec2;
 
-use super::{Edit, ToolCx};
-use crate::app::document::CurveItem;
-use crate::app::editor::commands::{Command, EditKind};
+use super::ToolCx;
 use crate::geom::Bezier;
 use crate::geom::bezier::MAX_DEGREE;
 
@@ -53,21 +51,7 @@ impl BezierTool {
     /// Adds the curve to the document (if it has two points) and starts afresh.
     pub fn finish(&mut self, cx: &mut ToolCx<'_>) {
         if let Some(b) = self.curve() {
-            let index = cx.doc.curves.len();
-            cx.edits.push(Edit {
-                command: Command::AddCurve {
-                    index,
-                    item: CurveItem {
-                        name: format!("Bézier {}", index + 1),
-                        visible: true,
-                        curve: b.into(),
-                    },
-                },
-                kind: EditKind::Discrete,
-                label: "Add Bézier curve",
-            });
-            cx.selection.curve = Some(index);
-            cx.selection.points.clear();
+            cx.add_curve("Bézier", b.into(), "Add Bézier curve");
         }
         self.points.clear();
     }

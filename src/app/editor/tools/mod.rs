@@ -117,6 +117,32 @@ impl ToolCx<'_> {
         *self.next_gesture += 1;
         *self.next_gesture
     }
+
+    /// Adds `curve` as a new, visible, selected curve named "`name` N" (one undo step labelled
+    /// `label`); returns its index.
+    pub fn add_curve(
+        &mut self,
+        name: &str,
+        curve: crate::geom::AnyCurve,
+        label: &'static str,
+    ) -> usize {
+        let index = self.doc.curves.len();
+        self.edits.push(Edit {
+            command: Command::AddCurve {
+                index,
+                item: crate::app::document::CurveItem {
+                    name: format!("{name} {}", index + 1),
+                    visible: true,
+                    curve,
+                },
+            },
+            kind: EditKind::Discrete,
+            label,
+        });
+        self.selection.curve = Some(index);
+        self.selection.points.clear();
+        index
+    }
 }
 
 /// Distance in screen points from `p` to the polyline `pts` (document units).

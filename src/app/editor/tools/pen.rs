@@ -9,9 +9,7 @@
 
 use glam::DVec2;
 
-use super::{Edit, ToolCx};
-use crate::app::document::CurveItem;
-use crate::app::editor::commands::{Command, EditKind};
+use super::ToolCx;
 use crate::geom::Bezier;
 use crate::geom::path::Path;
 
@@ -139,21 +137,7 @@ impl PenTool {
     /// Adds the path to the document (if it has two nodes) and starts afresh.
     pub fn finish(&mut self, cx: &mut ToolCx<'_>) {
         if let Some(path) = self.path() {
-            let index = cx.doc.curves.len();
-            cx.edits.push(Edit {
-                command: Command::AddCurve {
-                    index,
-                    item: CurveItem {
-                        name: format!("Path {}", index + 1),
-                        visible: true,
-                        curve: path.into(),
-                    },
-                },
-                kind: EditKind::Discrete,
-                label: "Add path",
-            });
-            cx.selection.curve = Some(index);
-            cx.selection.points.clear();
+            cx.add_curve("Path", path.into(), "Add path");
         }
         self.nodes.clear();
         self.dragging = false;

@@ -17,7 +17,6 @@
 use glam::DVec2;
 
 use super::{Edit, ToolCx};
-use crate::app::document::CurveItem;
 use crate::app::editor::commands::{Command, EditKind};
 use crate::geom::aal::{AalParams, affine_arc_length_polyline};
 use crate::geom::bspline::QuadraticBSpline;
@@ -359,21 +358,7 @@ impl PencilTool {
     ) {
         match result {
             Ok((curve, count)) => {
-                let index = cx.doc.curves.len();
-                cx.edits.push(Edit {
-                    command: Command::AddCurve {
-                        index,
-                        item: CurveItem {
-                            name: format!("Pencil {}", index + 1),
-                            visible: true,
-                            curve: curve.clone(),
-                        },
-                    },
-                    kind: EditKind::Discrete,
-                    label: "Pencil stroke",
-                });
-                cx.selection.curve = Some(index);
-                cx.selection.points.clear();
+                let index = cx.add_curve("Pencil", curve.clone(), "Pencil stroke");
                 self.kept = Some(KeptStroke {
                     samples,
                     zoom,
