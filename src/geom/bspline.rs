@@ -86,13 +86,7 @@ impl QuadraticBSpline {
     /// range; the joint t = j belongs to segment j, the end t = N − 1 to the last segment; t
     /// outside the domain extrapolates the end segment's polynomial).
     fn locate(&self, t: f64) -> (usize, f64) {
-        let last = self.segment_count() - 1;
-        let j = if t.is_nan() || t <= 0.0 {
-            0
-        } else {
-            (t.floor() as usize).min(last)
-        };
-        (j, t - j as f64)
+        super::curve::unit_piece(t, self.segment_count())
     }
 
     /// p(t) and its derivatives up to `order` (p'(t) = (1 − u) v_j + u v_{j+1},

@@ -285,16 +285,6 @@ impl ConicPath {
             .collect::<Option<Vec<_>>>()?;
         ConicPath::new(pieces).ok()
     }
-
-    fn locate(&self, t: f64) -> (usize, f64) {
-        let n = self.pieces.len();
-        let i = if t.is_nan() || t <= 0.0 {
-            0
-        } else {
-            (t.floor() as usize).min(n - 1)
-        };
-        (i, t - i as f64)
-    }
 }
 
 impl ParamCurve for ConicPath {
@@ -303,7 +293,7 @@ impl ParamCurve for ConicPath {
     }
 
     fn derivs(&self, t: f64, order: usize) -> Derivs {
-        let (i, u) = self.locate(t);
+        let (i, u) = super::curve::unit_piece(t, self.pieces.len());
         self.pieces[i].derivs(u, order)
     }
 

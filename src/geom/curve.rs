@@ -64,6 +64,20 @@ impl<C: ParamCurve + ?Sized> ParamCurve for &C {
     }
 }
 
+/// For a curve made of `pieces` unit-parameter pieces (piece j on [j, j + 1]): the piece
+/// containing t and the local parameter u = t − j. The joint t = j belongs to piece j, the end
+/// to the last piece; t outside the domain (or NaN) goes to the end pieces with u outside
+/// [0, 1], so a piece's own formula extrapolates.
+pub fn unit_piece(t: f64, pieces: usize) -> (usize, f64) {
+    let last = pieces.saturating_sub(1);
+    let j = if t.is_nan() || t <= 0.0 {
+        0
+    } else {
+        (t.floor() as usize).min(last)
+    };
+    (j, t - j as f64)
+}
+
 /// The determinant [u, v] = u.x v.y − u.y v.x.
 #[inline]
 pub fn det(u: DVec2, v: DVec2) -> f64 {
