@@ -1441,6 +1441,38 @@ mod tests {
         }
     }
 
+    /// A G1 path of three parabolic arcs with curvature jumps at the joints (t = 1, 2: inside
+    /// 8 uniform panels of [0, 3]): the panels start at the joints, so the table stays small, and its total is the closed form Σ ∛det(f', f'')
+    /// (constant on a parabola: for the quadratic P0 P1 P2 it is 4 [P1 − P0, P2 − P1]).
+    #[test]
+    fn arc_table_panels_start_at_the_joints() {
+        let v = DVec2::new;
+        let q1 = [v(0.0, 0.0), v(1.0, 0.0), v(2.0, 1.0)];
+        let q2 = [v(2.0, 1.0), v(4.0, 3.0), v(4.0, 7.0)];
+        let q3 = [v(4.0, 7.0), v(4.0, 11.0), v(1.0, 12.0)];
+        let path = crate::geom::path::Path::from_beziers(
+            [q1, q2, q3]
+                .iter()
+                .map(|q| Bezier::new(q.to_vec()).expect("quadratic"))
+                .collect(),
+            false,
+        )
+        .expect("path");
+        let want: f64 = [q1, q2, q3]
+            .iter()
+            .map(|q| (4.0 * det(q[1] - q[0], q[2] - q[1])).cbrt())
+            .sum();
+        let pieces = path.bernstein_pieces().expect("pieces");
+        let ev: Eval<'_, crate::geom::path::Path> = Eval::Bez(bez_pieces(pieces));
+        let tab = ArcTable::new(&ev, 0.0, 3.0).expect("table");
+        assert!(
+            (tab.total - want).abs() < 1e-13 * want,
+            "{} vs {want}",
+            tab.total
+        );
+        assert!(tab.panels.len() <= 16, "{} panels", tab.panels.len());
+    }
+
     #[test]
     fn arc_table_of_ellipse_is_linear() {
         // det(f', f'') = ab: affine arc length (ab)^(1/3) (t − t0); inversion must be exact.
