@@ -60,6 +60,7 @@ use super::curve::{GeomError, ParamCurve};
 use super::path::Path;
 
 mod output;
+mod refine;
 pub use output::{
     RunBSpline, StrokeBSpline, StrokeError, StrokeOutput, StrokeOutputKind, stroke_bspline,
     stroke_output,

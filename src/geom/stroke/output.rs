@@ -14,6 +14,7 @@ use super::super::conic_spline::{
 use super::super::critical::{cusps, inflections};
 use super::super::curve::{GeomError, ParamCurve};
 use super::super::path::Path;
+use super::refine;
 use super::{StrokeFit, hausdorff_distance};
 
 /// Which curve the pencil produces.
@@ -565,8 +566,29 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         {
             hi = n;
         }
-        let (spline, pieces, distance) = try_n(hi)
+        let (mut spline, mut pieces, mut distance) = try_n(hi)
             .ok_or_else(|| GeomError::NoConvergence("B-spline search lost its candidate".into()))?;
+        // Below the construction's smallest n: its polygons for fewer edges, moved on the
+        // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
+        // accuracy (two failures in a row end it).
+        let measure = |sp: &QuadraticBSpline| hausdorff_distance(sp, path, MEASURE_SAMPLES);
+        let mut fails = 0;
+        let mut n = hi;
+        while n > n_min && fails < 2 && n <= refine::MAX_EDGES + 1 {
+            n -= 1;
+            let refined = try_n(n).and_then(|(init, init_pieces, _)| {
+                refine::refine(path, &init, &init_pieces, accuracy, measure)
+                    .map(|(sp, d)| (sp, init_pieces, d))
+            });
+            match refined {
+                Some((sp, pc, d)) if d <= accuracy => {
+                    (spline, pieces, distance) = (sp, pc, d);
+                    hi = n;
+                    fails = 0;
+                }
+                _ => fails += 1,
+            }
+        }
         runs.push(RunBSpline {
             spline,
             edges: hi,
