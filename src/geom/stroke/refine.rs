@@ -56,16 +56,33 @@ fn area(x: &[DVec2], i: usize) -> f64 {
     det(x[i] - x[i - 1], x[i + 1] - x[i])
 }
 
-/// The constraint system of a polygon: the rows of C (sparse: (variable, coefficient)) and c.
+/// The constraint system of a polygon: the rows of C (sparse: (variable, coefficient)), c, and
+/// each row's anchor vertex (where it goes in the banded ordering of [`kkt_order`]). Rows are in
+/// the order of their vertices, so C Cᵀ is banded.
 struct Constraints {
     rows: Vec<Vec<(usize, f64)>>,
     values: Vec<f64>,
+    anchors: Vec<usize>,
 }
 
 fn constraints(x: &[DVec2], pieces: &[(usize, usize)], start: DVec2, end: DVec2) -> Constraints {
     let k = x.len();
-    let mut rows = Vec::new();
-    let mut values = Vec::new();
+    let mut c = Constraints {
+        rows: Vec::new(),
+        values: Vec::new(),
+        anchors: Vec::new(),
+    };
+    // (x_0 + x_1)/2 = start, (x_{k−2} + x_{k−1})/2 = end: the first rows and the last.
+    let end_rows = |i: usize, p: DVec2, c: &mut Constraints| {
+        let m = 0.5 * (x[i] + x[i + 1]) - p;
+        for (axis, v) in [(0, m.x), (1, m.y)] {
+            c.rows
+                .push(vec![(2 * i + axis, 0.5), (2 * (i + 1) + axis, 0.5)]);
+            c.values.push(v);
+            c.anchors.push(i + 1);
+        }
+    };
+    end_rows(0, start, &mut c);
     for &(first, last) in pieces {
         for i in first + 1..last.saturating_sub(1) {
             // A_i − A_{i+1}.
@@ -80,49 +97,86 @@ fn constraints(x: &[DVec2], pieces: &[(usize, usize)], start: DVec2, end: DVec2)
                 row.push((2 * (i + m), -hm.x));
                 row.push((2 * (i + m) + 1, -hm.y));
             }
-            rows.push(row);
-            values.push(area(x, i) - area(x, i + 1));
+            c.rows.push(row);
+            c.values.push(area(x, i) - area(x, i + 1));
+            c.anchors.push(i + 1);
         }
     }
-    // (x_0 + x_1)/2 = start, (x_{k−2} + x_{k−1})/2 = end.
-    let ends = [(0, start), (k - 2, end)];
-    for (i, p) in ends {
-        let m = 0.5 * (x[i] + x[i + 1]) - p;
-        for (axis, v) in [(0, m.x), (1, m.y)] {
-            rows.push(vec![(2 * i + axis, 0.5), (2 * (i + 1) + axis, 0.5)]);
-            values.push(v);
-        }
-    }
-    Constraints { rows, values }
+    end_rows(k - 2, end, &mut c);
+    c
 }
 
-/// Solves the dense n×n system a·z = b in place (Gaussian elimination with partial pivoting);
-/// false when it is singular to rounding.
-fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+/// The banded ordering of the KKT unknowns: vertex by vertex, its two coordinates followed by
+/// the constraints anchored at it. Returns the position of each unknown (coordinates 0..2k,
+/// then constraints) in that ordering.
+fn kkt_order(k: usize, anchors: &[usize]) -> Vec<usize> {
+    let nv = 2 * k;
+    let mut pos = vec![0; nv + anchors.len()];
+    let mut next = 0;
+    let mut c = 0;
+    for v in 0..k {
+        pos[2 * v] = next;
+        pos[2 * v + 1] = next + 1;
+        next += 2;
+        // Constraints are in anchor order (see [`constraints`]).
+        while c < anchors.len() && anchors[c] <= v {
+            pos[nv + c] = next;
+            next += 1;
+            c += 1;
+        }
+    }
+    while c < anchors.len() {
+        pos[nv + c] = next;
+        next += 1;
+        c += 1;
+    }
+    pos
+}
+
+/// The half bandwidth of an n×n matrix: the largest |i − j| with a_ij ≠ 0.
+fn bandwidth(a: &[f64], n: usize) -> usize {
+    let mut bw = 0;
+    for i in 0..n {
+        for j in 0..n {
+            if a[i * n + j] != 0.0 {
+                bw = bw.max(i.abs_diff(j));
+            }
+        }
+    }
+    bw
+}
+
+/// Solves the n×n system a·z = b in place (Gaussian elimination with partial pivoting), a
+/// stored dense with half bandwidth `bw` (a_ij = 0 for |i − j| > bw; n − 1 for a full matrix):
+/// the pivot is sought in the bw rows below, and a row swapped up brings nonzeros up to 2 bw
+/// right of the diagonal, so O(n bw²). False when it is singular to rounding.
+fn solve_banded(a: &mut [f64], b: &mut [f64], n: usize, bw: usize) -> bool {
     let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if !(scale > 0.0 && scale.is_finite()) {
         return false;
     }
     for col in 0..n {
-        let piv = (col..n)
+        let rows_end = n.min(col + bw + 1);
+        let cols_end = n.min(col + 2 * bw + 1);
+        let piv = (col..rows_end)
             .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
             .unwrap_or(col);
         if a[piv * n + col].abs() <= 1e-14 * scale {
             return false;
         }
         if piv != col {
-            for j in 0..n {
+            for j in col..cols_end {
                 a.swap(piv * n + j, col * n + j);
             }
             b.swap(piv, col);
         }
         let d = a[col * n + col];
-        for i in col + 1..n {
+        for i in col + 1..rows_end {
             let f = a[i * n + col] / d;
             if f == 0.0 {
                 continue;
             }
-            for j in col..n {
+            for j in col..cols_end {
                 a[i * n + j] -= f * a[col * n + j];
             }
             b[i] -= f * b[col];
@@ -130,7 +184,7 @@ fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     }
     for col in (0..n).rev() {
         let mut s = b[col];
-        for j in col + 1..n {
+        for j in col + 1..n.min(col + 2 * bw + 1) {
             s -= a[col * n + j] * b[j];
         }
         b[col] = s / a[col * n + col];
@@ -161,7 +215,12 @@ fn project(
         let m = c.rows.len();
         let mut g = vec![0.0; m * m];
         for i in 0..m {
+            // Rows are in vertex order and span at most four vertices (eight coordinates).
+            let hi = c.rows[i].iter().map(|e| e.0).max().unwrap_or(0);
             for j in i..m {
+                if c.rows[j].iter().map(|e| e.0).min().unwrap_or(usize::MAX) > hi {
+                    continue;
+                }
                 let mut s = 0.0;
                 for &(vi, ci) in &c.rows[i] {
                     for &(vj, cj) in &c.rows[j] {
@@ -175,7 +234,8 @@ fn project(
             }
         }
         let mut y = c.values.clone();
-        if !solve_dense(&mut g, &mut y, m) {
+        let bw = bandwidth(&g, m);
+        if !solve_banded(&mut g, &mut y, m, bw) {
             return None;
         }
         for (row, yi) in c.rows.iter().zip(&y) {
@@ -288,9 +348,9 @@ fn p_norm(r: &[f64], p: f64) -> f64 {
 }
 
 /// Moves the control polygon of `init` on the manifold of AAL polylines with the same pieces
-/// (see the module notes) to bring its B-spline nearer to `f`, and returns the nearest
-/// B-spline met with its distance as `measure` gives it, stopping early once that is ≤
-/// `accuracy`. `None` when the polygon is too small for the constraints or the projection
+/// (see the module notes) to bring its B-spline nearer to `f`, and returns the first iterate
+/// whose distance as `measure` gives it is ≤ `accuracy`, or else the nearest one measured (the
+/// last iterate when none came within reach). `None` when the polygon is too small for the constraints or the projection
 /// fails at the start.
 pub(super) fn refine(
     f: &Path,
@@ -317,7 +377,14 @@ pub(super) fn refine(
             .collect()
     };
     let mut best: Option<(QuadraticBSpline, f64)> = None;
-    let consider = |x: &[DVec2], best: &mut Option<(QuadraticBSpline, f64)>| -> bool {
+    // `measure` (dense, two-sided) only where the samples' largest distance r_max is within
+    // the accuracy: r_max is the distance to a local foot point, which is the nearest one once
+    // the B-spline is this close, so a polygon with r_max above the accuracy would fail too.
+    let rmax_of = |r: &[f64]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let consider = |x: &[DVec2], rmax: f64, best: &mut Option<(QuadraticBSpline, f64)>| -> bool {
+        if rmax > accuracy {
+            return false;
+        }
         let Ok(sp) = QuadraticBSpline::new(x.to_vec()) else {
             return false;
         };
@@ -327,12 +394,12 @@ pub(super) fn refine(
         }
         best.as_ref().is_some_and(|b| b.1 <= accuracy)
     };
-    if consider(&x, &mut best) {
-        return best;
-    }
     let nv = 2 * k;
     let pts: Vec<DVec2> = samples(&x).iter().map(|s| s.2).collect();
     let mut ft = feet(f, &pts, None, &table);
+    if consider(&x, rmax_of(&ft.r), &mut best) {
+        return best;
+    }
     for p in [2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
         let mut mu = 1e-3;
         let mut obj = p_norm(&ft.r, p);
@@ -364,31 +431,36 @@ pub(super) fn refine(
             let cons = constraints(&x, pieces, start, end);
             let m = cons.rows.len();
             let dim = nv + m;
+            let pos = kkt_order(k, &cons.anchors);
             let mut improved = false;
             for _ in 0..6 {
                 let mut kkt = vec![0.0; dim * dim];
                 let mut rhs = vec![0.0; dim];
+                // In the banded ordering of [`kkt_order`].
                 for i in 0..nv {
+                    let pi = pos[i];
                     for j in 0..nv {
-                        kkt[i * dim + j] = h[i * nv + j];
+                        kkt[pi * dim + pos[j]] = h[i * nv + j];
                     }
-                    kkt[i * dim + i] += mu * diag.max(1e-12);
-                    rhs[i] = -g[i];
+                    kkt[pi * dim + pi] += mu * diag.max(1e-12);
+                    rhs[pi] = -g[i];
                 }
                 for (ci, row) in cons.rows.iter().enumerate() {
+                    let pc = pos[nv + ci];
                     for &(v, cv) in row {
-                        kkt[(nv + ci) * dim + v] = cv;
-                        kkt[v * dim + nv + ci] = cv;
+                        kkt[pc * dim + pos[v]] = cv;
+                        kkt[pos[v] * dim + pc] = cv;
                     }
-                    rhs[nv + ci] = -cons.values[ci];
+                    rhs[pc] = -cons.values[ci];
                 }
-                if !solve_dense(&mut kkt, &mut rhs, dim) {
+                let bw = bandwidth(&kkt, dim);
+                if !solve_banded(&mut kkt, &mut rhs, dim, bw) {
                     mu *= 10.0;
                     continue;
                 }
                 let mut trial = x.clone();
                 for (i, q) in trial.iter_mut().enumerate() {
-                    *q += DVec2::new(rhs[2 * i], rhs[2 * i + 1]);
+                    *q += DVec2::new(rhs[pos[2 * i]], rhs[pos[2 * i + 1]]);
                 }
                 let Some(trial) = project(trial, pieces, start, end) else {
                     mu *= 10.0;
@@ -410,9 +482,17 @@ pub(super) fn refine(
             if !improved {
                 break;
             }
-            if consider(&x, &mut best) {
+            if consider(&x, rmax_of(&ft.r), &mut best) {
                 return best;
             }
+        }
+    }
+    if best.is_none()
+        && let Ok(sp) = QuadraticBSpline::new(x)
+    {
+        let d = measure(&sp);
+        if d.is_finite() {
+            best = Some((sp, d));
         }
     }
     best
@@ -452,6 +532,7 @@ mod tests {
 
     #[test]
     fn dense_solver_solves() {
+        // (Full bandwidth.)
         // A fixed well-conditioned system against its known solution.
         let n = 4;
         let a0 = [
@@ -462,13 +543,45 @@ mod tests {
             .map(|i| (0..n).map(|j| a0[i * n + j] * z[j]).sum())
             .collect();
         let mut a = a0.to_vec();
-        assert!(solve_dense(&mut a, &mut b, n));
+        assert!(solve_banded(&mut a, &mut b, n, n - 1));
         for i in 0..n {
             assert!((b[i] - z[i]).abs() < 1e-12);
         }
         let mut s = vec![1.0, 2.0, 2.0, 4.0];
         let mut r = vec![1.0, 1.0];
-        assert!(!solve_dense(&mut s, &mut r, 2));
+        assert!(!solve_banded(&mut s, &mut r, 2, 1));
+    }
+
+    #[test]
+    fn banded_solve_agrees_with_the_full_one() {
+        // A banded matrix (half bandwidth 3) with zeros on part of the diagonal, so that the
+        // pivoting has to swap rows, as in a KKT system.
+        let (n, bw) = (20, 3);
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in i.saturating_sub(bw)..n.min(i + bw + 1) {
+                a[i * n + j] = if i == j && i % 3 == 1 { 0.0 } else { rnd() };
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        assert_eq!(bandwidth(&a, n), bw);
+        let (mut a1, mut b1) = (a.clone(), b.clone());
+        let (mut a2, mut b2) = (a.clone(), b.clone());
+        assert!(solve_banded(&mut a1, &mut b1, n, bw));
+        assert!(solve_banded(&mut a2, &mut b2, n, n - 1));
+        for i in 0..n {
+            assert!((b1[i] - b2[i]).abs() < 1e-9 * b2[i].abs().max(1.0), "{i}");
+            // And it solves the system.
+            let r: f64 = (0..n).map(|j| a[i * n + j] * b1[j]).sum::<f64>() - b[i];
+            assert!(r.abs() < 1e-9, "{i}: residual {r}");
+        }
     }
 
     #[test]
