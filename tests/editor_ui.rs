@@ -658,6 +658,29 @@ fn snapshot_of_the_default_document() {
 /// Issue 7, test 4: a drag with the pencil creates one curve of the chosen kind (a G2 quadratic
 /// B-spline: quadratic segments, C1 at every joint); undo removes it; re-fit with another
 /// accuracy changes its control-point count.
+/// Runs the window until the pencil's background fits are done (60 s at most).
+fn wait_for_pencil(h: &mut Harness<'static, EditorApp>) {
+    let t0 = std::time::Instant::now();
+    while h.state().pencil.fitting() {
+        assert!(t0.elapsed().as_secs() < 60, "the pencil fit never finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+}
+
+/// Presses "Re-fit" in the pencil's options and waits for the background fit.
+fn refit_and_wait(h: &mut Harness<'static, EditorApp>) {
+    h.get_by_label("Re-fit").click();
+    h.run_steps(1);
+    assert!(
+        h.state().pencil.fitting(),
+        "re-fit started: {:?}",
+        h.state().pencil.error
+    );
+    wait_for_pencil(h);
+}
+
 #[test]
 fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let mut doc = default_document();
@@ -693,13 +716,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     press(&mut h, at(80), false);
     h.run_steps(1);
     // The curve is fitted on a background thread; the window keeps running meanwhile.
-    let t0 = std::time::Instant::now();
-    while h.state().pencil.fitting() {
-        assert!(t0.elapsed().as_secs() < 60, "the pencil fit never finished");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        h.run_steps(1);
-    }
-    h.run_steps(1);
+    wait_for_pencil(&mut h);
     let app = h.state();
     assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
     // A stroke without corners: the document's B-spline curve kind, curvature continuous.
@@ -742,13 +759,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let n1 = app.pencil.kept.as_ref().expect("kept").control_points;
     // Re-fit with a finer accuracy: more control points, one undo step.
     h.state_mut().pencil.options.accuracy_px = 0.2;
-    let e = {
-        let st = h.state_mut();
-        let doc = st.doc.clone();
-        st.pencil.refit(&doc).expect("re-fit")
-    };
-    h.state_mut().apply(e);
-    h.run_steps(1);
+    refit_and_wait(&mut h);
     let n2 = h.state().pencil.kept.as_ref().expect("kept").control_points;
     assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
     // Re-fit as the optimal parabolic spline: its arcs, exactly those geom computes for the
@@ -756,13 +767,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     h.state_mut().pencil.options.output =
         conica::app::editor::tools::pencil::PencilOutput::ParabolicSpline;
     h.state_mut().pencil.options.accuracy_px = 1.0;
-    let e = {
-        let st = h.state_mut();
-        let doc = st.doc.clone();
-        st.pencil.refit(&doc).expect("re-fit")
-    };
-    h.state_mut().apply(e);
-    h.run_steps(1);
+    refit_and_wait(&mut h);
     let kept = h.state().pencil.kept.clone().expect("kept");
     let opts = conica::geom::stroke::StrokeOptions {
         smoothing_tolerance: 1.5 / kept.zoom,
@@ -783,13 +788,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     // Re-fit as the optimal conic spline: the document's conic kind, the arcs geom computes.
     h.state_mut().pencil.options.output =
         conica::app::editor::tools::pencil::PencilOutput::ConicSpline;
-    let e = {
-        let st = h.state_mut();
-        let doc = st.doc.clone();
-        st.pencil.refit(&doc).expect("re-fit")
-    };
-    h.state_mut().apply(e);
-    h.run_steps(1);
+    refit_and_wait(&mut h);
     let direct = conica::geom::conic_spline::optimal_conic_spline(
         &fit.path,
         Tolerance::Absolute(1.0 / kept.zoom),
@@ -803,7 +802,21 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         assert_eq!(p.start(), a.p0);
         assert_eq!(p.arc_type(), a.arc_type);
     }
-    for _ in 0..4 {
+    // A re-fit whose curve goes away before the fit lands is dropped, with a message; the
+    // document keeps the user's edit.
+    let doc = h.state().doc.clone();
+    assert!(h.state_mut().pencil.refit(&doc));
+    let item = h.state().doc.curves[0].clone();
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::RemoveCurve { index: 0, item },
+        "Delete",
+    );
+    wait_for_pencil(&mut h);
+    assert!(h.state().doc.curves.is_empty());
+    let err = h.state().pencil.error.clone().unwrap_or_default();
+    assert!(err.contains("re-fit dropped"), "{err}");
+    // Undo: the deletion, the three re-fits, the stroke.
+    for _ in 0..5 {
         h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
         h.run_steps(1);
     }

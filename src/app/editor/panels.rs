@@ -291,10 +291,9 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.label(format!("last: {} control points", k.control_points));
         }
         let can = app.pencil.kept.is_some() && !app.pencil.fitting();
-        if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked()
-            && let Some(e) = app.pencil.refit(&app.doc)
-        {
-            app.apply(e);
+        if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked() {
+            // On a background thread; the canvas pass adds the edit when it is done.
+            app.pencil.refit(&app.doc);
         }
     });
     if let Some(e) = &app.pencil.error {

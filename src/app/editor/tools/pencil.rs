@@ -10,7 +10,8 @@
 //!
 //! A finished stroke is fitted on a background thread (the window keeps drawing; the options
 //! panel shows a spinner); its curve is added, as one undo step, when the fit is done, in
-//! drawing order. Re-fit runs on the UI thread (a button press, not a stroke).
+//! drawing order. Re-fit runs on a background thread too; its result replaces the curve only
+//! if the curve is still the one made from the stroke when the fit ends.
 //!
 //! Tolerances are in screen pixels at the zoom of the stroke.
 
@@ -103,14 +104,24 @@ pub struct PencilTool {
 /// The result of a background pencil fit.
 type FitResult = Result<(AnyCurve, usize), String>;
 
-/// A finished stroke whose curve a background thread computes (the B-spline search takes
-/// 10–100 ms on ordinary strokes and about a second on very long ones: the window keeps
-/// drawing meanwhile).
+/// A finished stroke whose curve a background thread computes, for a new stroke or a re-fit
+/// (the B-spline search takes 30–350 ms on ordinary strokes and 1–2 s on very long ones: the
+/// window keeps drawing meanwhile).
 #[derive(Debug, Clone)]
 struct PencilJob {
     samples: Vec<StrokeSample>,
     zoom: f64,
+    target: JobTarget,
     result: std::sync::Arc<std::sync::Mutex<Option<FitResult>>>,
+}
+
+/// What a finished [`PencilJob`] does with its curve.
+#[derive(Debug, Clone)]
+enum JobTarget {
+    /// Adds it to the document (a new stroke).
+    New,
+    /// Replaces curve `curve`, provided it is still `before` (re-fit).
+    Refit { curve: usize, before: AnyCurve },
 }
 
 impl PartialEq for PencilJob {
@@ -120,7 +131,12 @@ impl PartialEq for PencilJob {
 }
 
 impl PencilJob {
-    fn start(samples: Vec<StrokeSample>, options: PencilOptions, zoom: f64) -> Self {
+    fn start(
+        samples: Vec<StrokeSample>,
+        options: PencilOptions,
+        zoom: f64,
+        target: JobTarget,
+    ) -> Self {
         let result = std::sync::Arc::new(std::sync::Mutex::new(None));
         let slot = std::sync::Arc::clone(&result);
         let s = samples.clone();
@@ -142,6 +158,7 @@ impl PencilJob {
         Self {
             samples,
             zoom,
+            target,
             result,
         }
     }
@@ -282,7 +299,10 @@ impl PencilTool {
             let Some(job) = self.jobs.pop_front() else {
                 return;
             };
-            self.finished(cx, job.samples, job.zoom, result);
+            match job.target {
+                JobTarget::New => self.finished(cx, job.samples, job.zoom, result),
+                JobTarget::Refit { curve, before } => self.refitted(cx, curve, &before, result),
+            }
         }
     }
 
@@ -344,8 +364,12 @@ impl PencilTool {
 
     /// Starts the background fit of a finished stroke.
     fn finish(&mut self, cx: &mut ToolCx<'_>, samples: Vec<StrokeSample>) {
-        self.jobs
-            .push_back(PencilJob::start(samples, self.options, cx.xf.zoom));
+        self.jobs.push_back(PencilJob::start(
+            samples,
+            self.options,
+            cx.xf.zoom,
+            JobTarget::New,
+        ));
     }
 
     /// A finished stroke's curve: added to the document (one undo step) and kept for re-fit.
@@ -372,34 +396,73 @@ impl PencilTool {
         }
     }
 
-    /// Rebuilds the last pencil curve from its kept samples with the current options (the edit
-    /// replaces that curve; `None` when there is nothing to re-fit or the curve was changed).
-    pub fn refit(&mut self, doc: &crate::app::document::Document) -> Option<Edit> {
-        let kept = self.kept.as_mut()?;
-        let item = doc.curves.get(kept.curve)?;
-        if item.curve != kept.made {
-            self.error = Some("the pencil curve was edited or removed: nothing to re-fit".into());
-            return None;
+    /// Starts rebuilding the last pencil curve from its kept samples with the current options,
+    /// on a background thread ([`Self::poll_jobs`] replaces the curve, one undo step). False,
+    /// with the reason in [`Self::error`], when there is nothing to re-fit, the curve was changed
+    /// or removed, or a fit is still running.
+    pub fn refit(&mut self, doc: &crate::app::document::Document) -> bool {
+        if self.fitting() {
+            self.error = Some("a pencil fit is still running".into());
+            return false;
         }
-        match stroke_curve(&kept.samples, &self.options, kept.zoom) {
-            Ok((curve, count)) => {
-                kept.made = curve.clone();
-                kept.control_points = count;
+        let Some(kept) = self.kept.as_ref() else {
+            self.error = Some("no pencil stroke to re-fit".into());
+            return false;
+        };
+        match doc.curves.get(kept.curve) {
+            Some(item) if item.curve == kept.made => {
+                let target = JobTarget::Refit {
+                    curve: kept.curve,
+                    before: item.curve.clone(),
+                };
+                let job = PencilJob::start(kept.samples.clone(), self.options, kept.zoom, target);
+                self.jobs.push_back(job);
+                true
+            }
+            _ => {
+                self.error =
+                    Some("the pencil curve was edited or removed: nothing to re-fit".into());
+                false
+            }
+        }
+    }
+
+    /// A re-fit's curve: replaces curve `curve` (one undo step) if it is still `before`.
+    fn refitted(
+        &mut self,
+        cx: &mut ToolCx<'_>,
+        curve: usize,
+        before: &AnyCurve,
+        result: FitResult,
+    ) {
+        let unchanged = cx
+            .doc
+            .curves
+            .get(curve)
+            .is_some_and(|item| &item.curve == before);
+        match result {
+            Ok(_) if !unchanged => {
+                self.error = Some(
+                    "the pencil curve changed while it was being re-fitted: re-fit dropped".into(),
+                );
+            }
+            Ok((after, count)) => {
+                if let Some(kept) = self.kept.as_mut() {
+                    kept.made = after.clone();
+                    kept.control_points = count;
+                }
                 self.error = None;
-                Some(Edit {
+                cx.edits.push(Edit {
                     command: Command::SetCurve {
-                        curve: kept.curve,
-                        before: item.curve.clone(),
-                        after: curve,
+                        curve,
+                        before: before.clone(),
+                        after,
                     },
                     kind: EditKind::Discrete,
                     label: "Re-fit pencil curve",
-                })
+                });
             }
-            Err(e) => {
-                self.error = Some(e);
-                None
-            }
+            Err(e) => self.error = Some(e),
         }
     }
 }
