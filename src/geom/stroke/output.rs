@@ -462,6 +462,11 @@ const EXHAUSTIVE_EDGES: usize = 40;
 /// Samples per smooth piece used when measuring output accuracy.
 const MEASURE_SAMPLES: usize = 24;
 
+/// Samples per smooth piece when measuring a refined B-spline ([`refine::refine`]): its error
+/// equioscillates, many points lie just under the accuracy, and 24 samples per piece can miss
+/// the maximum between them by a few thousandths of it.
+const REFINED_MEASURE_SAMPLES: usize = 96;
+
 /// The curvature-continuous quadratic B-splines of a fit (Käferböck sections 2.5, 4 and 4.4):
 /// for each corner-free run, a uniform quadratic B-spline whose control polygon is an affine arc
 /// length polyline (constant A_i on each inflection-free piece, so the spline is curvature
@@ -571,7 +576,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         // Below the construction's smallest n: its polygons for fewer edges, moved on the
         // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
         // accuracy (two failures in a row end it).
-        let measure = |sp: &QuadraticBSpline| hausdorff_distance(sp, path, MEASURE_SAMPLES);
+        let measure = |sp: &QuadraticBSpline| hausdorff_distance(sp, path, REFINED_MEASURE_SAMPLES);
         let mut fails = 0;
         let mut n = hi;
         while n > n_min && fails < 2 && n <= refine::MAX_EDGES + 1 {

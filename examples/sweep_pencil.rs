@@ -1,0 +1,135 @@
+//! A sweep of the pencil's B-spline output over random strokes: random cubic Béziers (with and
+//! without inflections, loops and near-cusps), circles of random radius and turn, and sines,
+//! sampled at pointer spacing with σ = 0.5 px noise, at accuracies 0.25 and 1 px. For every run
+//! it checks what issue 7 asks of the output: distance to the smooth curve ≤ accuracy (dense,
+//! two-sided, up to the checker's 0.2 %), A_i equal within each inflection-free piece (1e-9 relative) and no curvature jump
+//! at the joints inside a piece; it prints failures and the totals.
+//!
+//! ```text
+//! cargo run --release --example sweep_pencil [STROKES]
+//! ```
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use conica::geom::Bezier;
+use conica::geom::stroke::{
+    StrokeOptions, StrokeSample, fit_stroke, hausdorff_distance, stroke_bspline,
+};
+use glam::DVec2;
+
+/// xorshift64* with Box–Muller.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.uniform(), self.uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+    }
+}
+
+/// Samples about 3 px apart in arc length along f on [0, 1], with Gaussian noise σ = 0.5.
+fn stroke(f: &dyn Fn(f64) -> DVec2, rng: &mut Rng) -> Vec<StrokeSample> {
+    let dense: Vec<DVec2> = (0..=20_000).map(|i| f(f64::from(i) / 20_000.0)).collect();
+    let mut out = vec![];
+    let (mut acc, mut next) = (0.0, 0.0);
+    for (i, w) in dense.windows(2).enumerate() {
+        let l = (w[1] - w[0]).length();
+        while next <= acc + l {
+            let u = if l > 0.0 { (next - acc) / l } else { 0.0 };
+            let noise = DVec2::new(rng.normal(), rng.normal()) * 0.5;
+            out.push(StrokeSample {
+                pos: w[0].lerp(w[1], u) + noise,
+                time: i as f64 / 1000.0,
+            });
+            next += 3.0;
+        }
+        acc += l;
+    }
+    out
+}
+
+fn det(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+fn main() -> anyhow::Result<()> {
+    let strokes: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(60);
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let (mut fits, mut failures, mut errors, mut points) = (0, 0, 0, 0);
+    let t0 = Instant::now();
+    for k in 0..strokes {
+        let shape: Box<dyn Fn(f64) -> DVec2> = match k % 3 {
+            0 => {
+                let p: Vec<DVec2> = (0..4)
+                    .map(|_| DVec2::new(rng.uniform() * 400.0, rng.uniform() * 400.0))
+                    .collect();
+                let b = Bezier::new(p)?;
+                Box::new(move |t| b.eval(t))
+            }
+            1 => {
+                let (r, turn) = (30.0 + 150.0 * rng.uniform(), 1.0 + 4.5 * rng.uniform());
+                Box::new(move |t| DVec2::from_angle(turn * t) * r)
+            }
+            _ => {
+                let (amp, waves) = (10.0 + 60.0 * rng.uniform(), 0.5 + 2.5 * rng.uniform());
+                Box::new(move |t| DVec2::new(400.0 * t, amp * (2.0 * PI * waves * t).sin()))
+            }
+        };
+        let samples = stroke(shape.as_ref(), &mut rng);
+        let Ok(fit) = fit_stroke(&samples, &StrokeOptions::default()) else {
+            continue;
+        };
+        for acc in [0.25, 1.0] {
+            fits += 1;
+            let out = match stroke_bspline(&fit, acc) {
+                Ok(o) => o,
+                Err(e) => {
+                    errors += 1;
+                    println!("stroke {k} at {acc}: error {e}");
+                    continue;
+                }
+            };
+            points += out.control_point_count();
+            for (ri, (run, rb)) in fit.runs.iter().zip(&out.runs).enumerate() {
+                let x = rb.spline.control();
+                let d = hausdorff_distance(&rb.spline, &run.path, 64);
+                let mut bad = vec![];
+                // 0.2 %: the checker's own error (chords of 64-point polylines, ≈ κh²/8).
+                if !(d <= acc * (1.0 + 2e-3)) {
+                    bad.push(format!("distance {d:.4}"));
+                }
+                let area = |i: usize| det(x[i] - x[i - 1], x[i + 1] - x[i]);
+                for &(first, last) in &rb.pieces {
+                    let a: Vec<f64> = (first + 1..last).map(area).collect();
+                    let big = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    if a.iter().any(|v| (v - a[0]).abs() > 1e-9 * big) {
+                        bad.push(format!("unequal areas in piece {first}..{last}"));
+                    }
+                }
+                if !bad.is_empty() {
+                    failures += 1;
+                    println!(
+                        "stroke {k} at {acc}, run {ri} ({} edges): {}",
+                        rb.edges,
+                        bad.join(", ")
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "{fits} B-spline outputs, {errors} errors, {failures} runs failing a check, {points} control points, {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
