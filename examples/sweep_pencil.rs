@@ -105,7 +105,7 @@ fn main() -> anyhow::Result<()> {
                 let d = hausdorff_distance(&rb.spline, &run.path, 64);
                 let mut bad = vec![];
                 // 0.2 %: the checker's own error (chords of 64-point polylines, ≈ κh²/8).
-                if !(d <= acc * (1.0 + 2e-3)) {
+                if d.is_nan() || d > acc * (1.0 + 2e-3) {
                     bad.push(format!("distance {d:.4}"));
                 }
                 let area = |i: usize| det(x[i] - x[i - 1], x[i + 1] - x[i]);
