@@ -168,4 +168,10 @@ impl ParamCurve for AnyCurve {
             AnyCurve::Conic { conic } => conic.bernstein_pieces(),
         }
     }
+    fn conic_chain_signs(&self) -> Option<Vec<f64>> {
+        match self {
+            AnyCurve::Conic { conic } => conic.conic_chain_signs(),
+            _ => None,
+        }
+    }
 }

@@ -304,6 +304,29 @@ impl ParamCurve for ConicPath {
     fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
         None
     }
+
+    fn conic_chain_signs(&self) -> Option<Vec<f64>> {
+        Some(
+            self.pieces
+                .iter()
+                .map(|p| match p {
+                    ConicPiece::Line { .. } => 0.0,
+                    // One sign on the whole arc (a conic arc does not inflect): at its middle.
+                    ConicPiece::Arc { .. } => {
+                        let d = p.derivs(0.5, 2);
+                        let s = super::curve::det(d[1], d[2]);
+                        if s > 0.0 {
+                            1.0
+                        } else if s < 0.0 {
+                            -1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                })
+                .collect(),
+        )
+    }
 }
 
 #[cfg(test)]
@@ -410,5 +433,58 @@ mod tests {
         let p: ConicPath = serde_json::from_str(ok).expect("valid");
         let back = serde_json::to_string(&p).expect("json");
         assert_eq!(serde_json::from_str::<ConicPath>(&back).expect("again"), p);
+    }
+
+    #[test]
+    fn critical_points_of_a_conic_spline_are_its_inflection_joints() {
+        use crate::geom::conic_spline::{Tolerance, optimal_conic_spline};
+        use crate::geom::critical::{critical_points, cusps, inflections, sextactic_points};
+        // The degree-8 default curve: two inflections and two sextactic points (Bézier closed
+        // forms), where the conic spline splits.
+        let b = Bezier::new(
+            [
+                (0.0, 0.0),
+                (60.0, 160.0),
+                (160.0, 200.0),
+                (260.0, 120.0),
+                (300.0, 0.0),
+                (360.0, -100.0),
+                (460.0, -60.0),
+                (520.0, 60.0),
+                (600.0, 80.0),
+            ]
+            .iter()
+            .map(|&(x, y)| DVec2::new(x, y))
+            .collect(),
+        )
+        .expect("bezier");
+        let src = inflections(&b);
+        assert_eq!(src.len(), 2);
+        assert_eq!(sextactic_points(&b).len(), 2);
+        let sp = optimal_conic_spline(&b, Tolerance::Absolute(0.5)).expect("spline");
+        let cp = ConicPath::from_spline(&sp).expect("conic path");
+        // Joint k of the path is between arcs k − 1 and k; the inflection joints are where an
+        // arc ends at a source inflection.
+        let expected: Vec<f64> = (1..sp.arcs.len())
+            .filter(|&k| {
+                src.iter().any(|&t| {
+                    (sp.arcs[k - 1].t1 - t).abs() < 1e-9 && (sp.arcs[k].t0 - t).abs() < 1e-9
+                })
+            })
+            .map(|k| k as f64)
+            .collect();
+        assert_eq!(expected.len(), 2);
+        assert_eq!(inflections(&cp), expected);
+        // Affine curvature is constant on each arc: no sextactic points (a search on dk/dr ≡ 0
+        // found 185 from rounding noise), and the arcs are regular.
+        assert!(sextactic_points(&cp).is_empty());
+        assert!(cusps(&cp).is_empty());
+        let (c, i, x) = critical_points(&cp, true);
+        assert!(c.is_empty() && x.is_empty());
+        assert_eq!(i, expected);
+        // Through the document's curve type too.
+        let any = crate::geom::AnyCurve::Conic { conic: cp };
+        assert_eq!(inflections(&any), expected);
+        assert!(sextactic_points(&any).is_empty());
     }
 }

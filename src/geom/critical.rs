@@ -216,7 +216,23 @@ fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
 /// common roots of x'(u) and y'(u); for other curves local minima of |f'| that vanish to 1e-9 of
 /// the curve's typical speed.
 pub fn cusps(c: &impl ParamCurve) -> Vec<f64> {
+    if c.conic_chain_signs().is_some() {
+        return Vec::new();
+    }
     cusps_in(c, c.bernstein_pieces().as_deref())
+}
+
+/// The inflections of a chain of conic arcs and lines ([`ParamCurve::conic_chain_signs`]): the
+/// joints between two arcs curving opposite ways (a line between them resets, as a straight
+/// polynomial piece does in [`inflections`]).
+fn conic_chain_inflections(c: &impl ParamCurve, signs: &[f64]) -> Vec<f64> {
+    let breaks = c.breaks();
+    signs
+        .windows(2)
+        .zip(&breaks)
+        .filter(|(w, _)| w[0] * w[1] < 0.0)
+        .map(|(_, &t)| t)
+        .collect()
 }
 
 /// A curve's polynomial pieces ([`ParamCurve::bernstein_pieces`]), asked for once.
@@ -289,6 +305,9 @@ fn de_len(h: &[DVec2], u: f64) -> f64 {
 /// All inflections: parameters where det(f', f'') changes sign (Käferböck 4.4, GPV section 6),
 /// sorted. Zeros at singular points (cusps) are excluded; a straight piece (D ≡ 0) has none.
 pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
+    if let Some(signs) = c.conic_chain_signs() {
+        return conic_chain_inflections(c, &signs);
+    }
     let pieces = c.bernstein_pieces();
     inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()))
 }
@@ -305,6 +324,9 @@ pub(crate) fn critical_points_in(
     pieces: Option<&[(Bezier, f64, f64)]>,
     sextactic: bool,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    if let Some(signs) = c.conic_chain_signs() {
+        return (Vec::new(), conic_chain_inflections(c, &signs), Vec::new());
+    }
     let cusp = cusps_in(c, pieces);
     let infl = inflections_excluding(c, pieces, &cusp);
     let sext = if sextactic {
@@ -369,6 +391,9 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
 /// All sextactic points: parameters where dk/dr changes sign (the osculating conic has 6-point
 /// contact; Ghosh–Petitjean–Vegter section 2.5), away from inflections and cusps, sorted.
 pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
+    if c.conic_chain_signs().is_some() {
+        return Vec::new();
+    }
     let pieces = c.bernstein_pieces();
     sextactic_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
 }

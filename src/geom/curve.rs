@@ -47,6 +47,16 @@ pub trait ParamCurve {
     fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
         None
     }
+
+    /// Where the curve is a chain of conic arcs and line segments, one per interval between its
+    /// domain ends and [`Self::breaks`]: the sign of det(f', f'') on each (+1 or −1 on an arc,
+    /// 0 on a line). Affine curvature is constant on a conic, so such a curve has no sextactic
+    /// points, no cusps inside its pieces and inflections only at joints, and
+    /// [`super::critical`] answers from the signs instead of searching (a search would find the
+    /// rounding noise of dk/dr ≡ 0). `None` for other curves.
+    fn conic_chain_signs(&self) -> Option<Vec<f64>> {
+        None
+    }
 }
 
 impl<C: ParamCurve + ?Sized> ParamCurve for &C {
