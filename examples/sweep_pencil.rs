@@ -2,7 +2,7 @@
 //! without inflections, loops and near-cusps), circles of random radius and turn, and sines,
 //! sampled at pointer spacing with σ = 0.5 px noise, at accuracies 0.25 and 1 px. For every run
 //! it checks what issue 7 asks of the output: distance to the smooth curve ≤ accuracy (dense,
-//! two-sided, up to the checker's 0.2 %), A_i equal within each inflection-free piece (1e-9 relative) and no curvature jump
+//! two-sided, 512 points per piece), A_i equal within each inflection-free piece (1e-9 relative) and no curvature jump
 //! at the joints inside a piece; it prints failures and the totals.
 //!
 //! ```text
@@ -102,10 +102,10 @@ fn main() -> anyhow::Result<()> {
             points += out.control_point_count();
             for (ri, (run, rb)) in fit.runs.iter().zip(&out.runs).enumerate() {
                 let x = rb.spline.control();
-                let d = hausdorff_distance(&rb.spline, &run.path, 64);
+                let d = hausdorff_distance(&rb.spline, &run.path, 512);
                 let mut bad = vec![];
-                // 0.2 %: the checker's own error (chords of 64-point polylines, ≈ κh²/8).
-                if d.is_nan() || d > acc * (1.0 + 2e-3) {
+                // 1e-4: the checker's own error (chords of 512-point polylines, ≈ |x''|h²/8).
+                if d.is_nan() || d > acc * (1.0 + 1e-4) {
                     bad.push(format!("distance {d:.4}"));
                 }
                 let area = |i: usize| det(x[i] - x[i - 1], x[i + 1] - x[i]);

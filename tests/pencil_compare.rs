@@ -13,10 +13,10 @@ fn bspline_counts_are_within_one_and_a_half_times_kurbos() {
     assert_eq!(rows.len(), 12);
     for r in &rows {
         let ratio = r.ours as f64 / r.kurbo as f64;
-        // The checker measures between polylines of 64 points per piece, whose chords are off
-        // the curves by about κh²/8 (h the spacing): a few 1e-4 of the accuracy here.
+        // The checker measures between polylines of 512 points per piece, whose chords are off
+        // the curves by about |x''|h²/8 (h = 1/512): below 1e-4 of the accuracy here.
         assert!(
-            r.ours_distance <= r.accuracy * (1.0 + 2e-3),
+            r.ours_distance <= r.accuracy * (1.0 + 1e-4),
             "{} at {}: distance {} over the accuracy",
             r.stroke,
             r.accuracy,

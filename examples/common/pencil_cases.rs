@@ -140,7 +140,7 @@ fn distance_to_union(smooth: &Path, pieces: &[Path]) -> f64 {
     ) else {
         return f64::NAN;
     };
-    hausdorff_distance(smooth, &joined, 64)
+    hausdorff_distance(smooth, &joined, 512)
 }
 
 /// One row of the comparison.
@@ -224,7 +224,7 @@ pub fn rows() -> anyhow::Result<Vec<Row>> {
                 .runs
                 .iter()
                 .zip(&fit.runs)
-                .map(|(r, run)| hausdorff_distance(&r.spline, &run.path, 64))
+                .map(|(r, run)| hausdorff_distance(&r.spline, &run.path, 512))
                 .fold(0.0, f64::max);
             let els = to_kurbo(&fit.path);
             let opts = SimplifyOptions::default().opt_level(SimplifyOptLevel::Optimize);

@@ -463,9 +463,48 @@ const EXHAUSTIVE_EDGES: usize = 40;
 const MEASURE_SAMPLES: usize = 24;
 
 /// Samples per smooth piece when measuring a refined B-spline ([`refine::refine`]): its error
-/// equioscillates, many points lie just under the accuracy, and 24 samples per piece can miss
-/// the maximum between them by a few thousandths of it.
+/// equioscillates, many points lie just under the accuracy, so the margin of
+/// [`measured_distance`] should be small.
 const REFINED_MEASURE_SAMPLES: usize = 96;
+
+/// The largest chord deviation of a curve's polyline with `n` samples per polynomial piece, for
+/// pieces with second derivatives bounded by `second` (in the piece's unit parameter): h²/8 ·
+/// max |x''|, h = 1/n.
+fn chord_deviation(second: f64, n: usize) -> f64 {
+    second / (8.0 * (n * n) as f64)
+}
+
+/// max |x''| over a path's segments (Bézier of degree d: d(d − 1) max |Δ²b_i|).
+fn path_second_bound(path: &Path) -> f64 {
+    path.segments()
+        .iter()
+        .map(|b| {
+            let p = b.points();
+            let d = b.degree() as f64;
+            let m = p
+                .windows(3)
+                .map(|w| (w[2] - 2.0 * w[1] + w[0]).length())
+                .fold(0.0, f64::max);
+            d * (d - 1.0) * m
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The B-spline's distance to the run as [`hausdorff_distance`] measures it between polylines of
+/// `n` samples per piece, plus twice both polylines' chord deviations ([`chord_deviation`]; a
+/// B-spline span's x'' is its constant Δ²x): the polyline measure can be low by about that
+/// much (each point's distance to the other polyline, and the sampled maximum of a smooth
+/// distance function, are off to second order in h), so a B-spline accepted by it is within
+/// the accuracy by a finer checker too. `path_second` is [`path_second_bound`] of the run.
+fn measured_distance(sp: &QuadraticBSpline, path: &Path, path_second: f64, n: usize) -> f64 {
+    let x = sp.control();
+    let second = x
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).length())
+        .fold(0.0, f64::max);
+    hausdorff_distance(sp, path, n)
+        + 2.0 * (chord_deviation(second, n) + chord_deviation(path_second, n))
+}
 
 /// The curvature-continuous quadratic B-splines of a fit (Käferböck sections 2.5, 4 and 4.4):
 /// for each corner-free run, a uniform quadratic B-spline whose control polygon is an affine arc
@@ -492,6 +531,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
     let mut runs = Vec::new();
     for run in &fit.runs {
         let path = &run.path;
+        let path_second = path_second_bound(path);
         let nin = inflections(path).len();
         let mut cache: std::collections::BTreeMap<usize, Option<Trial>> = Default::default();
         let mut try_n = |n: usize| -> Option<Trial> {
@@ -504,7 +544,7 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
                         .ok()?
                         .into_iter()
                         .filter_map(|(sp, pieces)| {
-                            let d = hausdorff_distance(&sp, path, MEASURE_SAMPLES);
+                            let d = measured_distance(&sp, path, path_second, MEASURE_SAMPLES);
                             d.is_finite().then_some((sp, pieces, d))
                         })
                         .min_by(|a, b| a.2.total_cmp(&b.2))
@@ -576,7 +616,9 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         // Below the construction's smallest n: its polygons for fewer edges, moved on the
         // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
         // accuracy (two failures in a row end it).
-        let measure = |sp: &QuadraticBSpline| hausdorff_distance(sp, path, REFINED_MEASURE_SAMPLES);
+        let measure = |sp: &QuadraticBSpline| {
+            measured_distance(sp, path, path_second, REFINED_MEASURE_SAMPLES)
+        };
         let mut fails = 0;
         let mut n = hi;
         while n > n_min && fails < 2 && n <= refine::MAX_EDGES + 1 {
