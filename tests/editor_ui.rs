@@ -673,12 +673,13 @@ fn wait_for_pencil(h: &mut Harness<'static, EditorApp>) {
 fn refit_and_wait(h: &mut Harness<'static, EditorApp>) {
     h.get_by_label("Re-fit").click();
     h.run_steps(1);
+    // (A short fit can land within that frame already: what it did is checked by the caller.)
+    wait_for_pencil(h);
     assert!(
-        h.state().pencil.fitting(),
-        "re-fit started: {:?}",
+        h.state().pencil.error.is_none(),
+        "re-fit: {:?}",
         h.state().pencil.error
     );
-    wait_for_pencil(h);
 }
 
 #[test]
