@@ -13,47 +13,14 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use conica::geom::Bezier;
-use conica::geom::stroke::{
-    StrokeOptions, StrokeSample, fit_stroke, hausdorff_distance, stroke_bspline,
-};
+use conica::geom::stroke::{StrokeOptions, fit_stroke, hausdorff_distance, stroke_bspline};
 use glam::DVec2;
 
-/// xorshift64* with Box–Muller.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
-    }
-}
-
-/// Samples about 3 px apart in arc length along f on [0, 1], with Gaussian noise σ = 0.5.
-fn stroke(f: &dyn Fn(f64) -> DVec2, rng: &mut Rng) -> Vec<StrokeSample> {
-    let dense: Vec<DVec2> = (0..=20_000).map(|i| f(f64::from(i) / 20_000.0)).collect();
-    let mut out = vec![];
-    let (mut acc, mut next) = (0.0, 0.0);
-    for (i, w) in dense.windows(2).enumerate() {
-        let l = (w[1] - w[0]).length();
-        while next <= acc + l {
-            let u = if l > 0.0 { (next - acc) / l } else { 0.0 };
-            let noise = DVec2::new(rng.normal(), rng.normal()) * 0.5;
-            out.push(StrokeSample {
-                pos: w[0].lerp(w[1], u) + noise,
-                time: i as f64 / 1000.0,
-            });
-            next += 3.0;
-        }
-        acc += l;
-    }
-    out
-}
+// The comparison's random numbers and stroke sampler (its rows are not used here).
+#[path = "common/pencil_cases.rs"]
+#[allow(dead_code)]
+mod pencil_cases;
+use pencil_cases::{Rng, Shape, stroke};
 
 fn det(a: DVec2, b: DVec2) -> f64 {
     a.x * b.y - a.y * b.x
@@ -68,7 +35,7 @@ fn main() -> anyhow::Result<()> {
     let (mut fits, mut failures, mut errors, mut points) = (0, 0, 0, 0);
     let t0 = Instant::now();
     for k in 0..strokes {
-        let shape: Box<dyn Fn(f64) -> DVec2> = match k % 3 {
+        let shape: Shape = match k % 3 {
             0 => {
                 let p: Vec<DVec2> = (0..4)
                     .map(|_| DVec2::new(rng.uniform() * 400.0, rng.uniform() * 400.0))
@@ -85,7 +52,7 @@ fn main() -> anyhow::Result<()> {
                 Box::new(move |t| DVec2::new(400.0 * t, amp * (2.0 * PI * waves * t).sin()))
             }
         };
-        let samples = stroke(shape.as_ref(), &mut rng);
+        let samples = stroke(shape.as_ref(), 3.0, 0.5, 1 + k as u64);
         let Ok(fit) = fit_stroke(&samples, &StrokeOptions::default()) else {
             continue;
         };

@@ -23,26 +23,26 @@ use kurbo::simplify::{SimplifyOptLevel, SimplifyOptions, simplify_bezpath};
 use kurbo::{BezPath, PathEl, Point};
 
 /// A test stroke's shape on [0, 1].
-type Shape = Box<dyn Fn(f64) -> DVec2>;
+pub type Shape = Box<dyn Fn(f64) -> DVec2>;
 
 /// xorshift64* with Box–Muller.
-struct Rng(u64);
+pub struct Rng(pub u64);
 
 impl Rng {
-    fn uniform(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
         ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     }
-    fn normal(&mut self) -> f64 {
+    pub fn normal(&mut self) -> f64 {
         let (u1, u2) = (self.uniform(), self.uniform());
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
     }
 }
 
 /// Samples about `spacing` apart in arc length along f on [0, 1], with Gaussian noise σ.
-fn stroke(f: &dyn Fn(f64) -> DVec2, spacing: f64, sigma: f64, seed: u64) -> Vec<StrokeSample> {
+pub fn stroke(f: &dyn Fn(f64) -> DVec2, spacing: f64, sigma: f64, seed: u64) -> Vec<StrokeSample> {
     let dense: Vec<DVec2> = (0..=20_000).map(|i| f(f64::from(i) / 20_000.0)).collect();
     let mut rng = Rng(seed);
     let mut out = vec![];
