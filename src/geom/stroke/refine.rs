@@ -281,6 +281,7 @@ fn samples(x: &[DVec2]) -> Vec<(usize, [f64; 3], DVec2)> {
 struct Feet {
     t: Vec<f64>,
     r: Vec<f64>,
+    /// ∂r/∂q: the unit normal, or at a clamped end the unit vector from the end point.
     n: Vec<DVec2>,
 }
 
@@ -319,17 +320,19 @@ fn feet(f: &Path, pts: &[DVec2], ts: Option<&[f64]>, table: &[(f64, DVec2)]) -> 
         }
         let d = f.derivs(t, 1);
         let n = DVec2::new(-d[1].y, d[1].x).normalize_or_zero();
-        // At a clamped end the normal distance understates the distance; use the full one.
+        // At a clamped end the normal distance understates the distance; use the full one,
+        // whose gradient with respect to q is ±e/|e| (not the normal).
         let e = q - d[0];
         let along = e.dot(n);
-        let r = if (t <= a || t >= b) && e.length() > along.abs() * (1.0 + 1e-9) {
-            e.length().copysign(along)
+        let (r, grad) = if (t <= a || t >= b) && e.length() > along.abs() * (1.0 + 1e-9) {
+            let sign = if along < 0.0 { -1.0 } else { 1.0 };
+            (sign * e.length(), sign * e / e.length())
         } else {
-            along
+            (along, n)
         };
         out.t.push(t);
         out.r.push(r);
-        out.n.push(n);
+        out.n.push(grad);
     }
     out
 }
@@ -447,9 +450,10 @@ pub(super) fn refine(
                 }
                 for (ci, row) in cons.rows.iter().enumerate() {
                     let pc = pos[nv + ci];
+                    // += : a row names the coordinates of x_i and x_{i+1} twice (A_i and A_{i+1}).
                     for &(v, cv) in row {
-                        kkt[pc * dim + pos[v]] = cv;
-                        kkt[pos[v] * dim + pc] = cv;
+                        kkt[pc * dim + pos[v]] += cv;
+                        kkt[pos[v] * dim + pc] += cv;
                     }
                     rhs[pc] = -cons.values[ci];
                 }
@@ -652,8 +656,31 @@ mod tests {
         let (sp, d) = refine(&f, &init, &[(0, 6)], 0.0, measure).expect("refines");
         // A local optimiser: from this start it gets within 2 % of the pinned scaled polygon
         // (0.455 against 0.447; started from that polygon itself it reaches 0.34).
-        assert!(d <= 0.9 * d0, "refined {d} from {d0}");
-        assert!(d <= 1.02 * d_feasible, "refined {d}, feasible {d_feasible}");
+        // The refinement comes within 5 % of the scaled regular polygon without pinned ends
+        // (closed form e), far below the pinned one.
+        let e = big_r * (cm - cj) / 2.0;
+        assert!(d <= 1.05 * e, "refined {d}, scaled regular polygon {e}");
+        assert!(
+            d < 0.7 * d_feasible,
+            "refined {d}, pinned scaled polygon {d_feasible}"
+        );
+        // The same from an uneven equal-area polygon about 2 px off (vertex angles jittered by
+        // up to 3°, radius 2 % too large).
+        let uneven: Vec<DVec2> = (0..7)
+            .map(|i| {
+                let a = th * (i as f64 - 0.5) + (3.0 * (i as f64).sin()).to_radians();
+                at(a, 1.02 * big_r)
+            })
+            .collect();
+        let uneven = project(uneven, &[(0, 6)], start, end).expect("projects");
+        let uneven = QuadraticBSpline::new(uneven).expect("spline");
+        let du = measure(&uneven);
+        let (_, d2) = refine(&f, &uneven, &[(0, 6)], 0.0, measure).expect("refines");
+        assert!(du > 5.0 * e, "start {du}");
+        assert!(
+            d2 <= 1.05 * e,
+            "refined {d2} from {du}, scaled regular polygon {e}"
+        );
         let x = sp.control();
         let a: Vec<f64> = (1..6).map(|i| area(x, i)).collect();
         for v in &a {
