@@ -470,15 +470,18 @@ fn check_bspline(name: &str, truth: &Truth, seed: u64, accuracy: f64) -> (usize,
             }
         }
         assert!(joints > 0);
-        // Within the accuracy of the run's smooth curve (two-sided, brute force).
+        // Within the accuracy of the run's smooth curve (two-sided, brute force). 128 points
+        // per parabolic span: the spans are long (tens of px), and the chords of a coarser
+        // polyline would be off the B-spline by a few percent of the accuracy (κh²/8).
         let bp: Vec<DVec2> = arcs(x)
             .iter()
-            .flat_map(|b| (0..=16).map(move |i| quad_eval(b, i as f64 / 16.0)))
+            .flat_map(|b| (0..=128).map(move |i| quad_eval(b, i as f64 / 128.0)))
             .collect();
         let rp = curve_points(&run.path, 16);
         let d = one_sided(&bp, &rp).max(one_sided(&rp, &bp));
+        // 0.5 %: the polylines' own error (their chords, and the sampled maxima).
         assert!(
-            d <= accuracy * 1.05,
+            d <= accuracy * 1.005,
             "{name}: B-spline distance {d} > {accuracy}"
         );
     }
