@@ -31,8 +31,8 @@ use super::conic_arc::{ConicArc, EndFrame};
 use super::critical::critical_points_in;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
-    CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
-    dense_hausdorff, displacement, normal_extrema, normal_extrema_hinted,
+    CurveSample, Extrema, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root, dense_hausdorff,
+    displacement, normal_extrema, normal_extrema_hinted,
 };
 use super::invariants::affine_local;
 
@@ -789,14 +789,18 @@ pub fn optimal_arc(
     trial(curve, t0, t1, kind, f64::INFINITY).map(|t| (t.arc, t.h, t.extrema))
 }
 
-fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
-    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)?;
+/// Fill `grid` over [t0, t1] and return its end frame (`None` where the curve is singular at a
+/// grid point or the ends do not bound a convex arc).
+fn grid_for(curve: &impl ParamCurve, grid: &mut PieceGrid, t0: f64, t1: f64) -> Option<EndFrame> {
+    if !grid.fill(curve, t0, t1) {
+        return None;
+    }
     let f = grid.frame()?;
     // The frame's turning is in (0, 2π); the curve's must agree (it may exceed 2π).
     if !grid.turning_is(&f) {
         return None;
     }
-    Some((grid, f))
+    Some(f)
 }
 
 /// The outcome of [`quick_parabolic`].
@@ -945,7 +949,8 @@ fn trial_hinted(
     eps: f64,
     hints: &[f64],
 ) -> Option<Trial> {
-    let (grid, f) = grid_for(curve, t0, t1)?;
+    let mut grid = PieceGrid::blank();
+    let f = grid_for(curve, &mut grid, t0, t1)?;
     match kind {
         SplineKind::Parabolic => {
             if f.turning >= std::f64::consts::PI {

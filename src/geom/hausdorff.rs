@@ -152,8 +152,8 @@ impl Extrema {
     }
 }
 
-/// Curve samples over [t0, t1] on a grid refined towards the ends (t_i = t0 + (t1 − t0)(1 −
-/// cos(π i / n)) / 2), reused for every member of the pencil.
+/// Curve samples over [t0, t1] on a grid of [`GRID_INTERVALS`] intervals refined towards the ends
+/// (t_i = t0 + (t1 − t0)(1 − cos(π i / n)) / 2), reused for every member of the pencil.
 #[derive(Debug, Clone)]
 pub struct PieceGrid {
     /// Start parameter.
@@ -161,37 +161,59 @@ pub struct PieceGrid {
     /// End parameter.
     pub t1: f64,
     /// The samples (first at t0, last at t1).
-    pub samples: Vec<CurveSample>,
+    pub samples: [CurveSample; GRID_INTERVALS + 1],
 }
 
 impl PieceGrid {
-    /// Sample with `n` intervals (n ≥ 4). `None` if the curve is singular at a grid point.
-    pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64, n: usize) -> Option<Self> {
-        let n = n.max(4);
-        let mut samples = Vec::with_capacity(n + 1);
-        // cos(π i / n), tabulated for the grid every trial arc uses.
-        let cos_table = (n == GRID_INTERVALS).then(grid_cosines);
-        for i in 0..=n {
-            let t = if i == 0 {
-                t0
-            } else if i == n {
-                t1
-            } else {
-                let c = match cos_table {
-                    Some(tab) => tab[i],
-                    None => (std::f64::consts::PI * i as f64 / n as f64).cos(),
-                };
-                t0 + (t1 - t0) * 0.5 * (1.0 - c)
-            };
-            samples.push(if i == 0 {
-                CurveSample::new_at_end(curve, t, 1.0)?
-            } else if i == n {
-                CurveSample::new_at_end(curve, t, -1.0)?
-            } else {
-                CurveSample::new(curve, t)?
-            });
+    /// Sample the grid (no allocation: every trial arc builds one). `None` if the curve is
+    /// singular at a grid point.
+    pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<Self> {
+        let mut g = Self::blank();
+        g.fill(curve, t0, t1).then_some(g)
+    }
+
+    /// A grid to be [`PieceGrid::fill`]ed (all samples zero).
+    pub fn blank() -> Self {
+        let blank = CurveSample {
+            t: 0.0,
+            p: DVec2::ZERO,
+            d1: DVec2::ZERO,
+            tan: DVec2::ZERO,
+            nrm: DVec2::ZERO,
+            speed: 0.0,
+            kappa: 0.0,
+        };
+        Self {
+            t0: 0.0,
+            t1: 0.0,
+            samples: [blank; GRID_INTERVALS + 1],
         }
-        Some(Self { t0, t1, samples })
+    }
+
+    /// Sample the grid over [t0, t1] in place (a trial reuses one grid: no copies of the
+    /// samples). False if the curve is singular at a grid point (the grid is then unusable).
+    pub fn fill(&mut self, curve: &impl ParamCurve, t0: f64, t1: f64) -> bool {
+        const N: usize = GRID_INTERVALS;
+        // cos(π i / n), tabulated.
+        let cos_table = grid_cosines();
+        self.t0 = t0;
+        self.t1 = t1;
+        let Some(first) = CurveSample::new_at_end(curve, t0, 1.0) else {
+            return false;
+        };
+        self.samples[0] = first;
+        for i in 1..N {
+            let t = t0 + (t1 - t0) * 0.5 * (1.0 - cos_table[i]);
+            let Some(s) = CurveSample::new(curve, t) else {
+                return false;
+            };
+            self.samples[i] = s;
+        }
+        let Some(last) = CurveSample::new_at_end(curve, t1, -1.0) else {
+            return false;
+        };
+        self.samples[N] = last;
+        true
     }
 
     /// Whether the curve's total turning over the piece ([`PieceGrid::turning`]) is the frame's
@@ -291,14 +313,7 @@ pub fn normal_extrema_hinted(
     hints: &[f64],
 ) -> Option<Extrema> {
     let n = grid.samples.len();
-    let mut stack = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
-    let mut heap = Vec::new();
-    let vals: &mut [(f64, f64)] = if n <= stack.len() {
-        &mut stack[..n]
-    } else {
-        heap.resize(n, (0.0, 0.0));
-        &mut heap
-    };
+    let mut vals = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
     // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
     // arc's sense) must not decrease. Between two points in the closed upper half plane
     // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
@@ -440,7 +455,7 @@ pub fn arc_hausdorff(
     if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
         return Err(GeomError::Invalid("parameter interval".into()));
     }
-    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)
+    let grid = PieceGrid::new(curve, t0, t1)
         .ok_or_else(|| GeomError::Degenerate("singular curve point".into()))?;
     let f = arc.frame();
     if let Some(ex) = normal_extrema(curve, &grid, &f, arc.mu) {
