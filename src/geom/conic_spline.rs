@@ -466,15 +466,6 @@ fn spline(
         if t1 - t0 <= 1e-12 * (b - a) {
             continue;
         }
-        // A piece that is a single point (a zero-length segment of a path, as drawing programs
-        // write them: `L` to the current point) has no geometry to approximate.
-        let p0 = curve.eval(t0);
-        if (1..=8).all(|i| {
-            let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
-            (curve.eval(t) - p0).length() <= 1e-12 * size
-        }) {
-            continue;
-        }
         // Polynomial pieces: evaluate the one piece that covers [t0, t1] (its one-sided
         // derivatives at joints, no allocation per evaluation).
         let mid = 0.5 * (t0 + t1);
@@ -482,9 +473,13 @@ fn spline(
             .as_ref()
             .and_then(|f| f.iter().find(|p| p.t0 <= mid && mid <= p.t1));
         let mut obs = |t: f64| observe(((t - a) / (b - a)).clamp(0.0, 1.0));
-        let (predicted, piece_arcs, straight) = match piece_curve {
-            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts, &mut obs)?,
-            None => fit_or_line(curve, t0, t1, kind, eps, size, opts, &mut obs)?,
+        let before = arcs.len();
+        let fitted = match piece_curve {
+            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts, &mut obs, &mut arcs)?,
+            None => fit_or_line(curve, t0, t1, kind, eps, size, opts, &mut obs, &mut arcs)?,
+        };
+        let Some((predicted, straight)) = fitted else {
+            continue;
         };
         pieces.push(SplinePiece {
             t0,
@@ -493,9 +488,8 @@ fn spline(
             end: w[1].reason,
             straight,
             predicted,
-            count: piece_arcs.len(),
+            count: arcs.len() - before,
         });
-        arcs.extend(piece_arcs);
     }
     let real: f64 = pieces.iter().map(|p| p.predicted).sum();
     let rounded: usize = pieces
@@ -524,6 +518,10 @@ fn spline(
     })
 }
 
+/// Fit the piece [t0, t1] (a line where it is straight), appending its arcs to `out`: the
+/// Cor. 5.2 prediction and whether it is straight, or `None` (nothing appended) for a piece that
+/// is a single point (a zero-length segment of a path, as drawing programs write them: `L` to
+/// the current point), which has no geometry to approximate.
 fn fit_or_line(
     curve: &impl ParamCurve,
     t0: f64,
@@ -533,20 +531,26 @@ fn fit_or_line(
     size: f64,
     opts: &SplineOptions,
     observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<(f64, Vec<SplineArc>, bool), GeomError> {
+    out: &mut Vec<SplineArc>,
+) -> Result<Option<(f64, bool)>, GeomError> {
+    let p0 = curve.eval(t0);
+    if (1..=8).all(|i| {
+        let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
+        (curve.eval(t) - p0).length() <= 1e-12 * size
+    }) {
+        return Ok(None);
+    }
     if is_straight(curve, t0, t1, size) {
-        return Ok((0.0, vec![line_arc(curve, t0, t1)?], true));
+        out.push(line_arc(curve, t0, t1)?);
+        return Ok(Some((0.0, true)));
     }
     let p = if opts.predict {
         predict_piece(curve, t0, t1, kind, eps)
     } else {
         0.0
     };
-    Ok((
-        p,
-        fit_piece_observed(curve, t0, t1, kind, eps, observe)?,
-        false,
-    ))
+    fit_piece_into(curve, t0, t1, kind, eps, observe, out)?;
+    Ok(Some((p, false)))
 }
 
 /// A Bézier piece of degree ≤ 7 with its derivative control points precomputed: f^(k)(t) by de
@@ -591,6 +595,7 @@ impl ParamCurve for FastBezier {
     fn domain(&self) -> (f64, f64) {
         (self.t0, self.t1)
     }
+    #[inline]
     fn derivs(&self, t: f64, order: usize) -> super::curve::Derivs {
         let h = self.t1 - self.t0;
         let u = (t - self.t0) / h;
@@ -1214,11 +1219,26 @@ fn fit_piece_observed(
     eps: f64,
     observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Vec<SplineArc>, GeomError> {
+    let mut out = Vec::with_capacity(4);
+    fit_piece_into(curve, a, b, kind, eps, observe, &mut out)?;
+    Ok(out)
+}
+
+/// [`fit_piece_observed`], appending the arcs to `out` (on an error some of the piece's arcs may
+/// have been appended).
+fn fit_piece_into(
+    curve: &impl ParamCurve,
+    a: f64,
+    b: f64,
+    kind: SplineKind,
+    eps: f64,
+    observe: &mut dyn FnMut(f64) -> bool,
+    out: &mut Vec<SplineArc>,
+) -> Result<(), GeomError> {
     let p = match kind {
         SplineKind::Parabolic => 4.0,
         SplineKind::Conic => 5.0,
     };
-    let mut out = Vec::with_capacity(4);
     let mut t0 = a;
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
@@ -1411,7 +1431,7 @@ fn fit_piece_observed(
         prev_span = lo - t0;
         t0 = lo;
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The reported Hausdorff distance of an arc recomputed with [`arc_hausdorff`] (normal method with

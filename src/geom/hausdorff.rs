@@ -72,6 +72,7 @@ impl CurveSample {
     }
 
     /// Evaluate α, α', α'' at t. `None` where the curve is singular (α' = 0) or not finite.
+    #[inline]
     pub fn new(curve: &impl ParamCurve, t: f64) -> Option<Self> {
         let d = curve.derivs(t, 2);
         let speed = d[1].length();
