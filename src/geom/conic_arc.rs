@@ -311,7 +311,11 @@ impl ConicArc {
     /// L(x) = n·x + k with n0 = T0^⊥, n2 = T2^⊥, n_m = ĉ^⊥ (⊥: rotation by +90°), then normalised
     /// so that the largest coefficient has magnitude 1.
     pub fn implicit(&self) -> Conic {
-        let f = self.frame();
+        self.implicit_in(&self.frame())
+    }
+
+    /// [`ConicArc::implicit`] with the arc's frame given (`f` = [`ConicArc::frame`]).
+    pub fn implicit_in(&self, f: &EndFrame) -> Conic {
         let n0 = f.t0.perp();
         let n2 = f.t2.perp();
         let nm = f.chord.perp();
@@ -334,7 +338,11 @@ impl ConicArc {
     /// (turning < π − 1e-7: closer to π the control point is numerically at infinity); `None`
     /// otherwise.
     pub fn control_point(&self) -> Option<DVec2> {
-        let f = self.frame();
+        Self::control_point_in(&self.frame())
+    }
+
+    /// [`ConicArc::control_point`] from the arc's frame ([`ConicArc::frame`]).
+    fn control_point_in(f: &EndFrame) -> Option<DVec2> {
         if f.turning >= NEAR_PI {
             return None;
         }
@@ -351,8 +359,14 @@ impl ConicArc {
     /// The rational quadratic Bézier (p0, p1, p2, w) with w = sqrt(μ_p / μ), where one exists
     /// (turning < π); `None` for arcs with parallel end tangents or turning by π or more.
     pub fn rational_quad(&self) -> Option<RationalQuad> {
-        let p1 = self.control_point()?;
-        let w = (self.frame().mu_parabola / self.mu).sqrt();
+        self.rational_quad_in(&self.frame())
+    }
+
+    /// [`ConicArc::rational_quad`] with the arc's frame given (`f` = [`ConicArc::frame`]: the
+    /// frame is computed once where several of these are needed).
+    pub fn rational_quad_in(&self, f: &EndFrame) -> Option<RationalQuad> {
+        let p1 = Self::control_point_in(f)?;
+        let w = (f.mu_parabola / self.mu).sqrt();
         (w.is_finite() && w > 0.0).then_some(RationalQuad {
             p0: self.p0,
             p1,

@@ -1146,6 +1146,7 @@ fn fallback_conic(
 
 fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
     let arc = tr.arc;
+    let frame = arc.frame();
     let arc_type = match kind {
         SplineKind::Parabolic => ArcType::Parabola,
         SplineKind::Conic => match arc.kind() {
@@ -1162,8 +1163,10 @@ fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
         p2: arc.p2,
         tangent0: arc.tangent0,
         tangent2: arc.tangent2,
-        conic: arc.implicit().coeffs(),
-        bezier: arc.rational_quad().map(|q| BezierInfo { p1: q.p1, w: q.w }),
+        conic: arc.implicit_in(&frame).coeffs(),
+        bezier: arc
+            .rational_quad_in(&frame)
+            .map(|q| BezierInfo { p1: q.p1, w: q.w }),
         hausdorff: tr.h,
         extrema: tr.extrema,
         arc: Some(arc),
