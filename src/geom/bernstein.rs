@@ -213,6 +213,11 @@ pub fn sign_change_roots(c: &[f64], tol: f64) -> Vec<f64> {
     if c.is_empty() || scale == 0.0 || !scale.is_finite() {
         return Vec::new();
     }
+    // Coefficients of one strict sign (after the scaling below): no root (convex hull), and none
+    // reported by the isolation either — answered without allocating.
+    if c.iter().all(|x| x / scale > 0.0) || c.iter().all(|x| x / scale < 0.0) {
+        return Vec::new();
+    }
     let c: Vec<f64> = c.iter().map(|x| x / scale).collect();
     let mut roots = Vec::new();
     let tol = tol.max(1e-16);

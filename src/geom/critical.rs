@@ -227,19 +227,26 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
     let mut out = Vec::new();
     if let Some(pieces) = pieces {
         for &(ref b, t0, t1) in pieces {
-            let h = b.derivative_points(1);
-            let scale = h.iter().fold(0.0f64, |m, p| m.max(p.length()));
+            // The hodograph's control points (those of `derivative_points(1)`), first without
+            // allocating: most pieces are settled by the tests below.
+            let pts = b.points();
+            let deg = pts.len().saturating_sub(1) as f64;
+            let hodo = || pts.windows(2).map(|w| (w[1] - w[0]) * deg);
+            let scale = hodo().fold(0.0f64, |m, p| m.max(p.length()));
             if scale == 0.0 {
                 continue;
             }
             // f' = 0 needs both components to vanish: a component whose Bernstein coefficients
             // all have one strict sign never does (convex hull property).
-            let hx = component(&h, 0);
-            let hy = component(&h, 1);
-            let one_sign = |c: &[f64]| c.iter().all(|&v| v > 0.0) || c.iter().all(|&v| v < 0.0);
-            if one_sign(&hx) || one_sign(&hy) {
+            let one_sign = |axis: usize| {
+                hodo().all(|p| p[axis] > 0.0) || hodo().all(|p| p[axis] < 0.0)
+            };
+            if one_sign(0) || one_sign(1) {
                 continue;
             }
+            let h = b.derivative_points(1);
+            let hx = component(&h, 0);
+            let hy = component(&h, 1);
             let cand = if bernstein::is_zero(&hx) {
                 bernstein::roots_in_unit(&hy, ROOT_TOL)
             } else {
