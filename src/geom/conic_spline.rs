@@ -441,25 +441,23 @@ fn spline(
         Tolerance::Absolute(e) => e,
         Tolerance::Relative(e) => e * bbox_diagonal(curve)?,
     };
-    let mut breaks = vec![Breakpoint {
+    let inner = split_points_in(curve, opts.split_sextactic, bern.as_deref());
+    let mut breaks = Vec::with_capacity(inner.len() + 2);
+    breaks.push(Breakpoint {
         t: a,
         reason: BreakReason::Start,
-    }];
-    breaks.extend(split_points_in(
-        curve,
-        opts.split_sextactic,
-        bern.as_deref(),
-    ));
+    });
+    breaks.extend(inner);
     breaks.push(Breakpoint {
         t: b,
         reason: BreakReason::End,
     });
     let mut pieces = Vec::with_capacity(breaks.len());
     let mut arcs = Vec::with_capacity(2 * breaks.len());
-    let fast: Option<Vec<FastBezier>> = bern.as_deref().and_then(|ps| {
+    // Polynomial pieces are evaluated as [`FastBezier`]s where every piece can be one.
+    let fast = bern.as_deref().filter(|ps| {
         ps.iter()
-            .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
-            .collect()
+            .all(|(bz, t0, t1)| FastBezier::accepts(bz.points(), *t0, *t1))
     });
     for w in breaks.windows(2) {
         let (t0, t1) = (w[0].t, w[1].t);
@@ -470,8 +468,9 @@ fn spline(
         // derivatives at joints, no allocation per evaluation).
         let mid = 0.5 * (t0 + t1);
         let piece_curve = fast
-            .as_ref()
-            .and_then(|f| f.iter().find(|p| p.t0 <= mid && mid <= p.t1));
+            .and_then(|ps| ps.iter().find(|p| p.1 <= mid && mid <= p.2))
+            .and_then(|(bz, p0, p1)| FastBezier::new(bz.points(), *p0, *p1));
+        let piece_curve = piece_curve.as_ref();
         let mut obs = |t: f64| observe(((t - a) / (b - a)).clamp(0.0, 1.0));
         let before = arcs.len();
         let fitted = match piece_curve {
@@ -566,9 +565,14 @@ pub struct FastBezier {
 }
 
 impl FastBezier {
+    /// Whether [`FastBezier::new`] accepts these arguments.
+    pub fn accepts(points: &[DVec2], t0: f64, t1: f64) -> bool {
+        !(points.is_empty() || points.len() > 8 || t1.is_nan() || t0.is_nan() || t1 <= t0)
+    }
+
     /// `None` for degree > 7, no points, or an empty interval.
     pub fn new(points: &[DVec2], t0: f64, t1: f64) -> Option<Self> {
-        if points.is_empty() || points.len() > 8 || t1.is_nan() || t0.is_nan() || t1 <= t0 {
+        if !Self::accepts(points, t0, t1) {
             return None;
         }
         let mut hodo = [[DVec2::ZERO; 8]; 7];

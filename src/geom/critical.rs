@@ -238,9 +238,8 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
             }
             // f' = 0 needs both components to vanish: a component whose Bernstein coefficients
             // all have one strict sign never does (convex hull property).
-            let one_sign = |axis: usize| {
-                hodo().all(|p| p[axis] > 0.0) || hodo().all(|p| p[axis] < 0.0)
-            };
+            let one_sign =
+                |axis: usize| hodo().all(|p| p[axis] > 0.0) || hodo().all(|p| p[axis] < 0.0);
             if one_sign(0) || one_sign(1) {
                 continue;
             }
