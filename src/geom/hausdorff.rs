@@ -314,31 +314,8 @@ pub fn normal_extrema_hinted(
     hints: &[f64],
 ) -> Option<Extrema> {
     let n = grid.samples.len();
-    let mut vals = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
-    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
-    // arc's sense) must not decrease. Between two points in the closed upper half plane
-    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
-    // does not decrease); the angles themselves are compared otherwise.
-    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
-    let mut prev_v = f.t0; // φ = 0
-    for (i, s) in grid.samples.iter().enumerate() {
-        let (d, dd, x) = if i == 0 || i == n - 1 {
-            (0.0, 0.0, s.p)
-        } else {
-            displacement(f, mu, s)?
-        };
-        if i > 0 {
-            let v = x - f.p0;
-            let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
-            let quick =
-                upper(prev_v) && upper(v) && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
-            if !quick && angle(v) < angle(prev_v) - 1e-12 {
-                return None;
-            }
-            prev_v = v;
-        }
-        vals[i] = (d, dd);
-    }
+    // d' at the grid points (0 at the ends, where the arc meets the curve).
+    let mut dds = [0.0f64; GRID_INTERVALS + 1];
     let span = grid.t1 - grid.t0;
     let mut ex = Extrema {
         d_max: 0.0,
@@ -347,23 +324,43 @@ pub fn normal_extrema_hinted(
         t_min: grid.t0,
     };
     let (mut kappa_max, mut kappa_min) = (0.0f64, 0.0f64);
-    for i in 1..n - 1 {
-        let (d, _) = vals[i];
-        if d > ex.d_max {
-            ex.d_max = d;
-            ex.t_max = grid.samples[i].t;
-            kappa_max = grid.samples[i].kappa;
+    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
+    // arc's sense) must not decrease. Between two points in the closed upper half plane
+    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
+    // does not decrease); the angles themselves are compared otherwise.
+    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
+    let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
+    let mut prev_v = f.t0; // φ = 0
+    let mut prev_upper = upper(prev_v);
+    for (i, s) in grid.samples.iter().enumerate().skip(1) {
+        let (x, d) = if i == n - 1 {
+            (s.p, None)
+        } else {
+            let (d, dd, x) = displacement(f, mu, s)?;
+            dds[i] = dd;
+            (x, Some(d))
+        };
+        let v = x - f.p0;
+        let up = upper(v);
+        let quick = prev_upper && up && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
+        if !quick && angle(v) < angle(prev_v) - 1e-12 {
+            return None;
         }
-        if d < ex.d_min {
-            ex.d_min = d;
-            ex.t_min = grid.samples[i].t;
-            kappa_min = grid.samples[i].kappa;
+        prev_v = v;
+        prev_upper = up;
+        if let Some(d) = d {
+            if d > ex.d_max {
+                (ex.d_max, ex.t_max, kappa_max) = (d, s.t, s.kappa);
+            }
+            if d < ex.d_min {
+                (ex.d_min, ex.t_min, kappa_min) = (d, s.t, s.kappa);
+            }
         }
     }
     // Refine every interior sign change of d' (intervals touching the ends: d' = 0 there).
     for i in 1..n - 2 {
-        let (da, a) = (vals[i].1, grid.samples[i].t);
-        let (db, b) = (vals[i + 1].1, grid.samples[i + 1].t);
+        let (da, a) = (dds[i], grid.samples[i].t);
+        let (db, b) = (dds[i + 1], grid.samples[i + 1].t);
         if (da > 0.0 && db <= 0.0) || (da < 0.0 && db >= 0.0) {
             let g = |t: f64| -> f64 {
                 match CurveSample::new(curve, t).and_then(|s| displacement(f, mu, &s)) {
