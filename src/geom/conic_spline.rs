@@ -600,20 +600,22 @@ impl ParamCurve for FastBezier {
         (self.t0, self.t1)
     }
     #[inline]
+    fn jet2(&self, t: f64) -> [DVec2; 3] {
+        if self.len[0] == 4 {
+            return self.cubic_jet2(t);
+        }
+        let d = self.derivs(t, 2);
+        [d[0], d[1], d[2]]
+    }
     fn derivs(&self, t: f64, order: usize) -> super::curve::Derivs {
         let h = self.t1 - self.t0;
         let u = (t - self.t0) / h;
         let mut out = [DVec2::ZERO; super::curve::MAX_DERIV + 1];
         if self.len[0] == 4 && order <= 2 {
-            // A cubic (glyph outlines), up to f'': one de Casteljau triangle gives f, and f', f''
-            // from the differences of its second and first levels.
-            let p = &self.hodo[0];
-            let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
-            let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
-            let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
-            out[0] = lerp(b0, b1);
-            out[1] = (b1 - b0) * (3.0 / h);
-            out[2] = (a2 - a1 * 2.0 + a0) * (6.0 / (h * h));
+            let [p, d1, d2] = self.cubic_jet2(t);
+            out[0] = p;
+            out[1] = d1;
+            out[2] = d2;
             return out;
         }
         let mut scale = 1.0;
@@ -626,6 +628,25 @@ impl ParamCurve for FastBezier {
             scale /= h;
         }
         out
+    }
+}
+
+impl FastBezier {
+    /// f, f', f'' of a cubic (glyph outlines): one de Casteljau triangle gives f, and f', f''
+    /// from the differences of its second and first levels.
+    #[inline]
+    fn cubic_jet2(&self, t: f64) -> [DVec2; 3] {
+        let h = self.t1 - self.t0;
+        let u = (t - self.t0) / h;
+        let p = &self.hodo[0];
+        let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
+        let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
+        let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
+        [
+            lerp(b0, b1),
+            (b1 - b0) * (3.0 / h),
+            (a2 - a1 * 2.0 + a0) * (6.0 / (h * h)),
+        ]
     }
 }
 

@@ -25,6 +25,13 @@ pub trait ParamCurve {
     /// unspecified (usually zero). Must be exact up to rounding (no finite differences).
     fn derivs(&self, t: f64, order: usize) -> Derivs;
 
+    /// f(t), f'(t), f''(t): `derivs(t, 2)`'s first three entries (a curve with a cheaper way
+    /// to the frame of its Hausdorff samples overrides this; the values must be the same).
+    fn jet2(&self, t: f64) -> [DVec2; 3] {
+        let d = self.derivs(t, 2);
+        [d[0], d[1], d[2]]
+    }
+
     /// f(t).
     fn eval(&self, t: f64) -> DVec2 {
         self.derivs(t, 0)[0]
@@ -55,6 +62,9 @@ impl<C: ParamCurve + ?Sized> ParamCurve for &C {
     }
     fn derivs(&self, t: f64, order: usize) -> Derivs {
         (**self).derivs(t, order)
+    }
+    fn jet2(&self, t: f64) -> [DVec2; 3] {
+        (**self).jet2(t)
     }
     fn breaks(&self) -> Vec<f64> {
         (**self).breaks()

@@ -54,7 +54,7 @@ impl CurveSample {
         if let Some(s) = Self::new(curve, t) {
             return Some(s);
         }
-        let d = curve.derivs(t, 2);
+        let d = curve.jet2(t);
         let acc = d[2].length();
         if !(d[0].is_finite() && d[1] == DVec2::ZERO && acc > 0.0 && acc.is_finite()) {
             return None;
@@ -74,7 +74,7 @@ impl CurveSample {
     /// Evaluate α, α', α'' at t. `None` where the curve is singular (α' = 0) or not finite.
     #[inline]
     pub fn new(curve: &impl ParamCurve, t: f64) -> Option<Self> {
-        let d = curve.derivs(t, 2);
+        let d = curve.jet2(t);
         let speed = d[1].length();
         if !(speed > 0.0 && speed.is_finite() && d[0].is_finite() && d[2].is_finite()) {
             return None;
