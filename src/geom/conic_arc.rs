@@ -140,6 +140,24 @@ impl EndFrame {
     /// Validate end points and tangents. Errors: non-finite input, coincident end points, zero
     /// tangents, or tangents that do not both turn towards the chord ([T0, ĉ] [T2, ĉ] ≥ 0).
     pub fn new(p0: DVec2, tan0: DVec2, p2: DVec2, tan2: DVec2) -> Result<Self, GeomError> {
+        let mut f = Self::new_without_turning(p0, tan0, p2, tan2)?;
+        let mut turning = (f.sense * det(f.t0, f.t2)).atan2(f.t0.dot(f.t2));
+        if turning <= 0.0 {
+            turning += std::f64::consts::TAU;
+        }
+        f.turning = turning;
+        Ok(f)
+    }
+
+    /// [`EndFrame::new`] without the turning angle θ (`turning` is NaN: its atan2 is the
+    /// costliest part of the frame), for evaluations of the pencil that only ask whether θ < π
+    /// ([`EndFrame::turns_below_pi`]); the other fields are those of [`EndFrame::new`].
+    pub fn new_without_turning(
+        p0: DVec2,
+        tan0: DVec2,
+        p2: DVec2,
+        tan2: DVec2,
+    ) -> Result<Self, GeomError> {
         if !(p0.is_finite() && p2.is_finite() && tan0.is_finite() && tan2.is_finite()) {
             return Err(GeomError::NonFinite("conic arc end data".into()));
         }
@@ -164,10 +182,6 @@ impl EndFrame {
             ));
         }
         let sense = if a0 > 0.0 { 1.0 } else { -1.0 };
-        let mut turning = (sense * det(t0, t2)).atan2(t0.dot(t2));
-        if turning <= 0.0 {
-            turning += std::f64::consts::TAU;
-        }
         let cr = det(t0, t2);
         let mu_parabola = -(cr * cr) / (4.0 * a0 * a2);
         Ok(Self {
@@ -178,9 +192,26 @@ impl EndFrame {
             chord,
             chord_len,
             sense,
-            turning,
+            turning: f64::NAN,
             mu_parabola,
         })
+    }
+
+    /// Whether the turning θ is below π, decided as `turning < π` of [`EndFrame::new`] decides
+    /// it, without θ where that is plain: with y = sense [T0, T2] and x = T0·T2, θ = atan2(y, x)
+    /// (+2π where that is ≤ 0), so θ ≥ π wherever y ≤ 0 (±0 included: θ is then π or 2π); for
+    /// y > 0, atan2 lies in (0, π/2] when x ≥ 0 and equals π − atan(y/|x|) when x < 0, below π
+    /// (by thousands of ulps) once y > 1e-12 |x|; only the remaining sliver near π asks atan2.
+    pub fn turns_below_pi(&self) -> bool {
+        let y = self.sense * det(self.t0, self.t2);
+        let x = self.t0.dot(self.t2);
+        if !(y > 0.0) {
+            return false;
+        }
+        if x >= 0.0 || y > 1e-12 * -x {
+            return true;
+        }
+        y.atan2(x) < std::f64::consts::PI
     }
 
     /// (L0(x), L2(x), M(x)).
@@ -543,5 +574,41 @@ mod tests {
         assert!(f.turning > PI);
         assert!(ConicArc::from_frame(&f, 0.5 * f.mu_parabola).is_err());
         assert!(ConicArc::from_frame(&f, 2.0 * f.mu_parabola).is_ok());
+    }
+
+    #[test]
+    fn turns_below_pi_agrees_with_the_turning_angle() {
+        // End tangents at angles a (start) and b (end) over the chord along +x, from well inside
+        // (0, π) to within a few ulps of π on both sides, both senses.
+        let (mut checked, mut near_pi) = (0, 0);
+        let mut angles = vec![0.1, 0.7, 1.5, 2.5, 3.0, 3.1];
+        for k in 0..40 {
+            let e = 10f64.powi(-k / 3 - 1);
+            angles.push(PI - e);
+            angles.push(PI + e);
+        }
+        angles.extend([PI, PI - 4e-16, PI - 1e-15, PI + 4e-16]);
+        for &theta in &angles {
+            for &a in &[0.05, 0.3, 1.0, 1.4] {
+                for &sense in &[1.0f64, -1.0] {
+                    let t0 = DVec2::from_angle(sense * a);
+                    let t2 = DVec2::from_angle(sense * (a - theta));
+                    let (p0, p2) = (DVec2::new(0.0, 0.0), DVec2::new(1.0, 0.0));
+                    let Ok(f) = EndFrame::new(p0, t0, p2, t2) else {
+                        continue;
+                    };
+                    let g = EndFrame::new_without_turning(p0, t0, p2, t2).expect("same frame");
+                    assert!(g.turning.is_nan());
+                    assert_eq!((g.p0, g.t0, g.t2, g.chord), (f.p0, f.t0, f.t2, f.chord));
+                    assert_eq!(g.mu_parabola.to_bits(), f.mu_parabola.to_bits());
+                    assert_eq!(g.turns_below_pi(), f.turning < PI, "θ {theta}, a {a}");
+                    checked += 1;
+                    if (f.turning - PI).abs() < 1e-9 {
+                        near_pi += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 200 && near_pi > 40, "{checked} {near_pi}");
     }
 }

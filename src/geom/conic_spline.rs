@@ -862,14 +862,24 @@ fn quick_parabolic(
         return Quick::Unknown;
     };
     let t0 = s0.t;
-    let Ok(f) = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan) else {
+    let Ok(f) = EndFrame::new_without_turning(s0.p, s0.tan, s1.p, s1.tan) else {
         return Quick::Unknown;
     };
-    if f.turning >= std::f64::consts::PI {
+    if !f.turns_below_pi() {
         return Quick::Done(None);
     }
-    let Ok(arc) = ConicArc::from_frame(&f, f.mu_parabola) else {
+    // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and positive
+    // (the turning being below π).
+    let mu_p = f.mu_parabola;
+    if !(mu_p.is_finite() && mu_p > 0.0) {
         return Quick::Unknown;
+    }
+    let arc = ConicArc {
+        p0: f.p0,
+        p2: f.p2,
+        tangent0: f.t0,
+        tangent2: f.t2,
+        mu: mu_p,
     };
     let span = t1 - t0;
     let at = |t: f64| -> Option<(f64, f64, f64)> {
@@ -940,8 +950,8 @@ fn quick_parabolic(
 fn mid_displacement(curve: &impl ParamCurve, s0: &CurveSample, t1: f64) -> Option<f64> {
     let t0 = s0.t;
     let s1 = CurveSample::new_at_end(curve, t1, -1.0)?;
-    let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).ok()?;
-    if f.turning >= std::f64::consts::PI {
+    let f = EndFrame::new_without_turning(s0.p, s0.tan, s1.p, s1.tan).ok()?;
+    if !f.turns_below_pi() {
         return None;
     }
     let s = CurveSample::new(curve, 0.5 * (t0 + t1))?;
