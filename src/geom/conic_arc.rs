@@ -205,7 +205,7 @@ impl EndFrame {
     pub fn turns_below_pi(&self) -> bool {
         let y = self.sense * det(self.t0, self.t2);
         let x = self.t0.dot(self.t2);
-        if !(y > 0.0) {
+        if y.is_nan() || y <= 0.0 {
             return false;
         }
         if x >= 0.0 || y > 1e-12 * -x {

@@ -203,13 +203,9 @@ fn smooth_pieces(c: &impl ParamCurve) -> Vec<(f64, f64)> {
 
 fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
-    let mut out: Vec<f64> = Vec::with_capacity(v.len());
-    for t in v {
-        if out.last().is_none_or(|&l| t - l > eps) {
-            out.push(t);
-        }
-    }
-    out
+    // In place: a value is dropped when it is within eps of the last one kept.
+    v.dedup_by(|t, kept| (*t - *kept).partial_cmp(&eps) != Some(std::cmp::Ordering::Greater));
+    v
 }
 
 /// Parameters where f' = 0 (cusps and other singular points), sorted. For polynomial pieces the
