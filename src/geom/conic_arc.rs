@@ -140,13 +140,17 @@ impl EndFrame {
     /// Validate end points and tangents. Errors: non-finite input, coincident end points, zero
     /// tangents, or tangents that do not both turn towards the chord ([T0, ĉ] [T2, ĉ] ≥ 0).
     pub fn new(p0: DVec2, tan0: DVec2, p2: DVec2, tan2: DVec2) -> Result<Self, GeomError> {
-        let mut f = Self::new_without_turning(p0, tan0, p2, tan2)?;
-        let mut turning = (f.sense * det(f.t0, f.t2)).atan2(f.t0.dot(f.t2));
+        Ok(Self::new_without_turning(p0, tan0, p2, tan2)?.with_turning())
+    }
+
+    /// The frame with its turning angle θ computed (as [`EndFrame::new`] computes it).
+    pub fn with_turning(mut self) -> Self {
+        let mut turning = (self.sense * det(self.t0, self.t2)).atan2(self.t0.dot(self.t2));
         if turning <= 0.0 {
             turning += std::f64::consts::TAU;
         }
-        f.turning = turning;
-        Ok(f)
+        self.turning = turning;
+        self
     }
 
     /// [`EndFrame::new`] without the turning angle θ (`turning` is NaN: its atan2 is the
@@ -198,20 +202,58 @@ impl EndFrame {
     }
 
     /// Whether the turning θ is below π, decided as `turning < π` of [`EndFrame::new`] decides
-    /// it, without θ where that is plain: with y = sense [T0, T2] and x = T0·T2, θ = atan2(y, x)
-    /// (+2π where that is ≤ 0), so θ ≥ π wherever y ≤ 0 (±0 included: θ is then π or 2π); for
-    /// y > 0, atan2 lies in (0, π/2] when x ≥ 0 and equals π − atan(y/|x|) when x < 0, below π
-    /// (by thousands of ulps) once y > 1e-12 |x|; only the remaining sliver near π asks atan2.
+    /// it ([`EndFrame::turns_below`] with the limit π).
     pub fn turns_below_pi(&self) -> bool {
+        self.turns_below(std::f64::consts::PI)
+    }
+
+    /// Whether the turning θ is below `limit` ∈ (0, π], decided as `turning < limit` of
+    /// [`EndFrame::new`] decides it, without θ where that is plain (the field is not read: this
+    /// holds for frames of [`EndFrame::new_without_turning`] too). With y = sense [T0, T2] and
+    /// x = T0·T2, θ = atan2(y, x) (+2π where that is ≤ 0), so θ ≥ π ≥ limit wherever y ≤ 0 (±0
+    /// included: θ is then π or 2π). For y > 0, θ ∈ (0, π]:
+    ///
+    /// * limit ≥ π − 1/2: θ ≤ π/2 when x ≥ 0; for x < 0, θ = π − atan(r), r = y/|x|, where
+    ///   atan(r) ≥ r − r³/3 ≥ r/2 for r ≤ 1 and atan(r) > π/4 > 1/2 + 0.28 for r > 1, so
+    ///   r > 2(π − limit) + 1e-12 puts θ below the limit by more than 4e-13, far beyond the
+    ///   rounding of atan2 and of the test (~1e-16 relative).
+    /// * limit < π/2: θ ≥ π/2 when x ≤ 0; for x > 0, θ = atan(r), r = y/x, with
+    ///   r − r³/3 ≤ atan(r) ≤ r, so r < limit (1 − 1e-9) decides θ < limit and r − r³/3 >
+    ///   limit (1 + 1e-9) decides θ > limit, again by far more than the rounding.
+    ///
+    /// Only the slivers in between (and limits in [π/2, π − 1/2)) compute atan2, and compare
+    /// as [`EndFrame::new`] would.
+    pub fn turns_below(&self, limit: f64) -> bool {
         let y = self.sense * det(self.t0, self.t2);
         let x = self.t0.dot(self.t2);
         if y.is_nan() || y <= 0.0 {
             return false;
         }
-        if x >= 0.0 || y > 1e-12 * -x {
-            return true;
+        let half = std::f64::consts::FRAC_PI_2;
+        // (y ≥ 1e-300: |x| ≤ 1 for unit tangents, so atan2 does not underflow to 0, which
+        // EndFrame::new would turn into 2π.)
+        let plain = y >= 1e-300;
+        if plain && limit >= std::f64::consts::PI - 0.5 {
+            if x >= 0.0 || y > (2.0 * (std::f64::consts::PI - limit) + 1e-12) * -x {
+                return true;
+            }
+        } else if plain && limit < half {
+            if x <= 0.0 {
+                return false;
+            }
+            let r = y / x;
+            if r < limit * (1.0 - 1e-9) {
+                return true;
+            }
+            if r - r * r * r / 3.0 > limit * (1.0 + 1e-9) {
+                return false;
+            }
         }
-        y.atan2(x) < std::f64::consts::PI
+        let mut turning = y.atan2(x);
+        if turning <= 0.0 {
+            turning += std::f64::consts::TAU;
+        }
+        turning < limit
     }
 
     /// (L0(x), L2(x), M(x)).
@@ -314,6 +356,29 @@ impl ConicArc {
         }
     }
 
+    /// [`ConicArc::frame`] without the turning angle (`turning` is NaN; see
+    /// [`EndFrame::new_without_turning`]): enough for the implicit form and the rational Bézier.
+    pub fn frame_without_turning(&self) -> EndFrame {
+        let c = self.p2 - self.p0;
+        let chord_len = c.length();
+        let chord = c / chord_len;
+        let a0 = det(self.tangent0, chord);
+        let a2 = det(self.tangent2, chord);
+        let sense = if a0 > 0.0 { 1.0 } else { -1.0 };
+        let cr = det(self.tangent0, self.tangent2);
+        EndFrame {
+            p0: self.p0,
+            p2: self.p2,
+            t0: self.tangent0,
+            t2: self.tangent2,
+            chord,
+            chord_len,
+            sense,
+            turning: f64::NAN,
+            mu_parabola: -(cr * cr) / (4.0 * a0 * a2),
+        }
+    }
+
     /// Q_μ(x) = L0 L2 − μ M² (the pencil form; zero on the conic).
     pub fn q(&self, x: DVec2) -> f64 {
         let f = self.frame();
@@ -374,7 +439,8 @@ impl ConicArc {
 
     /// [`ConicArc::control_point`] from the arc's frame ([`ConicArc::frame`]).
     fn control_point_in(f: &EndFrame) -> Option<DVec2> {
-        if f.turning >= NEAR_PI {
+        // `f.turning >= NEAR_PI`, without reading θ (frames without it qualify).
+        if !f.turns_below(NEAR_PI) {
             return None;
         }
         let den = det(f.t2, f.t0);
@@ -577,20 +643,26 @@ mod tests {
     }
 
     #[test]
-    fn turns_below_pi_agrees_with_the_turning_angle() {
-        // End tangents at angles a (start) and b (end) over the chord along +x, from well inside
-        // (0, π) to within a few ulps of π on both sides, both senses.
-        let (mut checked, mut near_pi) = (0, 0);
-        let mut angles = vec![0.1, 0.7, 1.5, 2.5, 3.0, 3.1];
-        for k in 0..40 {
-            let e = 10f64.powi(-k / 3 - 1);
-            angles.push(PI - e);
-            angles.push(PI + e);
+    fn turns_below_agrees_with_the_turning_angle() {
+        // End tangents turning by θ over the chord along +x, for θ from well inside (0, 2π) to
+        // within a few ulps of each tested limit on both sides, both senses; `turns_below`
+        // must decide `turning < limit` exactly as the computed angle does.
+        let limits = [1e-5, 0.3, 1.0, 2.0, PI - 0.5, NEAR_PI, PI];
+        let mut angles = vec![0.1, 0.7, 1.5, 2.5, 3.0, 3.1, 4.0, 6.0];
+        for &l in &limits {
+            for k in 0..45 {
+                let e = l * 10f64.powi(-k / 3 - 1);
+                angles.extend([l - e, l + e]);
+            }
+            for u in [-3.0, -1.0, 0.0, 1.0, 3.0] {
+                angles.push(l + u * l * f64::EPSILON);
+            }
         }
-        angles.extend([PI, PI - 4e-16, PI - 1e-15, PI + 4e-16]);
+        let (mut checked, mut close) = (0, 0);
         for &theta in &angles {
-            for &a in &[0.05, 0.3, 1.0, 1.4] {
+            for &a in &[1e-6, 0.05, 0.3, 1.0] {
                 for &sense in &[1.0f64, -1.0] {
+                    // T0 at angle sense·a above the chord, T2 turned by θ from it (in the sense).
                     let t0 = DVec2::from_angle(sense * a);
                     let t2 = DVec2::from_angle(sense * (a - theta));
                     let (p0, p2) = (DVec2::new(0.0, 0.0), DVec2::new(1.0, 0.0));
@@ -601,14 +673,18 @@ mod tests {
                     assert!(g.turning.is_nan());
                     assert_eq!((g.p0, g.t0, g.t2, g.chord), (f.p0, f.t0, f.t2, f.chord));
                     assert_eq!(g.mu_parabola.to_bits(), f.mu_parabola.to_bits());
+                    assert_eq!(g.with_turning().turning.to_bits(), f.turning.to_bits());
                     assert_eq!(g.turns_below_pi(), f.turning < PI, "θ {theta}, a {a}");
-                    checked += 1;
-                    if (f.turning - PI).abs() < 1e-9 {
-                        near_pi += 1;
+                    for &l in &limits {
+                        assert_eq!(g.turns_below(l), f.turning < l, "θ {theta}, limit {l}");
+                        if (f.turning - l).abs() <= 1e-9 * l {
+                            close += 1;
+                        }
                     }
+                    checked += 1;
                 }
             }
         }
-        assert!(checked > 200 && near_pi > 40, "{checked} {near_pi}");
+        assert!(checked > 1000 && close > 100, "{checked} {close}");
     }
 }

@@ -990,16 +990,37 @@ fn trial_hinted(
     hints: &[f64],
 ) -> Option<Trial> {
     let mut grid = PieceGrid::blank();
-    let f = grid_for(curve, &mut grid, t0, t1)?;
     match kind {
         SplineKind::Parabolic => {
-            if f.turning >= std::f64::consts::PI {
+            // As `grid_for` then `turning ≥ π → None`, in the other order and without the
+            // turning angle where its comparisons are plain (the parabola needs θ < π; the
+            // frame's θ is not read by the measurement).
+            if !grid.fill(curve, t0, t1) {
                 return None;
             }
-            let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
+            let f = grid.frame_without_turning()?;
+            if !f.turns_below_pi() || !grid.turning_below_pi_is(&f) {
+                return None;
+            }
+            // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and
+            // positive (θ < π).
+            let mu_p = f.mu_parabola;
+            if !(mu_p.is_finite() && mu_p > 0.0) {
+                return None;
+            }
+            let arc = ConicArc {
+                p0: f.p0,
+                p2: f.p2,
+                tangent0: f.t0,
+                tangent2: f.t2,
+                mu: mu_p,
+            };
             Some(measure(curve, &grid, &f, arc, eps, hints))
         }
-        SplineKind::Conic => optimal_conic(curve, &grid, &f, eps),
+        SplineKind::Conic => {
+            let f = grid_for(curve, &mut grid, t0, t1)?;
+            optimal_conic(curve, &grid, &f, eps)
+        }
     }
 }
 
@@ -1181,7 +1202,8 @@ fn fallback_conic(
 
 fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
     let arc = tr.arc;
-    let frame = arc.frame();
+    // (The implicit form and the Bézier do not need the turning angle.)
+    let frame = arc.frame_without_turning();
     let arc_type = match kind {
         SplineKind::Parabolic => ArcType::Parabola,
         SplineKind::Conic => match arc.kind() {

@@ -224,6 +224,26 @@ impl PieceGrid {
     /// decides: it stays below 4 exactly when the turning stays below 2π. Elsewhere the steps'
     /// angles are summed.
     pub fn turning_is(&self, f: &EndFrame) -> bool {
+        let near_whole = || f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
+        self.turning_is_by(f, near_whole, || f.turning)
+    }
+
+    /// [`PieceGrid::turning_is`] for a frame known to turn by less than π
+    /// ([`EndFrame::turns_below_pi`]), possibly without its turning angle
+    /// ([`EndFrame::new_without_turning`]): the same decision, with θ < 1e-5 decided by
+    /// [`EndFrame::turns_below`] and θ computed only where the steps' sum decides.
+    pub fn turning_below_pi_is(&self, f: &EndFrame) -> bool {
+        self.turning_is_by(f, || f.turns_below(1e-5), || f.with_turning().turning)
+    }
+
+    /// [`PieceGrid::turning_is`] with the frame's θ given lazily: `near_whole` (θ within 1e-5
+    /// of 0 or 2π) and `theta` are asked only where needed.
+    fn turning_is_by(
+        &self,
+        f: &EndFrame,
+        near_whole: impl FnOnce() -> bool,
+        theta: impl FnOnce() -> f64,
+    ) -> bool {
         let Some(first) = self.samples.first() else {
             return false;
         };
@@ -265,12 +285,11 @@ impl PieceGrid {
         if monotone {
             // The exact sum agrees with θ except near a whole turn (θ within 1e-6 of 0 or 2π),
             // where the sum decides as before.
-            let near_whole = f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
-            if !near_whole {
+            if !near_whole() {
                 return passed < 4;
             }
         }
-        (self.turning().abs() - f.turning).abs() <= 1e-6
+        (self.turning().abs() - theta()).abs() <= 1e-6
     }
 
     /// Total turning of the curve over the piece (sum of the tangent angle steps; exact as long as
@@ -287,6 +306,13 @@ impl PieceGrid {
         let a = self.samples.first()?;
         let b = self.samples.last()?;
         EndFrame::new(a.p, a.tan, b.p, b.tan).ok()
+    }
+
+    /// [`PieceGrid::frame`] without the turning angle ([`EndFrame::new_without_turning`]).
+    pub fn frame_without_turning(&self) -> Option<EndFrame> {
+        let a = self.samples.first()?;
+        let b = self.samples.last()?;
+        EndFrame::new_without_turning(a.p, a.tan, b.p, b.tan).ok()
     }
 }
 
