@@ -976,13 +976,14 @@ fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
 }
 
 fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
-    trial_hinted(curve, t0, t1, kind, eps, &[])
+    trial_hinted(curve, None, t0, t1, kind, eps, &[])
 }
 
 /// [`trial`] with hints for the refinement of the displacement extrema
 /// ([`super::hausdorff::normal_extrema_hinted`]; parabolic trials).
 fn trial_hinted(
     curve: &impl ParamCurve,
+    start: Option<&CurveSample>,
     t0: f64,
     t1: f64,
     kind: SplineKind,
@@ -995,7 +996,7 @@ fn trial_hinted(
             // As `grid_for` then `turning ≥ π → None`, in the other order and without the
             // turning angle where its comparisons are plain (the parabola needs θ < π; the
             // frame's θ is not read by the measurement).
-            if !grid.fill(curve, t0, t1) {
+            if !grid.fill_from(curve, start, t0, t1) {
                 return None;
             }
             let f = grid.frame_without_turning()?;
@@ -1403,10 +1404,16 @@ fn fit_piece_into(
             let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole && !likely_last {
                 match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
                     Quick::Done(x) => (x, false),
-                    Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
+                    Quick::Unknown => (
+                        trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
+                        true,
+                    ),
                 }
             } else {
-                (trial(curve, t0, t, kind, eps), true)
+                (
+                    trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
+                    true,
+                )
             };
             if let Some(x) = &tr {
                 let s = seeds_of(x, t0, t);
@@ -1449,7 +1456,9 @@ fn fit_piece_into(
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
-            if trial(curve, t0, hi, kind, eps).is_some_and(|x| x.h <= eps) {
+            if trial_hinted(curve, start.as_ref(), t0, hi, kind, eps, &[])
+                .is_some_and(|x| x.h <= eps)
+            {
                 full_only = true;
                 continue;
             }
@@ -1470,7 +1479,7 @@ fn fit_piece_into(
                         .map(|(_, t)| t)
                 })
                 .collect();
-            match trial_hinted(curve, t0, lo, kind, eps, &hints) {
+            match trial_hinted(curve, start.as_ref(), t0, lo, kind, eps, &hints) {
                 Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
                 _ => {
                     // The quick evaluation missed something: this arc again, by full trials.

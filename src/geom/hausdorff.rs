@@ -194,12 +194,28 @@ impl PieceGrid {
     /// Sample the grid over [t0, t1] in place (a trial reuses one grid: no copies of the
     /// samples). False if the curve is singular at a grid point (the grid is then unusable).
     pub fn fill(&mut self, curve: &impl ParamCurve, t0: f64, t1: f64) -> bool {
+        self.fill_from(curve, None, t0, t1)
+    }
+
+    /// [`PieceGrid::fill`] with the start sample given where the caller has it (`start`: the
+    /// [`CurveSample::new_at_end`] at t0 with side +1, as the grid would compute it).
+    pub fn fill_from(
+        &mut self,
+        curve: &impl ParamCurve,
+        start: Option<&CurveSample>,
+        t0: f64,
+        t1: f64,
+    ) -> bool {
         const N: usize = GRID_INTERVALS;
         // cos(π i / n), tabulated.
         let cos_table = grid_cosines();
         self.t0 = t0;
         self.t1 = t1;
-        let Some(first) = CurveSample::new_at_end(curve, t0, 1.0) else {
+        let first = match start {
+            Some(s) if s.t == t0 => Some(*s),
+            _ => CurveSample::new_at_end(curve, t0, 1.0),
+        };
+        let Some(first) = first else {
             return false;
         };
         self.samples[0] = first;
