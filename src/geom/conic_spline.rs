@@ -31,8 +31,8 @@ use super::conic_arc::{ConicArc, EndFrame};
 use super::critical::critical_points_in;
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
-    CurveSample, Extrema, GRID_INTERVALS, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root,
-    dense_hausdorff, displacement, normal_extrema, normal_extrema_hinted,
+    CurveSample, Extrema, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root, dense_hausdorff,
+    displacement, normal_extrema, normal_extrema_hinted,
 };
 use super::invariants::affine_local;
 
@@ -441,50 +441,44 @@ fn spline(
         Tolerance::Absolute(e) => e,
         Tolerance::Relative(e) => e * bbox_diagonal(curve)?,
     };
-    let mut breaks = vec![Breakpoint {
+    let inner = split_points_in(curve, opts.split_sextactic, bern.as_deref());
+    let mut breaks = Vec::with_capacity(inner.len() + 2);
+    breaks.push(Breakpoint {
         t: a,
         reason: BreakReason::Start,
-    }];
-    breaks.extend(split_points_in(
-        curve,
-        opts.split_sextactic,
-        bern.as_deref(),
-    ));
+    });
+    breaks.extend(inner);
     breaks.push(Breakpoint {
         t: b,
         reason: BreakReason::End,
     });
     let mut pieces = Vec::with_capacity(breaks.len());
     let mut arcs = Vec::with_capacity(2 * breaks.len());
-    let fast: Option<Vec<FastBezier>> = bern.as_deref().and_then(|ps| {
+    // Polynomial pieces are evaluated as [`FastBezier`]s where every piece can be one.
+    let fast = bern.as_deref().filter(|ps| {
         ps.iter()
-            .map(|(bz, t0, t1)| FastBezier::new(bz.points(), *t0, *t1))
-            .collect()
+            .all(|(bz, t0, t1)| FastBezier::accepts(bz.points(), *t0, *t1))
     });
     for w in breaks.windows(2) {
         let (t0, t1) = (w[0].t, w[1].t);
         if t1 - t0 <= 1e-12 * (b - a) {
             continue;
         }
-        // A piece that is a single point (a zero-length segment of a path, as drawing programs
-        // write them: `L` to the current point) has no geometry to approximate.
-        let p0 = curve.eval(t0);
-        if (1..=8).all(|i| {
-            let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
-            (curve.eval(t) - p0).length() <= 1e-12 * size
-        }) {
-            continue;
-        }
         // Polynomial pieces: evaluate the one piece that covers [t0, t1] (its one-sided
         // derivatives at joints, no allocation per evaluation).
         let mid = 0.5 * (t0 + t1);
         let piece_curve = fast
-            .as_ref()
-            .and_then(|f| f.iter().find(|p| p.t0 <= mid && mid <= p.t1));
+            .and_then(|ps| ps.iter().find(|p| p.1 <= mid && mid <= p.2))
+            .and_then(|(bz, p0, p1)| FastBezier::new(bz.points(), *p0, *p1));
+        let piece_curve = piece_curve.as_ref();
         let mut obs = |t: f64| observe(((t - a) / (b - a)).clamp(0.0, 1.0));
-        let (predicted, piece_arcs, straight) = match piece_curve {
-            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts, &mut obs)?,
-            None => fit_or_line(curve, t0, t1, kind, eps, size, opts, &mut obs)?,
+        let before = arcs.len();
+        let fitted = match piece_curve {
+            Some(pc) => fit_or_line(pc, t0, t1, kind, eps, size, opts, &mut obs, &mut arcs)?,
+            None => fit_or_line(curve, t0, t1, kind, eps, size, opts, &mut obs, &mut arcs)?,
+        };
+        let Some((predicted, straight)) = fitted else {
+            continue;
         };
         pieces.push(SplinePiece {
             t0,
@@ -493,9 +487,8 @@ fn spline(
             end: w[1].reason,
             straight,
             predicted,
-            count: piece_arcs.len(),
+            count: arcs.len() - before,
         });
-        arcs.extend(piece_arcs);
     }
     let real: f64 = pieces.iter().map(|p| p.predicted).sum();
     let rounded: usize = pieces
@@ -524,6 +517,10 @@ fn spline(
     })
 }
 
+/// Fit the piece [t0, t1] (a line where it is straight), appending its arcs to `out`: the
+/// Cor. 5.2 prediction and whether it is straight, or `None` (nothing appended) for a piece that
+/// is a single point (a zero-length segment of a path, as drawing programs write them: `L` to
+/// the current point), which has no geometry to approximate.
 fn fit_or_line(
     curve: &impl ParamCurve,
     t0: f64,
@@ -533,20 +530,26 @@ fn fit_or_line(
     size: f64,
     opts: &SplineOptions,
     observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<(f64, Vec<SplineArc>, bool), GeomError> {
+    out: &mut Vec<SplineArc>,
+) -> Result<Option<(f64, bool)>, GeomError> {
+    let p0 = curve.eval(t0);
+    if (1..=8).all(|i| {
+        let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
+        (curve.eval(t) - p0).length() <= 1e-12 * size
+    }) {
+        return Ok(None);
+    }
     if is_straight(curve, t0, t1, size) {
-        return Ok((0.0, vec![line_arc(curve, t0, t1)?], true));
+        out.push(line_arc(curve, t0, t1)?);
+        return Ok(Some((0.0, true)));
     }
     let p = if opts.predict {
         predict_piece(curve, t0, t1, kind, eps)
     } else {
         0.0
     };
-    Ok((
-        p,
-        fit_piece_observed(curve, t0, t1, kind, eps, observe)?,
-        false,
-    ))
+    fit_piece_into(curve, t0, t1, kind, eps, observe, out)?;
+    Ok(Some((p, false)))
 }
 
 /// A Bézier piece of degree ≤ 7 with its derivative control points precomputed: f^(k)(t) by de
@@ -562,9 +565,14 @@ pub struct FastBezier {
 }
 
 impl FastBezier {
+    /// Whether [`FastBezier::new`] accepts these arguments.
+    pub fn accepts(points: &[DVec2], t0: f64, t1: f64) -> bool {
+        !(points.is_empty() || points.len() > 8 || t1.is_nan() || t0.is_nan() || t1 <= t0)
+    }
+
     /// `None` for degree > 7, no points, or an empty interval.
     pub fn new(points: &[DVec2], t0: f64, t1: f64) -> Option<Self> {
-        if points.is_empty() || points.len() > 8 || t1.is_nan() || t0.is_nan() || t1 <= t0 {
+        if !Self::accepts(points, t0, t1) {
             return None;
         }
         let mut hodo = [[DVec2::ZERO; 8]; 7];
@@ -591,20 +599,23 @@ impl ParamCurve for FastBezier {
     fn domain(&self) -> (f64, f64) {
         (self.t0, self.t1)
     }
+    #[inline]
+    fn jet2(&self, t: f64) -> [DVec2; 3] {
+        if self.len[0] == 4 {
+            return self.cubic_jet2(t);
+        }
+        let d = self.derivs(t, 2);
+        [d[0], d[1], d[2]]
+    }
     fn derivs(&self, t: f64, order: usize) -> super::curve::Derivs {
         let h = self.t1 - self.t0;
         let u = (t - self.t0) / h;
         let mut out = [DVec2::ZERO; super::curve::MAX_DERIV + 1];
         if self.len[0] == 4 && order <= 2 {
-            // A cubic (glyph outlines), up to f'': one de Casteljau triangle gives f, and f', f''
-            // from the differences of its second and first levels.
-            let p = &self.hodo[0];
-            let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
-            let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
-            let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
-            out[0] = lerp(b0, b1);
-            out[1] = (b1 - b0) * (3.0 / h);
-            out[2] = (a2 - a1 * 2.0 + a0) * (6.0 / (h * h));
+            let [p, d1, d2] = self.cubic_jet2(t);
+            out[0] = p;
+            out[1] = d1;
+            out[2] = d2;
             return out;
         }
         let mut scale = 1.0;
@@ -617,6 +628,25 @@ impl ParamCurve for FastBezier {
             scale /= h;
         }
         out
+    }
+}
+
+impl FastBezier {
+    /// f, f', f'' of a cubic (glyph outlines): one de Casteljau triangle gives f, and f', f''
+    /// from the differences of its second and first levels.
+    #[inline]
+    fn cubic_jet2(&self, t: f64) -> [DVec2; 3] {
+        let h = self.t1 - self.t0;
+        let u = (t - self.t0) / h;
+        let p = &self.hodo[0];
+        let lerp = |a: DVec2, b: DVec2| a + (b - a) * u;
+        let (a0, a1, a2) = (lerp(p[0], p[1]), lerp(p[1], p[2]), lerp(p[2], p[3]));
+        let (b0, b1) = (lerp(a0, a1), lerp(a1, a2));
+        [
+            lerp(b0, b1),
+            (b1 - b0) * (3.0 / h),
+            (a2 - a1 * 2.0 + a0) * (6.0 / (h * h)),
+        ]
     }
 }
 
@@ -789,14 +819,18 @@ pub fn optimal_arc(
     trial(curve, t0, t1, kind, f64::INFINITY).map(|t| (t.arc, t.h, t.extrema))
 }
 
-fn grid_for(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<(PieceGrid, EndFrame)> {
-    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)?;
+/// Fill `grid` over [t0, t1] and return its end frame (`None` where the curve is singular at a
+/// grid point or the ends do not bound a convex arc).
+fn grid_for(curve: &impl ParamCurve, grid: &mut PieceGrid, t0: f64, t1: f64) -> Option<EndFrame> {
+    if !grid.fill(curve, t0, t1) {
+        return None;
+    }
     let f = grid.frame()?;
     // The frame's turning is in (0, 2π); the curve's must agree (it may exceed 2π).
     if !grid.turning_is(&f) {
         return None;
     }
-    Some((grid, f))
+    Some(f)
 }
 
 /// The outcome of [`quick_parabolic`].
@@ -828,14 +862,24 @@ fn quick_parabolic(
         return Quick::Unknown;
     };
     let t0 = s0.t;
-    let Ok(f) = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan) else {
+    let Ok(f) = EndFrame::new_without_turning(s0.p, s0.tan, s1.p, s1.tan) else {
         return Quick::Unknown;
     };
-    if f.turning >= std::f64::consts::PI {
+    if !f.turns_below_pi() {
         return Quick::Done(None);
     }
-    let Ok(arc) = ConicArc::from_frame(&f, f.mu_parabola) else {
+    // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and positive
+    // (the turning being below π).
+    let mu_p = f.mu_parabola;
+    if !(mu_p.is_finite() && mu_p > 0.0) {
         return Quick::Unknown;
+    }
+    let arc = ConicArc {
+        p0: f.p0,
+        p2: f.p2,
+        tangent0: f.t0,
+        tangent2: f.t2,
+        mu: mu_p,
     };
     let span = t1 - t0;
     let at = |t: f64| -> Option<(f64, f64, f64)> {
@@ -906,8 +950,8 @@ fn quick_parabolic(
 fn mid_displacement(curve: &impl ParamCurve, s0: &CurveSample, t1: f64) -> Option<f64> {
     let t0 = s0.t;
     let s1 = CurveSample::new_at_end(curve, t1, -1.0)?;
-    let f = EndFrame::new(s0.p, s0.tan, s1.p, s1.tan).ok()?;
-    if f.turning >= std::f64::consts::PI {
+    let f = EndFrame::new_without_turning(s0.p, s0.tan, s1.p, s1.tan).ok()?;
+    if !f.turns_below_pi() {
         return None;
     }
     let s = CurveSample::new(curve, 0.5 * (t0 + t1))?;
@@ -932,29 +976,52 @@ fn seeds_of(tr: &Trial, t0: f64, t1: f64) -> ([f64; 2], usize) {
 }
 
 fn trial(curve: &impl ParamCurve, t0: f64, t1: f64, kind: SplineKind, eps: f64) -> Option<Trial> {
-    trial_hinted(curve, t0, t1, kind, eps, &[])
+    trial_hinted(curve, None, t0, t1, kind, eps, &[])
 }
 
 /// [`trial`] with hints for the refinement of the displacement extrema
 /// ([`super::hausdorff::normal_extrema_hinted`]; parabolic trials).
 fn trial_hinted(
     curve: &impl ParamCurve,
+    start: Option<&CurveSample>,
     t0: f64,
     t1: f64,
     kind: SplineKind,
     eps: f64,
     hints: &[f64],
 ) -> Option<Trial> {
-    let (grid, f) = grid_for(curve, t0, t1)?;
+    let mut grid = PieceGrid::blank();
     match kind {
         SplineKind::Parabolic => {
-            if f.turning >= std::f64::consts::PI {
+            // As `grid_for` then `turning ≥ π → None`, in the other order and without the
+            // turning angle where its comparisons are plain (the parabola needs θ < π; the
+            // frame's θ is not read by the measurement).
+            if !grid.fill_from(curve, start, t0, t1) {
                 return None;
             }
-            let arc = ConicArc::from_frame(&f, f.mu_parabola).ok()?;
+            let f = grid.frame_without_turning()?;
+            if !f.turns_below_pi() || !grid.turning_below_pi_is(&f) {
+                return None;
+            }
+            // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and
+            // positive (θ < π).
+            let mu_p = f.mu_parabola;
+            if !(mu_p.is_finite() && mu_p > 0.0) {
+                return None;
+            }
+            let arc = ConicArc {
+                p0: f.p0,
+                p2: f.p2,
+                tangent0: f.t0,
+                tangent2: f.t2,
+                mu: mu_p,
+            };
             Some(measure(curve, &grid, &f, arc, eps, hints))
         }
-        SplineKind::Conic => optimal_conic(curve, &grid, &f, eps),
+        SplineKind::Conic => {
+            let f = grid_for(curve, &mut grid, t0, t1)?;
+            optimal_conic(curve, &grid, &f, eps)
+        }
     }
 }
 
@@ -1136,6 +1203,8 @@ fn fallback_conic(
 
 fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
     let arc = tr.arc;
+    // (The implicit form and the Bézier do not need the turning angle.)
+    let frame = arc.frame_without_turning();
     let arc_type = match kind {
         SplineKind::Parabolic => ArcType::Parabola,
         SplineKind::Conic => match arc.kind() {
@@ -1152,8 +1221,10 @@ fn spline_arc(t0: f64, t1: f64, tr: &Trial, kind: SplineKind) -> SplineArc {
         p2: arc.p2,
         tangent0: arc.tangent0,
         tangent2: arc.tangent2,
-        conic: arc.implicit().coeffs(),
-        bezier: arc.rational_quad().map(|q| BezierInfo { p1: q.p1, w: q.w }),
+        conic: arc.implicit_in(&frame).coeffs(),
+        bezier: arc
+            .rational_quad_in(&frame)
+            .map(|q| BezierInfo { p1: q.p1, w: q.w }),
         hausdorff: tr.h,
         extrema: tr.extrema,
         arc: Some(arc),
@@ -1209,11 +1280,26 @@ fn fit_piece_observed(
     eps: f64,
     observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Vec<SplineArc>, GeomError> {
+    let mut out = Vec::with_capacity(4);
+    fit_piece_into(curve, a, b, kind, eps, observe, &mut out)?;
+    Ok(out)
+}
+
+/// [`fit_piece_observed`], appending the arcs to `out` (on an error some of the piece's arcs may
+/// have been appended).
+fn fit_piece_into(
+    curve: &impl ParamCurve,
+    a: f64,
+    b: f64,
+    kind: SplineKind,
+    eps: f64,
+    observe: &mut dyn FnMut(f64) -> bool,
+    out: &mut Vec<SplineArc>,
+) -> Result<(), GeomError> {
     let p = match kind {
         SplineKind::Parabolic => 4.0,
         SplineKind::Conic => 5.0,
     };
-    let mut out = Vec::with_capacity(4);
     let mut t0 = a;
     let mut prev_span = 0.0f64;
     let min_step = 1e-12 * (b - a);
@@ -1318,10 +1404,16 @@ fn fit_piece_observed(
             let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole && !likely_last {
                 match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
                     Quick::Done(x) => (x, false),
-                    Quick::Unknown => (trial(curve, t0, t, kind, eps), true),
+                    Quick::Unknown => (
+                        trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
+                        true,
+                    ),
                 }
             } else {
-                (trial(curve, t0, t, kind, eps), true)
+                (
+                    trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
+                    true,
+                )
             };
             if let Some(x) = &tr {
                 let s = seeds_of(x, t0, t);
@@ -1364,7 +1456,9 @@ fn fit_piece_observed(
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
-            if trial(curve, t0, hi, kind, eps).is_some_and(|x| x.h <= eps) {
+            if trial_hinted(curve, start.as_ref(), t0, hi, kind, eps, &[])
+                .is_some_and(|x| x.h <= eps)
+            {
                 full_only = true;
                 continue;
             }
@@ -1385,7 +1479,7 @@ fn fit_piece_observed(
                         .map(|(_, t)| t)
                 })
                 .collect();
-            match trial_hinted(curve, t0, lo, kind, eps, &hints) {
+            match trial_hinted(curve, start.as_ref(), t0, lo, kind, eps, &hints) {
                 Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
                 _ => {
                     // The quick evaluation missed something: this arc again, by full trials.
@@ -1406,7 +1500,7 @@ fn fit_piece_observed(
         prev_span = lo - t0;
         t0 = lo;
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The reported Hausdorff distance of an arc recomputed with [`arc_hausdorff`] (normal method with

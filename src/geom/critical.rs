@@ -203,13 +203,9 @@ fn smooth_pieces(c: &impl ParamCurve) -> Vec<(f64, f64)> {
 
 fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
-    let mut out: Vec<f64> = Vec::with_capacity(v.len());
-    for t in v {
-        if out.last().is_none_or(|&l| t - l > eps) {
-            out.push(t);
-        }
-    }
-    out
+    // In place: a value is dropped when it is within eps of the last one kept.
+    v.dedup_by(|t, kept| (*t - *kept).partial_cmp(&eps) != Some(std::cmp::Ordering::Greater));
+    v
 }
 
 /// Parameters where f' = 0 (cusps and other singular points), sorted. For polynomial pieces the
@@ -243,19 +239,25 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
     let mut out = Vec::new();
     if let Some(pieces) = pieces {
         for &(ref b, t0, t1) in pieces {
-            let h = b.derivative_points(1);
-            let scale = h.iter().fold(0.0f64, |m, p| m.max(p.length()));
+            // The hodograph's control points (those of `derivative_points(1)`), first without
+            // allocating: most pieces are settled by the tests below.
+            let pts = b.points();
+            let deg = pts.len().saturating_sub(1) as f64;
+            let hodo = || pts.windows(2).map(|w| (w[1] - w[0]) * deg);
+            let scale = hodo().fold(0.0f64, |m, p| m.max(p.length()));
             if scale == 0.0 {
                 continue;
             }
             // f' = 0 needs both components to vanish: a component whose Bernstein coefficients
             // all have one strict sign never does (convex hull property).
-            let hx = component(&h, 0);
-            let hy = component(&h, 1);
-            let one_sign = |c: &[f64]| c.iter().all(|&v| v > 0.0) || c.iter().all(|&v| v < 0.0);
-            if one_sign(&hx) || one_sign(&hy) {
+            let one_sign =
+                |axis: usize| hodo().all(|p| p[axis] > 0.0) || hodo().all(|p| p[axis] < 0.0);
+            if one_sign(0) || one_sign(1) {
                 continue;
             }
+            let h = b.derivative_points(1);
+            let hx = component(&h, 0);
+            let hy = component(&h, 1);
             let cand = if bernstein::is_zero(&hx) {
                 bernstein::roots_in_unit(&hy, ROOT_TOL)
             } else {

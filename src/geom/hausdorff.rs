@@ -54,7 +54,7 @@ impl CurveSample {
         if let Some(s) = Self::new(curve, t) {
             return Some(s);
         }
-        let d = curve.derivs(t, 2);
+        let d = curve.jet2(t);
         let acc = d[2].length();
         if !(d[0].is_finite() && d[1] == DVec2::ZERO && acc > 0.0 && acc.is_finite()) {
             return None;
@@ -72,8 +72,9 @@ impl CurveSample {
     }
 
     /// Evaluate α, α', α'' at t. `None` where the curve is singular (α' = 0) or not finite.
+    #[inline]
     pub fn new(curve: &impl ParamCurve, t: f64) -> Option<Self> {
-        let d = curve.derivs(t, 2);
+        let d = curve.jet2(t);
         let speed = d[1].length();
         if !(speed > 0.0 && speed.is_finite() && d[0].is_finite() && d[2].is_finite()) {
             return None;
@@ -152,8 +153,8 @@ impl Extrema {
     }
 }
 
-/// Curve samples over [t0, t1] on a grid refined towards the ends (t_i = t0 + (t1 − t0)(1 −
-/// cos(π i / n)) / 2), reused for every member of the pencil.
+/// Curve samples over [t0, t1] on a grid of [`GRID_INTERVALS`] intervals refined towards the ends
+/// (t_i = t0 + (t1 − t0)(1 − cos(π i / n)) / 2), reused for every member of the pencil.
 #[derive(Debug, Clone)]
 pub struct PieceGrid {
     /// Start parameter.
@@ -161,37 +162,75 @@ pub struct PieceGrid {
     /// End parameter.
     pub t1: f64,
     /// The samples (first at t0, last at t1).
-    pub samples: Vec<CurveSample>,
+    pub samples: [CurveSample; GRID_INTERVALS + 1],
 }
 
 impl PieceGrid {
-    /// Sample with `n` intervals (n ≥ 4). `None` if the curve is singular at a grid point.
-    pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64, n: usize) -> Option<Self> {
-        let n = n.max(4);
-        let mut samples = Vec::with_capacity(n + 1);
-        // cos(π i / n), tabulated for the grid every trial arc uses.
-        let cos_table = (n == GRID_INTERVALS).then(grid_cosines);
-        for i in 0..=n {
-            let t = if i == 0 {
-                t0
-            } else if i == n {
-                t1
-            } else {
-                let c = match cos_table {
-                    Some(tab) => tab[i],
-                    None => (std::f64::consts::PI * i as f64 / n as f64).cos(),
-                };
-                t0 + (t1 - t0) * 0.5 * (1.0 - c)
-            };
-            samples.push(if i == 0 {
-                CurveSample::new_at_end(curve, t, 1.0)?
-            } else if i == n {
-                CurveSample::new_at_end(curve, t, -1.0)?
-            } else {
-                CurveSample::new(curve, t)?
-            });
+    /// Sample the grid (no allocation: every trial arc builds one). `None` if the curve is
+    /// singular at a grid point.
+    pub fn new(curve: &impl ParamCurve, t0: f64, t1: f64) -> Option<Self> {
+        let mut g = Self::blank();
+        g.fill(curve, t0, t1).then_some(g)
+    }
+
+    /// A grid to be [`PieceGrid::fill`]ed (all samples zero).
+    pub fn blank() -> Self {
+        let blank = CurveSample {
+            t: 0.0,
+            p: DVec2::ZERO,
+            d1: DVec2::ZERO,
+            tan: DVec2::ZERO,
+            nrm: DVec2::ZERO,
+            speed: 0.0,
+            kappa: 0.0,
+        };
+        Self {
+            t0: 0.0,
+            t1: 0.0,
+            samples: [blank; GRID_INTERVALS + 1],
         }
-        Some(Self { t0, t1, samples })
+    }
+
+    /// Sample the grid over [t0, t1] in place (a trial reuses one grid: no copies of the
+    /// samples). False if the curve is singular at a grid point (the grid is then unusable).
+    pub fn fill(&mut self, curve: &impl ParamCurve, t0: f64, t1: f64) -> bool {
+        self.fill_from(curve, None, t0, t1)
+    }
+
+    /// [`PieceGrid::fill`] with the start sample given where the caller has it (`start`: the
+    /// [`CurveSample::new_at_end`] at t0 with side +1, as the grid would compute it).
+    pub fn fill_from(
+        &mut self,
+        curve: &impl ParamCurve,
+        start: Option<&CurveSample>,
+        t0: f64,
+        t1: f64,
+    ) -> bool {
+        const N: usize = GRID_INTERVALS;
+        // cos(π i / n), tabulated.
+        let cos_table = grid_cosines();
+        self.t0 = t0;
+        self.t1 = t1;
+        let first = match start {
+            Some(s) if s.t == t0 => Some(*s),
+            _ => CurveSample::new_at_end(curve, t0, 1.0),
+        };
+        let Some(first) = first else {
+            return false;
+        };
+        self.samples[0] = first;
+        for i in 1..N {
+            let t = t0 + (t1 - t0) * 0.5 * (1.0 - cos_table[i]);
+            let Some(s) = CurveSample::new(curve, t) else {
+                return false;
+            };
+            self.samples[i] = s;
+        }
+        let Some(last) = CurveSample::new_at_end(curve, t1, -1.0) else {
+            return false;
+        };
+        self.samples[N] = last;
+        true
     }
 
     /// Whether the curve's total turning over the piece ([`PieceGrid::turning`]) is the frame's
@@ -201,6 +240,26 @@ impl PieceGrid {
     /// decides: it stays below 4 exactly when the turning stays below 2π. Elsewhere the steps'
     /// angles are summed.
     pub fn turning_is(&self, f: &EndFrame) -> bool {
+        let near_whole = || f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
+        self.turning_is_by(f, near_whole, || f.turning)
+    }
+
+    /// [`PieceGrid::turning_is`] for a frame known to turn by less than π
+    /// ([`EndFrame::turns_below_pi`]), possibly without its turning angle
+    /// ([`EndFrame::new_without_turning`]): the same decision, with θ < 1e-5 decided by
+    /// [`EndFrame::turns_below`] and θ computed only where the steps' sum decides.
+    pub fn turning_below_pi_is(&self, f: &EndFrame) -> bool {
+        self.turning_is_by(f, || f.turns_below(1e-5), || f.with_turning().turning)
+    }
+
+    /// [`PieceGrid::turning_is`] with the frame's θ given lazily: `near_whole` (θ within 1e-5
+    /// of 0 or 2π) and `theta` are asked only where needed.
+    fn turning_is_by(
+        &self,
+        f: &EndFrame,
+        near_whole: impl FnOnce() -> bool,
+        theta: impl FnOnce() -> f64,
+    ) -> bool {
         let Some(first) = self.samples.first() else {
             return false;
         };
@@ -242,12 +301,11 @@ impl PieceGrid {
         if monotone {
             // The exact sum agrees with θ except near a whole turn (θ within 1e-6 of 0 or 2π),
             // where the sum decides as before.
-            let near_whole = f.turning < 1e-5 || f.turning > std::f64::consts::TAU - 1e-5;
-            if !near_whole {
+            if !near_whole() {
                 return passed < 4;
             }
         }
-        (self.turning().abs() - f.turning).abs() <= 1e-6
+        (self.turning().abs() - theta()).abs() <= 1e-6
     }
 
     /// Total turning of the curve over the piece (sum of the tangent angle steps; exact as long as
@@ -264,6 +322,13 @@ impl PieceGrid {
         let a = self.samples.first()?;
         let b = self.samples.last()?;
         EndFrame::new(a.p, a.tan, b.p, b.tan).ok()
+    }
+
+    /// [`PieceGrid::frame`] without the turning angle ([`EndFrame::new_without_turning`]).
+    pub fn frame_without_turning(&self) -> Option<EndFrame> {
+        let a = self.samples.first()?;
+        let b = self.samples.last()?;
+        EndFrame::new_without_turning(a.p, a.tan, b.p, b.tan).ok()
     }
 }
 
@@ -291,38 +356,8 @@ pub fn normal_extrema_hinted(
     hints: &[f64],
 ) -> Option<Extrema> {
     let n = grid.samples.len();
-    let mut stack = [(0.0f64, 0.0f64); GRID_INTERVALS + 1];
-    let mut heap = Vec::new();
-    let vals: &mut [(f64, f64)] = if n <= stack.len() {
-        &mut stack[..n]
-    } else {
-        heap.resize(n, (0.0, 0.0));
-        &mut heap
-    };
-    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
-    // arc's sense) must not decrease. Between two points in the closed upper half plane
-    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
-    // does not decrease); the angles themselves are compared otherwise.
-    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
-    let mut prev_v = f.t0; // φ = 0
-    for (i, s) in grid.samples.iter().enumerate() {
-        let (d, dd, x) = if i == 0 || i == n - 1 {
-            (0.0, 0.0, s.p)
-        } else {
-            displacement(f, mu, s)?
-        };
-        if i > 0 {
-            let v = x - f.p0;
-            let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
-            let quick =
-                upper(prev_v) && upper(v) && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
-            if !quick && angle(v) < angle(prev_v) - 1e-12 {
-                return None;
-            }
-            prev_v = v;
-        }
-        vals[i] = (d, dd);
-    }
+    // d' at the grid points (0 at the ends, where the arc meets the curve).
+    let mut dds = [0.0f64; GRID_INTERVALS + 1];
     let span = grid.t1 - grid.t0;
     let mut ex = Extrema {
         d_max: 0.0,
@@ -331,23 +366,43 @@ pub fn normal_extrema_hinted(
         t_min: grid.t0,
     };
     let (mut kappa_max, mut kappa_min) = (0.0f64, 0.0f64);
-    for i in 1..n - 1 {
-        let (d, _) = vals[i];
-        if d > ex.d_max {
-            ex.d_max = d;
-            ex.t_max = grid.samples[i].t;
-            kappa_max = grid.samples[i].kappa;
+    // The arc points must progress along the arc: their angles φ seen from P0 (from T0, in the
+    // arc's sense) must not decrease. Between two points in the closed upper half plane
+    // (φ ∈ [0, π]) less than π/2 apart the sign of the cross product decides (it is ≥ 0 iff φ
+    // does not decrease); the angles themselves are compared otherwise.
+    let angle = |v: DVec2| (f.sense * det(f.t0, v)).atan2(f.t0.dot(v));
+    let upper = |w: DVec2| f.sense * det(f.t0, w) >= 0.0;
+    let mut prev_v = f.t0; // φ = 0
+    let mut prev_upper = upper(prev_v);
+    for (i, s) in grid.samples.iter().enumerate().skip(1) {
+        let (x, d) = if i == n - 1 {
+            (s.p, None)
+        } else {
+            let (d, dd, x) = displacement(f, mu, s)?;
+            dds[i] = dd;
+            (x, Some(d))
+        };
+        let v = x - f.p0;
+        let up = upper(v);
+        let quick = prev_upper && up && prev_v.dot(v) > 0.0 && f.sense * det(prev_v, v) >= 0.0;
+        if !quick && angle(v) < angle(prev_v) - 1e-12 {
+            return None;
         }
-        if d < ex.d_min {
-            ex.d_min = d;
-            ex.t_min = grid.samples[i].t;
-            kappa_min = grid.samples[i].kappa;
+        prev_v = v;
+        prev_upper = up;
+        if let Some(d) = d {
+            if d > ex.d_max {
+                (ex.d_max, ex.t_max, kappa_max) = (d, s.t, s.kappa);
+            }
+            if d < ex.d_min {
+                (ex.d_min, ex.t_min, kappa_min) = (d, s.t, s.kappa);
+            }
         }
     }
     // Refine every interior sign change of d' (intervals touching the ends: d' = 0 there).
     for i in 1..n - 2 {
-        let (da, a) = (vals[i].1, grid.samples[i].t);
-        let (db, b) = (vals[i + 1].1, grid.samples[i + 1].t);
+        let (da, a) = (dds[i], grid.samples[i].t);
+        let (db, b) = (dds[i + 1], grid.samples[i + 1].t);
         if (da > 0.0 && db <= 0.0) || (da < 0.0 && db >= 0.0) {
             let g = |t: f64| -> f64 {
                 match CurveSample::new(curve, t).and_then(|s| displacement(f, mu, &s)) {
@@ -440,7 +495,7 @@ pub fn arc_hausdorff(
     if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
         return Err(GeomError::Invalid("parameter interval".into()));
     }
-    let grid = PieceGrid::new(curve, t0, t1, GRID_INTERVALS)
+    let grid = PieceGrid::new(curve, t0, t1)
         .ok_or_else(|| GeomError::Degenerate("singular curve point".into()))?;
     let f = arc.frame();
     if let Some(ex) = normal_extrema(curve, &grid, &f, arc.mu) {
