@@ -392,6 +392,12 @@ fn legendre(x: f64) -> [f64; 9] {
     p
 }
 
+/// P_0..P_8 at the eight Gauss–Legendre nodes ([`legendre`] of each), computed once.
+fn node_legendre() -> &'static [[f64; 9]; 8] {
+    static NODES: std::sync::OnceLock<[[f64; 9]; 8]> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| GL_X.map(legendre))
+}
+
 #[derive(Clone, Copy)]
 struct Panel {
     ta: f64,
@@ -408,14 +414,16 @@ impl Panel {
         let m = 0.5 * (ta + tb);
         let mut rho = [0.0; 8];
         for i in 0..8 {
-            let v = ev.det12(m + h * GL_X[i]).abs().cbrt();
+            let v = super::numeric::cbrt(ev.det12(m + h * GL_X[i]).abs());
             rho[i] = if v.is_finite() { v } else { f64::NAN };
         }
+        // c_k = (2k + 1)/2 Σ_i w_i ρ_i P_k(x_i), with P_k at the nodes computed once.
+        let nodes = node_legendre();
         let mut c = [0.0; 8];
         for i in 0..8 {
-            let p = legendre(GL_X[i]);
+            let wr = GL_W[i] * rho[i];
             for k in 0..8 {
-                c[k] += GL_W[i] * rho[i] * p[k];
+                c[k] += wr * nodes[i][k];
             }
         }
         for (k, ck) in c.iter_mut().enumerate() {

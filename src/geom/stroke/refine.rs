@@ -403,7 +403,7 @@ pub(super) fn refine(
     if consider(&x, rmax_of(&ft.r), &mut best) {
         return best;
     }
-    for p in [2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
+    for p in [2.0, 8.0, 32.0] {
         let mut mu = 1e-3;
         let mut obj = p_norm(&ft.r, p);
         for _ in 0..STEPS_PER_P {
