@@ -13,21 +13,24 @@
 //!
 //! - **Objective.** The B-spline is sampled at `SPAN_SAMPLES` points per span; r_j is the signed
 //!   distance of sample j from the curve along the normal at its foot point. The objective is
-//!   Σ_j (r_j / r_max)^p, with p raised 2 → 4 → 8 → 16 (iteratively reweighted least squares
-//!   towards the minimax, which is what the Hausdorff distance measures). ∂r_j/∂x_k =
-//!   b_k(u_j) N_j (b the B-spline basis, N the unit normal at the foot point; the foot point's
-//!   own motion is tangential and drops out to first order).
+//!   Σ_j (r_j / r_max)^p, with p doubled from 2 to 64 (towards the minimax, which is what the
+//!   Hausdorff distance measures). ∂r_j/∂x_k = b_k(u_j) N_j (b the B-spline basis, N the unit
+//!   normal at the foot point; the foot point's own motion is tangential and drops out to first
+//!   order; at a clamped end of the curve r_j is the distance to the end point and N_j the unit
+//!   vector from it).
 //! - **Constraints.** Within each inflection-free piece (first, last): A_i = A_{i+1} for
 //!   first + 1 ≤ i < last − 1; the B-spline's ends (the midpoints of the first and last edges)
 //!   on the curve's ends. A piece's A itself is free, and so is the area at a vertex shared by
 //!   two pieces (the inflection).
-//! - **Step.** Levenberg–Marquardt on the weighted Gauss–Newton model with the linearised
-//!   constraints (a dense KKT system), then a Newton projection back onto the constraint
+//! - **Step.** Levenberg–Marquardt on the Gauss–Newton model of Σ |r_j|^p (Hessian
+//!   (p − 1) Σ w_j ∇r_j ∇r_jᵀ) with the linearised constraints (a KKT system, banded in the
+//!   vertex order of [`kkt_order`]), then a Newton projection back onto the constraint
 //!   manifold (minimum-norm steps Δ = −Cᵀ(CCᵀ)⁻¹c until |c| ≤ 1e-14 of the area scale), so
 //!   every iterate is an exact AAL polyline to rounding and the B-spline stays curvature
 //!   continuous at every joint of each piece.
 //!
-//! Cost: dense O((3n)³) per step, so it is used up to [`MAX_EDGES`] edges.
+//! Cost per step: the banded elimination is O(n b²) (b ≈ 10), but the Gauss–Newton matrix is
+//! assembled dense, O(n²); the search uses it up to [`MAX_EDGES`] edges.
 
 use glam::DVec2;
 
@@ -35,7 +38,7 @@ use super::super::bspline::QuadraticBSpline;
 use super::super::curve::{ParamCurve, det};
 use super::super::path::Path;
 
-/// Refinement is offered up to this many edges (the KKT system is dense).
+/// Refinement is offered up to this many edges (the matrices are stored dense).
 pub(super) const MAX_EDGES: usize = 60;
 
 /// Samples of the B-spline per parabolic span in the objective.
@@ -353,8 +356,8 @@ fn p_norm(r: &[f64], p: f64) -> f64 {
 /// Moves the control polygon of `init` on the manifold of AAL polylines with the same pieces
 /// (see the module notes) to bring its B-spline nearer to `f`, and returns the first iterate
 /// whose distance as `measure` gives it is ≤ `accuracy`, or else the nearest one measured (the
-/// last iterate when none came within reach). `None` when the polygon is too small for the constraints or the projection
-/// fails at the start.
+/// last iterate when none came within reach). `None` when the polygon has fewer than 4 or more
+/// than [`MAX_EDGES`] + 1 vertices, or the projection fails at the start.
 pub(super) fn refine(
     f: &Path,
     init: &QuadraticBSpline,
