@@ -1,11 +1,16 @@
 //! Robustness sweep: every curve of every SVG file in `../shared/data/svg` fitted by the optimal
 //! parabolic and conic splines at relative tolerances 1e-2, 1e-3 and 1e-4; prints every failure
-//! and the totals.
+//! and the totals. Then the affine arc length polyline (40 edges) of every curve: the errors by
+//! kind (a straight curve or a corner is an error of the construction, with its reason), and
+//! any polyline with a non-finite vertex or a "non-finite input" error (there should be none:
+//! the files hold no NaN).
 //!
 //! ```text
 //! cargo run --release --example sweep_fit [DIR]
 //! ```
 use conica::app::svg_import::{ImportOptions, import_svg};
+use conica::geom::GeomError;
+use conica::geom::aal::{AalParams, affine_arc_length_polyline};
 use conica::geom::conic_spline::{Tolerance, optimal_conic_spline, optimal_parabolic_spline};
 
 fn main() -> anyhow::Result<()> {
@@ -48,5 +53,42 @@ fn main() -> anyhow::Result<()> {
         files.len(),
         t.elapsed().as_secs_f64()
     );
+    let (mut built, mut bad) = (0usize, 0usize);
+    let mut reasons: std::collections::BTreeMap<String, usize> = Default::default();
+    for f in &files {
+        let text = std::fs::read_to_string(f)?;
+        let doc = import_svg(&text, &ImportOptions::default())?.document;
+        for (i, c) in doc.curves.iter().enumerate() {
+            match affine_arc_length_polyline(&c.curve, &AalParams::new(40)) {
+                Ok(p) if p.vertices.iter().all(|v| v.is_finite()) => built += 1,
+                Ok(_) => {
+                    bad += 1;
+                    println!(
+                        "{} curve {i}: polyline with a non-finite vertex",
+                        f.display()
+                    );
+                }
+                Err(GeomError::NonFinite(m)) => {
+                    bad += 1;
+                    println!("{} curve {i}: {m}", f.display());
+                }
+                Err(e) => {
+                    // The reason without its numbers (up to a bracket, digits as N).
+                    let text = e.to_string();
+                    let mut r = String::new();
+                    for ch in text.chars().take_while(|&ch| ch != '(') {
+                        if !(ch.is_ascii_digit() && r.ends_with('N')) {
+                            r.push(if ch.is_ascii_digit() { 'N' } else { ch });
+                        }
+                    }
+                    *reasons.entry(r.trim().to_string()).or_default() += 1;
+                }
+            }
+        }
+    }
+    println!("AAL polylines (40 edges): {built} built, {bad} non-finite; errors by reason:");
+    for (r, n) in reasons {
+        println!("  {n} × {r}");
+    }
     Ok(())
 }

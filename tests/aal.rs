@@ -703,3 +703,41 @@ fn output_serialises_as_the_cli_expects() {
             .is_some_and(|p| (p - res.psi).abs() == 0.0)
     );
 }
+
+/// A path whose first segment is a straight line written as a cubic with its handles on its end
+/// points (tango-edit-find.svg curve 1): its speed vanishes at both ends, so it is a piece of its
+/// own, and that piece is straight. The construction says so; it used to invert the piece's
+/// zero affine arc length table, evaluate f(NaN) and report "non-finite input", as if the file
+/// held a NaN. A second path, the same with a curved first segment, is constructed.
+#[test]
+fn straight_cubic_piece_is_a_clear_error_not_a_nan() {
+    let v = |x: f64, y: f64| DVec2::new(x, y);
+    let (a, b) = (v(38.252_52, -40.446_67), v(38.252_52, -47.553_43));
+    let rest = [
+        Bezier::new(vec![
+            b,
+            v(41.345_96, -47.566_81),
+            v(45.730_96, -45.961_17),
+            v(45.730_96, -43.999_59),
+        ]),
+        Bezier::new(vec![
+            v(45.730_96, -43.999_59),
+            v(45.730_96, -42.038_02),
+            v(42.278_91, -40.446_67),
+            a,
+        ]),
+    ];
+    let mut segs = vec![Bezier::new(vec![a, a, b, b]).expect("cubic")];
+    segs.extend(rest.iter().cloned().map(|s| s.expect("cubic")));
+    let path = conica::geom::path::Path::from_beziers(segs, false).expect("path");
+    match affine_arc_length_polyline(&path, &AalParams::new(40)) {
+        Err(GeomError::Degenerate(m)) => assert!(m.contains("straight"), "{m}"),
+        other => panic!("expected a straight-piece error, got {other:?}"),
+    }
+    // With the first segment bent outwards (same ends, handles off the line) it constructs.
+    let mut segs = vec![Bezier::new(vec![a, v(35.0, -42.0), v(35.0, -46.0), b]).expect("cubic")];
+    segs.extend(rest.iter().cloned().map(|s| s.expect("cubic")));
+    let path = conica::geom::path::Path::from_beziers(segs, false).expect("path");
+    let p = affine_arc_length_polyline(&path, &AalParams::new(40)).expect("constructs");
+    assert!(p.vertices.iter().all(|q| q.is_finite()));
+}

@@ -1021,9 +1021,11 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
             let t = if k == m {
                 b
             } else {
+                // A straight piece (affine arc length 0, e.g. a cubic written as a line with
+                // its handles on its ends) has nothing to invert: uniform in the parameter.
                 match &tables[i] {
-                    Some(tab) => tab.invert(tab.total * k as f64 / m as f64),
-                    None => a + (b - a) * k as f64 / m as f64,
+                    Some(tab) if tab.total > 0.0 => tab.invert(tab.total * k as f64 / m as f64),
+                    _ => a + (b - a) * k as f64 / m as f64,
                 }
             };
             tt.push(t);
