@@ -731,7 +731,9 @@ fn straight_cubic_piece_is_a_clear_error_not_a_nan() {
     segs.extend(rest.iter().cloned().map(|s| s.expect("cubic")));
     let path = conica::geom::path::Path::from_beziers(segs, false).expect("path");
     match affine_arc_length_polyline(&path, &AalParams::new(40)) {
-        Err(GeomError::Degenerate(m)) => assert!(m.contains("straight"), "{m}"),
+        Err(GeomError::Degenerate(m)) => {
+            assert!(m.contains("straight") && !m.contains("corner"), "{m}")
+        }
         other => panic!("expected a straight-piece error, got {other:?}"),
     }
     // With the first segment bent outwards (same ends, handles off the line) it constructs.
@@ -740,4 +742,26 @@ fn straight_cubic_piece_is_a_clear_error_not_a_nan() {
     let path = conica::geom::path::Path::from_beziers(segs, false).expect("path");
     let p = affine_arc_length_polyline(&path, &AalParams::new(40)).expect("constructs");
     assert!(p.vertices.iter().all(|q| q.is_finite()));
+}
+
+/// Where the construction fails on a curve with a corner, the error says where the corner is
+/// (the construction follows a curve without corners); a failure on a curve without one, or on
+/// a straight piece, says nothing of corners.
+#[test]
+fn failure_at_a_corner_names_the_corner() {
+    let v = |x: f64, y: f64| DVec2::new(x, y);
+    // Two parabolic arcs meeting at (0, 6) at an angle: the construction runs past the first
+    // arc's end.
+    let s0 = Bezier::new(vec![v(0.0, 0.0), v(5.0, 2.0), v(0.0, 6.0)]).expect("quad");
+    let s1 = Bezier::new(vec![v(0.0, 6.0), v(2.0, 11.0), v(-3.0, 15.0)]).expect("quad");
+    let path = conica::geom::path::Path::from_beziers(vec![s0, s1], false).expect("path");
+    match affine_arc_length_polyline(&path, &AalParams::new(20)) {
+        Err(GeomError::Degenerate(m)) => {
+            assert!(m.contains("1 corner(s), at t = 1.0000"), "{m}");
+        }
+        other => panic!("expected an error naming the corner, got {other:?}"),
+    }
+    // The same first arc alone constructs: the corner was the trouble.
+    let alone = Bezier::new(vec![v(0.0, 0.0), v(5.0, 2.0), v(0.0, 6.0)]).expect("quad");
+    assert!(affine_arc_length_polyline(&alone, &AalParams::new(10)).is_ok());
 }

@@ -898,7 +898,46 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
     let mut splits = super::critical::inflections(&curve);
     splits.extend(super::critical::cusps(&curve));
     splits.sort_by(f64::total_cmp);
-    affine_arc_length_polyline_split(curve, params, &splits)
+    affine_arc_length_polyline_split(curve, params, &splits).map_err(|e| match e {
+        // The construction follows a smooth curve; a failure on one with corners says where.
+        GeomError::Degenerate(m) => {
+            // (Not where the curve or a piece is straight or a point: splitting cannot help.)
+            let c = if m.contains("is straight") || m.contains("single point") {
+                Vec::new()
+            } else {
+                corners(curve)
+            };
+            if c.is_empty() {
+                GeomError::Degenerate(m)
+            } else {
+                let at: Vec<String> = c.iter().take(4).map(|t| format!("{t:.4}")).collect();
+                let more = if c.len() > 4 { ", …" } else { "" };
+                GeomError::Degenerate(format!(
+                    "{m}; the curve has {} corner(s), at t = {}{more}, and affine arc length \
+                     polylines need a curve without corners (split it there)",
+                    c.len(),
+                    at.join(", ")
+                ))
+            }
+        }
+        other => other,
+    })
+}
+
+/// The joints of a curve where its tangent direction jumps (corners of a path).
+fn corners<C: ParamCurve + ?Sized>(curve: &C) -> Vec<f64> {
+    let (a, b) = curve.domain();
+    let h = 1e-7 * (b - a);
+    curve
+        .breaks()
+        .into_iter()
+        .filter(|&t| t > a && t < b)
+        .filter(|&t| {
+            let tl = curve.deriv(t - h).normalize_or_zero();
+            let tr = curve.deriv(t + h).normalize_or_zero();
+            tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4
+        })
+        .collect()
 }
 
 fn check_domain(a: f64, b: f64) -> Result<(), GeomError> {
@@ -1230,7 +1269,8 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         {
             return Err(GeomError::Degenerate(format!(
                 "piece {i}: vertices run past the curve's end (τ = {bad}), the curve is too short or \
-                 irregular (cusp?) for n = {n}"
+                 irregular for n = {n} (a cusp, or a straight stretch, where the affine arc length \
+                 is 0: an equal-area polygon cannot follow a line)"
             )));
         }
         let end_offset = (rep.length_at(tau_last) - rep.cum[end_arc]) / edge;
