@@ -331,29 +331,7 @@ impl ConicArc {
 
     /// The end frame (validated at construction, so this cannot fail for a constructed arc).
     pub fn frame(&self) -> EndFrame {
-        let c = self.p2 - self.p0;
-        let chord_len = c.length();
-        let chord = c / chord_len;
-        let a0 = det(self.tangent0, chord);
-        let a2 = det(self.tangent2, chord);
-        let sense = if a0 > 0.0 { 1.0 } else { -1.0 };
-        let mut turning =
-            (sense * det(self.tangent0, self.tangent2)).atan2(self.tangent0.dot(self.tangent2));
-        if turning <= 0.0 {
-            turning += std::f64::consts::TAU;
-        }
-        let cr = det(self.tangent0, self.tangent2);
-        EndFrame {
-            p0: self.p0,
-            p2: self.p2,
-            t0: self.tangent0,
-            t2: self.tangent2,
-            chord,
-            chord_len,
-            sense,
-            turning,
-            mu_parabola: -(cr * cr) / (4.0 * a0 * a2),
-        }
+        self.frame_without_turning().with_turning()
     }
 
     /// [`ConicArc::frame`] without the turning angle (`turning` is NaN; see
