@@ -240,25 +240,32 @@ fn split_params(path: &Path) -> Vec<f64> {
     v
 }
 
-/// The foot point of q on `f` near parameter t (Newton steps on |f − q|², clamped to the
-/// domain) and the signed normal deviation (q − f)·N.
-fn normal_deviation(f: &Path, q: DVec2, t: f64) -> (f64, f64) {
+/// The parameter of the foot point of q on `f` near parameter t: Newton steps on |f − q|²,
+/// clamped to the domain (at most 10, until the step is below 1e-13 of the domain's length).
+pub(super) fn foot_param(f: &Path, q: DVec2, t: f64) -> f64 {
     let (a, b) = f.domain();
     let mut t = t.clamp(a, b);
-    for _ in 0..8 {
+    for _ in 0..10 {
         let d = f.derivs(t, 2);
-        let r = d[0] - q;
-        let den = d[1].length_squared() + r.dot(d[2]);
+        let e = d[0] - q;
+        let den = d[1].length_squared() + e.dot(d[2]);
         if !(den > 0.0 && den.is_finite()) {
             break;
         }
-        let next = (t - r.dot(d[1]) / den).clamp(a, b);
-        if (next - t).abs() < 1e-13 {
-            t = next;
+        let next = (t - e.dot(d[1]) / den).clamp(a, b);
+        let done = (next - t).abs() < 1e-13 * (b - a).max(1.0);
+        t = next;
+        if done {
             break;
         }
-        t = next;
     }
+    t
+}
+
+/// The foot point of q on `f` near parameter t ([`foot_param`]) and the signed normal
+/// deviation (q − f)·N.
+fn normal_deviation(f: &Path, q: DVec2, t: f64) -> (f64, f64) {
+    let t = foot_param(f, q, t);
     let d = f.derivs(t, 1);
     let n = DVec2::new(-d[1].y, d[1].x).normalize_or_zero();
     (t, (q - d[0]).dot(n))

@@ -37,6 +37,7 @@ use glam::DVec2;
 use super::super::bspline::QuadraticBSpline;
 use super::super::curve::{ParamCurve, det};
 use super::super::path::Path;
+use super::output::foot_param;
 
 /// Refinement is offered up to this many edges (the matrices are stored dense).
 pub(super) const MAX_EDGES: usize = 60;
@@ -307,20 +308,7 @@ fn feet(f: &Path, pts: &[DVec2], ts: Option<&[f64]>, table: &[(f64, DVec2)]) -> 
                 })
                 .map_or(a, |p| p.0),
         };
-        for _ in 0..10 {
-            let d = f.derivs(t, 2);
-            let e = d[0] - q;
-            let den = d[1].length_squared() + e.dot(d[2]);
-            if !(den > 0.0 && den.is_finite()) {
-                break;
-            }
-            let next = (t - e.dot(d[1]) / den).clamp(a, b);
-            let done = (next - t).abs() < 1e-12 * (b - a).max(1.0);
-            t = next;
-            if done {
-                break;
-            }
-        }
+        t = foot_param(f, q, t);
         let d = f.derivs(t, 1);
         let n = DVec2::new(-d[1].y, d[1].x).normalize_or_zero();
         // At a clamped end the normal distance understates the distance; use the full one,
