@@ -905,7 +905,7 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
             let c = if m.contains("is straight") || m.contains("single point") {
                 Vec::new()
             } else {
-                corners(curve)
+                super::critical::corners(&curve)
             };
             if c.is_empty() {
                 GeomError::Degenerate(m)
@@ -922,22 +922,6 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
         }
         other => other,
     })
-}
-
-/// The joints of a curve where its tangent direction jumps (corners of a path).
-fn corners<C: ParamCurve + ?Sized>(curve: &C) -> Vec<f64> {
-    let (a, b) = curve.domain();
-    let h = 1e-7 * (b - a);
-    curve
-        .breaks()
-        .into_iter()
-        .filter(|&t| t > a && t < b)
-        .filter(|&t| {
-            let tl = curve.deriv(t - h).normalize_or_zero();
-            let tr = curve.deriv(t + h).normalize_or_zero();
-            tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4
-        })
-        .collect()
 }
 
 fn check_domain(a: f64, b: f64) -> Result<(), GeomError> {

@@ -28,7 +28,7 @@ use glam::DVec2;
 
 use super::bezier::Bezier;
 use super::conic_arc::{ConicArc, EndFrame};
-use super::critical::critical_points_in;
+use super::critical::{critical_points_in, is_corner};
 use super::curve::{GeomError, ParamCurve, det};
 use super::hausdorff::{
     CurveSample, Extrema, HausdorffMethod, PieceGrid, arc_hausdorff, brent_root, dense_hausdorff,
@@ -270,10 +270,7 @@ fn split_points_in(
     let mut out: Vec<Breakpoint> = Vec::new();
     for t in curve.breaks() {
         if t > a && t < b {
-            let h = 1e-7 * span;
-            let tl = curve.deriv(t - h).normalize_or_zero();
-            let tr = curve.deriv(t + h).normalize_or_zero();
-            let corner = tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4;
+            let corner = is_corner(curve, t, 1e-7 * span);
             out.push(Breakpoint {
                 t,
                 reason: if corner {

@@ -208,6 +208,25 @@ fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
     v
 }
 
+/// The joints of a curve ([`ParamCurve::breaks`]) where its tangent direction jumps (corners of
+/// a path): the unit tangents 1e-7 of the domain either side differ by more than rounding
+/// (cos < 1 − 1e-8, or |sin| > 1e-4). Sorted.
+pub fn corners(c: &impl ParamCurve) -> Vec<f64> {
+    let (a, b) = c.domain();
+    let h = 1e-7 * (b - a);
+    c.breaks()
+        .into_iter()
+        .filter(|&t| t > a && t < b && is_corner(c, t, h))
+        .collect()
+}
+
+/// Whether the tangent direction jumps at t (the test of [`corners`], with offset h).
+pub(crate) fn is_corner(c: &impl ParamCurve, t: f64, h: f64) -> bool {
+    let tl = c.deriv(t - h).normalize_or_zero();
+    let tr = c.deriv(t + h).normalize_or_zero();
+    tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4
+}
+
 /// Parameters where f' = 0 (cusps and other singular points), sorted. For polynomial pieces the
 /// common roots of x'(u) and y'(u); for other curves local minima of |f'| that vanish to 1e-9 of
 /// the curve's typical speed.
