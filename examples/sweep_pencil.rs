@@ -12,8 +12,8 @@
 use std::f64::consts::PI;
 use std::time::Instant;
 
-use conica::geom::Bezier;
 use conica::geom::stroke::{StrokeOptions, fit_stroke, hausdorff_distance, stroke_bspline};
+use conica::geom::{Bezier, det};
 use glam::DVec2;
 
 // The comparison's random numbers and stroke sampler (its rows are not used here).
@@ -21,10 +21,6 @@ use glam::DVec2;
 #[allow(dead_code)]
 mod pencil_cases;
 use pencil_cases::{Rng, Shape, stroke};
-
-fn det(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
 
 fn main() -> anyhow::Result<()> {
     let strokes: usize = std::env::args()
@@ -82,6 +78,22 @@ fn main() -> anyhow::Result<()> {
                     if a.iter().any(|v| (v - a[0]).abs() > 1e-9 * big) {
                         bad.push(format!("unequal areas in piece {first}..{last}"));
                     }
+                }
+                // Curvature at the joints (from each side's own derivatives): joint j is inside
+                // a piece when first + 1 ≤ j ≤ last − 2.
+                let joints = rb.spline.curvature_continuity().unwrap_or_default();
+                for jc in &joints {
+                    let j = jc.t.round() as usize;
+                    let inside = rb.pieces.iter().any(|&(f, l)| f < j && j + 1 < l);
+                    if inside && !(jc.relative_jump < 1e-9) {
+                        bad.push(format!(
+                            "curvature jump {:.2e} at joint {j}",
+                            jc.relative_jump
+                        ));
+                    }
+                }
+                if joints.is_empty() {
+                    bad.push("no joint curvatures".into());
                 }
                 if !bad.is_empty() {
                     failures += 1;
