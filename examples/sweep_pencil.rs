@@ -85,7 +85,7 @@ fn main() -> anyhow::Result<()> {
                 for jc in &joints {
                     let j = jc.t.round() as usize;
                     let inside = rb.pieces.iter().any(|&(f, l)| f < j && j + 1 < l);
-                    if inside && !(jc.relative_jump < 1e-9) {
+                    if inside && (jc.relative_jump.is_nan() || jc.relative_jump >= 1e-9) {
                         bad.push(format!(
                             "curvature jump {:.2e} at joint {j}",
                             jc.relative_jump
