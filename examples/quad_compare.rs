@@ -21,8 +21,10 @@ mod glyphs;
 use anyhow::Context;
 use conica::geom::Bezier;
 use conica::geom::ParamCurve;
-use conica::geom::conic_spline::{SplineKind, SplineOptions, Tolerance, optimal_spline_with};
-use conica::geom::hausdorff::dense_hausdorff_fns;
+use conica::geom::conic_spline::{
+    ConicSpline, FastBezier, SplineKind, SplineOptions, Tolerance, optimal_spline_with,
+};
+use conica::geom::hausdorff::{PieceGrid, dense_hausdorff_fns, normal_extrema_hinted};
 use glam::DVec2;
 use kurbo::{CubicBez, Point};
 
@@ -61,6 +63,43 @@ fn g1_at_ends(cubic: &Bezier, quads: &Quads) -> bool {
     let q1 = (last[2] - last[1]).normalize_or_zero();
     let ok = |a: DVec2, b: DVec2| a.perp_dot(b).abs() < 1e-9 && a.dot(b) > 0.0;
     ok(t0, q0) && ok(t1, q1)
+}
+
+/// Seconds to repeat, for every arc of the splines, the certificate that ends each arc's search:
+/// the displacement grid over the arc's parameter range and the refinement of its extrema from
+/// the extrema found by the search (`normal_extrema_hinted` with those as hints), on the same
+/// `FastBezier` evaluation the search uses (best of 3). This is the part of the conversion that
+/// certifies, as opposed to the part that searches.
+fn certificate_seconds(cubics: &[Bezier], splines: &[ConicSpline]) -> anyhow::Result<f64> {
+    let fast: Vec<FastBezier> = cubics
+        .iter()
+        .map(|c| FastBezier::new(c.points(), 0.0, 1.0).context("cubic segment"))
+        .collect::<anyhow::Result<_>>()?;
+    let mut best = f64::INFINITY;
+    let mut checked = 0usize;
+    for _ in 0..3 {
+        checked = 0;
+        let t = Instant::now();
+        for (curve, s) in fast.iter().zip(splines) {
+            for a in &s.arcs {
+                let (Some(arc), Some(ex)) = (&a.arc, &a.extrema) else {
+                    continue;
+                };
+                let hints = [ex.t_max, ex.t_min];
+                let grid = PieceGrid::new(curve, a.t0, a.t1).context("grid")?;
+                let got = normal_extrema_hinted(curve, &grid, &arc.frame(), arc.mu, &hints)
+                    .context("certificate")?;
+                anyhow::ensure!(
+                    (got.abs_max() - a.hausdorff).abs() <= 1e-9 * a.hausdorff.max(1e-300),
+                    "the repeated certificate disagrees"
+                );
+                checked += 1;
+            }
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    anyhow::ensure!(checked > 0, "no arc to certify");
+    Ok(best)
 }
 
 struct Row {
@@ -148,6 +187,12 @@ fn main() -> anyhow::Result<()> {
             anyhow::ensure!(
                 reported_over == 0,
                 "a reported certificate exceeds the tolerance"
+            );
+            let cert = certificate_seconds(&cubics, &ours)?;
+            println!(
+                "<!-- {name} at {tol}: {:.2} µs / segment, of which the certificates {:.2} -->",
+                best / cubics.len() as f64 * 1e6,
+                cert / cubics.len() as f64 * 1e6
             );
             rows.push((name, ours_q, best / cubics.len() as f64 * 1e6));
         }
