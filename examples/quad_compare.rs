@@ -23,8 +23,9 @@ use conica::geom::Bezier;
 use conica::geom::ParamCurve;
 use conica::geom::conic_spline::{
     ConicSpline, FastBezier, SplineKind, SplineOptions, Tolerance, optimal_spline_with,
+    repeat_final_trial,
 };
-use conica::geom::hausdorff::{PieceGrid, dense_hausdorff_fns, normal_extrema_hinted};
+use conica::geom::hausdorff::dense_hausdorff_fns;
 use glam::DVec2;
 use kurbo::{CubicBez, Point};
 
@@ -65,11 +66,10 @@ fn g1_at_ends(cubic: &Bezier, quads: &Quads) -> bool {
     ok(t0, q0) && ok(t1, q1)
 }
 
-/// Seconds to repeat, for every arc of the splines, the certificate that ends each arc's search:
-/// the displacement grid over the arc's parameter range and the refinement of its extrema from
-/// the extrema found by the search (`normal_extrema_hinted` with those as hints), on the same
-/// `FastBezier` evaluation the search uses (best of 3). This is the part of the conversion that
-/// certifies, as opposed to the part that searches.
+/// Seconds to repeat, for every arc of the splines, the full trial that ended its search (the
+/// certificate: grid, checks and refinement from the arc's extrema;
+/// `conic_spline::repeat_final_trial`), on the `FastBezier` evaluation the search uses (best of
+/// 3): the part of the conversion that certifies, as opposed to the part that searches.
 fn certificate_seconds(cubics: &[Bezier], splines: &[ConicSpline]) -> anyhow::Result<f64> {
     let fast: Vec<FastBezier> = cubics
         .iter()
@@ -81,17 +81,13 @@ fn certificate_seconds(cubics: &[Bezier], splines: &[ConicSpline]) -> anyhow::Re
         checked = 0;
         let t = Instant::now();
         for (curve, s) in fast.iter().zip(splines) {
-            for a in &s.arcs {
-                let (Some(arc), Some(ex)) = (&a.arc, &a.extrema) else {
-                    continue;
-                };
-                let hints = [ex.t_max, ex.t_min];
-                let grid = PieceGrid::new(curve, a.t0, a.t1).context("grid")?;
-                let got = normal_extrema_hinted(curve, &grid, &arc.frame(), arc.mu, &hints)
-                    .context("certificate")?;
+            for a in s.arcs.iter().filter(|a| a.arc.is_some()) {
+                let h = repeat_final_trial(curve, a, SplineKind::Parabolic)
+                    .context("the repeated certificate finds no arc")?;
                 anyhow::ensure!(
-                    (got.abs_max() - a.hausdorff).abs() <= 1e-9 * a.hausdorff.max(1e-300),
-                    "the repeated certificate disagrees"
+                    (h - a.hausdorff).abs() <= 1e-9 * a.hausdorff.max(1e-300),
+                    "the repeated certificate disagrees: {h} against {}",
+                    a.hausdorff
                 );
                 checked += 1;
             }

@@ -1466,17 +1466,8 @@ fn fit_piece_into(
             }
             // Agreement to 1e-9 ε: the same extremum (d itself carries rounding noise of ~1e-12
             // relative from the cancellation in Q_μ(α) on short arcs).
-            let hints: Vec<f64> = tr
-                .extrema
-                .iter()
-                .flat_map(|e| {
-                    [(e.d_max, e.t_max), (e.d_min, e.t_min)]
-                        .into_iter()
-                        .filter(|&(d, _)| d != 0.0)
-                        .map(|(_, t)| t)
-                })
-                .collect();
-            match trial_hinted(curve, start.as_ref(), t0, lo, kind, eps, &hints) {
+            let (hints, n_hints) = extremum_hints(tr.extrema);
+            match trial_hinted(curve, start.as_ref(), t0, lo, kind, eps, &hints[..n_hints]) {
                 Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
                 _ => {
                     // The quick evaluation missed something: this arc again, by full trials.
@@ -1498,6 +1489,45 @@ fn fit_piece_into(
         t0 = lo;
     }
     Ok(())
+}
+
+/// Where a trial's nonzero displacement extrema are (the hints of the trial that certifies it).
+fn extremum_hints(ex: Option<Extrema>) -> ([f64; 2], usize) {
+    let mut out = [0.0; 2];
+    let mut n = 0;
+    if let Some(e) = ex {
+        for (d, t) in [(e.d_max, e.t_max), (e.d_min, e.t_min)] {
+            if d != 0.0 {
+                out[n] = t;
+                n += 1;
+            }
+        }
+    }
+    (out, n)
+}
+
+/// The full trial that ended the search for `arc` (a fitted arc of `kind` on `curve`), repeated
+/// as the search ran it: the grid, the checks of the normal method and the refinement from the
+/// arc's extrema (for conic arcs also the equioscillation search). Its distance, `None` for a
+/// line or where the trial finds no admissible arc. For timing the certificates apart from the
+/// search (`examples/quad_compare.rs`).
+pub fn repeat_final_trial(
+    curve: &impl ParamCurve,
+    arc: &SplineArc,
+    kind: SplineKind,
+) -> Option<f64> {
+    arc.arc.as_ref()?;
+    let (hints, n) = extremum_hints(arc.extrema);
+    trial_hinted(
+        curve,
+        None,
+        arc.t0,
+        arc.t1,
+        kind,
+        f64::INFINITY,
+        &hints[..n],
+    )
+    .map(|t| t.h)
 }
 
 /// The reported Hausdorff distance of an arc recomputed with [`arc_hausdorff`] (normal method with
