@@ -1648,6 +1648,43 @@ mod tests {
     }
 
     #[test]
+    fn repeated_final_trials_reproduce_the_certificates() {
+        // Each arc's distance recomputed from scratch (no start sample; Brent where a hint
+        // does not bracket) against what the search reported, for both kinds; lines give None.
+        let c = FastBezier::new(
+            &[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(30.0, 80.0),
+                DVec2::new(110.0, 90.0),
+                DVec2::new(140.0, 20.0),
+            ],
+            0.0,
+            1.0,
+        )
+        .expect("cubic");
+        for kind in [SplineKind::Parabolic, SplineKind::Conic] {
+            let s = optimal_spline_with(
+                &c,
+                Tolerance::Absolute(1e-3),
+                kind,
+                &SplineOptions::default(),
+            )
+            .expect("spline");
+            assert!(s.count >= 3, "{}", s.count);
+            for a in &s.arcs {
+                let h = repeat_final_trial(&c, a, kind).expect("admissible");
+                assert!(
+                    (h - a.hausdorff).abs() <= 1e-9 * a.hausdorff,
+                    "{h} vs {}",
+                    a.hausdorff
+                );
+            }
+        }
+        let line = line_arc(&c, 0.0, 1.0).expect("chord");
+        assert!(repeat_final_trial(&c, &line, SplineKind::Parabolic).is_none());
+    }
+
+    #[test]
     fn quick_parabolic_trial_agrees_with_the_full_trial() {
         // An inflection-free cubic; sub-arcs of several lengths from several starts.
         let c = FastBezier::new(
