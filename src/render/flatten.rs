@@ -9,6 +9,7 @@
 
 use glam::DVec2;
 
+use super::clip::Region;
 use crate::geom::{GeomError, ParamCurve};
 
 /// Deepest bisection of one interval (2⁻⁴⁰ of it).
@@ -60,6 +61,19 @@ pub fn dist_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 /// → `GeomError::NonFinite` (no NaN reaches the renderer). A constant curve gives its point
 /// repeated at the interval ends.
 pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<DVec2>, GeomError> {
+    Ok(flatten_samples(curve, tol, MAX_POINTS)?
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect())
+}
+
+/// [`flatten_curve`] with each vertex's parameter, and at most about `max_points` vertices
+/// (past that, intervals are no longer split: the chords are longer than `tol`).
+pub fn flatten_samples<C: ParamCurve + ?Sized>(
+    curve: &C,
+    tol: f64,
+    max_points: usize,
+) -> Result<Vec<(f64, DVec2)>, GeomError> {
     let (a, b) = curve.domain();
     check_args(a, b, tol)?;
     let mut knots = vec![a];
@@ -73,7 +87,7 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
             Err(GeomError::NonFinite(format!("curve at t = {t}")))
         }
     };
-    let mut out = vec![eval(a)?.0];
+    let mut out = vec![(a, eval(a)?.0)];
     for w in knots.windows(2) {
         let n0 = 8;
         for k in 0..n0 {
@@ -85,7 +99,7 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
             };
             let e0 = eval(s0)?;
             let e1 = eval(s1)?;
-            subdivide_derivs(&eval, (s0, e0), (s1, e1), tol, 0, &mut out)?;
+            subdivide_derivs(&eval, (s0, e0), (s1, e1), tol, 0, max_points, &mut out)?;
         }
     }
     Ok(out)
@@ -93,13 +107,16 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
 
 type Sample = (f64, (DVec2, DVec2));
 
+/// Bisects [t0, t1] until the chord is within `tol` (or `out` holds `max_points`), pushing each
+/// accepted interval's end.
 fn subdivide_derivs(
     eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), GeomError>,
     (t0, (p0, a0)): Sample,
     (t1, (p1, a1)): Sample,
     tol: f64,
     depth: u32,
-    out: &mut Vec<DVec2>,
+    max_points: usize,
+    out: &mut Vec<(f64, DVec2)>,
 ) -> Result<(), GeomError> {
     let tm = 0.5 * (t0 + t1);
     let (pm, am) = eval(tm)?;
@@ -107,12 +124,187 @@ fn subdivide_derivs(
     let m = a0.length().max(a1.length()).max(am.length());
     let bound = h * h / 8.0 * m;
     let mid_err = dist_to_segment(pm, p0, p1);
-    if (bound <= tol && mid_err <= tol) || depth >= MAX_DEPTH || out.len() >= MAX_POINTS {
+    if (bound <= tol && mid_err <= tol) || depth >= MAX_DEPTH || out.len() >= max_points {
+        out.push((t1, p1));
+        return Ok(());
+    }
+    let (l, r) = ((t0, (p0, a0)), (tm, (pm, am)));
+    subdivide_derivs(eval, l, r, tol, depth + 1, max_points, out)?;
+    subdivide_derivs(eval, r, (t1, (p1, a1)), tol, depth + 1, max_points, out)
+}
+
+/// The part of a curve near the view, flattened to a fine tolerance.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ViewFlattening {
+    /// Vertices; a NaN point separates runs (the renderer splits strokes there).
+    pub points: Vec<DVec2>,
+    /// The vertex budget forced a coarser tolerance than the one asked for.
+    pub simplified: bool,
+    /// The tolerance used (document units).
+    pub tolerance: f64,
+}
+
+/// Flattens the part of `curve` that lies in `region` to `tol`, starting from a coarse
+/// flattening of the whole curve ([`flatten_samples`] at `coarse_tol`, the vertices' parameters
+/// included): a coarse interval whose chord, grown by four times the coarse tolerance, misses
+/// the region is skipped (a separator is written instead); the others are bisected to `tol`,
+/// skipping every sub-interval whose chord grown by twice its own error bound misses the region.
+/// So the cost follows what is visible, not the zoom: at 10¹² px/unit a curve costs a few
+/// hundred vertices.
+///
+/// At most `max_points` vertices: when the region's part needs more, the tolerance is raised
+/// (×4 per try) until it fits, and [`ViewFlattening::simplified`] says so. `tol ≥ coarse_tol`
+/// returns the coarse vertices. Evaluations that are not finite end a run (no NaN vertex is
+/// ever written as a vertex).
+pub fn flatten_visible<C: ParamCurve + ?Sized>(
+    curve: &C,
+    coarse: &[(f64, DVec2)],
+    coarse_tol: f64,
+    tol: f64,
+    region: &Region,
+    max_points: usize,
+) -> ViewFlattening {
+    let whole = |tolerance: f64, simplified: bool| ViewFlattening {
+        points: coarse.iter().map(|s| s.1).collect(),
+        simplified,
+        tolerance,
+    };
+    if !(tol.is_finite() && tol > 0.0) || tol >= coarse_tol || !region.is_valid() {
+        return whole(coarse_tol, false);
+    }
+    let eval = |t: f64| -> Result<(DVec2, DVec2), GeomError> {
+        let d = curve.derivs(t, 2);
+        if d[0].is_finite() && d[2].is_finite() {
+            Ok((d[0], d[2]))
+        } else {
+            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+        }
+    };
+    let mut tol_k = tol;
+    for attempt in 0..8 {
+        if tol_k >= coarse_tol {
+            break;
+        }
+        let mut runs = Runs::default();
+        let mut over = false;
+        let grow = 4.0 * coarse_tol;
+        for w in coarse.windows(2) {
+            let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+            if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
+                continue;
+            }
+            let lo = p0.min(p1) - DVec2::splat(grow);
+            let hi = p0.max(p1) + DVec2::splat(grow);
+            if !region.intersects_box(lo, hi) {
+                runs.gap();
+                continue;
+            }
+            let (Ok(e0), Ok(e1)) = (eval(t0), eval(t1)) else {
+                runs.gap();
+                continue;
+            };
+            if refine_visible(
+                &eval,
+                (t0, e0),
+                (t1, e1),
+                tol_k,
+                region,
+                0,
+                &mut runs,
+                max_points,
+            )
+            .is_err()
+            {
+                runs.gap();
+            }
+            if runs.pts.len() > max_points {
+                over = true;
+                break;
+            }
+        }
+        if !over {
+            return ViewFlattening {
+                points: runs.pts,
+                simplified: attempt > 0,
+                tolerance: tol_k,
+            };
+        }
+        tol_k *= 4.0;
+    }
+    whole(coarse_tol, true)
+}
+
+/// Vertices with NaN separators between runs.
+#[derive(Default)]
+struct Runs {
+    pts: Vec<DVec2>,
+    open: bool,
+}
+
+impl Runs {
+    fn start(&mut self, p: DVec2) {
+        if !self.open {
+            if !self.pts.is_empty() {
+                self.pts.push(DVec2::NAN);
+            }
+            self.pts.push(p);
+            self.open = true;
+        }
+    }
+    fn push(&mut self, p: DVec2) {
+        self.pts.push(p);
+    }
+    fn gap(&mut self) {
+        self.open = false;
+    }
+}
+
+fn refine_visible(
+    eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), GeomError>,
+    (t0, (p0, a0)): Sample,
+    (t1, (p1, a1)): Sample,
+    tol: f64,
+    region: &Region,
+    depth: u32,
+    out: &mut Runs,
+    max_points: usize,
+) -> Result<(), GeomError> {
+    let tm = 0.5 * (t0 + t1);
+    let (pm, am) = eval(tm)?;
+    let h = t1 - t0;
+    let m = a0.length().max(a1.length()).max(am.length());
+    let bound = h * h / 8.0 * m;
+    let mid_err = dist_to_segment(pm, p0, p1);
+    let grow = DVec2::splat(2.0 * bound.max(mid_err) + tol);
+    if !region.intersects_box(p0.min(p1).min(pm) - grow, p0.max(p1).max(pm) + grow) {
+        out.gap();
+        return Ok(());
+    }
+    if (bound <= tol && mid_err <= tol) || depth >= MAX_DEPTH || out.pts.len() > max_points {
+        out.start(p0);
         out.push(p1);
         return Ok(());
     }
-    subdivide_derivs(eval, (t0, (p0, a0)), (tm, (pm, am)), tol, depth + 1, out)?;
-    subdivide_derivs(eval, (tm, (pm, am)), (t1, (p1, a1)), tol, depth + 1, out)
+    refine_visible(
+        eval,
+        (t0, (p0, a0)),
+        (tm, (pm, am)),
+        tol,
+        region,
+        depth + 1,
+        out,
+        max_points,
+    )?;
+    refine_visible(
+        eval,
+        (tm, (pm, am)),
+        (t1, (p1, a1)),
+        tol,
+        region,
+        depth + 1,
+        out,
+        max_points,
+    )
 }
 
 /// Flattens a curve given only as a closure `t ↦ f(t)` on `[t0, t1]` (no derivatives): 16
@@ -247,6 +439,63 @@ mod tests {
         }
         assert_eq!(pts.first(), Some(&DVec2::new(-1.0, 1.0)));
         assert_eq!(pts.last(), Some(&DVec2::new(1.0, 1.0)));
+    }
+
+    /// Distance from `p` to the runs of a polyline with NaN separators.
+    fn dist_to_runs(p: DVec2, pts: &[DVec2]) -> f64 {
+        pts.windows(2)
+            .filter(|w| w[0].is_finite() && w[1].is_finite())
+            .map(|w| dist_to_segment(p, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_visible_part_is_flattened_finely_and_the_rest_skipped() {
+        let r = 100.0;
+        let c = circle(r);
+        let coarse_tol = 1e-2;
+        let coarse = flatten_samples(&c, coarse_tol, MAX_POINTS).expect("coarse");
+        // A view 1e-6 wide around the point at angle 1 (a zoom of ~1e9 px/unit), 1e-10 tolerance.
+        let at = r * DVec2::new(1f64.cos(), 1f64.sin());
+        for (size, tol) in [(1e-6, 1e-10), (1e-3, 1e-7), (30.0, 1e-3)] {
+            let region = Region::around(at, DVec2::splat(size));
+            let v = flatten_visible(&c, &coarse, coarse_tol, tol, &region, 100_000);
+            assert!(!v.simplified && v.tolerance == tol);
+            // Every point of the circle inside the region is within tol of the drawing.
+            let mut checked = 0;
+            for k in 0..=20_000 {
+                let t = 1.0 + (k as f64 / 10_000.0 - 1.0) * size / r;
+                let p = r * DVec2::new(t.cos(), t.sin());
+                if region.contains(p) {
+                    checked += 1;
+                    let d = dist_to_runs(p, &v.points);
+                    assert!(d <= tol * 1.01, "size {size}: {p} is {d} from the drawing");
+                }
+            }
+            assert!(checked > 1000);
+            // Only what is near the region: far fewer points than the whole circle at tol.
+            let whole = std::f64::consts::PI / (1.0 - tol / r).acos();
+            assert!(
+                (v.points.len() as f64) < 0.05 * whole + 200.0,
+                "size {size}: {} points, the whole circle needs {whole}",
+                v.points.len()
+            );
+        }
+        // A region the circle misses: nothing drawn.
+        let away = Region::around(DVec2::ZERO, DVec2::splat(10.0));
+        let v = flatten_visible(&c, &coarse, coarse_tol, 1e-9, &away, 100_000);
+        assert!(
+            v.points.iter().all(|p| !p.is_finite()),
+            "{}",
+            v.points.len()
+        );
+        // A budget too small for the tolerance: coarser, and said so.
+        let region = Region::around(at, DVec2::splat(50.0));
+        let v = flatten_visible(&c, &coarse, coarse_tol, 1e-9, &region, 500);
+        assert!(v.simplified && v.tolerance > 1e-9 && v.points.len() <= 600);
+        // Coarse enough already: the coarse vertices.
+        let v = flatten_visible(&c, &coarse, coarse_tol, 0.1, &region, 500);
+        assert_eq!(v.points.len(), coarse.len());
     }
 
     #[test]

@@ -264,12 +264,13 @@ pub struct GpuMarker {
 const _: () = assert!(std::mem::size_of::<GpuMarker>() == 40);
 
 impl GpuMarker {
-    fn new(m: &Marker) -> Option<Self> {
+    fn new(m: &Marker, origin: DVec2) -> Option<Self> {
         if !(m.pos.is_finite() && m.size.is_finite() && m.size > 0.0) {
             return None;
         }
-        let (xh, xl) = split_f64(m.pos.x);
-        let (yh, yl) = split_f64(m.pos.y);
+        let q = m.pos - origin;
+        let (xh, xl) = split_f64(q.x);
+        let (yh, yl) = split_f64(q.y);
         Some(GpuMarker {
             hi: [xh, yh],
             lo: [xl, yl],
@@ -332,14 +333,22 @@ pub struct SceneData {
     pub fill: Vec<GpuFillVertex>,
     /// The grid, copied for the per-frame uniform.
     pub grid: Option<Grid>,
+    /// The point positions are relative to ([`Scene::origin`]).
+    pub origin: DVec2,
 }
 
 impl SceneData {
     /// Builds the GPU arrays of a scene: splits polylines at non-finite points, drops repeated
     /// vertices, assigns style slots (consecutive equal styles share one), triangulates polygons.
     pub fn build(scene: &Scene) -> Self {
+        let origin = if scene.origin.is_finite() {
+            scene.origin
+        } else {
+            DVec2::ZERO
+        };
         let mut data = SceneData {
             grid: scene.grid.clone(),
+            origin,
             ..SceneData::default()
         };
         let seg_estimate: usize = scene.strokes.iter().map(|s| s.points.len() + 4).sum();
@@ -385,9 +394,9 @@ impl SceneData {
             let closed = stroke.closed && runs.len() == 1;
             for run in &runs {
                 if closed {
-                    push_closed_run(&mut data.points, run, stroke, slot);
+                    push_closed_run(&mut data.points, run, stroke, slot, origin);
                 } else {
-                    push_open_run(&mut data.points, run, stroke, slot);
+                    push_open_run(&mut data.points, run, stroke, slot, origin);
                 }
             }
         }
@@ -403,9 +412,13 @@ impl SceneData {
             let padded = data.styles.len().div_ceil(STYLES_PER_CHUNK) * STYLES_PER_CHUNK;
             data.styles.resize(padded, GpuStrokeStyle::zeroed());
         }
-        data.markers = scene.markers.iter().filter_map(GpuMarker::new).collect();
+        data.markers = scene
+            .markers
+            .iter()
+            .filter_map(|m| GpuMarker::new(m, origin))
+            .collect();
         for poly in &scene.polygons {
-            push_polygon(&mut data.fill, poly);
+            push_polygon(&mut data.fill, poly, origin);
         }
         data
     }
@@ -413,6 +426,66 @@ impl SceneData {
     /// Number of drawn stroke instances (segments plus the few separators between polylines).
     pub fn instance_count(&self) -> u32 {
         self.batches.iter().map(|b| b.instance_count).sum()
+    }
+
+    /// Byte sizes of the four GPU arrays (points, styles, markers, fill).
+    pub fn byte_sizes(&self) -> [u64; 4] {
+        fn bytes<T>(v: &[T]) -> u64 {
+            (v.len() as u64).saturating_mul(std::mem::size_of::<T>() as u64)
+        }
+        [
+            bytes(&self.points),
+            bytes(&self.styles),
+            bytes(&self.markers),
+            bytes(&self.fill),
+        ]
+    }
+
+    /// Whether every array fits in a buffer of `max_buffer_size` bytes (`device.limits()`).
+    pub fn fits(&self, max_buffer_size: u64) -> bool {
+        self.byte_sizes().iter().all(|&b| b <= max_buffer_size)
+    }
+
+    /// Cuts the arrays so that each fits in `max_buffer_size` bytes: the stroke points past the
+    /// limit (the strokes drawn last lose their ends; the batches are shortened to match), the
+    /// style chunks past it (with their batches), the markers and fill triangles past it.
+    /// Returns whether anything was cut.
+    pub fn fit_limits(&mut self, max_buffer_size: u64) -> bool {
+        let cap =
+            |size: usize| usize::try_from(max_buffer_size / size as u64).unwrap_or(usize::MAX);
+        let mut cut = false;
+        let pmax = cap(std::mem::size_of::<GpuPoint>());
+        if self.points.len() > pmax {
+            self.points.truncate(pmax.saturating_sub(2));
+            self.points.push(GpuPoint::separator());
+            self.points.push(GpuPoint::separator());
+            let n_inst = (self.points.len() as u32).saturating_sub(3);
+            for b in &mut self.batches {
+                b.instance_count = b
+                    .instance_count
+                    .min(n_inst.saturating_sub(b.first_instance));
+            }
+            cut = true;
+        }
+        let smax = cap(std::mem::size_of::<GpuStrokeStyle>()) / STYLES_PER_CHUNK * STYLES_PER_CHUNK;
+        if self.styles.len() > smax {
+            self.styles.truncate(smax);
+            self.batches
+                .retain(|b| (b.chunk as usize + 1) * STYLES_PER_CHUNK <= smax);
+            cut = true;
+        }
+        self.batches.retain(|b| b.instance_count > 0);
+        let mmax = cap(std::mem::size_of::<GpuMarker>());
+        if self.markers.len() > mmax {
+            self.markers.truncate(mmax);
+            cut = true;
+        }
+        let fmax = cap(std::mem::size_of::<GpuFillVertex>()) / 3 * 3;
+        if self.fill.len() > fmax {
+            self.fill.truncate(fmax);
+            cut = true;
+        }
+        cut
     }
 }
 
@@ -434,7 +507,13 @@ fn finite_runs<'a>(pts: &'a [DVec2], out: &mut Vec<&'a [DVec2]>) {
 
 /// An open run: vertices (exact repeats dropped) and a separator; a single point becomes a
 /// zero-length segment (a dot for round and square caps, nothing for butt caps).
-fn push_open_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: u32) {
+fn push_open_run(
+    out: &mut Vec<GpuPoint>,
+    run: &[DVec2],
+    stroke: &Stroke,
+    slot: u32,
+    origin: DVec2,
+) {
     let start = out.len();
     let mut dist = 0.0;
     let mut prev: Option<DVec2> = None;
@@ -445,7 +524,7 @@ fn push_open_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: 
             }
             dist += (p - q).length();
         }
-        out.push(GpuPoint::new(p, dist, slot, 0));
+        out.push(GpuPoint::new(p - origin, dist, slot, 0));
         prev = Some(p);
     }
     match out.len() - start {
@@ -466,7 +545,13 @@ fn push_open_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: 
 /// A closed run: ghost(last), p0 … p(n−1), p0, ghost(p1), separator — the closing segment
 /// p(n−1)→p0 has both neighbours, and so does p0→p1. Fewer than three distinct points: drawn
 /// as an open run.
-fn push_closed_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot: u32) {
+fn push_closed_run(
+    out: &mut Vec<GpuPoint>,
+    run: &[DVec2],
+    stroke: &Stroke,
+    slot: u32,
+    origin: DVec2,
+) {
     let mut pts: Vec<DVec2> = Vec::with_capacity(run.len());
     for &p in run {
         if pts.last() != Some(&p) {
@@ -477,8 +562,11 @@ fn push_closed_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot
         pts.pop();
     }
     if pts.len() < 3 {
-        push_open_run(out, &pts, stroke, slot);
+        push_open_run(out, &pts, stroke, slot, origin);
         return;
+    }
+    for p in &mut pts {
+        *p -= origin;
     }
     let n = pts.len();
     let last = pts[n - 1];
@@ -498,7 +586,7 @@ fn push_closed_run(out: &mut Vec<GpuPoint>, run: &[DVec2], stroke: &Stroke, slot
     out.push(GpuPoint::separator());
 }
 
-fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon) {
+fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon, origin: DVec2) {
     let fill: Rgba = poly.fill.sanitized();
     if fill.a <= 0.0 {
         return;
@@ -512,7 +600,7 @@ fn push_polygon(out: &mut Vec<GpuFillVertex>, poly: &Polygon) {
     let colour = fill.to_packed();
     for tri in triangulate(&pts) {
         for &i in &tri {
-            let p = pts[i];
+            let p = pts[i] - origin;
             let (xh, xl) = split_f64(p.x);
             let (yh, yl) = split_f64(p.y);
             out.push(GpuFillVertex {

@@ -11,6 +11,7 @@
 //! sub-pixel precision at deep zoom (see [`camera`]).
 
 pub mod camera;
+pub mod clip;
 pub mod flatten;
 pub mod gpu;
 pub mod offscreen;
@@ -19,10 +20,11 @@ pub mod scene;
 pub mod triangulate;
 
 pub use camera::{Camera, Viewport, grid_spacing, split_f64};
+pub use clip::Region;
 pub use flatten::{doc_tolerance, flatten_curve, flatten_fn};
 pub use gpu::SceneData;
 pub use offscreen::{OffscreenRenderer, encode_png, open_device};
-pub use renderer::{RenderTarget, Renderer, SHADERS, shader_source};
+pub use renderer::{RenderTarget, Renderer, SHADERS, UploadReport, shader_source};
 pub use scene::{
     Cap, Dash, Grid, Join, Marker, MarkerShape, Polygon, Rgba, Scene, Stroke, StrokeStyle,
 };

@@ -63,7 +63,7 @@ struct Pipelines {
     grid: wgpu::RenderPipeline,
 }
 
-/// A buffer that grows (×2) and is otherwise rewritten in place.
+/// A buffer that grows (×2, up to the device's limit) and is otherwise rewritten in place.
 #[derive(Debug)]
 struct GrowBuffer {
     buffer: Option<wgpu::Buffer>,
@@ -80,8 +80,15 @@ impl GrowBuffer {
         }
     }
 
-    /// Writes `bytes`; returns whether the buffer was recreated.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> bool {
+    /// Writes `bytes` (at most `max_size`, a multiple of 4: [`SceneData::fit_limits`] saw to it);
+    /// returns whether the buffer was recreated.
+    fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+        max_size: u64,
+    ) -> bool {
         if bytes.is_empty() {
             return false;
         }
@@ -92,7 +99,12 @@ impl GrowBuffer {
                 false
             }
             _ => {
-                let size = len.next_power_of_two().max(256);
+                let size = len
+                    .checked_next_power_of_two()
+                    .unwrap_or(len)
+                    .min(max_size & !(wgpu::COPY_BUFFER_ALIGNMENT - 1))
+                    .max(len.min(256))
+                    .max(len);
                 let b = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some(self.label),
                     size,
@@ -105,6 +117,17 @@ impl GrowBuffer {
             }
         }
     }
+}
+
+/// What the last [`Renderer::upload`] did besides uploading.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct UploadReport {
+    /// The scene did not fit the device's buffer limits and was cut (what is drawn is a prefix
+    /// of it: the canvas says so).
+    pub truncated: bool,
+    /// The device refused the upload (out of memory, validation): the message; nothing of that
+    /// scene is drawn.
+    pub error: Option<String>,
 }
 
 /// Renders [`Scene`]s into one kind of target. Create it once (at app start, or per offscreen
@@ -128,6 +151,8 @@ pub struct Renderer {
     marker_count: u32,
     fill_count: u32,
     grid: Option<Grid>,
+    origin: glam::DVec2,
+    report: UploadReport,
 }
 
 impl std::fmt::Debug for Pipelines {
@@ -348,6 +373,8 @@ impl Renderer {
             marker_count: 0,
             fill_count: 0,
             grid: None,
+            origin: glam::DVec2::ZERO,
+            report: UploadReport::default(),
         }
     }
 
@@ -356,19 +383,72 @@ impl Renderer {
         self.target
     }
 
-    /// Builds and uploads a scene (replaces the previous one).
+    /// Builds and uploads a scene (replaces the previous one). Never panics: a scene larger
+    /// than the device's buffers is cut to fit, and an error the device reports (out of memory,
+    /// validation) leaves nothing of that scene drawn; [`Renderer::report`] tells which.
     pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         let data = SceneData::build(scene);
         self.upload_data(device, queue, &data);
     }
 
-    /// Uploads prebuilt scene data, reusing buffers that are large enough.
+    /// What the last upload did (cut to the device's limits, or refused).
+    pub fn report(&self) -> &UploadReport {
+        &self.report
+    }
+
+    /// Uploads prebuilt scene data (cut first to `device.limits()`, see
+    /// [`SceneData::fit_limits`]), reusing buffers that are large enough.
     pub fn upload_data(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &SceneData) {
+        let max = device.limits().max_buffer_size;
+        let cut;
+        let (data, truncated) = if data.fits(max) {
+            (data, false)
+        } else {
+            let mut d = data.clone();
+            d.fit_limits(max);
+            cut = d;
+            (&cut, true)
+        };
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.write_buffers(device, queue, data, max);
+        let errors = [
+            pollster::block_on(validation.pop()),
+            pollster::block_on(oom.pop()),
+        ];
+        let error = errors.into_iter().flatten().next().map(|e| e.to_string());
+        if error.is_some() {
+            // Buffers of a failed upload may be invalid: drop them, draw nothing until the next
+            // upload succeeds.
+            for b in [
+                &mut self.points,
+                &mut self.styles,
+                &mut self.markers,
+                &mut self.fill,
+            ] {
+                b.buffer = None;
+            }
+            self.style_bg = None;
+            self.point_count = 0;
+            self.batches.clear();
+            self.marker_count = 0;
+            self.fill_count = 0;
+        }
+        self.report = UploadReport { truncated, error };
+    }
+
+    fn write_buffers(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        data: &SceneData,
+        max: u64,
+    ) {
         self.points
-            .write(device, queue, bytemuck::cast_slice(&data.points));
+            .write(device, queue, bytemuck::cast_slice(&data.points), max);
         if self
             .styles
-            .write(device, queue, bytemuck::cast_slice(&data.styles))
+            .write(device, queue, bytemuck::cast_slice(&data.styles), max)
             || self.style_bg.is_none()
         {
             self.style_bg = self.styles.buffer.as_ref().map(|buffer| {
@@ -387,19 +467,25 @@ impl Renderer {
             });
         }
         self.markers
-            .write(device, queue, bytemuck::cast_slice(&data.markers));
+            .write(device, queue, bytemuck::cast_slice(&data.markers), max);
         self.fill
-            .write(device, queue, bytemuck::cast_slice(&data.fill));
+            .write(device, queue, bytemuck::cast_slice(&data.fill), max);
         self.point_count = data.points.len() as u32;
         self.batches = data.batches.clone();
         self.marker_count = data.markers.len() as u32;
         self.fill_count = data.fill.len() as u32;
         self.grid = data.grid.clone();
+        self.origin = data.origin;
     }
 
     /// Writes the camera (and the grid, whose spacing follows the zoom) for the next draw.
     pub fn set_camera(&self, queue: &wgpu::Queue, camera: &Camera, viewport: Viewport) {
-        let cam = GpuCamera::new(camera, viewport, self.target.format.is_srgb());
+        // Positions were uploaded relative to the scene's origin: so is the centre (in f64).
+        let relative = Camera {
+            centre: camera.centre - self.origin,
+            ..*camera
+        };
+        let cam = GpuCamera::new(&relative, viewport, self.target.format.is_srgb());
         queue.write_buffer(&self.camera_buf, 0, bytemuck::bytes_of(&cam));
         let grid = GpuGrid::new(self.grid.as_ref(), camera, viewport);
         queue.write_buffer(&self.grid_buf, 0, bytemuck::bytes_of(&grid));

@@ -305,6 +305,10 @@ pub struct Scene {
     pub strokes: Vec<Stroke>,
     /// Markers.
     pub markers: Vec<Marker>,
+    /// Positions reach the GPU relative to this point (f64 subtraction first, then f32): put it
+    /// near the view for exact deep zoom ([`Scene::clip_to`] does). Drawing does not depend on
+    /// it otherwise.
+    pub origin: DVec2,
 }
 
 impl Scene {

@@ -18,7 +18,7 @@ use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_spline::{
     ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
 };
-use crate::geom::critical::{inflections, sextactic_points};
+use crate::geom::critical::critical_points;
 use crate::geom::discrete::{
     OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
 };
@@ -27,7 +27,8 @@ use crate::geom::invariants::{
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
 use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
-use crate::render::{doc_tolerance, flatten_curve};
+use crate::render::Region;
+use crate::render::flatten::{ViewFlattening, doc_tolerance, flatten_samples, flatten_visible};
 
 /// Parameter samples per curve for plots and sampled overlays.
 pub const PLOT_SAMPLES: usize = 400;
@@ -51,17 +52,29 @@ pub struct Sample {
     pub k: f64,
 }
 
-/// What one curve's smooth overlays need (independent of the polyline settings).
+/// What one curve's smooth overlays need (independent of the polyline settings and of the
+/// view).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothDerived {
-    /// The curve flattened for drawing.
+    /// The whole curve flattened to [`SmoothDerived::coarse_tol`] (its size times
+    /// [`COARSE_FLATTEN`]): drawn as it is while a pixel is larger than that, refined near the
+    /// view ([`CurveEntry::view`]) when zoomed in further.
     pub flattened: Vec<DVec2>,
+    /// The parameters of the vertices of [`SmoothDerived::flattened`].
+    pub flattened_t: Vec<f64>,
+    /// The tolerance of [`SmoothDerived::flattened`] (document units).
+    pub coarse_tol: f64,
+    /// The coarse flattening hit [`COARSE_MAX_POINTS`] (a pathological curve: its drawing is
+    /// simplified).
+    pub coarse_simplified: bool,
     /// Uniform parameter samples with s, r, κ, k.
     pub samples: Vec<Sample>,
     /// Inflections (t, point).
     pub inflections: Vec<(f64, DVec2)>,
     /// Sextactic points (t, point).
     pub sextactic: Vec<(f64, DVec2)>,
+    /// Cusps and other singular points, f' = 0 (t, point).
+    pub cusps: Vec<(f64, DVec2)>,
     /// Curvature comb teeth.
     pub comb: Vec<CombTooth>,
     /// Euclidean evolute pieces (split where κ = 0 or the point runs off).
@@ -286,10 +299,40 @@ fn split_pieces(
     out
 }
 
-/// Computes a curve's smooth overlays. `flatten_tol` is in document units; `comb_density` the
-/// number of teeth.
-pub fn smooth_derived(curve: &AnyCurve, flatten_tol: f64, comb_density: usize) -> SmoothDerived {
-    let flattened = flatten_curve(curve, flatten_tol).unwrap_or_default();
+/// The coarse flattening's tolerance relative to the curve's size.
+pub const COARSE_FLATTEN: f64 = 1e-4;
+/// Most vertices of a coarse flattening.
+pub const COARSE_MAX_POINTS: usize = 200_000;
+/// Most vertices the view flattenings of all curves hold together (24 bytes each on the GPU):
+/// past it a curve is drawn with a coarser tolerance, and the canvas says so.
+pub const VIEW_POINT_BUDGET: usize = 1 << 20;
+
+/// A size for a curve before it is flattened: the diagonal of the box of 65 samples and its
+/// control points (0 for a point or a curve that does not evaluate).
+pub fn curve_size(curve: &AnyCurve) -> f64 {
+    let (a, b) = curve.domain();
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    let pts = (0..=64)
+        .map(|i| curve.eval(a + (b - a) * f64::from(i) / 64.0))
+        .chain(curve.control_points());
+    for p in pts.filter(|p| p.is_finite()) {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    let d = (hi - lo).length();
+    if d.is_finite() { d } else { 0.0 }
+}
+
+/// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
+pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
+    let size = curve_size(curve);
+    // A point (size 0) flattens to its ends whatever the tolerance.
+    let coarse_tol = (COARSE_FLATTEN * size).max(f64::MIN_POSITIVE);
+    let coarse = flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS).unwrap_or_default();
+    let coarse_simplified = coarse.len() >= COARSE_MAX_POINTS;
+    let flattened: Vec<DVec2> = coarse.iter().map(|s| s.1).collect();
+    let flattened_t: Vec<f64> = coarse.iter().map(|s| s.0).collect();
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     for p in &flattened {
@@ -328,6 +371,7 @@ pub fn smooth_derived(curve: &AnyCurve, flatten_tol: f64, comb_density: usize) -
     }
     let pts =
         |v: Vec<f64>| -> Vec<(f64, DVec2)> { v.into_iter().map(|t| (t, curve.eval(t))).collect() };
+    let (cusp, infl, sext) = critical_points(curve, true);
     let mid = 0.5 * (lo + hi);
     let evolute = split_pieces(
         samples.iter().map(|sm| euclidean_evolute(curve, sm.t)),
@@ -348,9 +392,13 @@ pub fn smooth_derived(curve: &AnyCurve, flatten_tol: f64, comb_density: usize) -
         .collect();
     SmoothDerived {
         flattened,
+        flattened_t,
+        coarse_tol,
+        coarse_simplified,
         samples,
-        inflections: pts(inflections(curve)),
-        sextactic: pts(sextactic_points(curve)),
+        inflections: pts(infl),
+        sextactic: pts(sext),
+        cusps: pts(cusp),
         comb: curvature_comb(curve, comb_density.clamp(2, 5000)),
         evolute,
         affine_normals,
@@ -690,14 +738,26 @@ impl<T> PartialEq for ById<T> {
     }
 }
 
+/// What a curve's view flattening is made for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CanvasView {
+    /// The region near the view that is flattened finely (the viewport with a margin).
+    pub region: Region,
+    /// The flattening tolerance (document units, ≤ 0.1 physical px).
+    pub tolerance: f64,
+}
+
 /// The cache entry of one curve.
 #[derive(Debug)]
 pub struct CurveEntry {
     key_curve: AnyCurve,
-    key_tol: f64,
     key_density: usize,
     /// Smooth overlays.
     pub smooth: Arc<SmoothDerived>,
+    /// The curve flattened near the view to the view's tolerance (`None` while the coarse
+    /// flattening is fine enough: then that is drawn).
+    pub view: Option<Arc<ViewFlattening>>,
+    view_key: Option<(CanvasView, usize)>,
     /// The affine arc length polyline.
     pub poly: Slot<PolyKey, PolylineDerived>,
     /// The polyline (the last good one while a background job runs).
@@ -714,6 +774,20 @@ pub struct CurveEntry {
 }
 
 impl CurveEntry {
+    /// The vertices the canvas draws (NaN separates runs): the view flattening, else the coarse
+    /// one.
+    pub fn drawn(&self) -> &[DVec2] {
+        match &self.view {
+            Some(v) => &v.points,
+            None => &self.smooth.flattened,
+        }
+    }
+
+    /// Whether the drawing of this curve is simpler than the view asks for (a vertex budget).
+    pub fn simplified(&self) -> bool {
+        self.smooth.coarse_simplified || self.view.as_ref().is_some_and(|v| v.simplified)
+    }
+
     /// Whether a background job of this curve is running.
     pub fn pending(&self) -> bool {
         self.poly.pending() || self.fit.pending() || self.psi.pending()
@@ -765,6 +839,9 @@ pub struct DerivedCache {
     pub want_fit: bool,
     /// Bumped whenever anything in the cache changed.
     pub generation: u64,
+    /// The region of the canvas's view with its margin (set by the app before `update`; `None`:
+    /// the coarse flattenings only).
+    pub view_region: Option<Region>,
 }
 
 /// The flattening tolerance for a scale (physical pixels per unit), bucketed to powers of two so
@@ -788,38 +865,41 @@ impl DerivedCache {
     /// Brings the cache up to date with `doc` at `scale` physical px per unit; `osc_curve` is
     /// the curve the osculating marker is on. Returns true if anything changed.
     pub fn update(&mut self, doc: &Document, scale: f64, osc_curve: Option<usize>) -> bool {
-        let tol = flatten_tolerance(scale);
         let mut changed = false;
         let ov = &doc.overlays;
         let policy = self.policy;
+        // Near the view, curves are flattened to 0.1 px at `scale` (bucketed to powers of 2).
+        let view = self.view_region.map(|region| CanvasView {
+            region,
+            tolerance: flatten_tolerance(scale),
+        });
+        let visible = doc.curves.iter().filter(|c| c.visible).count().max(1);
+        let budget = (VIEW_POINT_BUDGET / visible).max(4096);
         self.entries.resize_with(doc.curves.len(), || None);
         for (i, item) in doc.curves.iter().enumerate() {
             let slot = &mut self.entries[i];
             let fresh = match slot {
-                Some(e) => {
-                    e.key_curve != item.curve
-                        || e.key_tol != tol
-                        || e.key_density != ov.comb_density
-                }
+                Some(e) => e.key_curve != item.curve || e.key_density != ov.comb_density,
                 None => true,
             };
             if fresh {
-                let smooth = Arc::new(smooth_derived(&item.curve, tol, ov.comb_density));
+                let smooth = Arc::new(smooth_derived(&item.curve, ov.comb_density));
                 self.stats.smooth += 1;
                 changed = true;
                 match slot {
                     Some(e) => {
                         e.smooth = smooth;
                         e.key_curve = item.curve.clone();
-                        e.key_tol = tol;
                         e.key_density = ov.comb_density;
+                        e.view_key = None;
                     }
                     None => {
                         *slot = Some(CurveEntry {
                             key_curve: item.curve.clone(),
-                            key_tol: tol,
                             key_density: ov.comb_density,
                             smooth,
+                            view: None,
+                            view_key: None,
                             poly: Slot::default(),
                             polyline: None,
                             fit: Slot::default(),
@@ -828,6 +908,34 @@ impl DerivedCache {
                             discrete_key: None,
                         });
                     }
+                }
+            }
+            if let Some(e) = slot.as_mut() {
+                // The fine flattening near the view, where a pixel is smaller than the coarse
+                // tolerance.
+                let want = view
+                    .filter(|v| item.visible && v.tolerance < e.smooth.coarse_tol)
+                    .map(|v| (v, budget));
+                if e.view_key != want {
+                    e.view = want.map(|(v, budget)| {
+                        let coarse: Vec<(f64, DVec2)> = e
+                            .smooth
+                            .flattened_t
+                            .iter()
+                            .copied()
+                            .zip(e.smooth.flattened.iter().copied())
+                            .collect();
+                        Arc::new(flatten_visible(
+                            &item.curve,
+                            &coarse,
+                            e.smooth.coarse_tol,
+                            v.tolerance,
+                            &v.region,
+                            budget,
+                        ))
+                    });
+                    e.view_key = want;
+                    changed = true;
                 }
             }
             let Some(e) = slot.as_mut() else { continue };

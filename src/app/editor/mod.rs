@@ -9,6 +9,7 @@
 pub mod commands;
 pub mod derived;
 pub mod files;
+pub mod messages;
 pub mod panels;
 pub mod plots;
 pub mod scene;
@@ -23,9 +24,9 @@ use std::time::Instant;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::app::canvas::{CanvasCallback, install};
+use crate::app::canvas::{CanvasCallback, GpuStatus, install};
 use crate::app::document::Document;
-use crate::render::{Camera, Scene};
+use crate::render::{Camera, Region, Scene};
 use commands::{Command, EditKind, History};
 use derived::DerivedCache;
 use plots::{HoverLink, PlotTab};
@@ -80,6 +81,32 @@ impl Default for Settings {
             exact_arcs: false,
         }
     }
+}
+
+/// The smallest zoom (logical px per document unit).
+pub const MIN_ZOOM: f64 = 1e-6;
+/// The largest zoom (logical px per document unit), where f64 coordinates allow it
+/// ([`EditorApp::max_zoom_at`]).
+pub const MAX_ZOOM: f64 = 1e12;
+
+/// A scene revision never handed out before (process-wide, so that a new document's scenes
+/// never reuse the revision of the scene the canvas holds).
+pub fn next_scene_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The inputs of [`scene::build_scene`] besides the document's curves (which the cache's
+/// generation follows).
+#[derive(Debug, Clone, PartialEq)]
+struct SceneKey {
+    revision: u64,
+    generation: u64,
+    overlays: crate::app::document::Overlays,
+    visible: Vec<bool>,
+    extras: SceneExtras,
+    theme: ThemeKind,
+    region: Option<Region>,
 }
 
 /// The key under which [`Settings`] are stored.
@@ -148,9 +175,17 @@ pub struct EditorApp {
     pub cursor_doc: Option<DVec2>,
     /// The canvas transform of the last frame.
     pub last_xf: Option<ViewXf>,
-    /// The last scene and its revision.
+    /// The last scene and its revision (from [`next_scene_revision`]: never repeats, even
+    /// across documents, so the canvas always uploads a new scene).
     scene: Arc<Scene>,
     scene_revision: u64,
+    /// What the last scene was built from (it is rebuilt only when this changes).
+    scene_key: Option<SceneKey>,
+    /// The region near the view that is flattened finely and drawn, with the flattening
+    /// tolerance it was made for (kept while the viewport stays inside it at that tolerance).
+    view_region: Option<(Region, f64)>,
+    /// What the GPU canvas reports (device errors, scenes cut to the device's limits).
+    pub gpu_status: Option<GpuStatus>,
     next_gesture: u64,
     title: String,
     fit_pending: bool,
@@ -158,8 +193,12 @@ pub struct EditorApp {
     applied_theme: Option<ThemeKind>,
     /// Frame timing.
     pub frame_stats: FrameStats,
-    /// Last error shown in the status bar.
+    /// The status bar's message (it expires: [`messages::StatusMessage`]).
     pub status: Option<String>,
+    /// When the status message appeared.
+    status_msg: Option<messages::StatusMessage>,
+    /// The notes the canvas shows next to curves that cannot show an overlay.
+    pub canvas_notes: Vec<messages::CanvasNote>,
     /// Whether a GPU canvas renderer is installed (no renderer: the canvas area stays empty).
     pub has_renderer: bool,
     /// Dialogs, prompts and recovery.
@@ -201,7 +240,10 @@ impl EditorApp {
             cursor_doc: None,
             last_xf: None,
             scene: Arc::new(Scene::new()),
-            scene_revision: 0,
+            scene_revision: next_scene_revision(),
+            scene_key: None,
+            view_region: None,
+            gpu_status: None,
             next_gesture: 0,
             title: String::new(),
             fit_pending: true,
@@ -209,6 +251,8 @@ impl EditorApp {
             applied_theme: None,
             frame_stats: FrameStats::default(),
             status: None,
+            status_msg: None,
+            canvas_notes: Vec::new(),
             native_dialogs: false,
             import_report: None,
             has_renderer: false,
@@ -218,7 +262,7 @@ impl EditorApp {
 
     /// Puts the canvas renderer into egui-wgpu's callback resources.
     pub fn install_renderer(&mut self, rs: &egui_wgpu::RenderState) {
-        install(rs);
+        self.gpu_status = Some(install(rs));
         self.has_renderer = true;
     }
 
@@ -320,8 +364,11 @@ impl EditorApp {
         if !(factor.is_finite() && factor > 0.0) {
             return;
         }
-        let new_zoom = (self.zoom * factor).clamp(1e-6, 1e12);
         let before = xf.pos_in_doc(anchor);
+        let new_zoom = (self.zoom * factor).clamp(MIN_ZOOM, Self::max_zoom_at(before));
+        if !(new_zoom.is_finite() && new_zoom > 0.0) {
+            return;
+        }
         let xf2 = ViewXf {
             zoom: new_zoom,
             ..*xf
@@ -345,6 +392,7 @@ impl EditorApp {
         if cam.is_valid() {
             self.centre = cam.centre;
             self.zoom = cam.zoom;
+            self.clamp_view();
         }
     }
 
@@ -357,6 +405,7 @@ impl EditorApp {
             (plots && self.settings.plot_tab == PlotTab::Psi).then_some(sel.unwrap_or(0));
         self.cache.want_fit = plots && self.settings.plot_tab == PlotTab::Hausdorff;
         let scale = self.scale(ppp);
+        self.cache.view_region = self.view_region.map(|r| r.0);
         self.cache.update(&self.doc, scale, sel)
     }
 
@@ -400,14 +449,69 @@ impl EditorApp {
         ex
     }
 
-    /// Rebuilds the scene; bumps its revision only when it changed (so the GPU upload is
-    /// skipped on frames where nothing moved).
+    /// Rebuilds the scene when what it is made of changed (the document, the cache, the
+    /// selection and hover, the theme, the view region), cut to the view region; bumps its
+    /// revision only when it changed (so the GPU upload is skipped on frames where nothing
+    /// moved).
     pub fn rebuild_scene(&mut self) {
+        let extras = self.scene_extras();
+        let region = self.view_region.map(|r| r.0);
+        let key = SceneKey {
+            revision: self.history.revision(),
+            generation: self.cache.generation,
+            overlays: self.doc.overlays.clone(),
+            visible: self.doc.curves.iter().map(|c| c.visible).collect(),
+            extras,
+            theme: self.settings.theme,
+            region,
+        };
+        if self.scene_key.as_ref() == Some(&key) {
+            return;
+        }
         let pal = Palette::of(self.settings.theme);
-        let s = scene::build_scene(&self.doc, &self.cache, &self.scene_extras(), &pal);
+        let mut s = scene::build_scene(&self.doc, &self.cache, &key.extras, &pal);
+        if let Some(r) = region {
+            s.clip_to(&r, self.zoom);
+        }
+        self.scene_key = Some(key);
         if *self.scene != s {
             self.scene = Arc::new(s);
-            self.scene_revision += 1;
+            self.scene_revision = next_scene_revision();
+        }
+    }
+
+    /// The largest zoom at `centre`: [`MAX_ZOOM`], or less where a logical pixel would be
+    /// narrower than four spacings of f64 values there (deeper zoom would show nothing but
+    /// rounding).
+    pub fn max_zoom_at(centre: DVec2) -> f64 {
+        let m = centre.x.abs().max(centre.y.abs()).max(1.0);
+        // The spacing of f64 values near m: 2^(exponent − 52).
+        let ulp = if m.is_finite() {
+            f64::from_bits(m.to_bits() + 1) - m
+        } else {
+            return MIN_ZOOM;
+        };
+        (0.25 / ulp).clamp(MIN_ZOOM, MAX_ZOOM)
+    }
+
+    /// The region near the view (the viewport with one viewport's margin on every side) that
+    /// the curves are flattened finely in and the scene is cut to; kept while the viewport
+    /// stays inside it and the flattening tolerance is the same.
+    pub fn update_view_region(&mut self, rect: egui::Rect, ppp: f32) -> Option<Region> {
+        let size = DVec2::new(f64::from(rect.width()), f64::from(rect.height())) / self.zoom;
+        let vp = Region::around(self.centre, size);
+        if !vp.is_valid() || rect.width() < 1.0 || rect.height() < 1.0 {
+            self.view_region = None;
+            return None;
+        }
+        let tol = derived::flatten_tolerance(self.scale(ppp));
+        match self.view_region {
+            Some((r, t)) if t == tol && r.contains_box(vp.min, vp.max) => Some(r),
+            _ => {
+                let r = Region::around(self.centre, 3.0 * size);
+                self.view_region = Some((r, tol));
+                Some(r)
+            }
         }
     }
 
@@ -559,6 +663,7 @@ impl EditorApp {
         xf.centre = self.centre;
         xf.zoom = self.zoom;
         self.last_xf = Some(xf);
+        self.update_view_region(rect, ppp);
 
         // The active tool.
         if !pan_drag && !space {
@@ -647,8 +752,143 @@ impl EditorApp {
             };
             ui.painter().add(cb.into_shape());
         }
+        self.canvas_notes = self.collect_notes();
+        self.paint_notes(ui, &xf, response.hover_pos());
         if self.cache.pending() {
             ui.ctx().request_repaint();
+        }
+    }
+
+    /// The notes for curves that cannot show an overlay that is on (their polyline or fit
+    /// failed), whose drawing the vertex budget simplified, and for a scene the GPU cut.
+    pub fn collect_notes(&self) -> Vec<messages::CanvasNote> {
+        use messages::{CanvasNote, NoteTopic, short_reason};
+        let ov = &self.doc.overlays;
+        let wants_polyline = ov.aal_polyline
+            || ov.discrete_normals
+            || ov.discrete_evolute
+            || ov.discrete_conics
+            || ov.bspline
+            || ov.chaikin_levels > 0;
+        let mut notes = Vec::new();
+        for (ci, (it, e)) in self.doc.curves.iter().zip(&self.cache.entries).enumerate() {
+            let Some(e) = e.as_ref().filter(|_| it.visible) else {
+                continue;
+            };
+            let mut note = |topic, full: &str| {
+                notes.push(CanvasNote {
+                    curve: ci,
+                    topic,
+                    short: short_reason(topic, full),
+                    full: full.to_string(),
+                });
+            };
+            if wants_polyline && let Some(err) = &e.poly.error {
+                note(NoteTopic::Polyline, err);
+            }
+            if ov.fit
+                && let Some(err) = &e.fit.error
+            {
+                note(NoteTopic::Fit, err);
+            }
+            if e.simplified() {
+                note(
+                    NoteTopic::Drawing,
+                    "this curve needs more vertices at this zoom than the canvas draws per \
+                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)",
+                );
+            }
+        }
+        if let Some(g) = &self.gpu_status {
+            let st = g.get();
+            if st.upload.truncated {
+                notes.push(CanvasNote {
+                    curve: usize::MAX,
+                    topic: NoteTopic::Drawing,
+                    short: "drawing cut to the GPU's buffer limit".into(),
+                    full: "the scene is larger than the GPU's largest buffer: what is past the \
+                           limit is not drawn (hide overlays or curves to see it all)"
+                        .into(),
+                });
+            }
+            if let Some(e) = st.upload.error {
+                notes.push(CanvasNote {
+                    curve: usize::MAX,
+                    topic: NoteTopic::Drawing,
+                    short: "the GPU refused the scene: nothing drawn".into(),
+                    full: e,
+                });
+            }
+        }
+        notes
+    }
+
+    /// Paints the canvas notes next to their curves (at the curve's visible sample nearest the
+    /// canvas centre; notes of curves out of view, and of the whole canvas, at its top left);
+    /// the full message replaces the short one under the pointer.
+    fn paint_notes(&self, ui: &egui::Ui, xf: &ViewXf, pointer: Option<egui::Pos2>) {
+        if self.canvas_notes.is_empty() {
+            return;
+        }
+        let rect = xf.rect;
+        let inner = rect.shrink(24.0);
+        let painter = ui.painter().with_clip_rect(rect);
+        let ctx = ui.ctx();
+        let warn = ui.visuals().warn_fg_color;
+        let bg = ui.visuals().extreme_bg_color.gamma_multiply(0.9);
+        let font = egui::FontId::proportional(12.5);
+        let mut corner = rect.left_top() + egui::vec2(8.0, 8.0);
+        let mut placed: Vec<egui::Rect> = Vec::new();
+        for n in &self.canvas_notes {
+            let anchor = self
+                .cache
+                .entries
+                .get(n.curve)
+                .and_then(|e| e.as_ref())
+                .and_then(|e| {
+                    e.smooth
+                        .samples
+                        .iter()
+                        .map(|s| xf.pos_on_screen(s.point))
+                        .filter(|p| inner.contains(*p))
+                        .min_by(|a, b| {
+                            a.distance_sq(rect.center())
+                                .total_cmp(&b.distance_sq(rect.center()))
+                        })
+                });
+            let label = format!("curve {}: {}", n.curve.wrapping_add(1), n.short);
+            let label = if n.curve == usize::MAX {
+                n.short.clone()
+            } else {
+                label
+            };
+            let short = messages::displayable(ctx, &label).into_owned();
+            let galley = painter.layout_no_wrap(short, font.clone(), warn);
+            let mut pos = match anchor {
+                Some(p) => p + egui::vec2(10.0, 10.0),
+                None => {
+                    let p = corner;
+                    corner.y += galley.size().y + 10.0;
+                    p
+                }
+            };
+            let mut frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
+            while placed.iter().any(|r| r.intersects(frame)) {
+                pos.y += galley.size().y + 10.0;
+                frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
+            }
+            placed.push(frame);
+            let hovered = pointer.is_some_and(|p| frame.contains(p));
+            if hovered {
+                let full = messages::displayable(ctx, &n.full).into_owned();
+                let g = painter.layout(full, font.clone(), warn, 420.0);
+                let r = egui::Rect::from_min_size(pos, g.size()).expand(4.0);
+                painter.rect_filled(r, 4.0, bg);
+                painter.galley(pos, g, warn);
+            } else {
+                painter.rect_filled(frame, 4.0, bg);
+                painter.galley(pos, galley, warn);
+            }
         }
     }
 
@@ -660,6 +900,8 @@ impl EditorApp {
             ctx.set_visuals(theme::visuals(self.settings.theme));
             self.applied_theme = Some(self.settings.theme);
         }
+        self.clamp_view();
+        self.take_gpu_errors();
         let rect_guess = self.last_xf.map(|x| x.rect).unwrap_or(ctx.content_rect());
         self.shortcuts(&ctx, rect_guess);
         // The history may have changed the document: refresh before panels read the cache.
@@ -683,6 +925,13 @@ impl EditorApp {
                 });
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
+        // What the canvas shows this frame: a change after this point (a file opened from a
+        // dialog, a restored recovery copy, a dropped file, a formula) needs another frame.
+        let shown = (
+            self.history.revision(),
+            self.scene_revision,
+            self.doc.curves.len(),
+        );
 
         if let Some(e) = self.formula.show(&ctx, self.doc.curves.len()) {
             let idx = self.doc.curves.len();
@@ -695,6 +944,16 @@ impl EditorApp {
         panels::help_window(self, &ctx);
         self.file_ui(&ctx);
 
+        if (
+            self.history.revision(),
+            self.scene_revision,
+            self.doc.curves.len(),
+        ) != shown
+            || self.fit_pending
+        {
+            ctx.request_repaint();
+        }
+        self.age_status(&ctx);
         let title = self.title();
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
@@ -730,15 +989,67 @@ impl EditorApp {
         }
     }
 
+    /// Keeps the view usable whatever set it (a file, a fit, a test): a finite centre and a
+    /// zoom between [`MIN_ZOOM`] and [`EditorApp::max_zoom_at`] the centre.
+    pub fn clamp_view(&mut self) {
+        if !self.centre.is_finite() {
+            self.centre = DVec2::ZERO;
+        }
+        let cap = Self::max_zoom_at(self.centre);
+        self.zoom = if self.zoom.is_finite() && self.zoom > 0.0 {
+            self.zoom.clamp(MIN_ZOOM, cap)
+        } else {
+            50.0f64.min(cap)
+        };
+    }
+
+    /// Device errors the GPU canvas caught become the status message (the canvas goes on).
+    fn take_gpu_errors(&mut self) {
+        let Some(g) = &self.gpu_status else { return };
+        if let Some(e) = g.take_errors().into_iter().last() {
+            self.status = Some(format!("GPU error (the canvas goes on): {e}"));
+        }
+    }
+
+    /// Expires the status message ([`messages::StatusMessage::expired`]).
+    fn age_status(&mut self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        let revision = self.history.revision();
+        match (&self.status, &self.status_msg) {
+            (None, _) => self.status_msg = None,
+            (Some(t), Some(m)) if *t == m.text => {
+                if m.expired(now, revision) {
+                    self.status = None;
+                    self.status_msg = None;
+                } else {
+                    let left = (m.since + messages::STATUS_SECONDS - now).max(0.05);
+                    ctx.request_repaint_after(std::time::Duration::from_secs_f64(left));
+                }
+            }
+            (Some(t), _) => {
+                self.status_msg = Some(messages::StatusMessage {
+                    text: t.clone(),
+                    since: now,
+                    revision,
+                });
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(
+                    messages::STATUS_SECONDS,
+                ));
+            }
+        }
+    }
+
     /// Replaces the document (New/Open): a fresh history, the view fitted.
     pub fn load_document(&mut self, doc: Document, path: Option<PathBuf>) {
         let settings = self.settings.clone();
         let has = self.has_renderer;
         let mut files = std::mem::take(&mut self.files);
         files.saved(self.path.as_deref());
+        let gpu = self.gpu_status.take();
         *self = EditorApp::new(doc, path);
         self.settings = settings;
         self.has_renderer = has;
+        self.gpu_status = gpu;
         self.files = files;
         if let Some(p) = &self.path {
             files::push_recent(&mut self.settings.recent, p);

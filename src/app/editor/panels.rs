@@ -189,9 +189,23 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.separator();
             ui.monospace(format!("frame {:.2} ms", app.frame_stats.mean_ms));
         }
-        if let Some(s) = &app.status {
+        if let Some(s) = app.status.clone() {
             ui.separator();
-            ui.colored_label(ui.visuals().warn_fg_color, s);
+            // One line, cut with "…" at the bar's edge; the whole message on hover; a click
+            // dismisses it.
+            let text = super::messages::displayable(ui.ctx(), &s).into_owned();
+            let r = ui
+                .add(
+                    egui::Label::new(
+                        egui::RichText::new(text.clone()).color(ui.visuals().warn_fg_color),
+                    )
+                    .truncate()
+                    .sense(egui::Sense::click()),
+                )
+                .on_hover_text(format!("{text}\n(click to dismiss)"));
+            if r.clicked() {
+                app.status = None;
+            }
         }
     });
 }
@@ -297,7 +311,8 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     });
     if let Some(e) = &app.pencil.error {
-        ui.colored_label(ui.visuals().warn_fg_color, e);
+        let t = super::messages::displayable(ui.ctx(), e).into_owned();
+        ui.colored_label(ui.visuals().warn_fg_color, t);
     }
 }
 
@@ -568,7 +583,8 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
-            ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {err}"));
+            let t = super::messages::displayable(ui.ctx(), err).into_owned();
+            ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
         } else if let Some(pl) = &e.polyline {
             ui.small(format!(
                 "{} piece(s), ψ = {:.3e}, {} samples, {:.2} ms",
@@ -614,7 +630,8 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
     if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
-            ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {err}"));
+            let t = super::messages::displayable(ui.ctx(), err).into_owned();
+            ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {t}"));
         }
         if let Some(fd) = e.fit() {
             let sp = &fd.spline;

@@ -164,6 +164,68 @@ pub fn reduce_to_width(pts: &[[f64; 2]], width: usize) -> Vec<[f64; 2]> {
     out
 }
 
+/// The y range a plot shows of `ys` so that singular values do not flatten the rest (the values
+/// next to inflections, where k → ±∞, that Käferböck's Fig. 13 leaves out): from the 5 % and
+/// 95 % quantiles of the values whose index is not in `near_singular`, widened by three times
+/// their spread (or, for a constant, by a tenth of its size). `None` when there are no finite
+/// values.
+pub fn robust_range(ys: &[f64], near_singular: &[bool]) -> Option<(f64, f64)> {
+    let mut v: Vec<f64> = ys
+        .iter()
+        .enumerate()
+        .filter(|(i, y)| y.is_finite() && !near_singular.get(*i).copied().unwrap_or(false))
+        .map(|(_, y)| *y)
+        .collect();
+    if v.is_empty() {
+        v = ys.iter().copied().filter(|y| y.is_finite()).collect();
+    }
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+    let (lo, hi) = (q(0.05), q(0.95));
+    let spread = hi - lo;
+    let pad = if spread > 0.0 {
+        3.0 * spread
+    } else {
+        0.1 * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE)
+    };
+    Some((lo - pad, hi + pad))
+}
+
+/// A series split into the runs that lie in `range` (values outside, and non-finite ones, break
+/// it): what is drawn.
+pub fn runs_in_range(pts: &[[f64; 2]], range: (f64, f64)) -> Vec<Vec<[f64; 2]>> {
+    let mut out: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut cur: Vec<[f64; 2]> = Vec::new();
+    for p in pts {
+        if p[1].is_finite() && p[1] >= range.0 && p[1] <= range.1 {
+            cur.push(*p);
+        } else if !cur.is_empty() {
+            out.push(std::mem::take(&mut cur));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// The samples within two of an inflection or a cusp of the curve (where k and κ are singular).
+fn near_singular(entry: &CurveEntry) -> Vec<bool> {
+    let sm = &entry.smooth;
+    let n = sm.samples.len();
+    let mut near = vec![false; n];
+    for &(t, _) in sm.inflections.iter().chain(&sm.cusps) {
+        let i = sm.samples.partition_point(|s| s.t < t);
+        for j in i.saturating_sub(2)..(i + 2).min(n) {
+            near[j] = true;
+        }
+    }
+    near
+}
+
 /// The x value of a parameter on a tab's axis (r or s), from the nearest sample.
 pub fn x_of_t(samples: &[Sample], t: f64, tab: PlotTab) -> Option<f64> {
     let s = samples
@@ -203,24 +265,62 @@ pub fn show_plot(
         ui.allocate_space(ui.available_size());
         return None;
     };
-    let data = plot_data(entry, tab);
+    let mut data = plot_data(entry, tab);
+    let eps = entry.fit().map(|f| f.spline.tolerance);
+    if tab == PlotTab::Hausdorff
+        && let Some(e) = eps.filter(|e| *e > 0.0)
+    {
+        // H / ε: the certificate's margin at a glance (≤ 1 everywhere).
+        for p in &mut data.points {
+            p[1] /= e;
+        }
+    }
+    // The range that leaves out the singular values next to inflections and cusps (k, κ).
+    let range = match tab {
+        PlotTab::AffineCurvature | PlotTab::Curvature => {
+            let ys: Vec<f64> = data.line.iter().map(|p| p[1]).collect();
+            let near = if data.line.len() == entry.smooth.samples.len() {
+                near_singular(entry)
+            } else {
+                Vec::new()
+            };
+            robust_range(&ys, &near)
+        }
+        _ => None,
+    };
     let width = ui.available_width().max(1.0) as usize;
-    let line = reduce_to_width(&data.line, width);
-    let points = data.points;
+    let (lines, points, cut) = match range {
+        Some(r) => {
+            let runs = runs_in_range(&data.line, r);
+            let kept: usize = runs.iter().map(Vec::len).sum();
+            let pts: Vec<[f64; 2]> = data
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p[1] >= r.0 && p[1] <= r.1)
+                .collect();
+            let cut = kept < data.line.len() || pts.len() < data.points.len();
+            let lines = runs.iter().map(|l| reduce_to_width(l, width)).collect();
+            (lines, pts, cut)
+        }
+        None => (vec![reduce_to_width(&data.line, width)], data.points, false),
+    };
     let (xname, yname) = match tab {
-        PlotTab::Curvature => ("s", "κ"),
-        PlotTab::AffineCurvature => ("r", "k"),
-        PlotTab::Psi => ("t1 (replacement curve parameter)", "ψ"),
-        PlotTab::Hausdorff => ("arc", "Hausdorff distance"),
+        PlotTab::Curvature => ("s (arc length)", "κ (curvature, 1/length)"),
+        PlotTab::AffineCurvature => ("r (affine arc length)", "k (affine curvature)"),
+        PlotTab::Psi => ("t1 (replacement curve parameter)", "ψ (Käferböck eq. (9))"),
+        PlotTab::Hausdorff => ("arc", "H / ε (Hausdorff distance / tolerance)"),
     };
     match tab {
         PlotTab::Psi if entry.psi.value.is_none() => {
-            ui.label(entry.psi.error.as_deref().unwrap_or("computing ψ(t1)…"));
+            let t = entry.psi.error.as_deref().unwrap_or("computing ψ(t1)…");
+            ui.label(super::messages::displayable(ui.ctx(), t).into_owned());
             ui.allocate_space(ui.available_size());
             return None;
         }
         PlotTab::Hausdorff if entry.fit().is_none() => {
-            ui.label(entry.fit.error.as_deref().unwrap_or("computing the fit…"));
+            let t = entry.fit.error.as_deref().unwrap_or("computing the fit…");
+            ui.label(super::messages::displayable(ui.ctx(), t).into_owned());
             ui.allocate_space(ui.available_size());
             return None;
         }
@@ -241,10 +341,13 @@ pub fn show_plot(
         PlotTab::Psi => None,
     };
     let psi_opt = entry.psi.value.as_deref().map(|p| p.optimum);
-    let eps = entry.fit().map(|f| f.spline.tolerance);
+    if cut {
+        ui.small("values next to inflections and cusps, where k and κ grow without bound, are left out of the plot");
+    }
     let resp = Plot::new(("conica-plot", tab as u8))
         .x_axis_label(xname)
         .y_axis_label(yname)
+        .y_axis_min_width(48.0)
         .allow_scroll(false)
         .show(ui, |pu| {
             let name = match tab {
@@ -253,7 +356,7 @@ pub fn show_plot(
                 PlotTab::Psi => "ψ(t1)",
                 PlotTab::Hausdorff => "",
             };
-            if !line.is_empty() {
+            for line in lines.into_iter().filter(|l| !l.is_empty()) {
                 pu.line(Line::new(name, line).color(line_colour));
             }
             if !points.is_empty() {
@@ -269,10 +372,8 @@ pub fn show_plot(
             {
                 pu.vline(VLine::new("optimal t1", x).color(point_colour));
             }
-            if tab == PlotTab::Hausdorff
-                && let Some(e) = eps
-            {
-                pu.hline(HLine::new("ε", e).color(egui::Color32::from_rgb(230, 80, 80)));
+            if tab == PlotTab::Hausdorff && eps.is_some() {
+                pu.hline(HLine::new("H = ε", 1.0).color(egui::Color32::from_rgb(230, 80, 80)));
             }
             if let Some(x) = link_x {
                 pu.vline(VLine::new("hover", x).color(egui::Color32::from_rgb(255, 200, 0)));
@@ -306,6 +407,44 @@ pub fn show_plot(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_robust_range_leaves_out_the_spikes_next_to_inflections() {
+        // A k(r)-like series: smooth values in [−1, 1] and, next to an inflection at index 200,
+        // values running off to −4e11 (the shape of k ∝ D^(−8/3) there).
+        let ys: Vec<f64> = (0..400)
+            .map(|i| {
+                let d = (i as f64 - 200.0).abs();
+                if d < 4.0 {
+                    -4e11 / (1.0 + d).powi(8)
+                } else {
+                    (i as f64 / 40.0).sin()
+                }
+            })
+            .collect();
+        let mut near = vec![false; 400];
+        for n in &mut near[198..202] {
+            *n = true;
+        }
+        let (lo, hi) = robust_range(&ys, &near).expect("range");
+        assert!(
+            lo < -1.0 && hi > 1.0,
+            "the smooth values stay in: {lo} {hi}"
+        );
+        assert!(lo > -10.0 && hi < 10.0, "the spikes stay out: {lo} {hi}");
+        let pts: Vec<[f64; 2]> = ys.iter().enumerate().map(|(i, y)| [i as f64, *y]).collect();
+        let runs = runs_in_range(&pts, (lo, hi));
+        // The spike's 7 samples (|i − 200| < 4, all below −2e6) are cut out, splitting the line in two.
+        assert_eq!(runs.len(), 2);
+        assert_eq!(runs.iter().map(Vec::len).sum::<usize>(), 400 - 7);
+        // Without the flags the quantiles alone keep the spikes out too.
+        let (lo2, hi2) = robust_range(&ys, &[]).expect("range");
+        assert!(lo2 > -10.0 && hi2 < 10.0 && lo2 < -1.0);
+        assert_eq!(robust_range(&[f64::NAN], &[]), None);
+        // A constant gets a band around it.
+        let (a, b) = robust_range(&[2.0; 10], &[]).expect("range");
+        assert!(a < 2.0 && b > 2.0);
+    }
 
     #[test]
     fn reduction_keeps_extremes_and_bounds_the_length() {

@@ -10,7 +10,7 @@ use crate::app::document::Document;
 use crate::render::{Dash, Grid, Marker, MarkerShape, Rgba, Scene, StrokeStyle};
 
 /// What the scene is built from besides the document and the cache.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneExtras {
     /// The selected curve.
     pub selected_curve: Option<usize>,
@@ -215,7 +215,7 @@ pub fn build_scene(
             pal.curve
         };
         s.polyline(
-            sm.flattened.clone(),
+            e.drawn().to_vec(),
             StrokeStyle::solid(if selected { 2.5 } else { 2.0 }, col),
         );
         if ov.control_polygon {

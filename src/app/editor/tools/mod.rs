@@ -80,6 +80,16 @@ impl ViewXf {
         )
     }
 
+    /// The screen position of a document point in f64 (exact far outside the canvas, where the
+    /// f32 of [`Self::pos_on_screen`] is not).
+    pub fn pos_on_screen_f64(&self, d: DVec2) -> DVec2 {
+        let c = self.rect.center();
+        DVec2::new(
+            f64::from(c.x) + (d.x - self.centre.x) * self.zoom,
+            f64::from(c.y) - (d.y - self.centre.y) * self.zoom,
+        )
+    }
+
     /// The screen position of a document point.
     pub fn pos_on_screen(&self, d: DVec2) -> egui::Pos2 {
         let c = self.rect.center();
@@ -145,15 +155,16 @@ impl ToolCx<'_> {
     }
 }
 
-/// Distance in screen points from `p` to the polyline `pts` (document units).
+/// Distance in screen points from `p` to the polyline `pts` (document units; non-finite points
+/// split it), in f64 (exact at any zoom).
 pub fn screen_dist_to_polyline(xf: &ViewXf, p: egui::Pos2, pts: &[DVec2]) -> f32 {
     let q = DVec2::new(f64::from(p.x), f64::from(p.y));
     let mut best = f64::INFINITY;
-    let on = |d: DVec2| {
-        let s = xf.pos_on_screen(d);
-        DVec2::new(f64::from(s.x), f64::from(s.y))
-    };
-    for w in pts.windows(2) {
+    let on = |d: DVec2| xf.pos_on_screen_f64(d);
+    for w in pts
+        .windows(2)
+        .filter(|w| w[0].is_finite() && w[1].is_finite())
+    {
         best = best.min(crate::render::flatten::dist_to_segment(
             q,
             on(w[0]),

@@ -73,7 +73,7 @@ pub fn hit_curve(cx: &ToolCx<'_>, pos: egui::Pos2) -> Option<usize> {
         if !it.visible {
             continue;
         }
-        let d = screen_dist_to_polyline(&cx.xf, pos, &e.smooth.flattened);
+        let d = screen_dist_to_polyline(&cx.xf, pos, e.drawn());
         if d <= HIT_CURVE && best.is_none_or(|b| d < b.0) {
             best = Some((d, ci));
         }

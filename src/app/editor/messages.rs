@@ -1,0 +1,207 @@
+//! Messages to the user: the status bar's message (it expires, and a later change of the
+//! document clears it), the short notes the canvas draws next to a curve that cannot show an
+//! overlay (with the remedy; the full text on hover), and text the UI font can draw (characters
+//! it lacks become ASCII, never a missing-glyph box).
+
+use std::borrow::Cow;
+
+/// Seconds a status message stays when nothing else happens.
+pub const STATUS_SECONDS: f64 = 10.0;
+/// Seconds after which a change of the document clears a status message.
+pub const STATUS_MIN_SECONDS: f64 = 1.5;
+
+/// The status bar's message and when it appeared.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatusMessage {
+    /// The text.
+    pub text: String,
+    /// `egui` time when it was first shown.
+    pub since: f64,
+    /// The document revision then.
+    pub revision: u64,
+}
+
+impl StatusMessage {
+    /// Whether the message is stale at `now` with the document at `revision`: shown for
+    /// [`STATUS_SECONDS`], or for [`STATUS_MIN_SECONDS`] once the document changed after it.
+    pub fn expired(&self, now: f64, revision: u64) -> bool {
+        let age = now - self.since;
+        age >= STATUS_SECONDS || (revision != self.revision && age >= STATUS_MIN_SECONDS)
+    }
+}
+
+/// ASCII for the mathematical characters the messages use and the UI font may lack.
+const FALLBACKS: &[(char, &str)] = &[
+    ('≡', "=="),
+    ('≠', "!="),
+    ('≤', "<="),
+    ('≥', ">="),
+    ('≈', "~"),
+    ('∞', "inf"),
+    ('∈', " in "),
+    ('−', "-"),
+    ('×', "x"),
+    ('·', "*"),
+    ('…', "..."),
+    ('′', "'"),
+    ('″', "''"),
+    ('→', "->"),
+    ('←', "<-"),
+    ('⁻', "^-"),
+    ('¹', "1"),
+    ('²', "^2"),
+    ('³', "^3"),
+    ('⁴', "^4"),
+    ('⁵', "^5"),
+    ('√', "sqrt"),
+    ('∫', "integral "),
+    ('∑', "sum "),
+    ('±', "+/-"),
+    ('°', " deg"),
+    ('▯', "?"),
+];
+
+/// `text` with every character the font (`has_glyph`) lacks replaced by its ASCII fallback
+/// ([`FALLBACKS`]) or `?`. Borrowed when nothing changes.
+pub fn displayable_with<'a>(
+    text: &'a str,
+    has_glyph: &mut dyn FnMut(char) -> bool,
+) -> Cow<'a, str> {
+    if text.chars().all(|c| c.is_ascii() || has_glyph(c)) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if c.is_ascii() || has_glyph(c) {
+            out.push(c);
+        } else if let Some((_, s)) = FALLBACKS.iter().find(|(k, _)| *k == c) {
+            out.push_str(s);
+        } else {
+            out.push('?');
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// [`displayable_with`] with the context's proportional and monospace fonts (a character must
+/// be in both: messages appear in either).
+pub fn displayable<'a>(ctx: &egui::Context, text: &'a str) -> Cow<'a, str> {
+    if text.is_ascii() {
+        return Cow::Borrowed(text);
+    }
+    let prop = egui::FontId::proportional(14.0);
+    let mono = egui::FontId::monospace(14.0);
+    ctx.fonts_mut(|f| {
+        displayable_with(text, &mut |c| {
+            f.has_glyph(&prop, c) && f.has_glyph(&mono, c)
+        })
+        .into_owned()
+    })
+    .into()
+}
+
+/// Which overlay a canvas note is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoteTopic {
+    /// The affine arc length polyline and what is built on it.
+    Polyline,
+    /// The spline fit.
+    Fit,
+    /// The curve's drawing (a vertex budget made it coarser).
+    Drawing,
+}
+
+/// A note next to a curve: a short line (with the remedy) and the full message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CanvasNote {
+    /// The curve.
+    pub curve: usize,
+    /// What it is about.
+    pub topic: NoteTopic,
+    /// One short line.
+    pub short: String,
+    /// The whole message (shown on hover).
+    pub full: String,
+}
+
+/// The short form of an overlay's error message: what went wrong and what to do, in a few
+/// words.
+pub fn short_reason(topic: NoteTopic, full: &str) -> String {
+    let m = full.to_lowercase();
+    let what = match topic {
+        NoteTopic::Polyline => "no AAL polyline",
+        NoteTopic::Fit => "no spline fit",
+        NoteTopic::Drawing => "drawing simplified",
+    };
+    let why = if topic == NoteTopic::Drawing {
+        "too many vertices at this zoom"
+    } else if m.contains("corner") {
+        "the curve has corners: split it there"
+    } else if m.contains("straight") {
+        "the curve is straight here (affine length 0)"
+    } else if m.contains("cusp") {
+        "a cusp: split the curve there"
+    } else if m.contains("point") && m.contains("single") {
+        "the curve is a single point"
+    } else if m.contains("past the curve") || m.contains("runs past") {
+        "fewer edges (n) or more samples may help"
+    } else if m.contains("too short") || m.contains("too few") {
+        "fewer edges (n)"
+    } else if m.contains("non-finite") || m.contains("nan") {
+        "the curve does not evaluate everywhere"
+    } else if m.contains("tolerance") {
+        "try a larger tolerance"
+    } else {
+        "hover for details"
+    };
+    format!("{what}: {why}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn missing_glyphs_become_ascii_and_known_ones_stay() {
+        // A font with Greek but no mathematical operators.
+        let mut has = |c: char| ('α'..='ω').contains(&c) || c == 'ψ';
+        assert_eq!(
+            displayable_with("det(f', f'') ≡ 0 for ψ", &mut has),
+            "det(f', f'') == 0 for ψ"
+        );
+        assert!(matches!(
+            displayable_with("plain text", &mut has),
+            Cow::Borrowed(_)
+        ));
+        assert_eq!(displayable_with("a ⊕ b", &mut has), "a ? b");
+    }
+
+    #[test]
+    fn status_messages_expire_and_clear_after_a_change() {
+        let m = StatusMessage {
+            text: "saved".into(),
+            since: 100.0,
+            revision: 3,
+        };
+        assert!(!m.expired(101.0, 3));
+        assert!(!m.expired(101.0, 4), "too young to clear");
+        assert!(m.expired(102.0, 4), "the document changed since");
+        assert!(!m.expired(109.0, 3));
+        assert!(m.expired(110.0, 3));
+    }
+
+    #[test]
+    fn short_reasons_name_the_remedy() {
+        assert_eq!(
+            short_reason(
+                NoteTopic::Polyline,
+                "the construction needs a curve without corners: corners at t = 1, 2; split there"
+            ),
+            "no AAL polyline: the curve has corners: split it there"
+        );
+        assert!(
+            short_reason(NoteTopic::Fit, "degenerate curve: the curve is straight")
+                .contains("straight")
+        );
+    }
+}
