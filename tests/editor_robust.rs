@@ -12,6 +12,7 @@ mod robust_support;
 use conica::app::editor::tools::screen_dist_to_polyline;
 use conica::app::editor::{EditorApp, MAX_ZOOM};
 use conica::geom::ParamCurve;
+use egui_kittest::kittest::Queryable;
 use glam::DVec2;
 use robust_support::{check_state, every_kind, rig, wheel};
 
@@ -110,4 +111,110 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
             }
         }
     }
+}
+
+/// Whether the scene draws these curves and not the others: a stroke through the first control
+/// point of each curve of `doc` and through none of `other`'s.
+fn scene_shows(app: &EditorApp, doc: &conica::app::document::Document) -> bool {
+    let near = |p: DVec2| {
+        app.scene().strokes.iter().any(|s| {
+            s.points
+                .iter()
+                .filter(|q| q.is_finite())
+                .any(|q| (*q - p).length() < 1e-9 * (1.0 + p.length()))
+        })
+    };
+    doc.curves.iter().all(|c| {
+        let (a, _) = c.curve.domain();
+        near(c.curve.eval(a))
+    })
+}
+
+/// Whether the last frame asked for the next one without delay.
+fn asks_next_frame_now(h: &egui_kittest::Harness<'static, EditorApp>) -> bool {
+    h.output()
+        .viewport_output
+        .get(&egui::ViewportId::ROOT)
+        .is_some_and(|v| v.repaint_delay == std::time::Duration::ZERO)
+}
+
+/// The app's current scene is the one the canvas uploaded last (its revision and its counts).
+fn on_the_gpu(app: &EditorApp) {
+    let st = app.gpu_status.as_ref().expect("renderer").get();
+    assert_eq!(
+        st.revision,
+        Some(app.scene_revision()),
+        "the scene's revision is on the GPU"
+    );
+    let data = conica::render::SceneData::build(app.scene());
+    assert_eq!(
+        st.upload.counts,
+        (data.points.len(), data.markers.len()),
+        "what the GPU holds is this scene"
+    );
+}
+
+/// Item 5: after File → Open (through the in-app dialog) and after Restore of a recovery copy,
+/// the frame that loaded the document asks for another at once, and that next frame's canvas
+/// shows the new document: its scene draws the new curves and is the one uploaded to the GPU.
+#[test]
+fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
+    use conica::app::editor::default_document;
+    use conica::app::editor::files::Purpose;
+    use conica::app::fileio::RecoveryStore;
+    let dir = std::env::temp_dir().join(format!("conica-robust-open-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let other = every_kind();
+    let path = dir.join("kinds.conica.json");
+    conica::app::project::write_project(&path, &other).expect("write");
+
+    let mut r = rig(EditorApp::new(default_document(), None), 1100.0, 700.0);
+    r.h.render().expect("render");
+    assert!(scene_shows(r.h.state(), &default_document()));
+    r.h.state_mut().open_dialog(Purpose::Open);
+    if let Some(d) = r.h.state_mut().files.dialog.as_mut() {
+        d.dir = dir.clone();
+        d.name = "kinds.conica.json".into();
+    }
+    r.h.run_steps(2);
+    r.h.get_by_label("Open").click();
+    r.h.step();
+    assert_eq!(r.h.state().doc.curves, other.curves, "opened");
+    assert!(
+        asks_next_frame_now(&r.h),
+        "the frame that opened the file asks for the next one at once"
+    );
+    r.h.step();
+    r.h.render().expect("render");
+    let app = r.h.state();
+    assert!(
+        scene_shows(app, &other),
+        "the next frame draws the opened curves"
+    );
+    assert!(!scene_shows(app, &default_document()));
+    on_the_gpu(app);
+
+    // Restore a recovery copy (of the default document with curve 1 moved).
+    let mut changed = default_document();
+    changed.curves.truncate(1);
+    let store = RecoveryStore::at(&dir.join("recovery"));
+    store.write("untitled", &changed).expect("recovery copy");
+    let (found, _) = store.list().expect("list");
+    let mut app = EditorApp::new(other.clone(), None);
+    app.files.recovery = Some(RecoveryStore::at(&dir.join("recovery")));
+    app.files.offered = found;
+    let mut r = rig(app, 1100.0, 700.0);
+    r.h.render().expect("render");
+    r.h.get_by_label("Restore").click();
+    r.h.step();
+    assert_eq!(r.h.state().doc.curves, changed.curves, "restored");
+    assert!(asks_next_frame_now(&r.h));
+    r.h.step();
+    r.h.render().expect("render");
+    let app = r.h.state();
+    assert!(scene_shows(app, &changed));
+    assert!(!scene_shows(app, &other));
+    on_the_gpu(app);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -67,24 +67,48 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
         .collect())
 }
 
+/// Why [`flatten_samples`] gave no polyline.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FlattenError {
+    /// The domain or the tolerance is unusable.
+    #[error(transparent)]
+    Input(#[from] GeomError),
+    /// The curve or its second derivative is not finite at `t` (a pole, a square root of a
+    /// negative number…).
+    #[error("non-finite input: curve at t = {t}")]
+    NotFinite {
+        /// The parameter.
+        t: f64,
+    },
+}
+
+impl From<FlattenError> for GeomError {
+    fn from(e: FlattenError) -> Self {
+        match e {
+            FlattenError::Input(g) => g,
+            FlattenError::NotFinite { .. } => GeomError::NonFinite(e.to_string()),
+        }
+    }
+}
+
 /// [`flatten_curve`] with each vertex's parameter, and at most about `max_points` vertices
 /// (past that, intervals are no longer split: the chords are longer than `tol`).
 pub fn flatten_samples<C: ParamCurve + ?Sized>(
     curve: &C,
     tol: f64,
     max_points: usize,
-) -> Result<Vec<(f64, DVec2)>, GeomError> {
+) -> Result<Vec<(f64, DVec2)>, FlattenError> {
     let (a, b) = curve.domain();
     check_args(a, b, tol)?;
     let mut knots = vec![a];
     knots.extend(curve.breaks().into_iter().filter(|t| *t > a && *t < b));
     knots.push(b);
-    let eval = |t: f64| -> Result<(DVec2, DVec2), GeomError> {
+    let eval = |t: f64| -> Result<(DVec2, DVec2), FlattenError> {
         let d = curve.derivs(t, 2);
         if d[0].is_finite() && d[2].is_finite() {
             Ok((d[0], d[2]))
         } else {
-            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+            Err(FlattenError::NotFinite { t })
         }
     };
     let mut out = vec![(a, eval(a)?.0)];
@@ -110,14 +134,14 @@ type Sample = (f64, (DVec2, DVec2));
 /// Bisects [t0, t1] until the chord is within `tol` (or `out` holds `max_points`), pushing each
 /// accepted interval's end.
 fn subdivide_derivs(
-    eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), GeomError>,
+    eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), FlattenError>,
     (t0, (p0, a0)): Sample,
     (t1, (p1, a1)): Sample,
     tol: f64,
     depth: u32,
     max_points: usize,
     out: &mut Vec<(f64, DVec2)>,
-) -> Result<(), GeomError> {
+) -> Result<(), FlattenError> {
     let tm = 0.5 * (t0 + t1);
     let (pm, am) = eval(tm)?;
     let h = t1 - t0;

@@ -128,6 +128,8 @@ pub struct UploadReport {
     /// The device refused the upload (out of memory, validation): the message; nothing of that
     /// scene is drawn.
     pub error: Option<String>,
+    /// Stroke vertices and markers uploaded (what is drawn).
+    pub counts: (usize, usize),
 }
 
 /// Renders [`Scene`]s into one kind of target. Create it once (at app start, or per offscreen
@@ -434,7 +436,16 @@ impl Renderer {
             self.marker_count = 0;
             self.fill_count = 0;
         }
-        self.report = UploadReport { truncated, error };
+        let counts = if error.is_some() {
+            (0, 0)
+        } else {
+            (data.points.len(), data.markers.len())
+        };
+        self.report = UploadReport {
+            truncated,
+            error,
+            counts,
+        };
     }
 
     fn write_buffers(

@@ -22,6 +22,8 @@ pub struct Rig {
     pub h: Harness<'static, EditorApp>,
     /// The device the canvas renders with.
     pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
 }
 
 /// The editor on `app` in a `w × h` window, the canvas renderer installed.
@@ -31,6 +33,7 @@ pub fn rig(app: EditorApp, w: f32, h: f32) -> Rig {
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     let device = render_state.device.clone();
+    let queue = render_state.queue.clone();
     let mut app = app;
     app.install_renderer(&render_state);
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
@@ -41,7 +44,7 @@ pub fn rig(app: EditorApp, w: f32, h: f32) -> Rig {
         .renderer(renderer)
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run_steps(3);
-    Rig { h, device }
+    Rig { h, device, queue }
 }
 
 /// A curve item.

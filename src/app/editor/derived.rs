@@ -28,7 +28,9 @@ use crate::geom::invariants::{
 };
 use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
 use crate::render::Region;
-use crate::render::flatten::{ViewFlattening, doc_tolerance, flatten_samples, flatten_visible};
+use crate::render::flatten::{
+    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
+};
 
 /// Parameter samples per curve for plots and sampled overlays.
 pub const PLOT_SAMPLES: usize = 400;
@@ -67,6 +69,9 @@ pub struct SmoothDerived {
     /// The coarse flattening hit [`COARSE_MAX_POINTS`] (a pathological curve: its drawing is
     /// simplified).
     pub coarse_simplified: bool,
+    /// A parameter where the curve (or a derivative up to the second) is not a finite number:
+    /// it is not drawn there, and the polyline and the fit are not attempted.
+    pub undefined_at: Option<f64>,
     /// Uniform parameter samples with s, r, κ, k.
     pub samples: Vec<Sample>,
     /// Inflections (t, point).
@@ -324,12 +329,24 @@ pub fn curve_size(curve: &AnyCurve) -> f64 {
     if d.is_finite() { d } else { 0.0 }
 }
 
+/// The message for a curve that does not evaluate at `t`.
+pub fn undefined_message(t: f64) -> String {
+    format!(
+        "the curve is not defined at t = {t:.6} (a coordinate or a derivative is not a finite \
+         number): change its formula or its range"
+    )
+}
+
 /// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
 pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
     let size = curve_size(curve);
     // A point (size 0) flattens to its ends whatever the tolerance.
     let coarse_tol = (COARSE_FLATTEN * size).max(f64::MIN_POSITIVE);
-    let coarse = flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS).unwrap_or_default();
+    let (coarse, mut undefined_at) = match flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS) {
+        Ok(c) => (c, None),
+        Err(FlattenError::NotFinite { t }) => (Vec::new(), Some(t)),
+        Err(FlattenError::Input(_)) => (Vec::new(), None),
+    };
     let coarse_simplified = coarse.len() >= COARSE_MAX_POINTS;
     let flattened: Vec<DVec2> = coarse.iter().map(|s| s.1).collect();
     let flattened_t: Vec<f64> = coarse.iter().map(|s| s.0).collect();
@@ -352,6 +369,9 @@ pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
     for i in 0..=n {
         let t = a + (b - a) * i as f64 / n as f64;
         let d = curve.derivs(t, 2);
+        if undefined_at.is_none() && !(d[0].is_finite() && d[1].is_finite() && d[2].is_finite()) {
+            undefined_at = Some(t);
+        }
         let speed = d[1].length();
         let phi = det(d[1], d[2]).abs().cbrt();
         if let Some((v0, p0)) = prev {
@@ -395,6 +415,7 @@ pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
         flattened_t,
         coarse_tol,
         coarse_simplified,
+        undefined_at,
         samples,
         inflections: pts(infl),
         sextactic: pts(sext),
@@ -653,10 +674,23 @@ where
                 self.worker.supersede();
                 self.queued = None;
                 let t0 = Instant::now();
-                let r = compute(&want, &JobCtl::default());
+                // With `Auto`, a run that takes longer than the budget stops at its next check of
+                // the control (the fit checks it at every trial) and moves to a worker: the UI
+                // never waits long for a result, even the first time.
+                let ctl = match policy {
+                    BackgroundPolicy::Auto => JobCtl::with_deadline(
+                        t0 + std::time::Duration::from_secs_f64(SYNC_BUDGET_MS / 1e3),
+                    ),
+                    _ => JobCtl::default(),
+                };
+                let r = compute(&want, &ctl);
                 self.last_ms = t0.elapsed().as_secs_f64() * 1e3;
-                self.set(r);
-                changed = true;
+                if ctl.timed_out() && r.is_err() {
+                    self.start(want, compute);
+                } else {
+                    self.set(r);
+                    changed = true;
+                }
             }
         }
         if self.worker.poll()
@@ -672,6 +706,19 @@ where
             self.start(k, compute);
         }
         changed
+    }
+
+    /// Brings the slot to `want` with the error `msg` instead of computing it (its input is
+    /// known to have no result). Returns true when the value or error changed.
+    pub fn fail(&mut self, want: K, msg: String) -> bool {
+        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&msg) {
+            return false;
+        }
+        self.worker.supersede();
+        self.queued = None;
+        self.key = Some(want);
+        self.set(Err(msg));
+        true
     }
 
     fn set(&mut self, r: Result<R, String>) {
@@ -966,9 +1013,13 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            changed |= e
-                .poly
-                .update(poly_want, policy, poly_ratio, compute_polyline);
+            let undefined = e.smooth.undefined_at.map(undefined_message);
+            changed |= match (&poly_want, &undefined) {
+                (Some(w), Some(msg)) => e.poly.fail(w.clone(), msg.clone()),
+                _ => e
+                    .poly
+                    .update(poly_want, policy, poly_ratio, compute_polyline),
+            };
             let newest = e.poly.value.clone();
             if e.polyline.as_ref().map(Arc::as_ptr) != newest.as_ref().map(Arc::as_ptr) {
                 e.polyline = newest;
@@ -988,7 +1039,10 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            changed |= e.fit.update(fit_want, policy, fit_ratio, compute_fit);
+            changed |= match (&fit_want, &undefined) {
+                (Some(w), Some(msg)) => e.fit.fail(w.clone(), msg.clone()),
+                _ => e.fit.update(fit_want, policy, fit_ratio, compute_fit),
+            };
             let psi_want = match (&e.polyline, self.want_psi) {
                 (Some(p), Some(ci)) if ci == i && active => {
                     Some((item.curve.clone(), ById(p.clone())))

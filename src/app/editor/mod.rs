@@ -295,6 +295,12 @@ impl EditorApp {
         &self.scene
     }
 
+    /// The revision of [`Self::scene`] (the canvas uploads a scene whose revision it has not
+    /// seen).
+    pub fn scene_revision(&self) -> u64 {
+        self.scene_revision
+    }
+
     /// The window title: "Conica — name" with " •" when there are unsaved changes.
     pub fn title(&self) -> String {
         let name = self

@@ -10,17 +10,35 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
-/// What a running job sees: its cancel flag and a progress slot (0..=1).
+/// What a running job sees: its cancel flag, a progress slot (0..=1) and, for a job run on
+/// the UI thread, a deadline.
 #[derive(Debug, Default)]
 pub struct JobCtl {
     cancel: AtomicBool,
     progress: AtomicU32,
+    deadline: Option<std::time::Instant>,
 }
 
 impl JobCtl {
-    /// True once a newer job was submitted (the job should return `None` soon).
+    /// A control whose job counts as cancelled once `deadline` has passed (a job tried on the
+    /// UI thread that turns out slow stops and goes to a worker).
+    pub fn with_deadline(deadline: std::time::Instant) -> Self {
+        JobCtl {
+            deadline: Some(deadline),
+            ..JobCtl::default()
+        }
+    }
+
+    /// True once a newer job was submitted (the job should return `None` soon), or past the
+    /// deadline.
     pub fn cancelled(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
+        self.cancel.load(Ordering::Relaxed) || self.timed_out()
+    }
+
+    /// Whether the deadline (if any) has passed.
+    pub fn timed_out(&self) -> bool {
+        self.deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
     }
 
     /// Reports progress as a fraction in [0, 1] (clamped; NaN reads as 0).
