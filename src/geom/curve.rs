@@ -66,6 +66,8 @@ pub trait ParamCurve {
     }
 }
 
+/// A reference is the curve it points to: every method forwards (a default method here would
+/// silently drop the curve's own answer, e.g. a conic chain's exact signs).
 impl<C: ParamCurve + ?Sized> ParamCurve for &C {
     fn domain(&self) -> (f64, f64) {
         (**self).domain()
@@ -76,11 +78,20 @@ impl<C: ParamCurve + ?Sized> ParamCurve for &C {
     fn jet2(&self, t: f64) -> [DVec2; 3] {
         (**self).jet2(t)
     }
+    fn eval(&self, t: f64) -> DVec2 {
+        (**self).eval(t)
+    }
+    fn deriv(&self, t: f64) -> DVec2 {
+        (**self).deriv(t)
+    }
     fn breaks(&self) -> Vec<f64> {
         (**self).breaks()
     }
     fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
         (**self).bernstein_pieces()
+    }
+    fn conic_chain_signs(&self) -> Option<Vec<f64>> {
+        (**self).conic_chain_signs()
     }
 }
 
