@@ -167,6 +167,8 @@ fn kappa_m_matches_smooth_affine_curvature_with_1000_and_200_samples() {
 fn parameter_uniform_sampling_needs_many_more_samples() {
     // The paper's sampling: with 200 samples the deviation is large (paper: 90 %), with 1000 it
     // is small (paper: 0.9 %). The default (affine arc length) sampling is at its floor with 200.
+    // Measured here: 21.3 % with 200 samples, 0.19 % with 1000 (our replacement curve is closer
+    // than the paper's: its 90 % is not reached). Bounds: 0.7 × and 1.6 × the measurements.
     let c = default_curve();
     let coarse =
         affine_arc_length_polyline(&c, &params_with(60, Some(200), SamplingMode::Parameter))
@@ -177,8 +179,8 @@ fn parameter_uniform_sampling_needs_many_more_samples() {
     let (wc, _) = kappa_deviation(&c, &coarse, 1..59);
     let (wf, _) = kappa_deviation(&c, &fine, 1..59);
     println!("parameter sampling: 200 → {wc:.2e}, 1000 → {wf:.2e}");
-    assert!(wc > 0.05, "{wc}");
-    assert!(wf < 0.01, "{wf}");
+    assert!(wc > 0.15, "{wc}");
+    assert!(wf < 0.003, "{wf}");
 }
 
 #[test]
@@ -247,7 +249,8 @@ fn two_inflections_give_three_pieces_with_shared_vertices_near_the_inflections()
 #[test]
 fn two_inflections_each_piece_is_as_smooth_as_its_inflection_free_approximation() {
     // Criterion: each piece's ψ (over the k indices with l = 2 left out next to an inflection)
-    // is (a) a sharp minimum in its own t1 — a 0.2 % change multiplies it by more than 10 — and
+    // is (a) a sharp minimum in its own t1 — a 0.2 % change multiplies it by more than 5
+    // (measured: ×7.4 for the middle piece, ×13–19 for the outer ones) — and
     // (b) no more than 2 × the ψ, over the same indices, of approximating that piece alone as an
     // inflection-free Bézier segment with the same number of edges (its start exactly at the
     // inflection instead of at the shared vertex).
@@ -275,7 +278,7 @@ fn two_inflections_each_piece_is_as_smooth_as_its_inflection_free_approximation(
             let off = affine_arc_length_polyline(&c, &q).expect("ok");
             let po = psi_of(&off, lo, hi);
             println!("piece {i}: ψ {psi:e}, t1 ×{f}: {po:e}");
-            assert!(po > 3.0 * psi, "piece {i}: {psi} → {po}");
+            assert!(po > 5.0 * psi, "piece {i}: {psi} → {po}");
         }
         // (b) the piece alone.
         let seg = c.segment(ends[i], ends[i + 1]);

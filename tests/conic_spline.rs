@@ -7,7 +7,6 @@ use conica::geom::conic_spline::{
     optimal_parabolic_spline,
 };
 use conica::geom::curve::{Derivs, FnCurve};
-use conica::geom::hausdorff::dense_hausdorff;
 use conica::geom::{AnyCurve, GeomError, ParamCurve};
 use glam::DVec2;
 use std::f64::consts::PI;
@@ -140,13 +139,111 @@ fn signed_extremes(
     (refine(1.0), refine(-1.0))
 }
 
+// ---- The tests' own two-sided distance (nothing from geom::hausdorff or geom::conic_arc). ----
+
+#[path = "common/distance.rs"]
+mod distance;
+use distance::{foot_distance, jet_samples, refined_max, segment_distance, two_sided_distance};
+
+/// A conic arc on the rays from P0: x(φ) = P0 + r(φ) v(φ), v = R(sφ) T0 for φ ∈ [0, φ_c] (φ_c the
+/// angle from T0 to the chord ĉ in the turning sense s), r = −[T0, v] [T2, P0 − P2] /
+/// ([T0, v][T2, v] − μ [ĉ, v]²): the second intersection of the ray with the pencil member
+/// [T0, x − P0][T2, x − P2] − μ [ĉ, x − P0]² = 0 (Ghosh–Petitjean–Vegter 3.1). Derivatives by the
+/// quotient rule with v' = s v⊥ and [w, v]'' = −[w, v].
+struct RayArc {
+    p0: DVec2,
+    t0: DVec2,
+    t2: DVec2,
+    c: DVec2,
+    k: f64,
+    mu: f64,
+    s: f64,
+    span: f64,
+}
+
+impl RayArc {
+    fn new(a: &conica::geom::conic_arc::ConicArc) -> Self {
+        let c = (a.p2 - a.p0).normalize();
+        let s = a.tangent0.perp_dot(c).signum();
+        RayArc {
+            p0: a.p0,
+            t0: a.tangent0,
+            t2: a.tangent2,
+            c,
+            k: a.tangent2.perp_dot(a.p0 - a.p2),
+            mu: a.mu,
+            s,
+            span: (s * a.tangent0.perp_dot(c)).atan2(a.tangent0.dot(c)),
+        }
+    }
+
+    fn jet(&self, phi: f64) -> [DVec2; 3] {
+        let (sn, cs) = (self.s * phi).sin_cos();
+        let v = DVec2::new(
+            self.t0.x * cs - self.t0.y * sn,
+            self.t0.x * sn + self.t0.y * cs,
+        );
+        let v1 = v.perp() * self.s;
+        let v2 = -v;
+        let f = |w: DVec2| (w.perp_dot(v), w.perp_dot(v1), w.perp_dot(v2));
+        let (a, a1, a2) = f(self.t0);
+        let (b, b1, b2) = f(self.t2);
+        let (m, m1, m2) = f(self.c);
+        let (n, n1, n2) = (-a * self.k, -a1 * self.k, -a2 * self.k);
+        let d = a * b - self.mu * m * m;
+        let d1 = a1 * b + a * b1 - 2.0 * self.mu * m * m1;
+        let d2 = a2 * b + 2.0 * a1 * b1 + a * b2 - 2.0 * self.mu * (m1 * m1 + m * m2);
+        let r = n / d;
+        let r1 = (n1 - r * d1) / d;
+        let r2 = (n2 - 2.0 * r1 * d1 - r * d2) / d;
+        [
+            self.p0 + v * r,
+            v * r1 + v1 * r,
+            v * r2 + v1 * (2.0 * r1) + v2 * r,
+        ]
+    }
+}
+
+/// The two-sided distance between the curve on [t0, t1] and an arc of the spline: the pencil arc
+/// through [`RayArc`], a line arc through the closed-form distance to its segment.
+fn arc_distance(curve: &impl ParamCurve, a: &conica::geom::conic_spline::SplineArc) -> f64 {
+    let cj = |t: f64| {
+        let d = curve.derivs(t, 2);
+        [d[0], d[1], d[2]]
+    };
+    match &a.arc {
+        Some(arc) if a.arc_type != ArcType::Line => {
+            let r = RayArc::new(arc);
+            two_sided_distance(
+                &cj,
+                (a.t0, a.t1),
+                400,
+                &|phi| r.jet(phi),
+                (0.0, r.span),
+                400,
+            )
+        }
+        _ => {
+            // Curve → segment: closed form per point; segment → curve: foot points on the curve.
+            let n = 400;
+            let ts: Vec<f64> = (0..=n)
+                .map(|i| a.t0 + (a.t1 - a.t0) * i as f64 / n as f64)
+                .collect();
+            let to_seg = refined_max(&|t| segment_distance(curve.eval(t), a.p0, a.p2), &ts);
+            let sc = jet_samples(&cj, (a.t0, a.t1), n);
+            let us: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+            let to_curve = refined_max(&|u| foot_distance(&cj, &sc, a.p0.lerp(a.p2, u)), &us);
+            to_seg.max(to_curve)
+        }
+    }
+}
+
 /// Certification, maximality and (conic) equioscillation of every arc, by computations
 /// independent of the code under test's displacement machinery.
 fn check_spline(curve: &impl ParamCurve, s: &ConicSpline, eps: f64, what: &str) {
     assert!(s.max_hausdorff <= eps, "{what}: max {}", s.max_hausdorff);
     for (i, a) in s.arcs.iter().enumerate() {
-        let arc = a.arc.expect("conic arc");
-        let dense = dense_hausdorff(curve, a.t0, a.t1, &arc, 400).expect("dense");
+        let dense = arc_distance(curve, a);
         assert!(
             dense <= eps * (1.0 + 1e-6),
             "{what} arc {i}: dense {dense:e} > ε"
@@ -156,12 +253,39 @@ fn check_spline(curve: &impl ParamCurve, s: &ConicSpline, eps: f64, what: &str) 
             "{what} arc {i}: dense {dense:e} vs reported {:e}",
             a.hausdorff
         );
-        // End tangency: the arc's ends and tangents are the curve's.
-        let d0 = curve.derivs(a.t0, 1);
-        let d1 = curve.derivs(a.t1, 1);
-        assert!((a.p0 - d0[0]).length() < 1e-12 && (a.p2 - d1[0]).length() < 1e-12);
-        assert!((a.tangent0 - d0[1].normalize()).length() < 1e-12);
-        assert!((a.tangent2 - d1[1].normalize()).length() < 1e-12);
+        // End tangency: the arc's ends and tangents are the curve's. The tangent is f'/|f'|,
+        // at a cusp (f' = 0 up to rounding) ±f''/|f''| (leaving / arriving), and at a path's
+        // joint the end tangent is the limit from the left (t1 belongs to the next segment).
+        let tangent = |t: f64, leaving: bool| {
+            let d = curve.derivs(t, 2);
+            if d[1].length() > 1e-9 * d[2].length() {
+                d[1].normalize()
+            } else if leaving {
+                d[2].normalize()
+            } else {
+                -d[2].normalize()
+            }
+        };
+        let (p0, p2) = (curve.eval(a.t0), curve.eval(a.t1));
+        assert!((a.p0 - p0).length() < 1e-12 && (a.p2 - p2).length() < 1e-12);
+        assert!(
+            (a.tangent0 - tangent(a.t0, true)).length() < 1e-12,
+            "{what} arc {i}: start tangent {} vs {}",
+            a.tangent0,
+            tangent(a.t0, true)
+        );
+        let left = curve.derivs(a.t1 - 1e-9 * (a.t1 - a.t0), 1)[1].normalize();
+        assert!(
+            (a.tangent2 - tangent(a.t1, false)).length() < 1e-12
+                || (a.tangent2 - left).length() < 1e-6,
+            "{what} arc {i}: end tangent {} vs {}",
+            a.tangent2,
+            tangent(a.t1, false)
+        );
+        let Some(arc) = a.arc else {
+            assert_eq!(a.arc_type, ArcType::Line, "{what} arc {i}: no pencil form");
+            continue;
+        };
         if s.kind == SplineKind::Conic {
             // Agreement to 1e-6 relative, above the rounding floor of the distance computation
             // (10 ulp of the coordinates; it matters only for a piece's short last arc).
@@ -318,10 +442,10 @@ fn similarity_invariance_and_direction_of_traversal() {
         assert_eq!(p.count, TABLE1_PAR[i], "reversed parabolic {e:e}");
         assert_eq!(q.count, TABLE1_CON[i], "reversed conic {e:e}");
     }
-    // A relative tolerance is relative to the bounding box diagonal.
+    // An absolute tolerance is the ε used, as given; a relative one is relative to the bounding
+    // box diagonal (here from 100 001 samples of the curve).
     let abs = optimal_conic_spline(&moved, Tolerance::Absolute(1e-4 * s)).expect("ok");
-    let diag = abs.tolerance / 1e-4 / s; // 1, as a check of the bookkeeping
-    assert!((diag - 1.0).abs() < 1e-15);
+    assert_eq!(abs.tolerance, 1e-4 * s);
     let (lo, hi) = (0..=100000).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), i| {
         let (a, b) = moved.domain();
         let p = moved.eval(a + (b - a) * i as f64 / 100000.0);
@@ -499,6 +623,7 @@ fn straight_pieces_are_lines() {
     let s = optimal_conic_spline(&line, Tolerance::Absolute(1e-6)).expect("ok");
     assert_eq!(s.count, 1);
     assert_eq!(s.arcs[0].arc_type, ArcType::Line);
+    check_spline(&line, &s, 1e-6, "line");
     // Exported as one straight segment (the SVG round trip gives the document's coordinates).
     let back = exported_back(&s, 1e-7);
     let AnyCurve::Path { path } = &back else {
@@ -509,6 +634,49 @@ fn straight_pieces_are_lines() {
         path.segments()[0].points(),
         &[DVec2::new(1.0, -2.0), DVec2::new(7.0, 0.0)]
     );
+}
+
+/// Straight segments inside a path become line arcs whose certificate is the true two-sided
+/// distance (closed form point–segment distances in the check), beside certified conic arcs; a
+/// straight curve that stops and turns back (a cusp on a line) is covered too.
+#[test]
+fn line_arcs_inside_a_path_are_certified() {
+    use conica::geom::Bezier;
+    use conica::geom::path::Path;
+    let v = DVec2::new;
+    let path = Path::from_beziers(
+        vec![
+            Bezier::new(vec![v(0.0, 0.0), v(1.0, 2.0), v(3.0, 2.5), v(4.0, 2.0)]).expect("a"),
+            Bezier::new(vec![v(4.0, 2.0), v(8.0, 2.0)]).expect("line"),
+            Bezier::new(vec![v(8.0, 2.0), v(9.0, 2.0), v(10.0, 0.0), v(11.0, -2.0)]).expect("b"),
+        ],
+        false,
+    )
+    .expect("path");
+    // x(t) = 6t(1 − t) + t² runs from 0 to 1.8 (t = 0.6, where x' = y' = 0) and back to 1.
+    let back = Bezier::new(vec![v(0.0, 0.0), v(3.0, 0.0), v(1.0, 0.0)]).expect("turns back");
+    for eps in [1e-2, 1e-5] {
+        for s in [
+            optimal_parabolic_spline(&path, Tolerance::Absolute(eps)).expect("parabolic"),
+            optimal_conic_spline(&path, Tolerance::Absolute(eps)).expect("conic"),
+        ] {
+            let lines = s
+                .arcs
+                .iter()
+                .filter(|a| a.arc_type == ArcType::Line)
+                .count();
+            assert_eq!(lines, 1, "{:?}", s.kind);
+            check_spline(&path, &s, eps, &format!("path {:?} {eps:e}", s.kind));
+        }
+        let s = optimal_conic_spline(&back, Tolerance::Absolute(eps)).expect("back");
+        check_spline(&back, &s, eps, &format!("turning back {eps:e}"));
+        let far = s
+            .arcs
+            .iter()
+            .map(|a| a.p0.x.max(a.p2.x))
+            .fold(0.0, f64::max);
+        assert!((far - 1.8).abs() < 1e-9, "the arcs reach x = 1.8: {far}");
+    }
 }
 
 /// The spline through the app's SVG writer (`Geometry::Spline`), as path data and read back.
@@ -554,21 +722,58 @@ fn svg_export_follows_the_spline() {
         .expect("ok");
     let (d, back) = exported(&h, 1e-4);
     assert!(d.matches('Q').count() >= 1 && !d.contains('C'), "{d}");
-    // Every point of the exported quadratics lies within ε + ε/10 of the curve (distance to
-    // dense curve samples).
-    let curve_pts: Vec<DVec2> = (0..=20000)
-        .map(|i| hyperbola(1.5, 0.8, -1.4, 1.1).eval(-1.4 + 2.5 * i as f64 / 20000.0))
+    // The claim: hyperbolic arcs become quadratics within ε/10 of the arc. Measured both ways
+    // between the exported path and the union of the spline's arcs (foot points on each), and
+    // the arcs themselves are within ε of the curve (their certificate), so the path is within
+    // ε + ε/10 of the curve.
+    let eps_export = 1e-4;
+    let back_jet = |u: f64| back.jet2(u);
+    let arcs: Vec<RayArc> = h
+        .arcs
+        .iter()
+        .map(|a| RayArc::new(a.arc.as_ref().expect("pencil form")))
         .collect();
+    let arc_samples: Vec<Vec<(f64, DVec2)>> = arcs
+        .iter()
+        .map(|r| jet_samples(&|u| r.jet(u), (0.0, r.span), 400))
+        .collect();
+    let to_arcs = |p: DVec2| {
+        arcs.iter()
+            .zip(&arc_samples)
+            .map(|(r, sm)| foot_distance(&|u| r.jet(u), sm, p))
+            .fold(f64::INFINITY, f64::min)
+    };
     let (a, b) = back.domain();
-    let n = 20 * (b - a).round().max(1.0) as usize;
-    for j in 0..=n {
-        let x = back.eval(a + (b - a) * j as f64 / n as f64);
-        let dist = curve_pts
-            .iter()
-            .map(|c| (*c - x).length())
-            .fold(f64::INFINITY, f64::min);
-        assert!(dist <= 1.1e-4 + 2e-4, "{dist}");
+    let pieces = (b - a).round().max(1.0) as usize;
+    let back_samples = jet_samples(&back_jet, (a, b), 400 * pieces);
+    let us: Vec<f64> = back_samples.iter().map(|s| s.0).collect();
+    let path_to_arcs = refined_max(&|u| to_arcs(back.eval(u)), &us);
+    let mut arcs_to_path: f64 = 0.0;
+    for (r, sm) in arcs.iter().zip(&arc_samples) {
+        let phis: Vec<f64> = sm.iter().map(|s| s.0).collect();
+        let d = refined_max(
+            &|u| foot_distance(&back_jet, &back_samples, r.jet(u)[0]),
+            &phis,
+        );
+        arcs_to_path = arcs_to_path.max(d);
     }
+    println!("exported hyperbola: {path_to_arcs:e} / {arcs_to_path:e} (bound {eps_export:e})");
+    assert!(path_to_arcs <= eps_export, "{path_to_arcs:e}");
+    assert!(arcs_to_path <= eps_export, "{arcs_to_path:e}");
+    // The curve's own distance to the path, through its foot points on the path.
+    let hyp = hyperbola(1.5, 0.8, -1.4, 1.1);
+    let ts: Vec<f64> = (0..=2000)
+        .map(|i| -1.4 + 2.5 * f64::from(i) / 2000.0)
+        .collect();
+    let curve_to_path = refined_max(
+        &|t| foot_distance(&back_jet, &back_samples, hyp.eval(t)),
+        &ts,
+    );
+    assert!(
+        curve_to_path <= h.max_hausdorff + eps_export,
+        "{curve_to_path:e} > {:e} + ε/10",
+        h.max_hausdorff
+    );
     let cay = optimal_conic_spline(&cayley(), Tolerance::Absolute(0.1)).expect("ok");
     let (d, _) = exported(&cay, 0.01);
     // Two half ellipses, each as two A commands (pieces of at most 2π/3 of the ellipse's angle).
@@ -656,8 +861,7 @@ fn a_control_point_on_the_end_point_still_fits() {
                 assert!((first.tangent0 - t_start.normalize()).length() < 1e-9);
                 assert!((last.tangent2 - t_end.normalize()).length() < 1e-9);
                 for a in &s.arcs {
-                    let arc = a.arc.as_ref().expect("conic arc");
-                    let d = dense_hausdorff(&b, a.t0, a.t1, arc, 400).expect("dense");
+                    let d = arc_distance(&b, a);
                     assert!(d <= eps * (1.0 + 1e-6), "{d} > {eps}");
                     assert!(
                         (d - a.hausdorff).abs() <= 1e-4 * eps + 1e-3 * a.hausdorff,

@@ -252,6 +252,11 @@ fn inflections_of_a_polynomial_graph_are_the_roots_of_p2() {
     // The affine map invariance: the same parameters after any non-singular map.
     let m = DAffine2::from_cols_array(&[0.3, -2.0, 1.0, 0.5, 7.0, -3.0]);
     let mi = inflections(&b.transformed(&m));
+    assert_eq!(
+        mi.len(),
+        3,
+        "the mapped curve has the same inflections: {mi:?}"
+    );
     for (a, b) in mi.iter().zip(&infl) {
         assert!((a - b).abs() < 1e-11);
     }

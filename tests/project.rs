@@ -297,17 +297,85 @@ fn recovery_copy_restores_the_document_exactly() {
     store.discard(key).expect("discard twice");
 }
 
+/// The variables `fileio::data_dir` reads (cleared for the child runs below).
+const DATA_DIR_VARS: [&str; 4] = ["XDG_DATA_HOME", "HOME", "APPDATA", "LOCALAPPDATA"];
+
+/// Runs this test binary's `data_dir_store_is_under_the_data_folder` again in a child process
+/// with only `env` set among [`DATA_DIR_VARS`]; the child prints what `RecoveryStore::in_data_dir`
+/// gave (`DIR <path>` or `ERR <message>`). The environment of this process is never changed.
+fn data_dir_in_child(env: &[(&str, &str)]) -> String {
+    let mut cmd = std::process::Command::new(std::env::current_exe().expect("test binary"));
+    cmd.args([
+        "--exact",
+        "data_dir_store_is_under_the_data_folder",
+        "--nocapture",
+        "--test-threads=1",
+    ]);
+    for k in DATA_DIR_VARS {
+        cmd.env_remove(k);
+    }
+    cmd.env("CONICA_DATA_DIR_CHILD", "1");
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let out = cmd.output().expect("run the child");
+    assert!(out.status.success(), "child failed: {out:?}");
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .find_map(|l| l.split_once("CHILD ").map(|(_, rest)| rest))
+        .expect("the child's answer")
+        .to_string()
+}
+
 #[test]
 fn data_dir_store_is_under_the_data_folder() {
-    if let Ok(s) = RecoveryStore::in_data_dir() {
-        let p = s.path_for("x");
-        assert!(
-            p.to_string_lossy().to_lowercase().contains("conica"),
-            "{}",
-            p.display()
-        );
-        assert!(p.ends_with(p.file_name().expect("name")));
+    if std::env::var_os("CONICA_DATA_DIR_CHILD").is_some() {
+        match RecoveryStore::in_data_dir() {
+            Ok(s) => println!("\nCHILD DIR {}", s.dir().display()),
+            Err(e) => println!("\nCHILD ERR {e}"),
+        }
+        return;
     }
+    if cfg!(windows) || cfg!(target_os = "macos") {
+        // The folders named in `fileio::data_dir`'s documentation for those systems.
+        let got = data_dir_in_child(&[("HOME", "/h"), ("APPDATA", "C:\\A")]);
+        let want = if cfg!(windows) {
+            "DIR C:\\A\\Conica\\recovery"
+        } else {
+            "DIR /h/Library/Application Support/Conica/recovery"
+        };
+        assert_eq!(got, want);
+        return;
+    }
+    // $XDG_DATA_HOME/conica/recovery when it is absolute…
+    assert_eq!(
+        data_dir_in_child(&[("XDG_DATA_HOME", "/x/data"), ("HOME", "/h")]),
+        "DIR /x/data/conica/recovery"
+    );
+    // …else ~/.local/share/conica/recovery (a relative or empty XDG_DATA_HOME is ignored, as the
+    // XDG base directory specification says)…
+    for xdg in ["rel/data", ""] {
+        assert_eq!(
+            data_dir_in_child(&[("XDG_DATA_HOME", xdg), ("HOME", "/h")]),
+            "DIR /h/.local/share/conica/recovery",
+            "XDG_DATA_HOME={xdg:?}"
+        );
+    }
+    // …and an error that says why when neither is set.
+    let got = data_dir_in_child(&[]);
+    assert!(
+        got.starts_with("ERR ") && got.contains("XDG_DATA_HOME") && got.contains("HOME"),
+        "{got}"
+    );
+    // The store's files are in its folder, one per key.
+    let s = RecoveryStore::at("/x/data/conica/recovery");
+    let (a, b) = (s.path_for("untitled"), s.path_for("/some/file.conica.json"));
+    assert_eq!(
+        a.parent(),
+        Some(std::path::Path::new("/x/data/conica/recovery"))
+    );
+    assert_ne!(a, b);
+    assert!(a.to_string_lossy().ends_with(".recovery.conica.json"));
 }
 
 #[test]

@@ -287,17 +287,24 @@ fn quadratic_bspline_is_its_exact_q_chain() {
     }
 }
 
-/// One-sided Hausdorff distance from dense samples of `a` to dense samples of `b`.
-fn sampled_distance(a: &dyn ParamCurve, b: &dyn ParamCurve, n: usize) -> f64 {
-    let sa = sample(a, n);
-    let sb = sample(b, 8 * n);
-    sa.iter()
-        .map(|p| {
-            sb.iter()
-                .map(|q| (*p - *q).length())
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
+#[path = "common/distance.rs"]
+mod distance;
+
+/// The two-sided distance between two curves (the tests' own foot-point distance), with `per`
+/// samples per unit of each curve's parameter (at least 2000 each).
+fn true_distance(a: &dyn ParamCurve, b: &dyn ParamCurve, per: usize) -> f64 {
+    let n = |c: &dyn ParamCurve| {
+        let (u0, u1) = c.domain();
+        ((u1 - u0) * per as f64).ceil().max(2000.0) as usize
+    };
+    distance::two_sided_distance(
+        &|u| a.jet2(u),
+        a.domain(),
+        n(a),
+        &|u| b.jet2(u),
+        b.domain(),
+        n(b),
+    )
 }
 
 fn sample(c: &dyn ParamCurve, n: usize) -> Vec<DVec2> {
@@ -319,7 +326,10 @@ fn high_degree_bezier_becomes_cubics_within_tolerance() {
         v(10., 0.),
     ])
     .expect("b");
-    for tol in [1e-2, 1e-4, 1e-6] {
+    let (lo, hi) = b.bounding_box();
+    let size = (hi - lo).length();
+    let b_samples = distance::jet_samples(&|u| b.jet2(u), (0.0, 1.0), 4000);
+    for tol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
         let doc = Document {
             curves: vec![CurveItem {
                 name: "b".into(),
@@ -336,24 +346,32 @@ fn high_degree_bezier_becomes_cubics_within_tolerance() {
         assert_eq!(st.high_degree, 1);
         assert!(s.contains("1 Bézier curve(s) of degree > 3"), "{s}");
         assert!(s.contains(&format!("{} cubic(s)", st.approx_cubics)));
-        let (lo, hi) = b.bounding_box();
-        let eps = tol * (hi - lo).length();
+        let eps = tol * size;
         assert!((st.epsilon - eps).abs() < 1e-12 * eps);
         let back = import_svg(&s, &ImportOptions::default())
             .expect("import")
             .document;
         let c = &back.curves[0].curve;
-        let d1 = sampled_distance(&b, c, 400);
-        let d2 = sampled_distance(c, &b, 400);
-        // sampling adds at most the sample spacing of the second curve (≈ length / 3200)
-        let slack = 30.0 / 3200.0 * 0.5;
-        assert!(
-            d1 <= eps + slack && d2 <= eps + slack,
-            "tol {tol}: {d1} {d2} eps {eps}"
+        // The true two-sided distance (foot points on both curves), held to the tolerance.
+        let d = true_distance(&b, c, 64);
+        println!(
+            "tol {tol:e}: {} cubics, distance {d:e} (ε {eps:e})",
+            st.approx_cubics
         );
-        // the Hermite pieces interpolate the curve: their joints lie on it
+        assert!(d <= eps, "tol {tol}: distance {d:e} > ε = {eps:e}");
+        // The Hermite pieces interpolate the curve: every joint lies on it (to the rounding of
+        // the shortest round-trip decimals).
         let AnyCurve::Path { path } = c else { panic!() };
-        assert!(path.len() >= 6);
+        assert_eq!(path.len(), st.approx_cubics);
+        for (k, seg) in path.segments().iter().enumerate() {
+            for q in [seg.points()[0], seg.points()[3]] {
+                let off = distance::foot_distance(&|u| b.jet2(u), &b_samples, q);
+                assert!(
+                    off <= 1e-12 * size,
+                    "tol {tol}: joint of cubic {k} {off:e} off"
+                );
+            }
+        }
     }
 }
 
