@@ -1458,3 +1458,395 @@ fn import_svg_with_exact_arcs_gives_an_exact_circle() {
         assert!(((q - DVec2::new(1.0, -1.0)).length() - 3.0).abs() < 1e-12);
     }
 }
+
+/// A screen point of the canvas at least 60 px from every control point and curve point (a
+/// primary drag there hits nothing).
+fn empty_canvas_point(h: &Harness<'static, EditorApp>) -> Pos2 {
+    let app = h.state();
+    let xf = app.last_xf.expect("xf");
+    let mut pts: Vec<Pos2> = vec![];
+    for it in &app.doc.curves {
+        pts.extend(
+            it.curve
+                .control_points()
+                .iter()
+                .map(|q| xf.pos_on_screen(*q)),
+        );
+    }
+    for e in app.cache.entries.iter().flatten() {
+        pts.extend(e.smooth.flattened.iter().map(|q| xf.pos_on_screen(*q)));
+    }
+    let r = xf.rect.shrink(80.0);
+    (0..=20)
+        .flat_map(|i| (0..=20).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            pos2(
+                r.left() + r.width() * i as f32 / 20.0,
+                r.top() + r.height() * j as f32 / 20.0,
+            )
+        })
+        .find(|p| pts.iter().all(|q| q.distance(*p) > 60.0))
+        .expect("an empty spot on the canvas")
+}
+
+/// Issue 15 item 11: Ctrl+Y redoes what Ctrl+Z undid (as Ctrl+Shift+Z does).
+#[test]
+fn ctrl_y_and_ctrl_shift_z_redo() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let before = h.state().doc.clone();
+    let p4 = bezier_of(&before, 0).points()[4];
+    let a = screen(&h, p4);
+    drag(&mut h, a, a + egui::vec2(30.0, -20.0), 4);
+    let changed = h.state().doc.clone();
+    assert_ne!(changed, before, "the drag changed the curve");
+    for redo in [
+        (Modifiers::COMMAND, egui::Key::Y),
+        (Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z),
+    ] {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+        assert_eq!(h.state().doc, before, "Ctrl+Z undoes");
+        assert_eq!(h.state().history.redo_len(), 1);
+        h.key_press_modifiers(redo.0, redo.1);
+        h.run_steps(1);
+        assert_eq!(h.state().doc, changed, "{redo:?} redoes");
+        assert_eq!(h.state().history.redo_len(), 0);
+    }
+}
+
+/// Issue 15 item 11: space + primary drag pans (the document point under the pointer stays
+/// under it, nothing is edited or selected); the same drag without space does not pan; + and −
+/// (and =) zoom by 1.25 and 0.8 about the point under the cursor.
+#[test]
+fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let doc = h.state().doc.clone();
+    let a = empty_canvas_point(&h);
+    let b = a + egui::vec2(-70.0, 45.0);
+    let grabbed = doc_at(&h, a);
+    let (c0, z0) = (h.state().centre, h.state().zoom);
+    h.key_down(egui::Key::Space);
+    h.run_steps(1);
+    drag(&mut h, a, b, 5);
+    h.key_up(egui::Key::Space);
+    h.run_steps(1);
+    let under = doc_at(&h, b);
+    assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
+    assert_ne!(h.state().centre, c0);
+    assert_eq!(h.state().zoom, z0);
+    assert_eq!(h.state().doc, doc, "panning edits nothing");
+    assert!(h.state().selection.points.is_empty(), "and selects nothing");
+    // Without space the drag is the select tool's box: the view stays.
+    let c1 = h.state().centre;
+    drag(&mut h, a, b, 5);
+    assert_eq!(h.state().centre, c1, "no pan without space");
+
+    let p = empty_canvas_point(&h);
+    h.hover_at(p);
+    h.run_steps(1);
+    for (key, factor) in [
+        (egui::Key::Plus, 1.25),
+        (egui::Key::Minus, 0.8),
+        (egui::Key::Equals, 1.25),
+    ] {
+        let at = doc_at(&h, p);
+        let z = h.state().zoom;
+        h.key_press(key);
+        h.run_steps(2);
+        let z1 = h.state().zoom;
+        assert!((z1 / z - factor).abs() < 1e-12, "{key:?}: ×{}", z1 / z);
+        let after = doc_at(&h, p);
+        assert!((after - at).length() < 1e-6 / z1, "{key:?}: {at} → {after}");
+    }
+    assert_eq!(h.state().doc, doc);
+}
+
+/// Issue 15 item 11: a file dropped on the window opens (a project: the document and its path;
+/// an SVG: its curves); with unsaved changes the drop asks first and the document stays until
+/// the answer.
+#[test]
+fn dropped_files_open_and_ask_before_discarding_changes() {
+    use conica::app::document::CurveItem;
+    let dir = std::env::temp_dir().join(format!("conica-drop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let proj = dir.join("dropped.conica.json");
+    let mut written = default_document();
+    written.curves.truncate(1);
+    written.curves[0].name = "dropped".into();
+    written.polyline.edges = 17;
+    conica::app::project::write_project(&proj, &written).expect("write");
+    let svg = dir.join("dropped.svg");
+    std::fs::write(
+        &svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 C 10 -20 30 -20 40 0"/></svg>"#,
+    )
+    .expect("write");
+    /// A file as a desktop drop hands it to egui.
+    #[derive(Debug)]
+    struct Dropped(std::path::PathBuf);
+    impl egui::DroppedFile for Dropped {
+        fn path(&self) -> &std::path::Path {
+            &self.0
+        }
+        fn bytes(&self) -> Result<Vec<u8>, String> {
+            std::fs::read(&self.0).map_err(|e| e.to_string())
+        }
+    }
+    let drop = |h: &mut Harness<'static, EditorApp>, p: &std::path::Path| {
+        h.input_mut()
+            .dropped_files
+            .push(std::sync::Arc::new(Dropped(p.to_path_buf())));
+        h.run_steps(2);
+    };
+
+    let mut h = harness(EditorApp::new(default_document(), None));
+    drop(&mut h, &proj);
+    assert_eq!(h.state().doc, written, "the dropped project is open");
+    assert_eq!(h.state().path.as_deref(), Some(proj.as_path()));
+    assert!(h.state().title().contains("dropped.conica.json"));
+    assert!(!h.state().history.is_dirty());
+
+    // Unsaved changes: the drop asks; Cancel keeps the document, Discard opens the file.
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    let edited = h.state().doc.clone();
+    drop(&mut h, &svg);
+    assert!(h.query_by_label("Unsaved changes").is_some(), "asks first");
+    assert_eq!(h.state().doc, edited, "nothing replaced yet");
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc, edited, "Cancel keeps the edit");
+    drop(&mut h, &svg);
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    let doc = &h.state().doc;
+    assert_eq!(doc.curves.len(), 1);
+    let CurveItem { curve, .. } = &doc.curves[0];
+    // The SVG's cubic, y flipped on import.
+    let AnyCurve::Path { path } = curve else {
+        panic!("a path: {}", curve.kind_name())
+    };
+    assert_eq!(
+        path.segments()[0].points(),
+        &[
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 20.0),
+            DVec2::new(30.0, 20.0),
+            DVec2::new(40.0, 0.0)
+        ]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 15 item 11: the κ(s) tab plots the Euclidean curvature against arc length: κ from the
+/// curve's derivatives and s by Simpson's rule on |f'|, both computed here.
+#[test]
+fn curvature_tab_plots_kappa_against_arc_length() {
+    use conica::geom::ParamCurve;
+    let mut h = harness(EditorApp::new(default_document(), None));
+    h.get_by_label("Curvature κ(s)").click();
+    settle(&mut h);
+    assert_eq!(h.state().settings.plot_tab, PlotTab::Curvature);
+    let e = h.state().cache.entries[0].as_ref().expect("entry");
+    let data = plot_data(e, PlotTab::Curvature);
+    let b = bezier_of(&h.state().doc, 0);
+    assert_eq!(data.line.len(), e.smooth.samples.len());
+    assert!(data.line.len() >= 100 && data.points.is_empty());
+    let speed = |t: f64| b.derivs(t, 1)[1].length();
+    let mut t_prev = 0.0;
+    let s_exact: Vec<f64> = e
+        .smooth
+        .samples
+        .iter()
+        .scan(0.0, |s, smp| {
+            let m = 64;
+            let h_ = (smp.t - t_prev) / m as f64;
+            *s += (0..m)
+                .map(|j| {
+                    let a = t_prev + h_ * j as f64;
+                    h_ / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h_) + speed(a + h_))
+                })
+                .sum::<f64>();
+            t_prev = smp.t;
+            Some(*s)
+        })
+        .collect();
+    let total = *s_exact.last().expect("samples");
+    let mut worst: f64 = 0.0;
+    for ((smp, xy), s) in e.smooth.samples.iter().zip(&data.line).zip(&s_exact) {
+        // s to plotting accuracy (the cache integrates |f'| by the trapezoidal rule on its 400
+        // samples: measured within 1.4e-6 of the length here), κ to rounding.
+        worst = worst.max((xy[0] - s).abs() / total);
+        assert!(
+            (xy[0] - s).abs() < 1e-5 * total,
+            "s({}) = {} vs {s}",
+            smp.t,
+            xy[0]
+        );
+        let d = b.derivs(smp.t, 2);
+        let kappa = (d[1].x * d[2].y - d[1].y * d[2].x) / d[1].length().powi(3);
+        assert!(
+            (xy[1] - kappa).abs() < 1e-9 * kappa.abs().max(1e-3),
+            "κ({}) = {} vs {kappa}",
+            smp.t,
+            xy[1]
+        );
+    }
+    println!("κ(s) tab: s within {worst:e} of the length");
+}
+
+/// Issue 15 item 11: the pencil's "cubic path" output (chosen in its options panel) is the
+/// smoothing spline of the stroke: cubic segments, C1 at the joints, equal to `fit_stroke` of
+/// the recorded samples computed here, and close to the stroke.
+#[test]
+fn pencil_cubic_path_output_is_the_smoothing_spline() {
+    let mut doc = default_document();
+    doc.curves.clear();
+    let mut h = harness(EditorApp::new(doc, None));
+    h.key_press(egui::Key::D);
+    h.run_steps(2);
+    h.get_by_label("cubic path").click();
+    h.run_steps(1);
+    assert_eq!(
+        h.state().pencil.options.output,
+        conica::app::editor::tools::pencil::PencilOutput::CubicPath
+    );
+    // An S: two half circles of radius 90 px.
+    let c = pos2(700.0, 380.0);
+    let at = |k: usize| {
+        let a = std::f32::consts::PI * (k % 60) as f32 / 60.0;
+        if k < 60 {
+            c + egui::vec2(-90.0 * a.cos(), -90.0 * a.sin())
+        } else {
+            c + egui::vec2(180.0, 0.0) + egui::vec2(-90.0 * a.cos(), 90.0 * a.sin())
+        }
+    };
+    h.hover_at(at(0));
+    h.run_steps(1);
+    press(&mut h, at(0), true);
+    h.run_steps(1);
+    for k in 1..120 {
+        h.hover_at(at(k));
+        h.run_steps(1);
+    }
+    press(&mut h, at(119), false);
+    h.run_steps(1);
+    wait_for_pencil(&mut h);
+    let app = h.state();
+    assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
+    let AnyCurve::Path { path } = &app.doc.curves[0].curve else {
+        panic!("a cubic path, not {}", app.doc.curves[0].curve.kind_name())
+    };
+    assert!(path.segments().iter().all(|s| s.degree() == 3));
+    for w in path.segments().windows(2) {
+        let (p, q) = (w[0].points(), w[1].points());
+        assert_eq!(p[3], q[0]);
+        let (u, v) = (p[3] - p[2], q[1] - q[0]);
+        assert!(
+            u.perp_dot(v).abs() <= 1e-9 * u.length() * v.length(),
+            "G1 joint"
+        );
+    }
+    let kept = app.pencil.kept.as_ref().expect("kept");
+    assert_eq!(kept.samples.len(), 120, "every pointer event is a sample");
+    assert_eq!(kept.control_points, 1 + 3 * path.segments().len());
+    let o = app.pencil.options;
+    let opts = conica::geom::stroke::StrokeOptions {
+        smoothing_tolerance: o.smoothing_px / kept.zoom,
+        corner_window: 10.0 / kept.zoom,
+        ..Default::default()
+    };
+    let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
+    assert_eq!(*path, fit.path, "the smoothing spline itself");
+    let xf = app.last_xf.expect("xf");
+    let flat = &app.cache.entries[0]
+        .as_ref()
+        .expect("entry")
+        .smooth
+        .flattened;
+    let bound = (2.5 * o.smoothing_px + 1.0) as f32;
+    for k in 0..120 {
+        let d = conica::app::editor::tools::screen_dist_to_polyline(&xf, at(k), flat);
+        assert!(d < bound, "stroke point {k}: {d} px from the curve");
+    }
+}
+
+/// Issue 15 item 8: recovery at start-up as it happens. A child process edits a document with
+/// the recovery store of its data folder (`FileState::with_recovery`, as the window's start does,
+/// with `XDG_DATA_HOME` pointing at a fresh folder) and aborts without saving; a second child
+/// starts the same way, is offered the copy and restores it.
+#[test]
+fn recovery_after_a_crash_is_offered_at_start_and_restored() {
+    use conica::app::editor::files::FileState;
+    match std::env::var("CONICA_RECOVERY_PHASE").as_deref() {
+        Ok("crash") => {
+            let mut app = EditorApp::new(default_document(), None);
+            app.files = FileState::with_recovery();
+            assert!(app.files.offered.is_empty(), "a fresh data folder");
+            let mut h = harness(app);
+            h.state_mut().apply_command(
+                conica::app::editor::commands::Command::SetVisible {
+                    curve: 1,
+                    visible: false,
+                },
+                "Hide",
+            );
+            h.run_steps(3);
+            // The crash: no save, no destructors.
+            std::process::abort();
+        }
+        Ok("restart") => {
+            let mut app = EditorApp::new(default_document(), None);
+            app.files = FileState::with_recovery();
+            assert_eq!(app.files.offered.len(), 1, "the crashed session's copy");
+            let mut h = harness(app);
+            assert!(h.query_by_label("Recover unsaved work").is_some());
+            h.get_by_label("Restore").click();
+            h.run_steps(2);
+            let mut want = default_document();
+            want.curves[1].visible = false;
+            assert_eq!(h.state().doc, want, "the edit is back");
+            assert!(h.state().history.is_dirty(), "and unsaved");
+            println!("\nRESTORED");
+            return;
+        }
+        _ => {}
+    }
+    let data = std::env::temp_dir().join(format!("conica-crash-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&data);
+    let child = |phase: &str| {
+        std::process::Command::new(std::env::current_exe().expect("test binary"))
+            .args([
+                "--exact",
+                "recovery_after_a_crash_is_offered_at_start_and_restored",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env("CONICA_RECOVERY_PHASE", phase)
+            .env("XDG_DATA_HOME", &data)
+            .output()
+            .expect("run the child")
+    };
+    let crashed = child("crash");
+    assert!(!crashed.status.success(), "the first session aborts");
+    let copies: Vec<_> = std::fs::read_dir(data.join("conica/recovery"))
+        .expect("the recovery folder")
+        .flatten()
+        .collect();
+    assert_eq!(copies.len(), 1, "one copy left by the crash");
+    let restarted = child("restart");
+    let out = String::from_utf8_lossy(&restarted.stdout);
+    assert!(
+        restarted.status.success() && out.contains("RESTORED"),
+        "{}\n{}",
+        out,
+        String::from_utf8_lossy(&restarted.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&data);
+}
