@@ -155,8 +155,14 @@ pub struct Row {
     pub kurbo_ms: f64,
 }
 
-/// The comparison's rows: four strokes (σ = 0.5 px noise, 3 px spacing), accuracies 0.25, 0.5, 1.
+/// The comparison's rows: four strokes (σ = 0.5 px noise, 3 px spacing, noise seed 11),
+/// accuracies 0.25, 0.5, 1.
 pub fn rows() -> anyhow::Result<Vec<Row>> {
+    rows_with_seed(11)
+}
+
+/// [`rows`] with another noise seed.
+pub fn rows_with_seed(seed: u64) -> anyhow::Result<Vec<Row>> {
     let deg8 = Bezier::new(
         [
             (0.0, 0.0),
@@ -212,7 +218,7 @@ pub fn rows() -> anyhow::Result<Vec<Row>> {
     ];
     let mut out = vec![];
     for (name, f) in &cases {
-        let samples = stroke(f.as_ref(), 3.0, 0.5, 11);
+        let samples = stroke(f.as_ref(), 3.0, 0.5, seed);
         let fit = fit_stroke(&samples, &StrokeOptions::default())?;
         for acc in [0.25, 0.5, 1.0] {
             let t = Instant::now();
