@@ -165,3 +165,28 @@ fn polyline_json_is_an_affine_arc_length_polyline_on_the_curve() {
     assert_ne!(code, 0);
     assert!(err.contains("straight"), "{err}");
 }
+
+/// Built without the `gui` feature (`.ci/run` runs this file that way too): the command line
+/// works, the window and the renderer say that they are not in this build.
+#[cfg(not(feature = "gui"))]
+#[test]
+fn without_the_gui_feature_the_window_and_renderer_say_so() {
+    let (code, _, err) = conica(&[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("without the `gui` feature"), "{err}");
+    let out = std::env::temp_dir().join(format!("conica-nogui-{}.png", std::process::id()));
+    let (code, _, err) = conica(&[
+        "render",
+        "--bezier",
+        "0,0 1,2 3,0",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no renderer"), "{err}");
+    assert!(!out.exists(), "nothing written");
+    let (code, out, err) = conica(&["info", "--bezier", "0,0 3,4", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert!((v["length"].as_f64().expect("length") - 5.0).abs() < 1e-12);
+}
