@@ -612,3 +612,334 @@ fn fit_json_predicted_matches_the_tables_and_cor_5_2() {
         }
     }
 }
+
+/// README: `--help` on each subcommand lists everything the README's synopsis names.
+#[test]
+fn help_of_each_subcommand_lists_its_flags() {
+    let input = ["--curve", "--exact-arcs", "--bezier", "--expr", "--range"];
+    let cases: [(&str, &[&str]); 5] = [
+        ("info", &["--json"]),
+        (
+            "polyline",
+            &[
+                "--edges",
+                "--samples",
+                "--parameter-sampling",
+                "--tolerance",
+                "--skip",
+                "--json",
+                "--output",
+            ],
+        ),
+        (
+            "fit",
+            &["--kind", "--tolerance", "--relative", "--json", "--output"],
+        ),
+        (
+            "export",
+            &[
+                "--output",
+                "--layers",
+                "--precision",
+                "--approx-tolerance",
+                "--edges",
+                "--kind",
+                "--tolerance",
+                "--relative",
+                "--absolute",
+            ],
+        ),
+        ("render", &["--output", "--width", "--height", "--layers"]),
+    ];
+    for (sub, flags) in cases {
+        let (code, out, err) = conica(&[sub, "--help"]);
+        assert_eq!(code, 0, "{sub}: {err}");
+        for f in input.iter().chain(flags.iter()) {
+            assert!(
+                out.contains(f),
+                "`conica {sub} --help` does not name {f}:\n{out}"
+            );
+        }
+    }
+    // The short forms the synopsis uses.
+    let (_, out, _) = conica(&["polyline", "--help"]);
+    assert!(
+        out.contains("-n, --edges") && out.contains("-o, --output"),
+        "{out}"
+    );
+}
+
+fn det(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+fn pt(v: &serde_json::Value) -> DVec2 {
+    DVec2::new(v[0].as_f64().expect("x"), v[1].as_f64().expect("y"))
+}
+
+/// Checks every arc of a `fit --json` answer against its own conic coefficients: the ends on
+/// a x² + 2b xy + c y² + 2d x + 2e y + f = 0, the end tangents tangent to it, the Bézier form's
+/// middle point on it, and the type from the discriminant b² − ac.
+fn check_fit_arcs(v: &serde_json::Value) {
+    for (i, a) in v["arcs"].as_array().expect("arcs").iter().enumerate() {
+        let ty = a["type"].as_str().expect("type");
+        let (p0, p2) = (pt(&a["p0"]), pt(&a["p2"]));
+        let (t0, t2) = (pt(&a["tangent0"]), pt(&a["tangent2"]));
+        assert!((t0.length() - 1.0).abs() < 1e-12 && (t2.length() - 1.0).abs() < 1e-12);
+        let q: Vec<f64> = a["conic"]
+            .as_array()
+            .expect("conic")
+            .iter()
+            .map(|x| x.as_f64().expect("coefficient"))
+            .collect();
+        assert_eq!(q.len(), 6);
+        let value = |p: DVec2| {
+            q[0] * p.x * p.x
+                + 2.0 * q[1] * p.x * p.y
+                + q[2] * p.y * p.y
+                + 2.0 * q[3] * p.x
+                + 2.0 * q[4] * p.y
+                + q[5]
+        };
+        let grad = |p: DVec2| {
+            DVec2::new(
+                2.0 * (q[0] * p.x + q[1] * p.y + q[3]),
+                2.0 * (q[1] * p.x + q[2] * p.y + q[4]),
+            )
+        };
+        let scale = (p2 - p0).length();
+        // Rounding floors: 64 ulp of the sizes of the terms summed (an arc ending at a cusp is a
+        // sliver of a nearly degenerate conic, whose gradient there is tiny).
+        let terms = |p: DVec2| {
+            q[0].abs() * p.x * p.x
+                + 2.0 * (q[1] * p.x * p.y).abs()
+                + q[2].abs() * p.y * p.y
+                + 2.0 * (q[3] * p.x).abs()
+                + 2.0 * (q[4] * p.y).abs()
+                + q[5].abs()
+        };
+        let floor = |p: DVec2| 64.0 * f64::EPSILON * terms(p);
+        for (p, t) in [(p0, t0), (p2, t2)] {
+            let g = grad(p);
+            assert!(
+                value(p).abs() <= 1e-9 * g.length() * scale + floor(p),
+                "arc {i} ({ty}): end off its conic: Q = {:e}, |∇Q| = {:e}, {a}",
+                value(p),
+                g.length()
+            );
+            assert!(
+                g.dot(t).abs() <= 1e-8 * g.length() + floor(p) / scale.max(1e-300),
+                "arc {i} ({ty}): not tangent at an end"
+            );
+        }
+        let disc = q[1] * q[1] - q[0] * q[2];
+        let norm = q[0].abs().max(q[1].abs()).max(q[2].abs()).powi(2);
+        match ty {
+            "ellipse" => assert!(disc < -1e-9 * norm, "arc {i}: {disc}"),
+            "hyperbola" => assert!(disc > 1e-9 * norm, "arc {i}: {disc}"),
+            "parabola" => assert!(disc.abs() <= 1e-6 * norm, "arc {i}: {disc}"),
+            "line" => {}
+            other => panic!("arc {i}: type {other}"),
+        }
+        if let Some(b) = a["bezier"].as_object() {
+            let p1 = pt(&b["p1"]);
+            let w = b["w"].as_f64().expect("w");
+            // P1 is where the end tangents meet; the rational midpoint lies on the conic.
+            assert!(
+                det(p1 - p0, t0).abs() <= 1e-9 * scale && det(p1 - p2, t2).abs() <= 1e-9 * scale
+            );
+            let m = (p0 + p1 * (2.0 * w) + p2) / (2.0 + 2.0 * w);
+            assert!(
+                value(m).abs() <= 1e-9 * grad(m).length() * scale + floor(m),
+                "arc {i}: midpoint off"
+            );
+            if ty == "parabola" {
+                assert!((w - 1.0).abs() < 1e-9, "a parabola has w = 1: {w}");
+            }
+        }
+    }
+}
+
+/// README: `fit --json`'s `pieces` carry the reasons at their ends (inflection, sextactic,
+/// corner, cusp, start/end), each at its closed-form parameter, and every arc lies on its own
+/// conic `[a, b, c, d, e, f]`.
+#[test]
+fn fit_json_reasons_and_conics() {
+    let reasons = |v: &serde_json::Value| -> Vec<(String, f64)> {
+        v["breakpoints"]
+            .as_array()
+            .expect("breakpoints")
+            .iter()
+            .map(|b| {
+                (
+                    b["reason"].as_str().expect("reason").to_string(),
+                    b["t"].as_f64().expect("t"),
+                )
+            })
+            .collect()
+    };
+    let inner = |v: &serde_json::Value, reason: &str| -> Vec<f64> {
+        reasons(v)
+            .into_iter()
+            .filter(|(r, _)| r == reason)
+            .map(|(_, t)| t)
+            .collect()
+    };
+    // Cayley's sextic: the sextactic point t = 0 at (4, 0) (GPV §6.2).
+    let v = json(&[
+        "fit",
+        "--expr",
+        "4*cos(t/3)^3*cos(t); 4*cos(t/3)^3*sin(t)",
+        "--range",
+        "-3*pi/4, 3*pi/4",
+        "--tolerance",
+        "1e-3",
+        "--json",
+    ]);
+    let s = inner(&v, "sextactic");
+    assert_eq!(s.len(), 1);
+    assert!(s[0].abs() < 1e-9);
+    let pieces = v["pieces"].as_array().expect("pieces");
+    assert_eq!(pieces.len(), 2);
+    assert_eq!(
+        (pieces[0]["start"].as_str(), pieces[0]["end"].as_str()),
+        (Some("start"), Some("sextactic"))
+    );
+    assert_eq!(
+        (pieces[1]["start"].as_str(), pieces[1]["end"].as_str()),
+        (Some("sextactic"), Some("end"))
+    );
+    check_fit_arcs(&v);
+    // The point-symmetric cubic (0,0) (1,2) (2,−2) (3,0): its inflection is at t = 1/2.
+    let v = json(&[
+        "fit",
+        "--bezier",
+        "0,0 1,2 2,-2 3,0",
+        "--tolerance",
+        "1e-4",
+        "--json",
+    ]);
+    let s = inner(&v, "inflection");
+    assert_eq!(s.len(), 1, "{:?}", reasons(&v));
+    assert!((s[0] - 0.5).abs() < 1e-12);
+    check_fit_arcs(&v);
+    // The cusp of C (0,0) (1,1) (0,1) (1,0) at t = 1/2.
+    let v = json(&[
+        "fit",
+        "--bezier",
+        "0,0 1,1 0,1 1,0",
+        "--tolerance",
+        "1e-4",
+        "--json",
+    ]);
+    let s = inner(&v, "cusp");
+    assert_eq!(s.len(), 1, "{:?}", reasons(&v));
+    assert!((s[0] - 0.5).abs() < 1e-9);
+    check_fit_arcs(&v);
+    // A corner: a cubic then a line meeting at an angle (an SVG path; joint at t = 1).
+    let svg = tmp("corner.svg");
+    std::fs::write(
+        &svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 C 1 -2 3 -2.5 4 -2 L 8 -3"/></svg>"#,
+    )
+    .expect("write");
+    let v = json(&[
+        "fit",
+        svg.to_str().expect("utf-8"),
+        "--tolerance",
+        "1e-4",
+        "--json",
+    ]);
+    let s = inner(&v, "corner");
+    assert_eq!(s, vec![1.0], "{:?}", reasons(&v));
+    check_fit_arcs(&v);
+    let types: Vec<&str> = v["arcs"]
+        .as_array()
+        .expect("arcs")
+        .iter()
+        .filter_map(|a| a["type"].as_str())
+        .collect();
+    assert_eq!(
+        types.last(),
+        Some(&"line"),
+        "the straight leg is a line arc"
+    );
+}
+
+/// README: `polyline --json`'s `splits` are the inflection parameters, `k` and `kappa_m` are
+/// `null` where a quadruple straddles an inflection; `-o` writes the curve and the polyline.
+#[test]
+fn polyline_json_splits_and_nulls_and_svg_output() {
+    // The two-inflection asset: its inflections by bisection on det(f', f'') here.
+    let (arg, b) = asset("two-inflections.json");
+    let d = |t: f64| {
+        let f = b.derivs(t, 2);
+        det(f[1], f[2])
+    };
+    let mut roots = vec![];
+    let n = 1000;
+    for i in 0..n {
+        let (mut lo, mut hi) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+        if d(lo) * d(hi) < 0.0 {
+            for _ in 0..100 {
+                let m = 0.5 * (lo + hi);
+                if d(lo) * d(m) <= 0.0 { hi = m } else { lo = m }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+    }
+    assert_eq!(roots.len(), 2);
+    let out = tmp("polyline.svg");
+    let v = json(&[
+        "polyline",
+        "--bezier",
+        &arg,
+        "-n",
+        "50",
+        "--json",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    let splits: Vec<f64> = v["splits"]
+        .as_array()
+        .expect("splits")
+        .iter()
+        .map(|x| x.as_f64().expect("t"))
+        .collect();
+    assert_eq!(splits.len(), 2);
+    for (s, r) in splits.iter().zip(&roots) {
+        assert!((s - r).abs() < 1e-10, "{s} vs {r}");
+    }
+    let k = v["k"].as_array().expect("k");
+    let km = v["kappa_m"].as_array().expect("kappa_m");
+    assert_eq!((k.len(), km.len()), (51, 51));
+    let pieces = v["pieces"].as_array().expect("pieces");
+    for pc in &pieces[..2] {
+        // The shared vertex j: the quadruples x_{j−2..j+1} and x_{j−1..j+2} straddle it.
+        let j = pc["last"].as_u64().expect("last") as usize;
+        for i in [j - 1, j] {
+            assert!(
+                k[i].is_null() && km[i].is_null(),
+                "k_{i} straddles an inflection"
+            );
+        }
+        assert!(k[j - 2].is_number() && k[j + 1].is_number());
+    }
+    let text = std::fs::read_to_string(&out).expect("svg written");
+    assert!(
+        text.contains("id=\"curve\"") && text.contains("id=\"polyline\""),
+        "{text}"
+    );
+    let nums = numbers(&polyline_data(&text));
+    let verts: Vec<f64> = v["vertices"]
+        .as_array()
+        .expect("vertices")
+        .iter()
+        .flat_map(|p| [p[0].as_f64().expect("x"), -p[1].as_f64().expect("y")])
+        .collect();
+    assert_eq!(
+        nums.iter().map(|n| n.1).collect::<Vec<_>>(),
+        verts,
+        "the vertices, exactly"
+    );
+}

@@ -1816,6 +1816,22 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             println!("\nRESTORED");
             return;
         }
+        Ok("discard") => {
+            // The restored copy stays until saved: a third start offers it again; Discard all
+            // removes it and keeps the start's document.
+            let mut app = EditorApp::new(default_document(), None);
+            app.files = FileState::with_recovery();
+            assert_eq!(app.files.offered.len(), 1, "still there (never saved)");
+            let mut h = harness(app);
+            h.get_by_label("Discard all").click();
+            h.run_steps(2);
+            assert!(h.query_by_label("Recover unsaved work").is_none());
+            assert_eq!(h.state().doc, default_document());
+            let store = h.state().files.recovery.clone().expect("store");
+            assert!(store.list().expect("list").0.is_empty(), "discarded");
+            println!("\nDISCARDED");
+            return;
+        }
         _ => {}
     }
     let data = std::env::temp_dir().join(format!("conica-crash-{}", std::process::id()));
@@ -1848,5 +1864,221 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
         out,
         String::from_utf8_lossy(&restarted.stderr)
     );
+    let third = child("discard");
+    let out = String::from_utf8_lossy(&third.stdout);
+    assert!(
+        third.status.success() && out.contains("DISCARDED"),
+        "{}\n{}",
+        out,
+        String::from_utf8_lossy(&third.stderr)
+    );
     let _ = std::fs::remove_dir_all(&data);
+}
+
+/// README: the Bézier tool finishes on a double-click (the double-click's point is the last
+/// control point); `?` shows the shortcuts like F1; a pinch zooms about the pointer.
+#[test]
+fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
+    let mut doc = default_document();
+    doc.curves.clear();
+    let mut h = harness(EditorApp::new(doc, None));
+    h.key_press(egui::Key::B);
+    h.run_steps(1);
+    let clicks = [pos2(500.0, 300.0), pos2(560.0, 200.0), pos2(650.0, 220.0)];
+    let last = pos2(700.0, 330.0);
+    let mut expect: Vec<DVec2> = clicks.iter().map(|p| doc_at(&h, *p)).collect();
+    expect.push(doc_at(&h, last));
+    for p in clicks {
+        click(&mut h, p);
+    }
+    h.hover_at(last);
+    h.run_steps(1);
+    // The harness gives every pointer event its own 0.25 s frame, so the two releases of a
+    // double-click are 0.5 s apart: allow that as a double-click (egui's default is 0.3 s).
+    h.ctx
+        .options_mut(|o| o.input_options.max_double_click_delay = 0.6);
+    press(&mut h, last, true);
+    press(&mut h, last, false);
+    h.run_steps(1);
+    assert_eq!(
+        h.state().bezier.points.len(),
+        4,
+        "the first click adds the point"
+    );
+    press(&mut h, last, true);
+    press(&mut h, last, false);
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc.curves.len(),
+        1,
+        "the double-click finished the curve"
+    );
+    let b = bezier_of(&h.state().doc, 0);
+    assert_eq!(b.points().len(), 4);
+    for (p, q) in b.points().iter().zip(&expect) {
+        assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
+    }
+    assert!(h.state().bezier.points.is_empty(), "the tool starts afresh");
+
+    assert!(!h.state().show_help);
+    h.key_press(egui::Key::Questionmark);
+    h.run_steps(2);
+    assert!(h.state().show_help, "? shows the shortcuts");
+    assert!(h.query_by_label("Keyboard shortcuts").is_some());
+    h.key_press(egui::Key::F1);
+    h.run_steps(2);
+    assert!(!h.state().show_help, "F1 hides them again");
+
+    let p = empty_canvas_point(&h);
+    h.hover_at(p);
+    h.run_steps(1);
+    let (at, z) = (doc_at(&h, p), h.state().zoom);
+    h.event(Event::Zoom(1.5));
+    h.run_steps(2);
+    let z1 = h.state().zoom;
+    assert!((z1 / z - 1.5).abs() < 1e-6, "pinch ×{}", z1 / z);
+    assert!((doc_at(&h, p) - at).length() < 1e-6 / z1);
+}
+
+/// README: Ctrl+S saves a document that has a path (without asking), Ctrl+S on an untitled one
+/// and Ctrl+Shift+S open Save As, Ctrl+O opens the Open dialog; File > Open recent reopens a file.
+#[test]
+fn file_shortcuts_and_open_recent() {
+    use conica::app::editor::files::Purpose;
+    let dir = std::env::temp_dir().join(format!("conica-keys-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mut h = harness(EditorApp::new(default_document(), None));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::S);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().files.dialog.as_ref().map(|d| d.purpose),
+        Some(Purpose::SaveAs),
+        "an untitled document asks where"
+    );
+    h.state_mut().files.dialog = None;
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::O);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().files.dialog.as_ref().map(|d| d.purpose),
+        Some(Purpose::Open)
+    );
+    h.state_mut().files.dialog = None;
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::S);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().files.dialog.as_ref().map(|d| d.purpose),
+        Some(Purpose::SaveAs)
+    );
+    h.state_mut().files.dialog = None;
+    // With a path, Ctrl+S writes the project there.
+    let p = dir.join("keys.conica.json");
+    assert!(h.state_mut().save_to(&p));
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    assert!(h.state().history.is_dirty());
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::S);
+    h.run_steps(2);
+    assert!(h.state().files.dialog.is_none(), "no dialog");
+    assert!(!h.state().history.is_dirty(), "saved");
+    let on_disk = conica::app::project::read_project(&p).expect("read");
+    // (The file also keeps the canvas's view at saving.)
+    let mut shown = h.state().doc.clone();
+    shown.view = on_disk.view.clone();
+    assert_eq!(on_disk, shown);
+    // Open recent: a new document, then File > Open recent > the file.
+    h.state_mut().settings.recent = vec![p.clone()];
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
+    h.run_steps(2);
+    assert!(h.state().doc.curves.is_empty(), "a new, empty document");
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label("Open recent").click();
+    h.run_steps(2);
+    h.get_by_label(&p.display().to_string()).click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc, on_disk, "reopened");
+    assert_eq!(h.state().path.as_deref(), Some(p.as_path()));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// README: the side panel's polyline settings (n, samples, golden-section tolerance, l) are what
+/// the polyline on the canvas is computed with: after a settings change the cached polyline
+/// equals a direct `geom::aal` computation with those settings.
+#[test]
+fn polyline_settings_reach_the_polyline() {
+    let mut h = harness(EditorApp::new(default_document(), None));
+    let before = h.state().doc.polyline.clone();
+    let after = PolylineSettings {
+        edges: 23,
+        samples: Some(301),
+        tolerance: 1e-5,
+        skip: 1,
+    };
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetPolyline {
+            before,
+            after: after.clone(),
+        },
+        "Polyline",
+    );
+    settle_jobs(&mut h);
+    for (i, it) in h.state().doc.curves.iter().enumerate() {
+        let direct = direct_polyline(&it.curve, &after);
+        let e = h.state().cache.entries[i].as_ref().expect("entry");
+        let poly = e.polyline.as_ref().expect("polyline");
+        assert_eq!(poly.vertices.len(), 24);
+        assert_eq!(poly.vertices, direct.vertices, "curve {i}");
+        assert_eq!(poly.aal.samples, 301);
+    }
+}
+
+/// docs/editor.md: a re-fit is refused when the pencil's curve was edited since (with a
+/// message), and the edit stands.
+#[test]
+fn pencil_refit_is_refused_after_an_edit() {
+    let mut doc = default_document();
+    doc.curves.clear();
+    let mut h = harness(EditorApp::new(doc, None));
+    h.key_press(egui::Key::D);
+    h.run_steps(1);
+    let c = pos2(760.0, 380.0);
+    let at = |k: usize| {
+        let a = std::f32::consts::PI * k as f32 / 60.0;
+        c + egui::vec2(-150.0 * a.cos(), -150.0 * a.sin())
+    };
+    h.hover_at(at(0));
+    h.run_steps(1);
+    press(&mut h, at(0), true);
+    h.run_steps(1);
+    for k in 1..=60 {
+        h.hover_at(at(k));
+        h.run_steps(1);
+    }
+    press(&mut h, at(60), false);
+    h.run_steps(1);
+    wait_for_pencil(&mut h);
+    assert_eq!(h.state().doc.curves.len(), 1);
+    let q = h.state().doc.curves[0].curve.control_points()[2];
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::MovePoints {
+            curve: 0,
+            moves: vec![(2, q, q + DVec2::new(1.0, 1.0))],
+        },
+        "Move",
+    );
+    h.run_steps(1);
+    let edited = h.state().doc.clone();
+    let doc = edited.clone();
+    assert!(!h.state_mut().pencil.refit(&doc), "refused");
+    let err = h.state().pencil.error.clone().unwrap_or_default();
+    assert!(err.contains("edited"), "{err}");
+    wait_for_pencil(&mut h);
+    assert_eq!(h.state().doc, edited, "the edit stands");
 }
