@@ -2082,3 +2082,44 @@ fn pencil_refit_is_refused_after_an_edit() {
     wait_for_pencil(&mut h);
     assert_eq!(h.state().doc, edited, "the edit stands");
 }
+
+/// README: the fit controls — unticking "ε relative to the curve's size" makes ε absolute: the
+/// fit is then `geom`'s for `Tolerance::Absolute(ε)`, and the read-outs show its achieved count,
+/// predicted count and certified maximum error.
+#[test]
+fn fit_absolute_toggle_and_read_outs() {
+    let mut doc = default_document();
+    doc.overlays.fit = true;
+    doc.fit.kind = FitKind::Conic;
+    doc.fit.epsilon = 1e-3;
+    doc.fit.relative = true;
+    let mut app = EditorApp::new(doc, None);
+    app.selection.curve = Some(0);
+    app.settings.show_plots = false;
+    let mut h = harness_sized(app, W, 1600.0);
+    settle_jobs(&mut h);
+    let curve = h.state().doc.curves[0].curve.clone();
+    let rel = optimal_conic_spline(&curve, Tolerance::Relative(1e-3)).expect("fit");
+    assert_eq!(fit_count(&h, 0), Some(rel.count));
+    h.get_by_label("ε relative to the curve's size").click();
+    settle_jobs(&mut h);
+    assert!(!h.state().doc.fit.relative, "the checkbox made ε absolute");
+    let abs = optimal_conic_spline(&curve, Tolerance::Absolute(1e-3)).expect("fit");
+    assert_ne!(
+        abs.count, rel.count,
+        "the two meanings differ on this curve"
+    );
+    assert_eq!(fit_count(&h, 0), Some(abs.count));
+    let shown = format!(
+        "arcs: {}   predicted: {} ({:.2})",
+        abs.count, abs.predicted.rounded, abs.predicted.real
+    );
+    assert!(
+        h.query_by_label_contains(&shown).is_some(),
+        "read-out {shown}"
+    );
+    assert!(
+        h.query_by_label_contains(&format!("max error: {:.3e}", abs.max_hausdorff))
+            .is_some()
+    );
+}
