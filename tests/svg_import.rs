@@ -373,9 +373,10 @@ fn circular_use_is_reported_not_followed() {
         imp.report
             .skipped
             .iter()
-            .any(|s| s.reason.contains("circular"))
+            .any(|s| s.reason.contains("recursive"))
     );
-    assert!(!imp.document.curves.is_empty());
+    // The group's own path, and nothing of the recursive reference.
+    assert_eq!(imp.document.curves.len(), 1);
 }
 
 #[test]
@@ -689,12 +690,13 @@ fn arc_with_zero_radius_is_a_line() {
 }
 
 #[test]
-fn out_of_range_flags_count_as_one() {
-    let a = parse_path_data("M0 0 A10 10 0 2 -3 20 0");
-    assert!(a.error.is_none(), "{:?}", a.error);
-    assert_eq!(a.out_of_range_flags, 2);
-    let b = parse_path_data("M0 0 A10 10 0 1 1 20 0");
-    assert_eq!(a.subpaths, b.subpaths);
+fn out_of_range_flags_are_errors() {
+    // SVG's grammar allows only 0 and 1: anything else stops the path before that command.
+    let a = parse_path_data("M0 0 L1 0 A10 10 0 2 -3 20 0");
+    let e = a.error.expect("an error");
+    assert_eq!((e.line, e.column, e.command), (1, 20, Some('A')));
+    assert_eq!(a.subpaths.len(), 1);
+    assert_eq!(a.subpaths[0].segments, vec![PathSeg::Line(v(1.0, 0.0))]);
     // negative radii are taken as absolute values
     let s1 =
         r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 A-10 -10 0 0 1 20 0"/></svg>"#;

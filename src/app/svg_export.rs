@@ -883,11 +883,14 @@ pub fn export_svg(
             None => body.push_str(" fill=\"none\""),
         }
         body.push_str(" stroke-linejoin=\"round\" stroke-linecap=\"round\">\n");
+        let mut items = Vec::with_capacity(layer.items.len());
         for g in &layer.items {
             let prims = b.item(g)?;
-            if prims.is_empty() {
-                continue;
+            if !prims.is_empty() {
+                items.push((g, prims));
             }
+        }
+        for prims in close_chains(items, 1e-9 * size_for_eps) {
             body.push_str("    <path d=\"");
             write_prims(&mut body, &prims, &out_pt, prec)?;
             body.push_str("\"/>\n");
@@ -942,6 +945,84 @@ pub fn export_svg(
     s.push_str(&body);
     s.push_str("</svg>\n");
     Ok((s, stats))
+}
+
+/// The end point of a primitive (`None` for `Close`).
+fn prim_end(p: &Prim) -> Option<DVec2> {
+    match *p {
+        Prim::Move(a) | Prim::Line(a) | Prim::Quad(_, a) | Prim::Cubic(_, _, a) => Some(a),
+        Prim::Arc(_, _, _, _, a) => Some(a),
+        Prim::Close => None,
+    }
+}
+
+/// The (start, end) of a curve's primitives where they are one open subpath: a single `Move`
+/// first, no `Close`.
+fn open_ends(prims: &[Prim]) -> Option<(DVec2, DVec2)> {
+    let Some(Prim::Move(start)) = prims.first() else {
+        return None;
+    };
+    if prims[1..]
+        .iter()
+        .any(|p| matches!(p, Prim::Move(_) | Prim::Close))
+    {
+        return None;
+    }
+    Some((*start, prims.last().and_then(prim_end)?))
+}
+
+/// The `<path>` data of a layer's items: each item alone, except that a run of consecutive
+/// document curves that are open subpaths, each starting where the previous one ends (within
+/// `gap`), and the last ending where the first starts, is one closed subpath (the later curves'
+/// moves dropped, a `Z` at the end). That is the form of a closed SVG subpath imported with exact
+/// arcs (its lines and exact elliptic arcs are separate curves), of a closed formula curve such
+/// as a full ellipse, and of curves a user drew end to end around a region. A single Bézier
+/// path keeps its own closedness (an open path whose ends meet stays open).
+fn close_chains(items: Vec<(&Geometry, Vec<Prim>)>, gap: f64) -> Vec<Vec<Prim>> {
+    let near = |a: DVec2, b: DVec2| (a - b).length() <= gap;
+    let chainable = |g: &Geometry, prims: &[Prim]| {
+        matches!(g, Geometry::Curve(_))
+            .then(|| open_ends(prims))
+            .flatten()
+    };
+    let mut out = Vec::with_capacity(items.len());
+    let mut i = 0;
+    while i < items.len() {
+        let mut closed_at = None;
+        if let Some((start, mut end)) = chainable(items[i].0, &items[i].1) {
+            let single_may_close = !matches!(items[i].0, Geometry::Curve(AnyCurve::Path { .. }));
+            let mut j = i;
+            loop {
+                if near(end, start) && (j > i || single_may_close) {
+                    closed_at = Some(j);
+                    break;
+                }
+                match items.get(j + 1).and_then(|(g, p)| chainable(g, p)) {
+                    Some((s, e)) if near(s, end) => {
+                        j += 1;
+                        end = e;
+                    }
+                    _ => break,
+                }
+            }
+        }
+        match closed_at {
+            Some(j) => {
+                let mut prims = Vec::new();
+                for (k, (_, p)) in items[i..=j].iter().enumerate() {
+                    prims.extend_from_slice(if k == 0 { p } else { &p[1..] });
+                }
+                prims.push(Prim::Close);
+                out.push(prims);
+                i = j + 1;
+            }
+            None => {
+                out.push(items[i].1.clone());
+                i += 1;
+            }
+        }
+    }
+    out
 }
 
 fn write_prims(

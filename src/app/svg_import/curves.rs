@@ -4,6 +4,7 @@
 use glam::{DAffine2, DMat2, DVec2};
 
 use super::arc::{ArcKind, arc_cubics, arc_to_center, cubics_for_arc};
+use super::error::CurveError;
 use super::path_data::{PathSeg, Subpath};
 use super::transform::map_norm;
 use super::walk::Walker;
@@ -17,8 +18,28 @@ impl Walker<'_, '_> {
         &mut self,
         sp: &Subpath,
         ctm: &DAffine2,
-    ) -> Result<Vec<crate::geom::AnyCurve>, String> {
-        if !self.exact_arcs {
+    ) -> Result<Vec<crate::geom::AnyCurve>, CurveError> {
+        // Without exact arcs, or in a subpath with no proper arc, the subpath is one path
+        // (closed where it ends with z).
+        let mut cur = sp.start;
+        let has_arc = sp.segments.iter().any(|s| {
+            let proper = match *s {
+                PathSeg::Arc {
+                    radii,
+                    rotation_deg,
+                    large_arc,
+                    sweep,
+                    to,
+                } => matches!(
+                    arc_to_center(cur, to, radii, rotation_deg, large_arc, sweep),
+                    ArcKind::Arc(_)
+                ),
+                _ => false,
+            };
+            cur = s.end();
+            proper
+        });
+        if !self.exact_arcs || !has_arc {
             return Ok(self
                 .subpath_to_path(sp, ctm)?
                 .map(|p| vec![p.into()])
@@ -34,7 +55,7 @@ impl Walker<'_, '_> {
         let mut pending: Option<(DVec2, DMat2, f64, f64)> = None;
         let flush_arc = |p: &mut Option<(DVec2, DMat2, f64, f64)>,
                          out: &mut Vec<crate::geom::AnyCurve>|
-         -> Result<(), String> {
+         -> Result<(), CurveError> {
             if let Some((c, n, t0, t1)) = p.take() {
                 out.push(exact_ellipse_arc(c, n, t0, t1)?.into());
             }
@@ -124,12 +145,16 @@ impl Walker<'_, '_> {
     }
 
     /// Converts a subpath (user units) into a document path through `ctm`.
-    fn subpath_to_path(&mut self, sp: &Subpath, ctm: &DAffine2) -> Result<Option<Path>, String> {
+    fn subpath_to_path(
+        &mut self,
+        sp: &Subpath,
+        ctm: &DAffine2,
+    ) -> Result<Option<Path>, CurveError> {
         let scale = map_norm(ctm);
         let mut segs: Vec<Bezier> = Vec::new();
         let mut cur = sp.start;
         let tp = |p: DVec2| ctm.transform_point2(p);
-        let mk = |pts: Vec<DVec2>| Bezier::new(pts).map_err(|e| e.to_string());
+        let mk = |pts: Vec<DVec2>| Bezier::new(pts).map_err(CurveError::from);
         for s in &sp.segments {
             match *s {
                 PathSeg::Line(p) => segs.push(mk(vec![tp(cur), tp(p)])?),
@@ -162,7 +187,7 @@ impl Walker<'_, '_> {
         }
         Path::from_beziers(segs, sp.closed)
             .map(Some)
-            .map_err(|e| e.to_string())
+            .map_err(CurveError::from)
     }
 }
 
@@ -173,7 +198,7 @@ fn exact_ellipse_arc(
     n: DMat2,
     t0: f64,
     t1: f64,
-) -> Result<crate::geom::formula::FormulaCurve, String> {
+) -> Result<crate::geom::formula::FormulaCurve, CurveError> {
     let (sgn, a, b) = if t1 >= t0 {
         (1.0, t0, t1)
     } else {
@@ -194,5 +219,5 @@ fn exact_ellipse_arc(
         f(sgn * n.y_axis.y)
     );
     crate::geom::formula::FormulaCurve::parse(&format!("{x}; {y}"), &format!("{a:?}, {b:?}"))
-        .map_err(|e| format!("exact arc: {e}"))
+        .map_err(CurveError::from)
 }

@@ -24,6 +24,7 @@
 //! with its line and column.
 
 mod arc;
+mod conditional;
 mod curves;
 mod error;
 mod path_data;
@@ -41,9 +42,12 @@ use glam::{DAffine2, DVec2};
 use super::document::Document;
 
 pub use arc::{ArcKind, CenterArc, arc_cubics, arc_to_center, cubic_arc_error, cubics_for_arc};
-pub use error::SvgImportError;
+pub use conditional::USER_LANGUAGES;
+pub use error::{CurveError, SvgImportError};
 pub use path_data::{ParsedPathData, PathDataError, PathSeg, Subpath, parse_path_data};
 pub use report::{ImportReport, Skipped};
+pub use transform::CssTransformError;
+pub use walk::MAX_USE_INSTANCES;
 
 use transform::{parse_view_box, viewbox_map};
 use units::Axis;
@@ -108,40 +112,42 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
             allow_dtd: true,
             ..Default::default()
         },
-    )
-    .map_err(|e| SvgImportError::Xml(e.to_string()))?;
+    )?;
     let root = xml.root_element();
-    if root.tag_name().namespace() != Some(SVG_NS) || root.tag_name().name() != "svg" {
-        return Err(SvgImportError::NotSvg(qualified_name(&root)));
-    }
+    let no_namespace = match (root.tag_name().namespace(), root.tag_name().name()) {
+        (Some(SVG_NS), "svg") => false,
+        (None, "svg") => true,
+        _ => return Err(SvgImportError::NotSvg(qualified_name(&root))),
+    };
     let mut ids = HashMap::new();
     for n in xml.descendants().filter(|n| n.is_element()) {
         if let Some(id) = n.attribute("id") {
             ids.entry(id).or_insert(n);
         }
     }
-    let mut w = Walker {
-        ids,
-        report: ImportReport::default(),
-        curves: Vec::new(),
-        tol: 0.0,
-        exact_arcs: opts.exact_arcs,
-        use_stack: Vec::new(),
-        counters: HashMap::new(),
-        em_used: false,
-    };
+    let mut w = Walker::new(ids, opts.exact_arcs, no_namespace);
+    if no_namespace {
+        w.report.notes.push(
+            "the root <svg> declares no namespace (no xmlns=\"http://www.w3.org/2000/svg\"): \
+             read as SVG, elements without a namespace as SVG elements (as Inkscape does; a \
+             browser shows such a file as plain XML)"
+                .to_string(),
+        );
+    }
     // Root viewport.
     let vb = root.attribute("viewBox").and_then(parse_view_box);
     if root.attribute("viewBox").is_some() && vb.is_none() {
         w.report
             .skip("svg", root.attribute("id"), "invalid viewBox: ignored");
     }
-    let probe = State {
+    let mut probe = State {
         ctm: DAffine2::IDENTITY,
         viewport: vb.map_or(DVec2::new(100.0, 100.0), |v| DVec2::new(v[2], v[3])),
         hidden: false,
         prefix: String::new(),
+        font_size: walk::INITIAL_FONT_SIZE,
     };
+    probe.font_size = w.font_size(&root, &probe);
     let abs_len = |w: &mut Walker, attr: &str, axis: Axis| -> Option<f64> {
         let s = root.attribute(attr)?;
         let l = svgtypes::Length::from_str(s).ok()?;
@@ -154,7 +160,7 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
             };
             return Some(l.number / 100.0 * base);
         }
-        let v = w.resolve(l, axis, probe.viewport);
+        let v = w.resolve(l, axis, &probe);
         (v > 0.0 && v.is_finite()).then_some(v)
     };
     let width = abs_len(&mut w, "width", Axis::X);
@@ -206,15 +212,24 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
     w.report.arc_tolerance_abs = w.tol;
     let st = State {
         ctm,
-        viewport: probe.viewport,
+        // The user space's viewport: the viewBox, or without one the viewport itself.
+        viewport: vb.map_or(DVec2::new(vw, vh), |v| DVec2::new(v[2], v[3])),
         hidden: false,
         prefix: String::new(),
+        font_size: probe.font_size,
     };
-    w.children(root, &st);
-    if w.em_used {
+    match conditional::evaluate(&root) {
+        Ok(()) => w.walk(root, &st),
+        Err(c) => w.report.skip(
+            "svg",
+            root.attribute("id"),
+            format!("{c}: nothing rendered"),
+        ),
+    }
+    if w.ex_used {
         w.report
             .notes
-            .push("em/ex lengths assume a 16 px font (1ex = 8 px)".to_string());
+            .push("ex lengths taken as half the font size (no font metrics at hand)".to_string());
     }
     if w.report.arcs_converted > 0 && opts.exact_arcs {
         w.report.notes.push(format!(

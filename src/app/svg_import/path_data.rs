@@ -65,7 +65,10 @@ pub struct Subpath {
 
 /// A path-data syntax error: where and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("path data error at line {line}, column {column} (byte {offset}): {message}")]
+#[error(
+    "path data error at line {line}, column {column} (byte {offset}){}: {message}",
+    command.map(|c| format!(" in the '{c}' command")).unwrap_or_default()
+)]
 pub struct PathDataError {
     /// Byte offset into the attribute value.
     pub offset: usize,
@@ -75,6 +78,9 @@ pub struct PathDataError {
     pub column: usize,
     /// What was expected or found.
     pub message: String,
+    /// The command whose arguments were being read (`None`: the error is where a command or
+    /// the implicit repetition of one was expected).
+    pub command: Option<char>,
 }
 
 /// Parsed path data: everything before the first error, and the error.
@@ -84,8 +90,6 @@ pub struct ParsedPathData {
     pub subpaths: Vec<Subpath>,
     /// The first error; parsing stops there (SVG: render up to the error).
     pub error: Option<PathDataError>,
-    /// Arc flags that were neither 0 nor 1 (each treated as 1).
-    pub out_of_range_flags: usize,
 }
 
 struct Lexer<'a> {
@@ -128,6 +132,7 @@ impl<'a> Lexer<'a> {
             line,
             column,
             message: message.into(),
+            command: None,
         }
     }
 
@@ -193,9 +198,10 @@ impl<'a> Lexer<'a> {
         }
     }
 
-    /// An arc flag: '0' or '1' (one character, so "11" is two flags); any other number is read
-    /// whole and treated as 1 when nonzero (SVG 1.1 F.6.2, out-of-range parameters).
-    fn flag(&mut self, out_of_range: &mut usize) -> Result<bool, PathDataError> {
+    /// An arc flag: the single character '0' or '1' (so "11" is two flags). Anything else is
+    /// an error (SVG 2 §9.5.2 grammar; SVG 1.1 F.2: the path is drawn up to the last good
+    /// command).
+    fn flag(&mut self) -> Result<bool, PathDataError> {
         match self.peek() {
             Some(b'0') => {
                 self.i += 1;
@@ -205,14 +211,9 @@ impl<'a> Lexer<'a> {
                 self.i += 1;
                 Ok(true)
             }
-            _ if self.number_starts() => {
-                let v = self.number()?;
-                *out_of_range += 1;
-                Ok(v != 0.0)
-            }
             _ => Err(self.error(
                 self.i,
-                format!("expected an arc flag, found {}", self.found()),
+                format!("an arc flag must be 0 or 1, found {}", self.found()),
             )),
         }
     }
@@ -238,15 +239,20 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
     let mut first = true;
     let mut after_close = false;
 
+    // The command whose arguments are being read (named in an error).
+    let mut reading: Option<u8>;
     macro_rules! fail {
         ($e:expr) => {{
-            out.error = Some($e);
+            let mut e = $e;
+            e.command = reading.map(char::from);
+            out.error = Some(e);
             break;
         }};
     }
 
     lx.skip_wsp();
     loop {
+        reading = None;
         lx.skip_wsp();
         let Some(c) = lx.peek() else { break };
         let this: u8;
@@ -277,6 +283,7 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
             ));
         }
         first = false;
+        reading = Some(this);
         let rel = this.is_ascii_lowercase();
         let base = if rel { cur } else { DVec2::ZERO };
         let upper = this.to_ascii_uppercase();
@@ -389,12 +396,12 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
                 let rx = num!();
                 let ry = num!();
                 let rot = num!();
-                let large = match lx.flag(&mut out.out_of_range_flags) {
+                let large = match lx.flag() {
                     Ok(f) => f,
                     Err(e) => fail!(e),
                 };
                 lx.skip_comma_wsp();
-                let sweep = match lx.flag(&mut out.out_of_range_flags) {
+                let sweep = match lx.flag() {
                     Ok(f) => f,
                     Err(e) => fail!(e),
                 };

@@ -18,19 +18,14 @@ impl<'a, 'input> Walker<'a, 'input> {
             "path" => {
                 let d = n.attribute("d").unwrap_or("");
                 let parsed = parse_path_data(d);
-                if parsed.out_of_range_flags > 0 {
-                    self.report.notes.push(format!(
-                        "<path{}>: {} arc flag(s) neither 0 nor 1, treated as 1 (SVG 1.1 F.6.2)",
-                        id.map(|i| format!(" id=\"{i}\"")).unwrap_or_default(),
-                        parsed.out_of_range_flags
-                    ));
-                }
                 if let Some(e) = &parsed.error {
+                    let segments: usize = parsed.subpaths.iter().map(|s| s.segments.len()).sum();
                     self.report.skip(
                         &name,
                         id,
                         format!(
-                            "{e}; the {} subpath(s) before it were imported (drawn up to the error)",
+                            "{e}; drawn up to the last good command before it (SVG's rule): \
+                             {segments} segment(s) in {} subpath(s) imported",
                             parsed.subpaths.len()
                         ),
                     );
@@ -47,12 +42,11 @@ impl<'a, 'input> Walker<'a, 'input> {
                         .skip(&name, id, "rect of zero (or negative) size: not rendered");
                     return;
                 }
-                let rx_a = n
-                    .attribute("rx")
-                    .map(|_| self.length(&n, "rx", Axis::X, st, 0.0));
-                let ry_a = n
-                    .attribute("ry")
-                    .map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
+                // SVG 2 §10.2: an absent, `auto`, invalid or negative radius is auto (the other
+                // one's value, 0 where both are auto); each is clamped to half the side; a zero
+                // radius (either one) means square corners.
+                let rx_a = self.optional_length(&n, "rx", Axis::X, st);
+                let ry_a = self.optional_length(&n, "ry", Axis::Y, st);
                 let valid = |v: Option<f64>| v.filter(|v| *v >= 0.0);
                 let (rx, ry) = match (valid(rx_a), valid(ry_a)) {
                     (None, None) => (0.0, 0.0),
@@ -60,8 +54,11 @@ impl<'a, 'input> Walker<'a, 'input> {
                     (None, Some(b)) => (b, b),
                     (Some(a), Some(b)) => (a, b),
                 };
-                let rx = rx.min(w / 2.0);
-                let ry = ry.min(h / 2.0);
+                let (rx, ry) = if rx > 0.0 && ry > 0.0 {
+                    (rx.min(w / 2.0), ry.min(h / 2.0))
+                } else {
+                    (0.0, 0.0)
+                };
                 let p = |px: f64, py: f64| DVec2::new(px, py);
                 let arc = |to: DVec2| PathSeg::Arc {
                     radii: DVec2::new(rx, ry),

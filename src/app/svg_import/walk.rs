@@ -1,19 +1,36 @@
-//! The element walk: structure (`g`, `a`, nested `svg`, `defs`, `symbol`), `use`, `switch`,
-//! and what each element that is not geometry is reported as.
+//! The element walk: structure (`g`, `a`, nested `svg`, `defs`, `symbol`), `use`, `switch` and
+//! conditional processing, and what each element that is not geometry is reported as.
+//!
+//! The walk keeps its own stack of pending elements (a `Vec` on the heap), so the depth of the
+//! input's nesting costs memory, never the thread's stack: 100 000 nested groups import like
+//! one. `use` elements are expanded in place; a reference that would contain itself is not drawn
+//! (browsers draw none of a recursive reference), and the number of elements instanced through
+//! `use` is bounded ([`MAX_USE_INSTANCES`]) so that a file of references to references cannot
+//! expand exponentially.
 
 use std::collections::HashMap;
 use std::str::FromStr;
 
 use glam::{DAffine2, DVec2};
 
+use super::conditional::{self, ConditionFailed};
 use super::report::ImportReport;
-use super::transform::{parse_view_box, svg_transform, viewbox_map};
+use super::transform::{
+    CssContext, parse_css_transform, parse_transform_origin, parse_view_box, svg_transform,
+    viewbox_map,
+};
 use super::units::Axis;
 use super::{SVG_NS, XLINK_NS};
 use crate::app::document::CurveItem;
 
-/// Deepest nesting of `use` references (a cycle is detected before this).
-const MAX_USE_DEPTH: usize = 32;
+/// Most elements instanced through `use` in one import (each element of a referenced subtree
+/// counts once per instance). Beyond it the remaining references are not expanded, and the
+/// report says so: a file of nested references (each `use` of a group of two `use`s of the
+/// previous group...) would otherwise expand to 2^depth copies.
+pub const MAX_USE_INSTANCES: usize = 200_000;
+
+/// The initial font size (CSS `medium`, browsers' default): 16 px.
+pub(super) const INITIAL_FONT_SIZE: f64 = 16.0;
 
 #[derive(Clone)]
 pub(super) struct State {
@@ -25,6 +42,23 @@ pub(super) struct State {
     pub(super) hidden: bool,
     /// Name prefix from enclosing `use` elements.
     pub(super) prefix: String,
+    /// Computed `font-size` in user units (for em and ex lengths).
+    pub(super) font_size: f64,
+}
+
+/// The width and height a `use` gives the `symbol` or `svg` it instances (where it states them).
+#[derive(Clone, Copy, Default)]
+pub(super) struct UseSize {
+    width: Option<f64>,
+    height: Option<f64>,
+}
+
+/// A pending step of the walk.
+enum Task<'a, 'input> {
+    /// Walk an element with its parent's state (`Some`: as the target of a `use`).
+    Element(roxmltree::Node<'a, 'input>, State, Option<UseSize>),
+    /// The content of the innermost `use` is done.
+    EndUse,
 }
 
 pub(super) struct Walker<'a, 'input> {
@@ -33,11 +67,20 @@ pub(super) struct Walker<'a, 'input> {
     pub(super) curves: Vec<CurveItem>,
     /// Absolute tolerance in document units.
     pub(super) tol: f64,
-    /// [`ImportOptions::exact_arcs`].
+    /// [`super::ImportOptions::exact_arcs`].
     pub(super) exact_arcs: bool,
-    pub(super) use_stack: Vec<roxmltree::NodeId>,
+    /// The `use` elements whose content is being walked, outermost first.
+    use_chain: Vec<roxmltree::Node<'a, 'input>>,
+    /// Elements instanced through `use` so far.
+    use_instances: usize,
     pub(super) counters: HashMap<String, usize>,
-    pub(super) em_used: bool,
+    /// An `ex` length was resolved (taken as half the font size).
+    pub(super) ex_used: bool,
+    /// `requiredFeatures` was met (and ignored).
+    features_seen: bool,
+    /// The root `<svg>` has no namespace: elements without one are read as SVG.
+    no_namespace: bool,
+    tasks: Vec<Task<'a, 'input>>,
 }
 
 pub(super) fn qualified_name(n: &roxmltree::Node) -> String {
@@ -51,18 +94,33 @@ pub(super) fn qualified_name(n: &roxmltree::Node) -> String {
     }
 }
 
-/// A property from the `style` attribute or the presentation attribute.
+/// A property from the `style` attribute (its last declaration of that name, as CSS cascades)
+/// or else the presentation attribute.
 pub(super) fn property<'a>(n: &roxmltree::Node<'a, '_>, name: &str) -> Option<String> {
-    if let Some(style) = n.attribute("style") {
-        for decl in style.split(';') {
-            if let Some((k, v)) = decl.split_once(':')
-                && k.trim() == name
-            {
-                return Some(v.trim().trim_end_matches("!important").trim().to_string());
-            }
-        }
-    }
-    n.attribute(name).map(|s| s.trim().to_string())
+    style_declaration(n, name).or_else(|| n.attribute(name).map(|s| s.trim().to_string()))
+}
+
+/// A declaration of the `style` attribute only (the last of that name), `!important` removed.
+pub(super) fn style_declaration(n: &roxmltree::Node, name: &str) -> Option<String> {
+    let style = n.attribute("style")?;
+    style.split(';').rev().find_map(|decl| {
+        let (k, v) = decl.split_once(':')?;
+        (k.trim() == name).then(|| v.trim().trim_end_matches("!important").trim().to_string())
+    })
+}
+
+/// The id of the first node after `n`'s subtree (node ids follow document order, and a subtree
+/// is a contiguous run of them), `u32::MAX` when the subtree runs to the end.
+fn subtree_end(n: roxmltree::Node) -> u32 {
+    std::iter::successors(Some(n), |a| a.parent())
+        .find_map(|a| a.next_sibling())
+        .map_or(u32::MAX, |s| s.id().get())
+}
+
+/// Whether `inner` is `outer` or one of its descendants.
+fn contains(outer: roxmltree::Node, inner: roxmltree::Node) -> bool {
+    let (a, b) = (outer.id().get(), inner.id().get());
+    a <= b && b < subtree_end(outer)
 }
 
 impl<'a, 'input> Walker<'a, 'input> {
@@ -83,18 +141,84 @@ impl<'a, 'input> Walker<'a, 'input> {
         }
     }
 
-    pub(super) fn children(&mut self, n: roxmltree::Node<'a, 'input>, st: &State) {
-        for c in n.children() {
-            if c.is_element() {
-                self.element(c, st);
-            }
+    /// A walker for a document (`no_namespace`: the root `<svg>` has no namespace).
+    pub(super) fn new(
+        ids: HashMap<&'a str, roxmltree::Node<'a, 'input>>,
+        exact_arcs: bool,
+        no_namespace: bool,
+    ) -> Self {
+        Walker {
+            ids,
+            report: ImportReport::default(),
+            curves: Vec::new(),
+            tol: 0.0,
+            exact_arcs,
+            use_chain: Vec::new(),
+            use_instances: 0,
+            counters: HashMap::new(),
+            ex_used: false,
+            features_seen: false,
+            no_namespace,
+            tasks: Vec::new(),
         }
     }
 
-    pub(super) fn element(&mut self, n: roxmltree::Node<'a, 'input>, parent: &State) {
+    /// Whether an element is an SVG element (in the SVG namespace; or in none, where the root
+    /// has none).
+    pub(super) fn is_svg(&self, n: &roxmltree::Node) -> bool {
+        match n.tag_name().namespace() {
+            Some(ns) => ns == SVG_NS,
+            None => self.no_namespace,
+        }
+    }
+
+    /// Walks the children of the root element, depth first, in document order.
+    pub(super) fn walk(&mut self, root: roxmltree::Node<'a, 'input>, st: &State) {
+        self.children(root, st);
+        while let Some(task) = self.tasks.pop() {
+            match task {
+                Task::Element(n, st, size) => self.element(n, &st, size),
+                Task::EndUse => {
+                    self.use_chain.pop();
+                }
+            }
+        }
+        if self.features_seen {
+            self.report.notes.push(
+                "requiredFeatures ignored (SVG 2 removed it; browsers treat it as passing)"
+                    .to_string(),
+            );
+        }
+    }
+
+    /// Schedules the element children of `n` (first child walked first).
+    fn children(&mut self, n: roxmltree::Node<'a, 'input>, st: &State) {
+        for c in n.children().rev().filter(|c| c.is_element()) {
+            self.tasks.push(Task::Element(c, st.clone(), None));
+        }
+    }
+
+    /// Walks one element (`size`: it is the target of a `use`, with the size the `use` gives).
+    fn element(&mut self, n: roxmltree::Node<'a, 'input>, parent: &State, size: Option<UseSize>) {
         let name = qualified_name(&n);
         let id = n.attribute("id");
-        if n.tag_name().namespace() != Some(SVG_NS) {
+        if !self.use_chain.is_empty() {
+            self.use_instances += 1;
+            if self.use_instances == MAX_USE_INSTANCES + 1 {
+                self.report.skip(
+                    &name,
+                    id,
+                    format!(
+                        "more than {MAX_USE_INSTANCES} elements instanced through <use>: this \
+                         and the remaining instances are not drawn"
+                    ),
+                );
+            }
+            if self.use_instances > MAX_USE_INSTANCES {
+                return;
+            }
+        }
+        if !self.is_svg(&n) {
             self.report.skip(
                 &name,
                 id,
@@ -102,24 +226,22 @@ impl<'a, 'input> Walker<'a, 'input> {
             );
             return;
         }
-        if property(&n, "display").as_deref() == Some("none") {
+        if let Err(c) = self.conditions(&n) {
+            self.report.skip(&name, id, format!("{c}: not rendered"));
+            return;
+        }
+        // (A symbol is instanced whatever its own display, as browsers do.)
+        let instanced_symbol = size.is_some() && n.tag_name().name() == "symbol";
+        if !instanced_symbol && property(&n, "display").as_deref() == Some("none") {
             self.report.skip(&name, id, "display: none (not rendered)");
             return;
         }
         let mut st = parent.clone();
-        if let Some(t) = n.attribute("transform") {
-            match svgtypes::Transform::from_str(t) {
-                Ok(t) => st.ctm = parent.ctm * svg_transform(t),
-                Err(e) => {
-                    self.report.skip(
-                        &name,
-                        id,
-                        format!("invalid transform \"{t}\" ({e}): the element is not rendered"),
-                    );
-                    return;
-                }
-            }
-        }
+        st.font_size = self.font_size(&n, parent);
+        let Some(t) = self.element_transform(&n, &st) else {
+            return;
+        };
+        st.ctm = parent.ctm * t;
         match property(&n, "visibility").as_deref() {
             Some("hidden") | Some("collapse") => st.hidden = true,
             Some("visible") => st.hidden = false,
@@ -128,22 +250,9 @@ impl<'a, 'input> Walker<'a, 'input> {
         let tag = n.tag_name().name();
         match tag {
             "g" | "a" => self.children(n, &st),
-            "switch" => {
-                let mut first = true;
-                for c in n.children().filter(|c| c.is_element()) {
-                    if first {
-                        self.element(c, &st);
-                        first = false;
-                    } else {
-                        self.report.skip(
-                            &qualified_name(&c),
-                            c.attribute("id"),
-                            "alternative of a <switch> after the first: not rendered",
-                        );
-                    }
-                }
-            }
-            "svg" => self.nested_svg(n, &st, None),
+            "switch" => self.switch(n, &st),
+            "svg" => self.nested_svg(n, &st, size),
+            "symbol" if size.is_some() => self.nested_svg(n, &st, size),
             "use" => self.use_element(n, &st),
             "path" | "rect" | "circle" | "ellipse" | "line" | "polyline" | "polygon" => {
                 for attr in ["clip-path", "mask", "filter"] {
@@ -195,6 +304,128 @@ impl<'a, 'input> Walker<'a, 'input> {
         }
     }
 
+    /// Conditional processing of an element ([`conditional::evaluate`]), noting
+    /// `requiredFeatures` (ignored).
+    fn conditions(&mut self, n: &roxmltree::Node) -> Result<(), ConditionFailed> {
+        if n.has_attribute("requiredFeatures") {
+            self.features_seen = true;
+        }
+        conditional::evaluate(n)
+    }
+
+    /// The element's own transform: the CSS `transform` of its `style` where that is valid (it
+    /// overrides the attribute), else the `transform` attribute where that is valid (an invalid
+    /// one is ignored, as SVG says: the element is drawn untransformed), about its
+    /// `transform-origin`. `None` (reported) where the element's user space becomes singular or
+    /// overflows: nothing of it can be drawn.
+    fn element_transform(&mut self, n: &roxmltree::Node, st: &State) -> Option<DAffine2> {
+        let name = qualified_name(n);
+        let id = n.attribute("id");
+        let cx = CssContext {
+            font_size: st.font_size,
+            viewport: st.viewport,
+        };
+        let mut t = None;
+        if let Some(v) = style_declaration(n, "transform") {
+            match parse_css_transform(&v, &cx) {
+                Ok(m) => t = Some(m),
+                Err(e) => self.report.skip(
+                    &name,
+                    id,
+                    format!(
+                        "style transform \"{v}\" is not a valid CSS transform ({e}): the \
+                         declaration is ignored"
+                    ),
+                ),
+            }
+        }
+        if t.is_none()
+            && let Some(a) = n.attribute("transform")
+        {
+            match svgtypes::Transform::from_str(a) {
+                Ok(m) => t = Some(svg_transform(m)),
+                Err(e) => self.report.skip(
+                    &name,
+                    id,
+                    format!(
+                        "invalid transform attribute \"{a}\" ({e}): ignored, the element is \
+                         drawn untransformed (SVG: an invalid attribute is as if not given)"
+                    ),
+                ),
+            }
+        }
+        let mut t = t.unwrap_or(DAffine2::IDENTITY);
+        if t != DAffine2::IDENTITY
+            && let Some(o) = property(n, "transform-origin")
+        {
+            match parse_transform_origin(&o, &cx) {
+                Some(p) => {
+                    t = DAffine2::from_translation(p) * t * DAffine2::from_translation(-p);
+                }
+                None => self.report.skip(
+                    &name,
+                    id,
+                    format!("transform-origin \"{o}\" is not valid: ignored (origin 0 0)"),
+                ),
+            }
+        }
+        let ctm = st.ctm * t;
+        let det = ctm.matrix2.determinant();
+        if !(det.is_finite() && ctm.translation.is_finite()) {
+            self.report.skip(
+                &name,
+                id,
+                "its transforms overflow (coordinates beyond f64): nothing imported",
+            );
+            return None;
+        }
+        if det == 0.0 {
+            self.report.skip(
+                &name,
+                id,
+                "its transform is singular (determinant 0: the element collapses onto a line or \
+                 a point, browsers draw nothing): nothing imported",
+            );
+            return None;
+        }
+        Some(t)
+    }
+
+    /// A `<switch>`: the first direct child that is an SVG element a switch can choose and that
+    /// passes conditional processing is walked; every other child is reported.
+    fn switch(&mut self, n: roxmltree::Node<'a, 'input>, st: &State) {
+        let mut chosen = None;
+        for c in n.children().filter(|c| c.is_element()) {
+            let name = qualified_name(&c);
+            let id = c.attribute("id");
+            if chosen.is_some() {
+                self.report.skip(
+                    &name,
+                    id,
+                    "alternative of a <switch> after the chosen one: not rendered",
+                );
+                continue;
+            }
+            if !self.is_svg(&c) || !conditional::switch_candidate(c.tag_name().name()) {
+                self.report.skip(
+                    &name,
+                    id,
+                    "not an element a <switch> can choose (outside SVG or not rendered): skipped",
+                );
+                continue;
+            }
+            match self.conditions(&c) {
+                Ok(()) => chosen = Some(c),
+                Err(e) => self
+                    .report
+                    .skip(&name, id, format!("{e}: not chosen by the <switch>")),
+            }
+        }
+        if let Some(c) = chosen {
+            self.tasks.push(Task::Element(c, st.clone(), None));
+        }
+    }
+
     /// Reports an element that is not rendered where it stands (children of `<defs>`).
     fn undrawn(&mut self, n: roxmltree::Node<'a, 'input>, wher: &str) {
         let name = qualified_name(&n);
@@ -213,18 +444,21 @@ impl<'a, 'input> Walker<'a, 'input> {
         self.report.skip(&name, id, format!("{wher}: {reason}"));
     }
 
-    /// A nested `<svg>` (or a `<symbol>` instanced by `<use>`): a new viewport.
-    fn nested_svg(&mut self, n: roxmltree::Node<'a, 'input>, st: &State, size: Option<(f64, f64)>) {
+    /// A nested `<svg>` (or a `<symbol>` instanced by `<use>`): a new viewport. `st` is the
+    /// element's own state (its transform applied); `size` the `use`'s width and height.
+    fn nested_svg(&mut self, n: roxmltree::Node<'a, 'input>, st: &State, size: Option<UseSize>) {
         let x = self.length(&n, "x", Axis::X, st, 0.0);
         let y = self.length(&n, "y", Axis::Y, st, 0.0);
-        let (mut w, mut h) = (
-            self.length(&n, "width", Axis::X, st, st.viewport.x),
-            self.length(&n, "height", Axis::Y, st, st.viewport.y),
-        );
-        if let Some((uw, uh)) = size {
-            w = uw;
-            h = uh;
-        }
+        let size = size.unwrap_or_default();
+        // A use's width/height override the element's; `symbol` and `svg` default to 100%.
+        let w = match size.width {
+            Some(w) => w,
+            None => self.length(&n, "width", Axis::X, st, st.viewport.x),
+        };
+        let h = match size.height {
+            Some(h) => h,
+            None => self.length(&n, "height", Axis::Y, st, st.viewport.y),
+        };
         if !(w > 0.0 && h > 0.0) {
             self.report.skip(
                 &qualified_name(&n),
@@ -258,6 +492,9 @@ impl<'a, 'input> Walker<'a, 'input> {
         self.children(n, &inner);
     }
 
+    /// A `use`: its target is walked in place, translated by (x, y), unless the reference is
+    /// recursive — the target contains this `use` or a `use` whose content is being walked (so
+    /// drawing it would draw itself) — in which case nothing of it is drawn.
     fn use_element(&mut self, n: roxmltree::Node<'a, 'input>, st: &State) {
         let name = qualified_name(&n);
         let id = n.attribute("id");
@@ -282,11 +519,11 @@ impl<'a, 'input> Walker<'a, 'input> {
                 .skip(&name, id, format!("reference #{target_id} not found"));
             return;
         };
-        if self.use_stack.contains(&target.id()) || self.use_stack.len() >= MAX_USE_DEPTH {
+        if contains(target, n) || self.use_chain.iter().any(|u| contains(target, *u)) {
             self.report.skip(
                 &name,
                 id,
-                format!("reference #{target_id} is circular: not drawn"),
+                format!("reference #{target_id} is recursive (it contains this <use>): not drawn"),
             );
             return;
         }
@@ -302,41 +539,15 @@ impl<'a, 'input> Walker<'a, 'input> {
         } else {
             format!("{}/{}", st.prefix, label)
         };
-        self.use_stack.push(target.id());
-        let tag = target.tag_name().name();
-        if target.tag_name().namespace() == Some(SVG_NS) && (tag == "symbol" || tag == "svg") {
-            if property(&target, "display").as_deref() == Some("none") && tag == "svg" {
-                self.report
-                    .skip(tag, Some(target_id), "display: none (not rendered)");
-            } else {
-                let w = n
-                    .attribute("width")
-                    .map(|_| self.length(&n, "width", Axis::X, st, 0.0));
-                let h = n
-                    .attribute("height")
-                    .map(|_| self.length(&n, "height", Axis::Y, st, 0.0));
-                let size = match (w, h) {
-                    (None, None) if tag == "svg" => None,
-                    _ => Some((
-                        w.unwrap_or_else(|| {
-                            self.length(&target, "width", Axis::X, st, st.viewport.x)
-                        }),
-                        h.unwrap_or_else(|| {
-                            self.length(&target, "height", Axis::Y, st, st.viewport.y)
-                        }),
-                    )),
-                };
-                let mut s2 = inner.clone();
-                if let Some(t) = target.attribute("transform").filter(|_| tag == "symbol")
-                    && let Ok(t) = svgtypes::Transform::from_str(t)
-                {
-                    s2.ctm = inner.ctm * svg_transform(t);
-                }
-                self.nested_svg(target, &s2, size);
-            }
-        } else {
-            self.element(target, &inner);
-        }
-        self.use_stack.pop();
+        let dim = |w: &mut Self, attr: &str, axis: Axis| {
+            n.attribute(attr).map(|_| w.length(&n, attr, axis, st, 0.0))
+        };
+        let size = UseSize {
+            width: dim(self, "width", Axis::X),
+            height: dim(self, "height", Axis::Y),
+        };
+        self.use_chain.push(n);
+        self.tasks.push(Task::EndUse);
+        self.tasks.push(Task::Element(target, inner, Some(size)));
     }
 }
