@@ -1,8 +1,8 @@
 //! Affine arc length polylines (Käferböck section 4): issue 2, section 6, tests 5, 7, 8, 9.
 
-use conica::geom::GeomError;
 use conica::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use conica::geom::{Bezier, ParamCurve, det};
+use conica::geom::{Degenerate, GeomError};
 use glam::DAffine2;
 use glam::DVec2;
 use proptest::prelude::*;
@@ -731,9 +731,13 @@ fn straight_cubic_piece_is_a_clear_error_not_a_nan() {
     segs.extend(rest.iter().cloned().map(|s| s.expect("cubic")));
     let path = conica::geom::path::Path::from_beziers(segs, false).expect("path");
     match affine_arc_length_polyline(&path, &AalParams::new(40)) {
-        Err(GeomError::Degenerate(m)) => {
-            assert!(m.contains("straight") && !m.contains("corner"), "{m}")
-        }
+        Err(GeomError::Degenerate(d)) => assert!(
+            matches!(
+                d,
+                Degenerate::StraightPiece { .. } | Degenerate::NearlyStraight { .. }
+            ),
+            "{d}"
+        ),
         other => panic!("expected a straight-piece error, got {other:?}"),
     }
     // With the first segment bent outwards (same ends, handles off the line) it constructs.
@@ -756,8 +760,9 @@ fn failure_at_a_corner_names_the_corner() {
     let s1 = Bezier::new(vec![v(0.0, 6.0), v(2.0, 11.0), v(-3.0, 15.0)]).expect("quad");
     let path = conica::geom::path::Path::from_beziers(vec![s0, s1], false).expect("path");
     match affine_arc_length_polyline(&path, &AalParams::new(20)) {
-        Err(GeomError::Degenerate(m)) => {
-            assert!(m.contains("1 corner(s), at t = 1.0000"), "{m}");
+        Err(GeomError::Degenerate(Degenerate::AtCorners { corners, .. })) => {
+            assert_eq!(corners.len(), 1, "{corners:?}");
+            assert!((corners[0] - 1.0).abs() < 1e-12, "{corners:?}");
         }
         other => panic!("expected an error naming the corner, got {other:?}"),
     }

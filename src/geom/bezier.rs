@@ -4,7 +4,8 @@
 
 use glam::{DAffine2, DVec2};
 
-use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve};
+use super::curve::{Derivs, MAX_DERIV, ParamCurve};
+use super::error::{GeomError, Invalid, NonFinite};
 
 /// The highest degree the editor and the tests exercise; the code itself has no limit.
 pub const MAX_DEGREE: usize = 20;
@@ -52,16 +53,20 @@ impl Bezier {
     /// A Bézier from its control points: at least 2, all finite.
     pub fn new(points: Vec<DVec2>) -> Result<Self, GeomError> {
         if points.len() < 2 {
-            return Err(GeomError::Invalid(format!(
-                "a Bézier curve needs at least 2 control points, got {}",
-                points.len()
-            )));
+            return Err(Invalid::TooFew {
+                what: "a Bézier curve",
+                items: "control points",
+                needed: 2,
+                got: points.len(),
+            }
+            .into());
         }
-        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite(format!(
-                "control point {i} is ({}, {})",
-                points[i].x, points[i].y
-            )));
+        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+            return Err(NonFinite::ControlPoint {
+                index,
+                point: points[index],
+            }
+            .into());
         }
         Ok(Self { points })
     }

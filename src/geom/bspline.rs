@@ -14,7 +14,8 @@
 use glam::DVec2;
 
 use super::bezier::Bezier;
-use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
+use super::curve::{Derivs, MAX_DERIV, ParamCurve, det};
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
 /// A uniform quadratic B-spline curve, given by its control polygon (at least 3 finite points).
 /// Serialises as `{"control": [[x, y], …]}`; deserialisation validates like [`Self::new`].
@@ -58,16 +59,20 @@ impl QuadraticBSpline {
     /// (the curve then has a point with zero velocity, where curvature reports an error).
     pub fn new(control: Vec<DVec2>) -> Result<Self, GeomError> {
         if control.len() < 3 {
-            return Err(GeomError::Invalid(format!(
-                "a quadratic B-spline needs at least 3 control points, got {}",
-                control.len()
-            )));
+            return Err(Invalid::TooFew {
+                what: "a quadratic B-spline",
+                items: "control points",
+                needed: 3,
+                got: control.len(),
+            }
+            .into());
         }
-        if let Some(i) = control.iter().position(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite(format!(
-                "control point {i} is ({}, {})",
-                control[i].x, control[i].y
-            )));
+        if let Some(index) = control.iter().position(|p| !p.is_finite()) {
+            return Err(NonFinite::ControlPoint {
+                index,
+                point: control[index],
+            }
+            .into());
         }
         Ok(Self { control })
     }
@@ -110,7 +115,11 @@ impl QuadraticBSpline {
     /// ([`GeomError::Degenerate`]) or a non-finite t.
     pub fn curvature(&self, t: f64) -> Result<f64, GeomError> {
         if !t.is_finite() {
-            return Err(GeomError::NonFinite(format!("parameter t = {t}")));
+            return Err(NonFinite::Value {
+                name: "parameter t",
+                value: t,
+            }
+            .into());
         }
         let d = self.derivs_at(t, 2);
         curvature_of(d[1], d[2])
@@ -171,15 +180,13 @@ impl QuadraticBSpline {
 fn curvature_of(d1: DVec2, d2: DVec2) -> Result<f64, GeomError> {
     let s = d1.length();
     if s == 0.0 {
-        return Err(GeomError::Degenerate(
-            "zero velocity: curvature undefined".into(),
-        ));
+        return Err(Degenerate::ZeroVelocity.into());
     }
     let k = det(d1, d2) / (s * s * s);
     if k.is_finite() {
         Ok(k)
     } else {
-        Err(GeomError::NonFinite("curvature".into()))
+        Err(NonFinite::Computed("curvature").into())
     }
 }
 

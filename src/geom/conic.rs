@@ -4,7 +4,7 @@
 
 use glam::{DAffine2, DMat2, DMat3, DVec2, DVec3};
 
-use super::curve::GeomError;
+use super::error::{Degenerate, GeomError, NonFinite};
 
 /// a x² + 2b xy + c y² + 2d x + 2e y + f = 0.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -266,13 +266,13 @@ impl Conic {
     /// full pivoting). Errors if four are collinear or the points do not determine a unique conic.
     pub fn through_five_points(pts: &[DVec2; 5]) -> Result<Self, GeomError> {
         if pts.iter().any(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite("conic through five points".into()));
+            return Err(NonFinite::Computed("a point of the five").into());
         }
         // Centre and scale for conditioning.
         let c = pts.iter().copied().sum::<DVec2>() / 5.0;
         let s = pts.iter().map(|p| (*p - c).length()).fold(0.0f64, f64::max);
         if s == 0.0 {
-            return Err(GeomError::Degenerate("five coincident points".into()));
+            return Err(Degenerate::CoincidentPoints.into());
         }
         let rows: Vec<[f64; 6]> = pts
             .iter()
@@ -288,16 +288,14 @@ impl Conic {
                 ]
             })
             .collect();
-        let v = null_vector_5x6(&rows).ok_or_else(|| {
-            GeomError::Degenerate("the five points do not fix a unique conic".into())
-        })?;
+        let v = null_vector_5x6(&rows).ok_or(Degenerate::NoUniqueConic)?;
         let local = Conic::new(v[0], v[1], v[2], v[3], v[4], v[5]);
         // Undo the normalisation: x_local = (x − c)/s.
         let map = DAffine2::from_scale_angle_translation(DVec2::splat(s), 0.0, c);
         local
             .transformed(&map)
             .map(|k| k.normalized())
-            .ok_or_else(|| GeomError::Degenerate("conic through five points".into()))
+            .ok_or(GeomError::Degenerate(Degenerate::NoUniqueConic))
     }
 
     /// A parametrisation for sampling (one branch of a hyperbola: the one nearest `near`).

@@ -30,7 +30,8 @@
 use glam::DVec2;
 
 use super::conic::{Conic, ConicKind};
-use super::curve::{GeomError, det};
+use super::curve::det;
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
 /// Turning angles at least this close to π count as parallel end tangents for the Bézier form.
 pub const NEAR_PI: f64 = std::f64::consts::PI - 1e-7;
@@ -163,7 +164,7 @@ impl EndFrame {
         tan2: DVec2,
     ) -> Result<Self, GeomError> {
         if !(p0.is_finite() && p2.is_finite() && tan0.is_finite() && tan2.is_finite()) {
-            return Err(GeomError::NonFinite("conic arc end data".into()));
+            return Err(NonFinite::Computed("conic arc end data").into());
         }
         let c = p2 - p0;
         let chord_len = c.length();
@@ -171,9 +172,7 @@ impl EndFrame {
         let l2 = tan2.length();
         let scale = p0.abs().max(p2.abs()).max_element().max(1e-300);
         if chord_len <= 1e-15 * scale || l0 == 0.0 || l2 == 0.0 {
-            return Err(GeomError::Degenerate(
-                "conic arc with coincident ends or zero tangent".into(),
-            ));
+            return Err(Degenerate::ConicArcEnds.into());
         }
         let chord = c / chord_len;
         let t0 = tan0 / l0;
@@ -181,9 +180,7 @@ impl EndFrame {
         let a0 = det(t0, chord);
         let a2 = det(t2, chord);
         if a0 * a2 >= 0.0 {
-            return Err(GeomError::Invalid(
-                "end tangents do not bound a convex arc over the chord".into(),
-            ));
+            return Err(Invalid::NotConvex.into());
         }
         let sense = if a0 > 0.0 { 1.0 } else { -1.0 };
         let cr = det(t0, t2);
@@ -289,13 +286,19 @@ impl ConicArc {
     /// The member μ of the pencil of a validated frame.
     pub fn from_frame(f: &EndFrame, mu: f64) -> Result<Self, GeomError> {
         if !mu.is_finite() {
-            return Err(GeomError::NonFinite("pencil parameter".into()));
+            return Err(NonFinite::Value {
+                name: "pencil parameter μ",
+                value: mu,
+            }
+            .into());
         }
         if !f.admits(mu) {
-            return Err(GeomError::Invalid(format!(
-                "no bounded arc for μ = {mu} (turning {:.4} rad, μ_p = {})",
-                f.turning, f.mu_parabola
-            )));
+            return Err(Invalid::NoBoundedArc {
+                mu,
+                turning: f.turning,
+                mu_parabola: f.mu_parabola,
+            }
+            .into());
         }
         Ok(Self {
             p0: f.p0,
@@ -311,9 +314,7 @@ impl ConicArc {
     pub fn parabolic(p0: DVec2, tan0: DVec2, p2: DVec2, tan2: DVec2) -> Result<Self, GeomError> {
         let f = EndFrame::new(p0, tan0, p2, tan2)?;
         if f.turning >= std::f64::consts::PI {
-            return Err(GeomError::Invalid(
-                "a parabolic arc cannot turn by π or more".into(),
-            ));
+            return Err(Invalid::ParabolaTurnsPi.into());
         }
         Self::from_frame(&f, f.mu_parabola)
     }
@@ -321,9 +322,7 @@ impl ConicArc {
     /// The arc given as a rational quadratic Bézier with weights (1, w, 1), w > 0.
     pub fn from_rational_quad(q: &RationalQuad) -> Result<Self, GeomError> {
         if !(q.w.is_finite() && q.w > 0.0) {
-            return Err(GeomError::Invalid(
-                "rational quadratic weight must be > 0".into(),
-            ));
+            return Err(Invalid::NonPositiveWeight.into());
         }
         let f = EndFrame::new(q.p0, q.p1 - q.p0, q.p2, q.p2 - q.p1)?;
         Self::from_frame(&f, f.mu_parabola / (q.w * q.w))

@@ -17,7 +17,8 @@ use super::bezier::Bezier;
 use super::conic::ConicKind;
 use super::conic_arc::{ConicArc, EndFrame};
 use super::conic_spline::{ArcType, ConicSpline};
-use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve};
+use super::curve::{Derivs, MAX_DERIV, ParamCurve};
+use super::error::{GeomError, Invalid, NonFinite};
 use super::jet::Taylor;
 
 /// One piece of a [`ConicPath`].
@@ -150,20 +151,28 @@ impl ConicPath {
     /// start).
     pub fn new(mut pieces: Vec<ConicPiece>) -> Result<Self, GeomError> {
         if pieces.is_empty() {
-            return Err(GeomError::Invalid(
-                "a conic path needs at least one piece".into(),
-            ));
+            return Err(Invalid::TooFew {
+                what: "a conic path",
+                items: "pieces",
+                needed: 1,
+                got: 0,
+            }
+            .into());
         }
         for (i, p) in pieces.iter_mut().enumerate() {
             match p {
                 ConicPiece::Line { p0, p2 } => {
                     if !(p0.is_finite() && p2.is_finite()) {
-                        return Err(GeomError::NonFinite(format!("conic path piece {i}")));
+                        let point = if p0.is_finite() { *p2 } else { *p0 };
+                        return Err(NonFinite::PiecePoint { piece: i, point }.into());
                     }
                 }
                 ConicPiece::Arc { arc } => {
                     *arc = ConicArc::new(arc.p0, arc.tangent0, arc.p2, arc.tangent2, arc.mu)
-                        .map_err(|e| GeomError::Invalid(format!("conic path piece {i}: {e}")))?;
+                        .map_err(|e| Invalid::ConicPathPiece {
+                            index: i,
+                            error: Box::new(e),
+                        })?;
                 }
             }
         }
@@ -177,10 +186,12 @@ impl ConicPath {
             let (end, start) = (pieces[i - 1].end(), pieces[i].start());
             let gap = (end - start).length();
             if gap > 1e-9 * extent {
-                return Err(GeomError::Invalid(format!(
-                    "conic path pieces {} and {i} do not meet (gap {gap})",
-                    i - 1
-                )));
+                return Err(Invalid::PiecesDoNotMeet {
+                    from: i - 1,
+                    to: i,
+                    gap,
+                }
+                .into());
             }
             match &mut pieces[i] {
                 ConicPiece::Line { p0, .. } => *p0 = end,
@@ -223,7 +234,7 @@ impl ConicPath {
     pub fn with_joint_moved(&self, i: usize, p: DVec2) -> Result<ConicPath, GeomError> {
         let n = self.pieces.len();
         if i > n {
-            return Err(GeomError::Invalid(format!("no joint {i}")));
+            return Err(Invalid::NoJoint(i).into());
         }
         let mut pieces = self.pieces.clone();
         let moved = |piece: &mut ConicPiece, start: bool| -> Result<(), GeomError> {

@@ -20,6 +20,7 @@ use super::bezier::Bezier;
 use super::curve::{ParamCurve, det};
 use super::invariants::affine_local;
 use super::numeric::bracketed_root;
+use super::numeric::tolerance::CORNER_PROBE;
 
 /// Grid intervals per smooth piece for curves without polynomial structure.
 pub const GRID_SAMPLES: usize = 4096;
@@ -209,11 +210,11 @@ fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
 }
 
 /// The joints of a curve ([`ParamCurve::breaks`]) where its tangent direction jumps (corners of
-/// a path): the unit tangents 1e-7 of the domain either side differ by more than rounding
+/// a path): the unit tangents [`CORNER_PROBE`] of the domain either side differ by more than rounding
 /// (cos < 1 − 1e-8, or |sin| > 1e-4). Sorted.
 pub fn corners(c: &impl ParamCurve) -> Vec<f64> {
     let (a, b) = c.domain();
-    let h = 1e-7 * (b - a);
+    let h = CORNER_PROBE * (b - a);
     c.breaks()
         .into_iter()
         .filter(|&t| t > a && t < b && is_corner(c, t, h))

@@ -129,22 +129,4 @@ impl<F: Fn(f64, usize) -> Derivs> ParamCurve for FnCurve<F> {
     }
 }
 
-/// Errors shared by the geometry core: degenerate or invalid input never panics.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum GeomError {
-    /// A coordinate or parameter is NaN or infinite.
-    #[error("non-finite input: {0}")]
-    NonFinite(String),
-    /// The input has too few points / the wrong shape.
-    #[error("invalid input: {0}")]
-    Invalid(String),
-    /// The curve is degenerate for the requested operation (straight, a point, zero area...).
-    #[error("degenerate curve: {0}")]
-    Degenerate(String),
-    /// An iterative method did not reach its tolerance.
-    #[error("no convergence: {0}")]
-    NoConvergence(String),
-    /// The caller asked the computation to stop (its inputs changed).
-    #[error("cancelled")]
-    Cancelled,
-}
+pub use super::error::GeomError;

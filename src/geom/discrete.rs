@@ -9,7 +9,8 @@
 use glam::{DAffine2, DVec2};
 
 use super::conic::{Conic, ConicKind};
-use super::curve::{GeomError, det};
+use super::curve::det;
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
 /// Affine polyline coordinates (Käferböck eq. (1)): A_i = det(v_{i−1}, v_i) for i = 1..N−1 and
 /// B_i = det(v_{i−1}, v_{i+1}) for i = 1..N−2, with v_i = x_{i+1} − x_i.
@@ -124,20 +125,25 @@ impl OsculatingCurvatures {
 /// Errors: non-finite input ([`GeomError::NonFinite`]), A = 0 or k ≥ 4 ([`GeomError::Degenerate`]:
 /// for k ≥ 4 the quadruple has no osculating conic with centre ξ_i).
 pub fn osculating_curvatures(a: f64, k: f64) -> Result<OsculatingCurvatures, GeomError> {
-    if !a.is_finite() || !k.is_finite() {
-        return Err(GeomError::NonFinite(format!(
-            "osculating curvatures of A = {a}, k = {k}"
-        )));
+    if !a.is_finite() {
+        return Err(NonFinite::Value {
+            name: "A",
+            value: a,
+        }
+        .into());
+    }
+    if !k.is_finite() {
+        return Err(NonFinite::Value {
+            name: "k",
+            value: k,
+        }
+        .into());
     }
     if a == 0.0 {
-        return Err(GeomError::Degenerate(
-            "A = 0: the polyline is not an affine arc length polyline".into(),
-        ));
+        return Err(Degenerate::ZeroArea.into());
     }
     if k >= 4.0 {
-        return Err(GeomError::Degenerate(format!(
-            "k = {k} ≥ 4: no osculating conic (Käferböck eq. (7) needs k < 4)"
-        )));
+        return Err(Degenerate::NoOsculatingConic { k }.into());
     }
     let ca = a.cbrt();
     let middle = k / (ca * ca);
@@ -154,12 +160,14 @@ pub fn osculating_curvatures(a: f64, k: f64) -> Result<OsculatingCurvatures, Geo
 /// Errors: non-finite k, or k ≥ 4 (no osculating conic).
 pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomError> {
     if !k.is_finite() {
-        return Err(GeomError::NonFinite(format!("curvature k = {k}")));
+        return Err(NonFinite::Value {
+            name: "curvature k",
+            value: k,
+        }
+        .into());
     }
     if k >= 4.0 {
-        return Err(GeomError::Degenerate(format!(
-            "k = {k} ≥ 4: no osculating conic"
-        )));
+        return Err(Degenerate::NoOsculatingConic { k }.into());
     }
     Ok(if k.abs() <= zero_tol {
         ConicKind::Parabola
@@ -195,21 +203,23 @@ pub struct AalQuadruple {
 /// `aal_tol`, or a negative or NaN `aal_tol` ([`GeomError::Invalid`]).
 pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, GeomError> {
     if aal_tol.is_nan() || aal_tol < 0.0 {
-        return Err(GeomError::Invalid(format!(
-            "affine arc length tolerance {aal_tol}"
-        )));
+        return Err(Invalid::Tolerance {
+            name: "affine arc length tolerance",
+            allowed: "≥ 0",
+            value: aal_tol,
+        }
+        .into());
     }
-    if let Some(j) = quad.iter().position(|p| !p.is_finite()) {
-        return Err(GeomError::NonFinite(format!(
-            "vertex {j} of the quadruple is ({}, {})",
-            quad[j].x, quad[j].y
-        )));
+    if let Some(index) = quad.iter().position(|p| !p.is_finite()) {
+        return Err(NonFinite::QuadrupleVertex {
+            index,
+            point: quad[index],
+        }
+        .into());
     }
     let v = [quad[1] - quad[0], quad[2] - quad[1], quad[3] - quad[2]];
     if v.contains(&DVec2::ZERO) {
-        return Err(GeomError::Degenerate(
-            "coincident consecutive vertices in the quadruple".into(),
-        ));
+        return Err(Degenerate::CoincidentVertices.into());
     }
     let a1 = det(v[0], v[1]);
     let a2 = det(v[1], v[2]);
@@ -217,24 +227,22 @@ pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, Ge
     if a1.abs() <= COLLINEAR * v[0].length() * v[1].length()
         || a2.abs() <= COLLINEAR * v[1].length() * v[2].length()
     {
-        return Err(GeomError::Degenerate(
-            "A = 0: three consecutive vertices are collinear".into(),
-        ));
+        return Err(Degenerate::CollinearVertices.into());
     }
     if a1.signum() != a2.signum() || (a1 - a2).abs() > aal_tol * a1.abs().max(a2.abs()) {
-        return Err(GeomError::Invalid(format!(
-            "not an affine arc length quadruple: A_i = {a1}, A_(i+1) = {a2}"
-        )));
+        return Err(Invalid::NotAalQuadruple { a1, a2 }.into());
     }
     let a = 0.5 * (a1 + a2);
     let k = 2.0 - det(v[0], v[2]) / a;
     if !k.is_finite() {
-        return Err(GeomError::NonFinite(format!("curvature k = {k}")));
+        return Err(NonFinite::Value {
+            name: "curvature k",
+            value: k,
+        }
+        .into());
     }
     if k >= 4.0 {
-        return Err(GeomError::Degenerate(format!(
-            "k = {k} ≥ 4: no osculating conic with centre ξ_i"
-        )));
+        return Err(Degenerate::NoOsculatingConic { k }.into());
     }
     let n1 = v[1] - v[0];
     let n2 = v[2] - v[1];
@@ -357,12 +365,10 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
         tangent_row(mid(2), p[3] - p[2]),
     ];
 
-    let mut outer = null_vector_ls(&outer_rows).ok_or_else(|| {
-        GeomError::Degenerate("outer osculating conic: rank-deficient conditions".into())
-    })?;
-    let mut inner = null_vector_ls(&inner_rows).ok_or_else(|| {
-        GeomError::Degenerate("inner osculating conic: rank-deficient conditions".into())
-    })?;
+    let mut outer =
+        null_vector_ls(&outer_rows).ok_or(Degenerate::RankDeficient { which: "outer" })?;
+    let mut inner =
+        null_vector_ls(&inner_rows).ok_or(Degenerate::RankDeficient { which: "inner" })?;
 
     // Signs: Q decreases towards the concave side (the direction of n̄) at a point on the conic.
     let (pl1, pl2) = (p[1], 0.5 * (p[1] + p[2]));
@@ -376,9 +382,7 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
     let dot5 = |u: &[f64; 6], w: &[f64; 6]| (0..5).map(|j| u[j] * w[j]).sum::<f64>();
     let lam = dot5(&inner, &outer) / dot5(&outer, &outer);
     if !(lam.is_finite() && lam > 0.0) {
-        return Err(GeomError::Degenerate(
-            "inner and outer osculating conics are not homothetic".into(),
-        ));
+        return Err(Degenerate::NotHomothetic.into());
     }
     let sigma = (1.0 - 0.25 * q.k).sqrt();
     let t = 1.0 / (1.0 + sigma);
@@ -388,12 +392,12 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
     let to_global = |v: [f64; 6]| -> Result<Conic, GeomError> {
         let c = Conic::new(v[0], v[1], v[2], v[3], v[4], v[5])
             .transformed(&map)
-            .ok_or_else(|| GeomError::Degenerate("zero-size quadruple".into()))?
+            .ok_or(Degenerate::ZeroSizeQuadruple)?
             .normalized();
         if c.coeffs().iter().all(|x| x.is_finite()) {
             Ok(c)
         } else {
-            Err(GeomError::NonFinite("osculating conic coefficients".into()))
+            Err(NonFinite::Computed("osculating conic coefficients").into())
         }
     };
     Ok(OsculatingConics {
@@ -424,11 +428,12 @@ pub fn osculating_conic_at(
     aal_tol: f64,
 ) -> Result<Conic, GeomError> {
     if i == 0 || i + 2 >= x.len() {
-        return Err(GeomError::Invalid(format!(
-            "osculating conic index {i} outside 1..={} of a polyline with {} vertices",
-            x.len() as isize - 3,
-            x.len()
-        )));
+        return Err(Invalid::ConicIndex {
+            index: i,
+            max: x.len() as isize - 3,
+            vertices: x.len(),
+        }
+        .into());
     }
     let quad = [x[i - 1], x[i], x[i + 1], x[i + 2]];
     osculating_conic(&quad, which, aal_tol)
@@ -573,10 +578,13 @@ pub fn affine_length_l2(x: &[DVec2]) -> Result<f64, GeomError> {
 pub fn chaikin(x: &[DVec2], levels: usize) -> Result<Vec<DVec2>, GeomError> {
     check_finite_2d(x)?;
     if x.len() < 2 {
-        return Err(GeomError::Invalid(format!(
-            "Chaikin subdivision needs at least 2 vertices, got {}",
-            x.len()
-        )));
+        return Err(Invalid::TooFew {
+            what: "Chaikin subdivision",
+            items: "vertices",
+            needed: 2,
+            got: x.len(),
+        }
+        .into());
     }
     check_subdivision_size(x.len() - 1, levels)?;
     let mut cur = x.to_vec();
@@ -604,16 +612,16 @@ pub fn lane_riesenfeld<const D: usize>(
 ) -> Result<Vec<[f64; D]>, GeomError> {
     check_finite_nd(x)?;
     if degree == 0 {
-        return Err(GeomError::Invalid(
-            "Lane–Riesenfeld refinement needs degree ≥ 1".into(),
-        ));
+        return Err(Invalid::ZeroDegree.into());
     }
     if 2 * x.len() <= degree {
-        return Err(GeomError::Invalid(format!(
-            "Lane–Riesenfeld refinement of degree {degree} needs more than {} vertices, got {}",
-            degree / 2,
-            x.len()
-        )));
+        return Err(Invalid::TooFew {
+            what: "Lane–Riesenfeld refinement of this degree",
+            items: "vertices",
+            needed: degree / 2 + 1,
+            got: x.len(),
+        }
+        .into());
     }
     check_subdivision_size(x.len(), 1)?;
     let mut cur: Vec<[f64; D]> = x.iter().flat_map(|p| [*p, *p]).collect();
@@ -638,7 +646,7 @@ pub fn lane_riesenfeld<const D: usize>(
 pub fn affine_lengths<const D: usize>(x: &[[f64; D]]) -> Result<Vec<f64>, GeomError> {
     check_finite_nd(x)?;
     if D == 0 {
-        return Err(GeomError::Invalid("affine length in R^0".into()));
+        return Err(Invalid::ZeroDimension.into());
     }
     if x.len() < D + 1 {
         return Ok(Vec::new());
@@ -693,17 +701,26 @@ fn det_columns<const D: usize>(cols: &[[f64; D]]) -> f64 {
 
 fn check_finite_2d(x: &[DVec2]) -> Result<(), GeomError> {
     match x.iter().position(|p| !p.is_finite()) {
-        Some(i) => Err(GeomError::NonFinite(format!(
-            "vertex {i} is ({}, {})",
-            x[i].x, x[i].y
-        ))),
+        Some(index) => Err(NonFinite::Vertex {
+            index,
+            point: x[index],
+        }
+        .into()),
         None => Ok(()),
     }
 }
 
 fn check_finite_nd<const D: usize>(x: &[[f64; D]]) -> Result<(), GeomError> {
     match x.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-        Some(i) => Err(GeomError::NonFinite(format!("vertex {i} is {:?}", x[i]))),
+        Some(vertex) => {
+            let axis = x[vertex].iter().position(|c| !c.is_finite()).unwrap_or(0);
+            Err(NonFinite::Coordinate {
+                vertex,
+                axis,
+                value: x[vertex][axis],
+            }
+            .into())
+        }
         None => Ok(()),
     }
 }
@@ -716,8 +733,11 @@ fn check_subdivision_size(n: usize, levels: usize) -> Result<(), GeomError> {
     if fits {
         Ok(())
     } else {
-        Err(GeomError::Invalid(format!(
-            "subdivision of {n} edges by {levels} levels exceeds {MAX_SUBDIVISION_POINTS} vertices"
-        )))
+        Err(Invalid::SubdivisionTooLarge {
+            edges: n,
+            levels,
+            max: MAX_SUBDIVISION_POINTS,
+        }
+        .into())
     }
 }

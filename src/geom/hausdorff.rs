@@ -24,7 +24,13 @@
 use glam::DVec2;
 
 use super::conic_arc::{ConicArc, EndFrame, RationalQuad};
-use super::curve::{GeomError, ParamCurve, det};
+use super::curve::{ParamCurve, det};
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
+use super::numeric::{brent_root, golden_max};
+
+/// Parameter accuracy of a displacement extremum, relative to the piece's span: d is stationary
+/// there, so an error δ in t changes d by O(δ²), 1e-16 of the span squared: below rounding.
+const EXTREMUM_T_TOL: f64 = 1e-8;
 
 /// One evaluated curve point with its first-order frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -410,14 +416,14 @@ pub fn normal_extrema_hinted(
                     None => f64::NAN,
                 }
             };
-            // A hint inside the interval that brackets the root within 1e-8 of the span (Brent's
-            // accuracy here) is taken as it is.
+            // A hint inside the interval that brackets the root within EXTREMUM_T_TOL of the span
+            // (Brent's accuracy here) is taken as it is.
             let hinted = hints
                 .iter()
                 .copied()
                 .find(|&h| h > a && h < b)
                 .filter(|&h| {
-                    let delta = 0.5e-8 * span;
+                    let delta = 0.5 * EXTREMUM_T_TOL * span;
                     let (gl, gr) = (g(h - delta), g(h + delta));
                     gl.signum() == da.signum()
                         && gr.signum() == -da.signum()
@@ -426,7 +432,7 @@ pub fn normal_extrema_hinted(
                 });
             let t = match hinted {
                 Some(h) => h,
-                None => brent_root(g, a, b, da, db, 1e-8 * span, 60)?,
+                None => brent_root(g, a, b, da, db, EXTREMUM_T_TOL * span, 60)?,
             };
             let s = CurveSample::new(curve, t)?;
             let (d, _, _) = displacement(f, mu, &s)?;
@@ -493,10 +499,12 @@ pub fn arc_hausdorff(
     arc: &ConicArc,
 ) -> Result<HausdorffReport, GeomError> {
     if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
-        return Err(GeomError::Invalid("parameter interval".into()));
+        if !(t0.is_finite() && t1.is_finite()) {
+            return Err(NonFinite::Domain { a: t0, b: t1 }.into());
+        }
+        return Err(Invalid::EmptyDomain { a: t0, b: t1 }.into());
     }
-    let grid = PieceGrid::new(curve, t0, t1)
-        .ok_or_else(|| GeomError::Degenerate("singular curve point".into()))?;
+    let grid = PieceGrid::new(curve, t0, t1).ok_or(Degenerate::Singular { t0, t1 })?;
     let f = arc.frame();
     if let Some(ex) = normal_extrema(curve, &grid, &f, arc.mu) {
         return Ok(HausdorffReport {
@@ -532,19 +540,17 @@ pub fn rational_pieces(arc: &ConicArc) -> Result<Vec<RationalQuad>, GeomError> {
         tx = -tx;
     }
     let mut out = Vec::new();
-    for (a, ta, b, tb) in [(f.p0, f.t0, x, tx), (x, tx, f.p2, f.t2)] {
+    for (index, (a, ta, b, tb)) in [(f.p0, f.t0, x, tx), (x, tx, f.p2, f.t2)]
+        .into_iter()
+        .enumerate()
+    {
         let sf = EndFrame::new(a, ta, b, tb)?;
         // μ' of the sub-arc: the pencil member through a further arc point between a and b.
         let mid_phi = if a == f.p0 { 0.25 * span } else { 0.75 * span };
         let y = arc.point_on_ray(mid_phi);
-        let mu = sf
-            .mu_through(y)
-            .ok_or_else(|| GeomError::Degenerate("sub-arc".into()))?;
+        let mu = sf.mu_through(y).ok_or(Degenerate::SubArc { index })?;
         let sub = ConicArc::from_frame(&sf, mu)?;
-        out.push(
-            sub.rational_quad()
-                .ok_or_else(|| GeomError::Degenerate("sub-arc turns by π".into()))?,
-        );
+        out.push(sub.rational_quad().ok_or(Degenerate::SubArc { index })?);
     }
     Ok(out)
 }
@@ -573,6 +579,11 @@ pub fn dense_hausdorff(
     dense_hausdorff_fns(&crv_pt, (t0, t1), &arc_pt, (0.0, k), n)
 }
 
+/// Parameter accuracy of the foot points of the direct method, relative to the bracketing
+/// sample interval: the distance is read at the foot, and near rounding there keeps the
+/// certificate as exact as the samples allow.
+const FOOT_T_TOL: f64 = 1e-15;
+
 /// Two-sided Hausdorff distance between two parametric curves given as closures u ↦ (x(u), x'(u))
 /// on parameter intervals (piecewise smooth is fine). Each is sampled at `n` + 1 equally spaced
 /// parameters; for every sample the nearest sample of the other curve brackets the foot point,
@@ -596,7 +607,7 @@ pub fn dense_hausdorff_fns(
     let xa: Vec<DVec2> = pa.iter().map(|&t| a(t).0).collect();
     let xb: Vec<DVec2> = pb.iter().map(|&t| b(t).0).collect();
     if xa.iter().chain(xb.iter()).any(|p| !p.is_finite()) {
-        return Err(GeomError::NonFinite("curve sample".into()));
+        return Err(NonFinite::Computed("a curve sample").into());
     }
     // Distance from p to the side given by (params, points, evaluator).
     fn dist_to(
@@ -629,7 +640,7 @@ pub fn dense_hausdorff_fns(
             let (ga, gb) = (g(ua), g(ub));
             if ga < 0.0
                 && gb > 0.0
-                && let Some(u) = brent_root(g, ua, ub, ga, gb, 1e-15 * (ub - ua).abs(), 100)
+                && let Some(u) = brent_root(g, ua, ub, ga, gb, FOOT_T_TOL * (ub - ua).abs(), 100)
             {
                 dmin = dmin.min((eval(u).0 - p).length());
             }
@@ -658,124 +669,13 @@ pub fn dense_hausdorff_fns(
             h = h.max(vals[i]);
             let lo = from_params[i.saturating_sub(1)];
             let hi = from_params[(i + 1).min(from_params.len() - 1)];
-            h = h.max(golden_max(&dist, lo, hi, 60));
+            h = h.max(golden_max(dist, lo, hi, 60));
         }
     }
     if !h.is_finite() {
-        return Err(GeomError::NonFinite("Hausdorff distance".into()));
+        return Err(NonFinite::Computed("Hausdorff distance").into());
     }
     Ok(h)
-}
-
-/// Maximum of f on [a, b] by golden-section search (`iters` steps).
-pub fn golden_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64, iters: usize) -> f64 {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (a, b);
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let mut fc = f(c);
-    let mut fd = f(d);
-    let mut best = fc.max(fd);
-    for _ in 0..iters {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-        best = best.max(fc).max(fd);
-    }
-    best
-}
-
-/// Brent's root finder on [a, b] with f(a) = fa, f(b) = fb of opposite signs (or one zero).
-/// Returns `None` if the bracket is invalid or f returns NaN.
-pub fn brent_root(
-    f: impl Fn(f64) -> f64,
-    a: f64,
-    b: f64,
-    fa: f64,
-    fb: f64,
-    xtol: f64,
-    maxit: usize,
-) -> Option<f64> {
-    let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
-    if fa == 0.0 {
-        return Some(a);
-    }
-    if fb == 0.0 {
-        return Some(b);
-    }
-    if !(fa.is_finite() && fb.is_finite()) || fa.signum() == fb.signum() {
-        return None;
-    }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..maxit {
-        if fb.signum() == fc.signum() {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
-        let m = 0.5 * (c - b);
-        if m.abs() <= tol || fb == 0.0 {
-            return Some(b);
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol { d } else { tol.copysign(m) };
-        fb = f(b);
-        if !fb.is_finite() {
-            return None;
-        }
-    }
-    Some(b)
 }
 
 #[cfg(test)]
@@ -801,12 +701,6 @@ mod tests {
                 d
             },
         }
-    }
-
-    #[test]
-    fn brent_finds_cubic_root() {
-        let r = brent_root(|x| x * x * x - 2.0, 0.0, 2.0, -2.0, 6.0, 1e-15, 100).expect("root");
-        assert!((r - 2f64.cbrt()).abs() < 1e-14);
     }
 
     #[test]

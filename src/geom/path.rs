@@ -10,7 +10,8 @@
 use glam::{DAffine2, DVec2};
 
 use super::bezier::Bezier;
-use super::curve::{Derivs, GeomError, ParamCurve, det};
+use super::curve::{Derivs, ParamCurve, det};
+use super::error::{GeomError, Invalid, NonFinite};
 
 /// Default relative tolerance for "consecutive segments share their end points": the gap between
 /// the end of one segment and the start of the next may be at most this times the diagonal of the
@@ -142,29 +143,38 @@ impl Path {
         rel_tol: f64,
     ) -> Result<Self, GeomError> {
         if segments.is_empty() {
-            return Err(GeomError::Invalid(
-                "a path needs at least one segment".into(),
-            ));
+            return Err(Invalid::TooFew {
+                what: "a path",
+                items: "segments",
+                needed: 1,
+                got: 0,
+            }
+            .into());
         }
         if !(rel_tol.is_finite() && rel_tol >= 0.0) {
-            return Err(GeomError::Invalid(format!(
-                "join tolerance must be finite and ≥ 0, got {rel_tol}"
-            )));
+            return Err(Invalid::Tolerance {
+                name: "join tolerance",
+                allowed: "finite and ≥ 0",
+                value: rel_tol,
+            }
+            .into());
         }
         for (i, s) in segments.iter().enumerate() {
             let n = s.points().len();
             if !(2..=4).contains(&n) {
-                return Err(GeomError::Invalid(format!(
-                    "path segment {i} has {n} control points; lines, quadratics and cubics \
-                     (2 to 4) are allowed"
-                )));
+                return Err(Invalid::SegmentDegree {
+                    segment: i,
+                    points: n,
+                }
+                .into());
             }
             if let Some(j) = s.points().iter().position(|p| !p.is_finite()) {
-                let p = s.points()[j];
-                return Err(GeomError::NonFinite(format!(
-                    "path segment {i}, control point {j} is ({}, {})",
-                    p.x, p.y
-                )));
+                return Err(NonFinite::PathControlPoint {
+                    segment: i,
+                    index: j,
+                    point: s.points()[j],
+                }
+                .into());
             }
         }
         let tol = rel_tol * control_extent(&segments);
@@ -176,14 +186,13 @@ impl Path {
             let start = segments[j].points()[0];
             let gap = (end - start).length();
             if gap > tol {
-                let what = if j == 0 {
-                    "the closing joint (last segment's end to first segment's start)".to_string()
-                } else {
-                    format!("segment {i}'s end and segment {j}'s start")
-                };
-                return Err(GeomError::Invalid(format!(
-                    "path is not connected: {what} are {gap:e} apart (tolerance {tol:e})"
-                )));
+                return Err(Invalid::NotConnected {
+                    from: i,
+                    to: j,
+                    gap,
+                    tolerance: tol,
+                }
+                .into());
             }
             segments[j].points_mut()[0] = end;
         }
@@ -194,10 +203,13 @@ impl Path {
     /// unless the last point already equals the first.
     pub fn polyline(points: &[DVec2], closed: bool) -> Result<Self, GeomError> {
         if points.len() < 2 {
-            return Err(GeomError::Invalid(format!(
-                "a polyline needs at least 2 points, got {}",
-                points.len()
-            )));
+            return Err(Invalid::TooFew {
+                what: "a polyline",
+                items: "points",
+                needed: 2,
+                got: points.len(),
+            }
+            .into());
         }
         let mut segs = Vec::with_capacity(points.len());
         for w in points.windows(2) {

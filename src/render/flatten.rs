@@ -9,7 +9,7 @@
 
 use glam::DVec2;
 
-use crate::geom::{GeomError, ParamCurve};
+use crate::geom::{GeomError, Invalid, NonFinite, ParamCurve};
 
 /// Deepest bisection of one interval (2⁻⁴⁰ of it).
 const MAX_DEPTH: u32 = 40;
@@ -30,13 +30,18 @@ pub fn doc_tolerance(px: f64, scale: f64) -> f64 {
 
 fn check_args(t0: f64, t1: f64, tol: f64) -> Result<(), GeomError> {
     if !(t0.is_finite() && t1.is_finite()) {
-        return Err(GeomError::NonFinite(format!("domain [{t0}, {t1}]")));
+        return Err(NonFinite::Domain { a: t0, b: t1 }.into());
     }
     if t1 <= t0 {
-        return Err(GeomError::Invalid(format!("empty domain [{t0}, {t1}]")));
+        return Err(Invalid::EmptyDomain { a: t0, b: t1 }.into());
     }
     if tol.is_nan() || tol <= 0.0 {
-        return Err(GeomError::Invalid(format!("tolerance {tol} must be > 0")));
+        return Err(Invalid::Tolerance {
+            name: "flattening tolerance",
+            allowed: "> 0",
+            value: tol,
+        }
+        .into());
     }
     Ok(())
 }
@@ -70,7 +75,7 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
         if d[0].is_finite() && d[2].is_finite() {
             Ok((d[0], d[2]))
         } else {
-            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+            Err(NonFinite::CurveAt { t }.into())
         }
     };
     let mut out = vec![eval(a)?.0];
@@ -133,7 +138,7 @@ pub fn flatten_fn(
         if p.is_finite() {
             Ok(p)
         } else {
-            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+            Err(NonFinite::CurveAt { t }.into())
         }
     };
     let mut out = vec![eval(t0)?];

@@ -8,6 +8,7 @@
 use glam::DVec2;
 
 use super::super::curve::det;
+use super::super::numeric::{Golden, golden_search};
 use super::replacement::Replacement;
 
 /// What one construction of a piece gives: the vertices, their τ, and ψ.
@@ -96,10 +97,8 @@ pub(super) fn construct(
     }
 }
 
-const INV_PHI: f64 = 0.618_033_988_749_894_8;
-
-/// Golden section search for t1 on [lo, hi] (Käferböck 4.2) with the interior points recomputed
-/// from the bracket ends each step; stops when hi − lo ≤ tol (hi0 − lo0).
+/// The golden section search for t1 on [lo, hi] (Käferböck 4.2) by [`golden_search`], ψ ordered
+/// by [`Built::better_than`]; stops when hi − lo ≤ tol (hi0 − lo0) or after `max_iter` steps.
 pub(super) fn golden(
     rep: &Replacement,
     spec: &PieceSpec,
@@ -109,64 +108,13 @@ pub(super) fn golden(
     hi0: f64,
     tol: f64,
     max_iter: usize,
-) -> (f64, Built, usize, usize, (f64, f64), bool) {
-    let mut a = lo0;
-    let mut d = hi0;
-    let mut b = d - INV_PHI * (d - a);
-    let mut c = a + INV_PHI * (d - a);
-    let mut fb = Built::default();
-    let mut fc = Built::default();
-    construct(rep, spec, x0, tau0, b, &mut fb);
-    construct(rep, spec, x0, tau0, c, &mut fc);
-    let mut evals = 2;
-    let mut iters = 0;
-    let width0 = hi0 - lo0;
-    let mut converged = false;
-    while iters < max_iter {
-        if d - a <= tol * width0 {
-            converged = true;
-            break;
-        }
-        iters += 1;
-        if !fc.better_than(&fb) {
-            // Minimum in [a, c]: c ← b, new b from the ends.
-            d = c;
-            c = b;
-            std::mem::swap(&mut fc, &mut fb);
-            b = d - INV_PHI * (d - a);
-            if !(a < b && b < c) {
-                b = 0.5 * (a + c);
-                if !(a < b && b < c) {
-                    break;
-                }
-            }
-            construct(rep, spec, x0, tau0, b, &mut fb);
-        } else {
-            a = b;
-            b = c;
-            std::mem::swap(&mut fb, &mut fc);
-            c = a + INV_PHI * (d - a);
-            if !(b < c && c < d) {
-                c = 0.5 * (b + d);
-                if !(b < c && c < d) {
-                    break;
-                }
-            }
-            construct(rep, spec, x0, tau0, c, &mut fc);
-        }
-        evals += 1;
-    }
-    let t1 = 0.5 * (b + c);
-    let mut best = Built::default();
-    construct(rep, spec, x0, tau0, t1, &mut best);
-    evals += 1;
-    // Keep the better of the midpoint and the two interior points.
-    let (t1, best) = if fb.better_than(&best) && fb.better_than(&fc) {
-        (b, fb)
-    } else if fc.better_than(&best) {
-        (c, fc)
-    } else {
-        (t1, best)
-    };
-    (t1, best, iters, evals, (a, d), converged)
+) -> Golden<Built> {
+    golden_search(
+        |t1, out: &mut Built| construct(rep, spec, x0, tau0, t1, out),
+        Built::better_than,
+        lo0,
+        hi0,
+        tol * (hi0 - lo0),
+        max_iter,
+    )
 }

@@ -59,7 +59,8 @@ mod sampling;
 use glam::DVec2;
 use serde::Serialize;
 
-use super::curve::{GeomError, ParamCurve};
+use super::curve::ParamCurve;
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
 pub use pieces::affine_arc_length_polyline_split;
 
@@ -219,25 +220,18 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
     splits.extend(super::critical::cusps(&curve));
     splits.sort_by(f64::total_cmp);
     affine_arc_length_polyline_split(curve, params, &splits).map_err(|e| match e {
-        // The construction follows a smooth curve; a failure on one with corners says where.
-        GeomError::Degenerate(m) => {
-            // (Not where the curve or a piece is straight or a point: splitting cannot help.)
-            let c = if m.contains("is straight") || m.contains("single point") {
-                Vec::new()
+        // The construction follows a smooth curve; a failure on one with corners says where
+        // (not where the curve or a piece is straight or a point: splitting cannot help).
+        GeomError::Degenerate(d) if d.is_construction_failure() => {
+            let corners = super::critical::corners(&curve);
+            if corners.is_empty() {
+                GeomError::Degenerate(d)
             } else {
-                super::critical::corners(&curve)
-            };
-            if c.is_empty() {
-                GeomError::Degenerate(m)
-            } else {
-                let at: Vec<String> = c.iter().take(4).map(|t| format!("{t:.4}")).collect();
-                let more = if c.len() > 4 { ", …" } else { "" };
-                GeomError::Degenerate(format!(
-                    "{m}; the curve has {} corner(s), at t = {}{more}, and affine arc length \
-                     polylines need a curve without corners (split it there)",
-                    c.len(),
-                    at.join(", ")
-                ))
+                Degenerate::AtCorners {
+                    cause: Box::new(d),
+                    corners,
+                }
+                .into()
             }
         }
         other => other,
@@ -246,10 +240,10 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
 
 fn check_domain(a: f64, b: f64) -> Result<(), GeomError> {
     if !(a.is_finite() && b.is_finite()) {
-        return Err(GeomError::NonFinite(format!("domain [{a}, {b}]")));
+        return Err(NonFinite::Domain { a, b }.into());
     }
     if !(a < b) {
-        return Err(GeomError::Invalid(format!("empty domain [{a}, {b}]")));
+        return Err(Invalid::EmptyDomain { a, b }.into());
     }
     Ok(())
 }

@@ -9,19 +9,35 @@
 
 use glam::DVec2;
 
-use super::super::curve::{GeomError, ParamCurve};
+use super::super::curve::ParamCurve;
 use super::super::discrete::discrete_affine_curvature;
+use super::super::error::{Degenerate, GeomError, Invalid, NonFinite};
 use super::construct::{Built, PieceSpec, construct, golden};
-use super::replacement::{build_replacement, curve_param};
-use super::sampling::{ArcTable, Eval, bez_pieces};
-use super::{
-    AalParams, AalPiece, AalPolyline, GoldenDiagnostics, SamplingMode, check_domain,
-    default_samples,
-};
+use super::replacement::{Replacement, curve_param, replacement_curve};
+use super::sampling::Eval;
+use super::{AalParams, AalPiece, AalPolyline, GoldenDiagnostics, check_domain, default_samples};
 
-/// As [`affine_arc_length_polyline`], with the inflection parameters given (sorted, strictly
-/// inside the domain; others are ignored). Each gives a piece boundary, a sample with the exact
-/// tangent, and a shared vertex.
+/// Inflections within this fraction of the domain's length of an end or of each other are
+/// rounding artefacts (e.g. a segment cut at an inflection) and would give empty pieces.
+const INFLECTION_MERGE: f64 = 1e-6;
+
+/// The curve is straight to rounding where S³ (an area: S is its affine arc length) is below this
+/// fraction of the squared length of its sample polygon: for a curve of curvature κ over length
+/// L, S³ ≈ κ L³ · L, so this is κ L ≈ 1e-12, a turn of the tangent below rounding.
+const STRAIGHT_AREA_RATIO: f64 = 1e-12;
+
+/// The first edge's initial end t1 is at least this fraction of an edge's affine length beyond
+/// the piece's start (in the replacement parameter), so the golden bracket is never empty.
+const MIN_FIRST_EDGE: f64 = 1e-9;
+
+/// A piece's last vertex may miss the piece's end by at most this many edges (in affine arc
+/// length): the construction's error stays within one edge where it follows the curve, so more
+/// means it did not.
+const MAX_END_OFFSET: f64 = 2.0;
+
+/// As [`affine_arc_length_polyline`](super::affine_arc_length_polyline), with the inflection
+/// parameters given (sorted, strictly inside the domain; others are ignored). Each gives a piece
+/// boundary, a sample with the exact tangent, and a shared vertex.
 pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
     curve: &C,
     params: &AalParams,
@@ -29,209 +45,282 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
 ) -> Result<AalPolyline, GeomError> {
     let (ta, tb) = curve.domain();
     check_domain(ta, tb)?;
+    let samples = checked_samples(params)?;
+    let splits = piece_splits(ta, tb, inflections);
+    let bounds: Vec<f64> = std::iter::once(ta)
+        .chain(splits.iter().copied())
+        .chain(std::iter::once(tb))
+        .collect();
+    check_pieces(params, samples, bounds.len() - 1)?;
+    let ev = Eval::of(curve);
+    let (rep, boundary_idx) = replacement_curve(curve, &ev, params.sampling, &bounds, samples)?;
+    let s_total = check_not_straight(&rep)?;
+    let edges = Edges::allocate(&rep, &boundary_idx, params.edges, s_total)?;
+
+    // Construct the pieces one after the other.
+    let mut vertices: Vec<DVec2> = vec![rep.p[0]];
+    let mut taus: Vec<f64> = vec![0.0];
+    let mut pieces = Vec::with_capacity(bounds.len() - 1);
+    for i in 0..bounds.len() - 1 {
+        let x0 = *vertices.last().unwrap_or(&rep.p[0]);
+        let tau0 = *taus.last().unwrap_or(&0.0);
+        let ctx = PieceContext {
+            rep: &rep,
+            params,
+            edges: &edges,
+            end_arc: boundary_idx[i + 1],
+            last_piece: i + 2 == bounds.len(),
+        };
+        let (mut piece, built) = ctx.construct_piece(i, x0, tau0)?;
+        piece.span = (bounds[i], bounds[i + 1]);
+        piece.golden.t1_curve = curve_param(&rep, &ev, piece.golden.t1);
+        vertices.extend_from_slice(&built.x[1..]);
+        taus.extend_from_slice(&built.tau[1..]);
+        pieces.push(piece);
+    }
+    let params_out: Vec<f64> = taus
+        .iter()
+        .map(|&tau| curve_param(&rep, &ev, tau))
+        .collect();
+    let (k, kappa_m, psi) = curvatures_and_psi(&vertices, &mut pieces, params.edges);
+    if vertices.iter().any(|v| !v.is_finite()) || !psi.is_finite() {
+        return Err(NonFinite::Computed("the constructed polyline").into());
+    }
+    Ok(AalPolyline {
+        vertices,
+        params: params_out,
+        pieces,
+        k,
+        kappa_m,
+        psi,
+        splits,
+        samples: rep.p.len(),
+        affine_length: s_total,
+    })
+}
+
+/// The number of samples, after checking the edges, samples and golden-section tolerance.
+fn checked_samples(params: &AalParams) -> Result<usize, GeomError> {
     let n = params.edges;
     if n < 2 {
-        return Err(GeomError::Invalid(format!(
-            "need at least 2 edges, got {n}"
-        )));
+        return Err(Invalid::TooFew {
+            what: "an affine arc length polyline",
+            items: "edges",
+            needed: 2,
+            got: n,
+        }
+        .into());
     }
     let samples = params.samples.unwrap_or_else(|| default_samples(n));
     if samples < n + 1 || samples < 3 {
-        return Err(GeomError::Invalid(format!(
-            "{samples} samples are too few for {n} edges (need at least n + 1)"
-        )));
+        return Err(Invalid::SamplesForEdges { samples, edges: n }.into());
     }
     if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(GeomError::Invalid(format!(
-            "golden-section tolerance must lie in (0, 1), got {}",
-            params.tolerance
-        )));
+        return Err(Invalid::Tolerance {
+            name: "golden-section tolerance",
+            allowed: "in (0, 1)",
+            value: params.tolerance,
+        }
+        .into());
     }
+    Ok(samples)
+}
+
+/// The inflections strictly inside (ta, tb), sorted, without near-duplicates or near-ends
+/// ([`INFLECTION_MERGE`]).
+fn piece_splits(ta: f64, tb: f64, inflections: &[f64]) -> Vec<f64> {
     let mut splits: Vec<f64> = inflections
         .iter()
         .copied()
         .filter(|t| t.is_finite() && *t > ta && *t < tb)
         .collect();
     splits.sort_by(f64::total_cmp);
-    // Inflections within 1e-6 of the domain's length of an end or of each other are rounding
-    // artefacts (e.g. a segment cut at an inflection) and would give empty pieces.
-    let eps = 1e-6 * (tb - ta);
+    let eps = INFLECTION_MERGE * (tb - ta);
     splits.retain(|t| *t - ta > eps && tb - *t > eps);
     splits.dedup_by(|x, y| (*x - *y).abs() <= eps);
-    let bounds: Vec<f64> = std::iter::once(ta)
-        .chain(splits.iter().copied())
-        .chain(std::iter::once(tb))
-        .collect();
-    let q = bounds.len() - 1;
+    splits
+}
+
+/// Whether q pieces fit the parameters: one fixed t1 each, an edge each, three sample arcs each.
+fn check_pieces(params: &AalParams, samples: usize, q: usize) -> Result<(), GeomError> {
     if let Some(v) = &params.fixed_t1
         && v.len() != q
     {
-        return Err(GeomError::Invalid(format!(
-            "fixed_t1 has {} values for {q} pieces",
-            v.len()
-        )));
+        return Err(Invalid::FixedT1Count {
+            given: v.len(),
+            pieces: q,
+        }
+        .into());
     }
-    if q > n {
-        return Err(GeomError::Degenerate(format!(
-            "{} inflections need at least {q} edges, got {n}",
-            q - 1
-        )));
+    if q > params.edges {
+        return Err(Degenerate::TooManyInflections {
+            inflections: q - 1,
+            edges: params.edges,
+        }
+        .into());
     }
     if samples < 3 * q + 1 {
-        return Err(GeomError::Invalid(format!(
-            "{samples} samples are too few for {q} inflection-free pieces"
-        )));
+        return Err(Invalid::SamplesForPieces { samples, pieces: q }.into());
     }
+    Ok(())
+}
 
-    let ev: Eval<'_, C> = match curve.bernstein_pieces() {
-        Some(p) if !p.is_empty() => Eval::Bez(bez_pieces(p)),
-        _ => Eval::Generic(curve),
-    };
-
-    // Sample allocation per piece: proportional to the affine (or parameter) length, ≥ 3 arcs.
-    let mut tables = Vec::with_capacity(q);
-    let mut weights = Vec::with_capacity(q);
-    for i in 0..q {
-        match params.sampling {
-            SamplingMode::AffineArcLength => {
-                let tab = ArcTable::new(&ev, bounds[i], bounds[i + 1])?;
-                weights.push(tab.total);
-                tables.push(Some(tab));
-            }
-            SamplingMode::Parameter => {
-                weights.push(bounds[i + 1] - bounds[i]);
-                tables.push(None);
-            }
-        }
-    }
-    let wsum: f64 = weights.iter().sum();
-    if !wsum.is_finite() {
-        return Err(GeomError::NonFinite("the curve's affine arc length".into()));
-    }
-    if wsum <= 0.0 {
-        return Err(GeomError::Degenerate(
-            "the curve is straight (det(f', f'') ≡ 0)".into(),
-        ));
-    }
-    let arcs = allocate(samples - 1, &weights, 3);
-
-    // Samples, with exact tangents at the ends and the inflections.
-    let mut pt = Vec::with_capacity(samples);
-    let mut tt = Vec::with_capacity(samples);
-    let mut boundary_idx = vec![0usize];
-    for i in 0..q {
-        let (a, b) = (bounds[i], bounds[i + 1]);
-        let m = arcs[i];
-        if i == 0 {
-            tt.push(a);
-        }
-        for k in 1..=m {
-            let t = if k == m {
-                b
-            } else {
-                // A straight piece (affine arc length 0, e.g. a cubic written as a line with
-                // its handles on its ends) has nothing to invert: uniform in the parameter.
-                match &tables[i] {
-                    Some(tab) if tab.total > 0.0 => tab.invert(tab.total * k as f64 / m as f64),
-                    _ => a + (b - a) * k as f64 / m as f64,
-                }
-            };
-            tt.push(t);
-        }
-        boundary_idx.push(tt.len() - 1);
-    }
-    for &t in &tt {
-        let p = ev.point(t);
-        if !p.is_finite() {
-            return Err(GeomError::NonFinite(format!("f({t}) = ({}, {})", p.x, p.y)));
-        }
-        pt.push(p);
-    }
-    let ns = pt.len();
-    let mut in_dir = vec![DVec2::ZERO; ns];
-    let mut out_dir = vec![DVec2::ZERO; ns];
-    for j in 1..ns - 1 {
-        in_dir[j] = pt[j + 1] - pt[j - 1];
-        out_dir[j] = in_dir[j];
-    }
-    let tscale = (tb - ta) / (ns - 1) as f64;
-    let (lo, hi) = pt
-        .iter()
-        .fold((pt[0], pt[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let size = (hi - lo).length();
-    let quad_start = 4.0 * pt[1] - 3.0 * pt[0] - pt[2];
-    let quad_end = 3.0 * pt[ns - 1] - 4.0 * pt[ns - 2] + pt[ns - 3];
-    out_dir[0] = Eval::tangent(curve, ta, 1.0, tscale, size).unwrap_or(quad_start);
-    in_dir[ns - 1] = Eval::tangent(curve, tb, -1.0, tscale, size).unwrap_or(quad_end);
-    for &j in &boundary_idx[1..q] {
-        let t = tt[j];
-        let fwd = Eval::tangent(curve, t, 1.0, tscale, size).unwrap_or(in_dir[j]);
-        let bwd = Eval::tangent(curve, t, -1.0, tscale, size).unwrap_or(in_dir[j]);
-        out_dir[j] = fwd;
-        in_dir[j] = bwd;
-    }
-    if in_dir.iter().chain(&out_dir).any(|d| !d.is_finite()) {
-        return Err(GeomError::NonFinite("a tangent of the curve".into()));
-    }
-    let rep = build_replacement(pt, tt, &in_dir, &out_dir);
-
-    // Degeneracy: a point, or straight to rounding.
+/// The total affine arc length S of f̃, or the error for a curve that is a point or straight to
+/// rounding ([`STRAIGHT_AREA_RATIO`]).
+fn check_not_straight(rep: &Replacement) -> Result<f64, GeomError> {
     let chord: f64 = rep.p.windows(2).map(|w| (w[1] - w[0]).length()).sum();
     let s_total = rep.cum[rep.arcs()];
     if !(chord > 0.0) {
-        return Err(GeomError::Degenerate("the curve is a single point".into()));
+        return Err(Degenerate::SinglePoint.into());
     }
-    if !(s_total.powi(3) > 1e-12 * chord * chord) {
-        return Err(GeomError::Degenerate(format!(
-            "the curve is straight: affine arc length {s_total:e} for Euclidean length {chord:e}"
-        )));
+    if !(s_total.powi(3) > STRAIGHT_AREA_RATIO * chord * chord) {
+        return Err(Degenerate::NearlyStraight {
+            affine_length: s_total,
+            length: chord,
+        }
+        .into());
     }
+    Ok(s_total)
+}
 
-    // Piece lengths S̃ and edge allocation n_i (Käferböck 4.4, step 2).
-    let piece_len: Vec<f64> = (0..q)
-        .map(|i| rep.cum[boundary_idx[i + 1]] - rep.cum[boundary_idx[i]])
-        .collect();
-    let piece_sign: Vec<f64> = (0..q)
-        .map(|i| {
-            let s: f64 = rep.s[boundary_idx[i]..boundary_idx[i + 1]].iter().sum();
-            if s < 0.0 { -1.0 } else { 1.0 }
+/// The pieces' affine lengths S̃_i, the signs of their A, and the edge allocation n_i
+/// (Käferböck 4.4, step 2: n_1 : … : n_k : n ≈ S̃_1 : … : S̃_k : S, each piece at least one edge).
+struct Edges {
+    /// Edges n of the whole polyline.
+    n: usize,
+    piece_len: Vec<f64>,
+    piece_sign: Vec<f64>,
+    /// n_0 = 0, n_1, …, n_q = n: the first vertex index of each piece, then n.
+    nb: Vec<usize>,
+}
+
+impl Edges {
+    fn allocate(
+        rep: &Replacement,
+        boundary_idx: &[usize],
+        n: usize,
+        s_total: f64,
+    ) -> Result<Self, GeomError> {
+        let q = boundary_idx.len() - 1;
+        let piece_len: Vec<f64> = (0..q)
+            .map(|i| rep.cum[boundary_idx[i + 1]] - rep.cum[boundary_idx[i]])
+            .collect();
+        let piece_sign: Vec<f64> = (0..q)
+            .map(|i| {
+                let s: f64 = rep.s[boundary_idx[i]..boundary_idx[i + 1]].iter().sum();
+                if s < 0.0 { -1.0 } else { 1.0 }
+            })
+            .collect();
+        if let Some(piece) = piece_len.iter().position(|&l| !(l > 0.0)) {
+            return Err(Degenerate::StraightPiece { piece }.into());
+        }
+        let mut nb = vec![0usize];
+        let mut acc = 0.0;
+        for i in 0..q {
+            acc += piece_len[i];
+            let ideal = if i + 1 == q {
+                n
+            } else {
+                (n as f64 * acc / s_total).round() as usize
+            };
+            let lo = nb[i] + 1;
+            let hi = n - (q - 1 - i);
+            nb.push(ideal.clamp(lo, hi));
+        }
+        Ok(Self {
+            n,
+            piece_len,
+            piece_sign,
+            nb,
         })
-        .collect();
-    if let Some(i) = piece_len.iter().position(|&l| !(l > 0.0)) {
-        return Err(GeomError::Degenerate(format!(
-            "piece {i} of the curve (between inflections) is straight"
-        )));
     }
-    let mut nb = vec![0usize];
-    let mut acc = 0.0;
-    for i in 0..q {
-        acc += piece_len[i];
-        let ideal = if i + 1 == q {
-            n
-        } else {
-            (n as f64 * acc / s_total).round() as usize
+}
+
+/// What the construction of one piece needs to know of the whole.
+struct PieceContext<'a> {
+    rep: &'a Replacement,
+    params: &'a AalParams,
+    edges: &'a Edges,
+    /// The arc index of the piece's end on f̃.
+    end_arc: usize,
+    last_piece: bool,
+}
+
+/// How the first edge's end t1 of a piece was chosen.
+struct FirstEdge {
+    t1: f64,
+    built: Built,
+    iterations: usize,
+    evaluations: usize,
+    bracket: (f64, f64),
+    initial_bracket: (f64, f64),
+    converged: bool,
+}
+
+impl FirstEdge {
+    /// A t1 that was not searched for (fixed, forced or initial), with its construction.
+    fn fixed(t1: f64, built: Built, evaluations: usize) -> Self {
+        Self {
+            t1,
+            built,
+            iterations: 0,
+            evaluations,
+            bracket: (t1, t1),
+            initial_bracket: (t1, t1),
+            converged: true,
+        }
+    }
+}
+
+impl PieceContext<'_> {
+    /// Piece i from x0 = f̃(τ0): its [`AalPiece`] (span and t1_curve left for the caller) and its
+    /// vertices, or the error where the construction does not follow the curve.
+    fn construct_piece(
+        &self,
+        i: usize,
+        x0: DVec2,
+        tau0: f64,
+    ) -> Result<(AalPiece, Built), GeomError> {
+        let (rep, e) = (self.rep, self.edges);
+        let m = e.nb[i + 1] - e.nb[i];
+        let edge = e.piece_len[i] / m as f64;
+        let spec = self.spec(i, m, e.piece_sign[i] * edge.powi(3));
+        let n_arcs = rep.arcs();
+        let t1_init = rep
+            .tau_at_length(rep.length_at(tau0) + edge)
+            .max(tau0 + MIN_FIRST_EDGE * edge.max(1e-300))
+            .min(n_arcs as f64);
+        let first = self.first_edge(i, &spec, x0, tau0, t1_init)?;
+        let end_offset = self.check_piece(i, &spec, &first.built, tau0, edge)?;
+        let piece = AalPiece {
+            first: e.nb[i],
+            last: e.nb[i + 1],
+            a: spec.a,
+            psi: 0.0,
+            psi_range: (e.nb[i] + spec.k_lo, e.nb[i] + spec.k_hi),
+            span: (0.0, 0.0),
+            end_offset,
+            golden: GoldenDiagnostics {
+                iterations: first.iterations,
+                evaluations: first.evaluations,
+                initial_bracket: first.initial_bracket,
+                bracket: first.bracket,
+                t1_initial: t1_init,
+                t1: first.t1,
+                t1_curve: f64::NAN,
+                converged: first.converged,
+            },
         };
-        let lo = nb[i] + 1;
-        let hi = n - (q - 1 - i);
-        nb.push(ideal.clamp(lo, hi));
+        Ok((piece, first.built))
     }
 
-    // Construct the pieces one after the other.
-    let mut vertices: Vec<DVec2> = vec![rep.p[0]];
-    let mut taus: Vec<f64> = vec![0.0];
-    let mut pieces = Vec::with_capacity(q);
-    let n_arcs = rep.arcs();
-    for i in 0..q {
-        let m = nb[i + 1] - nb[i];
-        let edge = piece_len[i] / m as f64;
-        let a_piece = piece_sign[i] * edge.powi(3);
-        let x0 = *vertices.last().unwrap_or(&rep.p[0]);
-        let tau0 = *taus.last().unwrap_or(&0.0);
-        let end_arc = boundary_idx[i + 1];
-        let last_piece = i + 1 == q;
-        let lookahead = (4 * n_arcs.div_ceil(n)).max(8);
-        let skip_start = if i > 0 { params.skip } else { 0 };
-        let skip_end = if last_piece { 0 } else { params.skip };
+    /// The construction's specification for piece i with m edges and area a: where it may scan
+    /// to on f̃, and which k make up its ψ (the `skip` values nearest an inflection left out).
+    fn spec(&self, i: usize, m: usize, a: f64) -> PieceSpec {
+        let n_arcs = self.rep.arcs();
+        let lookahead = (4 * n_arcs.div_ceil(self.edges.n)).max(8);
+        let skip_start = if i > 0 { self.params.skip } else { 0 };
+        let skip_end = if self.last_piece { 0 } else { self.params.skip };
         // k_j (local) exist for j = 1..m−2.
         let (mut k_lo, mut k_hi) = (
             1 + skip_start,
@@ -241,146 +330,147 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
             k_lo = 1;
             k_hi = m - 2;
         }
-        let spec = PieceSpec {
+        PieceSpec {
             m,
-            a: a_piece,
-            arc_limit: if last_piece {
+            a,
+            arc_limit: if self.last_piece {
                 n_arcs
             } else {
-                (end_arc + lookahead).min(n_arcs)
+                (self.end_arc + lookahead).min(n_arcs)
             },
             extend: true,
             k_lo,
             k_hi,
-            end_fallback: if last_piece {
+            end_fallback: if self.last_piece {
                 None
             } else {
-                Some(end_arc as f64)
+                Some(self.end_arc as f64)
             },
-        };
-        let t1_init = rep
-            .tau_at_length(rep.length_at(tau0) + edge)
-            .max(tau0 + 1e-9 * edge.max(1e-300))
-            .min(n_arcs as f64);
-        let (t1, built, iterations, evaluations, bracket, converged, initial_bracket);
-        let fixed = params.fixed_t1.as_ref().and_then(|v| v.get(i).copied());
+        }
+    }
+
+    /// The first edge's end: fixed by the caller, the piece's end for a one-edge piece, the
+    /// initial value where ψ has no terms, else the golden section search on
+    /// [τ0, τ0 + 2 (t1_init − τ0)] (Käferböck 4.2).
+    fn first_edge(
+        &self,
+        i: usize,
+        spec: &PieceSpec,
+        x0: DVec2,
+        tau0: f64,
+        t1_init: f64,
+    ) -> Result<FirstEdge, GeomError> {
+        let rep = self.rep;
+        let n_arcs = rep.arcs();
+        let fixed = self
+            .params
+            .fixed_t1
+            .as_ref()
+            .and_then(|v| v.get(i).copied());
         if let Some(ft) = fixed {
             if !(ft.is_finite() && ft > tau0 && ft <= n_arcs as f64) {
-                return Err(GeomError::Invalid(format!(
-                    "fixed t1 = {ft} of piece {i} must lie in ({tau0}, {n_arcs}]"
-                )));
+                return Err(Invalid::FixedT1Range {
+                    piece: i,
+                    value: ft,
+                    lo: tau0,
+                    hi: n_arcs as f64,
+                }
+                .into());
             }
-            let mut bb = Built::default();
-            construct(&rep, &spec, x0, tau0, ft, &mut bb);
-            t1 = ft;
-            built = bb;
-            iterations = 0;
-            evaluations = 1;
-            bracket = (ft, ft);
-            initial_bracket = bracket;
-            converged = true;
-        } else if m == 1 {
-            let tau_end = end_arc as f64;
-            let bb = Built {
-                x: vec![x0, rep.p[end_arc]],
+            let mut built = Built::default();
+            construct(rep, spec, x0, tau0, ft, &mut built);
+            return Ok(FirstEdge::fixed(ft, built, 1));
+        }
+        if spec.m == 1 {
+            let tau_end = self.end_arc as f64;
+            let built = Built {
+                x: vec![x0, rep.p[self.end_arc]],
                 tau: vec![tau0, tau_end],
                 ..Default::default()
             };
-            t1 = tau_end;
-            built = bb;
-            iterations = 0;
-            evaluations = 0;
-            bracket = (tau_end, tau_end);
-            initial_bracket = bracket;
-            converged = true;
-        } else if k_hi <= k_lo {
-            let mut bb = Built::default();
-            construct(&rep, &spec, x0, tau0, t1_init, &mut bb);
-            t1 = t1_init;
-            built = bb;
-            iterations = 0;
-            evaluations = 1;
-            bracket = (t1_init, t1_init);
-            initial_bracket = bracket;
-            converged = true;
-        } else {
-            let hi = (tau0 + 2.0 * (t1_init - tau0)).min(n_arcs as f64);
-            initial_bracket = (tau0, hi);
-            let r = golden(
-                &rep,
-                &spec,
-                x0,
-                tau0,
-                tau0,
-                hi,
-                params.tolerance,
-                params.max_iterations,
-            );
-            t1 = r.0;
-            built = r.1;
-            iterations = r.2;
-            evaluations = r.3;
-            bracket = r.4;
-            converged = r.5;
+            return Ok(FirstEdge::fixed(tau_end, built, 0));
         }
-        if built.missing > 0 {
-            return Err(GeomError::Degenerate(format!(
-                "piece {i}: the construction with A = {a_piece:e} leaves the curve after {} of {m} \
-                 edges (curve too short or too curved for n = {n}, or a cusp)",
-                m - built.missing
-            )));
+        if spec.k_hi <= spec.k_lo {
+            let mut built = Built::default();
+            construct(rep, spec, x0, tau0, t1_init, &mut built);
+            return Ok(FirstEdge::fixed(t1_init, built, 1));
         }
-        // All vertices but the piece's last must lie on the curve itself.
-        let tau_last = *built.tau.last().unwrap_or(&tau0);
-        if let Some(&bad) = built.tau[..built.tau.len() - 1]
-            .iter()
-            .find(|&&t| t > n_arcs as f64)
-        {
-            return Err(GeomError::Degenerate(format!(
-                "piece {i}: vertices run past the curve's end (τ = {bad}), the curve is too short or \
-                 irregular for n = {n} (a cusp, or a straight stretch, where the affine arc length \
-                 is 0: an equal-area polygon cannot follow a line)"
-            )));
-        }
-        let end_offset = (rep.length_at(tau_last) - rep.cum[end_arc]) / edge;
-        if end_offset.abs() > 2.0 {
-            return Err(GeomError::Degenerate(format!(
-                "piece {i}: the last vertex misses the piece's end by {end_offset:.3} edges \
-                 (curve too irregular for n = {n}, or a cusp)"
-            )));
-        }
-        vertices.extend_from_slice(&built.x[1..]);
-        taus.extend_from_slice(&built.tau[1..]);
-        pieces.push(AalPiece {
-            first: nb[i],
-            last: nb[i + 1],
-            a: a_piece,
-            psi: 0.0,
-            psi_range: (nb[i] + k_lo, nb[i] + k_hi),
-            span: (bounds[i], bounds[i + 1]),
-            end_offset,
-            golden: GoldenDiagnostics {
-                iterations,
-                evaluations,
-                initial_bracket,
-                bracket,
-                t1_initial: t1_init,
-                t1,
-                t1_curve: curve_param(&rep, &ev, t1),
-                converged,
-            },
-        });
+        let hi = (tau0 + 2.0 * (t1_init - tau0)).min(n_arcs as f64);
+        let g = golden(
+            rep,
+            spec,
+            x0,
+            tau0,
+            tau0,
+            hi,
+            self.params.tolerance,
+            self.params.max_iterations,
+        );
+        Ok(FirstEdge {
+            t1: g.x,
+            built: g.value,
+            iterations: g.iterations,
+            evaluations: g.evaluations,
+            bracket: g.bracket,
+            initial_bracket: (tau0, hi),
+            converged: g.converged,
+        })
     }
 
-    // Output: parameters, k (discrete.rs), κ^m, ψ.
-    let params_out: Vec<f64> = taus
-        .iter()
-        .map(|&tau| curve_param(&rep, &ev, tau))
-        .collect();
-    let k_all = discrete_affine_curvature(&vertices);
+    /// Whether the constructed piece follows the curve: every vertex built, all but the last on
+    /// f̃ itself, the last within [`MAX_END_OFFSET`] edges of the piece's end. Returns that
+    /// offset ([`AalPiece::end_offset`]).
+    fn check_piece(
+        &self,
+        i: usize,
+        spec: &PieceSpec,
+        built: &Built,
+        tau0: f64,
+        edge: f64,
+    ) -> Result<f64, GeomError> {
+        let (rep, n) = (self.rep, self.edges.n);
+        if built.missing > 0 {
+            return Err(Degenerate::LeavesCurve {
+                piece: i,
+                area: spec.a,
+                built: spec.m - built.missing,
+                edges: spec.m,
+                n,
+            }
+            .into());
+        }
+        let tau_last = *built.tau.last().unwrap_or(&tau0);
+        if let Some(&tau) = built.tau[..built.tau.len() - 1]
+            .iter()
+            .find(|&&t| t > rep.arcs() as f64)
+        {
+            return Err(Degenerate::RunsPastEnd { piece: i, tau, n }.into());
+        }
+        let offset = (rep.length_at(tau_last) - rep.cum[self.end_arc]) / edge;
+        if offset.abs() > MAX_END_OFFSET {
+            return Err(Degenerate::MissesEnd {
+                piece: i,
+                offset,
+                n,
+            }
+            .into());
+        }
+        Ok(offset)
+    }
+}
+
+/// k_i (Käferböck eq. (4), from [`discrete_affine_curvature`]) and κ^m_i = k_i A^(−2/3) (eq. (7))
+/// inside each piece (`None` across piece boundaries), and ψ per piece (stored) and in all.
+#[allow(clippy::type_complexity)]
+fn curvatures_and_psi(
+    vertices: &[DVec2],
+    pieces: &mut [AalPiece],
+    n: usize,
+) -> (Vec<Option<f64>>, Vec<Option<f64>>, f64) {
+    let k_all = discrete_affine_curvature(vertices);
     let mut k = vec![None; n + 1];
     let mut kappa_m = vec![None; n + 1];
-    for pc in &pieces {
+    for pc in pieces.iter() {
         let scale = pc.a.cbrt().powi(-2);
         for j in pc.first + 1..(pc.last.saturating_sub(1)) {
             if j + 2 <= pc.last {
@@ -401,38 +491,5 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         pc.psi = s;
         psi += s;
     }
-    if vertices.iter().any(|v| !v.is_finite()) || !psi.is_finite() {
-        return Err(GeomError::NonFinite("the constructed polyline".into()));
-    }
-    Ok(AalPolyline {
-        vertices,
-        params: params_out,
-        pieces,
-        k,
-        kappa_m,
-        psi,
-        splits,
-        samples: ns,
-        affine_length: s_total,
-    })
-}
-
-/// Splits `total` items over weights, each at least `min` (largest remainders).
-fn allocate(total: usize, weights: &[f64], min: usize) -> Vec<usize> {
-    let q = weights.len();
-    let free = total - min * q;
-    let wsum: f64 = weights.iter().sum();
-    let ideal: Vec<f64> = weights.iter().map(|w| free as f64 * w / wsum).collect();
-    let mut out: Vec<usize> = ideal.iter().map(|x| x.floor() as usize).collect();
-    let mut rest = free - out.iter().sum::<usize>();
-    let mut order: Vec<usize> = (0..q).collect();
-    order.sort_by(|&a, &b| (ideal[b] - ideal[b].floor()).total_cmp(&(ideal[a] - ideal[a].floor())));
-    for &i in &order {
-        if rest == 0 {
-            break;
-        }
-        out[i] += 1;
-        rest -= 1;
-    }
-    out.iter().map(|x| x + min).collect()
+    (k, kappa_m, psi)
 }

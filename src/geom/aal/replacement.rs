@@ -9,7 +9,9 @@
 use glam::DVec2;
 
 use super::super::curve::{ParamCurve, det};
-use super::sampling::Eval;
+use super::super::error::{GeomError, NonFinite};
+use super::SamplingMode;
+use super::sampling::{Eval, sample_params};
 
 /// The replacement curve: arc j is p_j + u e_j + u² w_j, u ∈ [0, 1] (a quadratic Bézier
 /// p_j, c_j, p_{j+1}: e_j = 2 (c_j − p_j), w_j = p_j − 2 c_j + p_{j+1}).
@@ -131,6 +133,57 @@ fn first_root_after(c0: f64, c1: f64, c2: f64, u0: f64, umax: f64) -> Option<f64
         }
     }
     best
+}
+
+/// The replacement curve f̃ through samples of the curve on the pieces [bounds_i, bounds_{i+1}]
+/// ([`sample_params`]) with the tangents of Käferböck 4.1: p_{j+1} − p_{j−1} inside, the curve's
+/// exact one-sided tangents at the ends and at the bounds (never a linear ghost point; a
+/// quadratic extrapolation where the curve's derivatives vanish there). Also the index of each
+/// bound among the samples.
+pub(super) fn replacement_curve<C: ParamCurve + ?Sized>(
+    curve: &C,
+    ev: &Eval<'_, C>,
+    sampling: SamplingMode,
+    bounds: &[f64],
+    samples: usize,
+) -> Result<(Replacement, Vec<usize>), GeomError> {
+    let (ta, tb) = (bounds[0], bounds[bounds.len() - 1]);
+    let (tt, boundary_idx) = sample_params(ev, sampling, bounds, samples)?;
+    let mut pt = Vec::with_capacity(tt.len());
+    for &t in &tt {
+        let p = ev.point(t);
+        if !p.is_finite() {
+            return Err(NonFinite::CurvePoint { t, point: p }.into());
+        }
+        pt.push(p);
+    }
+    let ns = pt.len();
+    let mut in_dir = vec![DVec2::ZERO; ns];
+    let mut out_dir = vec![DVec2::ZERO; ns];
+    for j in 1..ns - 1 {
+        in_dir[j] = pt[j + 1] - pt[j - 1];
+        out_dir[j] = in_dir[j];
+    }
+    let tscale = (tb - ta) / (ns - 1) as f64;
+    let (lo, hi) = pt
+        .iter()
+        .fold((pt[0], pt[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let size = (hi - lo).length();
+    let quad_start = 4.0 * pt[1] - 3.0 * pt[0] - pt[2];
+    let quad_end = 3.0 * pt[ns - 1] - 4.0 * pt[ns - 2] + pt[ns - 3];
+    out_dir[0] = Eval::tangent(curve, ta, 1.0, tscale, size).unwrap_or(quad_start);
+    in_dir[ns - 1] = Eval::tangent(curve, tb, -1.0, tscale, size).unwrap_or(quad_end);
+    for &j in &boundary_idx[1..bounds.len() - 1] {
+        let t = tt[j];
+        let fwd = Eval::tangent(curve, t, 1.0, tscale, size).unwrap_or(in_dir[j]);
+        let bwd = Eval::tangent(curve, t, -1.0, tscale, size).unwrap_or(in_dir[j]);
+        out_dir[j] = fwd;
+        in_dir[j] = bwd;
+    }
+    if in_dir.iter().chain(&out_dir).any(|d| !d.is_finite()) {
+        return Err(NonFinite::Computed("a tangent of the curve").into());
+    }
+    Ok((build_replacement(pt, tt, &in_dir, &out_dir), boundary_idx))
 }
 
 /// Tangent line directions at the samples: `out_dir[j]` leaving p_j (for arc j), `in_dir[j]`

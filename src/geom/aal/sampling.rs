@@ -9,7 +9,11 @@
 use glam::DVec2;
 
 use super::super::bezier::{Bezier, de_casteljau};
-use super::super::curve::{GeomError, ParamCurve, det};
+use super::super::curve::{ParamCurve, det};
+use super::super::error::{Degenerate, GeomError, NonFinite};
+use super::super::numeric::tolerance::SIZE_ROUNDING;
+use super::super::numeric::{CumulativeIntegral, cbrt};
+use super::SamplingMode;
 
 pub(super) struct BezPiece {
     t0: f64,
@@ -49,7 +53,15 @@ pub(super) enum Eval<'a, C: ParamCurve + ?Sized> {
     Bez(Vec<BezPiece>),
 }
 
-impl<C: ParamCurve + ?Sized> Eval<'_, C> {
+impl<'a, C: ParamCurve + ?Sized> Eval<'a, C> {
+    /// The fast path where the curve has Bézier pieces, else the curve itself.
+    pub(super) fn of(curve: &'a C) -> Self {
+        match curve.bernstein_pieces() {
+            Some(p) if !p.is_empty() => Eval::Bez(bez_pieces(p)),
+            _ => Eval::Generic(curve),
+        }
+    }
+
     fn piece(pieces: &[BezPiece], t: f64) -> &BezPiece {
         let i = pieces.partition_point(|p| p.t1 < t).min(pieces.len() - 1);
         &pieces[i]
@@ -98,14 +110,14 @@ impl<C: ParamCurve + ?Sized> Eval<'_, C> {
 
     /// The forward (side = +1, leaving t) or backward (side = −1, arriving at t) limit tangent
     /// direction: the first derivative that does not vanish, f^(m) · side^(m−1); "vanish" means
-    /// |f^(m)| h^m ≤ 1e-12 · size with h the typical sample step in t and `size` the curve's
+    /// |f^(m)| h^m ≤ [`SIZE_ROUNDING`] · size with h the typical sample step in t and `size` the curve's
     /// extent. `None` if the first three derivatives vanish.
     pub(super) fn tangent(curve: &C, t: f64, side: f64, h: f64, size: f64) -> Option<DVec2> {
         let d = curve.derivs(t, 3);
         let mut sgn = 1.0;
         for (m, dm) in d.iter().enumerate().take(4).skip(1) {
             let mag = dm.length() * h.powi(m as i32);
-            if mag.is_finite() && mag > 1e-12 * size {
+            if mag.is_finite() && mag > SIZE_ROUNDING * size {
                 return Some(*dm * sgn);
             }
             sgn *= side;
@@ -148,225 +160,112 @@ pub(super) fn bez_pieces(pieces: Vec<(Bezier, f64, f64)>) -> Vec<BezPiece> {
         .collect()
 }
 
-// ---------------------------------------------------------------------------------------------
-// Affine arc length tables: Gauss–Legendre panels with a Legendre interpolant of the density
-// det(f', f'')^(1/3) on each panel, integrated exactly, for inverting r(t).
+/// Relative accuracy of the affine arc length tables (of the piece's total): far below the
+/// O(h⁴) of the replacement curve, so the sample placement never limits κ^m.
+const ARC_TABLE_REL_TOL: f64 = 1e-11;
 
-const GL_X: [f64; 8] = [
-    -0.960_289_856_497_536_3,
-    -0.796_666_477_413_626_7,
-    -0.525_532_409_916_329,
-    -0.183_434_642_495_649_8,
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-const GL_W: [f64; 8] = [
-    0.101_228_536_290_376_3,
-    0.222_381_034_453_374_5,
-    0.313_706_645_877_887_3,
-    0.362_683_783_378_362,
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
-
-/// (2k + 1)/(k + 1) and k/(k + 1) for the Legendre recurrence, k = 0..8.
-const LEG_A: [f64; 8] = [
-    1.0,
-    1.5,
-    5.0 / 3.0,
-    1.75,
-    1.8,
-    11.0 / 6.0,
-    13.0 / 7.0,
-    1.875,
-];
-const LEG_B: [f64; 8] = [0.0, 0.5, 2.0 / 3.0, 0.75, 0.8, 5.0 / 6.0, 6.0 / 7.0, 0.875];
-/// 1/(2k + 1), k = 0..8.
-const LEG_INV: [f64; 8] = [
-    1.0,
-    1.0 / 3.0,
-    0.2,
-    1.0 / 7.0,
-    1.0 / 9.0,
-    1.0 / 11.0,
-    1.0 / 13.0,
-    1.0 / 15.0,
-];
-
-/// Legendre polynomials P_0..P_8 at x: (k + 1) P_{k+1} = (2k + 1) x P_k − k P_{k−1}.
-fn legendre(x: f64) -> [f64; 9] {
-    let mut p = [0.0; 9];
-    p[0] = 1.0;
-    p[1] = x;
-    for k in 1..8 {
-        p[k + 1] = LEG_A[k] * x * p[k] - LEG_B[k] * p[k - 1];
-    }
-    p
-}
-
-/// P_0..P_8 at the eight Gauss–Legendre nodes ([`legendre`] of each), computed once.
-fn node_legendre() -> &'static [[f64; 9]; 8] {
-    static NODES: std::sync::OnceLock<[[f64; 9]; 8]> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| GL_X.map(legendre))
-}
-
-#[derive(Clone, Copy)]
-struct Panel {
+/// The affine arc length table r(t) = ∫_{ta}^t det(f', f'')^(1/3) of the curve on [ta, tb]
+/// ([`CumulativeIntegral`]), its first panels ending at the curve's breaks (segment joints, where
+/// ∛|det(f', f'')| may have a kink or a jump).
+pub(super) fn arc_table<C: ParamCurve + ?Sized>(
+    ev: &Eval<'_, C>,
     ta: f64,
     tb: f64,
-    /// Affine arc length from the table's start to ta.
-    ra: f64,
-    /// Legendre coefficients of the density interpolant on [ta, tb] (x ∈ [−1, 1]).
-    c: [f64; 8],
+) -> Result<CumulativeIntegral, GeomError> {
+    let breaks: Vec<f64> = match ev {
+        Eval::Bez(ps) => ps.iter().map(|p| p.t0).collect(),
+        Eval::Generic(c) => c.breaks(),
+    };
+    CumulativeIntegral::new(
+        |t| cbrt(ev.det12(t).abs()),
+        ta,
+        tb,
+        breaks,
+        ARC_TABLE_REL_TOL,
+    )
+    .ok_or(GeomError::NonFinite(NonFinite::Computed(
+        "det(f', f'') is not finite on the curve",
+    )))
 }
 
-impl Panel {
-    fn new<C: ParamCurve + ?Sized>(ev: &Eval<'_, C>, ta: f64, tb: f64) -> Self {
-        let h = 0.5 * (tb - ta);
-        let m = 0.5 * (ta + tb);
-        let mut rho = [0.0; 8];
-        for i in 0..8 {
-            let v = super::super::numeric::cbrt(ev.det12(m + h * GL_X[i]).abs());
-            rho[i] = if v.is_finite() { v } else { f64::NAN };
-        }
-        // c_k = (2k + 1)/2 Σ_i w_i ρ_i P_k(x_i), with P_k at the nodes computed once.
-        let nodes = node_legendre();
-        let mut c = [0.0; 8];
-        for i in 0..8 {
-            let wr = GL_W[i] * rho[i];
-            for k in 0..8 {
-                c[k] += wr * nodes[i][k];
+/// The sample parameters t_0..t_N over the pieces [bounds_i, bounds_{i+1}] (Käferböck 4.1): each
+/// piece gets sample arcs in proportion to its affine arc length (or parameter length, with
+/// [`SamplingMode::Parameter`]), at least 3, placed uniformly in it; the bounds are samples.
+/// Also the index of each bound among the samples.
+pub(super) fn sample_params<C: ParamCurve + ?Sized>(
+    ev: &Eval<'_, C>,
+    sampling: SamplingMode,
+    bounds: &[f64],
+    samples: usize,
+) -> Result<(Vec<f64>, Vec<usize>), GeomError> {
+    let q = bounds.len() - 1;
+    let mut tables = Vec::with_capacity(q);
+    let mut weights = Vec::with_capacity(q);
+    for i in 0..q {
+        match sampling {
+            SamplingMode::AffineArcLength => {
+                let tab = arc_table(ev, bounds[i], bounds[i + 1])?;
+                weights.push(tab.total());
+                tables.push(Some(tab));
+            }
+            SamplingMode::Parameter => {
+                weights.push(bounds[i + 1] - bounds[i]);
+                tables.push(None);
             }
         }
-        for (k, ck) in c.iter_mut().enumerate() {
-            *ck *= (2.0 * k as f64 + 1.0) * 0.5;
-        }
-        Panel { ta, tb, ra: 0.0, c }
     }
-
-    /// ∫ over the whole panel (GL quadrature = 2 c_0 · h).
-    fn integral(&self) -> f64 {
-        self.c[0] * (self.tb - self.ta)
+    let wsum: f64 = weights.iter().sum();
+    if !wsum.is_finite() {
+        return Err(NonFinite::Computed("the curve's affine arc length").into());
     }
-
-    /// ∫_{ta}^{ta + (x+1) h} of the interpolant, and the interpolant at x.
-    fn partial(&self, x: f64) -> (f64, f64) {
-        let p = legendre(x);
-        let h = 0.5 * (self.tb - self.ta);
-        let mut r = self.c[0] * (x + 1.0);
-        let mut d = self.c[0];
-        for k in 1..8 {
-            r += self.c[k] * (p[k + 1] - p[k - 1]) * LEG_INV[k];
-            d += self.c[k] * p[k];
-        }
-        (r * h, d)
+    if wsum <= 0.0 {
+        return Err(Degenerate::Straight.into());
     }
-}
-
-pub(super) struct ArcTable {
-    panels: Vec<Panel>,
-    pub(super) total: f64,
-}
-
-impl ArcTable {
-    /// Adaptive panels on [ta, tb]. The first panels end at the curve's breaks (segment joints,
-    /// where ∛|det(f', f'')| may have a kink or a jump that no polynomial panel resolves: a
-    /// panel across one would be split 40 times), at least 8 of them.
-    pub(super) fn new<C: ParamCurve + ?Sized>(
-        ev: &Eval<'_, C>,
-        ta: f64,
-        tb: f64,
-    ) -> Result<Self, GeomError> {
-        let mut edges: Vec<f64> = match ev {
-            Eval::Bez(ps) => ps.iter().map(|p| p.t0).collect(),
-            Eval::Generic(c) => c.breaks(),
-        };
-        let eps = 1e-12 * (tb - ta).abs();
-        edges.retain(|&t| t.is_finite() && t > ta + eps && t < tb - eps);
-        edges.push(ta);
-        edges.push(tb);
-        edges.sort_by(f64::total_cmp);
-        edges.dedup();
-        let per = 8usize.div_ceil(edges.len() - 1);
-        let mut stack: Vec<(Panel, usize)> = Vec::new();
-        for w in edges.windows(2).rev() {
-            for i in (0..per).rev() {
-                let a = w[0] + (w[1] - w[0]) * i as f64 / per as f64;
-                let b = if i + 1 == per {
-                    w[1]
-                } else {
-                    w[0] + (w[1] - w[0]) * (i + 1) as f64 / per as f64
-                };
-                stack.push((Panel::new(ev, a, b), 0));
-            }
+    let arcs = allocate(samples - 1, &weights, 3);
+    let mut tt = Vec::with_capacity(samples);
+    let mut boundary_idx = vec![0usize];
+    for i in 0..q {
+        let (a, b) = (bounds[i], bounds[i + 1]);
+        let m = arcs[i];
+        if i == 0 {
+            tt.push(a);
         }
-        let estimate: f64 = stack.iter().map(|(p, _)| p.integral().abs()).sum();
-        if !estimate.is_finite() {
-            return Err(GeomError::NonFinite(
-                "det(f', f'') is not finite on the curve".into(),
-            ));
-        }
-        let tol = 1e-11 * estimate;
-        let mut panels = Vec::new();
-        while let Some((p, depth)) = stack.pop() {
-            let tail = (p.c[6].abs() + p.c[7].abs()) * (p.tb - p.ta);
-            if tail <= tol || depth >= 40 {
-                panels.push(p);
+        for k in 1..=m {
+            let t = if k == m {
+                b
             } else {
-                let mid = 0.5 * (p.ta + p.tb);
-                stack.push((Panel::new(ev, mid, p.tb), depth + 1));
-                stack.push((Panel::new(ev, p.ta, mid), depth + 1));
-            }
+                // A straight piece (affine arc length 0, e.g. a cubic written as a line with
+                // its handles on its ends) has nothing to invert: uniform in the parameter.
+                match &tables[i] {
+                    Some(tab) if tab.total() > 0.0 => tab.invert(tab.total() * k as f64 / m as f64),
+                    _ => a + (b - a) * k as f64 / m as f64,
+                }
+            };
+            tt.push(t);
         }
-        let mut r = 0.0;
-        for p in panels.iter_mut() {
-            p.ra = r;
-            r += p.integral();
-        }
-        Ok(ArcTable { panels, total: r })
+        boundary_idx.push(tt.len() - 1);
     }
+    Ok((tt, boundary_idx))
+}
 
-    /// The parameter t where the affine arc length from the start reaches `target`.
-    pub(super) fn invert(&self, target: f64) -> f64 {
-        let i = self
-            .panels
-            .partition_point(|p| p.ra + p.integral() < target)
-            .min(self.panels.len() - 1);
-        let p = &self.panels[i];
-        let local = target - p.ra;
-        let h = 0.5 * (p.tb - p.ta);
-        let whole = p.integral();
-        let (mut lo, mut hi) = (-1.0f64, 1.0f64);
-        let mut x = if whole > 0.0 {
-            (2.0 * local / whole - 1.0).clamp(-1.0, 1.0)
-        } else {
-            0.0
-        };
-        for _ in 0..60 {
-            let (r, d) = p.partial(x);
-            let f = r - local;
-            if f > 0.0 {
-                hi = x;
-            } else {
-                lo = x;
-            }
-            let step = f / (d * h);
-            if f == 0.0 || step.abs() <= 1e-14 {
-                x = (x - step).clamp(lo, hi);
-                break;
-            }
-            let mut nx = x - step;
-            if nx <= lo || nx >= hi || !step.is_finite() {
-                nx = 0.5 * (lo + hi);
-            }
-            x = nx;
+/// Splits `total` items over weights, each at least `min` (largest remainders).
+fn allocate(total: usize, weights: &[f64], min: usize) -> Vec<usize> {
+    let q = weights.len();
+    let free = total - min * q;
+    let wsum: f64 = weights.iter().sum();
+    let ideal: Vec<f64> = weights.iter().map(|w| free as f64 * w / wsum).collect();
+    let mut out: Vec<usize> = ideal.iter().map(|x| x.floor() as usize).collect();
+    let mut rest = free - out.iter().sum::<usize>();
+    let mut order: Vec<usize> = (0..q).collect();
+    order.sort_by(|&a, &b| (ideal[b] - ideal[b].floor()).total_cmp(&(ideal[a] - ideal[a].floor())));
+    for &i in &order {
+        if rest == 0 {
+            break;
         }
-        p.ta + (x + 1.0) * h
+        out[i] += 1;
+        rest -= 1;
     }
+    out.iter().map(|x| x + min).collect()
 }
 
 #[cfg(test)]
@@ -419,13 +318,13 @@ mod tests {
             .sum();
         let pieces = path.bernstein_pieces().expect("pieces");
         let ev: Eval<'_, crate::geom::path::Path> = Eval::Bez(bez_pieces(pieces));
-        let tab = ArcTable::new(&ev, 0.0, 3.0).expect("table");
+        let tab = arc_table(&ev, 0.0, 3.0).expect("table");
         assert!(
-            (tab.total - want).abs() < 1e-13 * want,
+            (tab.total() - want).abs() < 1e-13 * want,
             "{} vs {want}",
-            tab.total
+            tab.total()
         );
-        assert!(tab.panels.len() <= 16, "{} panels", tab.panels.len());
+        assert!(tab.panels() <= 16, "{} panels", tab.panels());
     }
 
     #[test]
@@ -433,11 +332,11 @@ mod tests {
         // det(f', f'') = ab: affine arc length (ab)^(1/3) (t − t0); inversion must be exact.
         let e = ellipse(3.0, 0.5, 0.2, 5.0);
         let ev: Eval<'_, _> = Eval::Generic(&e);
-        let tab = ArcTable::new(&ev, 0.2, 5.0).expect("table");
+        let tab = arc_table(&ev, 0.2, 5.0).expect("table");
         let rate = 1.5f64.cbrt();
-        assert!((tab.total - rate * 4.8).abs() < 1e-13);
+        assert!((tab.total() - rate * 4.8).abs() < 1e-13);
         for k in 1..10 {
-            let t = tab.invert(tab.total * k as f64 / 10.0);
+            let t = tab.invert(tab.total() * k as f64 / 10.0);
             assert!((t - (0.2 + 0.48 * k as f64)).abs() < 1e-12, "{t}");
         }
     }
@@ -453,12 +352,12 @@ mod tests {
         ])
         .expect("valid");
         let ev: Eval<'_, Bezier> = Eval::Bez(bez_pieces(c.bernstein_pieces().expect("pieces")));
-        let tab = ArcTable::new(&ev, 0.0, 1.0).expect("table");
+        let tab = arc_table(&ev, 0.0, 1.0).expect("table");
         let r = |t: f64| 6f64.cbrt() * 0.75 * t.powf(4.0 / 3.0);
         assert!(
-            (tab.total - r(1.0)).abs() < 1e-11,
+            (tab.total() - r(1.0)).abs() < 1e-11,
             "{} vs {}",
-            tab.total,
+            tab.total(),
             r(1.0)
         );
         for k in 1..10 {

@@ -36,15 +36,18 @@ mod trial;
 use glam::DVec2;
 
 use super::conic_arc::ConicArc;
-use super::curve::{GeomError, ParamCurve};
+use super::curve::ParamCurve;
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 use super::hausdorff::{Extrema, HausdorffMethod, arc_hausdorff};
 
 pub use super::fast_bezier::FastBezier;
-pub use predict::{c1, c2, predict_piece, tanh_sinh};
+pub use super::numeric::tanh_sinh;
+pub use predict::{c1, c2, predict_piece};
 pub use search::{fit_piece, repeat_final_trial};
 pub use split::{split_points, split_points_with};
 pub use trial::optimal_arc;
 
+use super::numeric::tolerance::{PARAM_ROUNDING, SIZE_ROUNDING};
 use search::fit_piece_into;
 use split::{is_straight, line_arc, rough_size, split_points_in};
 
@@ -233,17 +236,23 @@ pub fn optimal_conic_spline(
     )
 }
 
+/// Samples (intervals) for the bounding box that scales a relative tolerance: between samples a
+/// curve of bounded curvature overshoots its sampled box by O((span/4096)²) of its size, far
+/// below the tolerance's own resolution (ε is a fraction of the size).
+const BBOX_SAMPLES: usize = 4096;
+
 /// Bounding box diagonal from a dense sample (extrema refined by the sample density only; used to
 /// scale relative tolerances).
 fn bbox_diagonal(curve: &impl ParamCurve) -> Result<f64, GeomError> {
     let (a, b) = curve.domain();
-    let n = 4096;
+    let n = BBOX_SAMPLES;
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     for i in 0..=n {
-        let p = curve.eval(a + (b - a) * i as f64 / n as f64);
+        let t = a + (b - a) * i as f64 / n as f64;
+        let p = curve.eval(t);
         if !p.is_finite() {
-            return Err(GeomError::NonFinite("curve point".into()));
+            return Err(NonFinite::CurvePoint { t, point: p }.into());
         }
         lo = lo.min(p);
         hi = hi.max(p);
@@ -305,26 +314,34 @@ fn spline(
     observe: &mut dyn FnMut(f64) -> bool,
 ) -> Result<ConicSpline, GeomError> {
     let (a, b) = curve.domain();
-    if !(a.is_finite() && b.is_finite()) || b <= a {
-        return Err(GeomError::Invalid(format!(
-            "empty or invalid domain [{a}, {b}]"
-        )));
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(NonFinite::Domain { a, b }.into());
+    }
+    if b <= a {
+        return Err(Invalid::EmptyDomain { a, b }.into());
     }
     let raw = match tol {
         Tolerance::Absolute(e) | Tolerance::Relative(e) => e,
     };
     if !raw.is_finite() {
-        return Err(GeomError::NonFinite("tolerance".into()));
+        return Err(NonFinite::Value {
+            name: "tolerance",
+            value: raw,
+        }
+        .into());
     }
     if raw <= 0.0 {
-        return Err(GeomError::Invalid(format!(
-            "tolerance must be > 0, got {raw}"
-        )));
+        return Err(Invalid::Tolerance {
+            name: "tolerance",
+            allowed: "> 0",
+            value: raw,
+        }
+        .into());
     }
     let bern = curve.bernstein_pieces();
     let size = rough_size(curve, bern.as_deref())?;
     if size.is_nan() || size <= 0.0 {
-        return Err(GeomError::Degenerate("the curve is a single point".into()));
+        return Err(Degenerate::SinglePoint.into());
     }
     let eps = match tol {
         Tolerance::Absolute(e) => e,
@@ -350,7 +367,7 @@ fn spline(
     });
     for w in breaks.windows(2) {
         let (t0, t1) = (w[0].t, w[1].t);
-        if t1 - t0 <= 1e-12 * (b - a) {
+        if t1 - t0 <= PARAM_ROUNDING * (b - a) {
             continue;
         }
         // Polynomial pieces: evaluate the one piece that covers [t0, t1] (its one-sided
@@ -392,7 +409,7 @@ fn spline(
         .sum();
     let max_hausdorff = arcs.iter().map(|a| a.hausdorff).fold(0.0f64, f64::max);
     if !max_hausdorff.is_finite() {
-        return Err(GeomError::NonFinite("Hausdorff distance".into()));
+        return Err(NonFinite::Computed("Hausdorff distance").into());
     }
     Ok(ConicSpline {
         kind,
@@ -424,7 +441,7 @@ fn fit_or_line(
     let p0 = curve.eval(t0);
     if (1..=8).all(|i| {
         let t = t0 + (t1 - t0) * f64::from(i) / 8.0;
-        (curve.eval(t) - p0).length() <= 1e-12 * size
+        (curve.eval(t) - p0).length() <= SIZE_ROUNDING * size
     }) {
         return Ok(None);
     }

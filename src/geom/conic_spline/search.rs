@@ -2,8 +2,10 @@
 //! distance of the optimal arc over [t_i, t] increases with t, so each breakpoint is the farthest
 //! end within ε, found by a bracketed search in y = ln(h/ε) against x = ln(t − t_i).
 
-use super::super::curve::{GeomError, ParamCurve};
+use super::super::curve::ParamCurve;
+use super::super::error::{GeomError, NoConvergence};
 use super::super::hausdorff::{CurveSample, Extrema};
+use super::super::numeric::tolerance::PARAM_ROUNDING;
 use super::trial::{
     Quick, Trial, mid_displacement, quick_parabolic, seeds_of, spline_arc, trial_hinted,
 };
@@ -12,14 +14,43 @@ use super::{SplineArc, SplineKind};
 /// Relative parameter accuracy of each breakpoint (of the arc's span).
 const BREAK_REL_TOL: f64 = 1e-9;
 
+/// The bracket's accuracy is relative to at least this fraction of its upper end's span (while
+/// the feasible end is still at the start, its own span is 0).
+const BREAK_MIN_SCALE: f64 = 1e-3;
+
+/// The search ends once the feasible end is this close to ε in y = ln(h/ε): h ∝ span^p (p = 4
+/// or 5) puts that end within ~1e-9 of its span from the root, the accuracy of [`BREAK_REL_TOL`].
+const STOP_Y: f64 = -4e-9;
+
 /// The value of ln(h/ε) the search's secant steps aim at: just inside ε, within the stopping test
-/// `ln(h/ε) ≥ −4e-9`, so that a step that lands where it aims ends the search.
+/// y ≥ [`STOP_Y`], so that a step that lands where it aims ends the search.
 const SEARCH_TARGET: f64 = -2e-9;
 
 /// The whole remaining piece is tried first only when it is at most this many times the previous
 /// arc's span (a longer one is all but certain to be beyond ε; it is still tried when the search
 /// reaches its end).
 const WHOLE_FIRST_RATIO: f64 = 1.3;
+
+/// Interpolated steps are taken during the first this many trials; after them only the
+/// bracket's regula falsi (Illinois) and bisection, which cannot stall.
+const INTERPOLATED_STEPS: usize = 8;
+
+/// Trials per breakpoint at most (a search that runs out keeps its best feasible end).
+const MAX_TRIALS: usize = 200;
+
+/// When the whole remaining piece is tried first and the bitangent parabola's displacement at
+/// its middle is within this fraction of ε, the whole piece is all but surely feasible: its full
+/// trial (the certificate) is taken right away.
+const LIKELY_WHOLE: f64 = 0.8;
+
+/// Once the latest trial is within this of ε in y = ln(h/ε), the interpolated step all but always
+/// ends the search: it is taken with the full trial, which certifies it.
+const LIKELY_LAST_Y: f64 = 1e-4;
+
+/// A quick trial's distance and the full trial's agree to this fraction of ε when they have found
+/// the same extremum (d itself carries rounding noise of ~1e-12 relative from the cancellation
+/// in Q_μ(α) on short arcs).
+const QUICK_AGREES: f64 = 1e-9;
 
 /// x at y = `target` from the points (x_i, y_i) (at most three, latest last): inverse quadratic
 /// interpolation through three, the secant through two, the power law y = p x + c through one.
@@ -37,6 +68,343 @@ fn interpolate_x(pts: &[(f64, f64)], target: f64, p: f64) -> f64 {
     }
 }
 
+/// The search for one breakpoint: the farthest end t in (t0, b] whose trial is within ε, as a
+/// bracket in x = ln(t − t0), y = ln(h/ε) (y increases with t by Prop. 3.4, like p x for
+/// h ∝ span^p). [`BreakSearch::next_trial`] proposes the next end, [`BreakSearch::record`] takes
+/// the trial's verdict there; the search knows nothing of curves or of how a trial is evaluated.
+///
+/// Trial ends: the whole piece (first when it is not much longer than the previous arc), the
+/// previous arc's span, then inverse quadratic interpolation of x(y) through the three latest
+/// evaluations (the secant through two, the power law through one), aimed just below ε; the
+/// bracket's regula falsi (Illinois) or bisection where that leaves the bracket, and always after
+/// [`INTERPOLATED_STEPS`] trials.
+#[derive(Debug, Clone)]
+struct BreakSearch {
+    t0: f64,
+    b: f64,
+    /// The power of the distance law h ∝ span^p (4 parabolic, 5 conic).
+    p: f64,
+    prev_span: f64,
+    whole_first: bool,
+    /// Trials recorded.
+    trials: usize,
+    /// Feasible end (≤ ε) and its y.
+    lo: f64,
+    ylo: f64,
+    /// The trial at `lo` and whether it is a certificate (a full trial).
+    best: Option<Trial>,
+    best_certified: bool,
+    /// Infeasible end (known once tested: until then the whole remaining piece) and its y.
+    hi: f64,
+    yhi: f64,
+    hi_known: bool,
+    /// Whether hi's verdict is the full trial's (a quick trial's "no parabola" is: the same end
+    /// frame decides both).
+    hi_certified: bool,
+    /// The latest finite evaluations (x, y), latest last; `n_recent` of them are set.
+    recent: [(f64, f64); 3],
+    n_recent: usize,
+    /// +1: lo moved last, −1: hi moved last; `repeat`: how many times in a row (Illinois).
+    side: i32,
+    repeat: usize,
+}
+
+/// A finished [`BreakSearch`]: the feasible end with its trial, and the infeasible end.
+struct Found {
+    lo: f64,
+    ylo: f64,
+    best: Trial,
+    best_certified: bool,
+    hi: f64,
+    hi_certified: bool,
+}
+
+impl BreakSearch {
+    fn new(t0: f64, b: f64, kind: SplineKind, prev_span: f64) -> Self {
+        Self {
+            t0,
+            b,
+            p: match kind {
+                SplineKind::Parabolic => 4.0,
+                SplineKind::Conic => 5.0,
+            },
+            prev_span,
+            whole_first: prev_span <= 0.0 || b - t0 <= WHOLE_FIRST_RATIO * prev_span,
+            trials: 0,
+            lo: t0,
+            ylo: f64::NEG_INFINITY,
+            best: None,
+            best_certified: true,
+            hi: b,
+            yhi: f64::INFINITY,
+            hi_known: false,
+            hi_certified: true,
+            recent: [(f64::NAN, f64::NAN); 3],
+            n_recent: 0,
+            side: 0,
+            repeat: 0,
+        }
+    }
+
+    /// The bracket's accuracy.
+    fn tol(&self) -> f64 {
+        BREAK_REL_TOL * (self.lo - self.t0).max(BREAK_MIN_SCALE * (self.hi - self.t0))
+    }
+
+    /// Whether this is the first trial.
+    fn first(&self) -> bool {
+        self.trials == 0
+    }
+
+    /// y of the latest finite evaluation.
+    fn latest_y(&self) -> Option<f64> {
+        (self.n_recent > 0).then_some(self.recent[2].1)
+    }
+
+    /// The next trial end, or `None` when the search is over: the bracket is tight, the feasible
+    /// end is at ε to within [`STOP_Y`], it is the whole piece, or the trials ran out.
+    fn next_trial(&self) -> Option<f64> {
+        let (b, lo, hi) = (self.b, self.lo, self.hi);
+        let tol = self.tol();
+        if self.trials >= MAX_TRIALS
+            || lo == b
+            || (self.hi_known && hi - lo <= tol)
+            || self.ylo >= STOP_Y
+        {
+            return None;
+        }
+        let margin = 0.5 * tol;
+        let inside = |t: f64| t > lo + margin && (t < hi - margin || (!self.hi_known && t <= hi));
+        let mut t = self.proposed();
+        if !inside(t) {
+            t = self.safeguarded();
+        }
+        if !self.hi_known && t >= b - margin {
+            t = b;
+        } else {
+            if t.is_nan() || t <= lo + margin {
+                t = lo + margin;
+            }
+            if t >= hi - margin {
+                t = hi - margin;
+            }
+        }
+        Some(t)
+    }
+
+    /// The fast step: the whole piece, the previous span, or the interpolation (NaN: none).
+    fn proposed(&self) -> f64 {
+        let it = self.trials;
+        let next_prev = self.prev_span > 0.0 && self.t0 + self.prev_span < self.hi;
+        if it == 0 && self.whole_first {
+            self.b
+        } else if (it == 0 || (it == 1 && self.whole_first)) && next_prev {
+            // Neighbouring arcs have nearly the same span.
+            self.t0 + self.prev_span
+        } else if it < INTERPOLATED_STEPS && self.n_recent > 0 {
+            let pts = &self.recent[3 - self.n_recent..];
+            self.t0 + interpolate_x(pts, SEARCH_TARGET, self.p).exp()
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The safe step: the power law from lo while nothing is infeasible, bisection or the power
+    /// law from hi while an end has no finite y, regula falsi (Illinois) otherwise.
+    fn safeguarded(&self) -> f64 {
+        let (t0, lo, hi, ylo, yhi, p) = (self.t0, self.lo, self.hi, self.ylo, self.yhi, self.p);
+        let xl = (lo - t0).ln();
+        let xh = (hi - t0).ln();
+        if !self.hi_known {
+            // Feasible so far: the power law from lo, or the whole piece.
+            (t0 + (xl + (SEARCH_TARGET - ylo) / p).exp()).min(self.b)
+        } else if !yhi.is_finite() {
+            0.5 * (lo + hi)
+        } else if !ylo.is_finite() {
+            t0 + (xh - yhi / p).exp()
+        } else {
+            // Illinois: halve the retained end's y when one side moved twice.
+            let (yl, yh) = match (self.side, self.repeat >= 1) {
+                (1, true) => (ylo, 0.5 * yhi),
+                (-1, true) => (0.5 * ylo, yhi),
+                _ => (ylo, yhi),
+            };
+            t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
+        }
+    }
+
+    /// The verdict of the trial at t: its arc and distance (`None`: no admissible arc, which is
+    /// infeasible), whether it is a certificate, and ε.
+    fn record(&mut self, t: f64, tr: Option<Trial>, certified: bool, eps: f64) {
+        self.trials += 1;
+        let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
+        let new_side = if ok { 1 } else { -1 };
+        self.repeat = if new_side == self.side {
+            self.repeat + 1
+        } else {
+            0
+        };
+        self.side = new_side;
+        let y = tr
+            .as_ref()
+            .map_or(f64::INFINITY, |x| (x.h.max(1e-300 * eps) / eps).ln());
+        if y.is_finite() {
+            self.recent.rotate_left(1);
+            self.recent[2] = ((t - self.t0).ln(), y);
+            self.n_recent = (self.n_recent + 1).min(3);
+        }
+        if ok {
+            self.lo = t;
+            self.ylo = y;
+            self.best = tr;
+            self.best_certified = certified;
+        } else {
+            self.hi = t;
+            self.yhi = y;
+            self.hi_known = true;
+            self.hi_certified = certified || tr.is_none();
+        }
+    }
+
+    /// The outcome (`None` where no trial was feasible).
+    fn finish(self) -> Option<Found> {
+        Some(Found {
+            lo: self.lo,
+            ylo: self.ylo,
+            best: self.best?,
+            best_certified: self.best_certified,
+            hi: self.hi,
+            hi_certified: self.hi_certified,
+        })
+    }
+}
+
+/// The trials of the arcs of one piece at their two certification levels: quick parabolic trials
+/// ([`quick_parabolic`]: the displacement at its extrema near the seeds, for steering) and full
+/// trials ([`trial_hinted`]: the certificate).
+struct Trials<'a, C: ParamCurve> {
+    curve: &'a C,
+    kind: SplineKind,
+    eps: f64,
+    /// The arc's start and its end sample (shared by its trials; `None` with full trials only).
+    t0: f64,
+    start: Option<CurveSample>,
+    /// Relative positions of the latest trial's displacement extrema (at first the middle,
+    /// where a parabola's one extremum usually is).
+    seeds: ([f64; 2], usize),
+    /// Full trials only (conic splines, and a parabolic arc whose quick trials misled).
+    full_only: bool,
+}
+
+impl<C: ParamCurve> Trials<'_, C> {
+    /// Start the trials of the arc from t0.
+    fn start_arc(&mut self, t0: f64) {
+        self.t0 = t0;
+        self.start = if self.full_only {
+            None
+        } else {
+            CurveSample::new_at_end(self.curve, t0, 1.0)
+        };
+    }
+
+    /// The full trial over [t0, t] (hints: where the extrema were).
+    fn full(&self, t: f64, hints: &[f64]) -> Option<Trial> {
+        trial_hinted(
+            self.curve,
+            self.start.as_ref(),
+            self.t0,
+            t,
+            self.kind,
+            self.eps,
+            hints,
+        )
+    }
+
+    /// The trial at t that the search steers by, and whether it is a certificate: quick where it
+    /// applies, full for a whole piece that is likely feasible and for a step that likely ends
+    /// the search. Updates the seeds.
+    fn steer(&mut self, search: &BreakSearch, t: f64) -> (Option<Trial>, bool) {
+        let likely_whole = search.first()
+            && t == search.b
+            && self
+                .start
+                .as_ref()
+                .and_then(|s0| mid_displacement(self.curve, s0, search.b))
+                .is_some_and(|d| d <= LIKELY_WHOLE * self.eps);
+        let likely_last =
+            !search.first() && search.latest_y().is_some_and(|y| y.abs() < LIKELY_LAST_Y);
+        let quick = !self.full_only && self.seeds.1 > 0 && !likely_whole && !likely_last;
+        let (tr, certified) = if quick {
+            match quick_parabolic(
+                self.curve,
+                self.start.as_ref(),
+                t,
+                &self.seeds.0[..self.seeds.1],
+            ) {
+                Quick::Done(x) => (x, false),
+                Quick::Unknown => (self.full(t, &[]), true),
+            }
+        } else {
+            (self.full(t, &[]), true)
+        };
+        if let Some(x) = &tr {
+            self.reseed(x, t);
+        }
+        (tr, certified)
+    }
+
+    /// Seeds from the extrema of a trial over [t0, t1] (kept where it has none).
+    fn reseed(&mut self, tr: &Trial, t1: f64) {
+        let s = seeds_of(tr, self.t0, t1);
+        if s.1 > 0 {
+            self.seeds = s;
+        }
+    }
+
+    /// The certified arc of a finished search, or `None` where the quick trials misled (the arc
+    /// is then searched again by full trials): a breakpoint that the tight bracket ended (not
+    /// h(lo) at ε) is maximal by hi's verdict, which a quick one must confirm; a quick feasible
+    /// trial is replaced by the full trial, which must agree with it.
+    fn certify(
+        &mut self,
+        found: Found,
+        b: f64,
+        observe: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Option<Trial>, GeomError> {
+        let Found {
+            lo,
+            ylo,
+            best: mut tr,
+            best_certified,
+            hi,
+            hi_certified,
+        } = found;
+        if lo < b && ylo < STOP_Y && !hi_certified {
+            if !observe(self.t0) {
+                return Err(GeomError::Cancelled);
+            }
+            if self.full(hi, &[]).is_some_and(|x| x.h <= self.eps) {
+                return Ok(None);
+            }
+        }
+        if !best_certified {
+            if !observe(self.t0) {
+                return Err(GeomError::Cancelled);
+            }
+            let (hints, n_hints) = extremum_hints(tr.extrema);
+            match self.full(lo, &hints[..n_hints]) {
+                Some(full)
+                    if full.h <= self.eps && (full.h - tr.h).abs() <= QUICK_AGREES * self.eps =>
+                {
+                    tr = full
+                }
+                _ => return Ok(None),
+            }
+        }
+        Ok(Some(tr))
+    }
+}
+
 /// Fit one affine spiral piece [a, b] from its start (see module docs).
 pub fn fit_piece(
     curve: &impl ParamCurve,
@@ -45,28 +413,18 @@ pub fn fit_piece(
     kind: SplineKind,
     eps: f64,
 ) -> Result<Vec<SplineArc>, GeomError> {
-    fit_piece_observed(curve, a, b, kind, eps, &mut |_| true)
-}
-
-/// [`fit_piece`], calling `observe(t0)` (the start of the arc being searched) before every trial;
-/// false stops with [`GeomError::Cancelled`].
-fn fit_piece_observed(
-    curve: &impl ParamCurve,
-    a: f64,
-    b: f64,
-    kind: SplineKind,
-    eps: f64,
-    observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<Vec<SplineArc>, GeomError> {
     let mut out = Vec::with_capacity(4);
-    fit_piece_into(curve, a, b, kind, eps, observe, &mut out)?;
+    fit_piece_into(curve, a, b, kind, eps, &mut |_| true, &mut out)?;
     Ok(out)
 }
 
-/// [`fit_piece_observed`], appending the arcs to `out` (on an error some of the piece's arcs may
-/// have been appended).
-pub(super) fn fit_piece_into(
-    curve: &impl ParamCurve,
+/// [`fit_piece`], calling `observe(t0)` (the start of the arc being searched) before every trial
+/// (false stops with [`GeomError::Cancelled`]) and appending the arcs to `out` (on an error some
+/// of the piece's arcs may have been appended). Each arc: a [`BreakSearch`] steered by
+/// [`Trials::steer`], then [`Trials::certify`]; where the quick trials misled, the arc again by
+/// full trials.
+pub(super) fn fit_piece_into<C: ParamCurve>(
+    curve: &C,
     a: f64,
     b: f64,
     kind: SplineKind,
@@ -74,196 +432,42 @@ pub(super) fn fit_piece_into(
     observe: &mut dyn FnMut(f64) -> bool,
     out: &mut Vec<SplineArc>,
 ) -> Result<(), GeomError> {
-    let p = match kind {
-        SplineKind::Parabolic => 4.0,
-        SplineKind::Conic => 5.0,
+    let min_step = PARAM_ROUNDING * (b - a);
+    let full_only = kind != SplineKind::Parabolic;
+    let mut trials = Trials {
+        curve,
+        kind,
+        eps,
+        t0: a,
+        start: None,
+        seeds: ([0.5, 0.0], 1),
+        full_only,
     };
     let mut t0 = a;
     let mut prev_span = 0.0f64;
-    let min_step = 1e-12 * (b - a);
-    // Parabolic searches steer by [`quick_parabolic`] once a trial has given the positions of
-    // the displacement extrema (`seeds`: at first the middle, where a parabola's one extremum
-    // usually is); the arc found is then certified by the full trial, and searched again with
-    // full trials only (`full_only`) where the two disagree.
-    let mut seeds = ([0.5f64, 0.0], 1usize);
-    let mut full_only = kind != SplineKind::Parabolic;
     while b - t0 > min_step {
-        let mut best_certified = true;
-        let start = if full_only {
-            None
-        } else {
-            CurveSample::new_at_end(curve, t0, 1.0)
+        trials.start_arc(t0);
+        let mut search = BreakSearch::new(t0, b, kind, prev_span);
+        while let Some(t) = search.next_trial() {
+            if !observe(t0) {
+                return Err(GeomError::Cancelled);
+            }
+            let (tr, certified) = trials.steer(&search, t);
+            search.record(t, tr, certified, eps);
+        }
+        let Some(found) = search.finish() else {
+            return Err(NoConvergence::NoArcWithin { t: t0, eps }.into());
         };
-        // lo: feasible (≤ ε), hi: not (known once tested: the whole remaining piece [t0, b] is
-        // only tested first when it is not much longer than the previous arc); y = ln(h/ε).
-        let mut lo = t0;
-        let mut ylo = f64::NEG_INFINITY;
-        let mut best: Option<Trial> = None;
-        let mut hi = b;
-        let mut yhi = f64::INFINITY;
-        let mut hi_known = false;
-        // Whether hi's verdict is the full trial's (a quick trial's "no parabola" is: the same
-        // end frame decides both).
-        let mut hi_certified = true;
-        // The latest finite evaluations (x, y) = (ln(t − t0), ln(h/ε)), latest last.
-        let mut recent = [(f64::NAN, f64::NAN); 3];
-        let mut n_recent = 0usize;
-        let whole_first = prev_span <= 0.0 || b - t0 <= WHOLE_FIRST_RATIO * prev_span;
-        let mut side = 0i32; // +1 lo moved last, −1 hi moved last
-        let mut repeat = 0;
-        for it in 0..200 {
-            let tol = BREAK_REL_TOL * (lo - t0).max(1e-3 * (hi - t0));
-            // Done when the bracket is tight, or when the feasible end is already at ε to within
-            // a relative 4e-9 (h ∝ span^p: lo is then within ~1e-9 of the span from the root).
-            if lo == b || (hi_known && hi - lo <= tol) || ylo >= -4e-9 {
-                break;
-            }
-            let margin = 0.5 * tol;
-            let inside = |t: f64| t > lo + margin && (t < hi - margin || (!hi_known && t <= hi));
-            // Trial ends: the whole piece, the previous arc's span, then inverse quadratic
-            // interpolation of x(y) through the three latest evaluations (the secant through two,
-            // the power law h ∝ span^p through one), aimed just below ε so that a step that lands
-            // where it aims ends the search; the bracket's regula falsi (Illinois) or bisection
-            // where that leaves the bracket, and always after a few steps.
-            let mut t = f64::NAN;
-            let next_prev = prev_span > 0.0 && t0 + prev_span < hi;
-            if it == 0 && whole_first {
-                t = b;
-            } else if (it == 0 || (it == 1 && whole_first)) && next_prev {
-                // Neighbouring arcs have nearly the same span.
-                t = t0 + prev_span;
-            } else if it < 8 && n_recent > 0 {
-                t = t0 + interpolate_x(&recent[3 - n_recent..], SEARCH_TARGET, p).exp();
-            }
-            if !inside(t) {
-                let xl = (lo - t0).ln();
-                let xh = (hi - t0).ln();
-                t = if !hi_known {
-                    // Feasible so far: the power law from lo, or the whole piece.
-                    (t0 + (xl + (SEARCH_TARGET - ylo) / p).exp()).min(b)
-                } else if !yhi.is_finite() {
-                    0.5 * (lo + hi)
-                } else if !ylo.is_finite() {
-                    t0 + (xh - yhi / p).exp()
-                } else {
-                    // Illinois: halve the retained end's y when one side moved twice.
-                    let (yl, yh) = match (side, repeat >= 1) {
-                        (1, true) => (ylo, 0.5 * yhi),
-                        (-1, true) => (0.5 * ylo, yhi),
-                        _ => (ylo, yhi),
-                    };
-                    t0 + (xl - yl * (xh - xl) / (yh - yl)).exp()
-                };
-            }
-            if !hi_known && t >= b - margin {
-                t = b;
-            } else {
-                if t.is_nan() || t <= lo + margin {
-                    t = lo + margin;
-                }
-                if t >= hi - margin {
-                    t = hi - margin;
-                }
-            }
-            if !observe(t0) {
-                return Err(GeomError::Cancelled);
-            }
-            // The whole piece is usually within ε when it is tried first: where the displacement
-            // at its middle is well inside ε, the full trial (the certificate) right away.
-            let likely_whole = it == 0
-                && t == b
-                && start
-                    .as_ref()
-                    .and_then(|s0| mid_displacement(curve, s0, b))
-                    .is_some_and(|d| d <= 0.8 * eps);
-            // Once the latest evaluation is within 1e-4 of ε (in ln h), the interpolated step
-            // all but always ends the search: take it with the full trial, which certifies it.
-            let likely_last = it >= 1 && n_recent > 0 && recent[2].1.abs() < 1e-4;
-            let (tr, certified) = if !full_only && seeds.1 > 0 && !likely_whole && !likely_last {
-                match quick_parabolic(curve, start.as_ref(), t, &seeds.0[..seeds.1]) {
-                    Quick::Done(x) => (x, false),
-                    Quick::Unknown => (
-                        trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
-                        true,
-                    ),
-                }
-            } else {
-                (
-                    trial_hinted(curve, start.as_ref(), t0, t, kind, eps, &[]),
-                    true,
-                )
-            };
-            if let Some(x) = &tr {
-                let s = seeds_of(x, t0, t);
-                if s.1 > 0 {
-                    seeds = s;
-                }
-            }
-            let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
-            let new_side = if ok { 1 } else { -1 };
-            repeat = if new_side == side { repeat + 1 } else { 0 };
-            side = new_side;
-            let y = tr
-                .as_ref()
-                .map_or(f64::INFINITY, |x| (x.h.max(1e-300 * eps) / eps).ln());
-            if y.is_finite() {
-                recent.rotate_left(1);
-                recent[2] = ((t - t0).ln(), y);
-                n_recent = (n_recent + 1).min(3);
-            }
-            if ok {
-                lo = t;
-                ylo = y;
-                best = tr;
-                best_certified = certified;
-            } else {
-                hi = t;
-                yhi = y;
-                hi_known = true;
-                hi_certified = certified || tr.is_none();
-            }
-        }
-        let Some(mut tr) = best else {
-            return Err(GeomError::NoConvergence(format!(
-                "no arc from t = {t0} is within ε = {eps}"
-            )));
+        let lo = found.lo;
+        let Some(tr) = trials.certify(found, b, observe)? else {
+            // The quick evaluation missed something: this arc again, by full trials.
+            trials.full_only = true;
+            continue;
         };
-        // A breakpoint that the tight bracket ended (not h(lo) at ε) is maximal by hi's verdict:
-        // a quick one is confirmed by the full trial.
-        if lo < b && ylo < -4e-9 && !hi_certified {
-            if !observe(t0) {
-                return Err(GeomError::Cancelled);
-            }
-            if trial_hinted(curve, start.as_ref(), t0, hi, kind, eps, &[])
-                .is_some_and(|x| x.h <= eps)
-            {
-                full_only = true;
-                continue;
-            }
-        }
-        if !best_certified {
-            if !observe(t0) {
-                return Err(GeomError::Cancelled);
-            }
-            // Agreement to 1e-9 ε: the same extremum (d itself carries rounding noise of ~1e-12
-            // relative from the cancellation in Q_μ(α) on short arcs).
-            let (hints, n_hints) = extremum_hints(tr.extrema);
-            match trial_hinted(curve, start.as_ref(), t0, lo, kind, eps, &hints[..n_hints]) {
-                Some(full) if full.h <= eps && (full.h - tr.h).abs() <= 1e-9 * eps => tr = full,
-                _ => {
-                    // The quick evaluation missed something: this arc again, by full trials.
-                    full_only = true;
-                    continue;
-                }
-            }
-        }
-        full_only = kind != SplineKind::Parabolic;
-        let s = seeds_of(&tr, t0, lo);
-        if s.1 > 0 {
-            seeds = s;
-        }
+        trials.full_only = full_only;
+        trials.reseed(&tr, lo);
         if lo - t0 <= min_step {
-            return Err(GeomError::NoConvergence(format!("stalled at t = {t0}")));
+            return Err(NoConvergence::Stalled { t: t0 }.into());
         }
         out.push(spline_arc(t0, lo, &tr, kind));
         prev_span = lo - t0;

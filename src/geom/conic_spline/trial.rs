@@ -7,9 +7,10 @@
 use super::super::conic_arc::{ConicArc, EndFrame};
 use super::super::curve::ParamCurve;
 use super::super::hausdorff::{
-    CurveSample, Extrema, PieceGrid, arc_hausdorff, brent_root, dense_hausdorff, displacement,
-    normal_extrema, normal_extrema_hinted,
+    CurveSample, Extrema, PieceGrid, arc_hausdorff, dense_hausdorff, displacement, normal_extrema,
+    normal_extrema_hinted,
 };
+use super::super::numeric::{brent_root, golden_search};
 use super::{ArcType, BezierInfo, SplineArc, SplineKind};
 
 /// A trial arc over [t0, t] and its distance.
@@ -360,27 +361,15 @@ fn fallback_conic(
     let (a0, b0) = (m1.min(m2).ln(), m1.max(m2).ln());
     // Golden section in ln μ on a distance `h`; returns (ln μ, h).
     let golden = |h: &dyn Fn(f64) -> f64, iterations: usize| -> (f64, f64) {
-        let (mut a, mut b) = (a0, b0);
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let mut c = b - r * (b - a);
-        let mut d = a + r * (b - a);
-        let (mut hc, mut hd) = (h(c), h(d));
-        for _ in 0..iterations {
-            if hc < hd {
-                b = d;
-                d = c;
-                hd = hc;
-                c = b - r * (b - a);
-                hc = h(c);
-            } else {
-                a = c;
-                c = d;
-                hc = hd;
-                d = a + r * (b - a);
-                hd = h(d);
-            }
-        }
-        if hc < hd { (c, hc) } else { (d, hd) }
+        let g = golden_search(
+            |lm, out: &mut f64| *out = h(lm),
+            |p, q| p < q,
+            a0,
+            b0,
+            0.0,
+            iterations,
+        );
+        (g.x, g.value)
     };
     // First on the coarse direct distance (24 samples a side, O(24²) per μ): it is a lower
     // bound of the true distance (a sup over fewer points), so a best coarse value beyond 2ε

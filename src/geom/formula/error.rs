@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use super::super::curve::GeomError;
+use super::super::error::{GeomError, Invalid, NonFinite};
 use super::MAX_DEPTH;
 use super::ast::Func;
 
@@ -165,8 +165,8 @@ fn describe_non_finite(coord: char, order: usize, t: f64, value: f64) -> String 
 impl From<FormulaError> for GeomError {
     fn from(e: FormulaError) -> Self {
         match e {
-            FormulaError::NonFinite { .. } => GeomError::NonFinite(e.to_string()),
-            _ => GeomError::Invalid(e.to_string()),
+            FormulaError::NonFinite { .. } => GeomError::NonFinite(NonFinite::Formula(Box::new(e))),
+            _ => GeomError::Invalid(Invalid::Formula(Box::new(e))),
         }
     }
 }

@@ -56,7 +56,8 @@ use glam::DVec2;
 
 use super::bezier::Bezier;
 use super::critical::{inflections, sextactic_points};
-use super::curve::{GeomError, ParamCurve};
+use super::curve::ParamCurve;
+use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 use super::path::Path;
 
 mod output;
@@ -558,7 +559,7 @@ impl RunProblem {
         const RANGE: (f64, f64) = (-12.0, 12.0);
         let (data, tr_a) = self.data();
         let scale = tr_a / self.penalty_trace();
-        let fail = || GeomError::Degenerate("smoothing system is singular".into());
+        let fail = || GeomError::Degenerate(Degenerate::SingularSmoothing);
         let h = self.h();
         let bases: Vec<(usize, [f64; 4])> = self.t.iter().map(|&t| basis(self.m, t / h)).collect();
         let rms = |s: &Spline| -> f64 {
@@ -743,7 +744,7 @@ fn fit_run(
         t.push(s);
     }
     if s.is_nan() || s <= 0.0 {
-        return Err(GeomError::Degenerate("a stroke run of zero length".into()));
+        return Err(Degenerate::ZeroLengthRun.into());
     }
     let h = opts
         .knot_spacing
@@ -922,33 +923,54 @@ pub fn fit_stroke(samples: &[StrokeSample], opts: &StrokeOptions) -> Result<Stro
         ("corner_window", opts.corner_window),
     ] {
         if !v.is_finite() {
-            return Err(GeomError::NonFinite(format!("{name} = {v}")));
+            return Err(NonFinite::Value { name, value: v }.into());
         }
     }
-    if !(opts.smoothing_tolerance > 0.0 && opts.corner_window > 0.0) {
-        return Err(GeomError::Invalid(
-            "smoothing tolerance and corner window must be > 0".into(),
-        ));
+    if opts.smoothing_tolerance <= 0.0 {
+        return Err(Invalid::Tolerance {
+            name: "smoothing tolerance",
+            allowed: "> 0",
+            value: opts.smoothing_tolerance,
+        }
+        .into());
+    }
+    if opts.corner_window <= 0.0 {
+        return Err(Invalid::OutOfRange {
+            name: "corner window",
+            allowed: "> 0",
+            value: opts.corner_window,
+        }
+        .into());
     }
     if !(opts.corner_angle > 0.0 && opts.corner_angle < std::f64::consts::PI) {
-        return Err(GeomError::Invalid("corner angle must lie in (0, π)".into()));
+        return Err(Invalid::OutOfRange {
+            name: "corner angle",
+            allowed: "in (0, π)",
+            value: opts.corner_angle,
+        }
+        .into());
     }
     if let Some(h) = opts.knot_spacing
         && !(h.is_finite() && h > 0.0)
     {
-        return Err(GeomError::Invalid(format!(
-            "knot spacing must be finite and > 0, got {h}"
-        )));
+        return Err(Invalid::OutOfRange {
+            name: "knot spacing",
+            allowed: "finite and > 0",
+            value: h,
+        }
+        .into());
     }
     if let Some((i, s)) = samples
         .iter()
         .enumerate()
         .find(|(_, s)| !s.pos.is_finite() || !s.time.is_finite())
     {
-        return Err(GeomError::NonFinite(format!(
-            "sample {i}: ({}, {}) at {}",
-            s.pos.x, s.pos.y, s.time
-        )));
+        return Err(NonFinite::StrokeSample {
+            index: i,
+            point: s.pos,
+            time: s.time,
+        }
+        .into());
     }
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
     for s in samples {
@@ -970,10 +992,13 @@ pub fn fit_stroke(samples: &[StrokeSample], opts: &StrokeOptions) -> Result<Stro
         }
     }
     if pts.len() < 4 {
-        return Err(GeomError::Invalid(format!(
-            "a stroke needs at least 4 distinct samples, got {}",
-            pts.len()
-        )));
+        return Err(Invalid::TooFew {
+            what: "a stroke",
+            items: "distinct samples",
+            needed: 4,
+            got: pts.len(),
+        }
+        .into());
     }
     let mut s = Vec::with_capacity(pts.len());
     s.push(0.0);

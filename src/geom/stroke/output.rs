@@ -12,7 +12,8 @@ use super::super::conic_spline::{
     ConicSpline, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
 };
 use super::super::critical::{cusps, inflections};
-use super::super::curve::{GeomError, ParamCurve};
+use super::super::curve::ParamCurve;
+use super::super::error::{Degenerate, GeomError, Invalid, NoConvergence};
 use super::super::path::Path;
 use super::refine;
 use super::{StrokeFit, hausdorff_distance};
@@ -96,9 +97,7 @@ fn extended(path: &Path, e0: f64, e1: f64) -> Result<Path, GeomError> {
     let d1 = last.derivs(1.0, 2);
     let (v0, v1) = (d0[1].length(), d1[1].length());
     if !(v0 > 0.0 && v1 > 0.0) {
-        return Err(GeomError::Degenerate(
-            "zero end velocity of a stroke run".into(),
-        ));
+        return Err(Degenerate::ZeroEndVelocity.into());
     }
     // The quadratic Bézier of c(τ) = p + vτ + aτ²/2 on [τ0, τ1].
     let parabola = |p: DVec2, v: DVec2, a: DVec2, t0: f64, t1: f64| -> Result<Bezier, GeomError> {
@@ -362,7 +361,7 @@ fn matched_polyline(
         let v = &poly.vertices;
         let k = v.len();
         if k < 3 {
-            return Err(GeomError::Degenerate("AAL polyline too short".into()));
+            return Err(Degenerate::AalTooShort.into());
         }
         let start = 0.5 * (v[0] + v[1]);
         let end = 0.5 * (v[k - 2] + v[k - 1]);
@@ -404,7 +403,7 @@ fn matched_polyline(
     }
     state.jac = jac;
     best.map(|b| b.1)
-        .ok_or_else(|| GeomError::Degenerate("no AAL polyline for the run".into()))
+        .ok_or(GeomError::Degenerate(Degenerate::NoAalPolyline))
 }
 
 /// The B-spline candidates of one run for n edges: the AAL polyline inscribed in the run (the
@@ -531,9 +530,12 @@ fn measured_distance(sp: &QuadraticBSpline, path: &Path, path_second: f64, n: us
 /// ([`GeomError::NoConvergence`]).
 pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, GeomError> {
     if !(accuracy.is_finite() && accuracy > 0.0) {
-        return Err(GeomError::Invalid(format!(
-            "accuracy must be finite and > 0, got {accuracy}"
-        )));
+        return Err(Invalid::Tolerance {
+            name: "accuracy",
+            allowed: "finite and > 0",
+            value: accuracy,
+        }
+        .into());
     }
     let mut runs = Vec::new();
     for run in &fit.runs {
@@ -579,9 +581,11 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
             };
             hi = grow.clamp(hi + 1, 2 * hi);
             if hi > 4096 {
-                return Err(GeomError::NoConvergence(format!(
-                    "no B-spline with ≤ 4096 edges within {accuracy}"
-                )));
+                return Err(NoConvergence::NoBSpline {
+                    max_edges: 4096,
+                    accuracy,
+                }
+                .into());
             }
         }
         loop {
@@ -618,8 +622,8 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         {
             hi = n;
         }
-        let (mut spline, mut pieces, mut distance) = try_n(hi)
-            .ok_or_else(|| GeomError::NoConvergence("B-spline search lost its candidate".into()))?;
+        let (mut spline, mut pieces, mut distance) =
+            try_n(hi).ok_or(NoConvergence::LostCandidate)?;
         // Below the construction's smallest n: its polygons for fewer edges, moved on the
         // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
         // accuracy (two failures in a row end it).
