@@ -604,14 +604,12 @@ mod tests {
             }),
             corners: vec![1.0, 2.0, 3.0, 4.0, 5.0],
         });
-        let s = e.to_string();
-        assert!(
-            s.starts_with("degenerate curve: piece 0: the last vertex misses"),
-            "{s}"
-        );
-        assert!(
-            s.contains("5 corner(s), at t = 1.0000, 2.0000, 3.0000, 4.0000, …"),
-            "{s}"
+        assert_eq!(
+            e.to_string(),
+            "degenerate curve: piece 0: the last vertex misses the piece's end by 2.500 edges \
+             (curve too irregular for n = 20, or a cusp); the curve has 5 corner(s), at t = \
+             1.0000, 2.0000, 3.0000, 4.0000, …, and affine arc length polylines need a curve \
+             without corners (split it there)"
         );
     }
 
