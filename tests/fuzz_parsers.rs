@@ -1,5 +1,6 @@
-//! Fuzzing (proptest) of the SVG path-data parser, the whole SVG importer and the formula parser:
-//! no input panics, and what comes out is well-formed.
+//! Fuzzing (proptest) of the SVG path-data parser, the whole SVG importer (also on documents
+//! nested up to 100 000 levels deep) and the formula parser: no input panics or overflows the
+//! stack, and what comes out is well-formed.
 //!
 //! Cases per property: `CONICA_FUZZ_CASES` (default 100 000 each). Long run:
 //! `CONICA_FUZZ_CASES=5000000 cargo test --release --test fuzz_parsers`.
@@ -131,6 +132,110 @@ fn svg_importer_never_panics() {
         })
         .expect("importer fuzz");
     println!("svg importer: {n} cases in {:.2?}", start.elapsed());
+}
+
+/// Documents of deep nesting: a pattern of containers (groups with transforms and styles,
+/// nested `svg` viewports, `switch`, `a`, conditions) repeated to a depth of up to 100 000
+/// (log-uniform), a shape or a `use` at the bottom (of an outer group: recursive; of a defs
+/// element; of a chain of defs groups), and the file sometimes cut short.
+fn deep_svg() -> impl Strategy<Value = String> {
+    let open = proptest::sample::select(vec![
+        r#"<g transform="scale(1.0001)">"#,
+        r#"<g transform="rotate(0.01) translate(1e-3 0)">"#,
+        r#"<g style="transform: rotate(0.001deg)">"#,
+        r#"<g id="a">"#,
+        r#"<svg viewBox="0 0 10 10" width="10" height="10">"#,
+        r#"<switch>"#,
+        r#"<a>"#,
+        r#"<g systemLanguage="en">"#,
+        r#"<g font-size="101%">"#,
+        r#"<g transform="matrix(0 0 0 0 0 0)">"#,
+        r#"<g transform="qwe">"#,
+    ]);
+    let bottom = proptest::sample::select(vec![
+        r#"<path d="M0 0 L1 1 A1 1 0 0 1 2 2z"/>"#,
+        r#"<rect width="1em" height="1ex" rx="1"/>"#,
+        r##"<use href="#a"/>"##,
+        r##"<use href="#top"/>"##,
+        r##"<use href="#d"/>"##,
+        r##"<use href="#c0"/>"##,
+        r#"<circle r="1"/>"#,
+    ]);
+    (
+        0.0f64..5.0,
+        proptest::collection::vec(open, 1..4),
+        bottom,
+        0usize..40,
+        proptest::bool::weighted(0.1),
+    )
+        .prop_map(|(log_depth, pattern, bottom, chain, cut)| {
+            let depth = 10f64.powf(log_depth) as usize;
+            let mut s = String::from(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" id="top"><defs><path id="d" d="M0 0 L1 0"/>"#,
+            );
+            for k in 0..chain {
+                s.push_str(&format!(
+                    "<g id=\"c{k}\"><use href=\"#c{}\"/><use href=\"#c{}\"/></g>",
+                    k + 1,
+                    k + 1
+                ));
+            }
+            s.push_str(&format!("<g id=\"c{chain}\"><use href=\"#d\"/></g></defs>"));
+            let mut closes = Vec::with_capacity(depth);
+            for k in 0..depth {
+                let o = pattern[k % pattern.len()];
+                s.push_str(o);
+                let tag = &o[1..o.find([' ', '>']).unwrap_or(o.len())];
+                closes.push(tag);
+            }
+            s.push_str(bottom);
+            for tag in closes.iter().rev() {
+                s.push_str("</");
+                s.push_str(tag);
+                s.push('>');
+            }
+            s.push_str("</svg>");
+            if cut {
+                s.truncate(s.len() / 2);
+            }
+            s
+        })
+}
+
+#[test]
+fn svg_importer_survives_deep_nesting() {
+    // Each case is up to 100 000 levels (a few MB of text): a thousandth of the other
+    // properties' cases, at least 24.
+    let n = (cases(100_000) / 1000).max(24);
+    let start = std::time::Instant::now();
+    // A small stack: any recursion that follows the input's depth fails here.
+    let handle = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(move || {
+            let slowest = std::cell::Cell::new(0.0f64);
+            runner(n)
+                .run(&deep_svg(), |s| {
+                    let t = std::time::Instant::now();
+                    if let Ok(imp) = import_svg(&s, &ImportOptions::default()) {
+                        for c in &imp.document.curves {
+                            for p in c.curve.control_points() {
+                                prop_assert!(p.is_finite());
+                            }
+                        }
+                    }
+                    slowest.set(slowest.get().max(t.elapsed().as_secs_f64()));
+                    Ok(())
+                })
+                .expect("deep nesting fuzz");
+            slowest.get()
+        })
+        .expect("thread");
+    let slowest = handle.join().expect("no stack overflow");
+    println!(
+        "deep nesting: {n} cases in {:.2?}, slowest {:.0} ms",
+        start.elapsed(),
+        slowest * 1e3
+    );
 }
 
 fn formula_text() -> impl Strategy<Value = String> {

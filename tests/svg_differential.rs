@@ -295,31 +295,36 @@ fn bez(p: &[DVec2], t: f64) -> DVec2 {
     q[0]
 }
 
-/// Distance from `q` to one Bézier segment: kurbo's nearest point (its quintic solver for
-/// cubics: independent of both importers, and exact where sampling fails, as on the thin image
-/// of a circle under a nearly singular transform).
+/// Distance from `q` to one Bézier segment: the least of kurbo's nearest point (its quintic
+/// solver for cubics: independent of both importers, and exact where sampling fails, as on the
+/// thin image of a circle under a nearly singular transform) and of 33 samples (kurbo misses
+/// on degenerate segments that fold back, such as a quadratic whose ends coincide). Each is the
+/// distance to a point of the segment, so the least is an upper bound that is tight.
 fn dist_seg(q: DVec2, p: &[DVec2]) -> f64 {
     use kurbo::ParamCurveNearest;
     let k = |v: DVec2| kurbo::Point::new(v.x, v.y);
-    let q = k(q);
+    let kq = k(q);
     let d2 = match p.len() {
         2 => {
-            kurbo::Line::new(k(p[0]), k(p[1]))
-                .nearest(q, 1e-12)
+            return kurbo::Line::new(k(p[0]), k(p[1]))
+                .nearest(kq, 1e-12)
                 .distance_sq
+                .sqrt();
         }
         3 => {
             kurbo::QuadBez::new(k(p[0]), k(p[1]), k(p[2]))
-                .nearest(q, 1e-12)
+                .nearest(kq, 1e-12)
                 .distance_sq
         }
         _ => {
             kurbo::CubicBez::new(k(p[0]), k(p[1]), k(p[2]), k(p[3]))
-                .nearest(q, 1e-12)
+                .nearest(kq, 1e-12)
                 .distance_sq
         }
     };
-    d2.sqrt()
+    (0..=32)
+        .map(|i| (bez(p, f64::from(i) / 32.0) - q).length())
+        .fold(d2.sqrt(), f64::min)
 }
 
 /// Distance from `q` to a subpath: segments whose control box (a lower bound, by the convex

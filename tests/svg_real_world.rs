@@ -97,9 +97,10 @@ fn deep_nesting_imports_without_overflowing_the_stack() {
 
 #[test]
 fn a_long_chain_of_use_references_imports() {
-    // use#1 → g#1 → use#2 → g#2 … → a path: 2 000 levels of references, none recursive, each
-    // translating by (1, 0); the path is drawn once, 2 000 to the right.
-    let n = 2000;
+    // use#1 → g#1 → use#2 → g#2 … → a path: 50 000 levels of references, none recursive, each
+    // translating by (1, 0); the path is drawn once, 50 000 to the right. (Each level's
+    // recursion check is a range query, and the curve's name shows 6 of the 50 000 labels.)
+    let n = 50_000;
     let mut s = format!("<svg {NS}><use href=\"#g1\"/><defs>");
     for k in 1..n {
         s.push_str(&format!(
@@ -117,8 +118,11 @@ fn a_long_chain_of_use_references_imports() {
         .join()
         .expect("no stack overflow");
     let p = paths(&imp);
-    assert_eq!(p.len(), 1);
+    assert_eq!(p.len(), 1, "{}", imp.report);
     assert_eq!(p[0].start(), v(n as f64, 0.0));
+    let name = &imp.document.curves[0].name;
+    assert!(name.len() < 100, "{name}");
+    assert!(name.contains(&format!("…({})…", n - 6)), "{name}");
 }
 
 #[test]

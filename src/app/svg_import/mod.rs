@@ -144,7 +144,7 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
         ctm: DAffine2::IDENTITY,
         viewport: vb.map_or(DVec2::new(100.0, 100.0), |v| DVec2::new(v[2], v[3])),
         hidden: false,
-        prefix: String::new(),
+        prefix: None,
         font_size: walk::INITIAL_FONT_SIZE,
     };
     probe.font_size = w.font_size(&root, &probe);
@@ -215,7 +215,7 @@ pub fn import_svg(text: &str, opts: &ImportOptions) -> Result<SvgImport, SvgImpo
         // The user space's viewport: the viewBox, or without one the viewport itself.
         viewport: vb.map_or(DVec2::new(vw, vh), |v| DVec2::new(v[2], v[3])),
         hidden: false,
-        prefix: String::new(),
+        prefix: None,
         font_size: probe.font_size,
     };
     match conditional::evaluate(&root) {

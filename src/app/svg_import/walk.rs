@@ -8,7 +8,8 @@
 //! `use` is bounded ([`MAX_USE_INSTANCES`]) so that a file of references to references cannot
 //! expand exponentially.
 
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
+use std::rc::Rc;
 use std::str::FromStr;
 
 use glam::{DAffine2, DVec2};
@@ -40,10 +41,88 @@ pub(super) struct State {
     pub(super) viewport: DVec2,
     /// Inherited `visibility: hidden`.
     pub(super) hidden: bool,
-    /// Name prefix from enclosing `use` elements.
-    pub(super) prefix: String,
+    /// The enclosing `use` elements' labels, innermost first (shared: cloning a state is O(1)
+    /// however deep the references nest).
+    pub(super) prefix: Option<Rc<Label>>,
     /// Computed `font-size` in user units (for em and ex lengths).
     pub(super) font_size: f64,
+}
+
+/// One `use` label of a curve's name, with the labels of the `use` elements around it.
+#[derive(Debug)]
+pub(super) struct Label {
+    text: String,
+    outer: Option<Rc<Label>>,
+    /// Labels from the outermost to this one.
+    depth: usize,
+    /// The outermost [`NAME_LABELS`]/2 labels, joined ("u1/u2/u3/").
+    head: Rc<str>,
+}
+
+/// Most `use` labels a curve's name shows: the outermost and the innermost halves, with the
+/// count of those left out between them, so that a name costs O(1) however deep the references
+/// nest.
+const NAME_LABELS: usize = 6;
+
+impl Label {
+    fn new(text: String, outer: Option<Rc<Label>>) -> Self {
+        let depth = outer.as_ref().map_or(0, |l| l.depth) + 1;
+        let head: Rc<str> = match &outer {
+            Some(o) if depth > NAME_LABELS / 2 => o.head.clone(),
+            Some(o) => format!("{}{text}/", o.head).into(),
+            None => format!("{text}/").into(),
+        };
+        Label {
+            text,
+            outer,
+            depth,
+            head,
+        }
+    }
+}
+
+impl Drop for Label {
+    /// Drops the chain of outer labels iteratively (a recursive drop of 100 000 nested labels
+    /// would overflow the stack).
+    fn drop(&mut self) {
+        let mut next = self.outer.take();
+        while let Some(rc) = next {
+            next = match Rc::try_unwrap(rc) {
+                Ok(mut l) => l.outer.take(),
+                Err(_) => None,
+            };
+        }
+    }
+}
+
+/// The name prefix of the `use` labels, outermost first ("u1/u2/").
+fn prefix_text(p: &Option<Rc<Label>>) -> String {
+    let Some(l) = p else {
+        return String::new();
+    };
+    let inner = if l.depth <= NAME_LABELS {
+        l.depth - (l.depth.min(NAME_LABELS / 2))
+    } else {
+        NAME_LABELS / 2
+    };
+    // The innermost `inner` labels, innermost first.
+    let mut tail = Vec::with_capacity(inner);
+    let mut cur = Some(l);
+    for _ in 0..inner {
+        if let Some(c) = cur {
+            tail.push(c.text.as_str());
+            cur = c.outer.as_ref();
+        }
+    }
+    let mut out = l.head.to_string();
+    if l.depth > NAME_LABELS {
+        out.push_str(&format!("…({})…/", l.depth - NAME_LABELS));
+    }
+    for t in tail.iter().rev() {
+        out.push_str(t);
+        out.push('/');
+    }
+    out
 }
 
 /// The width and height a `use` gives the `symbol` or `svg` it instances (where it states them).
@@ -69,8 +148,13 @@ pub(super) struct Walker<'a, 'input> {
     pub(super) tol: f64,
     /// [`super::ImportOptions::exact_arcs`].
     pub(super) exact_arcs: bool,
-    /// The `use` elements whose content is being walked, outermost first.
+    /// The `use` elements whose content is being walked, outermost first, and their node ids.
     use_chain: Vec<roxmltree::Node<'a, 'input>>,
+    use_chain_ids: BTreeSet<u32>,
+    /// [`subtree_end`] of the `use` targets met so far.
+    subtree_ends: HashMap<u32, u32>,
+    /// Nested viewports (`svg`, instanced `symbol`) walked.
+    nested_viewports: usize,
     /// Elements instanced through `use` so far.
     use_instances: usize,
     pub(super) counters: HashMap<String, usize>,
@@ -117,12 +201,6 @@ fn subtree_end(n: roxmltree::Node) -> u32 {
         .map_or(u32::MAX, |s| s.id().get())
 }
 
-/// Whether `inner` is `outer` or one of its descendants.
-fn contains(outer: roxmltree::Node, inner: roxmltree::Node) -> bool {
-    let (a, b) = (outer.id().get(), inner.id().get());
-    a <= b && b < subtree_end(outer)
-}
-
 impl<'a, 'input> Walker<'a, 'input> {
     pub(super) fn name_for(&mut self, n: &roxmltree::Node, st: &State) -> String {
         let base = match n.attribute("id") {
@@ -134,11 +212,7 @@ impl<'a, 'input> Walker<'a, 'input> {
                 format!("{tag} {k}")
             }
         };
-        if st.prefix.is_empty() {
-            base
-        } else {
-            format!("{}/{}", st.prefix, base)
-        }
+        format!("{}{base}", prefix_text(&st.prefix))
     }
 
     /// A walker for a document (`no_namespace`: the root `<svg>` has no namespace).
@@ -154,6 +228,9 @@ impl<'a, 'input> Walker<'a, 'input> {
             tol: 0.0,
             exact_arcs,
             use_chain: Vec::new(),
+            use_chain_ids: BTreeSet::new(),
+            subtree_ends: HashMap::new(),
+            nested_viewports: 0,
             use_instances: 0,
             counters: HashMap::new(),
             ex_used: false,
@@ -179,9 +256,17 @@ impl<'a, 'input> Walker<'a, 'input> {
             match task {
                 Task::Element(n, st, size) => self.element(n, &st, size),
                 Task::EndUse => {
-                    self.use_chain.pop();
+                    if let Some(u) = self.use_chain.pop() {
+                        self.use_chain_ids.remove(&u.id().get());
+                    }
                 }
             }
+        }
+        if self.nested_viewports > 0 {
+            self.report.notes.push(format!(
+                "{} nested viewport(s) (svg, or symbol through use): content imported unclipped",
+                self.nested_viewports
+            ));
         }
         if self.features_seen {
             self.report.notes.push(
@@ -482,13 +567,7 @@ impl<'a, 'input> Walker<'a, 'input> {
                 inner.viewport = DVec2::new(w, h);
             }
         }
-        self.report.notes.push(format!(
-            "nested viewport <{}>{}: content imported unclipped",
-            n.tag_name().name(),
-            n.attribute("id")
-                .map(|i| format!(" id=\"{i}\""))
-                .unwrap_or_default()
-        ));
+        self.nested_viewports += 1;
         self.children(n, &inner);
     }
 
@@ -519,7 +598,14 @@ impl<'a, 'input> Walker<'a, 'input> {
                 .skip(&name, id, format!("reference #{target_id} not found"));
             return;
         };
-        if contains(target, n) || self.use_chain.iter().any(|u| contains(target, *u)) {
+        // The target's subtree is the run of node ids [a, b).
+        let a = target.id().get();
+        let b = *self
+            .subtree_ends
+            .entry(a)
+            .or_insert_with(|| subtree_end(target));
+        let inside = |id: u32| a <= id && id < b;
+        if inside(n.id().get()) || self.use_chain_ids.range(a..b).next().is_some() {
             self.report.skip(
                 &name,
                 id,
@@ -534,11 +620,7 @@ impl<'a, 'input> Walker<'a, 'input> {
         let label = id
             .map(str::to_string)
             .unwrap_or_else(|| format!("use→{target_id}"));
-        inner.prefix = if st.prefix.is_empty() {
-            label
-        } else {
-            format!("{}/{}", st.prefix, label)
-        };
+        inner.prefix = Some(Rc::new(Label::new(label, st.prefix.clone())));
         let dim = |w: &mut Self, attr: &str, axis: Axis| {
             n.attribute(attr).map(|_| w.length(&n, attr, axis, st, 0.0))
         };
@@ -547,6 +629,7 @@ impl<'a, 'input> Walker<'a, 'input> {
             height: dim(self, "height", Axis::Y),
         };
         self.use_chain.push(n);
+        self.use_chain_ids.insert(n.id().get());
         self.tasks.push(Task::EndUse);
         self.tasks.push(Task::Element(target, inner, Some(size)));
     }
