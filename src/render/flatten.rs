@@ -10,7 +10,7 @@
 use glam::DVec2;
 
 use super::clip::Region;
-use crate::geom::{GeomError, ParamCurve};
+use crate::geom::{GeomError, Invalid, NonFinite, ParamCurve};
 
 /// Deepest bisection of one interval (2⁻⁴⁰ of it).
 const MAX_DEPTH: u32 = 40;
@@ -31,13 +31,18 @@ pub fn doc_tolerance(px: f64, scale: f64) -> f64 {
 
 fn check_args(t0: f64, t1: f64, tol: f64) -> Result<(), GeomError> {
     if !(t0.is_finite() && t1.is_finite()) {
-        return Err(GeomError::NonFinite(format!("domain [{t0}, {t1}]")));
+        return Err(NonFinite::Domain { a: t0, b: t1 }.into());
     }
     if t1 <= t0 {
-        return Err(GeomError::Invalid(format!("empty domain [{t0}, {t1}]")));
+        return Err(Invalid::EmptyDomain { a: t0, b: t1 }.into());
     }
     if tol.is_nan() || tol <= 0.0 {
-        return Err(GeomError::Invalid(format!("tolerance {tol} must be > 0")));
+        return Err(Invalid::Tolerance {
+            name: "flattening tolerance",
+            allowed: "> 0",
+            value: tol,
+        }
+        .into());
     }
     Ok(())
 }
@@ -67,48 +72,24 @@ pub fn flatten_curve<C: ParamCurve + ?Sized>(curve: &C, tol: f64) -> Result<Vec<
         .collect())
 }
 
-/// Why [`flatten_samples`] gave no polyline.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum FlattenError {
-    /// The domain or the tolerance is unusable.
-    #[error(transparent)]
-    Input(#[from] GeomError),
-    /// The curve or its second derivative is not finite at `t` (a pole, a square root of a
-    /// negative number…).
-    #[error("non-finite input: curve at t = {t}")]
-    NotFinite {
-        /// The parameter.
-        t: f64,
-    },
-}
-
-impl From<FlattenError> for GeomError {
-    fn from(e: FlattenError) -> Self {
-        match e {
-            FlattenError::Input(g) => g,
-            FlattenError::NotFinite { .. } => GeomError::NonFinite(e.to_string()),
-        }
-    }
-}
-
 /// [`flatten_curve`] with each vertex's parameter, and at most about `max_points` vertices
 /// (past that, intervals are no longer split: the chords are longer than `tol`).
 pub fn flatten_samples<C: ParamCurve + ?Sized>(
     curve: &C,
     tol: f64,
     max_points: usize,
-) -> Result<Vec<(f64, DVec2)>, FlattenError> {
+) -> Result<Vec<(f64, DVec2)>, GeomError> {
     let (a, b) = curve.domain();
     check_args(a, b, tol)?;
     let mut knots = vec![a];
     knots.extend(curve.breaks().into_iter().filter(|t| *t > a && *t < b));
     knots.push(b);
-    let eval = |t: f64| -> Result<(DVec2, DVec2), FlattenError> {
+    let eval = |t: f64| -> Result<(DVec2, DVec2), GeomError> {
         let d = curve.derivs(t, 2);
         if d[0].is_finite() && d[2].is_finite() {
             Ok((d[0], d[2]))
         } else {
-            Err(FlattenError::NotFinite { t })
+            Err(NonFinite::CurveAt { t }.into())
         }
     };
     let mut out = vec![(a, eval(a)?.0)];
@@ -134,14 +115,14 @@ type Sample = (f64, (DVec2, DVec2));
 /// Bisects [t0, t1] until the chord is within `tol` (or `out` holds `max_points`), pushing each
 /// accepted interval's end.
 fn subdivide_derivs(
-    eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), FlattenError>,
+    eval: &dyn Fn(f64) -> Result<(DVec2, DVec2), GeomError>,
     (t0, (p0, a0)): Sample,
     (t1, (p1, a1)): Sample,
     tol: f64,
     depth: u32,
     max_points: usize,
     out: &mut Vec<(f64, DVec2)>,
-) -> Result<(), FlattenError> {
+) -> Result<(), GeomError> {
     let tm = 0.5 * (t0 + t1);
     let (pm, am) = eval(tm)?;
     let h = t1 - t0;
@@ -201,7 +182,7 @@ pub fn flatten_visible<C: ParamCurve + ?Sized>(
         if d[0].is_finite() && d[2].is_finite() {
             Ok((d[0], d[2]))
         } else {
-            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+            Err(NonFinite::CurveAt { t }.into())
         }
     };
     let mut tol_k = tol;
@@ -349,7 +330,7 @@ pub fn flatten_fn(
         if p.is_finite() {
             Ok(p)
         } else {
-            Err(GeomError::NonFinite(format!("curve at t = {t}")))
+            Err(NonFinite::CurveAt { t }.into())
         }
     };
     let mut out = vec![eval(t0)?];

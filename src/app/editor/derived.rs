@@ -28,9 +28,7 @@ use crate::geom::invariants::{
 };
 use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
 use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
+use crate::render::flatten::{ViewFlattening, doc_tolerance, flatten_samples, flatten_visible};
 
 /// Parameter samples per curve for plots and sampled overlays.
 pub const PLOT_SAMPLES: usize = 400;
@@ -344,8 +342,10 @@ pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
     let coarse_tol = (COARSE_FLATTEN * size).max(f64::MIN_POSITIVE);
     let (coarse, mut undefined_at) = match flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS) {
         Ok(c) => (c, None),
-        Err(FlattenError::NotFinite { t }) => (Vec::new(), Some(t)),
-        Err(FlattenError::Input(_)) => (Vec::new(), None),
+        Err(crate::geom::GeomError::NonFinite(crate::geom::NonFinite::CurveAt { t })) => {
+            (Vec::new(), Some(t))
+        }
+        Err(_) => (Vec::new(), None),
     };
     let coarse_simplified = coarse.len() >= COARSE_MAX_POINTS;
     let flattened: Vec<DVec2> = coarse.iter().map(|s| s.1).collect();
