@@ -18,7 +18,9 @@ use crate::app::svg_import::{ImportOptions, import_svg_file};
 use crate::app::{fileio, numfmt::Precision};
 use crate::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use crate::geom::conic_spline::ConicSpline;
-use crate::geom::critical::{cusps, inflections, sextactic_points};
+use crate::geom::critical::{
+    cusps, inflections, is_straight, sextactic_points, straight_stretches,
+};
 use crate::geom::formula::FormulaCurve;
 use crate::geom::invariants::{
     DEFAULT_ACCURACY, affine_arc_length, arc_length, total_affine_arc_length,
@@ -375,6 +377,11 @@ pub fn info_json(curve: &impl ParamCurve, kind: &str, degree: Option<usize>) -> 
         "inflections": list(inflections(curve)),
         "sextactic": list(sextactic_points(curve)),
         "cusps": list(cusps(curve)),
+        "straight": is_straight(curve),
+        "straight_stretches": straight_stretches(curve)
+            .into_iter()
+            .map(|(t0, t1)| json!([t0, t1]))
+            .collect::<Vec<_>>(),
     })
 }
 
@@ -396,6 +403,21 @@ fn print_info(out: &mut impl Write, v: &serde_json::Value) -> Result<()> {
         f("affine_length"),
         f("total_affine_length")
     )?;
+    let stretches = v["straight_stretches"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    if v["straight"].as_bool() == Some(true) {
+        writeln!(
+            out,
+            "straight: the whole curve (det(f', f'') = 0 to rounding)"
+        )?;
+    } else if !stretches.is_empty() {
+        writeln!(out, "straight stretches: {}", stretches.len())?;
+        for s in stretches {
+            writeln!(out, "  t in [{}, {}]", s[0], s[1])?;
+        }
+    }
     for (key, name) in [
         ("inflections", "inflections"),
         ("sextactic", "sextactic points"),

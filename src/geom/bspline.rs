@@ -53,6 +53,36 @@ pub struct JointCurvature {
     pub relative_jump: f64,
 }
 
+/// Relative curvature jump ([`JointCurvature::relative_jump`]) above which a joint is not
+/// curvature continuous (rounding of the areas A_j stays far below).
+pub const JOINT_JUMP_TOL: f64 = 1e-9;
+
+/// What a joint of a [`QuadraticBSpline`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum JointKind {
+    /// The curvature is continuous (relative jump ≤ [`JOINT_JUMP_TOL`]): A_j = A_{j+1}.
+    Continuous,
+    /// An inflection joint (Käferböck 4.4): the curvature changes sign between the spans on its
+    /// two sides, or it is next to such a joint and shares its transition area (the affine arc
+    /// length polylines of two inflection-free pieces meet at a shared vertex there, so the
+    /// areas on its two sides belong to different pieces). A quadratic B-spline's spans are
+    /// parabolas: at an inflection its curvature must jump (through a sign change), and that is
+    /// no defect.
+    Inflection,
+    /// Not curvature continuous, with no inflection nearby: A_j ≠ A_{j+1} on an inflection-free
+    /// stretch (an edited control point, say).
+    Broken,
+}
+
+/// A joint's curvatures and what they make it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct JointInfo {
+    /// The curvatures on both sides.
+    pub joint: JointCurvature,
+    /// Continuous, an inflection joint or broken.
+    pub kind: JointKind,
+}
+
 impl QuadraticBSpline {
     /// The B-spline of a control polygon. Errors: fewer than 3 points ([`GeomError::Invalid`]),
     /// a NaN or infinite coordinate ([`GeomError::NonFinite`]). Coincident points are allowed
@@ -165,6 +195,84 @@ impl QuadraticBSpline {
                 })
             })
             .collect()
+    }
+
+    /// Every joint with its kind (see [`JointKind`]). Span k's curvature has one sign (it is a
+    /// parabola); where consecutive spans with a non-zero curvature differ in sign (with only
+    /// straight spans between), the joints between them are inflection joints, and so are the
+    /// joints just outside that run whose curvature jumps (the shared vertex's area). Errors as
+    /// [`Self::curvature_continuity`].
+    pub fn joint_kinds(&self) -> Result<Vec<JointInfo>, GeomError> {
+        let js = self.curvature_continuity()?;
+        let n = js.len();
+        let sign = |x: f64| {
+            if x > 0.0 {
+                1
+            } else if x < 0.0 {
+                -1
+            } else {
+                0
+            }
+        };
+        // Span k lies between joints k − 1 and k (indices into `js`); its sign from its own
+        // curvature at either end.
+        let span_sign = |k: usize| {
+            if k < n {
+                sign(js[k].left)
+            } else if n > 0 {
+                sign(js[n - 1].right)
+            } else {
+                0
+            }
+        };
+        let mut inflection = vec![false; n];
+        let mut last: Option<(usize, i32)> = None;
+        for k in 0..=n {
+            let s = span_sign(k);
+            if s == 0 {
+                continue;
+            }
+            if let Some((k0, s0)) = last
+                && s0 != s
+            {
+                // The joints between span k0 and span k: indices k0..k.
+                for f in &mut inflection[k0..k] {
+                    *f = true;
+                }
+                if k0 >= 1 && js[k0 - 1].relative_jump > JOINT_JUMP_TOL {
+                    inflection[k0 - 1] = true;
+                }
+                if k < n && js[k].relative_jump > JOINT_JUMP_TOL {
+                    inflection[k] = true;
+                }
+            }
+            last = Some((k, s));
+        }
+        Ok(js
+            .into_iter()
+            .zip(inflection)
+            .map(|(joint, infl)| JointInfo {
+                joint,
+                kind: if infl {
+                    JointKind::Inflection
+                } else if joint.relative_jump <= JOINT_JUMP_TOL {
+                    JointKind::Continuous
+                } else {
+                    JointKind::Broken
+                },
+            })
+            .collect())
+    }
+
+    /// The largest [`JointCurvature::relative_jump`] at a joint that is not an inflection joint
+    /// (0 when there is none).
+    pub fn max_jump_off_inflections(&self) -> Result<f64, GeomError> {
+        Ok(self
+            .joint_kinds()?
+            .iter()
+            .filter(|j| j.kind != JointKind::Inflection)
+            .map(|j| j.joint.relative_jump)
+            .fold(0.0, f64::max))
     }
 
     /// The largest [`JointCurvature::relative_jump`] (0 for a single segment).

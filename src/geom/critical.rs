@@ -12,6 +12,18 @@
 //! finder. What can be missed: a pair of zeros closer together than the grid spacing (the sign
 //! changes twice between samples), and zeros of even multiplicity (no sign change: the curvature
 //! touches zero without changing sign — not an inflection in the sense of a curvature sign change).
+//!
+//! **Straight stretches** ([`straight_stretches`]), for every curve kind: a polynomial piece
+//! whose D vanishes to rounding, a line of a conic chain, and on other curves a run of grid
+//! samples that are *flat*: |D| ≤ [`FLAT_ANGLE`] · |f'| |f''| (f' and f'' parallel to rounding:
+//! a straight line in any parametrisation, `t; 2*t` as well as `t^3; 2*t^3`) or
+//! |κ| · L ≤ [`FLAT_CURVATURE`] with L the curve's size (a bend the size makes a million times
+//! smaller than a millionth). The tolerance follows the curve, never an absolute 0: D of a
+//! straight formula is rounding noise of either sign, and taken at face value its sign changes
+//! are thousands of "inflections". On a straight stretch there are no inflections, sextactic
+//! points or cusps; a run of one flat sample between opposite signs is an inflection (a simple
+//! zero of D on the grid), a longer run a straight stretch (no inflection across it, as across a
+//! straight piece of a path).
 
 use glam::DVec2;
 
@@ -24,6 +36,17 @@ use super::numeric::tolerance::CORNER_PROBE;
 
 /// Grid intervals per smooth piece for curves without polynomial structure.
 pub const GRID_SAMPLES: usize = 4096;
+
+/// A grid sample is flat when |det(f', f'')| ≤ this × |f'| |f''|: the angle between f' and
+/// f'' is rounding (see the module docs).
+pub const FLAT_ANGLE: f64 = 1e-10;
+
+/// A grid sample is flat when its curvature times the curve's size is at most this.
+pub const FLAT_CURVATURE: f64 = 1e-12;
+
+/// A polynomial piece is straight when max |D coefficient| ≤ this × (its control box's diagonal)²
+/// (D scales like length²: this is rounding of the coefficients).
+pub const STRAIGHT_PIECE: f64 = 1e-14;
 
 const ROOT_TOL: f64 = 1e-15;
 
@@ -202,6 +225,180 @@ fn smooth_pieces(c: &impl ParamCurve) -> Vec<(f64, f64)> {
     out
 }
 
+/// The diagonal of the box of 257 samples of the curve (0 when none is finite).
+fn sampled_size(c: &impl ParamCurve) -> f64 {
+    let (a, b) = c.domain();
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for i in 0..=256 {
+        let p = c.eval(a + (b - a) * f64::from(i) / 256.0);
+        if p.is_finite() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let d = (hi - lo).length();
+    if d.is_finite() { d } else { 0.0 }
+}
+
+/// The sign of D = det(f', f'') at a sample, 0 where the sample is flat (see the module docs),
+/// NaN where D is not finite. `size` is the curve's size L.
+fn flat_sign(d1: DVec2, d2: DVec2, size: f64) -> f64 {
+    let dd = det(d1, d2);
+    if !dd.is_finite() {
+        return f64::NAN;
+    }
+    let s = d1.length();
+    if dd.abs() <= FLAT_ANGLE * s * d2.length() || dd.abs() * size <= FLAT_CURVATURE * s * s * s {
+        0.0
+    } else {
+        dd.signum()
+    }
+}
+
+/// A smooth piece sampled on the grid: parameters, D and its flat-aware sign.
+struct GridScan {
+    t: Vec<f64>,
+    d: Vec<f64>,
+    sign: Vec<f64>,
+}
+
+fn grid_scan(c: &impl ParamCurve, a: f64, b: f64, size: f64) -> GridScan {
+    let n = GRID_SAMPLES;
+    let h = (b - a) / n as f64;
+    let mut scan = GridScan {
+        t: Vec::with_capacity(n + 1),
+        d: Vec::with_capacity(n + 1),
+        sign: Vec::with_capacity(n + 1),
+    };
+    for i in 0..=n {
+        let t = if i == n { b } else { a + h * i as f64 };
+        let d = c.derivs(t, 2);
+        scan.t.push(t);
+        scan.d.push(det(d[1], d[2]));
+        scan.sign.push(flat_sign(d[1], d[2], size));
+    }
+    scan
+}
+
+impl GridScan {
+    /// The runs of at least two flat samples: straight stretches, as parameter intervals.
+    fn stretches(&self) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        let mut start: Option<usize> = None;
+        for i in 0..=self.sign.len() {
+            let flat = self.sign.get(i).is_some_and(|&s| s == 0.0);
+            match (flat, start) {
+                (true, None) => start = Some(i),
+                (false, Some(j)) => {
+                    if i - j >= 2 {
+                        out.push((self.t[j], self.t[i - 1]));
+                    }
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// The sign changes of D between non-flat samples with at most one flat sample between
+    /// them, each refined to a zero of D (a sign change through a pole is none).
+    fn inflections(&self, c: &impl ParamCurve) -> Vec<f64> {
+        let mut out = Vec::new();
+        let mut last: Option<usize> = None;
+        let d_at = |t: f64| {
+            let d = c.derivs(t, 2);
+            det(d[1], d[2])
+        };
+        for j in 0..self.sign.len() {
+            let s = self.sign[j];
+            if s.is_nan() {
+                last = None;
+                continue;
+            }
+            if s == 0.0 {
+                continue;
+            }
+            if let Some(i) = last
+                && self.sign[i] * s < 0.0
+                && j - i <= 2
+            {
+                let (ta, tb) = (self.t[i], self.t[j]);
+                let span = (tb - ta).abs().max(f64::MIN_POSITIVE);
+                let r = if j - i == 2 && self.d[i + 1] == 0.0 {
+                    // D vanishes exactly at the flat sample between.
+                    Some(self.t[i + 1])
+                } else {
+                    bracketed_root(d_at, ta, tb, ROOT_TOL * span.max(1.0))
+                };
+                if let Some(r) = r
+                    && d_at(r).abs() <= 1e-6 * self.d[i].abs().max(self.d[j].abs())
+                {
+                    out.push(r);
+                }
+            }
+            last = Some(j);
+        }
+        out
+    }
+}
+
+/// Whether a Bézier piece is straight: D vanishes to rounding ([`STRAIGHT_PIECE`]).
+fn piece_is_straight(b: &Bezier, d: &[f64]) -> bool {
+    let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (lo, hi) = b.control_box();
+    scale <= STRAIGHT_PIECE * (hi - lo).length_squared()
+}
+
+/// The straight stretches of a curve, for every kind (see the module docs): sorted parameter
+/// intervals where det(f', f'') vanishes to a tolerance scaled to the curve. A straight
+/// polynomial piece or a line of a conic chain is one stretch; on other curves a stretch is a
+/// run of flat grid samples (its ends to the grid spacing). A point (a constant curve) is one
+/// stretch over the whole domain.
+pub fn straight_stretches(c: &impl ParamCurve) -> Vec<(f64, f64)> {
+    let (ta, tb) = c.domain();
+    if let Some(signs) = c.conic_chain_signs() {
+        let mut knots = vec![ta];
+        knots.extend(c.breaks());
+        knots.push(tb);
+        return signs
+            .iter()
+            .zip(knots.windows(2))
+            .filter(|(s, _)| **s == 0.0)
+            .map(|(_, w)| (w[0], w[1]))
+            .collect();
+    }
+    if let Some(pieces) = c.bernstein_pieces() {
+        return pieces
+            .iter()
+            .filter(|(b, _, _)| piece_is_straight(b, &inflection_polynomial(b)))
+            .map(|&(_, t0, t1)| (t0, t1))
+            .collect();
+    }
+    let size = sampled_size(c);
+    smooth_pieces(c)
+        .into_iter()
+        .flat_map(|(a, b)| grid_scan(c, a, b, size).stretches())
+        .collect()
+}
+
+/// Whether the whole curve is straight (one straight stretch over its domain, or straight
+/// pieces end to end).
+pub fn is_straight(c: &impl ParamCurve) -> bool {
+    let (ta, tb) = c.domain();
+    let st = straight_stretches(c);
+    let mut at = ta;
+    let tol = 1e-9 * (tb - ta).abs();
+    for (a, b) in st {
+        if a > at + tol.max(2.0 * (tb - ta).abs() / GRID_SAMPLES as f64) {
+            return false;
+        }
+        at = at.max(b);
+    }
+    at >= tb - tol.max(2.0 * (tb - ta).abs() / GRID_SAMPLES as f64)
+}
+
 fn sorted_unique(mut v: Vec<f64>, eps: f64) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
     // In place: a value is dropped when it is within eps of the last one kept.
@@ -301,8 +498,17 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
                 .copied()
                 .filter(|v| v.is_finite())
                 .fold(0.0, f64::max);
+            if typical == 0.0 {
+                // A point: f' ≡ 0, no isolated singular point.
+                continue;
+            }
             for i in 1..n {
-                if speed[i] <= speed[i - 1] && speed[i] <= speed[i + 1] {
+                // A local minimum of the samples (not the inside of a plateau: a line at
+                // constant speed has none).
+                if speed[i] <= speed[i - 1]
+                    && speed[i] <= speed[i + 1]
+                    && (speed[i] < speed[i - 1] || speed[i] < speed[i + 1])
+                {
                     // Golden refine the minimum of |f'| on [t_{i−1}, t_{i+1}].
                     let (t, v, _) = super::numeric::golden_section(
                         |t| c.deriv(t).length(),
@@ -368,9 +574,7 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
         for (b, t0, t1) in pieces {
             let d = inflection_polynomial(b);
             let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let (lo, hi) = b.control_box();
-            // D scales like length²: compare with the squared size of the control polygon.
-            if scale <= 1e-14 * (hi - lo).length_squared() {
+            if piece_is_straight(b, &d) {
                 prev_end_sign = None;
                 continue;
             }
@@ -393,16 +597,9 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
             prev_end_sign = d.iter().rev().copied().find(|&x| x.abs() > 1e-14 * scale);
         }
     } else {
+        let size = sampled_size(c);
         for (a, b) in smooth_pieces(c) {
-            out.extend(grid_sign_changes(
-                |t| {
-                    let d = c.derivs(t, 2);
-                    det(d[1], d[2])
-                },
-                a,
-                b,
-                GRID_SAMPLES,
-            ));
+            out.extend(grid_scan(c, a, b, size).inflections(c));
         }
     }
     let span = (tb - ta).abs();
@@ -433,11 +630,16 @@ fn sextactic_excluding(
     if let Some(pieces) = pieces {
         for (b, t0, t1) in pieces {
             if let Some(us) = cubic_sextactic(b.points()) {
-                out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
+                if !piece_is_straight(b, &inflection_polynomial(b)) {
+                    out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
+                }
                 continue;
             }
             let (n, size) = sextactic_polynomial_and_scale(b);
             let d = inflection_polynomial(b);
+            if piece_is_straight(b, &d) {
+                continue;
+            }
             let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if dscale == 0.0 || nmax <= 1e-10 * size {
@@ -450,6 +652,7 @@ fn sextactic_excluding(
             }
         }
     } else {
+        let size = sampled_size(c);
         for (a, b) in smooth_pieces(c) {
             // A conic arc (dk/dr ≡ 0 to rounding, measured against κ², which has the units of
             // dk/dr) has every point sextactic: report none.
@@ -469,8 +672,23 @@ fn sextactic_excluding(
             if dk_max <= 1e-9 * kap2_max {
                 continue;
             }
+            // dk/dr is undefined on straight stretches (k has D in its denominator): no
+            // sextactic point there or within two grid steps of one.
+            let margin = 2.0 * (b - a) / GRID_SAMPLES as f64;
+            let straight = grid_scan(c, a, b, size).stretches();
+            let on_straight = |t: f64| {
+                straight
+                    .iter()
+                    .any(|&(s0, s1)| t >= s0 - margin && t <= s1 + margin)
+            };
             out.extend(grid_sign_changes(
-                |t| affine_local(&c.derivs(t, 5)).dk_dr,
+                |t| {
+                    if on_straight(t) {
+                        f64::NAN
+                    } else {
+                        affine_local(&c.derivs(t, 5)).dk_dr
+                    }
+                },
                 a,
                 b,
                 GRID_SAMPLES,

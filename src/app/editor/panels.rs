@@ -676,17 +676,36 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
         && let AnyCurve::BSpline { bspline } = &item.curve
     {
         let broken = super::scene::broken_joints(bspline);
-        let jump = bspline.max_relative_curvature_jump().unwrap_or(f64::NAN);
+        let infl = super::scene::inflection_joints(bspline).len();
+        let jump = bspline.max_jump_off_inflections().unwrap_or(f64::NAN);
+        let at_inflections = match infl {
+            0 => String::new(),
+            1 => " but its inflection joint".into(),
+            n => format!(" but its {n} inflection joints"),
+        };
+        if infl > 0 {
+            ui.small(
+                "At an inflection joint the curvature changes sign: the spans are parabolas, \
+                 and the affine arc length polylines of the pieces on either side meet there \
+                 (Käferböck 4.4).",
+            );
+        }
         if broken.is_empty() {
             ui.label(format!(
-                "B-spline: curvature continuous at every joint (max jump {jump:.1e})"
+                "B-spline: curvature continuous at every joint{at_inflections} (max jump {jump:.1e})"
             ));
         } else {
             ui.colored_label(
                 ui.visuals().warn_fg_color,
                 format!(
-                    "B-spline: not curvature continuous at {} joint(s) (ringed; max jump {jump:.1e})",
-                    broken.len()
+                    "B-spline: not curvature continuous at {} joint(s) (ringed; max jump \
+                     {jump:.1e}){}",
+                    broken.len(),
+                    if infl > 0 {
+                        format!("; {infl} inflection joint(s)")
+                    } else {
+                        String::new()
+                    }
                 ),
             );
             if ui.button("Restore AAL (re-fit)").clicked() {

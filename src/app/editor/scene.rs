@@ -33,16 +33,30 @@ pub struct SceneExtras {
 }
 
 /// Relative curvature jump above which a B-spline joint counts as not curvature continuous.
-pub const JOINT_JUMP_TOL: f64 = 1e-9;
+pub use crate::geom::bspline::JOINT_JUMP_TOL;
 
-/// The joints j (at the edge midpoint (x_j + x_{j+1}) / 2) of a quadratic B-spline whose two
-/// sides' curvatures differ by more than [`JOINT_JUMP_TOL`] relative, with the same sign.
+/// The joints j (at the edge midpoint (x_j + x_{j+1}) / 2) of a quadratic B-spline that are not
+/// curvature continuous and are no inflection joints ([`crate::geom::bspline::JointKind`]):
+/// the defects to ring.
 pub fn broken_joints(b: &crate::geom::bspline::QuadraticBSpline) -> Vec<usize> {
-    b.curvature_continuity()
+    joints_of_kind(b, crate::geom::bspline::JointKind::Broken)
+}
+
+/// The inflection joints of a quadratic B-spline (Käferböck 4.4: where its curvature changes
+/// sign, at the vertex two inflection-free pieces' polylines share).
+pub fn inflection_joints(b: &crate::geom::bspline::QuadraticBSpline) -> Vec<usize> {
+    joints_of_kind(b, crate::geom::bspline::JointKind::Inflection)
+}
+
+fn joints_of_kind(
+    b: &crate::geom::bspline::QuadraticBSpline,
+    kind: crate::geom::bspline::JointKind,
+) -> Vec<usize> {
+    b.joint_kinds()
         .map(|v| {
             v.iter()
-                .filter(|j| j.relative_jump > JOINT_JUMP_TOL && j.left * j.right > 0.0)
-                .map(|j| j.t as usize)
+                .filter(|j| j.kind == kind)
+                .map(|j| j.joint.t as usize)
                 .collect()
         })
         .unwrap_or_default()
@@ -245,8 +259,7 @@ pub fn build_scene(
             }
         }
         // A B-spline's joints where it is not curvature continuous (its polygon's areas differ
-        // there, Käferböck 2.5); a sign change of the curvature (an inflection joint) is not
-        // marked.
+        // there, Käferböck 2.5); inflection joints (Käferböck 4.4) are no defect and not marked.
         if ov.control_polygon
             && let crate::geom::AnyCurve::BSpline { bspline } = &item.curve
         {
