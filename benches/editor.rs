@@ -1,15 +1,26 @@
-//! Editor budgets (issue 5), on the default document with every overlay on:
-//! - recomputing the derived geometry after moving one control point (≤ 4 ms median);
-//! - building the frame's scene (≤ 1 ms).
+//! Editor budgets, with every overlay on:
+//! - recomputing the derived geometry after moving one control point (≤ 4 ms median; issue 5,
+//!   on the default document);
+//! - building the frame's scene (≤ 1 ms; issue 5);
+//! - the zoom sweep (issue 13): the UI logic of a frame (the CPU time of `EditorApp::show`,
+//!   what the status bar's frame time shows) from zoom 1e-3 to the cap, on the default document
+//!   and on `shared/data/svg/openclipart-clock01.svg`, with every overlay and the plots on, in
+//!   the real window's policy (slow derived work goes to a worker thread): median < 8 ms at
+//!   every zoom. Each measured frame is a wheel notch (in, then out: the view's flattening
+//!   region is rebuilt) with the pointer on a curve. The table printed at the end has the
+//!   median, the 90th percentile and the largest frame per zoom.
 
 use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
-use conica::app::editor::default_document;
 use conica::app::editor::derived::{BackgroundPolicy, DerivedCache};
 use conica::app::editor::scene::{SceneExtras, build_scene};
 use conica::app::editor::theme::{OverlayId, Palette, ThemeKind};
-use conica::geom::AnyCurve;
-use criterion::{Criterion, criterion_group, criterion_main};
+use conica::app::editor::{EditorApp, default_document};
+use conica::geom::{AnyCurve, ParamCurve};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use egui_kittest::Harness;
 use glam::DVec2;
 
 fn all_on() -> conica::app::document::Document {
@@ -54,5 +65,171 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// The UI-logic budget of a frame (ms, median at every zoom).
+const FRAME_BUDGET_MS: f64 = 8.0;
+
+/// `shared/data/svg/openclipart-clock01.svg` beside the repository.
+fn clock_svg() -> PathBuf {
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    [
+        here.join("../shared/data/svg/openclipart-clock01.svg"),
+        here.join("shared/data/svg/openclipart-clock01.svg"),
+        PathBuf::from("/work/shared/data/svg/openclipart-clock01.svg"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
+    .expect("shared/data/svg/openclipart-clock01.svg not found beside the repository")
+}
+
+fn with_every_overlay(mut doc: conica::app::document::Document) -> conica::app::document::Document {
+    for id in OverlayId::ALL {
+        id.set(&mut doc.overlays, true);
+    }
+    doc
+}
+
+fn wheel(lines: f32) -> egui::Event {
+    egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Line,
+        delta: egui::vec2(0.0, lines),
+        phase: egui::TouchPhase::Move,
+        modifiers: egui::Modifiers::NONE,
+        source: egui::MouseWheelSource::Wheel,
+    }
+}
+
+/// The editor in a 1280 × 800 window (no GPU: the UI logic is measured, not the rasteriser).
+fn window(doc: conica::app::document::Document) -> Harness<'static, EditorApp> {
+    let mut app = EditorApp::new(doc, None);
+    app.settings.show_plots = true;
+    app.cache.policy = BackgroundPolicy::Auto;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_pixels_per_point(1.0)
+        .with_max_steps(60)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run_steps(3);
+    h
+}
+
+/// Frames (with a pointer move) until the derived cache has no background work (at most `max`).
+fn settle(h: &mut Harness<'static, EditorApp>, at: egui::Pos2, max: Duration) {
+    let t0 = Instant::now();
+    loop {
+        h.input_mut().events.push(egui::Event::PointerMoved(at));
+        h.step();
+        if !h.state().cache.pending() || t0.elapsed() > max {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Puts the view at `zoom` (clamped to the cap there) centred on `anchor`; returns the zoom
+/// set and the anchor on screen.
+fn view_at(h: &mut Harness<'static, EditorApp>, anchor: DVec2, zoom: f64) -> (f64, egui::Pos2) {
+    let z = zoom.min(EditorApp::max_zoom_at(anchor));
+    {
+        let app = h.state_mut();
+        app.zoom = z;
+        app.centre = anchor;
+    }
+    h.step();
+    let xf = h.state().last_xf.expect("the canvas was laid out");
+    (z, xf.pos_on_screen(anchor))
+}
+
+fn percentile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let i = ((v.len() as f64 - 1.0) * q).round() as usize;
+    v[i.min(v.len() - 1)]
+}
+
+fn zoom_sweep(c: &mut Criterion) {
+    let clock = conica::app::svg_import::import_svg_file(
+        &clock_svg(),
+        &conica::app::svg_import::ImportOptions::default(),
+    )
+    .expect("the clock imports")
+    .document;
+    let docs = [
+        ("default", with_every_overlay(default_document())),
+        ("clock01", with_every_overlay(clock)),
+    ];
+    // 1e-3, 1e-2, …, 1e12 (the cap, or the cap at the anchor where f64 spacing lowers it).
+    let zooms: Vec<f64> = (-3..=12).map(|e| 10f64.powi(e)).collect();
+    let mut table: Vec<(String, f64, f64, f64, f64, usize)> = Vec::new();
+    let mut group = c.benchmark_group("editor/frame_ui_logic");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(200))
+        .measurement_time(Duration::from_millis(600));
+    for (name, doc) in docs {
+        let curves = doc.curves.len();
+        let mut h = window(doc);
+        // Everything the overlays need at the fitted view, as a user waits for it once.
+        let rect = h.state().last_xf.expect("canvas").rect;
+        h.state_mut().fit_to_content(rect);
+        settle(&mut h, rect.center(), Duration::from_secs(60));
+        // A point a third along the longest-drawn curve: the sweep zooms in on it.
+        let anchor = {
+            let app = h.state();
+            let ci = (0..curves)
+                .max_by_key(|&i| {
+                    app.cache.entries[i]
+                        .as_ref()
+                        .map_or(0, |e| e.smooth.samples.len())
+                })
+                .unwrap_or(0);
+            let cv = &app.doc.curves[ci].curve;
+            let (a, b) = cv.domain();
+            cv.eval(a + (b - a) / 3.0)
+        };
+        for &zoom in &zooms {
+            let (z, at) = view_at(&mut h, anchor, zoom);
+            settle(&mut h, at, Duration::from_secs(5));
+            let mut frames: Vec<f64> = Vec::new();
+            let mut dir = 1.0;
+            group.bench_function(BenchmarkId::new(name, format!("{z:.0e}")), |b| {
+                b.iter_custom(|iters| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..iters {
+                        h.input_mut().events.push(egui::Event::PointerMoved(at));
+                        h.input_mut().events.push(wheel(dir));
+                        dir = -dir;
+                        h.step();
+                        let ms = h.state().frame_stats.last_ms;
+                        frames.push(ms);
+                        total += Duration::from_secs_f64(ms * 1e-3);
+                    }
+                    total
+                })
+            });
+            let n = frames.len();
+            let med = percentile(&mut frames, 0.5);
+            let p90 = percentile(&mut frames, 0.9);
+            let max = percentile(&mut frames, 1.0);
+            table.push((name.to_string(), z, med, p90, max, n));
+        }
+    }
+    group.finish();
+    eprintln!(
+        "\nUI logic per frame (ms; wheel notch at the pointer, every overlay and the plots on):"
+    );
+    eprintln!(
+        "{:>8} {:>8} {:>8} {:>8} {:>8} {:>7}",
+        "doc", "zoom", "median", "p90", "max", "frames"
+    );
+    for (name, z, med, p90, max, n) in &table {
+        eprintln!("{name:>8} {z:>8.0e} {med:>8.2} {p90:>8.2} {max:>8.2} {n:>7}");
+    }
+    for (name, z, med, _, _, _) in &table {
+        assert!(
+            *med < FRAME_BUDGET_MS,
+            "{name} at zoom {z:e}: the UI logic takes {med:.2} ms a frame (budget {FRAME_BUDGET_MS} ms)"
+        );
+    }
+}
+
+criterion_group!(benches, bench, zoom_sweep);
 criterion_main!(benches);

@@ -20,6 +20,9 @@
 //! with a fresh window and document each); a failure prints the seed of its episode and the
 //! events before it, and `CONICA_FUZZ_EPISODE=<seed>` replays that episode alone (background
 //! pencil fits are waited for after every event, so a replay sees the same states).
+//! `CONICA_FUZZ_KEEP_GOING=1` makes a long run report a failing episode and go on. No event
+//! writes into the repository: the dialogs start in the episode's temporary folder, and after
+//! every episode the repository's files are compared with those before the run.
 #![cfg(feature = "gui")]
 
 mod robust_support;
@@ -382,6 +385,9 @@ impl Fuzz {
             })
             .filter(|(_, _, r)| r.is_finite() && r.width() > 0.0 && r.height() > 0.0)
             .filter(|(_, l, _)| !l.contains("Quit"))
+            // The file dialog stays in the episode's temporary folder: "Up" and "Home" would
+            // let a random Save land anywhere (the repository, the home folder).
+            .filter(|(_, l, _)| l != "Up" && l != "Home")
             .collect()
     }
 
@@ -718,8 +724,10 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
     }
     let dir = std::env::temp_dir().join(format!("conica-fuzz-{}-{seed:x}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    // Saves and exports go to a temporary folder (the dialogs start there).
+    // Saves and exports go to a temporary folder (the dialogs start there, also for an untitled
+    // document: Ctrl+N, then Save As).
     let mut app = EditorApp::new(doc, Some(dir.join("fuzz.conica.json")));
+    app.files.start_dir = Some(dir.clone());
     // The app's own policy: slow work moves to workers (the fuzzer waits a little for it).
     app.cache.policy = BackgroundPolicy::Auto;
     app.settings.show_plots = rng.chance(0.7);
@@ -829,26 +837,91 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
     }
 }
 
-/// Runs `total` events from the master seed `seed` (episodes of [`EPISODE`] events).
+/// The files in the repository (not `target/` or `.git`), to check that no event saved into it.
+fn repo_files() -> std::collections::BTreeSet<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut out = std::collections::BTreeSet::new();
+    let mut stack = vec![root.clone()];
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if d == root && (e.file_name() == "target" || e.file_name() == ".git") {
+                continue;
+            }
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                stack.push(p);
+            } else {
+                out.insert(p);
+            }
+        }
+    }
+    out
+}
+
+/// Runs `total` events from the master seed `seed` (episodes of [`EPISODE`] events). With
+/// `CONICA_FUZZ_KEEP_GOING` set (long runs), a failing episode is reported and the run goes on;
+/// the test fails at the end with every failing seed. A progress line every 20 episodes of a
+/// run longer than the default.
 fn run(seed: u64, total: usize) {
     let svgs = shared_svgs();
+    let before = repo_files();
+    let keep_going = std::env::var_os("CONICA_FUZZ_KEEP_GOING").is_some();
     let t0 = std::time::Instant::now();
     let mut master = Rng(seed);
     let mut done = 0;
     let mut episodes = 0;
+    let mut failed: Vec<u64> = Vec::new();
     while done < total {
         let n = EPISODE.min(total - done);
         let e0 = std::time::Instant::now();
         let s = master.next();
-        done += episode(s, n, &svgs);
+        if keep_going {
+            match catch_unwind(AssertUnwindSafe(|| episode(s, n, &svgs))) {
+                Ok(k) => done += k,
+                Err(_) => {
+                    // The panic message (with the seed and the last events) is on stderr.
+                    eprintln!("editor_fuzz: episode {s:#x} FAILED (the run goes on)");
+                    failed.push(s);
+                    done += n;
+                }
+            }
+        } else {
+            done += episode(s, n, &svgs);
+        }
         episodes += 1;
+        // Nothing an event saved or exported lands in the repository.
+        let new: Vec<PathBuf> = repo_files().difference(&before).cloned().collect();
+        assert!(
+            new.is_empty(),
+            "episode {s:#x} wrote into the repository: {new:?} (replay: CONICA_FUZZ_EPISODE={s:#x})"
+        );
         if std::env::var_os("CONICA_FUZZ_VERBOSE").is_some() {
             eprintln!("episode {s:#x}: {:.1} s", e0.elapsed().as_secs_f64());
+        }
+        if total > 10_000 && episodes % 20 == 0 {
+            eprintln!(
+                "editor_fuzz: seed {seed:#x}: {done} of {total} events, {} failed episode(s), {:.0} s",
+                failed.len(),
+                t0.elapsed().as_secs_f64()
+            );
         }
     }
     eprintln!(
         "editor_fuzz: seed {seed:#x}: {done} events in {episodes} episodes, {:.1} s",
         t0.elapsed().as_secs_f64()
+    );
+    assert!(
+        failed.is_empty(),
+        "{} episode(s) failed: {}",
+        failed.len(),
+        failed
+            .iter()
+            .map(|s| format!("CONICA_FUZZ_EPISODE={s:#x}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     assert!(done >= total);
 }

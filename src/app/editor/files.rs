@@ -319,6 +319,11 @@ pub struct FileState {
     pub offered: Vec<RecoveryEntry>,
     /// The window may close now (the user answered the prompt).
     pub allow_close: bool,
+    /// The folder the file dialogs start in for a document without a path: the folder of the
+    /// last file chosen in a dialog (`None`: the most recent file's, else the current
+    /// directory). Tests point it at a temporary folder, so that nothing they save lands in
+    /// the folder they run in (the repository).
+    pub start_dir: Option<PathBuf>,
     last_revision: u64,
 }
 
@@ -331,6 +336,7 @@ impl Default for FileState {
             limiter: AutosaveLimiter::new(Duration::from_secs(30), Duration::from_secs(2)),
             offered: Vec::new(),
             allow_close: false,
+            start_dir: None,
             last_revision: 0,
         }
     }

@@ -1180,10 +1180,19 @@ impl EditorApp {
 
     /// Opens the in-app file dialog.
     pub fn open_dialog(&mut self, purpose: files::Purpose) {
+        // The document's folder; for an untitled one the folder of the last file chosen, else
+        // of the most recent file, and only then the current directory.
+        let folder_of = |p: &std::path::Path| {
+            p.parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .map(PathBuf::from)
+        };
         let dir = self
             .path
-            .as_ref()
-            .and_then(|p| p.parent().map(PathBuf::from))
+            .as_deref()
+            .and_then(folder_of)
+            .or_else(|| self.files.start_dir.clone())
+            .or_else(|| self.settings.recent.first().and_then(|p| folder_of(p)))
             .or_else(|| std::env::current_dir().ok())
             .unwrap_or_else(|| PathBuf::from("."));
         let stem = self
@@ -1277,6 +1286,9 @@ impl EditorApp {
 
     /// Acts on a file chosen in a dialog.
     fn dialog_chosen(&mut self, purpose: files::Purpose, p: PathBuf) {
+        if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            self.files.start_dir = Some(d.to_path_buf());
+        }
         match purpose {
             files::Purpose::Open => self.request(files::Discarding::Open(p)),
             files::Purpose::SaveAs => {

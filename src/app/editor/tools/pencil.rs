@@ -19,7 +19,7 @@ use glam::DVec2;
 
 use super::{Edit, ToolCx};
 use crate::app::editor::commands::{Command, EditKind};
-use crate::geom::aal::{AalParams, affine_arc_length_polyline};
+use crate::geom::aal::AalParams;
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::conic_path::{ConicPath, ConicPiece};
 use crate::geom::conic_spline::ArcType;
@@ -481,15 +481,76 @@ impl ParamCurve for ExtendedBSpline<'_> {
     fn breaks(&self) -> Vec<f64> {
         self.0.breaks()
     }
+    /// Its spans as exact quadratic Béziers (the end spans continued): the curve is piecewise
+    /// polynomial, so its inflections are found exactly — they lie at joints, where the sign
+    /// of det(f', f'') flips from one parabola to the next, and a grid search inside the spans
+    /// would find none (the AAL construction then ran one piece across every inflection).
+    fn bernstein_pieces(&self) -> Option<Vec<(Bezier, f64, f64)>> {
+        let n = self.0.segment_count();
+        (0..n)
+            .map(|j| {
+                let lo = if j == 0 { -0.5 } else { j as f64 };
+                let hi = if j + 1 == n {
+                    n as f64 + 0.5
+                } else {
+                    (j + 1) as f64
+                };
+                // A parabola on [lo, hi]: its ends and the intersection of their tangents.
+                let d = self.0.derivs_at(lo, 1);
+                let p1 = d[0] + 0.5 * (hi - lo) * d[1];
+                Bezier::new(vec![d[0], p1, self.0.derivs_at(hi, 0)[0]])
+                    .ok()
+                    .map(|b| (b, lo, hi))
+            })
+            .collect()
+    }
 }
 
 /// Restores the AAL property of an edited B-spline (Käferböck 2.5, 4): the new control polygon
-/// is the affine arc length polyline (`geom::aal`, same number of edges, split at inflections)
-/// of the current curve continued half a span at both ends, so the new B-spline is curvature
-/// continuous at every joint inside each inflection-free piece and follows the edited curve.
+/// is the affine arc length polyline (`geom::aal`, same number of edges, split at inflections
+/// and cusps, 4.4) of the current curve continued half a span at both ends, so the new
+/// B-spline is curvature continuous at every joint inside each inflection-free piece and
+/// follows the edited curve.
+///
+/// An inflection in an end span is the exception: its end piece gets a single edge there, the
+/// shared vertex is x_1 (or x_{n−1}), and the first span's triple x_0, x_1, x_2 straddles the
+/// pieces — a curvature jump at the first joint with no sign change of the B-spline to show it
+/// is an inflection joint. Then the polyline is also built without the end spans'
+/// inflections (the slight counter-bend there is smoothed over by one piece's A), and of the
+/// two the B-spline with fewer defective joints is kept (the split one on a tie).
 pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, String> {
-    let edges = b.control().len() - 1;
-    let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))
-        .map_err(|e| e.to_string())?;
-    QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
+    use crate::geom::aal::affine_arc_length_polyline_split;
+    use crate::geom::bspline::JointKind;
+    use crate::geom::critical::{cusps, inflections};
+    let edges = b.control().len().saturating_sub(1);
+    let ext = ExtendedBSpline(b);
+    let params = AalParams::new(edges);
+    let mut splits = inflections(&ext);
+    splits.extend(cusps(&ext));
+    splits.sort_by(f64::total_cmp);
+    let last = b.segment_count() as f64 - 1.0;
+    let inner: Vec<f64> = splits
+        .iter()
+        .copied()
+        .filter(|&t| t > 1.0 + 1e-9 && t < last - 1e-9)
+        .collect();
+    let build = |s: &[f64]| -> Result<QuadraticBSpline, String> {
+        let poly = affine_arc_length_polyline_split(&ext, &params, s).map_err(|e| e.to_string())?;
+        QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
+    };
+    let defects = |sp: &QuadraticBSpline| {
+        sp.joint_kinds().map_or(usize::MAX, |v| {
+            v.iter().filter(|j| j.kind == JointKind::Broken).count()
+        })
+    };
+    let first = build(&splits);
+    if inner.len() == splits.len() || first.as_ref().is_ok_and(|sp| defects(sp) == 0) {
+        return first;
+    }
+    match (first, build(&inner)) {
+        (Ok(a), Ok(c)) => Ok(if defects(&c) < defects(&a) { c } else { a }),
+        (Ok(a), Err(_)) => Ok(a),
+        (Err(_), Ok(c)) => Ok(c),
+        (Err(e), Err(_)) => Err(e),
+    }
 }
