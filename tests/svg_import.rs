@@ -273,14 +273,26 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
                 s.element, s.id, s.reason
             ));
         }
-        assert!(d.mean < 0.01, "{name}: mean difference {}", d.mean);
+        // Measured (tiny-skia 0.11, usvg 0.45): the mean difference is at most 0.082 %
+        // (openclipart-clock01), over the inked pixels at most 3.40 % (openclipart-cartoon_tree_01);
+        // it comes from the arcs alone (usvg flattens the original's arcs to cubics within 0.1
+        // user units, Conica's export holds its cubics within 1e-6 of the size): files without
+        // arcs (the glyphs, player_play, yoga) differ by 0. The bounds are those measurements
+        // with a margin of about 20 %: 0.1 % and 4 %; and 0 without arcs.
+        assert!(d.mean < 0.001, "{name}: mean difference {}", d.mean);
         assert!(d.inked > 0, "{name}: nothing drawn");
-        // Stricter: averaged over the inked pixels only, still within 5%.
         assert!(
-            d.inked_mean < 0.05,
+            d.inked_mean < 0.04,
             "{name}: mean difference over inked pixels {}",
             d.inked_mean
         );
+        if imp.report.arcs_converted == 0 {
+            assert!(
+                d.mean < 1e-9,
+                "{name}: no arcs, yet a difference {}",
+                d.mean
+            );
+        }
     }
     println!("{}", lines.join("\n"));
 }
