@@ -19,9 +19,23 @@
 //! ([`ImportOptions::arc_tolerance`] × the drawing's size, default 1e-6). The report says so.
 //!
 //! What is not geometry (text, images, gradients, filters, metadata, editor data…) is listed in
-//! the [`ImportReport`], never silently dropped. Malformed path data is handled as the SVG
-//! specification says: everything up to the error is drawn (imported) and the error is reported
-//! with its line and column.
+//! the [`ImportReport`], never silently dropped. Errors in a file follow the SVG specification
+//! and what browsers draw:
+//! - malformed path data (an arc flag other than 0 or 1 included) is drawn up to the last good
+//!   command, and the report says where it stopped (line, column, command);
+//! - an invalid `transform` attribute is ignored (the element drawn untransformed); a CSS
+//!   `transform` in `style` (CSS syntax, with units) overrides the attribute, about its
+//!   `transform-origin`; a transform that makes the element's space singular draws nothing;
+//! - conditional processing (`requiredExtensions`, `systemLanguage`) decides on every element,
+//!   and a `switch` draws its first SVG child that passes ([`USER_LANGUAGES`]; `requiredFeatures`
+//!   is ignored, as SVG 2 and browsers do);
+//! - a `use` whose reference contains it draws nothing of the recursion; the elements instanced
+//!   through `use` are bounded by [`MAX_USE_INSTANCES`];
+//! - em and ex are of the computed `font-size` (16 px initially; ex is half of it);
+//! - a root `<svg>` without the SVG namespace is read as SVG (as Inkscape does), and the report
+//!   says so.
+//!
+//! The walk keeps its own stack (see `walk`): no file's nesting can overflow the thread's stack.
 
 mod arc;
 mod conditional;
