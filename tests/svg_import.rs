@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use conica::app::svg_export::{ExportOptions, Style, document_layer, export_svg};
 use conica::app::svg_import::{
-    ArcKind, ImportOptions, ImportSpace, PathSeg, arc_cubics, arc_to_center, cubic_arc_error,
-    import_svg, parse_path_data,
+    ArcKind, ImportOptions, ImportSpace, PathDataErrorKind, PathSeg, arc_cubics, arc_to_center,
+    cubic_arc_error, import_svg, parse_path_data,
 };
 use conica::geom::{AnyCurve, ParamCurve};
 use glam::DVec2;
@@ -707,6 +707,7 @@ fn out_of_range_flags_are_errors() {
     let a = parse_path_data("M0 0 L1 0 A10 10 0 2 -3 20 0");
     let e = a.error.expect("an error");
     assert_eq!((e.line, e.column, e.command), (1, 20, Some('A')));
+    assert_eq!(e.kind, PathDataErrorKind::ArcFlag("'2'".to_string()));
     assert_eq!(a.subpaths.len(), 1);
     assert_eq!(a.subpaths[0].segments, vec![PathSeg::Line(v(1.0, 0.0))]);
     // negative radii are taken as absolute values
@@ -947,7 +948,7 @@ fn relative_coordinates_that_overflow_are_an_error() {
     ] {
         let r = parse_path_data(d);
         let e = r.error.as_ref().expect("an error");
-        assert!(e.message.contains("out of range"), "{d}: {}", e.message);
+        assert_eq!(e.kind, PathDataErrorKind::CoordinateOverflow, "{d}: {e}");
         for s in &r.subpaths {
             assert!(s.start.is_finite());
             assert!(s.segments.iter().all(|g| g.is_finite()), "{d}");

@@ -12,8 +12,6 @@
 //! - `requiredFeatures` (SVG 1.1) was removed by SVG 2; browsers ignore it (it always passes).
 //!   So does Conica, and the report says so.
 
-use std::fmt;
-
 /// Extension URIs counted as supported in `requiredExtensions`: those browsers accept.
 pub(super) const SUPPORTED_EXTENSIONS: &[&str] = &[
     "http://www.w3.org/1999/xhtml",
@@ -24,30 +22,21 @@ pub(super) const SUPPORTED_EXTENSIONS: &[&str] = &[
 pub const USER_LANGUAGES: &[&str] = &["en"];
 
 /// Why an element fails conditional processing.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub(super) enum ConditionFailed {
     /// `requiredExtensions` names an extension that is not supported (or is empty).
+    #[error(
+        "requiredExtensions=\"{0}\" names an extension that is not supported (conditional \
+         processing)"
+    )]
     Extensions(String),
     /// `systemLanguage` names no language of the user (or is empty).
+    #[error(
+        "systemLanguage=\"{0}\" matches none of the user's languages ({langs}) (conditional \
+         processing)",
+        langs = USER_LANGUAGES.join(", ")
+    )]
     Language(String),
-}
-
-impl fmt::Display for ConditionFailed {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ConditionFailed::Extensions(v) => write!(
-                f,
-                "requiredExtensions=\"{v}\" names an extension that is not supported \
-                 (conditional processing)"
-            ),
-            ConditionFailed::Language(v) => write!(
-                f,
-                "systemLanguage=\"{v}\" matches none of the user's languages ({}) \
-                 (conditional processing)",
-                USER_LANGUAGES.join(", ")
-            ),
-        }
-    }
 }
 
 /// Evaluates the conditional processing attributes of an element.

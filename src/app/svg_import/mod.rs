@@ -58,7 +58,9 @@ use super::document::Document;
 pub use arc::{ArcKind, CenterArc, arc_cubics, arc_to_center, cubic_arc_error, cubics_for_arc};
 pub use conditional::USER_LANGUAGES;
 pub use error::{CurveError, SvgImportError};
-pub use path_data::{ParsedPathData, PathDataError, PathSeg, Subpath, parse_path_data};
+pub use path_data::{
+    ParsedPathData, PathDataError, PathDataErrorKind, PathSeg, Subpath, parse_path_data,
+};
 pub use report::{ImportReport, Skipped};
 pub use transform::CssTransformError;
 pub use walk::MAX_USE_INSTANCES;

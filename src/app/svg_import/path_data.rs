@@ -63,10 +63,39 @@ pub struct Subpath {
     pub closed: bool,
 }
 
+/// What is wrong at a path-data error ("found" names the character there, or "the end").
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PathDataErrorKind {
+    /// A letter that is no command.
+    #[error("unknown command '{0}'")]
+    UnknownCommand(char),
+    /// The data does not begin with M or m.
+    #[error("path data must start with a moveto (M or m)")]
+    NoInitialMoveto,
+    /// Closepath takes no numbers.
+    #[error("a number cannot follow closepath (z)")]
+    NumberAfterClosepath,
+    /// Neither a command nor a number where one was due.
+    #[error("expected a command or a number, found {0}")]
+    ExpectedCommand(String),
+    /// A number was due.
+    #[error("expected a number, found {0}")]
+    ExpectedNumber(String),
+    /// A number that is not finite in f64.
+    #[error("number {0} is out of range")]
+    NumberOutOfRange(String),
+    /// An arc flag other than the single character 0 or 1.
+    #[error("an arc flag must be 0 or 1, found {0}")]
+    ArcFlag(String),
+    /// A relative coordinate that overflows f64 once added to the current point.
+    #[error("coordinate out of range (overflows f64)")]
+    CoordinateOverflow,
+}
+
 /// A path-data syntax error: where and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "path data error at line {line}, column {column} (byte {offset}){}: {message}",
+    "path data error at line {line}, column {column} (byte {offset}){}: {kind}",
     command.map(|c| format!(" in the '{c}' command")).unwrap_or_default()
 )]
 pub struct PathDataError {
@@ -77,7 +106,7 @@ pub struct PathDataError {
     /// 1-based column (characters).
     pub column: usize,
     /// What was expected or found.
-    pub message: String,
+    pub kind: PathDataErrorKind,
     /// The command whose arguments were being read (`None`: the error is where a command or
     /// the implicit repetition of one was expected).
     pub command: Option<char>,
@@ -122,7 +151,7 @@ impl<'a> Lexer<'a> {
         self.s.get(self.i).copied()
     }
 
-    fn error(&self, at: usize, message: impl Into<String>) -> PathDataError {
+    fn error(&self, at: usize, kind: PathDataErrorKind) -> PathDataError {
         let before = &self.src[..at.min(self.src.len())];
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |k| k + 1);
@@ -131,7 +160,7 @@ impl<'a> Lexer<'a> {
             offset: at,
             line,
             column,
-            message: message.into(),
+            kind,
             command: None,
         }
     }
@@ -173,7 +202,7 @@ impl<'a> Lexer<'a> {
             }
         }
         if mantissa_digits == 0 {
-            return Err(self.error(start, format!("expected a number, found {}", self.found())));
+            return Err(self.error(start, PathDataErrorKind::ExpectedNumber(self.found())));
         }
         if j < s.len() && (s[j] == b'e' || s[j] == b'E') {
             let mut k = j + 1;
@@ -194,7 +223,7 @@ impl<'a> Lexer<'a> {
                 self.i = j;
                 Ok(v)
             }
-            _ => Err(self.error(start, format!("number {text} is out of range"))),
+            _ => Err(self.error(start, PathDataErrorKind::NumberOutOfRange(text.to_string()))),
         }
     }
 
@@ -211,10 +240,7 @@ impl<'a> Lexer<'a> {
                 self.i += 1;
                 Ok(true)
             }
-            _ => Err(self.error(
-                self.i,
-                format!("an arc flag must be 0 or 1, found {}", self.found()),
-            )),
+            _ => Err(self.error(self.i, PathDataErrorKind::ArcFlag(self.found()))),
         }
     }
 }
@@ -258,29 +284,26 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
         let this: u8;
         if c.is_ascii_alphabetic() {
             if !b"MmLlHhVvCcSsQqTtAaZz".contains(&c) {
-                fail!(lx.error(lx.i, format!("unknown command '{}'", c as char)));
+                fail!(lx.error(lx.i, PathDataErrorKind::UnknownCommand(char::from(c))));
             }
             if first && c != b'M' && c != b'm' {
-                fail!(lx.error(lx.i, "path data must start with a moveto (M or m)"));
+                fail!(lx.error(lx.i, PathDataErrorKind::NoInitialMoveto));
             }
             lx.i += 1;
             this = c;
         } else if lx.number_starts() {
             // Implicit repetition of the previous command.
             match cmd {
-                None => fail!(lx.error(lx.i, "path data must start with a moveto (M or m)")),
+                None => fail!(lx.error(lx.i, PathDataErrorKind::NoInitialMoveto)),
                 Some(b'Z' | b'z') => {
-                    fail!(lx.error(lx.i, "a number cannot follow closepath (z)"))
+                    fail!(lx.error(lx.i, PathDataErrorKind::NumberAfterClosepath))
                 }
                 Some(b'M') => this = b'L',
                 Some(b'm') => this = b'l',
                 Some(p) => this = p,
             }
         } else {
-            fail!(lx.error(
-                lx.i,
-                format!("expected a command or a number, found {}", lx.found())
-            ));
+            fail!(lx.error(lx.i, PathDataErrorKind::ExpectedCommand(lx.found())));
         }
         first = false;
         reading = Some(this);
@@ -325,7 +348,7 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
             b'M' => {
                 let p = base + pt!();
                 if !p.is_finite() {
-                    fail!(lx.error(lx.i, "coordinate out of range (overflows f64)"));
+                    fail!(lx.error(lx.i, PathDataErrorKind::CoordinateOverflow));
                 }
                 if let Some(s) = sub.take() {
                     out.subpaths.push(s);
@@ -415,12 +438,12 @@ pub fn parse_path_data(d: &str) -> ParsedPathData {
                     to: p,
                 });
             }
-            _ => fail!(lx.error(lx.i, "internal: unknown command")),
+            _ => fail!(lx.error(lx.i, PathDataErrorKind::UnknownCommand(char::from(upper)))),
         }
         if let Some(sg) = &seg
             && !sg.is_finite()
         {
-            fail!(lx.error(lx.i, "coordinate out of range (overflows f64)"));
+            fail!(lx.error(lx.i, PathDataErrorKind::CoordinateOverflow));
         }
         last_cubic_ctrl = new_cubic_ctrl;
         last_quad_ctrl = new_quad_ctrl;
