@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use conica::app::svg_export::{ExportOptions, Style, document_layer, export_svg};
 use conica::app::svg_import::{
-    ArcKind, ImportOptions, ImportSpace, PathSeg, arc_cubics, arc_to_center, cubic_arc_error,
-    import_svg, parse_path_data,
+    ArcKind, ImportOptions, ImportSpace, PathDataErrorKind, PathSeg, arc_cubics, arc_to_center,
+    cubic_arc_error, import_svg, parse_path_data,
 };
 use conica::geom::{AnyCurve, ParamCurve};
 use glam::DVec2;
@@ -273,14 +273,26 @@ fn every_real_file_imports_and_rasterises_like_the_original() {
                 s.element, s.id, s.reason
             ));
         }
-        assert!(d.mean < 0.01, "{name}: mean difference {}", d.mean);
+        // Measured (tiny-skia 0.11, usvg 0.45): the mean difference is at most 0.082 %
+        // (openclipart-clock01), over the inked pixels at most 3.40 % (openclipart-cartoon_tree_01);
+        // it comes from the arcs alone (usvg flattens the original's arcs to cubics within 0.1
+        // user units, Conica's export holds its cubics within 1e-6 of the size): files without
+        // arcs (the glyphs, player_play, yoga) differ by 0. The bounds are those measurements
+        // with a margin of about 20 %: 0.1 % and 4 %; and 0 without arcs.
+        assert!(d.mean < 0.001, "{name}: mean difference {}", d.mean);
         assert!(d.inked > 0, "{name}: nothing drawn");
-        // Stricter: averaged over the inked pixels only, still within 5%.
         assert!(
-            d.inked_mean < 0.05,
+            d.inked_mean < 0.04,
             "{name}: mean difference over inked pixels {}",
             d.inked_mean
         );
+        if imp.report.arcs_converted == 0 {
+            assert!(
+                d.mean < 1e-9,
+                "{name}: no arcs, yet a difference {}",
+                d.mean
+            );
+        }
     }
     println!("{}", lines.join("\n"));
 }
@@ -695,6 +707,7 @@ fn out_of_range_flags_are_errors() {
     let a = parse_path_data("M0 0 L1 0 A10 10 0 2 -3 20 0");
     let e = a.error.expect("an error");
     assert_eq!((e.line, e.column, e.command), (1, 20, Some('A')));
+    assert_eq!(e.kind, PathDataErrorKind::ArcFlag("'2'".to_string()));
     assert_eq!(a.subpaths.len(), 1);
     assert_eq!(a.subpaths[0].segments, vec![PathSeg::Line(v(1.0, 0.0))]);
     // negative radii are taken as absolute values
@@ -935,7 +948,7 @@ fn relative_coordinates_that_overflow_are_an_error() {
     ] {
         let r = parse_path_data(d);
         let e = r.error.as_ref().expect("an error");
-        assert!(e.message.contains("out of range"), "{d}: {}", e.message);
+        assert_eq!(e.kind, PathDataErrorKind::CoordinateOverflow, "{d}: {e}");
         for s in &r.subpaths {
             assert!(s.start.is_finite());
             assert!(s.segments.iter().all(|g| g.is_finite()), "{d}");
