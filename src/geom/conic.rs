@@ -274,20 +274,7 @@ impl Conic {
         if s == 0.0 {
             return Err(Degenerate::CoincidentPoints.into());
         }
-        let rows: Vec<[f64; 6]> = pts
-            .iter()
-            .map(|p| {
-                let q = (*p - c) / s;
-                [
-                    q.x * q.x,
-                    2.0 * q.x * q.y,
-                    q.y * q.y,
-                    2.0 * q.x,
-                    2.0 * q.y,
-                    1.0,
-                ]
-            })
-            .collect();
+        let rows: Vec<[f64; 6]> = pts.iter().map(|p| veronese_row((*p - c) / s)).collect();
         let v = null_vector_5x6(&rows).ok_or(Degenerate::NoUniqueConic)?;
         let local = Conic::new(v[0], v[1], v[2], v[3], v[4], v[5]);
         // Undo the normalisation: x_local = (x − c)/s.
@@ -424,6 +411,18 @@ pub fn null_vector_5x6(rows: &[[f64; 6]]) -> Option<[f64; 6]> {
     }
     let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
     Some(x.map(|v| v / n))
+}
+
+/// [x², 2xy, y², 2x, 2y, 1]: Q(p) = 0 as a row in the coefficients (a, b, c, d, e, f).
+pub fn veronese_row(p: DVec2) -> [f64; 6] {
+    [
+        p.x * p.x,
+        2.0 * p.x * p.y,
+        p.y * p.y,
+        2.0 * p.x,
+        2.0 * p.y,
+        1.0,
+    ]
 }
 
 #[cfg(test)]

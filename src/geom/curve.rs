@@ -115,6 +115,19 @@ pub fn det(u: DVec2, v: DVec2) -> f64 {
     u.perp_dot(v)
 }
 
+/// Distance from `p` to the segment [a, b] (to a when a = b).
+#[inline]
+pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + t * ab)).length()
+}
+
 /// A curve given by a closure returning the derivatives (tests, adapters).
 pub struct FnCurve<F: Fn(f64, usize) -> Derivs> {
     /// Parameter interval.

@@ -8,7 +8,7 @@
 
 use glam::{DAffine2, DVec2};
 
-use super::conic::{Conic, ConicKind};
+use super::conic::{Conic, ConicKind, veronese_row};
 use super::curve::det;
 use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
@@ -453,18 +453,6 @@ pub fn osculating_conics_along(x: &[DVec2], aal_tol: f64) -> Vec<Option<Osculati
             osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], aal_tol).ok()
         })
         .collect()
-}
-
-/// [x², 2xy, y², 2x, 2y, 1]: Q(p) = 0 as a row in the coefficients (a, b, c, d, e, f).
-fn veronese_row(p: DVec2) -> [f64; 6] {
-    [
-        p.x * p.x,
-        2.0 * p.x * p.y,
-        p.y * p.y,
-        2.0 * p.x,
-        2.0 * p.y,
-        1.0,
-    ]
 }
 
 /// ½∇Q(p)·t = (a p.x + b p.y + d) t.x + (b p.x + c p.y + e) t.y = 0: the tangent at p is t's

@@ -396,11 +396,19 @@ pub enum Degenerate {
         /// End.
         t1: f64,
     },
-    /// More inflection-free pieces than edges.
-    #[error("{inflections} inflections need at least {} edges, got {edges}", inflections + 1)]
+    /// More inflection-free pieces than edges: each piece between inflections and cusps needs
+    /// an edge of its own.
+    #[error(
+        "{} need{} at least {} edges, got {edges}",
+        split_points(inflections, cusps),
+        if inflections.len() + cusps.len() == 1 { "s" } else { "" },
+        inflections.len() + cusps.len() + 1
+    )]
     TooManyInflections {
-        /// Inflections (and cusps) of the curve.
-        inflections: usize,
+        /// The inflections' parameters.
+        inflections: Vec<f64>,
+        /// The cusps' parameters.
+        cusps: Vec<f64>,
         /// Edges n asked for.
         edges: usize,
     },
@@ -460,12 +468,6 @@ pub enum Degenerate {
         cause: Box<Degenerate>,
         /// The corners' parameters.
         corners: Vec<f64>,
-    },
-    /// f' = 0 at a parameter (a cusp) where the operation needs a regular point.
-    #[error("cusp at t = {t}: f' = 0")]
-    Cusp {
-        /// The parameter.
-        t: f64,
     },
     /// f' = 0 somewhere on an interval.
     #[error("singular curve point (f' = 0) on [{t0}, {t1}]")]
@@ -551,6 +553,23 @@ impl Degenerate {
     }
 }
 
+/// "2 inflections at t = 0.2500, 0.7500 and 1 cusp at t = 0.5000".
+fn split_points(inflections: &[f64], cusps: &[f64]) -> String {
+    let part = |ts: &[f64], one: &str, many: &str| {
+        let name = if ts.len() == 1 { one } else { many };
+        format!("{} {name} at t = {}", ts.len(), list_params(ts))
+    };
+    match (inflections.is_empty(), cusps.is_empty()) {
+        (_, true) => part(inflections, "inflection", "inflections"),
+        (true, false) => part(cusps, "cusp", "cusps"),
+        (false, false) => format!(
+            "{} and {}",
+            part(inflections, "inflection", "inflections"),
+            part(cusps, "cusp", "cusps")
+        ),
+    }
+}
+
 /// Up to four parameters to 4 decimals, then "…".
 fn list_params(ts: &[f64]) -> String {
     let mut s: Vec<String> = ts.iter().take(4).map(|t| format!("{t:.4}")).collect();
@@ -564,7 +583,7 @@ fn list_params(ts: &[f64]) -> String {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoConvergence {
     /// No arc from a breakpoint is within ε.
-    #[error("no arc from t = {t} is within ε = {eps}")]
+    #[error("no arc from t = {t} is within ε = {eps:e}")]
     NoArcWithin {
         /// The breakpoint.
         t: f64,
@@ -614,11 +633,34 @@ mod tests {
     }
 
     #[test]
-    fn inflections_need_one_edge_more() {
+    fn inflections_and_cusps_need_one_edge_more() {
         let e = Degenerate::TooManyInflections {
-            inflections: 3,
+            inflections: vec![0.25, 0.5, 0.75],
+            cusps: vec![],
             edges: 2,
         };
-        assert_eq!(e.to_string(), "3 inflections need at least 4 edges, got 2");
+        assert_eq!(
+            e.to_string(),
+            "3 inflections at t = 0.2500, 0.5000, 0.7500 need at least 4 edges, got 2"
+        );
+        let e = Degenerate::TooManyInflections {
+            inflections: vec![0.25],
+            cusps: vec![0.5, 1.0],
+            edges: 3,
+        };
+        assert_eq!(
+            e.to_string(),
+            "1 inflection at t = 0.2500 and 2 cusps at t = 0.5000, 1.0000 need at least 4 edges, \
+             got 3"
+        );
+        let e = Degenerate::TooManyInflections {
+            inflections: vec![],
+            cusps: vec![0.5],
+            edges: 1,
+        };
+        assert_eq!(
+            e.to_string(),
+            "1 cusp at t = 0.5000 needs at least 2 edges, got 1"
+        );
     }
 }

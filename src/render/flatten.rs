@@ -47,17 +47,8 @@ fn check_args(t0: f64, t1: f64, tol: f64) -> Result<(), GeomError> {
     Ok(())
 }
 
-/// Distance from `p` to the segment `[a, b]`.
-pub fn dist_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let l2 = ab.length_squared();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + t * ab)).length()
-}
+/// Distance from `p` to the segment `[a, b]` ([`crate::geom::curve::segment_distance`]).
+pub use crate::geom::curve::segment_distance as dist_to_segment;
 
 /// Flattens a [`ParamCurve`] over its domain to a polyline whose chords stay within `tol`
 /// (document units) of the curve, splitting at the curve's `breaks` so corners are kept.

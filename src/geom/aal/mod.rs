@@ -217,9 +217,22 @@ pub fn affine_arc_length_polyline<C: ParamCurve + ?Sized>(
     let (a, b) = curve.domain();
     check_domain(a, b)?;
     let mut splits = super::critical::inflections(&curve);
-    splits.extend(super::critical::cusps(&curve));
+    let cusps = super::critical::cusps(&curve);
+    splits.extend(&cusps);
     splits.sort_by(f64::total_cmp);
     affine_arc_length_polyline_split(curve, params, &splits).map_err(|e| match e {
+        // Say which of the split points are cusps.
+        GeomError::Degenerate(Degenerate::TooManyInflections {
+            inflections, edges, ..
+        }) if !cusps.is_empty() => {
+            let (at_cusps, inflections) = inflections.into_iter().partition(|t| cusps.contains(t));
+            Degenerate::TooManyInflections {
+                inflections,
+                cusps: at_cusps,
+                edges,
+            }
+            .into()
+        }
         // The construction follows a smooth curve; a failure on one with corners says where
         // (not where the curve or a piece is straight or a point: splitting cannot help).
         GeomError::Degenerate(d) if d.is_construction_failure() => {

@@ -51,7 +51,7 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
         .chain(splits.iter().copied())
         .chain(std::iter::once(tb))
         .collect();
-    check_pieces(params, samples, bounds.len() - 1)?;
+    check_pieces(params, samples, &splits)?;
     let ev = Eval::of(curve);
     let (rep, boundary_idx) = replacement_curve(curve, &ev, params.sampling, &bounds, samples)?;
     let s_total = check_not_straight(&rep)?;
@@ -141,8 +141,10 @@ fn piece_splits(ta: f64, tb: f64, inflections: &[f64]) -> Vec<f64> {
     splits
 }
 
-/// Whether q pieces fit the parameters: one fixed t1 each, an edge each, three sample arcs each.
-fn check_pieces(params: &AalParams, samples: usize, q: usize) -> Result<(), GeomError> {
+/// Whether the pieces between the splits fit the parameters: one fixed t1 each, an edge each,
+/// three sample arcs each.
+fn check_pieces(params: &AalParams, samples: usize, splits: &[f64]) -> Result<(), GeomError> {
+    let q = splits.len() + 1;
     if let Some(v) = &params.fixed_t1
         && v.len() != q
     {
@@ -154,7 +156,8 @@ fn check_pieces(params: &AalParams, samples: usize, q: usize) -> Result<(), Geom
     }
     if q > params.edges {
         return Err(Degenerate::TooManyInflections {
-            inflections: q - 1,
+            inflections: splits.to_vec(),
+            cusps: Vec::new(),
             edges: params.edges,
         }
         .into());

@@ -219,7 +219,12 @@ pub(super) fn sample_params<C: ParamCurve + ?Sized>(
         return Err(NonFinite::Computed("the curve's affine arc length").into());
     }
     if wsum <= 0.0 {
-        return Err(Degenerate::Straight.into());
+        return Err(if is_single_point(ev, bounds[0], bounds[q]) {
+            Degenerate::SinglePoint
+        } else {
+            Degenerate::Straight
+        }
+        .into());
     }
     let arcs = allocate(samples - 1, &weights, 3);
     let mut tt = Vec::with_capacity(samples);
@@ -246,6 +251,14 @@ pub(super) fn sample_params<C: ParamCurve + ?Sized>(
         boundary_idx.push(tt.len() - 1);
     }
     Ok((tt, boundary_idx))
+}
+
+/// Whether the curve on [ta, tb] is one point: 65 samples within rounding of the first
+/// ([`SIZE_ROUNDING`] of its coordinates' size).
+fn is_single_point<C: ParamCurve + ?Sized>(ev: &Eval<'_, C>, ta: f64, tb: f64) -> bool {
+    let p0 = ev.point(ta);
+    let tol = SIZE_ROUNDING * p0.abs().max_element();
+    (1..=64).all(|i| (ev.point(ta + (tb - ta) * f64::from(i) / 64.0) - p0).length() <= tol)
 }
 
 /// Splits `total` items over weights, each at least `min` (largest remainders).

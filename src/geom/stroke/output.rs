@@ -16,7 +16,7 @@ use super::super::curve::ParamCurve;
 use super::super::error::{Degenerate, GeomError, Invalid, NoConvergence};
 use super::super::path::Path;
 use super::refine;
-use super::{StrokeFit, hausdorff_distance};
+use super::{StrokeFit, StrokeRun, hausdorff_distance};
 
 /// Which curve the pencil produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -537,124 +537,130 @@ pub fn stroke_bspline(fit: &StrokeFit, accuracy: f64) -> Result<StrokeBSpline, G
         }
         .into());
     }
-    let mut runs = Vec::new();
-    for run in &fit.runs {
-        let path = &run.path;
-        let path_second = path_second_bound(path);
-        let nin = inflections(path).len();
-        let mut cache: std::collections::BTreeMap<usize, Option<Trial>> = Default::default();
-        let mut try_n = |n: usize| -> Option<Trial> {
-            cache
-                .entry(n)
-                .or_insert_with(|| {
-                    // The candidate nearer to the run (the offset one, unless its
-                    // construction failed or it does worse).
-                    run_bspline_for(path, n, END_TOLERANCE * accuracy)
-                        .ok()?
-                        .into_iter()
-                        .filter_map(|(sp, pieces)| {
-                            let d = measured_distance(&sp, path, path_second, MEASURE_SAMPLES);
-                            d.is_finite().then_some((sp, pieces, d))
-                        })
-                        .min_by(|a, b| a.2.total_cmp(&b.2))
-                })
-                .clone()
-        };
-        let ok = |r: &Option<Trial>| r.as_ref().is_some_and(|r| r.2 <= accuracy);
-        let n_min = 2 * (nin + 1) + 1;
-        // Growth by the error law: the distance falls like n^(−4) (O(Δ⁴)), so from a failing n
-        // with distance d the next trial is n (d / accuracy)^(1/4) (5 % more), at least n + 1
-        // and at most 2n.
-        let mut lo = n_min - 1; // fails (or below the range)
-        let mut hi = n_min;
-        loop {
-            let t = try_n(hi);
-            if ok(&t) {
-                break;
-            }
-            lo = hi;
-            let d = t.as_ref().map_or(f64::INFINITY, |t| t.2);
-            let grow = if d.is_finite() {
-                (1.05 * hi as f64 * (d / accuracy).powf(0.25)).ceil() as usize
-            } else {
-                2 * hi
-            };
-            hi = grow.clamp(hi + 1, 2 * hi);
-            if hi > 4096 {
-                return Err(NoConvergence::NoBSpline {
-                    max_edges: 4096,
-                    accuracy,
-                }
-                .into());
-            }
-        }
-        loop {
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if ok(&try_n(mid)) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            // Monotone check below the candidate.
-            let below = (1..=2)
-                .filter_map(|k| hi.checked_sub(k))
-                .filter(|&n| n >= n_min)
-                .find(|&n| ok(&try_n(n)));
-            match below {
-                Some(n) => {
-                    hi = n;
-                    lo = n_min.saturating_sub(1).max(n.saturating_sub(n / 2 + 1));
-                    while lo >= n_min && ok(&try_n(lo)) {
-                        hi = lo;
-                        lo = n_min.saturating_sub(1).max(lo / 2);
-                    }
-                }
-                None => break,
-            }
-        }
-        // The distance is not monotone in n (the edges are shared out among the pieces by
-        // rounding, the end matching settles differently): below [`EXHAUSTIVE_EDGES`] every
-        // smaller n is tried, so the count is the smallest there is.
-        if hi <= EXHAUSTIVE_EDGES
-            && let Some(n) = (n_min..hi).find(|&n| ok(&try_n(n)))
-        {
-            hi = n;
-        }
-        let (mut spline, mut pieces, mut distance) =
-            try_n(hi).ok_or(NoConvergence::LostCandidate)?;
-        // Below the construction's smallest n: its polygons for fewer edges, moved on the
-        // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
-        // accuracy (two failures in a row end it).
-        let measure = |sp: &QuadraticBSpline| {
-            measured_distance(sp, path, path_second, REFINED_MEASURE_SAMPLES)
-        };
-        let mut fails = 0;
-        let mut n = hi;
-        while n > n_min && fails < 2 && n <= refine::MAX_EDGES + 1 {
-            n -= 1;
-            let refined = try_n(n).and_then(|(init, init_pieces, _)| {
-                refine::refine(path, &init, &init_pieces, accuracy, measure)
-                    .map(|(sp, d)| (sp, init_pieces, d))
-            });
-            match refined {
-                Some((sp, pc, d)) if d <= accuracy => {
-                    (spline, pieces, distance) = (sp, pc, d);
-                    hi = n;
-                    fails = 0;
-                }
-                _ => fails += 1,
-            }
-        }
-        runs.push(RunBSpline {
-            spline,
-            edges: hi,
-            pieces,
-            distance,
-        });
-    }
+    let runs = fit
+        .runs
+        .iter()
+        .map(|run| run_bspline(run, accuracy))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(StrokeBSpline { runs })
+}
+
+/// The B-spline of one run for [`stroke_bspline`]: the fewest edges whose B-spline meets the
+/// accuracy (grown by the error law, bisected, checked below), then refined below the
+/// construction's smallest n.
+fn run_bspline(run: &StrokeRun, accuracy: f64) -> Result<RunBSpline, GeomError> {
+    let path = &run.path;
+    let path_second = path_second_bound(path);
+    let nin = inflections(path).len();
+    let mut cache: std::collections::BTreeMap<usize, Option<Trial>> = Default::default();
+    let mut try_n = |n: usize| -> Option<Trial> {
+        cache
+            .entry(n)
+            .or_insert_with(|| {
+                // The candidate nearer to the run (the offset one, unless its
+                // construction failed or it does worse).
+                run_bspline_for(path, n, END_TOLERANCE * accuracy)
+                    .ok()?
+                    .into_iter()
+                    .filter_map(|(sp, pieces)| {
+                        let d = measured_distance(&sp, path, path_second, MEASURE_SAMPLES);
+                        d.is_finite().then_some((sp, pieces, d))
+                    })
+                    .min_by(|a, b| a.2.total_cmp(&b.2))
+            })
+            .clone()
+    };
+    let ok = |r: &Option<Trial>| r.as_ref().is_some_and(|r| r.2 <= accuracy);
+    let n_min = 2 * (nin + 1) + 1;
+    // Growth by the error law: the distance falls like n^(−4) (O(Δ⁴)), so from a failing n
+    // with distance d the next trial is n (d / accuracy)^(1/4) (5 % more), at least n + 1
+    // and at most 2n.
+    let mut lo = n_min - 1; // fails (or below the range)
+    let mut hi = n_min;
+    loop {
+        let t = try_n(hi);
+        if ok(&t) {
+            break;
+        }
+        lo = hi;
+        let d = t.as_ref().map_or(f64::INFINITY, |t| t.2);
+        let grow = if d.is_finite() {
+            (1.05 * hi as f64 * (d / accuracy).powf(0.25)).ceil() as usize
+        } else {
+            2 * hi
+        };
+        hi = grow.clamp(hi + 1, 2 * hi);
+        if hi > 4096 {
+            return Err(NoConvergence::NoBSpline {
+                max_edges: 4096,
+                accuracy,
+            }
+            .into());
+        }
+    }
+    loop {
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if ok(&try_n(mid)) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        // Monotone check below the candidate.
+        let below = (1..=2)
+            .filter_map(|k| hi.checked_sub(k))
+            .filter(|&n| n >= n_min)
+            .find(|&n| ok(&try_n(n)));
+        match below {
+            Some(n) => {
+                hi = n;
+                lo = n_min.saturating_sub(1).max(n.saturating_sub(n / 2 + 1));
+                while lo >= n_min && ok(&try_n(lo)) {
+                    hi = lo;
+                    lo = n_min.saturating_sub(1).max(lo / 2);
+                }
+            }
+            None => break,
+        }
+    }
+    // The distance is not monotone in n (the edges are shared out among the pieces by
+    // rounding, the end matching settles differently): below [`EXHAUSTIVE_EDGES`] every
+    // smaller n is tried, so the count is the smallest there is.
+    if hi <= EXHAUSTIVE_EDGES
+        && let Some(n) = (n_min..hi).find(|&n| ok(&try_n(n)))
+    {
+        hi = n;
+    }
+    let (mut spline, mut pieces, mut distance) = try_n(hi).ok_or(NoConvergence::LostCandidate)?;
+    // Below the construction's smallest n: its polygons for fewer edges, moved on the
+    // manifold of AAL polylines towards the run ([`refine::refine`]), while they meet the
+    // accuracy (two failures in a row end it).
+    let measure =
+        |sp: &QuadraticBSpline| measured_distance(sp, path, path_second, REFINED_MEASURE_SAMPLES);
+    let mut fails = 0;
+    let mut n = hi;
+    while n > n_min && fails < 2 && n <= refine::MAX_EDGES + 1 {
+        n -= 1;
+        let refined = try_n(n).and_then(|(init, init_pieces, _)| {
+            refine::refine(path, &init, &init_pieces, accuracy, measure)
+                .map(|(sp, d)| (sp, init_pieces, d))
+        });
+        match refined {
+            Some((sp, pc, d)) if d <= accuracy => {
+                (spline, pieces, distance) = (sp, pc, d);
+                hi = n;
+                fails = 0;
+            }
+            _ => fails += 1,
+        }
+    }
+    Ok(RunBSpline {
+        spline,
+        edges: hi,
+        pieces,
+        distance,
+    })
 }
 
 /// The output the user chose, from the fit's smooth curve: the cubic path itself, the G2

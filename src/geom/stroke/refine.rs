@@ -341,6 +341,73 @@ fn p_norm(r: &[f64], p: f64) -> f64 {
         .powf(1.0 / p)
 }
 
+/// The Gauss–Newton model of Σ |r_j|^p (up to the factor p r_max^(p−2)) at the samples `smp`
+/// with feet `ft`: gradient g = Σ w_j r_j ∇r_j and Hessian H = (p − 1) Σ w_j ∇r_j ∇r_jᵀ (dense,
+/// nv × nv), w_j = (|r_j|/r_max)^(p−2).
+fn gauss_newton(
+    smp: &[(usize, [f64; 3], DVec2)],
+    ft: &Feet,
+    p: f64,
+    nv: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let rmax = ft.r.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    let mut h = vec![0.0; nv * nv];
+    let mut g = vec![0.0; nv];
+    for (&(j, b, _), (&r, &n)) in smp.iter().zip(ft.r.iter().zip(&ft.n)) {
+        let w = (r.abs() / rmax).powf(p - 2.0);
+        let mut idx = [0usize; 6];
+        let mut val = [0.0; 6];
+        for m in 0..3 {
+            idx[2 * m] = 2 * (j + m);
+            idx[2 * m + 1] = 2 * (j + m) + 1;
+            val[2 * m] = b[m] * n.x;
+            val[2 * m + 1] = b[m] * n.y;
+        }
+        for a in 0..6 {
+            g[idx[a]] += w * val[a] * r;
+            for c in 0..6 {
+                h[idx[a] * nv + idx[c]] += (p - 1.0) * w * val[a] * val[c];
+            }
+        }
+    }
+    (h, g)
+}
+
+/// The step of the damped KKT system [H + damping I, Cᵀ; C, 0] (dx, λ) = (−g, −c) with the
+/// constraints `cons`, assembled in the banded ordering `pos` of [`kkt_order`] and solved by
+/// [`solve_banded`]; the solution in that ordering, `None` where the system is singular.
+fn kkt_step(
+    h: &[f64],
+    g: &[f64],
+    damping: f64,
+    cons: &Constraints,
+    pos: &[usize],
+) -> Option<Vec<f64>> {
+    let nv = g.len();
+    let dim = nv + cons.rows.len();
+    let mut kkt = vec![0.0; dim * dim];
+    let mut rhs = vec![0.0; dim];
+    for i in 0..nv {
+        let pi = pos[i];
+        for j in 0..nv {
+            kkt[pi * dim + pos[j]] = h[i * nv + j];
+        }
+        kkt[pi * dim + pi] += damping;
+        rhs[pi] = -g[i];
+    }
+    for (ci, row) in cons.rows.iter().enumerate() {
+        let pc = pos[nv + ci];
+        // += : a row names the coordinates of x_i and x_{i+1} twice (A_i and A_{i+1}).
+        for &(v, cv) in row {
+            kkt[pc * dim + pos[v]] += cv;
+            kkt[pos[v] * dim + pc] += cv;
+        }
+        rhs[pc] = -cons.values[ci];
+    }
+    let bw = bandwidth(&kkt, dim);
+    solve_banded(&mut kkt, &mut rhs, dim, bw).then_some(rhs)
+}
+
 /// Moves the control polygon of `init` on the manifold of AAL polylines with the same pieces
 /// (see the module notes) to bring its B-spline nearer to `f`, and returns the first iterate
 /// whose distance as `measure` gives it is ≤ `accuracy`, or else the nearest one measured (the
@@ -398,61 +465,16 @@ pub(super) fn refine(
         let mut mu = 1e-3;
         let mut obj = p_norm(&ft.r, p);
         for _ in 0..STEPS_PER_P {
-            let smp = samples(&x);
-            let rmax = ft.r.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
-            // Gauss–Newton model of Σ |r_j|^p (up to the factor p r_max^(p−2)): gradient
-            // g = Σ w_j r_j ∇r_j, Hessian H = (p − 1) Σ w_j ∇r_j ∇r_jᵀ, w_j = (|r_j|/r_max)^(p−2).
-            let mut h = vec![0.0; nv * nv];
-            let mut g = vec![0.0; nv];
-            for (&(j, b, _), (&r, &n)) in smp.iter().zip(ft.r.iter().zip(&ft.n)) {
-                let w = (r.abs() / rmax).powf(p - 2.0);
-                let mut idx = [0usize; 6];
-                let mut val = [0.0; 6];
-                for m in 0..3 {
-                    idx[2 * m] = 2 * (j + m);
-                    idx[2 * m + 1] = 2 * (j + m) + 1;
-                    val[2 * m] = b[m] * n.x;
-                    val[2 * m + 1] = b[m] * n.y;
-                }
-                for a in 0..6 {
-                    g[idx[a]] += w * val[a] * r;
-                    for c in 0..6 {
-                        h[idx[a] * nv + idx[c]] += (p - 1.0) * w * val[a] * val[c];
-                    }
-                }
-            }
+            let (h, g) = gauss_newton(&samples(&x), &ft, p, nv);
             let diag = (0..nv).map(|i| h[i * nv + i]).fold(0.0f64, f64::max);
             let cons = constraints(&x, pieces, start, end);
-            let m = cons.rows.len();
-            let dim = nv + m;
             let pos = kkt_order(k, &cons.anchors);
             let mut improved = false;
             for _ in 0..6 {
-                let mut kkt = vec![0.0; dim * dim];
-                let mut rhs = vec![0.0; dim];
-                // In the banded ordering of [`kkt_order`].
-                for i in 0..nv {
-                    let pi = pos[i];
-                    for j in 0..nv {
-                        kkt[pi * dim + pos[j]] = h[i * nv + j];
-                    }
-                    kkt[pi * dim + pi] += mu * diag.max(1e-12);
-                    rhs[pi] = -g[i];
-                }
-                for (ci, row) in cons.rows.iter().enumerate() {
-                    let pc = pos[nv + ci];
-                    // += : a row names the coordinates of x_i and x_{i+1} twice (A_i and A_{i+1}).
-                    for &(v, cv) in row {
-                        kkt[pc * dim + pos[v]] += cv;
-                        kkt[pos[v] * dim + pc] += cv;
-                    }
-                    rhs[pc] = -cons.values[ci];
-                }
-                let bw = bandwidth(&kkt, dim);
-                if !solve_banded(&mut kkt, &mut rhs, dim, bw) {
+                let Some(rhs) = kkt_step(&h, &g, mu * diag.max(1e-12), &cons, &pos) else {
                     mu *= 10.0;
                     continue;
-                }
+                };
                 let mut trial = x.clone();
                 for (i, q) in trial.iter_mut().enumerate() {
                     *q += DVec2::new(rhs[pos[2 * i]], rhs[pos[2 * i + 1]]);

@@ -1,0 +1,239 @@
+//! Every kind of error a user can cause from the command line, end to end: the message on stderr
+//! names its category and its case with the case's data (the parameter of a corner or a cusp,
+//! the offending value, the counts), and the exit code is non-zero. Each expected message is
+//! built here from the input (closed forms for the parameters), not copied from a run.
+
+use std::f64::consts::PI;
+use std::process::Command;
+
+fn conica(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_conica"))
+        .args(args)
+        .output()
+        .expect("spawn conica");
+    assert!(
+        out.stdout.is_empty() || !out.status.success(),
+        "expected a failure: {args:?}"
+    );
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The stderr of a failing run, checked for a non-zero exit and no panic.
+fn error_of(args: &[&str]) -> String {
+    let (code, err) = conica(args);
+    assert_ne!(code, 0, "{args:?} succeeded: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    err
+}
+
+fn expect(args: &[&str], want: &str) {
+    let err = error_of(args);
+    assert!(err.contains(want), "{args:?}:\n got  {err}\n want {want}");
+}
+
+/// A temporary SVG with one path.
+fn svg_with_path(name: &str, d: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("conica-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(
+        &path,
+        format!(r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="-10 -10 40 40"><path d="{d}"/></svg>"#),
+    )
+    .expect("write svg");
+    path
+}
+
+const CUBIC: &str = "0,0 1,2 3,2 4,0";
+
+#[test]
+fn non_finite_control_point_names_its_index_and_value() {
+    expect(
+        &["polyline", "--bezier", "0,0 1,2 nan,2 4,0"],
+        "non-finite input: control point 2 is (NaN, 2)",
+    );
+    expect(
+        &["fit", "--bezier", "0,0 inf,2 4,0", "-t", "0.1"],
+        "non-finite input: control point 1 is (inf, 2)",
+    );
+}
+
+#[test]
+fn too_few_control_points_say_how_many() {
+    expect(
+        &["info", "--bezier", "3,4"],
+        "invalid input: a Bézier curve needs at least 2 control points, got 1",
+    );
+}
+
+#[test]
+fn tolerance_out_of_range_names_the_tolerance_its_range_and_value() {
+    expect(
+        &["polyline", "--bezier", CUBIC, "--tolerance", "2"],
+        "invalid input: golden-section tolerance must be in (0, 1), got 2",
+    );
+}
+
+#[test]
+fn too_few_samples_for_the_edges() {
+    expect(
+        &["polyline", "--bezier", CUBIC, "-n", "10", "--samples", "5"],
+        "invalid input: 5 samples are too few for 10 edges (need at least n + 1)",
+    );
+}
+
+#[test]
+fn a_straight_curve_is_straight() {
+    // Collinear control points: det(f', f'') ≡ 0.
+    expect(
+        &["polyline", "--bezier", "0,0 1,1 3,3"],
+        "degenerate curve: the curve is straight (det(f', f'') ≡ 0)",
+    );
+}
+
+#[test]
+fn a_nearly_straight_curve_reports_its_affine_and_euclidean_length() {
+    // The parabola 0,0 1,h 2,0 with h = 1e-13: det(f', f'') = 4 det(P1 − P0, P2 − P1) = −8h, so
+    // its affine arc length is (8h)^(1/3) over u ∈ [0, 1]; its length is 2 to rounding.
+    let err = error_of(&["polyline", "--bezier", "0,0 1,1e-13 2,0"]);
+    let prefix = "degenerate curve: the curve is straight: affine arc length ";
+    let at = err.find(prefix).unwrap_or_else(|| panic!("{err}"));
+    let rest = &err[at + prefix.len()..];
+    let (s, rest) = rest.split_once(" for Euclidean length ").expect("length");
+    let s: f64 = s.parse().expect("affine length");
+    let len: f64 = rest.trim().parse().expect("euclidean length");
+    let want = (8e-13f64).cbrt();
+    assert!((s - want).abs() < 1e-6 * want, "{s} vs {want}");
+    assert!((len - 2.0).abs() < 1e-9, "{len}");
+}
+
+#[test]
+fn a_single_point_is_a_single_point() {
+    expect(
+        &["polyline", "--bezier", "1,1 1,1 1,1"],
+        "degenerate curve: the curve is a single point",
+    );
+    expect(
+        &["fit", "--bezier", "1,1 1,1", "-t", "0.1"],
+        "degenerate curve: the curve is a single point",
+    );
+}
+
+#[test]
+fn too_many_inflections_for_n_lists_them() {
+    // (t, sin t) on [0, 7] inflects at π and 2π: three pieces need three edges.
+    expect(
+        &[
+            "polyline",
+            "--expr",
+            "t; sin(t)",
+            "--range",
+            "0,7",
+            "-n",
+            "2",
+        ],
+        &format!(
+            "degenerate curve: 2 inflections at t = {:.4}, {:.4} need at least 3 edges, got 2",
+            PI,
+            2.0 * PI
+        ),
+    );
+}
+
+#[test]
+fn cusps_are_named_with_their_parameters() {
+    // The astroid (cos³t, sin³t) has cusps at t = π/2 and π (f' = 0) and no inflections.
+    expect(
+        &[
+            "polyline",
+            "--expr",
+            "cos(t)^3; sin(t)^3",
+            "--range",
+            "0.3,3.5",
+            "-n",
+            "2",
+        ],
+        &format!(
+            "degenerate curve: 2 cusps at t = {:.4}, {:.4} need at least 3 edges, got 2",
+            0.5 * PI,
+            PI
+        ),
+    );
+}
+
+#[test]
+fn a_failure_at_a_corner_names_the_corner() {
+    // Two parabolic arcs meeting at (0, 6) at an angle: the path's parameter is 1 there.
+    let svg = svg_with_path("corner.svg", "M0 0 Q5 2 0 6 Q2 11 -3 15");
+    let file = svg.to_str().expect("utf-8 path");
+    let err = error_of(&["polyline", file, "-n", "20"]);
+    assert!(err.contains("degenerate curve: piece 0: "), "{err}");
+    assert!(
+        err.contains(
+            "the curve has 1 corner(s), at t = 1.0000, and affine arc length polylines need a \
+             curve without corners (split it there)"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn no_arc_within_a_tolerance_below_rounding() {
+    expect(
+        &["fit", "--bezier", CUBIC, "-t", "1e-300"],
+        "no convergence: no arc from t = 0 is within ε = 1e-300",
+    );
+}
+
+#[test]
+fn formula_errors_name_the_coordinate_order_and_parameter() {
+    // √t has an infinite derivative at 0.
+    expect(
+        &["info", "--expr", "t; sqrt(t)", "--range", "0,1"],
+        "the 1st derivative of y(t) is inf at t = 0",
+    );
+    expect(
+        &["info", "--expr", "t; t^2", "--range", "1,1"],
+        "range: need finite a < b, got a = 1, b = 1",
+    );
+}
+
+#[test]
+fn vertices_that_run_past_the_end_say_where() {
+    // A parabolic arc, a straight stretch (affine arc length 0) and another arc, joined with
+    // continuous tangents: the equal-area construction cannot follow the line.
+    let svg = svg_with_path("stretch.svg", "M0 0 Q5 0 10 5 L20 15 Q25 20 35 20");
+    let file = svg.to_str().expect("utf-8 path");
+    let err = error_of(&["polyline", file, "-n", "10"]);
+    let prefix = "degenerate curve: piece 0: vertices run past the curve's end (τ = ";
+    let at = err.find(prefix).unwrap_or_else(|| panic!("{err}"));
+    let tau: f64 = err[at + prefix.len()..]
+        .split(')')
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    // n = 10 takes the default 65 samples: the replacement curve f̃ has 64 arcs, τ ∈ [0, 64].
+    assert!(tau > 64.0, "{tau}");
+    assert!(err.contains("irregular for n = 10"), "{err}");
+}
+
+#[test]
+fn a_construction_that_leaves_the_curve_says_after_how_many_edges() {
+    // Two quarter turns joined by a straight stretch with a sharp bend into it.
+    let svg = svg_with_path("leaves.svg", "M0 0 C10 0 10 0 10 10 L10 30 C10 40 10 40 20 40");
+    let file = svg.to_str().expect("utf-8 path");
+    let err = error_of(&["polyline", file, "-n", "10"]);
+    let prefix = "degenerate curve: piece 0: the construction with A = ";
+    let at = err.find(prefix).unwrap_or_else(|| panic!("{err}"));
+    let rest = &err[at + prefix.len()..];
+    let (area, rest) = rest.split_once(" leaves the curve after ").expect("leaves");
+    let area: f64 = area.parse().expect("A");
+    assert!(area.is_finite() && area != 0.0, "{area}");
+    let (built, rest) = rest.split_once(" of 10 edges").expect("of 10 edges");
+    let built: usize = built.parse().expect("built");
+    assert!(built < 10, "{built}");
+    assert!(rest.starts_with(" (curve too short or too curved for n = 10"), "{err}");
+}
