@@ -15,7 +15,7 @@ use crate::app::layers::{LayerKind, build_layers, fit_curve, parse_layers};
 use crate::app::project::read_project;
 use crate::app::svg_export::{ExportOptions, Geometry, Layer, export_svg};
 use crate::app::svg_import::{ImportOptions, import_svg_file};
-use crate::app::{fileio, numfmt::Precision};
+use crate::app::{fileio, font, numfmt::Precision};
 use crate::geom::aal::{AalParams, AalPolyline, SamplingMode, affine_arc_length_polyline};
 use crate::geom::conic_spline::ConicSpline;
 use crate::geom::critical::{cusps, inflections, sextactic_points};
@@ -114,6 +114,45 @@ enum Command {
         #[arg(long, default_value_t = crate::app::svg_export::DEFAULT_EXPORT_TOLERANCE)]
         approx_tolerance: f64,
     },
+    /// Convert a font's outlines to TrueType quadratics (UFO `qcurve` contours) within a
+    /// certified Hausdorff tolerance, with fewer points than cu2qu.
+    #[command(name = "font-quadratic")]
+    FontQuadratic {
+        /// IN OUT: a UFO or OTF/TTF to read and the UFO to write; with --compatible, further
+        /// IN OUT pairs for the other masters.
+        #[arg(value_name = "IN OUT", num_args = 2.., required = true)]
+        files: Vec<PathBuf>,
+        /// The tolerance T in font units (two-sided Hausdorff distance of every contour).
+        #[arg(
+            long = "tolerance",
+            short = 't',
+            value_name = "T",
+            allow_hyphen_values = true
+        )]
+        tolerance: f64,
+        /// segment: keep every on-curve point; contour: keep corners (and line ends) only.
+        #[arg(long, value_enum, default_value_t = ModeArg::Segment)]
+        mode: ModeArg,
+        /// Contour mode: the control polygon an affine arc length polygon (G2) within each
+        /// inflection-free piece.
+        #[arg(long)]
+        smooth: bool,
+        /// The same number of points per run in every master (give several IN OUT pairs).
+        #[arg(long)]
+        compatible: bool,
+        /// Contour mode: keep the on-curve points at x/y extrema.
+        #[arg(long)]
+        keep_extrema: bool,
+        /// Convert only these glyphs (comma-separated names).
+        #[arg(long, value_name = "NAMES")]
+        glyphs: Option<String>,
+        /// Convert only the glyphs of these characters.
+        #[arg(long, value_name = "CHARS")]
+        chars: Option<String>,
+        /// Print the report (per glyph and contour: points in/out, certified distance) as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Render chosen layers of the document to a PNG image (the canvas's offscreen renderer).
     Render {
         #[command(flatten)]
@@ -130,6 +169,15 @@ enum Command {
         #[arg(long, default_value_t = 800)]
         height: u32,
     },
+}
+
+/// `--mode` of font-quadratic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ModeArg {
+    /// Every on-curve point kept, one run per cubic (a drop-in for cu2qu).
+    Segment,
+    /// One run per smooth stretch between corners.
+    Contour,
 }
 
 /// `--kind`.
@@ -235,6 +283,12 @@ pub struct InputArgs {
     /// The parameter range "A,B" of --expr; A and B may be expressions like pi/6 or -3*pi/4.
     #[arg(long, allow_hyphen_values = true)]
     range: Option<String>,
+    /// Font input (.otf, .ttf, .ufo): the glyph of this name (its contours are the curves).
+    #[arg(long, value_name = "NAME", conflicts_with = "char")]
+    glyph: Option<String>,
+    /// Font input: the glyph of this character.
+    #[arg(long = "char", value_name = "C")]
+    char: Option<char>,
 }
 
 /// Parse "x0,y0 x1,y1 …" (commas and/or whitespace between numbers).
@@ -286,11 +340,40 @@ pub fn read_document(path: &std::path::Path, exact_arcs: bool) -> Result<Documen
     }
 }
 
+/// The contours of one glyph of a font as a document (font units, y up).
+pub fn read_glyph_document(
+    path: &std::path::Path,
+    glyph: Option<&str>,
+    ch: Option<char>,
+) -> Result<Document> {
+    let f = font::FontFile::open(path)?;
+    if glyph.is_none() && ch.is_none() {
+        bail!(
+            "{}: a font; choose a glyph with --glyph NAME or --char C (`conica info {}` lists them)",
+            path.display(),
+            path.display()
+        );
+    }
+    let g = f.glyph_by(glyph, ch)?;
+    let doc = font::glyphs_document(std::slice::from_ref(&g), f.units_per_em())
+        .map_err(|e| anyhow!("{}: glyph '{}': {e}", path.display(), g.name))?;
+    Ok(doc)
+}
+
 impl InputArgs {
     /// The whole input as a document (one curve for --bezier/--expr; with --curve, that curve).
     fn load_document(&self) -> Result<Document> {
+        if (self.glyph.is_some() || self.char.is_some())
+            && !self.file.as_deref().is_some_and(font::is_font_path)
+        {
+            bail!("--glyph/--char need a font file (.otf, .ttf or .ufo)");
+        }
         if let Some(path) = &self.file {
-            let mut doc = read_document(path, self.exact_arcs)?;
+            let mut doc = if font::is_font_path(path) {
+                read_glyph_document(path, self.glyph.as_deref(), self.char)?
+            } else {
+                read_document(path, self.exact_arcs)?
+            };
             if doc.curves.is_empty() {
                 bail!("{}: the file holds no curves", path.display());
             }
@@ -355,6 +438,167 @@ impl InputArgs {
 
 fn pt(p: DVec2) -> serde_json::Value {
     json!([p.x, p.y])
+}
+
+#[allow(clippy::too_many_arguments)]
+fn font_quadratic(
+    out: &mut impl Write,
+    files: &[PathBuf],
+    tolerance: f64,
+    mode: ModeArg,
+    (smooth, compatible, keep_extrema): (bool, bool, bool),
+    glyphs: Option<&str>,
+    chars: Option<&str>,
+    json: bool,
+) -> Result<()> {
+    use crate::app::font::convert::{ConvertOptions, Mode, convert_and_write};
+    check_eps(tolerance)?;
+    if !files.len().is_multiple_of(2) {
+        bail!(
+            "font-quadratic takes IN OUT pairs; {} paths given",
+            files.len()
+        );
+    }
+    if files.len() > 2 && !compatible {
+        bail!("several IN OUT pairs are masters of one family: add --compatible");
+    }
+    if smooth {
+        bail!("--smooth (affine arc length control polygons, G2) is not implemented yet");
+    }
+    if keep_extrema && mode != ModeArg::Contour {
+        bail!("--keep-extrema is for --mode contour (segment mode keeps every on-curve point)");
+    }
+    let mut pairs = Vec::new();
+    for pair in files.chunks(2) {
+        let (inp, outp) = (&pair[0], &pair[1]);
+        if inp == outp {
+            bail!("{}: the output must differ from the input", outp.display());
+        }
+        if outp.exists() && !outp.is_dir() {
+            bail!("{}: exists and is not a UFO directory", outp.display());
+        }
+        pairs.push((font::FontFile::open(inp)?, outp.as_path()));
+    }
+    let mut only: Option<Vec<String>> = glyphs.map(|g| {
+        g.split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(String::from)
+            .collect()
+    });
+    if let Some(cs) = chars {
+        let names = only.get_or_insert_with(Vec::new);
+        for c in cs.chars() {
+            names.push(pairs[0].0.name_for_char(c)?.to_string());
+        }
+    }
+    let mut opts = ConvertOptions::new(
+        tolerance,
+        match mode {
+            ModeArg::Segment => Mode::Segment,
+            ModeArg::Contour => Mode::Contour,
+        },
+    );
+    opts.keep_extrema = keep_extrema;
+    let (glyphs, s) = convert_and_write(&pairs, only.as_deref(), &opts)?;
+    if json {
+        let v = json!({
+            "tolerance": tolerance,
+            "glyphs": s.glyphs, "contours": s.contours,
+            "points_in": s.points_in, "points_out": s.points_out,
+            "worst_distance": s.worst, "seconds": s.seconds,
+            "masters": glyphs.iter().zip(&pairs).map(|(gs, (_, p))| json!({
+                "output": p.display().to_string(),
+                "glyphs": gs.iter().map(|g| json!({
+                    "name": g.name,
+                    "contours": g.contours.iter().map(|c| json!({
+                        "points_in": c.points_in, "points_out": c.points_out,
+                        "distance": c.distance,
+                    })).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+    } else {
+        writeln!(
+            out,
+            "{} glyphs, {} contours: {} points in, {} points out ({:.3}×); worst certified distance {:.6} (tolerance {}); {:.3} s on {} threads",
+            s.glyphs,
+            s.contours,
+            s.points_in,
+            s.points_out,
+            s.points_out as f64 / s.points_in.max(1) as f64,
+            s.worst,
+            tolerance,
+            s.seconds,
+            rayon::current_num_threads()
+        )?;
+        for (_, p) in &pairs {
+            writeln!(out, "wrote {}", p.display())?;
+        }
+    }
+    Ok(())
+}
+
+fn segment_counts(c: &font::Contour) -> (usize, usize, usize) {
+    let mut n = (0, 0, 0);
+    for s in &c.segments {
+        match s {
+            font::Segment::Line(_) => n.0 += 1,
+            font::Segment::Quad(_) => n.1 += 1,
+            font::Segment::Cubic(_) => n.2 += 1,
+        }
+    }
+    n
+}
+
+/// A glyph's summary as JSON: name, characters, advance, contours with their segment counts.
+fn glyph_json(g: &font::Glyph) -> serde_json::Value {
+    json!({
+        "name": g.name,
+        "chars": g.chars.iter().map(|c| c.to_string()).collect::<Vec<_>>(),
+        "advance": g.advance,
+        "contours": g.contours.iter().map(|c| {
+            let (l, q, k) = segment_counts(c);
+            json!({"lines": l, "quadratics": q, "cubics": k, "closed": c.closed})
+        }).collect::<Vec<_>>(),
+    })
+}
+
+fn print_font_info(out: &mut impl Write, f: &font::FontFile, json: bool) -> Result<()> {
+    let kind = if f.is_ufo() {
+        "UFO"
+    } else {
+        "OpenType/TrueType"
+    };
+    if json {
+        let v = json!({
+            "format": kind,
+            "units_per_em": f.units_per_em(),
+            "glyphs": f.glyphs().iter().map(|g| json!({
+                "name": g.name,
+                "chars": g.chars.iter().map(|c| c.to_string()).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+        return Ok(());
+    }
+    writeln!(out, "format:       {kind}")?;
+    writeln!(out, "units per em: {}", f.units_per_em())?;
+    writeln!(out, "glyphs:       {}", f.glyphs().len())?;
+    for g in f.glyphs().iter().take(40) {
+        let cs: String = g.chars.iter().take(4).collect();
+        writeln!(out, "  {:<24} {cs}", g.name)?;
+    }
+    if f.glyphs().len() > 40 {
+        writeln!(
+            out,
+            "  … ({} more; --json lists all)",
+            f.glyphs().len() - 40
+        )?;
+    }
+    writeln!(out, "choose one with --glyph NAME or --char C")?;
+    Ok(())
 }
 
 /// The `info` report as JSON.
@@ -442,7 +686,69 @@ fn run_command(cmd: Command) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match cmd {
+        Command::FontQuadratic {
+            files,
+            tolerance,
+            mode,
+            smooth,
+            compatible,
+            keep_extrema,
+            glyphs,
+            chars,
+            json,
+        } => {
+            return font_quadratic(
+                &mut out,
+                &files,
+                tolerance,
+                mode,
+                (smooth, compatible, keep_extrema),
+                glyphs.as_deref(),
+                chars.as_deref(),
+                json,
+            );
+        }
         Command::Info { input, json } => {
+            if let Some(path) = input.file.as_deref().filter(|p| font::is_font_path(p)) {
+                let f = font::FontFile::open(path)?;
+                if input.glyph.is_none() && input.char.is_none() {
+                    return print_font_info(&mut out, &f, json);
+                }
+                let g = f.glyph_by(input.glyph.as_deref(), input.char)?;
+                let gv = glyph_json(&g);
+                if json {
+                    let curve = input.load()?;
+                    let mut v = info_json(&curve, curve.kind_name(), curve.degree());
+                    v["glyph"] = gv;
+                    writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+                } else {
+                    writeln!(
+                        out,
+                        "glyph:      {} {}",
+                        g.name,
+                        g.chars
+                            .iter()
+                            .map(|c| format!("U+{:04X}", u32::from(*c)))
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    )?;
+                    writeln!(out, "advance:    {}", g.advance)?;
+                    writeln!(out, "contours:   {}", g.contours.len())?;
+                    for (i, c) in g.contours.iter().enumerate() {
+                        let (l, q, k) = segment_counts(c);
+                        writeln!(out, "  contour {i}: {l} lines, {q} quadratics, {k} cubics")?;
+                    }
+                    let curve = input.load()?;
+                    let v = info_json(&curve, curve.kind_name(), curve.degree());
+                    writeln!(
+                        out,
+                        "curve {} (choose with --curve N):",
+                        input.curve.unwrap_or(0)
+                    )?;
+                    print_info(&mut out, &v)?;
+                }
+                return Ok(());
+            }
             let curve = input.load()?;
             let v = info_json(&curve, curve.kind_name(), curve.degree());
             if json {

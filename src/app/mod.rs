@@ -8,6 +8,7 @@ pub mod document;
 #[cfg(feature = "gui")]
 pub mod editor;
 pub mod fileio;
+pub mod font;
 pub mod layers;
 pub mod numfmt;
 pub mod project;

@@ -17,6 +17,7 @@ pub mod invariants;
 pub mod jet;
 pub mod numeric;
 pub mod path;
+pub mod quadratic_run;
 pub mod stroke;
 
 pub use any::AnyCurve;

@@ -1,0 +1,362 @@
+//! Fitting a run with a given number n of off-curve points to a target, minimising the largest
+//! distance: the first off-curve point on the target's start tangent ray (c_0 = S + a·T_0), the
+//! last on its end tangent ray (c_{n−1} = E − b·T_1), so the run is G1 with whatever continues the
+//! target at its ends; the others free. 2n − 2 unknowns for n ≥ 2; for n = 1 the one point is
+//! the intersection of the two tangents (no freedom).
+//!
+//! **Method** (tangent-distance minimisation with Lawson's reweighting). The run is sampled at
+//! fixed parameters, `SAMPLES` per arc; each sample B_j has its foot point C(τ_j) on the target
+//! with unit normal ν_j there. The residual r_j = ν_j·(B_j − C(τ_j)) is the sample's signed
+//! distance, and for fixed feet it is linear in the unknowns (B_j is linear in the control
+//! points). Each step solves the weighted linear least squares problem min Σ w_j r_j² (banded
+//! normal equations: a sample touches 3 control points), moves the feet by Newton, and
+//! multiplies each weight by |r_j| (Lawson: the weighted L2 solutions tend to the minimax one).
+//! The best iterate by max |r_j| is kept. The samples measure one side only and between samples
+//! nothing: the certificate ([`super::bound`]) decides.
+
+use glam::DVec2;
+
+use super::run::QuadraticRun;
+use super::target::Target;
+
+/// Samples per arc.
+pub const SAMPLES: usize = 6;
+
+/// A fitted run with the target parameters of its joints' feet and its largest sampled distance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fitted {
+    /// The run.
+    pub run: QuadraticRun,
+    /// Foot parameters of the joints m_1 … m_{n−1} on the target.
+    pub joint_feet: Vec<f64>,
+    /// Largest |r_j| over the samples (a lower estimate of the distance).
+    pub sampled: f64,
+}
+
+/// The single off-curve point of a one-arc run: the intersection S + a T_0 = E − b T_1 of the
+/// end tangents, if a > 0 and b > 0.
+pub fn tangent_intersection(s: DVec2, t0: DVec2, e: DVec2, t1: DVec2) -> Option<DVec2> {
+    let den = t0.perp_dot(t1);
+    let d = e - s;
+    let a = d.perp_dot(t1) / den;
+    let b = t0.perp_dot(d) / den;
+    let c = s + t0 * a;
+    (a > 0.0 && b > 0.0 && c.is_finite()).then_some(c)
+}
+
+/// Split parameters σ_0 = 0 < … < σ_n = m at equal shares of ∫ |C'| (|κ| + κ_0)^(1/3) dτ (the
+/// affine arc length element, kept positive through inflections by κ_0 = 1/length).
+pub fn density_splits(target: &Target, n: usize) -> Vec<f64> {
+    const PER_SEG: usize = 16;
+    let m = target.len();
+    let steps = m * PER_SEG;
+    let mut dens = Vec::with_capacity(steps + 1);
+    let mut len = 0.0;
+    let mut prev = target.start();
+    for j in 0..=steps {
+        let t = j as f64 / PER_SEG as f64;
+        let [p, d1, d2] = target.derivs(t);
+        len += (p - prev).length();
+        prev = p;
+        let sp = d1.length();
+        let kappa = if sp > 0.0 {
+            (d1.perp_dot(d2) / (sp * sp * sp)).abs()
+        } else {
+            0.0
+        };
+        dens.push((sp, kappa));
+    }
+    let k0 = 1.0 / len.max(1e-300);
+    let rho: Vec<f64> = dens.iter().map(|&(sp, k)| sp * (k + k0).cbrt()).collect();
+    let mut cum = vec![0.0; steps + 1];
+    for j in 1..=steps {
+        cum[j] = cum[j - 1] + 0.5 * (rho[j] + rho[j - 1]);
+    }
+    let total = cum[steps];
+    let mut out = vec![0.0];
+    let mut j = 0;
+    for p in 1..n {
+        let goal = total * p as f64 / n as f64;
+        while j < steps && cum[j + 1] < goal {
+            j += 1;
+        }
+        let span = cum[(j + 1).min(steps)] - cum[j];
+        let frac = if span > 0.0 {
+            ((goal - cum[j]) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let t = (j as f64 + frac) / PER_SEG as f64;
+        let last = *out.last().unwrap_or(&0.0);
+        out.push(t.max(last + 1e-9).min(m as f64));
+    }
+    out.push(m as f64);
+    out
+}
+
+/// A first run with n off-curve points: the target split by [`density_splits`], each part's
+/// control point at the intersection of its end tangents (or, where they do not meet ahead, at
+/// the quadratic Hermite estimate (X_0 + X_1)/2 + h(D_0 − D_1)/4); the first and last projected
+/// onto the end tangent rays.
+pub fn initial_run(target: &Target, n: usize, t0: DVec2, t1: DVec2) -> (QuadraticRun, Vec<f64>) {
+    let sig = density_splits(target, n);
+    let mut off = Vec::with_capacity(n);
+    for p in 0..n {
+        let (a, b) = (sig[p], sig[p + 1]);
+        let [x0, d0, _] = target.derivs(a);
+        let [x1, d1, _] = target.derivs(b - 1e-12 * (b - a));
+        let h = b - a;
+        let guess = match (d0.try_normalize(), d1.try_normalize()) {
+            (Some(u0), Some(u1)) => tangent_intersection(x0, u0, x1, u1)
+                .filter(|c| (*c - x0).length() < 2.0 * (x1 - x0).length()),
+            _ => None,
+        };
+        off.push(guess.unwrap_or_else(|| 0.5 * (x0 + x1) + (d0 - d1) * (h / 4.0)));
+    }
+    let s = target.start();
+    let e = target.end();
+    let chord = (e - s).length().max(1e-300);
+    let a = (off[0] - s).dot(t0).max(1e-3 * chord);
+    off[0] = s + t0 * a;
+    let b = (e - off[n - 1]).dot(t1).max(1e-3 * chord);
+    off[n - 1] = e - t1 * b;
+    (
+        QuadraticRun {
+            start: s,
+            off,
+            end: e,
+        },
+        sig,
+    )
+}
+
+/// Half bandwidth of the normal equations in the unknown order a, c_1, …, c_{n−2}, b.
+const BW: usize = 5;
+
+/// Solves the symmetric positive definite banded system (upper band, `band[i][d]` = A[i][i+d])
+/// in place by Cholesky; `false` if not positive definite.
+fn solve_banded(band: &mut [[f64; BW + 1]], rhs: &mut [f64]) -> bool {
+    let n = rhs.len();
+    for i in 0..n {
+        let mut s = band[i][0];
+        for k in i.saturating_sub(BW)..i {
+            let u = band[k][i - k];
+            s -= u * u;
+        }
+        if s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        let d = s.sqrt();
+        band[i][0] = d;
+        for j in i + 1..(i + BW + 1).min(n) {
+            let mut t = band[i][j - i];
+            for k in j.saturating_sub(BW)..i {
+                t -= band[k][i - k] * band[k][j - k];
+            }
+            band[i][j - i] = t / d;
+        }
+    }
+    for i in 0..n {
+        let mut y = rhs[i];
+        for k in i.saturating_sub(BW)..i {
+            y -= band[k][i - k] * rhs[k];
+        }
+        rhs[i] = y / band[i][0];
+    }
+    for i in (0..n).rev() {
+        let mut x = rhs[i];
+        for j in i + 1..(i + BW + 1).min(n) {
+            x -= band[i][j - i] * rhs[j];
+        }
+        rhs[i] = x / band[i][0];
+    }
+    true
+}
+
+/// Weights of the control points (c_{p−1}, c_p, c_{p+1}) and of S, E in arc p at s (n ≥ 2).
+fn basis(p: usize, n: usize, s: f64) -> ([f64; 3], f64, f64) {
+    let v = 1.0 - s;
+    let (mut prev, mut cur, mut next, mut start, mut end) = (0.0, 2.0 * s * v, 0.0, 0.0, 0.0);
+    if p == 0 {
+        start = v * v;
+    } else {
+        prev = 0.5 * v * v;
+        cur += 0.5 * v * v;
+    }
+    if p + 1 == n {
+        end = s * s;
+    } else {
+        next = 0.5 * s * s;
+        cur += 0.5 * s * s;
+    }
+    ([prev, cur, next], start, end)
+}
+
+/// Fits a run with n ≥ 1 off-curve points (see the module notes); `iters` least squares steps.
+/// `None` where no run with the first and last points ahead on the tangent rays exists (n = 1
+/// with tangents that do not meet ahead) or the input is degenerate.
+pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) -> Option<Fitted> {
+    let s = target.start();
+    let e = target.end();
+    let m = target.len() as f64;
+    if n == 1 {
+        let c = tangent_intersection(s, t0, e, t1)?;
+        let run = QuadraticRun {
+            start: s,
+            off: vec![c],
+            end: e,
+        };
+        return Some(Fitted {
+            run,
+            joint_feet: Vec::new(),
+            sampled: 0.0,
+        });
+    }
+    let (mut run, sig) = initial_run(target, n, t0, t1);
+    let nu = 2 * n - 2;
+    // Unknowns: a, c_1.x, c_1.y, …, c_{n−2}.x, c_{n−2}.y, b.
+    let mut x = vec![0.0; nu];
+    x[0] = (run.off[0] - s).dot(t0);
+    for k in 1..n - 1 {
+        x[2 * k - 1] = run.off[k].x;
+        x[2 * k] = run.off[k].y;
+    }
+    x[nu - 1] = (e - run.off[n - 1]).dot(t1);
+    let ns = n * SAMPLES;
+    let params: Vec<(usize, f64)> = (0..ns)
+        .map(|j| (j / SAMPLES, ((j % SAMPLES) as f64 + 0.5) / SAMPLES as f64))
+        .collect();
+    let mut feet: Vec<f64> = params
+        .iter()
+        .map(|&(p, u)| sig[p] + u * (sig[p + 1] - sig[p]))
+        .collect();
+    let mut w = vec![1.0; ns];
+    let chord = (e - s).length().max(1e-300);
+    let apply = |x: &[f64], run: &mut QuadraticRun| {
+        run.off[0] = s + t0 * x[0];
+        for k in 1..n - 1 {
+            run.off[k] = DVec2::new(x[2 * k - 1], x[2 * k]);
+        }
+        run.off[n - 1] = e - t1 * x[nu - 1];
+    };
+    let sample_point = |run: &QuadraticRun, p: usize, u: f64| run.eval(p as f64 + u).0;
+    // Feet and residuals of the initial run.
+    let mut r = vec![0.0; ns];
+    let mut normals = vec![DVec2::ZERO; ns];
+    let measure =
+        |run: &QuadraticRun, feet: &mut [f64], r: &mut [f64], normals: &mut [DVec2]| -> f64 {
+            let mut worst = 0.0f64;
+            for j in 0..ns {
+                let (p, u) = params[j];
+                let b = sample_point(run, p, u);
+                let t = target.foot(b, feet[j]);
+                feet[j] = t;
+                let [c, d, _] = target.derivs(t);
+                let nv = d.perp().normalize_or_zero();
+                normals[j] = nv;
+                r[j] = nv.dot(b - c);
+                worst = worst.max(r[j].abs());
+            }
+            worst
+        };
+    let mut best = measure(&run, &mut feet, &mut r, &mut normals);
+    let mut best_x = x.clone();
+    let mut best_feet = feet.clone();
+    let mut band = vec![[0.0; BW + 1]; nu];
+    let mut rhs = vec![0.0; nu];
+    for it in 0..iters {
+        for row in band.iter_mut() {
+            *row = [0.0; BW + 1];
+        }
+        rhs.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..ns {
+            let (p, u) = params[j];
+            let (cw, ws, we) = basis(p, n, u);
+            let nv = normals[j];
+            let c = target.point(feet[j]);
+            // Residual = f + Σ J_i x_i.
+            let mut f = nv.dot(s * ws + e * we - c);
+            let mut idx = [0usize; 6];
+            let mut val = [0.0f64; 6];
+            let mut cnt = 0;
+            for (o, &cf) in cw.iter().enumerate() {
+                if cf == 0.0 {
+                    continue;
+                }
+                let k = p + o - 1;
+                if k == 0 {
+                    f += cf * nv.dot(s);
+                    idx[cnt] = 0;
+                    val[cnt] = cf * nv.dot(t0);
+                    cnt += 1;
+                } else if k == n - 1 {
+                    f += cf * nv.dot(e);
+                    idx[cnt] = nu - 1;
+                    val[cnt] = -cf * nv.dot(t1);
+                    cnt += 1;
+                } else {
+                    idx[cnt] = 2 * k - 1;
+                    val[cnt] = cf * nv.x;
+                    idx[cnt + 1] = 2 * k;
+                    val[cnt + 1] = cf * nv.y;
+                    cnt += 2;
+                }
+            }
+            let wj = w[j];
+            for a in 0..cnt {
+                rhs[idx[a]] -= wj * val[a] * f;
+                for b in 0..cnt {
+                    if idx[b] >= idx[a] {
+                        band[idx[a]][idx[b] - idx[a]] += wj * val[a] * val[b];
+                    }
+                }
+            }
+        }
+        // Light damping towards the current unknowns keeps weakly sampled points in place.
+        let mean_diag = band.iter().map(|r| r[0]).sum::<f64>() / nu as f64;
+        let lambda = 1e-9 * mean_diag.max(1e-300);
+        for i in 0..nu {
+            band[i][0] += lambda;
+            rhs[i] += lambda * x[i];
+        }
+        if !solve_banded(&mut band, &mut rhs) || rhs.iter().any(|v| !v.is_finite()) {
+            break;
+        }
+        x.copy_from_slice(&rhs);
+        x[0] = x[0].max(1e-6 * chord);
+        x[nu - 1] = x[nu - 1].max(1e-6 * chord);
+        apply(&x, &mut run);
+        let worst = measure(&run, &mut feet, &mut r, &mut normals);
+        if worst < best {
+            best = worst;
+            best_x.copy_from_slice(&x);
+            best_feet.copy_from_slice(&feet);
+        }
+        if it >= 1 {
+            // Lawson's update (after two plain least squares steps have settled the feet).
+            let mut mx = 0.0f64;
+            for j in 0..ns {
+                w[j] *= r[j].abs();
+                mx = mx.max(w[j]);
+            }
+            if mx > 0.0 {
+                for wj in w.iter_mut() {
+                    *wj = (*wj / mx).max(1e-8);
+                }
+            }
+        }
+    }
+    apply(&best_x, &mut run);
+    // Feet of the joints: from the feet of the samples on either side.
+    let mut joint_feet = Vec::with_capacity(n - 1);
+    for p in 1..n {
+        let guess = 0.5 * (best_feet[p * SAMPLES - 1] + best_feet[p * SAMPLES]);
+        let mp = 0.5 * (run.off[p - 1] + run.off[p]);
+        joint_feet.push(target.foot(mp, guess).clamp(0.0, m));
+    }
+    Some(Fitted {
+        run,
+        joint_feet,
+        sampled: best,
+    })
+}

@@ -1,0 +1,267 @@
+//! Cubic outlines to TrueType quadratics with the fewest stored points, certified.
+//!
+//! TrueType stores points, not arcs: a run of quadratic arcs whose joints are the midpoints of
+//! neighbouring off-curve points stores only the off-curve points ([`QuadraticRun`]). Such a run
+//! is a uniform quadratic B-spline whose control polygon is what is stored (Käferböck 2.5), so
+//! the conversion is a B-spline fit: choose the off-curve points of a run between two kept
+//! on-curve points so that the two-sided Hausdorff distance to the cubic source is at most the
+//! tolerance T, with as few points as possible.
+//!
+//! - [`fit::fit_run`] fits a run with n off-curve points (minimax of the sampled distances, the
+//!   ends on the source's tangent rays, so G1 wherever the source is).
+//! - [`bound::hausdorff_bound`] certifies a run: a rigorous upper bound on δ_H that is cheap
+//!   (polynomial arithmetic and branch and bound, no root finding) and within about
+//!   [`DEFAULT_SLACK`] of the distance it bounds.
+//! - [`minimal_run`] searches n: the smallest whose fit the bound certifies within T.
+//!
+//! Straight cubics (all control points on the chord, handles along it) become n = 0 runs: the
+//! segment itself.
+
+pub mod bound;
+pub mod fit;
+pub mod run;
+pub mod target;
+
+use glam::DVec2;
+
+pub use bound::{Bound, hausdorff_bound};
+pub use fit::{Fitted, fit_run};
+pub use run::QuadraticRun;
+pub use target::Target;
+
+use crate::geom::curve::GeomError;
+
+/// The relative slack ρ of the branch and bound: halving stops when the bound is within (1 + ρ)
+/// of the largest |E| met at a point (a 1 % looser test costs about 0.3 % more points, since the
+/// count grows like T^(−1/3)).
+pub const DEFAULT_SLACK: f64 = 0.005;
+
+/// Least squares steps of a fit.
+pub const DEFAULT_ITERS: usize = 8;
+
+/// Most off-curve points in one run.
+pub const MAX_OFF: usize = 512;
+
+/// A run with its certified distance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CertifiedRun {
+    /// The run.
+    pub run: QuadraticRun,
+    /// Certified: the two-sided Hausdorff distance to the target is at most this.
+    pub distance: f64,
+}
+
+/// Options of the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Least squares steps per fit.
+    pub iters: usize,
+    /// Relative slack of the certificate.
+    pub slack: f64,
+    /// Report the tightest bound (one more branch and bound with goal 0) instead of the first
+    /// bound below T.
+    pub tight_report: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            iters: DEFAULT_ITERS,
+            slack: DEFAULT_SLACK,
+            tight_report: true,
+        }
+    }
+}
+
+/// The end tangents of a target (unit, direction of travel). Errors where a segment at an end is
+/// a single point.
+pub fn end_tangents(target: &Target) -> Result<(DVec2, DVec2), GeomError> {
+    let segs = target.segments();
+    let t0 = target::start_tangent(&segs[0])
+        .ok_or_else(|| GeomError::Degenerate("the first segment is a point".into()))?;
+    let t1 = target::end_tangent(&segs[segs.len() - 1])
+        .ok_or_else(|| GeomError::Degenerate("the last segment is a point".into()))?;
+    Ok((t0, t1))
+}
+
+/// Whether the target is a straight segment traversed once (every control point on the chord
+/// within 1e-9 of its length, end tangents along it): a run of 0 off-curve points then keeps G1.
+pub fn is_straight(target: &Target) -> bool {
+    let s = target.start();
+    let e = target.end();
+    let d = e - s;
+    let len = d.length();
+    if len == 0.0 {
+        return false;
+    }
+    let u = d / len;
+    target.segments().iter().flatten().all(|p| {
+        let q = *p - s;
+        q.perp_dot(u).abs() <= 1e-9 * len
+            && q.dot(u) >= -1e-9 * len
+            && q.dot(u) <= len * (1.0 + 1e-9)
+    })
+}
+
+/// One trial: the fit with n off-curve points and its bound (goal T).
+fn trial(
+    target: &Target,
+    n: usize,
+    tol: f64,
+    (t0, t1): (DVec2, DVec2),
+    opts: &RunOptions,
+) -> Option<(Fitted, Bound)> {
+    let f = fit_run(target, n, t0, t1, opts.iters)?;
+    let b = hausdorff_bound(target, &f.run, &f.joint_feet, tol, opts.slack)?;
+    Some((f, b))
+}
+
+fn certified(target: &Target, f: Fitted, b: Bound, opts: &RunOptions) -> CertifiedRun {
+    let distance = if opts.tight_report {
+        hausdorff_bound(target, &f.run, &f.joint_feet, 0.0, opts.slack)
+            .map_or(b.upper, |t| t.upper.min(b.upper))
+    } else {
+        b.upper
+    };
+    CertifiedRun {
+        run: f.run,
+        distance,
+    }
+}
+
+/// The run with the fewest off-curve points that the certificate puts within `tol` of the
+/// target, its first and last off-curve points on the rays from the ends along `tangents` (unit,
+/// direction of travel: the target's own, [`end_tangents`], or a common direction shared with
+/// a neighbour to make a joint exactly G1). `hint`: a count to start from (the search then
+/// bisects below it, or climbs above it); without one it climbs from 1, jumping by the T^(−1/3)
+/// law after two trials. Errors: non-positive tolerance, degenerate ends, or no certified run
+/// up to [`MAX_OFF`] points.
+pub fn minimal_run(
+    target: &Target,
+    tol: f64,
+    tangents: (DVec2, DVec2),
+    hint: Option<usize>,
+    opts: &RunOptions,
+) -> Result<CertifiedRun, GeomError> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(GeomError::Invalid(format!(
+            "tolerance must be positive, got {tol}"
+        )));
+    }
+    if is_straight(target) {
+        let run = QuadraticRun {
+            start: target.start(),
+            off: Vec::new(),
+            end: target.end(),
+        };
+        if let Some(b) = hausdorff_bound(target, &run, &[], 0.0, opts.slack)
+            && b.upper <= tol
+        {
+            return Ok(CertifiedRun {
+                run,
+                distance: b.upper,
+            });
+        }
+    }
+    let pass = |n: usize| -> Option<(Fitted, Bound)> {
+        trial(target, n, tol, tangents, opts).filter(|(_, b)| b.upper <= tol)
+    };
+    let fail_error = || {
+        GeomError::NoConvergence(format!(
+            "no run of at most {MAX_OFF} off-curve points is certified within {tol}"
+        ))
+    };
+    if let Some(h) = hint.filter(|&h| h >= 1) {
+        let mut hi = h.min(MAX_OFF);
+        let mut found = pass(hi);
+        while found.is_none() {
+            if hi >= MAX_OFF {
+                return Err(fail_error());
+            }
+            hi = (hi + hi.div_ceil(4)).min(MAX_OFF);
+            found = pass(hi);
+        }
+        let mut lo = 0;
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            match pass(mid) {
+                Some(x) => {
+                    hi = mid;
+                    found = Some(x);
+                }
+                None => lo = mid,
+            }
+        }
+        let (f, b) = found.ok_or_else(fail_error)?;
+        return Ok(certified(target, f, b, opts));
+    }
+    // Climb: 1, 2, then the T^(−1/3) prediction from the trial at 2.
+    let mut estimate = 0.0f64;
+    for n in 1..=2 {
+        match trial(target, n, tol, tangents, opts) {
+            Some((f, b)) if b.upper <= tol => return Ok(certified(target, f, b, opts)),
+            Some((f, b)) => estimate = f.sampled.max(b.attained),
+            None => {}
+        }
+    }
+    let predicted = if estimate > tol {
+        (2.0 * (estimate / tol).cbrt()).ceil() as usize
+    } else {
+        3
+    };
+    let mut n = predicted.saturating_sub(1).clamp(3, MAX_OFF);
+    let mut found = pass(n);
+    if found.is_some() {
+        while n > 3 {
+            match pass(n - 1) {
+                Some(x) => {
+                    n -= 1;
+                    found = Some(x);
+                }
+                None => break,
+            }
+        }
+    } else {
+        while found.is_none() {
+            if n >= MAX_OFF {
+                return Err(fail_error());
+            }
+            n += 1;
+            found = pass(n);
+        }
+    }
+    let (f, b) = found.ok_or_else(fail_error)?;
+    Ok(certified(target, f, b, opts))
+}
+
+/// A run with exactly n off-curve points (for masters that must share a structure), certified;
+/// `None` where the fit has no run (n = 1 with tangents that do not meet ahead).
+pub fn run_with_count(
+    target: &Target,
+    n: usize,
+    tangents: (DVec2, DVec2),
+    opts: &RunOptions,
+) -> Result<Option<CertifiedRun>, GeomError> {
+    if n == 0 {
+        let run = QuadraticRun {
+            start: target.start(),
+            off: Vec::new(),
+            end: target.end(),
+        };
+        return Ok(
+            hausdorff_bound(target, &run, &[], 0.0, opts.slack).map(|b| CertifiedRun {
+                run,
+                distance: b.upper,
+            }),
+        );
+    }
+    let Some(f) = fit_run(target, n, tangents.0, tangents.1, opts.iters) else {
+        return Ok(None);
+    };
+    Ok(
+        hausdorff_bound(target, &f.run, &f.joint_feet, 0.0, opts.slack).map(|b| CertifiedRun {
+            run: f.run,
+            distance: b.upper,
+        }),
+    )
+}
