@@ -266,7 +266,7 @@ fn bad_fonts_give_clear_errors() {
         (
             "offline",
             r#"<point x="0" y="0" type="line"/><point x="5" y="9"/><point x="10" y="0" type="line"/>"#,
-            Some("a line point after 1 off-curve point"),
+            Some("off-curve point"),
         ),
         (
             "open",
@@ -276,8 +276,9 @@ fn bad_fonts_give_clear_errors() {
     ] {
         let ufo = dir.join(format!("{name}.ufo"));
         write_ufo(&ufo, points);
-        let f = FontFile::open(&ufo).expect("ufo");
-        match (f.glyph("a"), expect) {
+        // norad rejects some malformed glyphs while loading; the rest are ours to find.
+        let read = FontFile::open(&ufo).and_then(|f| f.glyph("a"));
+        match (read, expect) {
             (Err(e), Some(x)) => assert!(e.to_string().contains(x), "{name}: {e}"),
             (Ok(g), None) => {
                 assert!(!g.contours[0].closed);

@@ -9,10 +9,11 @@
 //!   between them becomes one run, unless keeping its inner on-curve points (the segment-mode
 //!   runs) stores fewer points.
 //!
-//! At a kept point where the source is G1 (tangents within [`G1_ANGLE`]) both neighbouring runs
-//! take one common tangent — the line's where a line meets there, the axis at a kept extremum,
-//! else the bisector — so the output is G1 there to rounding even where the source's integer
-//! coordinates are not. With several masters (`compatible`) every run gets the largest of the
+//! At every kept point both neighbouring runs keep the source's own tangents, so the output
+//! turns there exactly as the source does: G1 where the source is G1. (A source point counts as
+//! smooth, for contour mode and the UFO `smooth` flag, when its tangents are within
+//! [`G1_ANGLE`].) A segment that no run certifies (the search's ceiling) is split at its middle
+//! into two with a new smooth on-curve point. With several masters (`compatible`) every run gets the largest of the
 //! masters' counts, each master fitted and certified with it; joints are G1 only where they are
 //! in every master, and a point kept in one master is kept in all.
 
@@ -25,7 +26,7 @@ use rayon::prelude::*;
 
 use super::{Contour, FontError, FontFile, Segment, ufo};
 use crate::geom::GeomError;
-use crate::geom::quadratic_run::target::{as_cubic, end_tangent, start_tangent};
+use crate::geom::quadratic_run::target::{as_cubic, cubic_segment, end_tangent, start_tangent};
 use crate::geom::quadratic_run::{
     CertifiedRun, QuadraticRun, RunOptions, Target, minimal_run, run_with_count,
 };
@@ -128,8 +129,6 @@ struct Structure {
     g1: Vec<bool>,
     /// Per on-curve point j: kept in the output.
     kept: Vec<bool>,
-    /// Per on-curve point j: a kept extremum (its common tangent is the axis).
-    extremum: Vec<bool>,
 }
 
 fn angle_between(a: DVec2, b: DVec2) -> f64 {
@@ -181,11 +180,12 @@ fn structure(masters: &[&Contour], opts: &ConvertOptions) -> Structure {
     if !kept.iter().any(|&k| k) {
         kept[0] = true;
     }
-    Structure { g1, kept, extremum }
+    Structure { g1, kept }
 }
 
-/// The tangent directions (incoming, outgoing) the output uses at on-curve point j of a master.
-fn joint_dirs(c: &Contour, st: &Structure, j: usize) -> (Option<DVec2>, Option<DVec2>) {
+/// The tangent directions (incoming, outgoing) at on-curve point j of a master: the source's
+/// own, so the output turns exactly as the source does at every kept point (G1 where it is G1).
+fn joint_dirs(c: &Contour, j: usize) -> (Option<DVec2>, Option<DVec2>) {
     let m = c.segments.len();
     let prev = (j + m - 1) % m;
     let has_prev = c.closed || j > 0;
@@ -199,28 +199,7 @@ fn joint_dirs(c: &Contour, st: &Structure, j: usize) -> (Option<DVec2>, Option<D
     } else {
         None
     };
-    if !st.g1[j] {
-        return (din, dout);
-    }
-    let common = if matches!(c.segments[prev], Segment::Line(_)) {
-        din
-    } else if matches!(c.segments[j], Segment::Line(_)) {
-        dout
-    } else if st.extremum[j] {
-        dout.map(|t| {
-            if t.x.abs() >= t.y.abs() {
-                DVec2::new(t.x.signum(), 0.0)
-            } else {
-                DVec2::new(0.0, t.y.signum())
-            }
-        })
-    } else {
-        match (din, dout) {
-            (Some(a), Some(b)) => (a + b).try_normalize().or(Some(b)),
-            _ => dout.or(din),
-        }
-    };
-    (common, common)
+    (din, dout)
 }
 
 /// A run's target and end tangents in one master: segments first..first+count (mod m).
@@ -236,11 +215,12 @@ fn run_target(
         .collect::<Result<Vec<_>, _>>()?;
     let target = Target::new(segs)?;
     let end_j = (first + count) % m;
-    let t0 = joint_dirs(c, st, first).1;
+    let _ = st;
+    let t0 = joint_dirs(c, first).1;
     let t1 = if !c.closed && first + count == m {
         seg_end_tangent(&c.segments[m - 1])
     } else {
-        joint_dirs(c, st, end_j).0
+        joint_dirs(c, end_j).0
     };
     match (t0, t1) {
         (Some(a), Some(b)) => Ok((target, (a, b))),
@@ -344,7 +324,7 @@ pub fn convert_contour_masters(
             .collect::<Result<_, _>>()
             .map_err(geo)?;
         // Segment-mode chains (always for segment mode; the fallback in contour mode).
-        let per_segment = |k: usize| -> Result<Vec<CertifiedRun>, ConvertError> {
+        let per_segment = |k: usize| -> Result<Vec<Vec<CertifiedRun>>, ConvertError> {
             // k-th segment of the span in every master, compatible counts.
             let tg: Vec<(Target, (DVec2, DVec2))> = masters
                 .iter()
@@ -357,14 +337,16 @@ pub fn convert_contour_masters(
                 })
                 .collect::<Result<_, _>>()
                 .map_err(geo)?;
-            compatible_runs(&tg, tol, None, opts).map_err(geo)
+            segment_chain(&tg, tol, opts, 0).map_err(geo)
         };
         if opts.mode == Mode::Segment || count == 1 {
             let mut per_master: Vec<Vec<(usize, usize, CertifiedRun)>> = vec![Vec::new(); nm];
             for k in 0..count {
                 let runs = per_segment(k)?;
-                for (mi, r) in runs.into_iter().enumerate() {
-                    per_master[mi].push(((first + k) % m, 1, r));
+                for (mi, chain) in runs.into_iter().enumerate() {
+                    for r in chain {
+                        per_master[mi].push(((first + k) % m, 1, r));
+                    }
                 }
             }
             chains.push(per_master);
@@ -373,8 +355,10 @@ pub fn convert_contour_masters(
         // Contour mode: the split chain, then one run over the whole span if it stores fewer.
         let mut split: Vec<Vec<(usize, usize, CertifiedRun)>> = vec![Vec::new(); nm];
         for k in 0..count {
-            for (mi, r) in per_segment(k)?.into_iter().enumerate() {
-                split[mi].push(((first + k) % m, 1, r));
+            for (mi, chain) in per_segment(k)?.into_iter().enumerate() {
+                for r in chain {
+                    split[mi].push(((first + k) % m, 1, r));
+                }
             }
         }
         let split_points: usize = split[0]
@@ -398,8 +382,10 @@ pub fn convert_contour_masters(
         let mut runs = Vec::new();
         let mut distance = 0.0f64;
         for span in &chains {
-            for (first, count, r) in &span[mi] {
-                let smooth = st.g1[*first];
+            for (k, (first, count, r)) in span[mi].iter().enumerate() {
+                // A point inside a source segment (where a run was split) is smooth.
+                let inside = k > 0 && span[mi][k - 1].0 == *first;
+                let smooth = inside || st.g1[*first];
                 items.push((r.run.start, smooth, r.run.off.clone()));
                 distance = distance.max(r.distance);
                 runs.push((*first, *count, r.run.clone()));
@@ -437,6 +423,44 @@ pub fn convert_contour_masters(
         });
     }
     Ok(out)
+}
+
+/// The runs replacing one source segment in every master: one run if the search certifies one,
+/// else the segment split at its parameter middle (a new smooth on-curve point, the cubic's own
+/// tangent on both sides) and each half converted the same way, up to 8 halvings deep.
+fn segment_chain(
+    targets: &[(Target, (DVec2, DVec2))],
+    tol: f64,
+    opts: &ConvertOptions,
+    depth: usize,
+) -> Result<Vec<Vec<CertifiedRun>>, GeomError> {
+    match compatible_runs(targets, tol, None, opts) {
+        Ok(runs) => Ok(runs.into_iter().map(|r| vec![r]).collect()),
+        Err(e) if depth >= 8 || targets.iter().any(|(t, _)| t.len() != 1) => Err(e),
+        Err(_) => {
+            let mut left = Vec::with_capacity(targets.len());
+            let mut right = Vec::with_capacity(targets.len());
+            for (t, (t0, t1)) in targets {
+                let c = t.segments()[0];
+                let a = cubic_segment(&c, 0.0, 0.5);
+                let b = cubic_segment(&c, 0.5, 1.0);
+                let mid = end_tangent(&a).ok_or_else(|| {
+                    GeomError::Degenerate("a cubic with a cusp at its middle".into())
+                })?;
+                left.push((Target::new(vec![a])?, (*t0, mid)));
+                right.push((Target::new(vec![b])?, (mid, *t1)));
+            }
+            let l = segment_chain(&left, tol, opts, depth + 1)?;
+            let r = segment_chain(&right, tol, opts, depth + 1)?;
+            Ok(l.into_iter()
+                .zip(r)
+                .map(|(mut a, b)| {
+                    a.extend(b);
+                    a
+                })
+                .collect())
+        }
+    }
 }
 
 /// Runs for the same span in every master with one count: each master's minimal count, the

@@ -168,14 +168,15 @@ pub fn minimal_run(
     };
     let fail_error = || {
         GeomError::NoConvergence(format!(
-            "no run of at most {MAX_OFF} off-curve points is certified within {tol}"
+            "no run is certified within {tol} (the search gave up at its ceiling)"
         ))
     };
     if let Some(h) = hint.filter(|&h| h >= 1) {
         let mut hi = h.min(MAX_OFF);
+        let ceiling = (2 * h + 8).min(MAX_OFF);
         let mut found = pass(hi);
         while found.is_none() {
-            if hi >= MAX_OFF {
+            if hi >= ceiling {
                 return Err(fail_error());
             }
             hi = (hi + hi.div_ceil(4)).min(MAX_OFF);
@@ -210,6 +211,9 @@ pub fn minimal_run(
         3
     };
     let mut n = predicted.saturating_sub(1).clamp(3, MAX_OFF);
+    // Give up well above the prediction: a fit that the law does not describe (a tangent that
+    // the target leaves at an angle, a cusp) is the caller's to split.
+    let ceiling = (2 * predicted + 8).min(MAX_OFF);
     let mut found = pass(n);
     if found.is_some() {
         while n > 3 {
@@ -223,7 +227,7 @@ pub fn minimal_run(
         }
     } else {
         while found.is_none() {
-            if n >= MAX_OFF {
+            if n >= ceiling {
                 return Err(fail_error());
             }
             n += 1;
