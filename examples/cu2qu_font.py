@@ -3,7 +3,7 @@
 
 Usage: python3 examples/cu2qu_font.py FONT [OUT_JSON] [CHARS]
 
-For every glyph of CHARS (default A-Z a-z 0-9) of FONT (OTF/TTF, read with fontTools) and every
+For every glyph of CHARS (default A-Z a-z 0-9; ALL: every glyph of the font) of FONT (OTF/TTF, read with fontTools) and every
 tolerance of TOLERANCES (font units), each cubic segment goes through
 fontTools.cu2qu.curve_to_quadratic(curve, tolerance) -- what fontmake does per segment -- and the
 stored points are counted as TrueType stores them: per contour, every on-curve point of the
@@ -28,8 +28,8 @@ def contours_of(font, chars):
     gs = font.getGlyphSet()
     cmap = font.getBestCmap()
     out = []
-    for ch in chars:
-        name = cmap[ord(ch)]
+    names = font.getGlyphOrder() if chars == "ALL" else [cmap[ord(ch)] for ch in chars]
+    for name in names:
         pen = RecordingPen()
         gs[name].draw(pen)
         contour = []

@@ -317,3 +317,110 @@ fn every_glyph_of_both_fonts_within_tolerance_g1_and_read_back() {
     assert!(total_g1 > 500, "{total_g1} G1 points checked");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A closed contour as UFO points (line / curve / qcurve), after mapping every point by `f`.
+fn ufo_points(c: &Contour, f: &dyn Fn(DVec2) -> DVec2) -> Vec<norad::ContourPoint> {
+    let mut pts = Vec::new();
+    let pt = |p: DVec2, typ: PointType| {
+        let q = f(p);
+        norad::ContourPoint::new(q.x, q.y, typ, false, None, None)
+    };
+    for s in &c.segments {
+        match s {
+            Segment::Line(p) => pts.push(pt(p[1], PointType::Line)),
+            Segment::Quad(p) => {
+                pts.push(pt(p[1], PointType::OffCurve));
+                pts.push(pt(p[2], PointType::QCurve));
+            }
+            Segment::Cubic(p) => {
+                pts.push(pt(p[1], PointType::OffCurve));
+                pts.push(pt(p[2], PointType::OffCurve));
+                pts.push(pt(p[3], PointType::Curve));
+            }
+        }
+    }
+    pts
+}
+
+/// Item 4: two masters (the font, and the font under a smooth deformation of its points: the
+/// same structure, different shapes) converted with one count per run: equal point structure,
+/// each master within T by the independent measure.
+#[test]
+fn compatible_masters_share_structure_each_within_tolerance() {
+    let data = shared_data();
+    let dir = std::env::temp_dir().join(format!("conica-fqc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let src = FontFile::open(&data.join("fonts/NimbusRoman-Regular.otf")).expect("font");
+    let names: Vec<String> = "AOSagos08"
+        .chars()
+        .map(|c| src.name_for_char(c).expect("char").to_string())
+        .collect();
+    let deform = |p: DVec2| {
+        DVec2::new(
+            p.x * 1.08 + 18.0 * (p.y / 170.0).sin(),
+            p.y + 12.0 * (p.x / 230.0).cos(),
+        )
+    };
+    let mut masters = Vec::new();
+    for (k, f) in [&(|p: DVec2| p) as &dyn Fn(DVec2) -> DVec2, &deform]
+        .into_iter()
+        .enumerate()
+    {
+        let mut ufo = norad::Font::new();
+        for n in &names {
+            let g = src.glyph(n).expect("glyph");
+            let mut out = norad::Glyph::new(n);
+            out.width = g.advance;
+            out.contours = g
+                .contours
+                .iter()
+                .map(|c| norad::Contour::new(ufo_points(c, f), None))
+                .collect();
+            ufo.default_layer_mut().insert_glyph(out);
+        }
+        let path = dir.join(format!("master{k}.ufo"));
+        ufo.save(&path).expect("save");
+        masters.push(FontFile::open(&path).expect("master"));
+    }
+    for (mode, tol) in [
+        (Mode::Segment, 1.0),
+        (Mode::Contour, 1.0),
+        (Mode::Segment, 0.1),
+    ] {
+        let outs = [dir.join("q0.ufo"), dir.join("q1.ufo")];
+        let pairs: Vec<(FontFile, &Path)> = masters
+            .iter()
+            .map(|m| FontFile::open(m.path()).expect("master"))
+            .zip(outs.iter().map(PathBuf::as_path))
+            .collect();
+        let mut opts = ConvertOptions::new(tol, mode);
+        opts.run.tight_report = true;
+        let (glyphs, _) = convert_and_write(&pairs, Some(&names), &opts).expect("converts");
+        let mut differ = 0;
+        for (gi, n) in names.iter().enumerate() {
+            let (a, b) = (&glyphs[0][gi], &glyphs[1][gi]);
+            assert_eq!(a.contours.len(), b.contours.len());
+            for (ci, (ca, cb)) in a.contours.iter().zip(&b.contours).enumerate() {
+                let ta: Vec<PointType> = ca.points.iter().map(|p| p.typ).collect();
+                let tb: Vec<PointType> = cb.points.iter().map(|p| p.typ).collect();
+                assert_eq!(ta, tb, "{mode:?} {tol} {n} contour {ci}: structures differ");
+                differ += ca
+                    .points
+                    .iter()
+                    .zip(&cb.points)
+                    .filter(|(p, q)| p.x != q.x)
+                    .count();
+                for (mi, c) in [ca, cb].into_iter().enumerate() {
+                    let source = masters[mi].glyph(n).expect("glyph");
+                    let d = hausdorff(&source.contours[ci], &c.points, tol);
+                    assert!(
+                        d <= tol * (1.0 + 1e-6),
+                        "{mode:?} {tol} master {mi} {n} {ci}: {d}"
+                    );
+                }
+            }
+        }
+        assert!(differ > 100, "the masters' outputs differ in shape");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -139,7 +139,7 @@ impl Purpose {
     /// The dialog's title.
     pub fn title(self) -> &'static str {
         match self {
-            Purpose::Open => "Open (project or SVG)",
+            Purpose::Open => "Open (project, SVG or font)",
             Purpose::SaveAs => "Save project as",
             Purpose::ExportSvg => "Export SVG",
             Purpose::ExportSvgLayers => "Export SVG with overlays",
@@ -186,8 +186,15 @@ impl FileDialog {
                 if name.starts_with('.') {
                     continue;
                 }
-                let is_dir = e.file_type().is_ok_and(|t| t.is_dir());
+                let lower = name.to_ascii_lowercase();
+                let font = self.purpose == Purpose::Open
+                    && (lower.ends_with(".otf")
+                        || lower.ends_with(".ttf")
+                        || lower.ends_with(".ufo"));
+                // A UFO is a directory but opens like a file.
+                let is_dir = e.file_type().is_ok_and(|t| t.is_dir()) && !font;
                 let wanted = is_dir
+                    || font
                     || name.ends_with(".json")
                     || (self.purpose != Purpose::SaveAs && name.ends_with(".svg"));
                 if wanted {

@@ -9,6 +9,7 @@
 pub mod commands;
 pub mod derived;
 pub mod files;
+pub mod glyph_picker;
 pub mod messages;
 pub mod panels;
 pub mod plots;
@@ -134,6 +135,8 @@ pub struct EditorApp {
     pub native_dialogs: bool,
     /// The last SVG import's report (what was skipped), shown until dismissed.
     pub import_report: Option<String>,
+    /// File → Open on a font: the glyph picker, while it is open.
+    pub glyph_picker: Option<glyph_picker::GlyphPicker>,
     /// Undo history and revision.
     pub history: History,
     /// Derived geometry.
@@ -255,6 +258,7 @@ impl EditorApp {
             canvas_notes: Vec::new(),
             native_dialogs: false,
             import_report: None,
+            glyph_picker: None,
             has_renderer: false,
             files: files::FileState::default(),
         }
@@ -1094,8 +1098,15 @@ impl EditorApp {
         }
     }
 
-    /// Opens a project or SVG file (no prompt).
+    /// Opens a project or SVG file (no prompt); a font opens the glyph picker.
     pub fn open_path(&mut self, p: &std::path::Path) {
+        if crate::app::font::is_font_path(p) {
+            match crate::app::font::FontFile::open(p) {
+                Ok(f) => self.glyph_picker = Some(glyph_picker::GlyphPicker::new(f)),
+                Err(e) => self.status = Some(format!("cannot open: {e}")),
+            }
+            return;
+        }
         match files::open_file_with_report(p, self.settings.exact_arcs) {
             Ok((doc, project, report)) => {
                 self.load_document(doc, project.then(|| p.to_path_buf()));
@@ -1213,7 +1224,10 @@ impl EditorApp {
             }
             let picked = match purpose {
                 files::Purpose::Open => d
-                    .add_filter("Conica project or SVG", &["json", "svg"])
+                    .add_filter(
+                        "Conica project, SVG or font",
+                        &["json", "svg", "otf", "ttf"],
+                    )
                     .pick_file(),
                 files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
                 files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
@@ -1299,8 +1313,62 @@ impl EditorApp {
         }
     }
 
+    /// The glyph picker's choice: open the glyphs as a new document or add their contours.
+    pub fn picked_glyphs(&mut self, action: glyph_picker::PickerAction) {
+        use glyph_picker::PickerAction;
+        let Some(picker) = self.glyph_picker.take() else {
+            return;
+        };
+        let (names, add) = match action {
+            PickerAction::Open(n) => (n, false),
+            PickerAction::Add(n) => (n, true),
+            PickerAction::Cancel => return,
+        };
+        let font = &picker.font;
+        let glyphs: Result<Vec<_>, _> = names.iter().map(|n| font.glyph(n)).collect();
+        let doc = glyphs.map_err(|e| e.to_string()).and_then(|g| {
+            crate::app::font::glyphs_document(&g, font.units_per_em()).map_err(|e| e.to_string())
+        });
+        match doc {
+            Ok(d) if d.curves.is_empty() => {
+                self.status = Some(format!(
+                    "{}: no contours in {}",
+                    font.path().display(),
+                    names.join(", ")
+                ));
+            }
+            Ok(d) if add => {
+                let n = d.curves.len();
+                self.apply_command(
+                    Command::AddCurves {
+                        index: self.doc.curves.len(),
+                        items: d.curves,
+                    },
+                    "Add glyphs",
+                );
+                self.status = Some(format!("added {n} contour(s) of {}", names.join(", ")));
+            }
+            Ok(d) => {
+                let path = font.path().to_path_buf();
+                self.load_document(d, None);
+                files::push_recent(&mut self.settings.recent, &path);
+                self.status = Some(format!(
+                    "opened {} from {}",
+                    names.join(", "),
+                    path.display()
+                ));
+            }
+            Err(e) => self.status = Some(format!("cannot open glyphs: {e}")),
+        }
+    }
+
     /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
     fn file_ui(&mut self, ctx: &egui::Context) {
+        if let Some(p) = &mut self.glyph_picker
+            && let Some(action) = p.show(ctx)
+        {
+            self.picked_glyphs(action);
+        }
         if let Some(text) = self.import_report.clone() {
             let mut close = false;
             egui::Window::new("Import report")

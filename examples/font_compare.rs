@@ -1,0 +1,127 @@
+//! `font-quadratic` against fontTools' cu2qu and kurbo's `CubicBez::approx_spline` (cu2qu's
+//! algorithm, compiled Rust) on the shared fonts.
+//!
+//! ```text
+//! python3 examples/cu2qu_font.py ../shared/data/fonts/NimbusRoman-Regular.otf target/cu2qu_glyphs.json
+//! python3 examples/cu2qu_font.py ../shared/data/fonts/NimbusRoman-Regular.otf target/cu2qu_all.json ALL
+//! cargo run --release --no-default-features --example font_compare [DATA_DIR]
+//! ```
+//!
+//! Prints, per tolerance (1, 0.1, 0.01 font units): the stored TrueType points of A–Z a–z 0–9
+//! (segment and contour mode, ours; cu2qu's from its JSON; the source's), and for the whole font
+//! in segment mode at each tolerance the time per cubic segment on one core (rayon with one
+//! thread), beside kurbo's `approx_spline` on the same segments and cu2qu's from its JSON (run
+//! the Python script just before, on the same machine, for comparable numbers).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use conica::app::font::convert::{ConvertOptions, Mode, convert_masters};
+use conica::app::font::{FontFile, Segment};
+use kurbo::{CubicBez, Point};
+
+const CHARS: &str = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+
+fn data_dir(arg: Option<String>) -> PathBuf {
+    if let Some(a) = arg {
+        return PathBuf::from(a);
+    }
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for c in [
+        here.join("../shared/data"),
+        PathBuf::from("/work/shared/data"),
+    ] {
+        if c.is_dir() {
+            return c;
+        }
+    }
+    here.join("../shared/data")
+}
+
+fn cu2qu(path: &str) -> Option<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+}
+
+fn main() -> anyhow::Result<()> {
+    let data = data_dir(std::env::args().nth(1));
+    let font = FontFile::open(&data.join("fonts/NimbusRoman-Regular.otf"))?;
+    let glyph_cu2qu = cu2qu("target/cu2qu_glyphs.json");
+    let all_cu2qu = cu2qu("target/cu2qu_all.json");
+    let names: Vec<String> = CHARS
+        .chars()
+        .map(|c| font.name_for_char(c).map(str::to_string))
+        .collect::<Result<_, _>>()?;
+    let all: Vec<String> = font.glyphs().iter().map(|g| g.name.clone()).collect();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    // The whole font's cubic segments (for µs per segment and kurbo).
+    let mut cubics = Vec::new();
+    for n in &all {
+        for c in font.glyph(n)?.contours {
+            for s in c.segments {
+                if let Segment::Cubic(p) = s {
+                    let pt = |q: glam::DVec2| Point::new(q.x, q.y);
+                    cubics.push(CubicBez::new(pt(p[0]), pt(p[1]), pt(p[2]), pt(p[3])));
+                }
+            }
+        }
+    }
+    println!(
+        "NimbusRoman-Regular: {} glyphs, {} cubic segments; A–Z a–z 0–9: {} glyphs\n",
+        all.len(),
+        cubics.len(),
+        names.len()
+    );
+    println!(
+        "| T | source points | cu2qu | ours, segment | ours, contour | whole font, segment mode, µs per cubic on one core: ours / kurbo approx_spline / cu2qu |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for tol in [1.0, 0.1, 0.01] {
+        let seg = convert_masters(&[&font], &names, &ConvertOptions::new(tol, Mode::Segment))?.1;
+        let con = convert_masters(&[&font], &names, &ConvertOptions::new(tol, Mode::Contour))?.1;
+        let key = format!("{tol:?}");
+        let c_glyphs = glyph_cu2qu
+            .as_ref()
+            .and_then(|v| v[&key]["stored"].as_u64());
+        let mut opts = ConvertOptions::new(tol, Mode::Segment);
+        opts.run.tight_report = false;
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            // The conversion alone (the summary's time: outlines are read before it starts).
+            let r = one.install(|| convert_masters(&[&font], &all, &opts))?;
+            best = best.min(r.1.seconds);
+            anyhow::ensure!(r.1.worst <= tol, "a certificate above T");
+        }
+        let mut kb = f64::INFINITY;
+        let mut kcount = 0;
+        for _ in 0..3 {
+            let t = Instant::now();
+            kcount = 0;
+            for c in &cubics {
+                kcount += c.approx_spline(tol).map_or(0, |s| s.points().len() - 1);
+            }
+            kb = kb.min(t.elapsed().as_secs_f64());
+        }
+        let c_us = all_cu2qu
+            .as_ref()
+            .and_then(|v| v[&key]["us_per_segment"].as_f64());
+        let ratio = |x: usize| {
+            c_glyphs.map_or(String::new(), |c| format!(" ({:.3}×)", x as f64 / c as f64))
+        };
+        println!(
+            "| {tol} | {} | {} | {}{} | {}{} | {:.2} / {:.2} / {} |",
+            seg.points_in,
+            c_glyphs.map_or("–".into(), |c| c.to_string()),
+            seg.points_out,
+            ratio(seg.points_out),
+            con.points_out,
+            ratio(con.points_out),
+            best / cubics.len() as f64 * 1e6,
+            kb / cubics.len() as f64 * 1e6,
+            c_us.map_or("–".into(), |u| format!("{u:.2}"))
+        );
+        let _ = kcount;
+    }
+    Ok(())
+}
