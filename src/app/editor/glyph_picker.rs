@@ -86,7 +86,21 @@ impl GlyphPicker {
                     .show(ui, |ui| {
                         for &i in matches.iter().take(MAX_ROWS) {
                             let g = &self.font.glyphs()[i];
-                            let chars: String = g.chars.iter().take(3).collect();
+                            // Printable ASCII as itself, the rest as code points (the UI font need
+                            // not have the glyph).
+                            let chars: Vec<String> = g
+                                .chars
+                                .iter()
+                                .take(3)
+                                .map(|c| {
+                                    if c.is_ascii_graphic() {
+                                        c.to_string()
+                                    } else {
+                                        format!("U+{:04X}", u32::from(*c))
+                                    }
+                                })
+                                .collect();
+                            let chars = chars.join(" ");
                             let mut on = self.selected.contains(&i);
                             if ui
                                 .checkbox(&mut on, format!("{}  {chars}", g.name))
