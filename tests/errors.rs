@@ -223,7 +223,10 @@ fn vertices_that_run_past_the_end_say_where() {
 #[test]
 fn a_construction_that_leaves_the_curve_says_after_how_many_edges() {
     // Two quarter turns joined by a straight stretch with a sharp bend into it.
-    let svg = svg_with_path("leaves.svg", "M0 0 C10 0 10 0 10 10 L10 30 C10 40 10 40 20 40");
+    let svg = svg_with_path(
+        "leaves.svg",
+        "M0 0 C10 0 10 0 10 10 L10 30 C10 40 10 40 20 40",
+    );
     let file = svg.to_str().expect("utf-8 path");
     let err = error_of(&["polyline", file, "-n", "10"]);
     let prefix = "degenerate curve: piece 0: the construction with A = ";
@@ -235,5 +238,8 @@ fn a_construction_that_leaves_the_curve_says_after_how_many_edges() {
     let (built, rest) = rest.split_once(" of 10 edges").expect("of 10 edges");
     let built: usize = built.parse().expect("built");
     assert!(built < 10, "{built}");
-    assert!(rest.starts_with(" (curve too short or too curved for n = 10"), "{err}");
+    assert!(
+        rest.starts_with(" (curve too short or too curved for n = 10"),
+        "{err}"
+    );
 }
