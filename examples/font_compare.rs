@@ -16,7 +16,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use conica::app::font::convert::{ConvertOptions, Mode, convert_masters};
+use conica::app::font::convert::{
+    ConvertOptions, Mode, convert_masters, convert_outlines, read_outlines,
+};
 use conica::app::font::{FontFile, Segment};
 use kurbo::{CubicBez, Point};
 
@@ -55,6 +57,7 @@ fn main() -> anyhow::Result<()> {
         .collect::<Result<_, _>>()?;
     let all: Vec<String> = font.glyphs().iter().map(|g| g.name.clone()).collect();
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let outlines = read_outlines(&[&font], &all)?;
     // The whole font's cubic segments (for µs per segment and kurbo).
     let mut cubics = Vec::new();
     for n in &all {
@@ -89,7 +92,7 @@ fn main() -> anyhow::Result<()> {
         let mut best = f64::INFINITY;
         for _ in 0..3 {
             // The conversion alone (the summary's time: outlines are read before it starts).
-            let r = one.install(|| convert_masters(&[&font], &all, &opts))?;
+            let r = one.install(|| convert_outlines(&all, &outlines, &opts))?;
             best = best.min(r.1.seconds);
             anyhow::ensure!(r.1.worst <= tol, "a certificate above T");
         }

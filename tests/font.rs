@@ -118,7 +118,7 @@ fn decode_glyf(data: &[u8], gid: u16) -> Vec<Vec<(DVec2, bool)>> {
             }
         }
     }
-    let mut coords = |short: u8, same: u8, o: &mut usize| -> Vec<f64> {
+    let coords = |short: u8, same: u8, o: &mut usize| -> Vec<f64> {
         let mut v = 0i32;
         let mut out = Vec::with_capacity(npts);
         for &f in &flags {

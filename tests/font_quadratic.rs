@@ -123,7 +123,7 @@ impl<'a> Sampled<'a> {
                 let gp = (g((u + h).min(1.0)) - g((u - h).max(0.0)))
                     / ((u + h).min(1.0) - (u - h).max(0.0));
                 let gv = (x - p).dot(d);
-                if !(gp > 0.0) {
+                if gp.is_nan() || gp <= 0.0 {
                     break;
                 }
                 let nu = (u - gv / gp).clamp(0.0, 1.0);

@@ -545,23 +545,37 @@ pub fn convert_masters(
     names: &[String],
     opts: &ConvertOptions,
 ) -> Result<(Vec<Vec<ConvertedGlyph>>, Summary), ConvertError> {
+    // The outlines are read first (a UFO is not shareable between threads), then converted in
+    // parallel.
+    let outlines = read_outlines(fonts, names)?;
+    convert_outlines(names, &outlines, opts)
+}
+
+/// The outlines of the named glyphs in every master: `[glyph][master]`.
+pub fn read_outlines(
+    fonts: &[&FontFile],
+    names: &[String],
+) -> Result<Vec<Vec<super::Glyph>>, FontError> {
+    names
+        .iter()
+        .map(|name| fonts.iter().map(|f| f.glyph(name)).collect())
+        .collect()
+}
+
+/// [`convert_masters`] on outlines already read ([`read_outlines`]); `Summary::seconds` is the
+/// time of this call.
+pub fn convert_outlines(
+    names: &[String],
+    outlines: &[Vec<super::Glyph>],
+    opts: &ConvertOptions,
+) -> Result<(Vec<Vec<ConvertedGlyph>>, Summary), ConvertError> {
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
         return Err(ConvertError::Options(format!(
             "--tolerance must be a positive number, got {}",
             opts.tolerance
         )));
     }
-    // The outlines are read first (a UFO is not shareable between threads), then converted in
-    // parallel.
-    let outlines: Vec<Vec<super::Glyph>> = names
-        .iter()
-        .map(|name| {
-            fonts
-                .iter()
-                .map(|f| f.glyph(name))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .collect::<Result<_, _>>()?;
+    let masters = outlines.first().map_or(0, Vec::len);
     let t = Instant::now();
     let per_glyph: Vec<Vec<ConvertedGlyph>> = names
         .par_iter()
@@ -596,8 +610,7 @@ pub fn convert_masters(
         seconds: t.elapsed().as_secs_f64(),
         ..Summary::default()
     };
-    let mut by_master: Vec<Vec<ConvertedGlyph>> =
-        vec![Vec::with_capacity(names.len()); fonts.len()];
+    let mut by_master: Vec<Vec<ConvertedGlyph>> = vec![Vec::with_capacity(names.len()); masters];
     for g in per_glyph {
         for (mi, cg) in g.into_iter().enumerate() {
             if mi == 0 {
