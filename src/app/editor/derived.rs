@@ -237,10 +237,7 @@ pub struct PsiDerived {
 pub const PSI_POINTS: usize = 48;
 
 /// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
-pub fn psi_derived(
-    curve: &AnyCurve,
-    poly: &PolylineDerived,
-) -> Result<PsiDerived, DerivedError> {
+pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, DerivedError> {
     let pieces = &poly.aal.pieces;
     let first = pieces.first().ok_or(DerivedError::NoPolylinePiece)?;
     // Around the optimum: a tenth of the golden section's initial bracket on each side (further

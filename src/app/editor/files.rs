@@ -11,9 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use crate::app::document::Document;
-use crate::app::fileio::{
-    AutosaveLimiter, FileError, RecoveryEntry, RecoveryStore, atomic_write,
-};
+use crate::app::fileio::{AutosaveLimiter, FileError, RecoveryEntry, RecoveryStore, atomic_write};
 use crate::app::project::{ProjectError, read_project};
 use crate::app::svg_export::{ExportError, ExportOptions, Style, document_layer, export_svg};
 use crate::app::svg_import::{ImportOptions, SvgImportError, import_svg_file};

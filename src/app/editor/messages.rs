@@ -160,7 +160,9 @@ fn remedy(err: &GeomError) -> &'static str {
                 CUSP
             }
             Degenerate::TooManyInflections { cusps, .. } if !cusps.is_empty() => CUSP,
-            Degenerate::TooManyInflections { .. } => "more edges (n): one per inflection-free piece",
+            Degenerate::TooManyInflections { .. } => {
+                "more edges (n): one per inflection-free piece"
+            }
             Degenerate::SinglePoint => "the curve is a single point",
             Degenerate::RunsPastEnd { .. }
             | Degenerate::MissesEnd { .. }
@@ -169,7 +171,9 @@ fn remedy(err: &GeomError) -> &'static str {
             _ => "hover for details",
         },
         GeomError::Invalid(
-            Invalid::TooFew { .. } | Invalid::SamplesForEdges { .. } | Invalid::SamplesForPieces { .. },
+            Invalid::TooFew { .. }
+            | Invalid::SamplesForEdges { .. }
+            | Invalid::SamplesForPieces { .. },
         ) => "fewer edges (n)",
         GeomError::Invalid(Invalid::Tolerance { .. })
         | GeomError::NoConvergence(NoConvergence::NoArcWithin { .. }) => "try a larger tolerance",
@@ -227,7 +231,10 @@ mod tests {
             "no AAL polyline: the curve has corners: split it there"
         );
         assert_eq!(
-            short_reason(NoteTopic::Fit, Some(&DerivedError::Geom(Degenerate::Straight.into()))),
+            short_reason(
+                NoteTopic::Fit,
+                Some(&DerivedError::Geom(Degenerate::Straight.into()))
+            ),
             "no spline fit: the curve is straight here (affine length 0)"
         );
         let inflections = |cusps: Vec<f64>| Degenerate::TooManyInflections {

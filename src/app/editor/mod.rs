@@ -1284,8 +1284,7 @@ impl EditorApp {
         );
         let mut r = crate::render::OffscreenRenderer::new()?;
         let bg = Palette::of(self.settings.theme).background;
-        let img = r
-            .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)?;
+        let img = r.render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)?;
         let bytes = crate::render::encode_png(&img)?;
         Ok(crate::app::fileio::atomic_write(path, &bytes)?)
     }

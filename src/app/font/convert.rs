@@ -25,11 +25,11 @@ use norad::{ContourPoint, PointType};
 use rayon::prelude::*;
 
 use super::{Contour, FontError, FontFile, Segment, ufo};
-use crate::geom::{Degenerate, GeomError, NoConvergence};
 use crate::geom::quadratic_run::target::{as_cubic, cubic_segment, end_tangent, start_tangent};
 use crate::geom::quadratic_run::{
     CertifiedRun, QuadraticRun, RunOptions, Target, minimal_run, run_with_count,
 };
+use crate::geom::{Degenerate, GeomError, NoConvergence};
 
 /// Largest angle (radians) between the tangents at an on-curve point that counts as smooth (G1):
 /// 0.02 rad ≈ 1.1°, what integer coordinates allow for handles of 50 units.

@@ -194,11 +194,7 @@ pub const PREVIEW_EVERY: usize = 6;
 
 /// The curve of a stroke with the options, at `zoom` points per unit; also returns the number of
 /// control points (on- and off-curve).
-pub fn stroke_curve(
-    samples: &[StrokeSample],
-    options: &PencilOptions,
-    zoom: f64,
-) -> FitResult {
+pub fn stroke_curve(samples: &[StrokeSample], options: &PencilOptions, zoom: f64) -> FitResult {
     if !(zoom.is_finite() && zoom > 0.0) {
         return Err(PencilError::Zoom { zoom });
     }
