@@ -582,3 +582,36 @@ fn cubic_arcs_export_keeps_closepath() {
     .expect("export");
     assert_eq!(text.matches('Z').count(), 2, "{text}");
 }
+
+// ----------------------------------------------------------------------------------------------
+// Where usvg (the differential test's reference) deviates, the SVG specification's answer.
+// ----------------------------------------------------------------------------------------------
+
+#[test]
+fn where_usvg_deviates_conica_follows_the_spec() {
+    let svg = format!(
+        r##"<svg {NS} width="200" height="200" viewBox="0 0 200 200">
+        <defs><symbol id="s" viewBox="0 0 200 200" preserveAspectRatio="none">
+          <line id="l" x1="0" y1="0" x2="0" y2="50%"/></symbol></defs>
+        <use id="u1" href="#s" width="100" height="100"/>
+        <use id="u2" href="#s" width="100" height="10%" x="50"/>
+        <svg id="n" transform="scale(0.5)" x="100" width="50" height="50"><path d="M0 0 L10 0"/></svg>
+        <path id="arcs" d="M0 150 A5 5 0 0 1 10 150 A5 5 0 1 1 10 150"/>
+        </svg>"##
+    );
+    let imp = import(&svg);
+    let p = paths(&imp);
+    assert_eq!(p.len(), 4, "{}", imp.report);
+    // % inside a symbol with a viewBox refers to the viewBox (100 of 200), mapped onto the
+    // use's 100 × 100: 50 (usvg: 50% of the use's 100, then scaled: 25).
+    assert_eq!(p[0].end(), v(0.0, 50.0));
+    // height="10%" of the root's 200 = 20: the symbol's 200 user units onto 20 (usvg: 0.2).
+    assert!(close(p[1].end(), v(50.0, 10.0), 1e-12), "{}", p[1].end());
+    // A nested svg's transform applies once (usvg: twice): scale(0.5) of x = 100 + 10.
+    assert!(close(p[2].start(), v(50.0, 0.0), 1e-12), "{}", p[2].start());
+    assert!(close(p[2].end(), v(55.0, 0.0), 1e-12), "{}", p[2].end());
+    // An arc to the current point is omitted (SVG 1.1 F.6.2): the path is the first half circle
+    // (usvg: starts the second from its f32 end point and draws almost a full circle).
+    let (lo, hi) = p[3].bounding_box();
+    assert!(close(lo, v(0.0, 145.0), 1e-9) && close(hi, v(10.0, 150.0), 1e-9));
+}
