@@ -83,6 +83,18 @@ fn svg_text() -> impl Strategy<Value = String> {
             " href=\"#a\"",
             " id=\"a\"",
             " height=\"3mm\"",
+            " systemLanguage=\"fr\"",
+            " requiredExtensions=\"\"",
+            " requiredFeatures=\"x\"",
+            " style=\"transform: rotate(1deg) scale(\"",
+            " style=\"transform-origin: 50% 50%; transform: scale(2) skewX(90deg)\"",
+            " style=\"transform: translate(1em, 1e308px)\"",
+            " font-size=\"-1em\"",
+            " font-size=\"1e308\"",
+            " rx=\"0\"",
+            " ry=\"5\"",
+            " width=\"5em\"",
+            " href=\"#top\"",
         ])
         .prop_map(str::to_string),
     ];
@@ -97,13 +109,9 @@ fn svg_text() -> impl Strategy<Value = String> {
     (
         proptest::collection::vec(group, 0..3),
         proptest::sample::select(vec!["", " viewBox=\"0 0 10 10\" width=\"2in\""]),
+        proptest::sample::select(vec![" xmlns=\"http://www.w3.org/2000/svg\"", ""]),
     )
-        .prop_map(|(g, root)| {
-            format!(
-                "<svg xmlns=\"http://www.w3.org/2000/svg\"{root}>{}</svg>",
-                g.concat()
-            )
-        })
+        .prop_map(|(g, root, ns)| format!("<svg{ns} id=\"top\"{root}>{}</svg>", g.concat()))
 }
 
 fn xml_escape(s: &str) -> String {
