@@ -89,8 +89,6 @@ struct Sub {
     slack: f64,
     /// The part of `slack` for usvg's arc approximation.
     arc_slack: f64,
-    /// Came from usvg cubics on an element with arcs.
-    arcs: bool,
 }
 
 impl Sub {
@@ -146,7 +144,6 @@ fn ours(imp: &conica::app::svg_import::SvgImport) -> Shapes {
                 closed: path.is_closed(),
                 slack: 0.0,
                 arc_slack: 0.0,
-                arcs: false,
             },
         );
     }
@@ -202,7 +199,6 @@ fn theirs(tree: &usvg::Tree, arc_keys: &dyn Fn(&str) -> bool) -> Shapes {
                         if let Some(mut s) = cur.take() {
                             s.arc_slack = if arcs { 0.1 * nt } else { 0.0 };
                             s.slack = 2f64.powi(-22) * *big + s.arc_slack;
-                            s.arcs = arcs;
                             if !s.segs.is_empty() {
                                 push_sub(out, key, s);
                             }
@@ -229,7 +225,6 @@ fn theirs(tree: &usvg::Tree, arc_keys: &dyn Fn(&str) -> bool) -> Shapes {
                                     closed: false,
                                     slack: 0.0,
                                     arc_slack: 0.0,
-                                    arcs: false,
                                 });
                             }
                             S::LineTo(q) => {
