@@ -106,6 +106,30 @@ pub fn arc_to_center(
     })
 }
 
+impl super::path_data::PathSeg {
+    /// What the segment is as an arc from `from` ([`arc_to_center`]); `None` for the other
+    /// segments.
+    pub fn arc_kind(&self, from: DVec2) -> Option<ArcKind> {
+        match *self {
+            super::path_data::PathSeg::Arc {
+                radii,
+                rotation_deg,
+                large_arc,
+                sweep,
+                to,
+            } => Some(arc_to_center(
+                from,
+                to,
+                radii,
+                rotation_deg,
+                large_arc,
+                sweep,
+            )),
+            _ => None,
+        }
+    }
+}
+
 /// Number of cubics for an arc of sweep `dtheta` with largest radius `r` (times the transform
 /// norm `scale`) so that `scale·r·e(|dtheta|/n) ≤ tol`; at least one per quarter turn.
 pub fn cubics_for_arc(dtheta: f64, r: f64, scale: f64, tol: f64) -> usize {

@@ -3,7 +3,7 @@
 
 use glam::{DAffine2, DMat2, DVec2};
 
-use super::arc::{ArcKind, arc_cubics, arc_to_center, cubics_for_arc};
+use super::arc::{ArcKind, arc_cubics, cubics_for_arc};
 use super::error::CurveError;
 use super::path_data::{PathSeg, Subpath};
 use super::transform::map_norm;
@@ -23,19 +23,7 @@ impl Walker<'_, '_> {
         // (closed where it ends with z).
         let mut cur = sp.start;
         let has_arc = sp.segments.iter().any(|s| {
-            let proper = match *s {
-                PathSeg::Arc {
-                    radii,
-                    rotation_deg,
-                    large_arc,
-                    sweep,
-                    to,
-                } => matches!(
-                    arc_to_center(cur, to, radii, rotation_deg, large_arc, sweep),
-                    ArcKind::Arc(_)
-                ),
-                _ => false,
-            };
+            let proper = matches!(s.arc_kind(cur), Some(ArcKind::Arc(_)));
             cur = s.end();
             proper
         });
@@ -62,17 +50,8 @@ impl Walker<'_, '_> {
             Ok(())
         };
         for s in &sp.segments {
-            let arc = match *s {
-                PathSeg::Arc {
-                    radii,
-                    rotation_deg,
-                    large_arc,
-                    sweep,
-                    to,
-                } => match arc_to_center(cur, to, radii, rotation_deg, large_arc, sweep) {
-                    ArcKind::Arc(a) => Some(a),
-                    _ => None,
-                },
+            let arc = match s.arc_kind(cur) {
+                Some(ArcKind::Arc(a)) => Some(a),
                 _ => None,
             };
             match arc {
@@ -160,13 +139,7 @@ impl Walker<'_, '_> {
                 PathSeg::Line(p) => segs.push(mk(vec![tp(cur), tp(p)])?),
                 PathSeg::Quad(c, p) => segs.push(mk(vec![tp(cur), tp(c), tp(p)])?),
                 PathSeg::Cubic(c1, c2, p) => segs.push(mk(vec![tp(cur), tp(c1), tp(c2), tp(p)])?),
-                PathSeg::Arc {
-                    radii,
-                    rotation_deg,
-                    large_arc,
-                    sweep,
-                    to,
-                } => match arc_to_center(cur, to, radii, rotation_deg, large_arc, sweep) {
+                PathSeg::Arc { to, .. } => match s.arc_kind(cur).unwrap_or(ArcKind::Omitted) {
                     ArcKind::Omitted => {}
                     ArcKind::Line => segs.push(mk(vec![tp(cur), tp(to)])?),
                     ArcKind::Arc(arc) => {

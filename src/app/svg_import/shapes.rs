@@ -48,25 +48,14 @@ impl<'a, 'input> Walker<'a, 'input> {
                 let rx_a = self.optional_length(&n, "rx", Axis::X, st);
                 let ry_a = self.optional_length(&n, "ry", Axis::Y, st);
                 let valid = |v: Option<f64>| v.filter(|v| *v >= 0.0);
-                let (rx, ry) = match (valid(rx_a), valid(ry_a)) {
-                    (None, None) => (0.0, 0.0),
-                    (Some(a), None) => (a, a),
-                    (None, Some(b)) => (b, b),
-                    (Some(a), Some(b)) => (a, b),
-                };
+                let (rx, ry) = auto_radii(valid(rx_a), valid(ry_a));
                 let (rx, ry) = if rx > 0.0 && ry > 0.0 {
                     (rx.min(w / 2.0), ry.min(h / 2.0))
                 } else {
                     (0.0, 0.0)
                 };
                 let p = |px: f64, py: f64| DVec2::new(px, py);
-                let arc = |to: DVec2| PathSeg::Arc {
-                    radii: DVec2::new(rx, ry),
-                    rotation_deg: 0.0,
-                    large_arc: false,
-                    sweep: true,
-                    to,
-                };
+                let arc = |to: DVec2| quarter_arc(rx, ry, to);
                 let segs = if rx > 0.0 && ry > 0.0 {
                     vec![
                         PathSeg::Line(p(x + w - rx, y)),
@@ -105,25 +94,14 @@ impl<'a, 'input> Walker<'a, 'input> {
                     let ry = n
                         .attribute("ry")
                         .map(|_| self.length(&n, "ry", Axis::Y, st, 0.0));
-                    match (rx, ry) {
-                        (Some(a), Some(b)) => (a, b),
-                        (Some(a), None) => (a, a),
-                        (None, Some(b)) => (b, b),
-                        (None, None) => (0.0, 0.0),
-                    }
+                    auto_radii(rx, ry)
                 };
                 if !(rx > 0.0 && ry > 0.0) {
                     self.report
                         .skip(&name, id, "zero (or negative) radius: not rendered");
                     return;
                 }
-                let arc = |to: DVec2| PathSeg::Arc {
-                    radii: DVec2::new(rx, ry),
-                    rotation_deg: 0.0,
-                    large_arc: false,
-                    sweep: true,
-                    to,
-                };
+                let arc = |to: DVec2| quarter_arc(rx, ry, to);
                 let start = DVec2::new(cx + rx, cy);
                 subpaths.push(Subpath {
                     start,
@@ -255,4 +233,27 @@ fn remove_zero_lines(start: DVec2, segs: Vec<PathSeg>) -> Vec<PathSeg> {
         out.push(s);
     }
     out
+}
+
+/// The radii of a rect's corners or an ellipse from their attributes (`None`: auto): an auto
+/// radius takes the other one's value, both auto are 0 (SVG 2 §10.2, §10.4).
+fn auto_radii(rx: Option<f64>, ry: Option<f64>) -> (f64, f64) {
+    match (rx, ry) {
+        (None, None) => (0.0, 0.0),
+        (Some(a), None) => (a, a),
+        (None, Some(b)) => (b, b),
+        (Some(a), Some(b)) => (a, b),
+    }
+}
+
+/// A quarter of an axis-aligned ellipse of radii (rx, ry), swept positively, to `to` (the
+/// corners of a rounded rect, the four quarters of a circle or an ellipse).
+fn quarter_arc(rx: f64, ry: f64, to: DVec2) -> PathSeg {
+    PathSeg::Arc {
+        radii: DVec2::new(rx, ry),
+        rotation_deg: 0.0,
+        large_arc: false,
+        sweep: true,
+        to,
+    }
 }
