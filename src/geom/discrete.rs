@@ -8,7 +8,7 @@
 
 use glam::{DAffine2, DVec2};
 
-use super::conic::{Conic, ConicKind};
+use super::conic::{Conic, ConicKind, veronese_row};
 use super::curve::det;
 use super::error::{Degenerate, GeomError, Invalid, NonFinite};
 
@@ -155,10 +155,8 @@ pub fn osculating_curvatures(a: f64, k: f64) -> Result<OsculatingCurvatures, Geo
     })
 }
 
-/// The type of the inner and outer (and middle) osculating conics by the sign of k (Käferböck
-/// eq. (6)): hyperbola for k < 0, parabola for k = 0 (|k| ≤ `zero_tol`), ellipse for 0 < k < 4.
-/// Errors: non-finite k, or k ≥ 4 (no osculating conic).
-pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomError> {
+/// k where osculating conics exist: finite and below 4 (Käferböck eq. (7)).
+fn check_k(k: f64) -> Result<(), GeomError> {
     if !k.is_finite() {
         return Err(NonFinite::Value {
             name: "curvature k",
@@ -169,6 +167,14 @@ pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomErr
     if k >= 4.0 {
         return Err(Degenerate::NoOsculatingConic { k }.into());
     }
+    Ok(())
+}
+
+/// The type of the inner and outer (and middle) osculating conics by the sign of k (Käferböck
+/// eq. (6)): hyperbola for k < 0, parabola for k = 0 (|k| ≤ `zero_tol`), ellipse for 0 < k < 4.
+/// Errors: non-finite k, or k ≥ 4 (no osculating conic).
+pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomError> {
+    check_k(k)?;
     Ok(if k.abs() <= zero_tol {
         ConicKind::Parabola
     } else if k < 0.0 {
@@ -234,16 +240,7 @@ pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, Ge
     }
     let a = 0.5 * (a1 + a2);
     let k = 2.0 - det(v[0], v[2]) / a;
-    if !k.is_finite() {
-        return Err(NonFinite::Value {
-            name: "curvature k",
-            value: k,
-        }
-        .into());
-    }
-    if k >= 4.0 {
-        return Err(Degenerate::NoOsculatingConic { k }.into());
-    }
+    check_k(k)?;
     let n1 = v[1] - v[0];
     let n2 = v[2] - v[1];
     let normal = 0.5 * (n1 + n2);
@@ -453,18 +450,6 @@ pub fn osculating_conics_along(x: &[DVec2], aal_tol: f64) -> Vec<Option<Osculati
             osculating_conics(&[x[i - 1], x[i], x[i + 1], x[i + 2]], aal_tol).ok()
         })
         .collect()
-}
-
-/// [x², 2xy, y², 2x, 2y, 1]: Q(p) = 0 as a row in the coefficients (a, b, c, d, e, f).
-fn veronese_row(p: DVec2) -> [f64; 6] {
-    [
-        p.x * p.x,
-        2.0 * p.x * p.y,
-        p.y * p.y,
-        2.0 * p.x,
-        2.0 * p.y,
-        1.0,
-    ]
 }
 
 /// ½∇Q(p)·t = (a p.x + b p.y + d) t.x + (b p.x + c p.y + e) t.y = 0: the tangent at p is t's

@@ -28,6 +28,32 @@ pub enum GeomError {
     Cancelled,
 }
 
+/// A control polygon of at least `needed` points, all finite: the first check of every curve
+/// built from control points (`what` names the curve, as "a Bézier curve").
+pub(crate) fn check_control_points(
+    points: &[DVec2],
+    what: &'static str,
+    needed: usize,
+) -> Result<(), GeomError> {
+    if points.len() < needed {
+        return Err(Invalid::TooFew {
+            what,
+            items: "control points",
+            needed,
+            got: points.len(),
+        }
+        .into());
+    }
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(NonFinite::ControlPoint {
+            index,
+            point: points[index],
+        }
+        .into());
+    }
+    Ok(())
+}
+
 impl From<NonFinite> for GeomError {
     fn from(e: NonFinite) -> Self {
         GeomError::NonFinite(e)
@@ -349,6 +375,12 @@ pub enum Invalid {
     /// A path without pieces where one is needed.
     #[error("empty path")]
     EmptyPath,
+    /// A segment with a number of control points other than 2 to 4.
+    #[error("a segment of {points} points (lines, quadratics and cubics only)")]
+    SegmentPoints {
+        /// Its control points.
+        points: usize,
+    },
     /// A formula that does not parse, or a bad range.
     #[error("{0}")]
     Formula(Box<FormulaError>),
@@ -396,11 +428,19 @@ pub enum Degenerate {
         /// End.
         t1: f64,
     },
-    /// More inflection-free pieces than edges.
-    #[error("{inflections} inflections need at least {} edges, got {edges}", inflections + 1)]
+    /// More inflection-free pieces than edges: each piece between inflections and cusps needs
+    /// an edge of its own.
+    #[error(
+        "{} need{} at least {} edges, got {edges}",
+        split_points(inflections, cusps),
+        if inflections.len() + cusps.len() == 1 { "s" } else { "" },
+        inflections.len() + cusps.len() + 1
+    )]
     TooManyInflections {
-        /// Inflections (and cusps) of the curve.
-        inflections: usize,
+        /// The inflections' parameters.
+        inflections: Vec<f64>,
+        /// The cusps' parameters.
+        cusps: Vec<f64>,
         /// Edges n asked for.
         edges: usize,
     },
@@ -461,10 +501,16 @@ pub enum Degenerate {
         /// The corners' parameters.
         corners: Vec<f64>,
     },
+    /// A segment that is one point where a run needs its tangent.
+    #[error("the {which} segment is a point")]
+    PointSegment {
+        /// Which: "first", "last", "run's end".
+        which: &'static str,
+    },
     /// f' = 0 at a parameter (a cusp) where the operation needs a regular point.
-    #[error("cusp at t = {t}: f' = 0")]
+    #[error("a cusp at t = {t} (f' = 0)")]
     Cusp {
-        /// The parameter.
+        /// The parameter (of the segment or curve in question).
         t: f64,
     },
     /// f' = 0 somewhere on an interval.
@@ -551,6 +597,23 @@ impl Degenerate {
     }
 }
 
+/// "2 inflections at t = 0.2500, 0.7500 and 1 cusp at t = 0.5000".
+fn split_points(inflections: &[f64], cusps: &[f64]) -> String {
+    let part = |ts: &[f64], one: &str, many: &str| {
+        let name = if ts.len() == 1 { one } else { many };
+        format!("{} {name} at t = {}", ts.len(), list_params(ts))
+    };
+    match (inflections.is_empty(), cusps.is_empty()) {
+        (_, true) => part(inflections, "inflection", "inflections"),
+        (true, false) => part(cusps, "cusp", "cusps"),
+        (false, false) => format!(
+            "{} and {}",
+            part(inflections, "inflection", "inflections"),
+            part(cusps, "cusp", "cusps")
+        ),
+    }
+}
+
 /// Up to four parameters to 4 decimals, then "…".
 fn list_params(ts: &[f64]) -> String {
     let mut s: Vec<String> = ts.iter().take(4).map(|t| format!("{t:.4}")).collect();
@@ -564,7 +627,7 @@ fn list_params(ts: &[f64]) -> String {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoConvergence {
     /// No arc from a breakpoint is within ε.
-    #[error("no arc from t = {t} is within ε = {eps}")]
+    #[error("no arc from t = {t} is within ε = {eps:e}")]
     NoArcWithin {
         /// The breakpoint.
         t: f64,
@@ -584,6 +647,18 @@ pub enum NoConvergence {
         max_edges: usize,
         /// The accuracy.
         accuracy: f64,
+    },
+    /// No quadratic run is certified within the tolerance.
+    #[error("no run is certified within {tol} (the search gave up at its ceiling)")]
+    NoRunCertified {
+        /// The tolerance.
+        tol: f64,
+    },
+    /// No common segment count certifies every master of a font.
+    #[error("no common count certifies every master within {tol}")]
+    NoCommonCount {
+        /// The tolerance.
+        tol: f64,
     },
     /// The B-spline search lost its candidate.
     #[error("B-spline search lost its candidate")]
@@ -614,11 +689,34 @@ mod tests {
     }
 
     #[test]
-    fn inflections_need_one_edge_more() {
+    fn inflections_and_cusps_need_one_edge_more() {
         let e = Degenerate::TooManyInflections {
-            inflections: 3,
+            inflections: vec![0.25, 0.5, 0.75],
+            cusps: vec![],
             edges: 2,
         };
-        assert_eq!(e.to_string(), "3 inflections need at least 4 edges, got 2");
+        assert_eq!(
+            e.to_string(),
+            "3 inflections at t = 0.2500, 0.5000, 0.7500 need at least 4 edges, got 2"
+        );
+        let e = Degenerate::TooManyInflections {
+            inflections: vec![0.25],
+            cusps: vec![0.5, 1.0],
+            edges: 3,
+        };
+        assert_eq!(
+            e.to_string(),
+            "1 inflection at t = 0.2500 and 2 cusps at t = 0.5000, 1.0000 need at least 4 edges, \
+             got 3"
+        );
+        let e = Degenerate::TooManyInflections {
+            inflections: vec![],
+            cusps: vec![0.5],
+            edges: 1,
+        };
+        assert_eq!(
+            e.to_string(),
+            "1 cusp at t = 0.5000 needs at least 2 edges, got 1"
+        );
     }
 }

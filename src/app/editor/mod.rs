@@ -9,6 +9,7 @@
 pub mod commands;
 pub mod derived;
 pub mod files;
+pub mod glyph_picker;
 pub mod messages;
 pub mod panels;
 pub mod plots;
@@ -134,6 +135,8 @@ pub struct EditorApp {
     pub native_dialogs: bool,
     /// The last SVG import's report (what was skipped), shown until dismissed.
     pub import_report: Option<String>,
+    /// File → Open on a font: the glyph picker, while it is open.
+    pub glyph_picker: Option<glyph_picker::GlyphPicker>,
     /// Undo history and revision.
     pub history: History,
     /// Derived geometry.
@@ -255,6 +258,7 @@ impl EditorApp {
             canvas_notes: Vec::new(),
             native_dialogs: false,
             import_report: None,
+            glyph_picker: None,
             has_renderer: false,
             files: files::FileState::default(),
         }
@@ -293,6 +297,12 @@ impl EditorApp {
     /// The scene of the last frame.
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// The revision of [`Self::scene`] (the canvas uploads a scene whose revision it has not
+    /// seen).
+    pub fn scene_revision(&self) -> u64 {
+        self.scene_revision
     }
 
     /// The window title: "Conica — name" with " •" when there are unsaved changes.
@@ -775,27 +785,29 @@ impl EditorApp {
             let Some(e) = e.as_ref().filter(|_| it.visible) else {
                 continue;
             };
-            let mut note = |topic, full: &str| {
+            let mut note = |topic, err: Option<&derived::DerivedError>, full: String| {
                 notes.push(CanvasNote {
                     curve: ci,
                     topic,
-                    short: short_reason(topic, full),
-                    full: full.to_string(),
+                    short: short_reason(topic, err),
+                    full,
                 });
             };
             if wants_polyline && let Some(err) = &e.poly.error {
-                note(NoteTopic::Polyline, err);
+                note(NoteTopic::Polyline, Some(err), err.to_string());
             }
             if ov.fit
                 && let Some(err) = &e.fit.error
             {
-                note(NoteTopic::Fit, err);
+                note(NoteTopic::Fit, Some(err), err.to_string());
             }
             if e.simplified() {
                 note(
                     NoteTopic::Drawing,
+                    None,
                     "this curve needs more vertices at this zoom than the canvas draws per \
-                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)",
+                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)"
+                        .into(),
                 );
             }
         }
@@ -1094,8 +1106,15 @@ impl EditorApp {
         }
     }
 
-    /// Opens a project or SVG file (no prompt).
+    /// Opens a project or SVG file (no prompt); a font opens the glyph picker.
     pub fn open_path(&mut self, p: &std::path::Path) {
+        if crate::app::font::is_font_path(p) {
+            match crate::app::font::FontFile::open(p) {
+                Ok(f) => self.glyph_picker = Some(glyph_picker::GlyphPicker::new(f)),
+                Err(e) => self.status = Some(format!("cannot open: {e}")),
+            }
+            return;
+        }
         match files::open_file_with_report(p, self.settings.exact_arcs) {
             Ok((doc, project, report)) => {
                 self.load_document(doc, project.then(|| p.to_path_buf()));
@@ -1105,7 +1124,7 @@ impl EditorApp {
                 }
                 self.show_import_report(p, report);
             }
-            Err(e) => self.status = Some(e),
+            Err(e) => self.status = Some(e.to_string()),
         }
     }
 
@@ -1213,7 +1232,10 @@ impl EditorApp {
             }
             let picked = match purpose {
                 files::Purpose::Open => d
-                    .add_filter("Conica project or SVG", &["json", "svg"])
+                    .add_filter(
+                        "Conica project, SVG or font",
+                        &["json", "svg", "otf", "ttf"],
+                    )
                     .pick_file(),
                 files::Purpose::SaveAs => d.add_filter("Conica project", &["json"]).save_file(),
                 files::Purpose::ExportSvg => d.add_filter("SVG", &["svg"]).save_file(),
@@ -1234,24 +1256,24 @@ impl EditorApp {
 
     /// Writes the curvature data of the selected (else the first visible) curve as CSV
     /// ([`crate::app::curvature_csv`]), with the document's polyline settings.
-    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
         let item = self
             .selection
             .curve
             .and_then(|i| self.doc.curves.get(i))
             .or_else(|| self.doc.curves.iter().find(|c| c.visible))
-            .ok_or_else(|| "no curve to export".to_string())?;
+            .ok_or(files::FilesError::NoCurve)?;
         let p = crate::geom::aal::affine_arc_length_polyline(
             &item.curve,
             &crate::app::layers::aal_params(&self.doc.polyline),
         );
         let text = crate::app::curvature_csv::curvature_csv(&item.curve, 1000, p.as_ref().ok());
-        crate::app::fileio::atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+        Ok(crate::app::fileio::atomic_write(path, text.as_bytes())?)
     }
 
     /// Renders the canvas's current scene and view offscreen (the same pipelines) into a PNG
     /// of the canvas's size, written atomically.
-    pub fn export_png(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_png(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
         let size = self
             .last_xf
             .map(|x| x.rect.size())
@@ -1260,13 +1282,11 @@ impl EditorApp {
             size.x.round().max(1.0) as u32,
             size.y.round().max(1.0) as u32,
         );
-        let mut r = crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+        let mut r = crate::render::OffscreenRenderer::new()?;
         let bg = Palette::of(self.settings.theme).background;
-        let img = r
-            .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)
-            .map_err(|e| e.to_string())?;
-        let bytes = crate::render::encode_png(&img).map_err(|e| e.to_string())?;
-        crate::app::fileio::atomic_write(path, &bytes).map_err(|e| e.to_string())
+        let img = r.render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)?;
+        let bytes = crate::render::encode_png(&img)?;
+        Ok(crate::app::fileio::atomic_write(path, &bytes)?)
     }
 
     /// Acts on a file chosen in a dialog.
@@ -1299,8 +1319,62 @@ impl EditorApp {
         }
     }
 
+    /// The glyph picker's choice: open the glyphs as a new document or add their contours.
+    pub fn picked_glyphs(&mut self, action: glyph_picker::PickerAction) {
+        use glyph_picker::PickerAction;
+        let Some(picker) = self.glyph_picker.take() else {
+            return;
+        };
+        let (names, add) = match action {
+            PickerAction::Open(n) => (n, false),
+            PickerAction::Add(n) => (n, true),
+            PickerAction::Cancel => return,
+        };
+        let font = &picker.font;
+        let glyphs: Result<Vec<_>, _> = names.iter().map(|n| font.glyph(n)).collect();
+        let doc = glyphs.map_err(|e| e.to_string()).and_then(|g| {
+            crate::app::font::glyphs_document(&g, font.units_per_em()).map_err(|e| e.to_string())
+        });
+        match doc {
+            Ok(d) if d.curves.is_empty() => {
+                self.status = Some(format!(
+                    "{}: no contours in {}",
+                    font.path().display(),
+                    names.join(", ")
+                ));
+            }
+            Ok(d) if add => {
+                let n = d.curves.len();
+                self.apply_command(
+                    Command::AddCurves {
+                        index: self.doc.curves.len(),
+                        items: d.curves,
+                    },
+                    "Add glyphs",
+                );
+                self.status = Some(format!("added {n} contour(s) of {}", names.join(", ")));
+            }
+            Ok(d) => {
+                let path = font.path().to_path_buf();
+                self.load_document(d, None);
+                files::push_recent(&mut self.settings.recent, &path);
+                self.status = Some(format!(
+                    "opened {} from {}",
+                    names.join(", "),
+                    path.display()
+                ));
+            }
+            Err(e) => self.status = Some(format!("cannot open glyphs: {e}")),
+        }
+    }
+
     /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
     fn file_ui(&mut self, ctx: &egui::Context) {
+        if let Some(p) = &mut self.glyph_picker
+            && let Some(action) = p.show(ctx)
+        {
+            self.picked_glyphs(action);
+        }
         if let Some(text) = self.import_report.clone() {
             let mut close = false;
             egui::Window::new("Import report")
