@@ -28,6 +28,32 @@ pub enum GeomError {
     Cancelled,
 }
 
+/// A control polygon of at least `needed` points, all finite: the first check of every curve
+/// built from control points (`what` names the curve, as "a Bézier curve").
+pub(crate) fn check_control_points(
+    points: &[DVec2],
+    what: &'static str,
+    needed: usize,
+) -> Result<(), GeomError> {
+    if points.len() < needed {
+        return Err(Invalid::TooFew {
+            what,
+            items: "control points",
+            needed,
+            got: points.len(),
+        }
+        .into());
+    }
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(NonFinite::ControlPoint {
+            index,
+            point: points[index],
+        }
+        .into());
+    }
+    Ok(())
+}
+
 impl From<NonFinite> for GeomError {
     fn from(e: NonFinite) -> Self {
         GeomError::NonFinite(e)
@@ -349,6 +375,12 @@ pub enum Invalid {
     /// A path without pieces where one is needed.
     #[error("empty path")]
     EmptyPath,
+    /// A segment with a number of control points other than 2 to 4.
+    #[error("a segment of {points} points (lines, quadratics and cubics only)")]
+    SegmentPoints {
+        /// Its control points.
+        points: usize,
+    },
     /// A formula that does not parse, or a bad range.
     #[error("{0}")]
     Formula(Box<FormulaError>),
@@ -468,6 +500,18 @@ pub enum Degenerate {
         cause: Box<Degenerate>,
         /// The corners' parameters.
         corners: Vec<f64>,
+    },
+    /// A segment that is one point where a run needs its tangent.
+    #[error("the {which} segment is a point")]
+    PointSegment {
+        /// Which: "first", "last", "run's end".
+        which: &'static str,
+    },
+    /// f' = 0 at a parameter (a cusp) where the operation needs a regular point.
+    #[error("a cusp at t = {t} (f' = 0)")]
+    Cusp {
+        /// The parameter (of the segment or curve in question).
+        t: f64,
     },
     /// f' = 0 somewhere on an interval.
     #[error("singular curve point (f' = 0) on [{t0}, {t1}]")]
@@ -603,6 +647,18 @@ pub enum NoConvergence {
         max_edges: usize,
         /// The accuracy.
         accuracy: f64,
+    },
+    /// No quadratic run is certified within the tolerance.
+    #[error("no run is certified within {tol} (the search gave up at its ceiling)")]
+    NoRunCertified {
+        /// The tolerance.
+        tol: f64,
+    },
+    /// No common segment count certifies every master of a font.
+    #[error("no common count certifies every master within {tol}")]
+    NoCommonCount {
+        /// The tolerance.
+        tol: f64,
     },
     /// The B-spline search lost its candidate.
     #[error("B-spline search lost its candidate")]

@@ -25,7 +25,7 @@ use norad::{ContourPoint, PointType};
 use rayon::prelude::*;
 
 use super::{Contour, FontError, FontFile, Segment, ufo};
-use crate::geom::GeomError;
+use crate::geom::{Degenerate, GeomError, NoConvergence};
 use crate::geom::quadratic_run::target::{as_cubic, cubic_segment, end_tangent, start_tangent};
 use crate::geom::quadratic_run::{
     CertifiedRun, QuadraticRun, RunOptions, Target, minimal_run, run_with_count,
@@ -224,9 +224,7 @@ fn run_target(
     };
     match (t0, t1) {
         (Some(a), Some(b)) => Ok((target, (a, b))),
-        _ => Err(GeomError::Degenerate(
-            "a segment at the run's end is a point".into(),
-        )),
+        _ => Err(Degenerate::PointSegment { which: "run's end" }.into()),
     }
 }
 
@@ -444,9 +442,7 @@ fn segment_chain(
                 let c = t.segments()[0];
                 let a = cubic_segment(&c, 0.0, 0.5);
                 let b = cubic_segment(&c, 0.5, 1.0);
-                let mid = end_tangent(&a).ok_or_else(|| {
-                    GeomError::Degenerate("a cubic with a cusp at its middle".into())
-                })?;
+                let mid = end_tangent(&a).ok_or(Degenerate::Cusp { t: 0.5 })?;
                 left.push((Target::new(vec![a])?, (*t0, mid)));
                 right.push((Target::new(vec![b])?, (mid, *t1)));
             }
@@ -494,9 +490,7 @@ fn compatible_runs(
         }
         n += 1;
     }
-    Err(GeomError::NoConvergence(format!(
-        "no common count certifies every master within {tol}"
-    )))
+    Err(NoConvergence::NoCommonCount { tol }.into())
 }
 
 /// One converted glyph.

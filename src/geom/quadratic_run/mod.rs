@@ -29,7 +29,7 @@ pub use fit::{Fitted, fit_run};
 pub use run::QuadraticRun;
 pub use target::Target;
 
-use crate::geom::curve::GeomError;
+use crate::geom::error::{Degenerate, GeomError, Invalid, NoConvergence};
 
 /// The relative slack ρ of the branch and bound: halving stops when the bound is within (1 + ρ)
 /// of the largest |E| met at a point (a 1 % looser test costs about 0.3 % more points, since the
@@ -78,9 +78,9 @@ impl Default for RunOptions {
 pub fn end_tangents(target: &Target) -> Result<(DVec2, DVec2), GeomError> {
     let segs = target.segments();
     let t0 = target::start_tangent(&segs[0])
-        .ok_or_else(|| GeomError::Degenerate("the first segment is a point".into()))?;
+        .ok_or(Degenerate::PointSegment { which: "first" })?;
     let t1 = target::end_tangent(&segs[segs.len() - 1])
-        .ok_or_else(|| GeomError::Degenerate("the last segment is a point".into()))?;
+        .ok_or(Degenerate::PointSegment { which: "last" })?;
     Ok((t0, t1))
 }
 
@@ -144,9 +144,12 @@ pub fn minimal_run(
     opts: &RunOptions,
 ) -> Result<CertifiedRun, GeomError> {
     if !(tol.is_finite() && tol > 0.0) {
-        return Err(GeomError::Invalid(format!(
-            "tolerance must be positive, got {tol}"
-        )));
+        return Err(Invalid::Tolerance {
+            name: "tolerance",
+            allowed: "finite and > 0",
+            value: tol,
+        }
+        .into());
     }
     if is_straight(target) {
         let run = QuadraticRun {
@@ -166,11 +169,7 @@ pub fn minimal_run(
     let pass = |n: usize| -> Option<(Fitted, Bound)> {
         trial(target, n, tol, tangents, opts).filter(|(_, b)| b.upper <= tol)
     };
-    let fail_error = || {
-        GeomError::NoConvergence(format!(
-            "no run is certified within {tol} (the search gave up at its ceiling)"
-        ))
-    };
+    let fail_error = || GeomError::NoConvergence(NoConvergence::NoRunCertified { tol });
     if let Some(h) = hint.filter(|&h| h >= 1) {
         let mut hi = h.min(MAX_OFF);
         let ceiling = (2 * h + 8).min(MAX_OFF);

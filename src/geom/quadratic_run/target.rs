@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 
-use crate::geom::curve::GeomError;
+use crate::geom::error::{GeomError, Invalid, NonFinite};
 
 /// A chain of cubic segments, consecutive ones sharing end points.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,10 +22,10 @@ pub fn as_cubic(points: &[DVec2]) -> Result<[DVec2; 4], GeomError> {
             *b,
         ]),
         [a, b, c, d] => Ok([*a, *b, *c, *d]),
-        _ => Err(GeomError::Invalid(format!(
-            "a segment of {} points (lines, quadratics and cubics only)",
-            points.len()
-        ))),
+        _ => Err(Invalid::SegmentPoints {
+            points: points.len(),
+        }
+        .into()),
     }
 }
 
@@ -50,16 +50,31 @@ impl Target {
     /// A chain of cubics. Errors: empty, non-finite, or a gap between consecutive segments.
     pub fn new(segs: Vec<[DVec2; 4]>) -> Result<Self, GeomError> {
         if segs.is_empty() {
-            return Err(GeomError::Invalid("no segment".into()));
+            return Err(Invalid::TooFew {
+                what: "a run",
+                items: "segments",
+                needed: 1,
+                got: 0,
+            }
+            .into());
         }
-        if segs.iter().flatten().any(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite("segment control point".into()));
+        if let Some(i) = segs.iter().flatten().position(|p| !p.is_finite()) {
+            return Err(NonFinite::PathControlPoint {
+                segment: i / 4,
+                index: i % 4,
+                point: segs[i / 4][i % 4],
+            }
+            .into());
         }
-        for w in segs.windows(2) {
+        for (i, w) in segs.windows(2).enumerate() {
             if w[0][3] != w[1][0] {
-                return Err(GeomError::Invalid(
-                    "consecutive segments do not share their end point".into(),
-                ));
+                return Err(Invalid::NotConnected {
+                    from: i,
+                    to: i + 1,
+                    gap: (w[1][0] - w[0][3]).length(),
+                    tolerance: 0.0,
+                }
+                .into());
             }
         }
         Ok(Self { segs })
