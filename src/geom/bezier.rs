@@ -5,7 +5,7 @@
 use glam::{DAffine2, DVec2};
 
 use super::curve::{Derivs, MAX_DERIV, ParamCurve};
-use super::error::{GeomError, Invalid, NonFinite};
+use super::error::GeomError;
 
 /// The highest degree the editor and the tests exercise; the code itself has no limit.
 pub const MAX_DEGREE: usize = 20;
@@ -52,22 +52,7 @@ pub fn binomial(n: usize, k: usize) -> f64 {
 impl Bezier {
     /// A Bézier from its control points: at least 2, all finite.
     pub fn new(points: Vec<DVec2>) -> Result<Self, GeomError> {
-        if points.len() < 2 {
-            return Err(Invalid::TooFew {
-                what: "a Bézier curve",
-                items: "control points",
-                needed: 2,
-                got: points.len(),
-            }
-            .into());
-        }
-        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-            return Err(NonFinite::ControlPoint {
-                index,
-                point: points[index],
-            }
-            .into());
-        }
+        crate::geom::error::check_control_points(&points, "a Bézier curve", 2)?;
         Ok(Self { points })
     }
 

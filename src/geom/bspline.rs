@@ -15,7 +15,7 @@ use glam::DVec2;
 
 use super::bezier::Bezier;
 use super::curve::{Derivs, MAX_DERIV, ParamCurve, det};
-use super::error::{Degenerate, GeomError, Invalid, NonFinite};
+use super::error::{Degenerate, GeomError, NonFinite};
 
 /// A uniform quadratic B-spline curve, given by its control polygon (at least 3 finite points).
 /// Serialises as `{"control": [[x, y], …]}`; deserialisation validates like [`Self::new`].
@@ -58,22 +58,7 @@ impl QuadraticBSpline {
     /// a NaN or infinite coordinate ([`GeomError::NonFinite`]). Coincident points are allowed
     /// (the curve then has a point with zero velocity, where curvature reports an error).
     pub fn new(control: Vec<DVec2>) -> Result<Self, GeomError> {
-        if control.len() < 3 {
-            return Err(Invalid::TooFew {
-                what: "a quadratic B-spline",
-                items: "control points",
-                needed: 3,
-                got: control.len(),
-            }
-            .into());
-        }
-        if let Some(index) = control.iter().position(|p| !p.is_finite()) {
-            return Err(NonFinite::ControlPoint {
-                index,
-                point: control[index],
-            }
-            .into());
-        }
+        crate::geom::error::check_control_points(&control, "a quadratic B-spline", 3)?;
         Ok(Self { control })
     }
 

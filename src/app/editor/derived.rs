@@ -26,7 +26,7 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
@@ -152,9 +152,8 @@ pub fn polyline_derived(
     curve: &AnyCurve,
     settings: &PolylineSettings,
     samples: &[Sample],
-) -> Result<PolylineDerived, String> {
-    let aal =
-        affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
+) -> Result<PolylineDerived, DerivedError> {
+    let aal = affine_arc_length_polyline(curve, &aal_params(settings))?;
     let vertices = aal.vertices.clone();
     Ok(PolylineDerived {
         settings: settings.clone(),
@@ -190,7 +189,7 @@ pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
 
 /// The optimal parabolic or conic spline of `curve` within the settings' ε
 /// (`optimal_parabolic_spline` / `optimal_conic_spline`, exactly as `geom` computes it).
-pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, String> {
+pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, DerivedError> {
     fit_derived_observed(curve, settings, &mut |_| true)
 }
 
@@ -201,11 +200,10 @@ pub fn fit_derived_observed(
     curve: &AnyCurve,
     settings: &FitSettings,
     observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<FitDerived, String> {
+) -> Result<FitDerived, DerivedError> {
     let tol = fit_tolerance(settings);
     let kind = crate::app::layers::spline_kind(settings.kind);
-    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)
-        .map_err(|e| e.to_string())?;
+    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)?;
     let arcs = spline
         .arcs
         .iter()
@@ -239,9 +237,12 @@ pub struct PsiDerived {
 pub const PSI_POINTS: usize = 48;
 
 /// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
-pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
+pub fn psi_derived(
+    curve: &AnyCurve,
+    poly: &PolylineDerived,
+) -> Result<PsiDerived, DerivedError> {
     let pieces = &poly.aal.pieces;
-    let first = pieces.first().ok_or("no polyline piece")?;
+    let first = pieces.first().ok_or(DerivedError::NoPolylinePiece)?;
     // Around the optimum: a tenth of the golden section's initial bracket on each side (further
     // out the construction often leaves the curve and ψ is undefined).
     let (b0, b1) = first.golden.initial_bracket;
@@ -329,12 +330,24 @@ pub fn curve_size(curve: &AnyCurve) -> f64 {
     if d.is_finite() { d } else { 0.0 }
 }
 
-/// The message for a curve that does not evaluate at `t`.
-pub fn undefined_message(t: f64) -> String {
-    format!(
+/// Why a derived result (polyline, fit, ψ plot) is missing: shown in its place.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DerivedError {
+    /// The geometry refused the curve (`geom`'s kind and data).
+    #[error(transparent)]
+    Geom(#[from] GeomError),
+    /// The curve does not evaluate at a parameter (its formula or range).
+    #[error(
         "the curve is not defined at t = {t:.6} (a coordinate or a derivative is not a finite \
          number): change its formula or its range"
-    )
+    )]
+    Undefined {
+        /// The first parameter found where it does not evaluate.
+        t: f64,
+    },
+    /// The polyline has no piece to plot ψ(t1) of.
+    #[error("no polyline piece")]
+    NoPolylinePiece,
 }
 
 /// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
@@ -579,8 +592,8 @@ pub struct Slot<K, R> {
     /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
-    pub error: Option<String>,
-    worker: Worker<(Result<R, String>, f64)>,
+    pub error: Option<DerivedError>,
+    worker: Worker<(Result<R, DerivedError>, f64)>,
     queued: Option<K>,
     last_ms: f64,
     /// Completed computations (synchronous or background).
@@ -610,7 +623,7 @@ where
     K: Clone + PartialEq + Send + 'static,
     R: Send + 'static,
 {
-    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, String>) {
+    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, DerivedError>) {
         self.worker.submit(move |ctl| {
             let t0 = Instant::now();
             let r = compute(&key, ctl);
@@ -634,7 +647,7 @@ where
         want: Option<K>,
         policy: BackgroundPolicy,
         cost_ratio: f64,
-        compute: fn(&K, &JobCtl) -> Result<R, String>,
+        compute: fn(&K, &JobCtl) -> Result<R, DerivedError>,
     ) -> bool {
         let mut changed = false;
         let Some(want) = want else {
@@ -708,20 +721,20 @@ where
         changed
     }
 
-    /// Brings the slot to `want` with the error `msg` instead of computing it (its input is
+    /// Brings the slot to `want` with the error `err` instead of computing it (its input is
     /// known to have no result). Returns true when the value or error changed.
-    pub fn fail(&mut self, want: K, msg: String) -> bool {
-        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&msg) {
+    pub fn fail(&mut self, want: K, err: DerivedError) -> bool {
+        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&err) {
             return false;
         }
         self.worker.supersede();
         self.queued = None;
         self.key = Some(want);
-        self.set(Err(msg));
+        self.set(Err(err));
         true
     }
 
-    fn set(&mut self, r: Result<R, String>) {
+    fn set(&mut self, r: Result<R, DerivedError>) {
         self.runs += 1;
         match r {
             Ok(v) => {
@@ -759,11 +772,11 @@ where
 
 type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
 
-fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, String> {
+fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, DerivedError> {
     polyline_derived(&k.0, &k.1, &k.2.0.samples)
 }
 
-fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, String> {
+fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, DerivedError> {
     // Progress is the fraction of the domain covered by accepted arcs; a newer request cancels.
     fit_derived_observed(&k.0, &k.1, &mut |f| {
         ctl.set_progress(f as f32);
@@ -771,7 +784,10 @@ fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, 
     })
 }
 
-fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>), _ctl: &JobCtl) -> Result<PsiDerived, String> {
+fn compute_psi(
+    k: &(AnyCurve, ById<PolylineDerived>),
+    _ctl: &JobCtl,
+) -> Result<PsiDerived, DerivedError> {
     psi_derived(&k.0, &k.1.0)
 }
 
@@ -1013,7 +1029,7 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            let undefined = e.smooth.undefined_at.map(undefined_message);
+            let undefined = e.smooth.undefined_at.map(|t| DerivedError::Undefined { t });
             changed |= match (&poly_want, &undefined) {
                 (Some(w), Some(msg)) => e.poly.fail(w.clone(), msg.clone()),
                 _ => e
@@ -1184,7 +1200,7 @@ mod tests {
     static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
 
     /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
-    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, String> {
+    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, DerivedError> {
         CALLS[k.1].fetch_add(1, Ordering::SeqCst);
         std::thread::sleep(Duration::from_millis(k.0));
         Ok(k.1)
@@ -1239,17 +1255,17 @@ mod tests {
 
     #[test]
     fn an_error_replaces_the_value_by_its_message() {
-        fn fails(_: &u8, _: &JobCtl) -> Result<u8, String> {
-            Err("no".into())
+        fn fails(_: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
+            Err(DerivedError::NoPolylinePiece)
         }
-        fn ok(k: &u8, _: &JobCtl) -> Result<u8, String> {
+        fn ok(k: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
             Ok(*k)
         }
         let mut s: Slot<u8, u8> = Slot::default();
         s.update(Some(1), BackgroundPolicy::Never, 1.0, ok);
         s.update(Some(2), BackgroundPolicy::Never, 1.0, fails);
         assert!(s.value.is_none());
-        assert_eq!(s.error.as_deref(), Some("no"));
+        assert_eq!(s.error, Some(DerivedError::NoPolylinePiece));
         s.update(Some(3), BackgroundPolicy::Never, 1.0, ok);
         assert_eq!(s.value.as_deref(), Some(&3));
         assert!(s.error.is_none());

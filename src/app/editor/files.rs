@@ -11,10 +11,35 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use crate::app::document::Document;
-use crate::app::fileio::{AutosaveLimiter, RecoveryEntry, RecoveryStore, atomic_write};
+use crate::app::fileio::{
+    AutosaveLimiter, FileError, RecoveryEntry, RecoveryStore, atomic_write,
+};
 use crate::app::project::{ProjectError, read_project};
-use crate::app::svg_export::{ExportOptions, Style, document_layer, export_svg};
-use crate::app::svg_import::{ImportOptions, import_svg_file};
+use crate::app::svg_export::{ExportError, ExportOptions, Style, document_layer, export_svg};
+use crate::app::svg_import::{ImportOptions, SvgImportError, import_svg_file};
+
+/// Why a file could not be opened or written from the editor (each kind's own message).
+#[derive(Debug, thiserror::Error)]
+pub enum FilesError {
+    /// The SVG importer refused the file.
+    #[error(transparent)]
+    Import(#[from] SvgImportError),
+    /// The file is not a project file (nor a bare document).
+    #[error(transparent)]
+    Project(#[from] ProjectError),
+    /// The SVG exporter refused the document.
+    #[error(transparent)]
+    Export(#[from] ExportError),
+    /// Reading or writing the file failed.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// An export of curve data with no curve to take it from.
+    #[error("no curve to export")]
+    NoCurve,
+    /// The offscreen renderer failed (no adapter, device lost, bad size).
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+}
 
 /// Most recent files remembered.
 pub const MAX_RECENT: usize = 8;
@@ -22,7 +47,7 @@ pub const MAX_RECENT: usize = 8;
 /// Reads a file into a document: `.svg` through the SVG importer, anything else as a project
 /// file (a bare document JSON, like the embedded default, is accepted too). Returns the document
 /// and whether it came from a project file (an imported SVG has no project path to save to).
-pub fn open_file(path: &Path) -> Result<(Document, bool), String> {
+pub fn open_file(path: &Path) -> Result<(Document, bool), FilesError> {
     open_file_with_report(path, false).map(|(d, project, _)| (d, project))
 }
 
@@ -31,7 +56,7 @@ pub fn open_file(path: &Path) -> Result<(Document, bool), String> {
 pub fn open_file_with_report(
     path: &Path,
     exact_arcs: bool,
-) -> Result<(Document, bool, String), String> {
+) -> Result<(Document, bool, String), FilesError> {
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
@@ -40,31 +65,35 @@ pub fn open_file_with_report(
             exact_arcs,
             ..ImportOptions::default()
         };
-        let imp = import_svg_file(path, &opts).map_err(|e| e.to_string())?;
+        let imp = import_svg_file(path, &opts)?;
         return Ok((imp.document, false, imp.report.to_string()));
     }
     open_project_or_bare(path).map(|(d, p)| (d, p, String::new()))
 }
 
-fn open_project_or_bare(path: &Path) -> Result<(Document, bool), String> {
+fn open_project_or_bare(path: &Path) -> Result<(Document, bool), FilesError> {
     match read_project(path) {
         Ok(d) => Ok((d, true)),
         Err(e @ ProjectError::BadVersion { .. }) => {
             // A bare document (no version wrapper)?
-            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+            let text = std::fs::read_to_string(path).map_err(|io| FileError::Io {
+                path: path.to_path_buf(),
+                action: "read",
+                message: io.to_string(),
+            })?;
             serde_json::from_str::<Document>(&text)
                 .map(|d| (d, true))
-                .map_err(|_| e.to_string())
+                .map_err(|_| e.into())
         }
-        Err(e) => Err(e.to_string()),
+        Err(e) => Err(e.into()),
     }
 }
 
 /// Writes the document's curves as SVG.
-pub fn export_svg_file(path: &Path, doc: &Document) -> Result<(), String> {
+pub fn export_svg_file(path: &Path, doc: &Document) -> Result<(), FilesError> {
     let layer = document_layer(doc, Style::default());
-    let (text, _) = export_svg(&[layer], &ExportOptions::default()).map_err(|e| e.to_string())?;
-    atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+    let (text, _) = export_svg(&[layer], &ExportOptions::default())?;
+    Ok(atomic_write(path, text.as_bytes())?)
 }
 
 /// Writes the visible curves and the overlays shown on the canvas that SVG can hold (control
@@ -74,7 +103,7 @@ pub fn export_svg_layers_file(
     path: &Path,
     doc: &Document,
     pal: &super::theme::Palette,
-) -> Result<(), String> {
+) -> Result<(), FilesError> {
     use super::theme::OverlayId;
     use crate::app::layers::{LayerKind, build_layers};
     let o = &doc.overlays;
@@ -110,10 +139,9 @@ pub fn export_svg_layers_file(
         };
         l.style.stroke = colour(id.map_or(pal.curve, |id| pal.overlay(id)));
     }
-    let (mut text, _) =
-        export_svg(&layers, &ExportOptions::default()).map_err(|e| e.to_string())?;
+    let (mut text, _) = export_svg(&layers, &ExportOptions::default())?;
     crate::app::svg_export::insert_comments(&mut text, report.notes.iter().chain(&report.warnings));
-    atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+    Ok(atomic_write(path, text.as_bytes())?)
 }
 
 /// What a file dialog is for.

@@ -5,6 +5,9 @@
 
 use std::borrow::Cow;
 
+use super::derived::DerivedError;
+use crate::geom::{Degenerate, GeomError, Invalid, NoConvergence};
+
 /// Seconds a status message stays when nothing else happens.
 pub const STATUS_SECONDS: f64 = 10.0;
 /// Seconds after which a change of the document clears a status message.
@@ -124,37 +127,55 @@ pub struct CanvasNote {
     pub full: String,
 }
 
-/// The short form of an overlay's error message: what went wrong and what to do, in a few
-/// words.
-pub fn short_reason(topic: NoteTopic, full: &str) -> String {
-    let m = full.to_lowercase();
+/// The short form of an overlay's note: what went wrong and what to do, in a few words, chosen
+/// by the error's kind (`None` for a drawing note, which has no error).
+pub fn short_reason(topic: NoteTopic, err: Option<&DerivedError>) -> String {
     let what = match topic {
         NoteTopic::Polyline => "no AAL polyline",
         NoteTopic::Fit => "no spline fit",
         NoteTopic::Drawing => "drawing simplified",
     };
-    let why = if topic == NoteTopic::Drawing {
-        "too many vertices at this zoom"
-    } else if m.contains("corner") {
-        "the curve has corners: split it there"
-    } else if m.contains("straight") {
-        "the curve is straight here (affine length 0)"
-    } else if m.contains("cusp") {
-        "a cusp: split the curve there"
-    } else if m.contains("point") && m.contains("single") {
-        "the curve is a single point"
-    } else if m.contains("past the curve") || m.contains("runs past") {
-        "fewer edges (n) or more samples may help"
-    } else if m.contains("too short") || m.contains("too few") {
-        "fewer edges (n)"
-    } else if m.contains("non-finite") || m.contains("nan") {
-        "the curve does not evaluate everywhere"
-    } else if m.contains("tolerance") {
-        "try a larger tolerance"
-    } else {
-        "hover for details"
+    let why = match err {
+        _ if topic == NoteTopic::Drawing => "too many vertices at this zoom",
+        None | Some(DerivedError::NoPolylinePiece) => "hover for details",
+        Some(DerivedError::Undefined { .. }) => "the curve does not evaluate everywhere",
+        Some(DerivedError::Geom(g)) => remedy(g),
     };
     format!("{what}: {why}")
+}
+
+/// What to do about a geometry error, by its kind.
+fn remedy(err: &GeomError) -> &'static str {
+    const CUSP: &str = "a cusp: split the curve there";
+    match err {
+        GeomError::Degenerate(d) => match d {
+            Degenerate::AtCorners { .. } => "the curve has corners: split it there",
+            Degenerate::Straight
+            | Degenerate::NearlyStraight { .. }
+            | Degenerate::StraightPiece { .. }
+            | Degenerate::ClosedStraightPiece { .. } => {
+                "the curve is straight here (affine length 0)"
+            }
+            Degenerate::Cusp { .. } | Degenerate::Singular { .. } | Degenerate::ZeroVelocity => {
+                CUSP
+            }
+            Degenerate::TooManyInflections { cusps, .. } if !cusps.is_empty() => CUSP,
+            Degenerate::TooManyInflections { .. } => "more edges (n): one per inflection-free piece",
+            Degenerate::SinglePoint => "the curve is a single point",
+            Degenerate::RunsPastEnd { .. }
+            | Degenerate::MissesEnd { .. }
+            | Degenerate::LeavesCurve { .. } => "fewer edges (n) or more samples may help",
+            Degenerate::AalTooShort => "fewer edges (n)",
+            _ => "hover for details",
+        },
+        GeomError::Invalid(
+            Invalid::TooFew { .. } | Invalid::SamplesForEdges { .. } | Invalid::SamplesForPieces { .. },
+        ) => "fewer edges (n)",
+        GeomError::Invalid(Invalid::Tolerance { .. })
+        | GeomError::NoConvergence(NoConvergence::NoArcWithin { .. }) => "try a larger tolerance",
+        GeomError::NonFinite(_) => "the curve does not evaluate everywhere",
+        _ => "hover for details",
+    }
 }
 
 #[cfg(test)]
@@ -191,17 +212,44 @@ mod tests {
     }
 
     #[test]
-    fn short_reasons_name_the_remedy() {
+    fn short_reasons_name_the_remedy_of_the_kind() {
+        let geom = |e: GeomError| short_reason(NoteTopic::Polyline, Some(&DerivedError::Geom(e)));
+        let corners = Degenerate::AtCorners {
+            cause: Box::new(Degenerate::RunsPastEnd {
+                piece: 0,
+                tau: 1.5,
+                n: 8,
+            }),
+            corners: vec![1.0, 2.0],
+        };
         assert_eq!(
-            short_reason(
-                NoteTopic::Polyline,
-                "the construction needs a curve without corners: corners at t = 1, 2; split there"
-            ),
+            geom(corners.into()),
             "no AAL polyline: the curve has corners: split it there"
         );
-        assert!(
-            short_reason(NoteTopic::Fit, "degenerate curve: the curve is straight")
-                .contains("straight")
+        assert_eq!(
+            short_reason(NoteTopic::Fit, Some(&DerivedError::Geom(Degenerate::Straight.into()))),
+            "no spline fit: the curve is straight here (affine length 0)"
+        );
+        let inflections = |cusps: Vec<f64>| Degenerate::TooManyInflections {
+            inflections: vec![0.25],
+            cusps,
+            edges: 1,
+        };
+        assert_eq!(
+            geom(inflections(vec![0.5]).into()),
+            "no AAL polyline: a cusp: split the curve there"
+        );
+        assert_eq!(
+            geom(inflections(vec![]).into()),
+            "no AAL polyline: more edges (n): one per inflection-free piece"
+        );
+        assert_eq!(
+            short_reason(NoteTopic::Fit, Some(&DerivedError::Undefined { t: 0.5 })),
+            "no spline fit: the curve does not evaluate everywhere"
+        );
+        assert_eq!(
+            short_reason(NoteTopic::Drawing, None),
+            "drawing simplified: too many vertices at this zoom"
         );
     }
 }

@@ -785,27 +785,29 @@ impl EditorApp {
             let Some(e) = e.as_ref().filter(|_| it.visible) else {
                 continue;
             };
-            let mut note = |topic, full: &str| {
+            let mut note = |topic, err: Option<&derived::DerivedError>, full: String| {
                 notes.push(CanvasNote {
                     curve: ci,
                     topic,
-                    short: short_reason(topic, full),
-                    full: full.to_string(),
+                    short: short_reason(topic, err),
+                    full,
                 });
             };
             if wants_polyline && let Some(err) = &e.poly.error {
-                note(NoteTopic::Polyline, err);
+                note(NoteTopic::Polyline, Some(err), err.to_string());
             }
             if ov.fit
                 && let Some(err) = &e.fit.error
             {
-                note(NoteTopic::Fit, err);
+                note(NoteTopic::Fit, Some(err), err.to_string());
             }
             if e.simplified() {
                 note(
                     NoteTopic::Drawing,
+                    None,
                     "this curve needs more vertices at this zoom than the canvas draws per \
-                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)",
+                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)"
+                        .into(),
                 );
             }
         }
@@ -1122,7 +1124,7 @@ impl EditorApp {
                 }
                 self.show_import_report(p, report);
             }
-            Err(e) => self.status = Some(e),
+            Err(e) => self.status = Some(e.to_string()),
         }
     }
 
@@ -1254,24 +1256,24 @@ impl EditorApp {
 
     /// Writes the curvature data of the selected (else the first visible) curve as CSV
     /// ([`crate::app::curvature_csv`]), with the document's polyline settings.
-    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
         let item = self
             .selection
             .curve
             .and_then(|i| self.doc.curves.get(i))
             .or_else(|| self.doc.curves.iter().find(|c| c.visible))
-            .ok_or_else(|| "no curve to export".to_string())?;
+            .ok_or(files::FilesError::NoCurve)?;
         let p = crate::geom::aal::affine_arc_length_polyline(
             &item.curve,
             &crate::app::layers::aal_params(&self.doc.polyline),
         );
         let text = crate::app::curvature_csv::curvature_csv(&item.curve, 1000, p.as_ref().ok());
-        crate::app::fileio::atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+        Ok(crate::app::fileio::atomic_write(path, text.as_bytes())?)
     }
 
     /// Renders the canvas's current scene and view offscreen (the same pipelines) into a PNG
     /// of the canvas's size, written atomically.
-    pub fn export_png(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_png(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
         let size = self
             .last_xf
             .map(|x| x.rect.size())
@@ -1280,13 +1282,12 @@ impl EditorApp {
             size.x.round().max(1.0) as u32,
             size.y.round().max(1.0) as u32,
         );
-        let mut r = crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+        let mut r = crate::render::OffscreenRenderer::new()?;
         let bg = Palette::of(self.settings.theme).background;
         let img = r
-            .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)
-            .map_err(|e| e.to_string())?;
-        let bytes = crate::render::encode_png(&img).map_err(|e| e.to_string())?;
-        crate::app::fileio::atomic_write(path, &bytes).map_err(|e| e.to_string())
+            .render(&self.scene, &Camera::new(self.centre, self.zoom), w, h, bg)?;
+        let bytes = crate::render::encode_png(&img)?;
+        Ok(crate::app::fileio::atomic_write(path, &bytes)?)
     }
 
     /// Acts on a file chosen in a dialog.

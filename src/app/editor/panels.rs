@@ -583,7 +583,7 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
-            let t = super::messages::displayable(ui.ctx(), err).into_owned();
+            let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
         } else if let Some(pl) = &e.polyline {
             ui.small(format!(
@@ -630,7 +630,7 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
     if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
-            let t = super::messages::displayable(ui.ctx(), err).into_owned();
+            let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {t}"));
         }
         if let Some(fd) = e.fit() {

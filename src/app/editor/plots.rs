@@ -313,14 +313,22 @@ pub fn show_plot(
     };
     match tab {
         PlotTab::Psi if entry.psi.value.is_none() => {
-            let t = entry.psi.error.as_deref().unwrap_or("computing ψ(t1)…");
-            ui.label(super::messages::displayable(ui.ctx(), t).into_owned());
+            let t = entry
+                .psi
+                .error
+                .as_ref()
+                .map_or_else(|| "computing ψ(t1)…".to_string(), ToString::to_string);
+            ui.label(super::messages::displayable(ui.ctx(), &t).into_owned());
             ui.allocate_space(ui.available_size());
             return None;
         }
         PlotTab::Hausdorff if entry.fit().is_none() => {
-            let t = entry.fit.error.as_deref().unwrap_or("computing the fit…");
-            ui.label(super::messages::displayable(ui.ctx(), t).into_owned());
+            let t = entry
+                .fit
+                .error
+                .as_ref()
+                .map_or_else(|| "computing the fit…".to_string(), ToString::to_string);
+            ui.label(super::messages::displayable(ui.ctx(), &t).into_owned());
             ui.allocate_space(ui.available_size());
             return None;
         }

@@ -27,7 +27,7 @@ use crate::geom::path::Path;
 use crate::geom::stroke::{
     StrokeOptions, StrokeOutput, StrokeOutputKind, StrokeSample, fit_stroke, stroke_output,
 };
-use crate::geom::{AnyCurve, Bezier, ParamCurve};
+use crate::geom::{AnyCurve, Bezier, GeomError, ParamCurve};
 
 /// What the pencil produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -102,7 +102,27 @@ pub struct PencilTool {
 }
 
 /// The result of a background pencil fit.
-type FitResult = Result<(AnyCurve, usize), String>;
+type FitResult = Result<(AnyCurve, usize), PencilError>;
+
+/// Why a stroke gave no curve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PencilError {
+    /// The view's zoom (points per unit) is not a positive number.
+    #[error("invalid zoom {zoom} (points per unit must be finite and > 0)")]
+    Zoom {
+        /// The zoom given.
+        zoom: f64,
+    },
+    /// The stroke fit or its output refused the stroke (`geom`'s kind and data).
+    #[error(transparent)]
+    Geom(#[from] GeomError),
+    /// The stroke's output curve could not be built.
+    #[error(transparent)]
+    Stroke(#[from] crate::geom::stroke::StrokeError),
+    /// A parabolic spline gave an arc that is neither a parabola nor a line.
+    #[error("a parabolic spline arc of type {0:?}")]
+    ArcType(ArcType),
+}
 
 /// A finished stroke whose curve a background thread computes, for a new stroke or a re-fit
 /// (the B-spline search takes 30–350 ms on ordinary strokes and 1–2 s on very long ones: the
@@ -178,23 +198,23 @@ pub fn stroke_curve(
     samples: &[StrokeSample],
     options: &PencilOptions,
     zoom: f64,
-) -> Result<(AnyCurve, usize), String> {
+) -> FitResult {
     if !(zoom.is_finite() && zoom > 0.0) {
-        return Err("invalid zoom".into());
+        return Err(PencilError::Zoom { zoom });
     }
     let opts = StrokeOptions {
         smoothing_tolerance: options.smoothing_px / zoom,
         corner_window: 10.0 / zoom,
         ..StrokeOptions::default()
     };
-    let fit = fit_stroke(samples, &opts).map_err(|e| e.to_string())?;
+    let fit = fit_stroke(samples, &opts)?;
     let kind = match options.output {
         PencilOutput::CubicPath => StrokeOutputKind::CubicPath,
         PencilOutput::QuadraticBSpline => StrokeOutputKind::QuadraticBSpline,
         PencilOutput::ParabolicSpline => StrokeOutputKind::ParabolicSpline,
         PencilOutput::ConicSpline => StrokeOutputKind::ConicSpline,
     };
-    let out = stroke_output(&fit, kind, options.accuracy_px / zoom).map_err(|e| e.to_string())?;
+    let out = stroke_output(&fit, kind, options.accuracy_px / zoom)?;
     match out {
         StrokeOutput::CubicPath(path) => {
             let n = 1 + 3 * path.segments().len();
@@ -209,17 +229,17 @@ pub fn stroke_curve(
                         vec![a.p0, b.p1, a.p2]
                     }
                     (ArcType::Line, _) => vec![a.p0, a.p2],
-                    (t, _) => return Err(format!("a parabolic spline arc of type {t:?}")),
+                    (t, _) => return Err(PencilError::ArcType(t)),
                 };
-                segs.push(Bezier::new(pts).map_err(|e| e.to_string())?);
+                segs.push(Bezier::new(pts)?);
             }
             // On-curve points plus one control point per parabolic arc.
             let count = 1 + segs.iter().map(|s| s.points().len() - 1).sum::<usize>();
-            let path = Path::with_tolerance(segs, false, 1e-6).map_err(|e| e.to_string())?;
+            let path = Path::with_tolerance(segs, false, 1e-6)?;
             Ok((AnyCurve::Path { path }, count))
         }
         StrokeOutput::ConicSpline(sp) => {
-            let conic = ConicPath::from_spline(&sp).map_err(|e| e.to_string())?;
+            let conic = ConicPath::from_spline(&sp)?;
             // On-curve points plus one shape point (control point or pencil parameter) per arc.
             let count = 1 + conic
                 .pieces()
@@ -240,10 +260,7 @@ pub fn stroke_curve(
             }
             let mut segs: Vec<Bezier> = Vec::new();
             for run in &b.runs {
-                let mut q = run
-                    .spline
-                    .to_quadratic_beziers()
-                    .map_err(|e| e.to_string())?;
+                let mut q = run.spline.to_quadratic_beziers()?;
                 // Runs meet at the stroke's corners: join them exactly there.
                 if let (Some(last), Some(first)) = (segs.last(), q.first_mut()) {
                     let end = last.points()[last.points().len() - 1];
@@ -251,7 +268,7 @@ pub fn stroke_curve(
                 }
                 segs.append(&mut q);
             }
-            let path = Path::with_tolerance(segs, false, 1e-3).map_err(|e| e.to_string())?;
+            let path = Path::with_tolerance(segs, false, 1e-3)?;
             Ok((AnyCurve::Path { path }, count))
         }
     }
@@ -392,7 +409,7 @@ impl PencilTool {
                 });
                 self.error = None;
             }
-            Err(e) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
@@ -462,7 +479,7 @@ impl PencilTool {
                     label: "Re-fit pencil curve",
                 });
             }
-            Err(e) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
         }
     }
 }
@@ -487,9 +504,8 @@ impl ParamCurve for ExtendedBSpline<'_> {
 /// is the affine arc length polyline (`geom::aal`, same number of edges, split at inflections)
 /// of the current curve continued half a span at both ends, so the new B-spline is curvature
 /// continuous at every joint inside each inflection-free piece and follows the edited curve.
-pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, String> {
+pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, GeomError> {
     let edges = b.control().len() - 1;
-    let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))
-        .map_err(|e| e.to_string())?;
-    QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
+    let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))?;
+    QuadraticBSpline::new(poly.vertices)
 }
