@@ -307,3 +307,131 @@ fn the_checker_catches_planted_violations() {
     assert!(violations("use egui::Rect;", 2, &RENDER).is_empty());
     assert_eq!(violations("use eframe::egui_wgpu;", 2, &RENDER).len(), 1);
 }
+
+/// Most lines of a file in `src/geom`.
+const MAX_FILE_LINES: usize = 800;
+/// Most lines of a function in `src/geom`, from its `fn` line to its closing brace.
+const MAX_FN_LINES: usize = 120;
+/// Functions allowed to be longer: (file below `src/geom`, name, why).
+const LONGER: &[(&str, &str, &str)] = &[(
+    "quadratic_run/fit.rs",
+    "fit_run",
+    "the font conversion's run fit, being reworked on the fonts branch (issue 16 leaves \
+     quadratic_run to it but for its error types)",
+)];
+
+/// Each function with a body in `src`: (name, first line, lines from `fn` to its closing
+/// brace). Trait methods without a body and `fn` pointer types are skipped.
+fn functions(src: &str) -> Vec<(String, usize, usize)> {
+    let code = code_only(src);
+    let c: Vec<char> = code.chars().collect();
+    let line_at = |i: usize| 1 + c[..i].iter().filter(|&&ch| ch == '\n').count();
+    let ident = |ch: char| ch.is_alphanumeric() || ch == '_';
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 2 < c.len() {
+        let is_fn = c[i] == 'f'
+            && c[i + 1] == 'n'
+            && c[i + 2].is_whitespace()
+            && (i == 0 || !ident(c[i - 1]));
+        if !is_fn {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        let mut j = i + 2;
+        while j < c.len() && c[j].is_whitespace() {
+            j += 1;
+        }
+        let name: String = c[j..].iter().take_while(|&&ch| ident(ch)).collect();
+        if name.is_empty() {
+            i = j;
+            continue;
+        }
+        // The signature ends at the body's `{` or at `;` (no body), outside () and [].
+        let mut depth = 0i32;
+        while j < c.len() {
+            match c[j] {
+                '(' | '[' => depth += 1,
+                ')' | ']' => depth -= 1,
+                '{' | ';' if depth == 0 => break,
+                _ => {}
+            }
+            j += 1;
+        }
+        if j >= c.len() || c[j] == ';' {
+            i = j;
+            continue;
+        }
+        let mut nest = 0;
+        let mut k = j;
+        while k < c.len() {
+            match c[k] {
+                '{' => nest += 1,
+                '}' => {
+                    nest -= 1;
+                    if nest == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+            k += 1;
+        }
+        let (a, b) = (line_at(start), line_at(k.min(c.len() - 1)));
+        out.push((name, a, b - a + 1));
+        // Nested functions are measured too: go on inside the body.
+        i = j + 1;
+    }
+    out
+}
+
+#[test]
+fn geom_files_and_functions_stay_small() {
+    let src_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let geom = src_dir.join("geom");
+    let mut files = Vec::new();
+    rust_files(&geom, &mut files);
+    assert!(files.len() > 20, "only {} files found", files.len());
+    let mut found = Vec::new();
+    let mut measured = 0;
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let rel = f.strip_prefix(&geom).expect("below geom");
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        let lines = text.lines().count();
+        if lines > MAX_FILE_LINES {
+            found.push(format!("src/geom/{rel}: {lines} lines"));
+        }
+        for (name, line, len) in functions(&text) {
+            measured += 1;
+            let allowed = LONGER.iter().any(|(p, n, _)| *p == rel && *n == name);
+            if len > MAX_FN_LINES && !allowed {
+                found.push(format!("src/geom/{rel}:{line}: fn {name} has {len} lines"));
+            }
+        }
+    }
+    assert!(measured > 500, "only {measured} functions found");
+    assert!(
+        found.is_empty(),
+        "over {MAX_FILE_LINES} lines a file or {MAX_FN_LINES} a function:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_function_measure_counts_bodies_only() {
+    let src = "trait T {\n    fn no_body(&self) -> [u8; 2];\n}\n\
+               fn outer(x: [u8; 2]) -> impl Fn() {\n    // fn in a comment {\n    \
+               let s = \"fn in a string {\";\n    fn inner() {}\n    move || {}\n}\n\
+               type P = fn(u8) -> u8;\nstruct S { f: P }\n";
+    let f = functions(src);
+    assert_eq!(
+        f,
+        vec![("outer".to_string(), 4, 6), ("inner".to_string(), 7, 1)],
+        "{src}"
+    );
+    // A planted long function is over the limit.
+    let long = format!("fn long() {{\n{}}}\n", "    let _ = 1;\n".repeat(MAX_FN_LINES));
+    assert_eq!(functions(&long), vec![("long".to_string(), 1, MAX_FN_LINES + 2)]);
+}

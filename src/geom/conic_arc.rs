@@ -274,6 +274,20 @@ impl EndFrame {
     pub fn admits(&self, mu: f64) -> bool {
         mu.is_finite() && mu > 0.0 && (self.turning < std::f64::consts::PI || mu > self.mu_parabola)
     }
+
+    /// The parabola of the pencil (μ = μ_p) of a frame already known to turn by less than π
+    /// ([`EndFrame::turns_below_pi`]; `turning` may be NaN): what `ConicArc::from_frame(f, μ_p)`
+    /// gives there, which admits μ_p exactly when it is finite and positive; `None` otherwise.
+    pub fn parabola_below_pi(&self) -> Option<ConicArc> {
+        let mu = self.mu_parabola;
+        (mu.is_finite() && mu > 0.0).then_some(ConicArc {
+            p0: self.p0,
+            p2: self.p2,
+            tangent0: self.t0,
+            tangent2: self.t2,
+            mu,
+        })
+    }
 }
 
 impl ConicArc {

@@ -155,10 +155,8 @@ pub fn osculating_curvatures(a: f64, k: f64) -> Result<OsculatingCurvatures, Geo
     })
 }
 
-/// The type of the inner and outer (and middle) osculating conics by the sign of k (Käferböck
-/// eq. (6)): hyperbola for k < 0, parabola for k = 0 (|k| ≤ `zero_tol`), ellipse for 0 < k < 4.
-/// Errors: non-finite k, or k ≥ 4 (no osculating conic).
-pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomError> {
+/// k where osculating conics exist: finite and below 4 (Käferböck eq. (7)).
+fn check_k(k: f64) -> Result<(), GeomError> {
     if !k.is_finite() {
         return Err(NonFinite::Value {
             name: "curvature k",
@@ -169,6 +167,14 @@ pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomErr
     if k >= 4.0 {
         return Err(Degenerate::NoOsculatingConic { k }.into());
     }
+    Ok(())
+}
+
+/// The type of the inner and outer (and middle) osculating conics by the sign of k (Käferböck
+/// eq. (6)): hyperbola for k < 0, parabola for k = 0 (|k| ≤ `zero_tol`), ellipse for 0 < k < 4.
+/// Errors: non-finite k, or k ≥ 4 (no osculating conic).
+pub fn osculating_conic_kind(k: f64, zero_tol: f64) -> Result<ConicKind, GeomError> {
+    check_k(k)?;
     Ok(if k.abs() <= zero_tol {
         ConicKind::Parabola
     } else if k < 0.0 {
@@ -234,16 +240,7 @@ pub fn aal_quadruple(quad: &[DVec2; 4], aal_tol: f64) -> Result<AalQuadruple, Ge
     }
     let a = 0.5 * (a1 + a2);
     let k = 2.0 - det(v[0], v[2]) / a;
-    if !k.is_finite() {
-        return Err(NonFinite::Value {
-            name: "curvature k",
-            value: k,
-        }
-        .into());
-    }
-    if k >= 4.0 {
-        return Err(Degenerate::NoOsculatingConic { k }.into());
-    }
+    check_k(k)?;
     let n1 = v[1] - v[0];
     let n2 = v[2] - v[1];
     let normal = 0.5 * (n1 + n2);

@@ -81,18 +81,8 @@ pub(super) fn quick_parabolic(
     if !f.turns_below_pi() {
         return Quick::Done(None);
     }
-    // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and positive
-    // (the turning being below π).
-    let mu_p = f.mu_parabola;
-    if !(mu_p.is_finite() && mu_p > 0.0) {
+    let Some(arc) = f.parabola_below_pi() else {
         return Quick::Unknown;
-    }
-    let arc = ConicArc {
-        p0: f.p0,
-        p2: f.p2,
-        tangent0: f.t0,
-        tangent2: f.t2,
-        mu: mu_p,
     };
     let span = t1 - t0;
     let at = |t: f64| -> Option<(f64, f64, f64)> {
@@ -222,19 +212,7 @@ pub(super) fn trial_hinted(
             if !f.turns_below_pi() || !grid.turning_below_pi_is(&f) {
                 return None;
             }
-            // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and
-            // positive (θ < π).
-            let mu_p = f.mu_parabola;
-            if !(mu_p.is_finite() && mu_p > 0.0) {
-                return None;
-            }
-            let arc = ConicArc {
-                p0: f.p0,
-                p2: f.p2,
-                tangent0: f.t0,
-                tangent2: f.t2,
-                mu: mu_p,
-            };
+            let arc = f.parabola_below_pi()?;
             Some(measure(curve, &grid, &f, arc, eps, hints))
         }
         SplineKind::Conic => {
