@@ -116,7 +116,7 @@ pub enum PencilError {
     /// The stroke fit or its output refused the stroke (`geom`'s kind and data).
     #[error(transparent)]
     Geom(#[from] GeomError),
-    /// The stroke's output curve could not be built.
+    /// The stroke's output construction refused it (its kind and data).
     #[error(transparent)]
     Stroke(#[from] crate::geom::stroke::StrokeError),
     /// A parabolic spline gave an arc that is neither a parabola nor a line.
@@ -194,11 +194,7 @@ pub const PREVIEW_EVERY: usize = 6;
 
 /// The curve of a stroke with the options, at `zoom` points per unit; also returns the number of
 /// control points (on- and off-curve).
-pub fn stroke_curve(
-    samples: &[StrokeSample],
-    options: &PencilOptions,
-    zoom: f64,
-) -> FitResult {
+pub fn stroke_curve(samples: &[StrokeSample], options: &PencilOptions, zoom: f64) -> FitResult {
     if !(zoom.is_finite() && zoom > 0.0) {
         return Err(PencilError::Zoom { zoom });
     }
