@@ -432,6 +432,12 @@ fn the_function_measure_counts_bodies_only() {
         "{src}"
     );
     // A planted long function is over the limit.
-    let long = format!("fn long() {{\n{}}}\n", "    let _ = 1;\n".repeat(MAX_FN_LINES));
-    assert_eq!(functions(&long), vec![("long".to_string(), 1, MAX_FN_LINES + 2)]);
+    let long = format!(
+        "fn long() {{\n{}}}\n",
+        "    let _ = 1;\n".repeat(MAX_FN_LINES)
+    );
+    assert_eq!(
+        functions(&long),
+        vec![("long".to_string(), 1, MAX_FN_LINES + 2)]
+    );
 }
