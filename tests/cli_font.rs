@@ -99,6 +99,24 @@ fn font_quadratic_end_to_end_and_nothing_written_on_error() {
     assert!(v["points_out"].as_u64() < v["points_in"].as_u64());
     let ufo = norad::Font::load(&out).expect("a UFO");
     assert_eq!(ufo.default_layer().len(), 3);
+    // --smooth: G2 runs, within T.
+    let (ok, text, err) = conica(&[
+        "font-quadratic",
+        &otf,
+        &o,
+        "--tolerance",
+        "0.5",
+        "--mode",
+        "contour",
+        "--smooth",
+        "--chars",
+        "Bo8S",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    assert_eq!(v["glyphs"], 4);
+    assert!(v["worst_distance"].as_f64().expect("d") <= 0.5);
     // Converting again replaces it.
     let (ok, _, err) = conica(&["font-quadratic", &otf, &o, "-t", "1", "--glyphs", "A"]);
     assert!(ok, "{err}");
@@ -147,6 +165,52 @@ fn font_quadratic_end_to_end_and_nothing_written_on_error() {
         "1",
     ]);
     assert!(!ok && err.contains("an open contour"), "{err}");
+    assert!(!o2.exists());
+    // A truncated font (cut in its CFF table), a missing glyph, a lone off-curve point: a clear
+    // error, nothing written.
+    let bytes = std::fs::read(&otf).expect("font");
+    let cut = dir.join("cut.otf");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).expect("write");
+    let (ok, _, err) = conica(&[
+        "font-quadratic",
+        &cut.display().to_string(),
+        &o2.display().to_string(),
+        "-t",
+        "1",
+    ]);
+    assert!(
+        !ok && (err.contains("not a readable font") || err.contains("broken outline data")),
+        "{err}"
+    );
+    assert!(!o2.exists());
+    let (ok, _, err) = conica(&[
+        "font-quadratic",
+        &otf,
+        &o2.display().to_string(),
+        "-t",
+        "1",
+        "--glyphs",
+        "A,no-such-glyph",
+    ]);
+    assert!(!ok && err.contains("no glyph named 'no-such-glyph'"), "{err}");
+    assert!(!o2.exists());
+    let lone = dir.join("lone.ufo");
+    let mut f = norad::Font::new();
+    let mut g = norad::Glyph::new("a");
+    g.contours.push(norad::Contour::new(
+        vec![p(10.0, 10.0, OffCurve)],
+        None,
+    ));
+    f.default_layer_mut().insert_glyph(g);
+    f.save(&lone).expect("save");
+    let (ok, _, err) = conica(&[
+        "font-quadratic",
+        &lone.display().to_string(),
+        &o2.display().to_string(),
+        "-t",
+        "1",
+    ]);
+    assert!(!ok && err.contains("off-curve"), "{err}");
     assert!(!o2.exists());
     // No stray temporary directories are left beside the output.
     let stray: Vec<_> = std::fs::read_dir(&dir)

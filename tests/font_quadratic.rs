@@ -1,15 +1,20 @@
-//! `font-quadratic` (issue 18, items 2 and 4): every contour of A–Z a–z 0–9 of both shared fonts,
-//! both modes, T = 1, 0.1, 0.01 font units: the two-sided Hausdorff distance measured here
+//! `font-quadratic` (issue 18, items 2 and 4): contours of both shared fonts, every mode
+//! (segment, contour, each also with `--smooth`), T = 1, 0.1, 0.01 font units (a few glyphs in
+//! CI, all of A–Z a–z 0–9 in an ignored test): the two-sided Hausdorff distance measured here
 //! independently (dense samples, a grid for the nearest sample, Newton foot points, golden
 //! section at the largest) is within T(1 + 1e-6) and at most the certified distance reported;
 //! the output turns at every kept on-curve point as the source does (G1 where the source is);
-//! the written UFO reads back with norad to the same points. And two masters converted with
-//! `compatible` share their point structure, each within T.
+//! smooth outputs are G2 (curvatures equal to 1e-9 relative) at every implied on-curve point but
+//! at most one per inflection; the written UFO reads back with norad to the same points.
+//! `--keep-extrema` keeps every x/y extremum. And two masters converted with `compatible` share
+//! their point structure, each within T.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use conica::app::font::convert::{ConvertOptions, ConvertedGlyph, Mode, convert_and_write};
+use conica::app::font::convert::{
+    ConvertOptions, ConvertedGlyph, Mode, convert_and_write, convert_outlines, read_outlines,
+};
 use conica::app::font::{Contour, FontFile, Segment};
 use glam::DVec2;
 use norad::PointType;
@@ -257,32 +262,120 @@ fn check_turning(src: &Contour, points: &[norad::ContourPoint], what: &str) -> u
     g1
 }
 
-fn convert(font: &Path, out: &Path, tol: f64, mode: Mode) -> (FontFile, Vec<ConvertedGlyph>) {
+/// The curvature of a polynomial piece at u: det(B′, B″)/|B′|³, B″ by differencing the
+/// derivative of [`eval`] (exact for quadratics up to rounding: B′ is linear).
+fn piece_curvature(p: &[DVec2], u: f64) -> f64 {
+    let (_, d) = eval(p, u);
+    let h = 0.5;
+    let (u0, u1) = if u + h <= 1.0 { (u, u + h) } else { (u - h, u) };
+    let dd = (eval(p, u1).1 - eval(p, u0).1) / (u1 - u0);
+    d.perp_dot(dd) / d.length().powi(3)
+}
+
+/// At every implied on-curve point of UFO qcurve points (between two off-curve points): whether
+/// the curvatures of the two quadratic arcs meeting there agree to 1e-9 relative. Returns
+/// (implied points, jumps).
+fn implied_joints(points: &[norad::ContourPoint]) -> (usize, usize) {
+    let n = points.len();
+    let at = |i: usize| DVec2::new(points[i % n].x, points[i % n].y);
+    let off = |i: usize| points[i % n].typ == PointType::OffCurve;
+    let (mut joints, mut jumps) = (0, 0);
+    for i in 0..n {
+        if !(off(i) && off(i + 1)) {
+            continue;
+        }
+        joints += 1;
+        let m = 0.5 * (at(i) + at(i + 1));
+        let before = if off(i + n - 1) {
+            0.5 * (at(i + n - 1) + at(i))
+        } else {
+            at(i + n - 1)
+        };
+        let after = if off(i + 2) {
+            0.5 * (at(i + 1) + at(i + 2))
+        } else {
+            at(i + 2)
+        };
+        let k0 = piece_curvature(&[before, at(i), m], 1.0);
+        let k1 = piece_curvature(&[m, at(i + 1), after], 0.0);
+        if (k0 - k1).abs() > 1e-9 * k0.abs().max(k1.abs()) {
+            jumps += 1;
+        }
+    }
+    (joints, jumps)
+}
+
+/// Sign changes of the source's curvature around a closed contour (64 samples per curve
+/// segment, |κ|·(segment chord) ≤ 1e-6 counted as zero, lines skipped): an upper count of its
+/// inflections (corners where the turning side changes count too).
+fn source_sign_changes(c: &Contour) -> usize {
+    let mut signs = Vec::new();
+    for s in &c.segments {
+        let p = s.points();
+        if p.len() == 2 {
+            continue;
+        }
+        let chord = (p[p.len() - 1] - p[0]).length().max(1e-9);
+        for i in 0..=64 {
+            let k = piece_curvature(p, i as f64 / 64.0);
+            if k.abs() * chord > 1e-6 {
+                signs.push(k.signum());
+            }
+        }
+    }
+    let n = signs.len();
+    (0..n).filter(|&i| signs[i] != signs[(i + 1) % n]).count()
+}
+
+fn convert(
+    font: &Path,
+    out: &Path,
+    chars: &str,
+    tol: f64,
+    (mode, smooth): (Mode, bool),
+) -> (FontFile, Vec<ConvertedGlyph>) {
     let f = FontFile::open(font).expect("font");
-    let names: Vec<String> = CHARS
+    let names: Vec<String> = chars
         .chars()
         .map(|c| f.name_for_char(c).expect("char").to_string())
         .collect();
-    let opts = ConvertOptions::new(tol, mode);
+    let mut opts = ConvertOptions::new(tol, mode);
+    opts.run.g2 = smooth;
     let pairs = [(f, out)];
     let (glyphs, summary) = convert_and_write(&pairs, Some(&names), &opts).expect("converts");
-    assert_eq!(summary.glyphs, 62);
+    assert_eq!(summary.glyphs, names.len());
     assert!(summary.worst <= tol);
     let [(f, _)] = pairs;
     (f, glyphs.into_iter().next().expect("one master"))
 }
 
-#[test]
-fn every_glyph_of_both_fonts_within_tolerance_g1_and_read_back() {
+/// What a sweep counted.
+#[derive(Default, Debug)]
+struct Counts {
+    contours: usize,
+    g1_points: usize,
+    implied: usize,
+    jumps: usize,
+}
+
+/// Converts `chars` of both fonts in every (mode, smooth) and tolerance given and checks every
+/// contour: read back equal, the independent distance within T(1 + 1e-6) and the certificate,
+/// the turning at kept points, and for smooth runs G2 at every implied point but at most one per
+/// sign change of the source's curvature.
+fn sweep(chars: &str, modes: &[(Mode, bool)], tols: &[f64]) -> Counts {
     let data = shared_data();
-    let dir = std::env::temp_dir().join(format!("conica-fq-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!(
+        "conica-fq-{}-{}",
+        std::process::id(),
+        chars.len()
+    ));
     std::fs::create_dir_all(&dir).expect("dir");
-    let mut total_g1 = 0;
+    let mut counts = Counts::default();
     for font in ["fonts/NimbusRoman-Regular.otf", "fonts/DejaVuSans.ttf"] {
-        for mode in [Mode::Segment, Mode::Contour] {
-            for tol in [1.0, 0.1, 0.01] {
-                let out = dir.join(format!("out-{mode:?}-{tol}.ufo"));
-                let (src, glyphs) = convert(&data.join(font), &out, tol, mode);
+        for &(mode, smooth) in modes {
+            for &tol in tols {
+                let out = dir.join(format!("out-{mode:?}-{smooth}-{tol}.ufo"));
+                let (src, glyphs) = convert(&data.join(font), &out, chars, tol, (mode, smooth));
                 let back = norad::Font::load(&out).expect("reads back");
                 let mut worst = 0.0f64;
                 for g in &glyphs {
@@ -290,7 +383,9 @@ fn every_glyph_of_both_fonts_within_tolerance_g1_and_read_back() {
                     let written = back.default_layer().get_glyph(&g.name).expect("written");
                     assert_eq!(written.contours.len(), g.contours.len());
                     for (ci, (c, w)) in g.contours.iter().zip(&written.contours).enumerate() {
-                        let what = format!("{font} {mode:?} {tol} {} contour {ci}", g.name);
+                        let what =
+                            format!("{font} {mode:?} smooth {smooth} {tol} {} contour {ci}", g.name);
+                        counts.contours += 1;
                         // Read back: the same points.
                         assert_eq!(w.points.len(), c.points.len(), "{what}");
                         for (p, q) in w.points.iter().zip(&c.points) {
@@ -304,7 +399,17 @@ fn every_glyph_of_both_fonts_within_tolerance_g1_and_read_back() {
                             c.distance
                         );
                         worst = worst.max(d);
-                        total_g1 += check_turning(&source.contours[ci], &c.points, &what);
+                        counts.g1_points += check_turning(&source.contours[ci], &c.points, &what);
+                        if smooth {
+                            let (implied, jumps) = implied_joints(&c.points);
+                            let changes = source_sign_changes(&source.contours[ci]);
+                            assert!(
+                                jumps <= changes,
+                                "{what}: {jumps} curvature jumps at {implied} implied points, the source changes sign {changes} times"
+                            );
+                            counts.implied += implied;
+                            counts.jumps += jumps;
+                        }
                     }
                 }
                 assert!(
@@ -314,8 +419,36 @@ fn every_glyph_of_both_fonts_within_tolerance_g1_and_read_back() {
             }
         }
     }
-    assert!(total_g1 > 500, "{total_g1} G1 points checked");
     let _ = std::fs::remove_dir_all(&dir);
+    counts
+}
+
+const MODES: [(Mode, bool); 4] = [
+    (Mode::Segment, false),
+    (Mode::Contour, false),
+    (Mode::Contour, true),
+    (Mode::Segment, true),
+];
+
+/// Item 2 in CI: a few glyphs with inflections, corners, lines and extrema (S s g 3 & co), both
+/// fonts, every mode, T = 1, 0.1, 0.01. The full sweep is the ignored test below.
+#[test]
+fn sample_glyphs_of_both_fonts_within_tolerance_g1_g2_and_read_back() {
+    let c = sweep("BSags3", &MODES, &[1.0, 0.1, 0.01]);
+    eprintln!("{c:?}");
+    assert!(c.g1_points > 100, "{c:?}");
+    assert!(c.implied > 200 && c.jumps > 0, "{c:?}");
+}
+
+/// Item 2 in full: every glyph of A–Z a–z 0–9 of both fonts, every mode, T = 1, 0.1, 0.01
+/// (minutes at the test profile's opt-level 1: `cargo test --release --test font_quadratic --
+/// --ignored`).
+#[test]
+#[ignore]
+fn every_glyph_of_both_fonts_within_tolerance_g1_g2_and_read_back() {
+    let c = sweep(CHARS, &MODES, &[1.0, 0.1, 0.01]);
+    eprintln!("{c:?}");
+    assert!(c.g1_points > 500, "{c:?}");
 }
 
 /// A closed contour as UFO points (line / curve / qcurve), after mapping every point by `f`.
@@ -423,4 +556,68 @@ fn compatible_masters_share_structure_each_within_tolerance() {
         assert!(differ > 100, "the masters' outputs differ in shape");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The source on-curve points whose handles on both sides lie on one horizontal or vertical line
+/// through them, on opposite sides (x/y extrema, read from the points).
+fn axis_extrema(c: &Contour) -> Vec<DVec2> {
+    let m = c.segments.len();
+    (0..m)
+        .filter_map(|j| {
+            let prev = c.segments[(j + m - 1) % m].points();
+            let next = c.segments[j].points();
+            if prev.len() < 3 || next.len() < 3 {
+                return None;
+            }
+            let (p, a, b) = (next[0], prev[prev.len() - 2], next[1]);
+            let horizontal = a.y == p.y && b.y == p.y && (a.x - p.x) * (b.x - p.x) < 0.0;
+            let vertical = a.x == p.x && b.x == p.x && (a.y - p.y) * (b.y - p.y) < 0.0;
+            (horizontal || vertical).then_some(p)
+        })
+        .collect()
+}
+
+/// `--keep-extrema` (contour mode): every x/y extremum of the source stays an on-curve point of
+/// the output, within T; without it contour mode drops some of them.
+#[test]
+fn keep_extrema_keeps_every_axis_extremum() {
+    let data = shared_data();
+    let src = FontFile::open(&data.join("fonts/NimbusRoman-Regular.otf")).expect("font");
+    let names: Vec<String> = "BOSaegos8"
+        .chars()
+        .map(|c| src.name_for_char(c).expect("char").to_string())
+        .collect();
+    let outlines = read_outlines(&[&src], &names).expect("outlines");
+    for tol in [1.0, 0.1] {
+        let mut dropped_without = 0;
+        let mut kept = 0;
+        for keep in [true, false] {
+            let mut opts = ConvertOptions::new(tol, Mode::Contour);
+            opts.keep_extrema = keep;
+            let (glyphs, _) = convert_outlines(&names, &outlines, &opts).expect("converts");
+            for (g, source) in glyphs[0].iter().zip(&outlines) {
+                for (c, sc) in g.contours.iter().zip(&source[0].contours) {
+                    let on: Vec<DVec2> = c
+                        .points
+                        .iter()
+                        .filter(|p| p.typ != PointType::OffCurve)
+                        .map(|p| DVec2::new(p.x, p.y))
+                        .collect();
+                    for e in axis_extrema(sc) {
+                        let present = on.contains(&e);
+                        if keep {
+                            assert!(present, "{} at {tol}: extremum {e} not kept", g.name);
+                            kept += 1;
+                        } else if !present {
+                            dropped_without += 1;
+                        }
+                    }
+                    let d = hausdorff(sc, &c.points, tol);
+                    assert!(d <= tol * (1.0 + 1e-6), "{} keep {keep}: {d}", g.name);
+                }
+            }
+        }
+        assert!(kept > 30, "{kept} extrema checked");
+        assert!(dropped_without > 0, "contour mode keeps every extremum anyway");
+    }
 }

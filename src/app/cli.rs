@@ -133,8 +133,9 @@ enum Command {
         /// segment: keep every on-curve point; contour: keep corners (and line ends) only.
         #[arg(long, value_enum, default_value_t = ModeArg::Segment)]
         mode: ModeArg,
-        /// Contour mode: the control polygon an affine arc length polygon (G2) within each
-        /// inflection-free piece.
+        /// Each run's control polygon an affine arc length polygon within each inflection-free
+        /// piece: G2 at every implied point but one per inflection (contour mode: one run per
+        /// smooth stretch).
         #[arg(long)]
         smooth: bool,
         /// The same number of points per run in every master (give several IN OUT pairs).
@@ -462,9 +463,6 @@ fn font_quadratic(
     if files.len() > 2 && !compatible {
         bail!("several IN OUT pairs are masters of one family: add --compatible");
     }
-    if smooth {
-        bail!("--smooth (affine arc length control polygons, G2) is not implemented yet");
-    }
     if keep_extrema && mode != ModeArg::Contour {
         bail!("--keep-extrema is for --mode contour (segment mode keeps every on-curve point)");
     }
@@ -500,6 +498,7 @@ fn font_quadratic(
         },
     );
     opts.keep_extrema = keep_extrema;
+    opts.run.g2 = smooth;
     let (glyphs, s) = convert_and_write(&pairs, only.as_deref(), &opts)?;
     if json {
         let v = json!({

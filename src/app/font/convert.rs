@@ -8,6 +8,10 @@
 //!   points whose tangent is horizontal or vertical) are kept; each smooth run of curve segments
 //!   between them becomes one run, unless keeping its inner on-curve points (the segment-mode
 //!   runs) stores fewer points.
+//! - with `run.g2` (`--smooth`) every run is a G2 run
+//!   ([`crate::geom::quadratic_run::smooth`]): G2 at each implied on-curve point but one per
+//!   inflection; in contour mode a smooth stretch is then always one run (split into its
+//!   segments only where no single run is certified).
 //!
 //! At every kept point both neighbouring runs keep the source's own tangents, so the output
 //! turns there exactly as the source does: G1 where the source is G1. (A source point counts as
@@ -369,7 +373,8 @@ pub fn convert_contour_masters(
             - 1;
         let whole = compatible_runs(&targets, tol, Some(split_points.max(2) - 1), opts);
         match whole {
-            Ok(runs) if runs[0].run.off.len() < split_points => {
+            // With G2 runs the whole stretch is one run (its inner points would be G1 only).
+            Ok(runs) if runs[0].run.off.len() < split_points || opts.run.g2 => {
                 chains.push(runs.into_iter().map(|r| vec![(first, count, r)]).collect());
             }
             _ => chains.push(split),

@@ -130,16 +130,22 @@ pub fn initial_run(target: &Target, n: usize, t0: DVec2, t1: DVec2) -> (Quadrati
     )
 }
 
-/// Half bandwidth of the normal equations in the unknown order a, c_1, …, c_{n−2}, b.
-const BW: usize = 5;
+/// Band width (half bandwidth + 1) of the normal equations in the unknown order a, c_1, …,
+/// c_{n−2}, b: a sample touches three control points, five unknowns apart at most.
+const W_PLAIN: usize = 6;
 
-/// Solves the symmetric positive definite banded system (upper band, `band[i][d]` = A[i][i+d])
-/// in place by Cholesky; `false` if not positive definite.
-fn solve_banded(band: &mut [[f64; BW + 1]], rhs: &mut [f64]) -> bool {
+/// Band width with the G2 rows of [`super::smooth`]: a row touches four control points.
+const W_G2: usize = 8;
+
+/// Solves the symmetric positive definite banded system (upper band, `band[i][d]` = A[i][i+d],
+/// d < W) in place by Cholesky; `false` if not positive definite.
+pub(super) fn solve_banded<const W: usize>(band: &mut [[f64; W]], rhs: &mut [f64]) -> bool {
+    const { assert!(W >= 1) };
+    let bw = W - 1;
     let n = rhs.len();
     for i in 0..n {
         let mut s = band[i][0];
-        for k in i.saturating_sub(BW)..i {
+        for k in i.saturating_sub(bw)..i {
             let u = band[k][i - k];
             s -= u * u;
         }
@@ -148,9 +154,9 @@ fn solve_banded(band: &mut [[f64; BW + 1]], rhs: &mut [f64]) -> bool {
         }
         let d = s.sqrt();
         band[i][0] = d;
-        for j in i + 1..(i + BW + 1).min(n) {
+        for j in i + 1..(i + bw + 1).min(n) {
             let mut t = band[i][j - i];
-            for k in j.saturating_sub(BW)..i {
+            for k in j.saturating_sub(bw)..i {
                 t -= band[k][i - k] * band[k][j - k];
             }
             band[i][j - i] = t / d;
@@ -158,14 +164,14 @@ fn solve_banded(band: &mut [[f64; BW + 1]], rhs: &mut [f64]) -> bool {
     }
     for i in 0..n {
         let mut y = rhs[i];
-        for k in i.saturating_sub(BW)..i {
+        for k in i.saturating_sub(bw)..i {
             y -= band[k][i - k] * rhs[k];
         }
         rhs[i] = y / band[i][0];
     }
     for i in (0..n).rev() {
         let mut x = rhs[i];
-        for j in i + 1..(i + BW + 1).min(n) {
+        for j in i + 1..(i + bw + 1).min(n) {
             x -= band[i][j - i] * rhs[j];
         }
         rhs[i] = x / band[i][0];
@@ -192,10 +198,43 @@ fn basis(p: usize, n: usize, s: f64) -> ([f64; 3], f64, f64) {
     ([prev, cur, next], start, end)
 }
 
-/// Fits a run with n ≥ 1 off-curve points (see the module notes); `iters` least squares steps.
-/// `None` where no run with the first and last points ahead on the tangent rays exists (n = 1
-/// with tangents that do not meet ahead) or the input is degenerate.
-pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) -> Option<Fitted> {
+/// Fits a run with n ≥ 1 off-curve points (see the module notes); `iters` least squares steps,
+/// fewer when the largest sampled distance falls below `stop_below` (0: never; a search that
+/// only needs some run within T stops there and certifies). `None` where no run with the first
+/// and last points ahead on the tangent rays exists (n = 1 with tangents that do not meet
+/// ahead) or the input is degenerate.
+pub fn fit_run(
+    target: &Target,
+    n: usize,
+    t0: DVec2,
+    t1: DVec2,
+    iters: usize,
+    stop_below: f64,
+) -> Option<Fitted> {
+    fit_core::<W_PLAIN>(target, n, (t0, t1), iters, stop_below, None)
+}
+
+/// G2 rows for [`fit_core`]: the joints p whose neighbouring areas must be equal, and the run
+/// (with its joints' feet) to start from.
+pub(super) struct G2Start<'a> {
+    /// Joints p ∈ 1 … n − 1, increasing.
+    pub joints: &'a [usize],
+    /// The starting run and the target parameters of its joints' feet.
+    pub start: &'a Fitted,
+}
+
+/// The fit of [`fit_run`]; with `g2`, every iterate is projected onto the equal-area manifold of
+/// its joints ([`super::smooth`]) and each least squares step carries those rows linearised as
+/// a heavy penalty, so the minimax is sought among G2 runs. `W`: the band width of the normal
+/// equations ([`W_PLAIN`], or [`W_G2`] with `g2`).
+pub(super) fn fit_core<const W: usize>(
+    target: &Target,
+    n: usize,
+    (t0, t1): (DVec2, DVec2),
+    iters: usize,
+    stop_below: f64,
+    g2: Option<G2Start>,
+) -> Option<Fitted> {
     let s = target.start();
     let e = target.end();
     let m = target.len() as f64;
@@ -212,7 +251,19 @@ pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) ->
             sampled: 0.0,
         });
     }
-    let (mut run, sig) = initial_run(target, n, t0, t1);
+    let (mut run, sig) = match &g2 {
+        Some(g) if g.start.run.off.len() == n && g.start.joint_feet.len() + 1 == n => {
+            let mut sig = Vec::with_capacity(n + 1);
+            sig.push(0.0);
+            sig.extend_from_slice(&g.start.joint_feet);
+            sig.push(m);
+            (g.start.run.clone(), sig)
+        }
+        Some(_) => return None,
+        None => initial_run(target, n, t0, t1),
+    };
+    let joints: &[usize] = g2.as_ref().map_or(&[], |g| g.joints);
+    let frame = super::smooth::Frame { n, s, e, t0, t1 };
     let nu = 2 * n - 2;
     // Unknowns: a, c_1.x, c_1.y, …, c_{n−2}.x, c_{n−2}.y, b.
     let mut x = vec![0.0; nu];
@@ -222,6 +273,9 @@ pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) ->
         x[2 * k] = run.off[k].y;
     }
     x[nu - 1] = (e - run.off[n - 1]).dot(t1);
+    if !joints.is_empty() && !frame.project(&mut x, joints) {
+        return None;
+    }
     let ns = n * SAMPLES;
     let params: Vec<(usize, f64)> = (0..ns)
         .map(|j| (j / SAMPLES, ((j % SAMPLES) as f64 + 0.5) / SAMPLES as f64))
@@ -259,14 +313,15 @@ pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) ->
             }
             worst
         };
+    apply(&x, &mut run);
     let mut best = measure(&run, &mut feet, &mut r, &mut normals);
     let mut best_x = x.clone();
     let mut best_feet = feet.clone();
-    let mut band = vec![[0.0; BW + 1]; nu];
+    let mut band = vec![[0.0; W]; nu];
     let mut rhs = vec![0.0; nu];
     for it in 0..iters {
         for row in band.iter_mut() {
-            *row = [0.0; BW + 1];
+            *row = [0.0; W];
         }
         rhs.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..ns {
@@ -319,18 +374,28 @@ pub fn fit_run(target: &Target, n: usize, t0: DVec2, t1: DVec2, iters: usize) ->
             band[i][0] += lambda;
             rhs[i] += lambda * x[i];
         }
+        if !joints.is_empty() {
+            frame.add_penalty(&x, joints, mean_diag, &mut band, &mut rhs);
+        }
         if !solve_banded(&mut band, &mut rhs) || rhs.iter().any(|v| !v.is_finite()) {
             break;
         }
         x.copy_from_slice(&rhs);
         x[0] = x[0].max(1e-6 * chord);
         x[nu - 1] = x[nu - 1].max(1e-6 * chord);
+        if !joints.is_empty() && !frame.project(&mut x, joints) {
+            // The last feasible iterate stays the best one met.
+            break;
+        }
         apply(&x, &mut run);
         let worst = measure(&run, &mut feet, &mut r, &mut normals);
         if worst < best {
             best = worst;
             best_x.copy_from_slice(&x);
             best_feet.copy_from_slice(&feet);
+        }
+        if best < stop_below {
+            break;
         }
         if it >= 1 {
             // Lawson's update (after two plain least squares steps have settled the feet).

@@ -13,6 +13,9 @@
 //!   (polynomial arithmetic and branch and bound, no root finding) and within about
 //!   [`DEFAULT_SLACK`] of the distance it bounds.
 //! - [`minimal_run`] searches n: the smallest whose fit the bound certifies within T.
+//! - [`smooth::fit_run_g2`] (with [`RunOptions::g2`]): the fit among runs whose off-curve points
+//!   are an affine arc length polygon within each inflection-free piece, so the run is
+//!   curvature continuous (G2) at every joint but one per inflection.
 //!
 //! Straight cubics (all control points on the chord, handles along it) become n = 0 runs: the
 //! segment itself.
@@ -20,6 +23,7 @@
 pub mod bound;
 pub mod fit;
 pub mod run;
+pub mod smooth;
 pub mod target;
 
 use glam::DVec2;
@@ -38,6 +42,9 @@ pub const DEFAULT_SLACK: f64 = 0.005;
 
 /// Least squares steps of a fit.
 pub const DEFAULT_ITERS: usize = 8;
+
+/// A trial's fit stops early when its sampled distances are below this fraction of T.
+pub const EARLY_STOP: f64 = 0.9;
 
 /// Most off-curve points in one run.
 pub const MAX_OFF: usize = 512;
@@ -61,6 +68,8 @@ pub struct RunOptions {
     /// Report the tightest bound (one more branch and bound with goal 0) instead of the first
     /// bound below T.
     pub tight_report: bool,
+    /// Fit G2 runs ([`smooth::fit_run_g2`]) instead of the plain minimax ones.
+    pub g2: bool,
 }
 
 impl Default for RunOptions {
@@ -69,6 +78,7 @@ impl Default for RunOptions {
             iters: DEFAULT_ITERS,
             slack: DEFAULT_SLACK,
             tight_report: true,
+            g2: false,
         }
     }
 }
@@ -111,7 +121,21 @@ fn trial(
     (t0, t1): (DVec2, DVec2),
     opts: &RunOptions,
 ) -> Option<(Fitted, Bound)> {
-    let f = fit_run(target, n, t0, t1, opts.iters)?;
+    // First a fit that stops once its samples are well inside T: the search needs some run
+    // within T, not the best one. If the certificate refuses it, the full fit decides.
+    let fit = |stop: f64| {
+        if opts.g2 {
+            smooth::fit_run_g2(target, n, t0, t1, opts.iters, stop)
+        } else {
+            fit_run(target, n, t0, t1, opts.iters, stop)
+        }
+    };
+    let quick = fit(EARLY_STOP * tol)?;
+    let b = hausdorff_bound(target, &quick.run, &quick.joint_feet, tol, opts.slack)?;
+    if b.upper <= tol || n == 1 || quick.sampled >= EARLY_STOP * tol {
+        return Some((quick, b));
+    }
+    let f = fit(0.0)?;
     let b = hausdorff_bound(target, &f.run, &f.joint_feet, tol, opts.slack)?;
     Some((f, b))
 }
@@ -259,7 +283,13 @@ pub fn run_with_count(
             }),
         );
     }
-    let Some(f) = fit_run(target, n, tangents.0, tangents.1, opts.iters) else {
+    let (t0, t1) = tangents;
+    let fitted = if opts.g2 {
+        smooth::fit_run_g2(target, n, t0, t1, opts.iters, 0.0)
+    } else {
+        fit_run(target, n, t0, t1, opts.iters, 0.0)
+    };
+    let Some(f) = fitted else {
         return Ok(None);
     };
     Ok(
