@@ -4,7 +4,8 @@
 
 use glam::{DAffine2, DVec2};
 
-use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve};
+use super::curve::{Derivs, MAX_DERIV, ParamCurve};
+use super::error::GeomError;
 
 /// The highest degree the editor and the tests exercise; the code itself has no limit.
 pub const MAX_DEGREE: usize = 20;
@@ -51,18 +52,7 @@ pub fn binomial(n: usize, k: usize) -> f64 {
 impl Bezier {
     /// A Bézier from its control points: at least 2, all finite.
     pub fn new(points: Vec<DVec2>) -> Result<Self, GeomError> {
-        if points.len() < 2 {
-            return Err(GeomError::Invalid(format!(
-                "a Bézier curve needs at least 2 control points, got {}",
-                points.len()
-            )));
-        }
-        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite(format!(
-                "control point {i} is ({}, {})",
-                points[i].x, points[i].y
-            )));
-        }
+        crate::geom::error::check_control_points(&points, "a Bézier curve", 2)?;
         Ok(Self { points })
     }
 

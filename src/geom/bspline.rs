@@ -14,7 +14,8 @@
 use glam::DVec2;
 
 use super::bezier::Bezier;
-use super::curve::{Derivs, GeomError, MAX_DERIV, ParamCurve, det};
+use super::curve::{Derivs, MAX_DERIV, ParamCurve, det};
+use super::error::{Degenerate, GeomError, NonFinite};
 
 /// A uniform quadratic B-spline curve, given by its control polygon (at least 3 finite points).
 /// Serialises as `{"control": [[x, y], …]}`; deserialisation validates like [`Self::new`].
@@ -57,18 +58,7 @@ impl QuadraticBSpline {
     /// a NaN or infinite coordinate ([`GeomError::NonFinite`]). Coincident points are allowed
     /// (the curve then has a point with zero velocity, where curvature reports an error).
     pub fn new(control: Vec<DVec2>) -> Result<Self, GeomError> {
-        if control.len() < 3 {
-            return Err(GeomError::Invalid(format!(
-                "a quadratic B-spline needs at least 3 control points, got {}",
-                control.len()
-            )));
-        }
-        if let Some(i) = control.iter().position(|p| !p.is_finite()) {
-            return Err(GeomError::NonFinite(format!(
-                "control point {i} is ({}, {})",
-                control[i].x, control[i].y
-            )));
-        }
+        crate::geom::error::check_control_points(&control, "a quadratic B-spline", 3)?;
         Ok(Self { control })
     }
 
@@ -110,7 +100,11 @@ impl QuadraticBSpline {
     /// ([`GeomError::Degenerate`]) or a non-finite t.
     pub fn curvature(&self, t: f64) -> Result<f64, GeomError> {
         if !t.is_finite() {
-            return Err(GeomError::NonFinite(format!("parameter t = {t}")));
+            return Err(NonFinite::Value {
+                name: "parameter t",
+                value: t,
+            }
+            .into());
         }
         let d = self.derivs_at(t, 2);
         curvature_of(d[1], d[2])
@@ -171,15 +165,13 @@ impl QuadraticBSpline {
 fn curvature_of(d1: DVec2, d2: DVec2) -> Result<f64, GeomError> {
     let s = d1.length();
     if s == 0.0 {
-        return Err(GeomError::Degenerate(
-            "zero velocity: curvature undefined".into(),
-        ));
+        return Err(Degenerate::ZeroVelocity.into());
     }
     let k = det(d1, d2) / (s * s * s);
     if k.is_finite() {
         Ok(k)
     } else {
-        Err(GeomError::NonFinite("curvature".into()))
+        Err(NonFinite::Computed("curvature").into())
     }
 }
 

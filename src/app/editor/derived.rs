@@ -26,9 +26,11 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
-use crate::render::flatten::{ViewFlattening, doc_tolerance, flatten_samples, flatten_visible};
+use crate::render::flatten::{
+    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
+};
 
 /// Parameter samples per curve for plots and sampled overlays.
 pub const PLOT_SAMPLES: usize = 400;
@@ -67,6 +69,9 @@ pub struct SmoothDerived {
     /// The coarse flattening hit [`COARSE_MAX_POINTS`] (a pathological curve: its drawing is
     /// simplified).
     pub coarse_simplified: bool,
+    /// A parameter where the curve (or a derivative up to the second) is not a finite number:
+    /// it is not drawn there, and the polyline and the fit are not attempted.
+    pub undefined_at: Option<f64>,
     /// Uniform parameter samples with s, r, κ, k.
     pub samples: Vec<Sample>,
     /// Inflections (t, point).
@@ -147,9 +152,8 @@ pub fn polyline_derived(
     curve: &AnyCurve,
     settings: &PolylineSettings,
     samples: &[Sample],
-) -> Result<PolylineDerived, String> {
-    let aal =
-        affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
+) -> Result<PolylineDerived, DerivedError> {
+    let aal = affine_arc_length_polyline(curve, &aal_params(settings))?;
     let vertices = aal.vertices.clone();
     Ok(PolylineDerived {
         settings: settings.clone(),
@@ -185,7 +189,7 @@ pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
 
 /// The optimal parabolic or conic spline of `curve` within the settings' ε
 /// (`optimal_parabolic_spline` / `optimal_conic_spline`, exactly as `geom` computes it).
-pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, String> {
+pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, DerivedError> {
     fit_derived_observed(curve, settings, &mut |_| true)
 }
 
@@ -196,11 +200,10 @@ pub fn fit_derived_observed(
     curve: &AnyCurve,
     settings: &FitSettings,
     observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<FitDerived, String> {
+) -> Result<FitDerived, DerivedError> {
     let tol = fit_tolerance(settings);
     let kind = crate::app::layers::spline_kind(settings.kind);
-    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)
-        .map_err(|e| e.to_string())?;
+    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)?;
     let arcs = spline
         .arcs
         .iter()
@@ -234,9 +237,12 @@ pub struct PsiDerived {
 pub const PSI_POINTS: usize = 48;
 
 /// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
-pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
+pub fn psi_derived(
+    curve: &AnyCurve,
+    poly: &PolylineDerived,
+) -> Result<PsiDerived, DerivedError> {
     let pieces = &poly.aal.pieces;
-    let first = pieces.first().ok_or("no polyline piece")?;
+    let first = pieces.first().ok_or(DerivedError::NoPolylinePiece)?;
     // Around the optimum: a tenth of the golden section's initial bracket on each side (further
     // out the construction often leaves the curve and ψ is undefined).
     let (b0, b1) = first.golden.initial_bracket;
@@ -324,12 +330,36 @@ pub fn curve_size(curve: &AnyCurve) -> f64 {
     if d.is_finite() { d } else { 0.0 }
 }
 
+/// Why a derived result (polyline, fit, ψ plot) is missing: shown in its place.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DerivedError {
+    /// The geometry refused the curve (`geom`'s kind and data).
+    #[error(transparent)]
+    Geom(#[from] GeomError),
+    /// The curve does not evaluate at a parameter (its formula or range).
+    #[error(
+        "the curve is not defined at t = {t:.6} (a coordinate or a derivative is not a finite \
+         number): change its formula or its range"
+    )]
+    Undefined {
+        /// The first parameter found where it does not evaluate.
+        t: f64,
+    },
+    /// The polyline has no piece to plot ψ(t1) of.
+    #[error("no polyline piece")]
+    NoPolylinePiece,
+}
+
 /// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
 pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
     let size = curve_size(curve);
     // A point (size 0) flattens to its ends whatever the tolerance.
     let coarse_tol = (COARSE_FLATTEN * size).max(f64::MIN_POSITIVE);
-    let coarse = flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS).unwrap_or_default();
+    let (coarse, mut undefined_at) = match flatten_samples(curve, coarse_tol, COARSE_MAX_POINTS) {
+        Ok(c) => (c, None),
+        Err(FlattenError::NotFinite { t }) => (Vec::new(), Some(t)),
+        Err(FlattenError::Input(_)) => (Vec::new(), None),
+    };
     let coarse_simplified = coarse.len() >= COARSE_MAX_POINTS;
     let flattened: Vec<DVec2> = coarse.iter().map(|s| s.1).collect();
     let flattened_t: Vec<f64> = coarse.iter().map(|s| s.0).collect();
@@ -352,6 +382,9 @@ pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
     for i in 0..=n {
         let t = a + (b - a) * i as f64 / n as f64;
         let d = curve.derivs(t, 2);
+        if undefined_at.is_none() && !(d[0].is_finite() && d[1].is_finite() && d[2].is_finite()) {
+            undefined_at = Some(t);
+        }
         let speed = d[1].length();
         let phi = det(d[1], d[2]).abs().cbrt();
         if let Some((v0, p0)) = prev {
@@ -395,6 +428,7 @@ pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
         flattened_t,
         coarse_tol,
         coarse_simplified,
+        undefined_at,
         samples,
         inflections: pts(infl),
         sextactic: pts(sext),
@@ -558,8 +592,8 @@ pub struct Slot<K, R> {
     /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
-    pub error: Option<String>,
-    worker: Worker<(Result<R, String>, f64)>,
+    pub error: Option<DerivedError>,
+    worker: Worker<(Result<R, DerivedError>, f64)>,
     queued: Option<K>,
     last_ms: f64,
     /// Completed computations (synchronous or background).
@@ -589,7 +623,7 @@ where
     K: Clone + PartialEq + Send + 'static,
     R: Send + 'static,
 {
-    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, String>) {
+    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, DerivedError>) {
         self.worker.submit(move |ctl| {
             let t0 = Instant::now();
             let r = compute(&key, ctl);
@@ -613,7 +647,7 @@ where
         want: Option<K>,
         policy: BackgroundPolicy,
         cost_ratio: f64,
-        compute: fn(&K, &JobCtl) -> Result<R, String>,
+        compute: fn(&K, &JobCtl) -> Result<R, DerivedError>,
     ) -> bool {
         let mut changed = false;
         let Some(want) = want else {
@@ -653,10 +687,23 @@ where
                 self.worker.supersede();
                 self.queued = None;
                 let t0 = Instant::now();
-                let r = compute(&want, &JobCtl::default());
+                // With `Auto`, a run that takes longer than the budget stops at its next check of
+                // the control (the fit checks it at every trial) and moves to a worker: the UI
+                // never waits long for a result, even the first time.
+                let ctl = match policy {
+                    BackgroundPolicy::Auto => JobCtl::with_deadline(
+                        t0 + std::time::Duration::from_secs_f64(SYNC_BUDGET_MS / 1e3),
+                    ),
+                    _ => JobCtl::default(),
+                };
+                let r = compute(&want, &ctl);
                 self.last_ms = t0.elapsed().as_secs_f64() * 1e3;
-                self.set(r);
-                changed = true;
+                if ctl.timed_out() && r.is_err() {
+                    self.start(want, compute);
+                } else {
+                    self.set(r);
+                    changed = true;
+                }
             }
         }
         if self.worker.poll()
@@ -674,7 +721,20 @@ where
         changed
     }
 
-    fn set(&mut self, r: Result<R, String>) {
+    /// Brings the slot to `want` with the error `err` instead of computing it (its input is
+    /// known to have no result). Returns true when the value or error changed.
+    pub fn fail(&mut self, want: K, err: DerivedError) -> bool {
+        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&err) {
+            return false;
+        }
+        self.worker.supersede();
+        self.queued = None;
+        self.key = Some(want);
+        self.set(Err(err));
+        true
+    }
+
+    fn set(&mut self, r: Result<R, DerivedError>) {
         self.runs += 1;
         match r {
             Ok(v) => {
@@ -712,11 +772,11 @@ where
 
 type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
 
-fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, String> {
+fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, DerivedError> {
     polyline_derived(&k.0, &k.1, &k.2.0.samples)
 }
 
-fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, String> {
+fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, DerivedError> {
     // Progress is the fraction of the domain covered by accepted arcs; a newer request cancels.
     fit_derived_observed(&k.0, &k.1, &mut |f| {
         ctl.set_progress(f as f32);
@@ -724,7 +784,10 @@ fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, 
     })
 }
 
-fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>), _ctl: &JobCtl) -> Result<PsiDerived, String> {
+fn compute_psi(
+    k: &(AnyCurve, ById<PolylineDerived>),
+    _ctl: &JobCtl,
+) -> Result<PsiDerived, DerivedError> {
     psi_derived(&k.0, &k.1.0)
 }
 
@@ -966,9 +1029,13 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            changed |= e
-                .poly
-                .update(poly_want, policy, poly_ratio, compute_polyline);
+            let undefined = e.smooth.undefined_at.map(|t| DerivedError::Undefined { t });
+            changed |= match (&poly_want, &undefined) {
+                (Some(w), Some(msg)) => e.poly.fail(w.clone(), msg.clone()),
+                _ => e
+                    .poly
+                    .update(poly_want, policy, poly_ratio, compute_polyline),
+            };
             let newest = e.poly.value.clone();
             if e.polyline.as_ref().map(Arc::as_ptr) != newest.as_ref().map(Arc::as_ptr) {
                 e.polyline = newest;
@@ -988,7 +1055,10 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            changed |= e.fit.update(fit_want, policy, fit_ratio, compute_fit);
+            changed |= match (&fit_want, &undefined) {
+                (Some(w), Some(msg)) => e.fit.fail(w.clone(), msg.clone()),
+                _ => e.fit.update(fit_want, policy, fit_ratio, compute_fit),
+            };
             let psi_want = match (&e.polyline, self.want_psi) {
                 (Some(p), Some(ci)) if ci == i && active => {
                     Some((item.curve.clone(), ById(p.clone())))
@@ -1130,7 +1200,7 @@ mod tests {
     static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
 
     /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
-    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, String> {
+    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, DerivedError> {
         CALLS[k.1].fetch_add(1, Ordering::SeqCst);
         std::thread::sleep(Duration::from_millis(k.0));
         Ok(k.1)
@@ -1185,17 +1255,17 @@ mod tests {
 
     #[test]
     fn an_error_replaces_the_value_by_its_message() {
-        fn fails(_: &u8, _: &JobCtl) -> Result<u8, String> {
-            Err("no".into())
+        fn fails(_: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
+            Err(DerivedError::NoPolylinePiece)
         }
-        fn ok(k: &u8, _: &JobCtl) -> Result<u8, String> {
+        fn ok(k: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
             Ok(*k)
         }
         let mut s: Slot<u8, u8> = Slot::default();
         s.update(Some(1), BackgroundPolicy::Never, 1.0, ok);
         s.update(Some(2), BackgroundPolicy::Never, 1.0, fails);
         assert!(s.value.is_none());
-        assert_eq!(s.error.as_deref(), Some("no"));
+        assert_eq!(s.error, Some(DerivedError::NoPolylinePiece));
         s.update(Some(3), BackgroundPolicy::Never, 1.0, ok);
         assert_eq!(s.value.as_deref(), Some(&3));
         assert!(s.error.is_none());

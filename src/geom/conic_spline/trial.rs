@@ -7,9 +7,10 @@
 use super::super::conic_arc::{ConicArc, EndFrame};
 use super::super::curve::ParamCurve;
 use super::super::hausdorff::{
-    CurveSample, Extrema, PieceGrid, arc_hausdorff, brent_root, dense_hausdorff, displacement,
-    normal_extrema, normal_extrema_hinted,
+    CurveSample, Extrema, PieceGrid, arc_hausdorff, dense_hausdorff, displacement, normal_extrema,
+    normal_extrema_hinted,
 };
+use super::super::numeric::{brent_root, golden_search};
 use super::{ArcType, BezierInfo, SplineArc, SplineKind};
 
 /// A trial arc over [t0, t] and its distance.
@@ -80,18 +81,8 @@ pub(super) fn quick_parabolic(
     if !f.turns_below_pi() {
         return Quick::Done(None);
     }
-    // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and positive
-    // (the turning being below π).
-    let mu_p = f.mu_parabola;
-    if !(mu_p.is_finite() && mu_p > 0.0) {
+    let Some(arc) = f.parabola_below_pi() else {
         return Quick::Unknown;
-    }
-    let arc = ConicArc {
-        p0: f.p0,
-        p2: f.p2,
-        tangent0: f.t0,
-        tangent2: f.t2,
-        mu: mu_p,
     };
     let span = t1 - t0;
     let at = |t: f64| -> Option<(f64, f64, f64)> {
@@ -221,19 +212,7 @@ pub(super) fn trial_hinted(
             if !f.turns_below_pi() || !grid.turning_below_pi_is(&f) {
                 return None;
             }
-            // `ConicArc::from_frame(&f, μ_p)`: it admits μ_p exactly when μ_p is finite and
-            // positive (θ < π).
-            let mu_p = f.mu_parabola;
-            if !(mu_p.is_finite() && mu_p > 0.0) {
-                return None;
-            }
-            let arc = ConicArc {
-                p0: f.p0,
-                p2: f.p2,
-                tangent0: f.t0,
-                tangent2: f.t2,
-                mu: mu_p,
-            };
+            let arc = f.parabola_below_pi()?;
             Some(measure(curve, &grid, &f, arc, eps, hints))
         }
         SplineKind::Conic => {
@@ -360,27 +339,15 @@ fn fallback_conic(
     let (a0, b0) = (m1.min(m2).ln(), m1.max(m2).ln());
     // Golden section in ln μ on a distance `h`; returns (ln μ, h).
     let golden = |h: &dyn Fn(f64) -> f64, iterations: usize| -> (f64, f64) {
-        let (mut a, mut b) = (a0, b0);
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let mut c = b - r * (b - a);
-        let mut d = a + r * (b - a);
-        let (mut hc, mut hd) = (h(c), h(d));
-        for _ in 0..iterations {
-            if hc < hd {
-                b = d;
-                d = c;
-                hd = hc;
-                c = b - r * (b - a);
-                hc = h(c);
-            } else {
-                a = c;
-                c = d;
-                hc = hd;
-                d = a + r * (b - a);
-                hd = h(d);
-            }
-        }
-        if hc < hd { (c, hc) } else { (d, hd) }
+        let g = golden_search(
+            |lm, out: &mut f64| *out = h(lm),
+            |p, q| p < q,
+            a0,
+            b0,
+            0.0,
+            iterations,
+        );
+        (g.x, g.value)
     };
     // First on the coarse direct distance (24 samples a side, O(24²) per μ): it is a lower
     // bound of the true distance (a sup over fewer points), so a best coarse value beyond 2ε
