@@ -135,7 +135,7 @@ pub fn initial_run(target: &Target, n: usize, t0: DVec2, t1: DVec2) -> (Quadrati
 const W_PLAIN: usize = 6;
 
 /// Band width with the G2 rows of [`super::smooth`]: a row touches four control points.
-const W_G2: usize = 8;
+pub(super) const W_G2: usize = 8;
 
 /// Solves the symmetric positive definite banded system (upper band, `band[i][d]` = A[i][i+d],
 /// d < W) in place by Cholesky; `false` if not positive definite.
@@ -262,7 +262,10 @@ pub(super) fn fit_core<const W: usize>(
         Some(_) => return None,
         None => initial_run(target, n, t0, t1),
     };
-    let joints: &[usize] = g2.as_ref().map_or(&[], |g| g.joints);
+    let joints: &[usize] = match &g2 {
+        Some(g) => g.joints,
+        None => &[],
+    };
     let frame = super::smooth::Frame { n, s, e, t0, t1 };
     let nu = 2 * n - 2;
     // Unknowns: a, c_1.x, c_1.y, …, c_{n−2}.x, c_{n−2}.y, b.

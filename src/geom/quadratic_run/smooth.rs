@@ -108,13 +108,14 @@ impl Frame {
     }
 
     /// Adds ρ Σ_p (g_p + ∇g_p·(y − x))² to the normal equations of the unknowns y (upper band
-    /// `band`, right-hand side `rhs`), ρ = [`PENALTY`] · mean_diag / mean |∇g|².
-    pub(super) fn add_penalty(
+    /// `band`, right-hand side `rhs`; W ≥ [`W_G2`] holds every row), ρ = [`PENALTY`] ·
+    /// mean_diag / mean |∇g|².
+    pub(super) fn add_penalty<const W: usize>(
         &self,
         x: &[f64],
         joints: &[usize],
         mean_diag: f64,
-        band: &mut [[f64; W_G2]],
+        band: &mut [[f64; W]],
         rhs: &mut [f64],
     ) {
         let rows: Vec<(f64, Vec<(usize, f64)>, f64)> =
@@ -134,7 +135,7 @@ impl Frame {
             for &(i, vi) in grad {
                 rhs[i] += rho * vi * goal;
                 for &(j, vj) in grad {
-                    if j >= i && j - i < W_G2 {
+                    if j >= i && j - i < W {
                         band[i][j - i] += rho * vi * vj;
                     }
                 }
