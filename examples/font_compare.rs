@@ -8,7 +8,8 @@
 //! ```
 //!
 //! Prints, per tolerance (1, 0.1, 0.01 font units): the stored TrueType points of A–Z a–z 0–9
-//! (segment and contour mode, ours; cu2qu's from its JSON; the source's), and for the whole font
+//! (segment and contour mode, and contour mode with `--smooth`, ours; cu2qu's from its JSON; the
+//! source's), and for the whole font
 //! in segment mode at each tolerance the time per cubic segment on one core (rayon with one
 //! thread), beside kurbo's `approx_spline` on the same segments and cu2qu's from its JSON (run
 //! the Python script just before, on the same machine, for comparable numbers).
@@ -77,12 +78,15 @@ fn main() -> anyhow::Result<()> {
         names.len()
     );
     println!(
-        "| T | source points | cu2qu | ours, segment | ours, contour | whole font, segment mode, µs per cubic on one core: ours / kurbo approx_spline / cu2qu |"
+        "| T | source points | cu2qu | ours, segment | ours, contour | ours, contour --smooth | whole font, segment mode, µs per cubic on one core: ours / kurbo approx_spline / cu2qu |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for tol in [1.0, 0.1, 0.01] {
         let seg = convert_masters(&[&font], &names, &ConvertOptions::new(tol, Mode::Segment))?.1;
         let con = convert_masters(&[&font], &names, &ConvertOptions::new(tol, Mode::Contour))?.1;
+        let mut smooth_opts = ConvertOptions::new(tol, Mode::Contour);
+        smooth_opts.run.g2 = true;
+        let smooth = convert_masters(&[&font], &names, &smooth_opts)?.1;
         let key = format!("{tol:?}");
         let c_glyphs = glyph_cu2qu
             .as_ref()
@@ -113,13 +117,15 @@ fn main() -> anyhow::Result<()> {
             c_glyphs.map_or(String::new(), |c| format!(" ({:.3}×)", x as f64 / c as f64))
         };
         println!(
-            "| {tol} | {} | {} | {}{} | {}{} | {:.2} / {:.2} / {} |",
+            "| {tol} | {} | {} | {}{} | {}{} | {}{} | {:.2} / {:.2} / {} |",
             seg.points_in,
             c_glyphs.map_or("–".into(), |c| c.to_string()),
             seg.points_out,
             ratio(seg.points_out),
             con.points_out,
             ratio(con.points_out),
+            smooth.points_out,
+            ratio(smooth.points_out),
             best / cubics.len() as f64 * 1e6,
             kb / cubics.len() as f64 * 1e6,
             c_us.map_or("–".into(), |u| format!("{u:.2}"))
