@@ -384,6 +384,19 @@ pub enum Invalid {
     /// A formula that does not parse, or a bad range.
     #[error("{0}")]
     Formula(Box<FormulaError>),
+    /// An affine map that is singular or too close to it (its image would be a line).
+    #[error(
+        "the affine map is singular: det = {det:e}, |det| / (‖A‖²/2) = {relative:e} (needs ≥ \
+         {min:e})"
+    )]
+    SingularMap {
+        /// det A.
+        det: f64,
+        /// |det A| / (‖A‖²_F / 2): 1 for a similarity.
+        relative: f64,
+        /// The smallest accepted ratio.
+        min: f64,
+    },
 }
 
 /// Where the second end of a [`Invalid::NotConnected`] gap is.

@@ -3,6 +3,7 @@
 //! GPU, threads or file dialogs here.
 
 pub mod aal;
+pub mod affine_map;
 pub mod any;
 pub mod bernstein;
 pub mod bezier;
