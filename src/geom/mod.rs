@@ -19,6 +19,7 @@ pub mod invariants;
 pub mod jet;
 pub mod numeric;
 pub mod path;
+pub mod path_edit;
 pub mod quadratic_run;
 pub mod stroke;
 
