@@ -3,6 +3,7 @@
 #[cfg(feature = "gui")]
 pub mod canvas;
 pub mod cli;
+pub mod clipboard;
 pub mod curvature_csv;
 pub mod document;
 #[cfg(feature = "gui")]

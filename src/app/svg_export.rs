@@ -947,6 +947,60 @@ pub fn export_svg(
     Ok((s, stats))
 }
 
+/// The SVG path data (`d` attribute text) of document curves, each curve its own subpath(s) in
+/// order (no chaining of curves into closed subpaths, unlike [`export_svg`]), with the same
+/// primitives, approximations (tolerance × the curves' size), y flip and number format as
+/// [`export_svg`]. For the clipboard: the text parses back to the same geometry. Errors: no
+/// curves ([`ExportError::Empty`]), bad options, non-finite numbers, an approximation that does
+/// not converge.
+pub fn path_data(
+    curves: &[AnyCurve],
+    opts: &ExportOptions,
+) -> Result<(String, ExportStats), ExportError> {
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(ExportError::Invalid(format!(
+            "tolerance must be a positive number, got {}",
+            opts.tolerance
+        )));
+    }
+    let items: Vec<Geometry> = curves.iter().cloned().map(Geometry::Curve).collect();
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for (a, b) in items.iter().filter_map(item_bounds) {
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    if lo.x > hi.x {
+        return Err(ExportError::Empty);
+    }
+    let size = (hi - lo).length();
+    let eps = opts.tolerance * if size > 0.0 { size } else { 1.0 };
+    let fy = if opts.flip_y { -1.0 } else { 1.0 };
+    let out_pt = |p: DVec2| DVec2::new(p.x, fy * p.y);
+    let mut b = Builder {
+        opts,
+        eps,
+        stats: ExportStats {
+            epsilon: eps,
+            size,
+            ..ExportStats::default()
+        },
+    };
+    let mut text = String::new();
+    for g in &items {
+        let prims = b.item(g)?;
+        if prims.is_empty() {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push(' ');
+        }
+        write_prims(&mut text, &prims, &out_pt, opts.precision)?;
+        b.stats.paths += 1;
+    }
+    Ok((text, b.stats))
+}
+
 /// The end point of a primitive (`None` for `Close`).
 fn prim_end(p: &Prim) -> Option<DVec2> {
     match *p {
