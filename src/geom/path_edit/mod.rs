@@ -37,6 +37,7 @@ pub use refit::{NodeDeletion, delete_node, two_sided_deviation};
 pub use segment::{curve_to_line, insert_node, line_to_curve, nearest_parameter};
 pub use split::{
     JoinMode, PathEnd, close, corner_nodes, join, reversed, split_at_corners, split_at_node,
+    split_curve_at_corners,
 };
 
 /// Why a path edit cannot be done. The document stays as it was.

@@ -120,13 +120,11 @@ fn samples(a: &Bezier, b: &Bezier) -> Vec<DVec2> {
     d
 }
 
-/// The fitted cubic of the module docs: handle lengths from the linear least squares at chord
-/// length parameters, then Gauss–Newton steps on (α, β) with the samples' parameters at their
-/// foot points (variable projection: the residual of sample j is its signed normal distance
-/// e_j = (B(u_j) − d_j)·n_j, whose derivatives are ∂B/∂α·n_j = b₁(u_j) T0·n_j and
-/// ∂B/∂β·n_j = −b₂(u_j) T3·n_j, the tangential motion of the foot point being free), each step
-/// halved until the squared distance sum decreases. On a zero-residual problem (the two
-/// segments are one cubic) this converges quadratically to it.
+/// The fitted cubic of the module docs. Two starts, the better result kept: normalised chord
+/// length parameters, and parameters linear in each old segment's own, u = λ s on the first
+/// and λ + (1 − λ) s on the second, with λ minimising the linear least-squares residual
+/// ([`best_split`]; where the two segments are the subdivision of one cubic at λ* this start
+/// is exact at λ = λ*). From each, [`gauss_newton`].
 fn fit_cubic(
     a: &Bezier,
     b: &Bezier,
@@ -136,14 +134,89 @@ fn fit_cubic(
     t3: DVec2,
 ) -> Result<Bezier, crate::geom::GeomError> {
     let d = samples(a, b);
-    let mut u = chord_parameters(&d);
-    let cubic_of = |al: f64, be: f64| [p0, p0 + t0 * al, p3 - t3 * be, p3];
-    let (mut al, mut be) = handle_lengths(&d, &u, p0, t0, p3, t3);
-    project_all(&cubic_of(al, be), &d, &mut u);
-    let mut energy = squared_distances(&cubic_of(al, be), &d, &u);
-    let scale = (p3 - p0).length().max(al).max(be);
+    let ends = Ends { p0, t0, p3, t3 };
+    let residual = |lambda: f64| {
+        let u = split_parameters(lambda);
+        let (al, be) = handle_lengths(&d, &u, &ends);
+        squared_distances(&ends.cubic(al, be), &d, &u)
+    };
+    let lambda = best_split(&residual);
+    let (c1, e1) = gauss_newton(&d, split_parameters(lambda), &ends);
+    let (c2, e2) = gauss_newton(&d, chord_parameters(&d), &ends);
+    let best = if e2 < e1 { c2 } else { c1 };
+    Bezier::new(best.to_vec())
+}
+
+/// Steps of the scan of [`best_split`].
+const SPLIT_SCAN: usize = 64;
+
+/// The λ ∈ (0, 1) minimising `residual`: a scan at λ = k / [`SPLIT_SCAN`], each local minimum
+/// of it refined by golden section on its two neighbouring steps, the best kept (the residual
+/// need not be unimodal: a sharp turn makes several valleys).
+fn best_split(residual: &dyn Fn(f64) -> f64) -> f64 {
+    let step = 1.0 / SPLIT_SCAN as f64;
+    let r: Vec<f64> = (1..SPLIT_SCAN).map(|k| residual(k as f64 * step)).collect();
+    let last = r.len() - 1;
+    (0..=last)
+        .filter(|&k| (k == 0 || r[k] <= r[k - 1]) && (k == last || r[k] <= r[k + 1]))
+        .map(|k| {
+            let c = (k + 1) as f64 * step;
+            let (x, v, _) = crate::geom::numeric::golden_section(
+                residual,
+                (c - step).max(1e-3),
+                (c + step).min(1.0 - 1e-3),
+                1e-13,
+            );
+            (x, v)
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0.5, |(x, _)| x)
+}
+
+/// The fixed ends and unit end tangents of the fitted cubic.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    p0: DVec2,
+    t0: DVec2,
+    p3: DVec2,
+    t3: DVec2,
+}
+
+impl Ends {
+    /// P0, P0 + α T0, P3 − β T3, P3.
+    fn cubic(&self, al: f64, be: f64) -> [DVec2; 4] {
+        [
+            self.p0,
+            self.p0 + self.t0 * al,
+            self.p3 - self.t3 * be,
+            self.p3,
+        ]
+    }
+}
+
+/// The parameters u = λ s of the first segment's samples and λ + (1 − λ) s of the second's
+/// (the sample layout of [`samples`]).
+fn split_parameters(lambda: f64) -> Vec<f64> {
+    let f = FIT_SAMPLES as f64;
+    let first = (0..=FIT_SAMPLES).map(|m| lambda * m as f64 / f);
+    let second = (1..=FIT_SAMPLES).map(|m| lambda + (1.0 - lambda) * m as f64 / f);
+    first.chain(second).collect()
+}
+
+/// Gauss–Newton on (α, β) with the samples' parameters at their foot points, from the
+/// least-squares lengths at the parameters `u` (variable projection: the residual of sample j
+/// is its signed normal distance e_j = (B(u_j) − d_j)·n_j, whose derivatives are
+/// ∂B/∂α·n_j = b₁(u_j) T0·n_j and ∂B/∂β·n_j = −b₂(u_j) T3·n_j, the tangential motion of the
+/// foot point being free), each step halved until the squared distance sum decreases; at most
+/// [`FIT_ROUNDS`] steps. On a zero-residual problem it converges quadratically. Returns the
+/// cubic and its sum of squared distances.
+fn gauss_newton(d: &[DVec2], mut u: Vec<f64>, ends: &Ends) -> ([DVec2; 4], f64) {
+    let (mut al, mut be) = handle_lengths(d, &u, ends);
+    project_all(&ends.cubic(al, be), d, &mut u);
+    let mut energy = squared_distances(&ends.cubic(al, be), d, &u);
+    let scale = (ends.p3 - ends.p0).length().max(al).max(be);
     for _ in 0..FIT_ROUNDS {
-        let Some((da, db)) = gauss_newton_step(&cubic_of(al, be), &d, &u, t0, t3) else {
+        let Some((da, db)) = gauss_newton_step(&ends.cubic(al, be), d, &u, ends.t0, ends.t3) else {
             break;
         };
         let mut lambda = 1.0;
@@ -152,8 +225,8 @@ fn fit_cubic(
             let (na, nb) = (al + lambda * da, be + lambda * db);
             if na > 0.0 && nb > 0.0 {
                 let mut nu = u.clone();
-                project_all(&cubic_of(na, nb), &d, &mut nu);
-                let ne = squared_distances(&cubic_of(na, nb), &d, &nu);
+                project_all(&ends.cubic(na, nb), d, &mut nu);
+                let ne = squared_distances(&ends.cubic(na, nb), d, &nu);
                 if ne < energy {
                     (al, be, u, energy) = (na, nb, nu, ne);
                     accepted = true;
@@ -166,7 +239,7 @@ fn fit_cubic(
             break;
         }
     }
-    Bezier::new(cubic_of(al, be).to_vec())
+    (ends.cubic(al, be), energy)
 }
 
 /// Foot-point parameters of every sample on the cubic, from the current ones.
@@ -240,14 +313,8 @@ fn chord_parameters(d: &[DVec2]) -> Vec<f64> {
 /// The least-squares handle lengths (α, β) for fixed parameters; where the normal equations are
 /// singular or give a handle pointing backwards, a third of the chord each (Schneider's
 /// fallback).
-fn handle_lengths(
-    d: &[DVec2],
-    u: &[f64],
-    p0: DVec2,
-    t0: DVec2,
-    p3: DVec2,
-    t3: DVec2,
-) -> (f64, f64) {
+fn handle_lengths(d: &[DVec2], u: &[f64], ends: &Ends) -> (f64, f64) {
+    let Ends { p0, t0, p3, t3 } = *ends;
     let (mut c00, mut c01, mut c11, mut x0, mut x1) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for (&s, &dj) in u.iter().zip(d) {
         let r = 1.0 - s;

@@ -70,6 +70,41 @@ pub fn split_at_corners(path: &Path, tol: &JointTolerances) -> Result<Vec<Path>,
         .collect()
 }
 
+/// [`split_at_corners`] for any curve kind, for the "split it there" of the affine arc length
+/// polyline's corner message: a path (or a curve that is exactly one, see
+/// [`super::as_path`]) splits at its corner nodes by `tol`; a conic path at the joints between
+/// pieces where [`crate::geom::critical::corners`] finds a corner; a formula curve or a Bézier
+/// has no joints and is returned as it is. Pieces come back as the curve's own kind (paths for
+/// the exact conversions).
+pub fn split_curve_at_corners(
+    curve: &AnyCurve,
+    tol: &JointTolerances,
+) -> Result<Vec<AnyCurve>, EditError> {
+    match curve {
+        AnyCurve::Conic { conic } => {
+            let cuts: Vec<usize> = crate::geom::critical::corners(conic)
+                .into_iter()
+                .map(|t| t.round() as usize)
+                .collect();
+            let pieces = conic.pieces();
+            let mut bounds = vec![0];
+            bounds.extend(cuts.into_iter().filter(|&c| c > 0 && c < pieces.len()));
+            bounds.push(pieces.len());
+            bounds.dedup();
+            bounds
+                .windows(2)
+                .map(|w| Ok(ConicPath::new(pieces[w[0]..w[1]].to_vec())?.into()))
+                .collect()
+        }
+        AnyCurve::Path { path } => Ok(split_at_corners(path, tol)?
+            .into_iter()
+            .map(Into::into)
+            .collect()),
+        // A B-spline's joints are tangent continuous; a Bézier and a formula have none.
+        _ => Ok(vec![curve.clone()]),
+    }
+}
+
 /// Which end of an open path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum PathEnd {

@@ -633,3 +633,124 @@ fn only_exact_conversions_count_as_paths() {
         assert!((p.eval(t) - b.eval(t)).length() < 1e-14);
     }
 }
+
+#[test]
+fn any_kind_splits_at_its_corners() {
+    use crate::geom::conic_arc::{ConicArc, EndFrame};
+    use crate::geom::conic_path::{ConicPath, ConicPiece};
+    // A quarter ellipse into a line along its end tangent (smooth), then a line turning by 90°
+    // (a corner): two pieces, the corner at joint 2.
+    let f = EndFrame::new(pt(2.0, 0.0), pt(0.0, 1.0), pt(0.0, 1.0), pt(-1.0, 0.0)).expect("f");
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let arc = ConicArc::from_frame(&f, f.mu_through(pt(2.0 * s, s)).expect("mu")).expect("arc");
+    let conic: AnyCurve = ConicPath::new(vec![
+        ConicPiece::Arc { arc },
+        ConicPiece::Line {
+            p0: pt(0.0, 1.0),
+            p2: pt(-1.0, 1.0),
+        },
+        ConicPiece::Line {
+            p0: pt(-1.0, 1.0),
+            p2: pt(-1.0, 3.0),
+        },
+    ])
+    .expect("conic")
+    .into();
+    let tol = JointTolerances::DEFAULT;
+    let parts = split_curve_at_corners(&conic, &tol).expect("split");
+    assert_eq!(parts.len(), 2);
+    let lens: Vec<f64> = parts.iter().map(|p| p.domain().1).collect();
+    assert_eq!(lens, vec![2.0, 1.0]);
+    assert!((parts[1].eval(0.0) - pt(-1.0, 1.0)).length() < 1e-15);
+    let path: AnyCurve = scallops(3).into();
+    assert_eq!(split_curve_at_corners(&path, &tol).expect("split").len(), 4);
+    let f: AnyCurve = FormulaCurve::parse("t; abs(t)", "-1, 1").expect("f").into();
+    assert_eq!(split_curve_at_corners(&f, &tol).expect("split"), vec![f]);
+}
+
+/// A random open path of 1..=5 segments of degree 1..=3 from a seed (xorshift).
+fn random_path(seed: u64, closed: bool) -> Path {
+    let mut s = seed | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let n = 1 + (next() * 5.0) as usize;
+    let mut segs = Vec::new();
+    let mut cur = pt(next() * 10.0, next() * 10.0);
+    let start = cur;
+    for i in 0..n {
+        let deg = 1 + (next() * 3.0) as usize;
+        let mut pts = vec![cur];
+        for _ in 0..deg {
+            pts.push(pt(next() * 10.0, next() * 10.0));
+        }
+        if closed && i + 1 == n {
+            *pts.last_mut().expect("end") = start;
+        }
+        cur = *pts.last().expect("end");
+        segs.push(Bezier::new(pts).expect("segment"));
+    }
+    Path::from_beziers(segs, closed).expect("path")
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Every operation on random paths gives a valid path or a typed error, never a panic;
+    /// split + join restores the path exactly; insert + delete gives the shape back.
+    #[test]
+    fn random_paths_survive_every_edit(seed in 1u64.., closed in proptest::bool::ANY, t in 0.0f64..1.0) {
+        let path = random_path(seed, closed);
+        let nodes = node_count(&path);
+        let tol = JointTolerances::DEFAULT;
+        for node in 0..nodes {
+            if let Ok(parts) = split_at_node(&path, node)
+                && parts.len() == 2
+            {
+                let j = join(&parts[0], PathEnd::End, &parts[1], PathEnd::Start, JoinMode::Merge, 0.0);
+                proptest::prop_assert_eq!(j.ok(), Some(path.clone()));
+            }
+            let _ = delete_node(&path, node, 1e-3);
+            for side in [HandleSide::In, HandleSide::Out] {
+                for kind in [NodeKind::Corner, NodeKind::Smooth, NodeKind::Symmetric] {
+                    if let Ok(m) = move_handle(&path, node, side, pt(3.0, 4.0), kind) {
+                        proptest::prop_assert_eq!(m.len(), path.len());
+                    }
+                }
+            }
+            let _ = set_node_kind(&path, node, NodeKind::Smooth);
+            let _ = infer_node_kind(&path, node, 1e-6, 1e-6);
+        }
+        let pieces = split_at_corners(&path, &tol).expect("split");
+        let total: usize = pieces.iter().map(Path::len).sum();
+        proptest::prop_assert_eq!(total, path.len());
+        // Insert at a random parameter, delete the new node: the subdivided segment is one
+        // curve again (a line stays a line; a quadratic or cubic is fitted with zero residual
+        // where its tangents at the ends are defined).
+        let tt = t * path.len() as f64;
+        if let Ok((p, node)) = insert_node(&path, tt) {
+            let d = delete_node(&p, node, 1e-6).expect("delete");
+            let size = (path.bounding_box().1 - path.bounding_box().0).length();
+            let i = tt.floor() as usize;
+            let seg = &path.segments()[i];
+            // Regular: defined end tangents, no cusp (f' = 0, where the curve turns back on
+            // itself and a fit through it has no unique foot points).
+            let regular = seg.degree() == 1 || {
+                let q = seg.points();
+                (q[1] - q[0]).length() > 1e-3 * size
+                    && (q[q.len() - 1] - q[q.len() - 2]).length() > 1e-3 * size
+                    && crate::geom::critical::cusps(seg).is_empty()
+            };
+            if regular {
+                let h = hausdorff_distance(&d.path, &path, 512);
+                proptest::prop_assert!(d.deviation <= 1e-6 * size.max(1.0), "deviation {}", d.deviation);
+                proptest::prop_assert!(h <= 1e-3 * size, "hausdorff {}", h);
+            }
+        }
+        let r = reversed(&path.clone().into()).expect("reverse");
+        proptest::prop_assert_eq!(reversed(&r).expect("back"), path.into());
+    }
+}
