@@ -1780,7 +1780,8 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
 /// Issue 15 item 8: recovery at start-up as it happens. A child process edits a document with
 /// the recovery store of its data folder (`FileState::with_recovery`, as the window's start does,
 /// with `XDG_DATA_HOME` pointing at a fresh folder) and aborts without saving; a second child
-/// starts the same way, is offered the copy and restores it.
+/// starts the same way, is offered the copy and restores it; a third answers Later (the copy
+/// stays), a fourth Discard all (it goes).
 #[test]
 fn recovery_after_a_crash_is_offered_at_start_and_restored() {
     use conica::app::editor::files::FileState;
@@ -1814,6 +1815,46 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             assert_eq!(h.state().doc, want, "the edit is back");
             assert!(h.state().history.is_dirty(), "and unsaved");
             println!("\nRESTORED");
+            return;
+        }
+        Ok("later") => {
+            // "Later" keeps the copies for the next start (the status says so).
+            let mut app = EditorApp::new(default_document(), None);
+            app.files = FileState::with_recovery();
+            assert_eq!(app.files.offered.len(), 1);
+            let mut h = harness(app);
+            h.get_by_label("Later").click();
+            h.run_steps(2);
+            assert!(h.query_by_label("Recover unsaved work").is_none());
+            assert_eq!(h.state().doc, default_document());
+            let store = h.state().files.recovery.clone().expect("store");
+            assert_eq!(store.list().expect("list").0.len(), 1, "kept for later");
+            // Editing this session's untitled document writes its own copy beside the kept one,
+            // and New (which drops this session's copy) leaves the kept one alone.
+            h.state_mut().apply_command(
+                conica::app::editor::commands::Command::SetVisible {
+                    curve: 0,
+                    visible: false,
+                },
+                "Hide",
+            );
+            h.run_steps(3);
+            assert_eq!(
+                store.list().expect("list").0.len(),
+                2,
+                "its own copy beside it"
+            );
+            h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
+            h.run_steps(2);
+            h.get_by_label("Discard changes").click();
+            h.run_steps(2);
+            let left = store.list().expect("list").0;
+            assert_eq!(left.len(), 1, "the kept copy survives");
+            let (_, kept) = conica::app::fileio::read_recovery_file(&left[0].path).expect("read");
+            let mut want = default_document();
+            want.curves[1].visible = false;
+            assert_eq!(kept, want, "and it is the crashed session's document");
+            println!("\nLATER");
             return;
         }
         Ok("discard") => {
@@ -1863,6 +1904,14 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
         "{}\n{}",
         out,
         String::from_utf8_lossy(&restarted.stderr)
+    );
+    let later = child("later");
+    let out = String::from_utf8_lossy(&later.stdout);
+    assert!(
+        later.status.success() && out.contains("LATER"),
+        "{}\n{}",
+        out,
+        String::from_utf8_lossy(&later.stderr)
     );
     let third = child("discard");
     let out = String::from_utf8_lossy(&third.stdout);
@@ -2122,4 +2171,48 @@ fn fit_absolute_toggle_and_read_outs() {
         h.query_by_label_contains(&format!("max error: {:.3e}", abs.max_hausdorff))
             .is_some()
     );
+}
+
+/// docs/editor.md: closing the window with unsaved changes asks first (Cancel keeps the window
+/// and the document; Discard changes lets it close); a clean document closes without asking.
+#[test]
+fn closing_the_window_with_unsaved_changes_asks() {
+    use conica::app::editor::files::Discarding;
+    let close = |h: &mut Harness<'static, EditorApp>| {
+        h.input_mut()
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .events
+            .push(egui::ViewportEvent::Close);
+        h.run_steps(2);
+    };
+    let mut h = harness(EditorApp::new(default_document(), None));
+    close(&mut h);
+    assert_eq!(
+        h.state().files.confirm,
+        None,
+        "a clean document closes without asking"
+    );
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    let edited = h.state().doc.clone();
+    close(&mut h);
+    assert_eq!(h.state().files.confirm, Some(Discarding::Quit));
+    assert!(h.query_by_label("Unsaved changes").is_some());
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert_eq!(h.state().files.confirm, None);
+    assert!(!h.state().files.allow_close, "the window stays");
+    assert_eq!(h.state().doc, edited);
+    close(&mut h);
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    assert!(h.state().files.allow_close, "now it may close");
 }

@@ -304,6 +304,14 @@ pub enum Discarding {
     Quit,
 }
 
+/// "untitled-<seconds since the epoch>-<process id>": unique per session.
+fn untitled_session_key() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    format!("untitled-{secs}-{}", std::process::id())
+}
+
 /// The editor's file state.
 #[derive(Debug)]
 pub struct FileState {
@@ -317,6 +325,10 @@ pub struct FileState {
     pub limiter: AutosaveLimiter,
     /// Recovery copies found at start (offered once).
     pub offered: Vec<RecoveryEntry>,
+    /// This session's recovery key for an untitled document: distinct from the keys of copies
+    /// that other (crashed) sessions left, so that writing or discarding this session's copy
+    /// never touches theirs (kept with "Later").
+    pub untitled_key: String,
     /// The window may close now (the user answered the prompt).
     pub allow_close: bool,
     last_revision: u64,
@@ -330,6 +342,7 @@ impl Default for FileState {
             recovery: None,
             limiter: AutosaveLimiter::new(Duration::from_secs(30), Duration::from_secs(2)),
             offered: Vec::new(),
+            untitled_key: untitled_session_key(),
             allow_close: false,
             last_revision: 0,
         }
@@ -349,9 +362,14 @@ impl FileState {
         s
     }
 
-    /// The recovery key of a document path.
-    pub fn key(path: Option<&Path>) -> String {
-        path.map_or_else(|| "untitled".to_string(), |p| p.display().to_string())
+    /// The recovery key of a document path (an untitled document: this session's key).
+    pub fn key(&self, path: Option<&Path>) -> String {
+        path.map_or_else(|| self.untitled_key.clone(), |p| p.display().to_string())
+    }
+
+    /// Whether a recovery key is an untitled document's (any session's) rather than a path.
+    pub fn is_untitled_key(key: &str) -> bool {
+        key == "untitled" || key.starts_with("untitled-")
     }
 
     /// Writes a recovery copy when the limiter says so.
@@ -365,7 +383,7 @@ impl FileState {
         if self.limiter.should_write(now, dirty) {
             // A failed recovery write must not disturb editing; it is retried at the next
             // boundary.
-            if store.write(&Self::key(path), doc).is_ok() {
+            if store.write(&self.key(path), doc).is_ok() {
                 self.limiter.written(now);
             }
         }
@@ -375,7 +393,7 @@ impl FileState {
     pub fn saved(&mut self, path: Option<&Path>) {
         self.limiter.saved();
         if let Some(store) = &self.recovery {
-            let _ = store.discard(&Self::key(path));
+            let _ = store.discard(&self.key(path));
         }
     }
 }

@@ -1072,17 +1072,25 @@ impl EditorApp {
             files::Discarding::Open(p) => self.open_path(&p),
             files::Discarding::Recover(p) => match crate::app::fileio::read_recovery_file(&p) {
                 Ok((info, doc)) => {
-                    let path = (info.key != "untitled").then(|| PathBuf::from(&info.key));
+                    let path = (!files::FileState::is_untitled_key(&info.key))
+                        .then(|| PathBuf::from(&info.key));
                     self.load_document(doc, path);
                     // A recovered document is unsaved until the user saves it.
                     self.history.force_dirty();
                     // Loading discarded the previous document's copy (which may have been this
                     // one): write the recovered document's copy again at once.
-                    if let Some(store) = &self.files.recovery
-                        && let Err(e) =
-                            store.write(&files::FileState::key(self.path.as_deref()), &self.doc)
-                    {
-                        self.status = Some(format!("cannot write the recovery copy: {e}"));
+                    if let Some(store) = &self.files.recovery {
+                        match store.write(&self.files.key(self.path.as_deref()), &self.doc) {
+                            // An untitled copy of another session now lives under this
+                            // session's key: the old file goes (one copy per document).
+                            Ok(written) if written != p => {
+                                let _ = std::fs::remove_file(&p);
+                            }
+                            Ok(_) => {}
+                            Err(e) => {
+                                self.status = Some(format!("cannot write the recovery copy: {e}"));
+                            }
+                        }
                     }
                 }
                 Err(e) => self.status = Some(format!("cannot recover {}: {e}", p.display())),
@@ -1398,6 +1406,7 @@ impl EditorApp {
         if !self.files.offered.is_empty() {
             let mut pick = None;
             let mut dismiss = false;
+            let mut later = false;
             egui::Window::new("Recover unsaved work")
                 .collapsible(false)
                 .show(ctx, |ui| {
@@ -1416,13 +1425,16 @@ impl EditorApp {
                     if ui.button("Later").clicked() {
                         pick = None;
                         self.status = Some("recovery copies kept".into());
-                        dismiss = true;
+                        later = true;
                     }
                 });
             if let Some(i) = pick {
                 let e = self.files.offered.remove(i);
                 self.files.offered.clear();
                 self.request(files::Discarding::Recover(e.path));
+            } else if later {
+                // Kept on disk: offered again at the next start.
+                self.files.offered.clear();
             } else if dismiss {
                 for e in std::mem::take(&mut self.files.offered) {
                     let _ = std::fs::remove_file(&e.path);
