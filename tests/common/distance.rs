@@ -98,7 +98,8 @@ pub fn refined_max(d: &dyn Fn(f64) -> f64, us: &[f64]) -> f64 {
 
 /// The two-sided Hausdorff distance between two curves on their parameter intervals, with
 /// `na` + 1 and `nb` + 1 samples (each direction: foot distances of one curve's samples to the
-/// other, whose samples bracket the foot points; the largest refined).
+/// other, the largest refined; the foot points are bracketed by a quarter as many samples of the
+/// other curve, at least 64).
 pub fn two_sided_distance(
     a: Jet,
     da: (f64, f64),
@@ -108,10 +109,14 @@ pub fn two_sided_distance(
     nb: usize,
 ) -> f64 {
     let (sa, sb) = (jet_samples(a, da, na), jet_samples(b, db, nb));
+    let (ca, cb) = (
+        jet_samples(a, da, (na / 4).max(64)),
+        jet_samples(b, db, (nb / 4).max(64)),
+    );
     let ua: Vec<f64> = sa.iter().map(|s| s.0).collect();
     let ub: Vec<f64> = sb.iter().map(|s| s.0).collect();
-    let ab = refined_max(&|u| foot_distance(b, &sb, a(u)[0]), &ua);
-    let ba = refined_max(&|u| foot_distance(a, &sa, b(u)[0]), &ub);
+    let ab = refined_max(&|u| foot_distance(b, &cb, a(u)[0]), &ua);
+    let ba = refined_max(&|u| foot_distance(a, &ca, b(u)[0]), &ub);
     ab.max(ba)
 }
 
