@@ -115,6 +115,19 @@ pub fn det(u: DVec2, v: DVec2) -> f64 {
     u.perp_dot(v)
 }
 
+/// Distance from `p` to the segment [a, b] (to a when a = b).
+#[inline]
+pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + t * ab)).length()
+}
+
 /// A curve given by a closure returning the derivatives (tests, adapters).
 pub struct FnCurve<F: Fn(f64, usize) -> Derivs> {
     /// Parameter interval.
@@ -140,22 +153,4 @@ impl<F: Fn(f64, usize) -> Derivs> ParamCurve for FnCurve<F> {
     }
 }
 
-/// Errors shared by the geometry core: degenerate or invalid input never panics.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum GeomError {
-    /// A coordinate or parameter is NaN or infinite.
-    #[error("non-finite input: {0}")]
-    NonFinite(String),
-    /// The input has too few points / the wrong shape.
-    #[error("invalid input: {0}")]
-    Invalid(String),
-    /// The curve is degenerate for the requested operation (straight, a point, zero area...).
-    #[error("degenerate curve: {0}")]
-    Degenerate(String),
-    /// An iterative method did not reach its tolerance.
-    #[error("no convergence: {0}")]
-    NoConvergence(String),
-    /// The caller asked the computation to stop (its inputs changed).
-    #[error("cancelled")]
-    Cancelled,
-}
+pub use super::error::GeomError;
