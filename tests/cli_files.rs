@@ -492,3 +492,112 @@ fn exact_arcs_flag_keeps_svg_arcs_as_formula_curves() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert_eq!(v["kind"], "path");
 }
+
+/// A project file of a line (curve 0), a quadratic (curve 1, hidden) and a cubic (curve 2):
+/// written with the library's own project writer, so the test reads what a saved document holds.
+fn three_curve_project(name: &str, hide_1: bool, with_1: bool) -> PathBuf {
+    use conica::app::document::{CurveItem, Document};
+    use conica::geom::Bezier;
+    let v = glam::DVec2::new;
+    let item = |name: &str, visible: bool, pts: Vec<glam::DVec2>| CurveItem {
+        name: name.into(),
+        visible,
+        curve: Bezier::new(pts).expect("bezier").into(),
+    };
+    let mut curves = vec![item("line", true, vec![v(0.0, 0.0), v(4.0, 1.0)])];
+    if with_1 {
+        curves.push(item(
+            "quadratic",
+            !hide_1,
+            vec![v(0.0, 3.0), v(2.0, 6.0), v(4.0, 3.0)],
+        ));
+    }
+    curves.push(item(
+        "cubic",
+        true,
+        vec![v(5.0, 0.0), v(6.0, 3.0), v(8.0, -1.0), v(9.0, 2.0)],
+    ));
+    let doc = Document {
+        curves,
+        ..Document::default()
+    };
+    let p = tmp(name);
+    std::fs::write(
+        &p,
+        conica::app::project::project_to_string(&doc).expect("project"),
+    )
+    .expect("write");
+    p
+}
+
+/// The path commands' letters of the `curve` layer of an exported file.
+fn curve_layer_commands(svg: &Path) -> Vec<char> {
+    let text = std::fs::read_to_string(svg).expect("written");
+    let groups = svg_paths_by_group(&text);
+    let (_, ds) = groups
+        .iter()
+        .find(|(id, _)| id == "curve")
+        .expect("curve layer");
+    ds.iter()
+        .flat_map(|d| path_commands(d))
+        .map(|s| match s {
+            svgtypes::PathSegment::MoveTo { .. } => 'M',
+            svgtypes::PathSegment::LineTo { .. } => 'L',
+            svgtypes::PathSegment::Quadratic { .. } => 'Q',
+            svgtypes::PathSegment::CurveTo { .. } => 'C',
+            _ => '?',
+        })
+        .collect()
+}
+
+/// README: `export`/`render` use all visible curves unless `--curve` (which picks one, hidden or
+/// not). The curves are told apart by their degree: `export` writes a line as `L`, a quadratic
+/// as `Q`, a cubic as `C`.
+#[test]
+fn export_and_render_use_the_visible_curves_unless_curve_is_given() {
+    let hidden = three_curve_project("hidden.conica.json", true, true);
+    let h = hidden.to_str().expect("utf-8");
+    let out = tmp("visible.svg");
+    let o = out.to_str().expect("utf-8");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["export", h, "-o", o, "--layers", "curve"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = conica(&args);
+        assert_eq!(code, 0, "{extra:?}: {err}");
+        curve_layer_commands(&out)
+    };
+    assert_eq!(run(&[]), vec!['M', 'L', 'M', 'C'], "curves 0 and 2, not 1");
+    assert_eq!(run(&["--curve", "1"]), vec!['M', 'Q'], "the hidden one, asked for");
+    assert_eq!(run(&["--curve", "2"]), vec!['M', 'C']);
+    #[cfg(feature = "gui")]
+    {
+        // render: the image with the hidden curve is the image without it, and differs from
+        // the one with it shown.
+        let shown = three_curve_project("shown.conica.json", false, true);
+        let without = three_curve_project("without.conica.json", false, false);
+        let png = |f: &Path, name: &str| {
+            let p = tmp(name);
+            let (code, _, err) = conica(&[
+                "render",
+                f.to_str().expect("utf-8"),
+                "-o",
+                p.to_str().expect("utf-8"),
+                "--width",
+                "200",
+                "--height",
+                "150",
+                "--layers",
+                "curve",
+            ]);
+            assert_eq!(code, 0, "{err}");
+            image::open(&p).expect("a PNG").to_rgba8().into_raw()
+        };
+        let (a, b, c) = (
+            png(&hidden, "hidden.png"),
+            png(&without, "without.png"),
+            png(&shown, "shown.png"),
+        );
+        assert!(a == b, "a hidden curve is not drawn");
+        assert!(a != c, "a shown curve is drawn");
+    }
+}
