@@ -83,9 +83,10 @@ fn errors_go_to_stderr_with_nonzero_exit() {
     let (code, out, err) = conica(&["info", "--expr", "t*cos(t; t", "--range", "0,1"]);
     assert_ne!(code, 0);
     assert!(out.is_empty());
-    assert!(
-        err.contains("column 7") && err.contains("expected ')'"),
-        "{err}"
+    // The README quotes this line.
+    assert_eq!(
+        err.trim_end(),
+        "error: --expr/--range: formula: expected ')' at column 7, found ';'"
     );
     let (code, _, err) = conica(&["info", "--bezier", "0,0 1,nan"]);
     assert_ne!(code, 0);

@@ -601,3 +601,123 @@ fn export_and_render_use_the_visible_curves_unless_curve_is_given() {
         assert!(a != c, "a shown curve is drawn");
     }
 }
+
+/// Distance from p to the segment [a, b] (closed form).
+fn seg_dist(p: glam::DVec2, a: glam::DVec2, b: glam::DVec2) -> f64 {
+    let d = b - a;
+    let l = d.length_squared();
+    let u = if l > 0.0 {
+        ((p - a).dot(d) / l).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * u - p).length()
+}
+
+/// Distance from p to a polyline.
+fn poly_dist(p: glam::DVec2, line: &[glam::DVec2]) -> f64 {
+    line.windows(2)
+        .map(|w| seg_dist(p, w[0], w[1]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// README: `fit -o` writes hyperbolic arcs as quadratics within ε/10. The spline's arcs come
+/// from `fit --json` (each as its rational quadratic p0, p1, w, p2: the test's own evaluation),
+/// the written path from the SVG's `fit` group (y flipped back); both are sampled densely
+/// (polyline chords off the curves by < 1e-8 here) and compared both ways.
+#[test]
+fn fit_svg_writes_hyperbolic_arcs_within_a_tenth_of_the_tolerance() {
+    use glam::DVec2;
+    let eps = 1e-3;
+    let svg = tmp("hyperbola-fit.svg");
+    let (code, out, err) = conica(&[
+        "fit",
+        "--expr",
+        "1.5*cosh(t); 0.8*sinh(t)",
+        "--range",
+        "-1.4,1.1",
+        "--kind",
+        "conic",
+        "--tolerance",
+        &eps.to_string(),
+        "--json",
+        "-o",
+        svg.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let pt = |x: &serde_json::Value| {
+        DVec2::new(
+            x[0].as_f64().expect("x"),
+            x[1].as_f64().expect("y"),
+        )
+    };
+    let mut arcs: Vec<Vec<DVec2>> = Vec::new();
+    let mut hyperbolic = 0;
+    for a in v["arcs"].as_array().expect("arcs") {
+        let (p0, p2) = (pt(&a["p0"]), pt(&a["p2"]));
+        let n = 2000;
+        let line: Vec<DVec2> = if a["bezier"].is_null() {
+            vec![p0, p2]
+        } else {
+            let p1 = pt(&a["bezier"]["p1"]);
+            let w = a["bezier"]["w"].as_f64().expect("w");
+            (0..=n)
+                .map(|i| {
+                    let u = f64::from(i) / f64::from(n);
+                    let (b0, b1, b2) = ((1.0 - u) * (1.0 - u), 2.0 * u * (1.0 - u) * w, u * u);
+                    (p0 * b0 + p1 * b1 + p2 * b2) / (b0 + b1 + b2)
+                })
+                .collect()
+        };
+        hyperbolic += usize::from(a["type"] == "hyperbola");
+        arcs.push(line);
+    }
+    assert!(hyperbolic >= 1, "the fit of a hyperbola has hyperbolic arcs");
+    // The written path: M, Q and L only (no cubic, no elliptic A), in document coordinates.
+    let text = std::fs::read_to_string(&svg).expect("written");
+    let groups = svg_paths_by_group(&text);
+    let (_, ds) = groups.iter().find(|(id, _)| id == "fit").expect("fit group");
+    let mut path: Vec<DVec2> = Vec::new();
+    let mut cur = DVec2::ZERO;
+    for seg in ds.iter().flat_map(|d| path_commands(d)) {
+        let doc = |x: f64, y: f64| DVec2::new(x, -y);
+        match seg {
+            svgtypes::PathSegment::MoveTo { abs: true, x, y } => {
+                cur = doc(x, y);
+                path.push(cur);
+            }
+            svgtypes::PathSegment::LineTo { abs: true, x, y } => {
+                cur = doc(x, y);
+                path.push(cur);
+            }
+            svgtypes::PathSegment::Quadratic {
+                abs: true,
+                x1,
+                y1,
+                x,
+                y,
+            } => {
+                let (q0, q1, q2) = (cur, doc(x1, y1), doc(x, y));
+                for i in 1..=200 {
+                    let u = f64::from(i) / 200.0;
+                    path.push(q0 * ((1.0 - u) * (1.0 - u)) + q1 * (2.0 * u * (1.0 - u)) + q2 * (u * u));
+                }
+                cur = q2;
+            }
+            other => panic!("unexpected path command {other:?}"),
+        }
+    }
+    let path_to_arcs = path
+        .iter()
+        .map(|&p| arcs.iter().map(|a| poly_dist(p, a)).fold(f64::INFINITY, f64::min))
+        .fold(0.0, f64::max);
+    let arcs_to_path = arcs
+        .iter()
+        .flat_map(|a| a.iter().step_by(4))
+        .map(|&p| poly_dist(p, &path))
+        .fold(0.0, f64::max);
+    println!("fit -o, hyperbola: path → arcs {path_to_arcs:e}, arcs → path {arcs_to_path:e}");
+    assert!(path_to_arcs <= eps / 10.0, "{path_to_arcs:e} > ε/10");
+    assert!(arcs_to_path <= eps / 10.0, "{arcs_to_path:e} > ε/10");
+}

@@ -2216,3 +2216,74 @@ fn closing_the_window_with_unsaved_changes_asks() {
     h.run_steps(2);
     assert!(h.state().files.allow_close, "now it may close");
 }
+
+/// docs/editor.md: File > Default document and File > Quit ask first when the document has
+/// unsaved changes; the prompt's Save writes the document to its file, then goes on (the default
+/// document replaces it); a clean document quits without asking.
+#[test]
+fn default_document_and_quit_ask_and_save_goes_on() {
+    use conica::app::editor::files::Discarding;
+    let dir = std::env::temp_dir().join(format!("conica-default-quit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("edited.conica.json");
+    let mut doc = default_document();
+    doc.curves.truncate(1);
+    let mut h = harness(EditorApp::new(doc, None));
+    assert!(h.state_mut().save_to(&p));
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 0,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    let edited = h.state().doc.clone();
+    let menu = |h: &mut Harness<'static, EditorApp>, item: &str| {
+        h.get_by_label("File").click();
+        h.run_steps(2);
+        h.get_by_label(item).click();
+        h.run_steps(2);
+    };
+    menu(&mut h, "Default document");
+    assert_eq!(h.state().files.confirm, Some(Discarding::Default));
+    assert_eq!(h.state().doc, edited, "nothing replaced while asking");
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert_eq!(h.state().files.confirm, None);
+    assert_eq!(
+        conica::app::project::read_project(&p).expect("saved"),
+        edited,
+        "Save wrote the edited document"
+    );
+    assert_eq!(
+        h.state().doc.curves,
+        default_document().curves,
+        "then the default document"
+    );
+    assert!(!h.state().history.is_dirty());
+    // Quit: a clean document closes at once; a dirty one asks, Cancel keeps it.
+    h.state_mut().apply_command(
+        conica::app::editor::commands::Command::SetVisible {
+            curve: 1,
+            visible: false,
+        },
+        "Hide",
+    );
+    h.run_steps(1);
+    menu(&mut h, "Quit");
+    assert_eq!(h.state().files.confirm, Some(Discarding::Quit));
+    assert!(!h.state().files.allow_close);
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().files.allow_close, "Cancel keeps the window");
+    menu(&mut h, "Quit");
+    h.get_by_label("Discard changes").click();
+    h.run_steps(2);
+    assert!(h.state().files.allow_close, "Discard changes quits");
+    let mut clean = harness(EditorApp::new(default_document(), None));
+    menu(&mut clean, "Quit");
+    assert_eq!(clean.state().files.confirm, None, "a clean document does not ask");
+    assert!(clean.state().files.allow_close);
+    let _ = std::fs::remove_dir_all(&dir);
+}
