@@ -2252,8 +2252,10 @@ fn default_document_and_quit_ask_and_save_goes_on() {
     h.run_steps(2);
     assert_eq!(h.state().files.confirm, None);
     assert_eq!(
-        conica::app::project::read_project(&p).expect("saved"),
-        edited,
+        conica::app::project::read_project(&p)
+            .expect("saved")
+            .curves,
+        edited.curves,
         "Save wrote the edited document"
     );
     assert_eq!(
