@@ -567,7 +567,11 @@ fn export_and_render_use_the_visible_curves_unless_curve_is_given() {
         curve_layer_commands(&out)
     };
     assert_eq!(run(&[]), vec!['M', 'L', 'M', 'C'], "curves 0 and 2, not 1");
-    assert_eq!(run(&["--curve", "1"]), vec!['M', 'Q'], "the hidden one, asked for");
+    assert_eq!(
+        run(&["--curve", "1"]),
+        vec!['M', 'Q'],
+        "the hidden one, asked for"
+    );
     assert_eq!(run(&["--curve", "2"]), vec!['M', 'C']);
     #[cfg(feature = "gui")]
     {
@@ -646,12 +650,8 @@ fn fit_svg_writes_hyperbolic_arcs_within_a_tenth_of_the_tolerance() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
-    let pt = |x: &serde_json::Value| {
-        DVec2::new(
-            x[0].as_f64().expect("x"),
-            x[1].as_f64().expect("y"),
-        )
-    };
+    let pt =
+        |x: &serde_json::Value| DVec2::new(x[0].as_f64().expect("x"), x[1].as_f64().expect("y"));
     let mut arcs: Vec<Vec<DVec2>> = Vec::new();
     let mut hyperbolic = 0;
     for a in v["arcs"].as_array().expect("arcs") {
@@ -673,11 +673,17 @@ fn fit_svg_writes_hyperbolic_arcs_within_a_tenth_of_the_tolerance() {
         hyperbolic += usize::from(a["type"] == "hyperbola");
         arcs.push(line);
     }
-    assert!(hyperbolic >= 1, "the fit of a hyperbola has hyperbolic arcs");
+    assert!(
+        hyperbolic >= 1,
+        "the fit of a hyperbola has hyperbolic arcs"
+    );
     // The written path: M, Q and L only (no cubic, no elliptic A), in document coordinates.
     let text = std::fs::read_to_string(&svg).expect("written");
     let groups = svg_paths_by_group(&text);
-    let (_, ds) = groups.iter().find(|(id, _)| id == "fit").expect("fit group");
+    let (_, ds) = groups
+        .iter()
+        .find(|(id, _)| id == "fit")
+        .expect("fit group");
     let mut path: Vec<DVec2> = Vec::new();
     let mut cur = DVec2::ZERO;
     for seg in ds.iter().flat_map(|d| path_commands(d)) {
@@ -701,7 +707,9 @@ fn fit_svg_writes_hyperbolic_arcs_within_a_tenth_of_the_tolerance() {
                 let (q0, q1, q2) = (cur, doc(x1, y1), doc(x, y));
                 for i in 1..=200 {
                     let u = f64::from(i) / 200.0;
-                    path.push(q0 * ((1.0 - u) * (1.0 - u)) + q1 * (2.0 * u * (1.0 - u)) + q2 * (u * u));
+                    path.push(
+                        q0 * ((1.0 - u) * (1.0 - u)) + q1 * (2.0 * u * (1.0 - u)) + q2 * (u * u),
+                    );
                 }
                 cur = q2;
             }
@@ -710,7 +718,11 @@ fn fit_svg_writes_hyperbolic_arcs_within_a_tenth_of_the_tolerance() {
     }
     let path_to_arcs = path
         .iter()
-        .map(|&p| arcs.iter().map(|a| poly_dist(p, a)).fold(f64::INFINITY, f64::min))
+        .map(|&p| {
+            arcs.iter()
+                .map(|a| poly_dist(p, a))
+                .fold(f64::INFINITY, f64::min)
+        })
         .fold(0.0, f64::max);
     let arcs_to_path = arcs
         .iter()

@@ -2285,7 +2285,11 @@ fn default_document_and_quit_ask_and_save_goes_on() {
     assert!(h.state().files.allow_close, "Discard changes quits");
     let mut clean = harness(EditorApp::new(default_document(), None));
     menu(&mut clean, "Quit");
-    assert_eq!(clean.state().files.confirm, None, "a clean document does not ask");
+    assert_eq!(
+        clean.state().files.confirm,
+        None,
+        "a clean document does not ask"
+    );
     assert!(clean.state().files.allow_close);
     let _ = std::fs::remove_dir_all(&dir);
 }
