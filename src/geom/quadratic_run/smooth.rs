@@ -118,8 +118,7 @@ impl Frame {
         band: &mut [[f64; W]],
         rhs: &mut [f64],
     ) {
-        let rows: Vec<(f64, Vec<(usize, f64)>, f64)> =
-            joints.iter().map(|&p| self.row(x, p)).collect();
+        let rows: Vec<_> = joints.iter().map(|&p| self.row(x, p)).collect();
         let g2 = rows
             .iter()
             .map(|r| r.1.iter().map(|e| e.1 * e.1).sum::<f64>())
@@ -151,8 +150,7 @@ impl Frame {
         // Rows p and p' share unknowns only for |p − p'| ≤ 3: GGᵀ has half bandwidth 3.
         const WP: usize = 4;
         for _ in 0..30 {
-            let rows: Vec<(f64, Vec<(usize, f64)>, f64)> =
-                joints.iter().map(|&p| self.row(x, p)).collect();
+            let rows: Vec<_> = joints.iter().map(|&p| self.row(x, p)).collect();
             let floor = 1e-16 * chord * chord;
             if rows
                 .iter()
@@ -366,7 +364,12 @@ mod tests {
         // the joint.
         assert!(target_inflections(&quarter()).is_empty());
         let c = quarter().segments()[0];
-        let mirrored = [c[3], c[3] * 2.0 - c[2], c[3] * 2.0 - c[1], c[3] * 2.0 - c[0]];
+        let mirrored = [
+            c[3],
+            c[3] * 2.0 - c[2],
+            c[3] * 2.0 - c[1],
+            c[3] * 2.0 - c[0],
+        ];
         let two = Target::new(vec![c, mirrored]).expect("target");
         let inf = target_inflections(&two);
         assert_eq!(inf, vec![1.0]);
@@ -397,7 +400,12 @@ mod tests {
             // small factor of it.
             let plain = fit_run(&t, n, t0, t1, 8, 0.0).expect("fit");
             let bp = hausdorff_bound(&t, &plain.run, &plain.joint_feet, 0.0, 0.005).expect("b");
-            assert!(b.upper <= 3.0 * bp.upper, "n = {n}: G2 {} plain {}", b.upper, bp.upper);
+            assert!(
+                b.upper <= 3.0 * bp.upper,
+                "n = {n}: G2 {} plain {}",
+                b.upper,
+                bp.upper
+            );
         }
     }
 
