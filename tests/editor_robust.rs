@@ -198,11 +198,11 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     // Restore a recovery copy (of the default document with curve 1 moved).
     let mut changed = default_document();
     changed.curves.truncate(1);
-    let store = RecoveryStore::at(&dir.join("recovery"));
+    let store = RecoveryStore::at(dir.join("recovery"));
     store.write("untitled", &changed).expect("recovery copy");
     let (found, _) = store.list().expect("list");
     let mut app = EditorApp::new(other.clone(), None);
-    app.files.recovery = Some(RecoveryStore::at(&dir.join("recovery")));
+    app.files.recovery = Some(RecoveryStore::at(dir.join("recovery")));
     app.files.offered = found;
     let mut r = rig(app, 1100.0, 700.0);
     r.h.render().expect("render");

@@ -3,11 +3,13 @@
 #[cfg(feature = "gui")]
 pub mod canvas;
 pub mod cli;
+pub mod clipboard;
 pub mod curvature_csv;
 pub mod document;
 #[cfg(feature = "gui")]
 pub mod editor;
 pub mod fileio;
+pub mod font;
 pub mod layers;
 pub mod numfmt;
 pub mod project;

@@ -3,6 +3,7 @@
 //! GPU, threads or file dialogs here.
 
 pub mod aal;
+pub mod affine_map;
 pub mod any;
 pub mod bernstein;
 pub mod bezier;
@@ -18,6 +19,8 @@ pub mod invariants;
 pub mod jet;
 pub mod numeric;
 pub mod path;
+pub mod path_edit;
+pub mod quadratic_run;
 pub mod stroke;
 
 pub use any::AnyCurve;
