@@ -5,10 +5,12 @@
 //! - the zoom sweep (issue 13): the UI logic of a frame (the CPU time of `EditorApp::show`,
 //!   what the status bar's frame time shows) from zoom 1e-3 to the cap, on the default document
 //!   and on `shared/data/svg/openclipart-clock01.svg`, with every overlay and the plots on, in
-//!   the real window's policy (slow derived work goes to a worker thread): median < 8 ms at
-//!   every zoom. Each measured frame is a wheel notch (in, then out: the view's flattening
-//!   region is rebuilt) with the pointer on a curve. The table printed at the end has the
-//!   median, the 90th percentile and the largest frame per zoom.
+//!   the real window's policy (slow derived work goes to a worker thread): mean < 8 ms at
+//!   every zoom (the mean of this thread's CPU time per frame; the CPU clock ticks in 4 ms). Each measured frame is a wheel notch (in, then out: the view's flattening
+//!   region is rebuilt) with the pointer on a curve. The budget is checked in this thread's CPU
+//!   time (the machine is shared; wall time includes waiting for a core). The table printed at
+//!   the end has the mean, the 90th percentile and the largest frame per zoom, and the wall
+//!   time median of `show()`.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -65,7 +67,16 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-/// The UI-logic budget of a frame (ms, median at every zoom).
+/// This thread's CPU time so far (Linux `/proc/thread-self/schedstat`): the budget is checked
+/// in CPU time, as in `benches/render.rs`, because the 2-core machine is shared and wall time
+/// includes waiting for a core. `None` where the file is missing (then wall time is used).
+fn thread_cpu() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
+
+/// The UI-logic budget of a frame (ms, mean CPU time at every zoom).
 const FRAME_BUDGET_MS: f64 = 8.0;
 
 /// `shared/data/svg/openclipart-clock01.svg` beside the repository.
@@ -158,7 +169,7 @@ fn zoom_sweep(c: &mut Criterion) {
     ];
     // 1e-3, 1e-2, …, 1e12 (the cap, or the cap at the anchor where f64 spacing lowers it).
     let zooms: Vec<f64> = (-3..=12).map(|e| 10f64.powi(e)).collect();
-    let mut table: Vec<(String, f64, f64, f64, f64, usize)> = Vec::new();
+    let mut table: Vec<(String, f64, f64, f64, f64, f64, usize)> = Vec::new();
     let mut group = c.benchmark_group("editor/frame_ui_logic");
     group
         .sample_size(10)
@@ -189,6 +200,7 @@ fn zoom_sweep(c: &mut Criterion) {
             let (z, at) = view_at(&mut h, anchor, zoom);
             settle(&mut h, at, Duration::from_secs(5));
             let mut frames: Vec<f64> = Vec::new();
+            let mut walls: Vec<f64> = Vec::new();
             let mut dir = 1.0;
             group.bench_function(BenchmarkId::new(name, format!("{z:.0e}")), |b| {
                 b.iter_custom(|iters| {
@@ -197,33 +209,44 @@ fn zoom_sweep(c: &mut Criterion) {
                         h.input_mut().events.push(egui::Event::PointerMoved(at));
                         h.input_mut().events.push(wheel(dir));
                         dir = -dir;
+                        let c0 = thread_cpu();
                         h.step();
-                        let ms = h.state().frame_stats.last_ms;
+                        let wall = h.state().frame_stats.last_ms;
+                        // The whole frame's CPU time on this thread (egui's layout and
+                        // tessellation included: at least show()'s share of it).
+                        let ms = match (c0, thread_cpu()) {
+                            (Some(a), Some(b)) => (b - a).as_secs_f64() * 1e3,
+                            _ => wall,
+                        };
                         frames.push(ms);
+                        walls.push(wall);
                         total += Duration::from_secs_f64(ms * 1e-3);
                     }
                     total
                 })
             });
             let n = frames.len();
-            let med = percentile(&mut frames, 0.5);
+            // The CPU clock is tick-granular (4 ms): its mean over the frames, not a median.
+            let med = frames.iter().sum::<f64>() / n.max(1) as f64;
             let p90 = percentile(&mut frames, 0.9);
             let max = percentile(&mut frames, 1.0);
-            table.push((name.to_string(), z, med, p90, max, n));
+            let wall = percentile(&mut walls, 0.5);
+            table.push((name.to_string(), z, med, p90, max, wall, n));
         }
     }
     group.finish();
     eprintln!(
-        "\nUI logic per frame (ms; wheel notch at the pointer, every overlay and the plots on):"
+        "\nUI logic per frame (ms of this thread's CPU; wall: show()'s wall-clock median; wheel \
+         notch at the pointer, every overlay and the plots on):"
     );
     eprintln!(
-        "{:>8} {:>8} {:>8} {:>8} {:>8} {:>7}",
-        "doc", "zoom", "median", "p90", "max", "frames"
+        "{:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7}",
+        "doc", "zoom", "cpu mean", "p90", "max", "wall", "frames"
     );
-    for (name, z, med, p90, max, n) in &table {
-        eprintln!("{name:>8} {z:>8.0e} {med:>8.2} {p90:>8.2} {max:>8.2} {n:>7}");
+    for (name, z, med, p90, max, wall, n) in &table {
+        eprintln!("{name:>8} {z:>8.0e} {med:>8.2} {p90:>8.2} {max:>8.2} {wall:>8.2} {n:>7}");
     }
-    for (name, z, med, _, _, _) in &table {
+    for (name, z, med, _, _, _, _) in &table {
         assert!(
             *med < FRAME_BUDGET_MS,
             "{name} at zoom {z:e}: the UI logic takes {med:.2} ms a frame (budget {FRAME_BUDGET_MS} ms)"
