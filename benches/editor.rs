@@ -6,8 +6,9 @@
 //!   what the status bar's frame time shows) from zoom 1e-3 to the cap, on the default document
 //!   and on `shared/data/svg/openclipart-clock01.svg`, with every overlay and the plots on, in
 //!   the real window's policy (slow derived work goes to a worker thread): mean < 8 ms at
-//!   every zoom (the mean of this thread's CPU time per frame; the CPU clock ticks in 4 ms). Each measured frame is a wheel notch (in, then out: the view's flattening
-//!   region is rebuilt) with the pointer on a curve. The budget is checked in this thread's CPU
+//!   every zoom (the mean of this thread's CPU time per frame; the CPU clock ticks in 4 ms).
+//!   Each measured frame is a wheel notch (in, then out: the view's flattening region is
+//!   rebuilt) with the pointer on a curve. The budget is checked in this thread's CPU
 //!   time (the machine is shared; wall time includes waiting for a core). The table printed at
 //!   the end has the mean, the 90th percentile and the largest frame per zoom, and the wall
 //!   time median of `show()`.
