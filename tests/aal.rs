@@ -773,3 +773,63 @@ fn failure_at_a_corner_names_the_corner() {
     let alone = Bezier::new(vec![v(0.0, 0.0), v(5.0, 2.0), v(0.0, 6.0)]).expect("quad");
     assert!(affine_arc_length_polyline(&alone, &AalParams::new(10)).is_ok());
 }
+
+/// Käferböck 4.4 allocates each piece's edges in proportion to its affine length; an inflection
+/// near an end then leaves the end piece a single edge, with no vertex triple (no area A) of its
+/// own. `min_piece_edges = 2` gives it two, whose area has the sign of the curve's own bend
+/// there, so the polyline as a B-spline's control polygon changes sign at the inflection and its
+/// only curvature jumps are the two joints around the shared vertex (issue 13, item 7).
+#[test]
+fn an_inflection_near_an_end_gets_an_end_piece_of_two_edges_on_request() {
+    // x = t, y = (t − a)³ on [0, 1]: det(f', f'') = 6 (t − a), one inflection at t = a.
+    let a = 0.03;
+    let (c0, c1, c2, c3) = (-a * a * a, 3.0 * a * a, -3.0 * a, 1.0);
+    let y = [
+        c0,
+        c0 + c1 / 3.0,
+        c0 + 2.0 * c1 / 3.0 + c2 / 3.0,
+        c0 + c1 + c2 + c3,
+    ];
+    let curve = bez(&[
+        (0.0, y[0]),
+        (1.0 / 3.0, y[1]),
+        (2.0 / 3.0, y[2]),
+        (1.0, y[3]),
+    ]);
+    let n = 20;
+    // The pieces' affine lengths ∫ |6 (t − a)|^(1/3) dt ∝ a^(4/3) and (1 − a)^(4/3): n_1 rounds
+    // to 0, so the paper's allocation (at least one edge) gives one.
+    let share = a.powf(4.0 / 3.0) / (a.powf(4.0 / 3.0) + (1.0 - a).powf(4.0 / 3.0));
+    assert!((n as f64 * share).round() == 0.0);
+    let plain = affine_arc_length_polyline(&curve, &AalParams::new(n)).expect("polyline");
+    assert_eq!(plain.pieces.len(), 2);
+    assert_eq!(plain.pieces[0].last - plain.pieces[0].first, 1);
+
+    let mut params = AalParams::new(n);
+    params.min_piece_edges = 2;
+    let res = affine_arc_length_polyline(&curve, &params).expect("polyline");
+    assert_eq!(res.pieces.len(), 2);
+    assert_eq!(res.pieces[0].last - res.pieces[0].first, 2);
+    let x = &res.vertices;
+    assert_eq!(x.len(), n + 1);
+    let area = |j: usize| det(x[j] - x[j - 1], x[j + 1] - x[j]);
+    // The end piece's own area bends as the curve does before the inflection (6 (0 − a) < 0),
+    // the second piece's the other way.
+    assert!(area(1) < 0.0, "A_1 = {}", area(1));
+    for j in 3..n {
+        assert!(area(j) > 0.0, "A_{j} = {}", area(j));
+    }
+    // As a B-spline: the two joints around the shared vertex x_2 are inflection joints, the
+    // others continuous.
+    let b = conica::geom::bspline::QuadraticBSpline::new(x.clone()).expect("bspline");
+    let kinds = b.joint_kinds().expect("joints");
+    use conica::geom::bspline::JointKind;
+    for (i, j) in kinds.iter().enumerate() {
+        let want = if i < 2 {
+            JointKind::Inflection
+        } else {
+            JointKind::Continuous
+        };
+        assert_eq!(j.kind, want, "joint {} ({:?})", j.joint.t, j.joint);
+    }
+}

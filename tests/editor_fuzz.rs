@@ -794,7 +794,8 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
             // A whole frame drawn through the paint callback, once in a while (slow on the
             // software rasteriser).
             if i % 125 == 124 {
-                render_patiently(&mut f.r.h).map_err(|e| format!("event {i}: render: {e}"))?;
+                f.r.render()
+                    .map_err(|e| format!("event {i}: render: {e}"))?;
                 if let Err(e) = f.check() {
                     return Err(format!("event {i} (rendered): {e}"));
                 }
@@ -951,18 +952,4 @@ fn random_event_sequences_keep_the_editor_sound_second_half() {
     }
     let seed = env_u64("CONICA_FUZZ_SEED").unwrap_or(DEFAULT_SEED);
     run(seed ^ 0x5eed_0000_0000_0001, half_of_the_events());
-}
-
-/// Renders a frame; a wait that timed out on the software rasteriser (kittest waits a fixed time
-/// for the GPU, which a loaded 2-core machine can exceed) is waited for again, up to 4 times. Any
-/// other error, or a fifth timeout, is returned.
-fn render_patiently<S>(h: &mut egui_kittest::Harness<'_, S>) -> Result<(), String> {
-    let mut tries = 0;
-    loop {
-        match h.render() {
-            Ok(_) => return Ok(()),
-            Err(e) if e.contains("PollError") && tries < 4 => tries += 1,
-            Err(e) => return Err(e),
-        }
-    }
 }

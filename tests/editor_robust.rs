@@ -53,7 +53,7 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
                 r.h.run_steps(1);
             }
             if notches % 10 == 0 {
-                r.h.render().expect("render");
+                r.render().expect("render");
             }
             if let Err(e) = check_state(r.h.state(), &limits) {
                 panic!("curve {ci} ({}), notch {notches}: {e}", kinds[ci]);
@@ -69,7 +69,7 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
             wheel(&mut r.h, 3.0);
             r.h.run_steps(1);
         }
-        r.h.render().expect("render at the cap");
+        r.render().expect("render at the cap");
         check_state(r.h.state(), &limits).expect("at the cap");
         let app = r.h.state();
         let st = app.gpu_status.as_ref().expect("renderer").get();
@@ -170,7 +170,7 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     conica::app::project::write_project(&path, &other).expect("write");
 
     let mut r = rig(EditorApp::new(default_document(), None), 1100.0, 700.0);
-    r.h.render().expect("render");
+    r.render().expect("render");
     assert!(scene_shows(r.h.state(), &default_document()));
     r.h.state_mut().open_dialog(Purpose::Open);
     if let Some(d) = r.h.state_mut().files.dialog.as_mut() {
@@ -186,7 +186,7 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
         "the frame that opened the file asks for the next one at once"
     );
     r.h.step();
-    r.h.render().expect("render");
+    r.render().expect("render");
     let app = r.h.state();
     assert!(
         scene_shows(app, &other),
@@ -205,13 +205,13 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     app.files.recovery = Some(RecoveryStore::at(dir.join("recovery")));
     app.files.offered = found;
     let mut r = rig(app, 1100.0, 700.0);
-    r.h.render().expect("render");
+    r.render().expect("render");
     r.h.get_by_label("Restore").click();
     r.h.step();
     assert_eq!(r.h.state().doc.curves, changed.curves, "restored");
     assert!(asks_next_frame_now(&r.h));
     r.h.step();
-    r.h.render().expect("render");
+    r.render().expect("render");
     let app = r.h.state();
     assert!(scene_shows(app, &changed));
     assert!(!scene_shows(app, &other));

@@ -73,7 +73,7 @@ fn pencil_bsplines_jump_only_at_their_inflection_joints_and_restore_aal_works() 
     let mut rng = Rng(0x0713_0007);
     let opts = PencilOptions::default();
     let (mut strokes, mut with_inflections, mut inflection_joints) = (0, 0, 0);
-    let (mut restored, mut end_jumps) = (0, 0);
+    let (mut restored, mut restored_infl) = (0, 0);
     let mut failures = Vec::new();
     for k in 0..120 {
         let samples = wavy_stroke(&mut rng);
@@ -130,29 +130,26 @@ fn pencil_bsplines_jump_only_at_their_inflection_joints_and_restore_aal_works() 
             Ok(r) => {
                 assert_eq!(r.control().len(), b.control().len(), "stroke {k}");
                 // The restored B-spline is the AAL polyline of the curve: continuous at every
-                // joint but its inflection joints.
-                // The restored B-spline is the AAL polyline of the curve: continuous at every
-                // joint but its inflection joints — and, where the curve has an inflection in
-                // an end span (its end piece gets one edge, the shared vertex is x_1 or
-                // x_{n−1}), possibly the end joint next to it (see `restore_aal`).
+                // joint but its inflection joints — also where an inflection lies in an end
+                // span (each piece gets two edges, so its own area A and sign; see
+                // `restore_aal`).
                 let rk = r.joint_kinds().expect("joints");
-                let last = rk.len().saturating_sub(1);
-                let sign_change_near = |i: usize| {
-                    (i.saturating_sub(1)..(i + 2).min(joints.len()))
-                        .any(|m| joints[m].joint.left * joints[m].joint.right < 0.0)
-                };
-                for (i, j) in rk.iter().enumerate() {
-                    if j.kind != JointKind::Broken {
-                        continue;
-                    }
-                    if (i == 0 || i == last) && sign_change_near(i) {
-                        end_jumps += 1;
-                    } else {
+                for j in &rk {
+                    if j.kind == JointKind::Broken {
                         failures.push(format!(
-                            "stroke {k}: restored, broken at joint {} (jump {:.2e})",
-                            j.joint.t, j.joint.relative_jump
+                            "stroke {k}: restored, broken at joint {} of {} (jump {:.2e})",
+                            j.joint.t,
+                            rk.len(),
+                            j.joint.relative_jump
                         ));
                     }
+                }
+                let n_restored_infl = rk
+                    .iter()
+                    .filter(|j| j.kind == JointKind::Inflection)
+                    .count();
+                if n_infl > 0 {
+                    restored_infl += usize::from(n_restored_infl > 0);
                 }
                 restored += 1;
                 let (a0, a1) = r.domain();
@@ -169,15 +166,10 @@ fn pencil_bsplines_jump_only_at_their_inflection_joints_and_restore_aal_works() 
     );
     assert!(strokes >= 100, "only {strokes} strokes became B-splines");
     assert_eq!(restored, strokes, "Restore AAL works on every stroke");
-    // The end-span exception stays an exception.
-    assert!(
-        end_jumps * 5 <= restored,
-        "{end_jumps} of {restored} restored B-splines jump at an end joint"
-    );
     eprintln!(
         "{strokes} pencil B-splines ({with_inflections} with inflections, {inflection_joints} \
-         inflection joints); Restore AAL: {restored} restored, {end_jumps} with an end-joint \
-         jump next to an inflection in the end span"
+         inflection joints); Restore AAL: {restored} restored, {restored_infl} of them with \
+         inflection joints, none broken"
     );
     assert!(with_inflections >= 50 && inflection_joints >= with_inflections);
 }

@@ -47,6 +47,37 @@ pub fn rig(app: EditorApp, w: f32, h: f32) -> Rig {
     Rig { h, device, queue }
 }
 
+impl Rig {
+    /// Renders a frame through the wgpu renderer. kittest waits at most 10 s for the GPU; on the
+    /// software rasteriser of a loaded 2-core machine a frame can take longer (it passed alone
+    /// where it timed out under a load of 14–20). After such a timeout this waits for the work
+    /// in flight (at most [`GPU_PATIENCE`]) and renders again, twice at most; any other error,
+    /// or a GPU that does not finish in that time (a real hang), is returned.
+    pub fn render(&mut self) -> Result<(), String> {
+        let mut tries = 0;
+        loop {
+            match self.h.render() {
+                Ok(_) => return Ok(()),
+                Err(e) if e.contains("PollError") && tries < 2 => {
+                    tries += 1;
+                    self.device
+                        .poll(wgpu::PollType::Wait {
+                            submission_index: None,
+                            timeout: Some(GPU_PATIENCE),
+                        })
+                        .map_err(|w| {
+                            format!("{e}; then the GPU did not finish in {GPU_PATIENCE:?}: {w}")
+                        })?;
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
+}
+
+/// How long [`Rig::render`] waits for the GPU after kittest's own wait timed out.
+pub const GPU_PATIENCE: std::time::Duration = std::time::Duration::from_secs(180);
+
 /// A curve item.
 pub fn item(name: &str, curve: AnyCurve) -> CurveItem {
     CurveItem {

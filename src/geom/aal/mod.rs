@@ -96,6 +96,13 @@ pub struct AalParams {
     /// (as reported in [`GoldenDiagnostics::t1`]): the golden section is skipped and each piece
     /// is constructed from its value (to study ψ(t1), e.g. Käferböck Fig. 11). `None`: optimise.
     pub fixed_t1: Option<Vec<f64>>,
+    /// The fewest edges a piece between inflections gets where the polyline has enough
+    /// (n ≥ this × pieces; else 1). The default 1 is Käferböck 4.4's allocation as it stands
+    /// (n_i as close to proportional as possible); 2 gives every piece a vertex triple of its
+    /// own, so an area A_j with the piece's sign: needed where the polyline is a B-spline's
+    /// control polygon (a quadratic B-spline's span j has the sign of A_{j+1}, so a one-edge
+    /// piece at an inflection near an end leaves the B-spline without the sign change).
+    pub min_piece_edges: usize,
 }
 
 /// Default golden-section tolerance (relative to the initial bracket): ψ is resolved to far
@@ -121,6 +128,7 @@ impl AalParams {
             skip: 2,
             max_iterations: 200,
             fixed_t1: None,
+            min_piece_edges: 1,
         }
     }
 }

@@ -55,7 +55,13 @@ pub fn affine_arc_length_polyline_split<C: ParamCurve + ?Sized>(
     let ev = Eval::of(curve);
     let (rep, boundary_idx) = replacement_curve(curve, &ev, params.sampling, &bounds, samples)?;
     let s_total = check_not_straight(&rep)?;
-    let edges = Edges::allocate(&rep, &boundary_idx, params.edges, s_total)?;
+    let edges = Edges::allocate(
+        &rep,
+        &boundary_idx,
+        params.edges,
+        s_total,
+        params.min_piece_edges,
+    )?;
 
     // Construct the pieces one after the other.
     let mut vertices: Vec<DVec2> = vec![rep.p[0]];
@@ -187,7 +193,8 @@ fn check_not_straight(rep: &Replacement) -> Result<f64, GeomError> {
 }
 
 /// The pieces' affine lengths S̃_i, the signs of their A, and the edge allocation n_i
-/// (Käferböck 4.4, step 2: n_1 : … : n_k : n ≈ S̃_1 : … : S̃_k : S, each piece at least one edge).
+/// (Käferböck 4.4, step 2: n_1 : … : n_k : n ≈ S̃_1 : … : S̃_k : S, each piece at least
+/// [`AalParams::min_piece_edges`] edges where n allows, else one).
 struct Edges {
     /// Edges n of the whole polyline.
     n: usize,
@@ -203,8 +210,14 @@ impl Edges {
         boundary_idx: &[usize],
         n: usize,
         s_total: f64,
+        min_piece_edges: usize,
     ) -> Result<Self, GeomError> {
         let q = boundary_idx.len() - 1;
+        let min = if min_piece_edges > 1 && n >= min_piece_edges * q {
+            min_piece_edges
+        } else {
+            1
+        };
         let piece_len: Vec<f64> = (0..q)
             .map(|i| rep.cum[boundary_idx[i + 1]] - rep.cum[boundary_idx[i]])
             .collect();
@@ -226,8 +239,8 @@ impl Edges {
             } else {
                 (n as f64 * acc / s_total).round() as usize
             };
-            let lo = nb[i] + 1;
-            let hi = n - (q - 1 - i);
+            let lo = nb[i] + min;
+            let hi = n - min * (q - 1 - i);
             nb.push(ideal.clamp(lo, hi));
         }
         Ok(Self {

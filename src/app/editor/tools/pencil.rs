@@ -525,19 +525,26 @@ impl ParamCurve for ExtendedBSpline<'_> {
 /// B-spline is curvature continuous at every joint inside each inflection-free piece and
 /// follows the edited curve.
 ///
-/// An inflection in an end span is the exception: its end piece gets a single edge there, the
-/// shared vertex is x_1 (or x_{n−1}), and the first span's triple x_0, x_1, x_2 straddles the
-/// pieces — a curvature jump at the first joint with no sign change of the B-spline to show it
-/// is an inflection joint. Then the polyline is also built without the end spans'
-/// inflections (the slight counter-bend there is smoothed over by one piece's A), and of the
-/// two the B-spline with fewer defective joints is kept (the split one on a tie).
+/// Each piece gets at least two edges ([`AalParams::min_piece_edges`]; Käferböck 4.4 allocates
+/// n_i in proportion to the pieces' affine lengths, which gives a piece next to an inflection in
+/// an end span a single edge). Span j of a quadratic B-spline has the sign of
+/// A_{j+1} = det(x_{j+1} − x_j, x_{j+2} − x_{j+1}), the area of a vertex triple, and a one-edge
+/// piece has no triple of its own: the only area at that end is the shared vertex's, which
+/// straddles the pieces and takes either sign, so the B-spline could not change sign there and
+/// its first (or last) joint jumped with no inflection to show for it. With two edges the end
+/// piece's A_1 has its own sign, the shared vertex's area lies between two areas of opposite
+/// signs, and both joints around it are inflection joints.
+///
+/// Should the split polyline fail to build (the construction leaves the curve), it is built
+/// once more without the inflections in the end spans (one piece's A then smooths over the
+/// slight counter-bend there).
 pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, GeomError> {
     use crate::geom::aal::affine_arc_length_polyline_split;
-    use crate::geom::bspline::JointKind;
     use crate::geom::critical::{cusps, inflections};
     let edges = b.control().len().saturating_sub(1);
     let ext = ExtendedBSpline(b);
-    let params = AalParams::new(edges);
+    let mut params = AalParams::new(edges);
+    params.min_piece_edges = 2;
     let mut splits = inflections(&ext);
     splits.extend(cusps(&ext));
     splits.sort_by(f64::total_cmp);
@@ -551,19 +558,9 @@ pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, GeomError> 
         let poly = affine_arc_length_polyline_split(&ext, &params, s)?;
         QuadraticBSpline::new(poly.vertices)
     };
-    let defects = |sp: &QuadraticBSpline| {
-        sp.joint_kinds().map_or(usize::MAX, |v| {
-            v.iter().filter(|j| j.kind == JointKind::Broken).count()
-        })
-    };
-    let first = build(&splits);
-    if inner.len() == splits.len() || first.as_ref().is_ok_and(|sp| defects(sp) == 0) {
-        return first;
-    }
-    match (first, build(&inner)) {
-        (Ok(a), Ok(c)) => Ok(if defects(&c) < defects(&a) { c } else { a }),
-        (Ok(a), Err(_)) => Ok(a),
-        (Err(_), Ok(c)) => Ok(c),
-        (Err(e), Err(_)) => Err(e),
+    match build(&splits) {
+        Ok(sp) => Ok(sp),
+        Err(e) if inner.len() < splits.len() => build(&inner).map_err(|_| e),
+        Err(e) => Err(e),
     }
 }
