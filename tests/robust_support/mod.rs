@@ -53,7 +53,15 @@ impl Rig {
     /// where it timed out under a load of 14–20). After such a timeout this waits for the work
     /// in flight (at most [`GPU_PATIENCE`]) and renders again, twice at most; any other error,
     /// or a GPU that does not finish in that time (a real hang), is returned.
+    ///
+    /// Frames of the tests of one binary are drawn one at a time ([`RENDER_LOCK`]): with two
+    /// test threads, each with its own device on the software rasteriser, both renders timed
+    /// out together whenever they met (both halves of the fuzzer, at the same event, while one
+    /// alone passed).
     pub fn render(&mut self) -> Result<(), String> {
+        let _one_at_a_time = RENDER_LOCK
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let mut tries = 0;
         loop {
             match self.h.render() {
@@ -74,6 +82,9 @@ impl Rig {
         }
     }
 }
+
+/// Held while [`Rig::render`] draws a frame.
+static RENDER_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// How long [`Rig::render`] waits for the GPU after kittest's own wait timed out.
 pub const GPU_PATIENCE: std::time::Duration = std::time::Duration::from_secs(180);
