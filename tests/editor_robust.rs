@@ -218,3 +218,30 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     on_the_gpu(app);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Found under Xvfb: a path typed while the Open dialog's list (not its Name field) had the
+/// focus switched tools behind the dialog ("d" chose the pencil). Single-key shortcuts wait
+/// while a file dialog is open, and work again once it is closed.
+#[test]
+fn tool_keys_wait_while_a_file_dialog_is_open() {
+    use conica::app::editor::default_document;
+    use conica::app::editor::files::Purpose;
+    use conica::app::editor::tools::ToolKind;
+    let mut r = rig(EditorApp::new(default_document(), None), 1100.0, 700.0);
+    assert_eq!(r.h.state().tool, ToolKind::Select);
+    r.h.state_mut().open_dialog(Purpose::Open);
+    r.h.run_steps(2);
+    assert!(
+        !r.h.ctx.egui_wants_keyboard_input(),
+        "no text field has the focus"
+    );
+    r.h.key_press(egui::Key::D);
+    r.h.run_steps(1);
+    assert!(r.h.state().files.dialog.is_some());
+    assert_eq!(r.h.state().tool, ToolKind::Select, "the dialog is open");
+    r.h.state_mut().files.dialog = None;
+    r.h.run_steps(1);
+    r.h.key_press(egui::Key::D);
+    r.h.run_steps(1);
+    assert_eq!(r.h.state().tool, ToolKind::Pencil, "the dialog is closed");
+}

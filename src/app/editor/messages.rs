@@ -127,6 +127,40 @@ pub struct CanvasNote {
     pub full: String,
 }
 
+/// The most notes the canvas shows one by one; beyond that the last line summarises the rest
+/// (an imported drawing with dozens of straight paths had a dozen overlapping labels running
+/// off the canvas).
+pub const MAX_CANVAS_NOTES: usize = 4;
+
+/// A note's one-line label: "curve N: short" (N counted from 1), or the short text alone for
+/// a note about the whole canvas.
+pub fn note_label(n: &CanvasNote) -> String {
+    if n.curve == usize::MAX {
+        n.short.clone()
+    } else {
+        format!("curve {}: {}", n.curve.wrapping_add(1), n.short)
+    }
+}
+
+/// The notes to paint: all of them up to [`MAX_CANVAS_NOTES`], else the first
+/// `MAX_CANVAS_NOTES − 1` and one note for the whole canvas that counts the others and lists
+/// them in full (its hover text).
+pub fn notes_to_show(notes: &[CanvasNote]) -> Vec<CanvasNote> {
+    if notes.len() <= MAX_CANVAS_NOTES {
+        return notes.to_vec();
+    }
+    let keep = MAX_CANVAS_NOTES - 1;
+    let rest = &notes[keep..];
+    let mut out = notes[..keep].to_vec();
+    out.push(CanvasNote {
+        curve: usize::MAX,
+        topic: rest[0].topic,
+        short: format!("{} more notes (hover to list them)", rest.len()),
+        full: rest.iter().map(note_label).collect::<Vec<_>>().join("\n"),
+    });
+    out
+}
+
 /// The short form of an overlay's note: what went wrong and what to do, in a few words, chosen
 /// by the error's kind (`None` for a drawing note, which has no error).
 pub fn short_reason(topic: NoteTopic, err: Option<&DerivedError>) -> String {
@@ -185,6 +219,29 @@ fn remedy(err: &GeomError) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn many_canvas_notes_are_summarised_in_one_line() {
+        let note = |curve| CanvasNote {
+            curve,
+            topic: NoteTopic::Polyline,
+            short: format!("reason {curve}"),
+            full: String::new(),
+        };
+        let few: Vec<CanvasNote> = (0..MAX_CANVAS_NOTES).map(note).collect();
+        assert_eq!(notes_to_show(&few), few);
+        let many: Vec<CanvasNote> = (0..12).map(note).collect();
+        let shown = notes_to_show(&many);
+        assert_eq!(shown.len(), MAX_CANVAS_NOTES);
+        assert_eq!(shown[..3], many[..3]);
+        let last = &shown[3];
+        assert_eq!(last.curve, usize::MAX);
+        assert_eq!(last.short, "9 more notes (hover to list them)");
+        let lines: Vec<&str> = last.full.lines().collect();
+        assert_eq!(lines.len(), 9);
+        assert_eq!(lines[0], "curve 4: reason 3");
+        assert_eq!(lines[8], "curve 12: reason 11");
+    }
 
     #[test]
     fn missing_glyphs_become_ascii_and_known_ones_stay() {

@@ -526,7 +526,12 @@ impl EditorApp {
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context, rect: egui::Rect) {
-        let typing = ctx.egui_wants_keyboard_input();
+        // Single keys (tools, zoom, fit) wait while a text field has the focus and while a file
+        // dialog or a confirmation is open: a path typed into the Open dialog while its list had
+        // the focus switched tools behind it (found under Xvfb).
+        let typing = ctx.egui_wants_keyboard_input()
+            || self.files.dialog.is_some()
+            || self.files.confirm.is_some();
         let (save_as, save, open, new) = ctx.input_mut(|i| {
             (
                 i.consume_key(
@@ -851,7 +856,7 @@ impl EditorApp {
         let font = egui::FontId::proportional(12.5);
         let mut corner = rect.left_top() + egui::vec2(8.0, 8.0);
         let mut placed: Vec<egui::Rect> = Vec::new();
-        for n in &self.canvas_notes {
+        for n in &messages::notes_to_show(&self.canvas_notes) {
             let anchor = self
                 .cache
                 .entries
@@ -868,12 +873,7 @@ impl EditorApp {
                                 .total_cmp(&b.distance_sq(rect.center()))
                         })
                 });
-            let label = format!("curve {}: {}", n.curve.wrapping_add(1), n.short);
-            let label = if n.curve == usize::MAX {
-                n.short.clone()
-            } else {
-                label
-            };
+            let label = messages::note_label(n);
             let short = messages::displayable(ctx, &label).into_owned();
             let galley = painter.layout_no_wrap(short, font.clone(), warn);
             let mut pos = match anchor {
@@ -884,6 +884,11 @@ impl EditorApp {
                     p
                 }
             };
+            // Inside the canvas: a label that would run past its right edge moves left.
+            pos.x = pos
+                .x
+                .min(rect.max.x - 8.0 - galley.size().x)
+                .max(rect.min.x + 8.0);
             let mut frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
             while placed.iter().any(|r| r.intersects(frame)) {
                 pos.y += galley.size().y + 10.0;
@@ -894,6 +899,14 @@ impl EditorApp {
             if hovered {
                 let full = messages::displayable(ctx, &n.full).into_owned();
                 let g = painter.layout(full, font.clone(), warn, 420.0);
+                let mut at = pos;
+                at.x =
+                    at.x.min(rect.max.x - 8.0 - g.size().x)
+                        .max(rect.min.x + 8.0);
+                at.y =
+                    at.y.min(rect.max.y - 8.0 - g.size().y)
+                        .max(rect.min.y + 8.0);
+                let pos = at;
                 let r = egui::Rect::from_min_size(pos, g.size()).expand(4.0);
                 painter.rect_filled(r, 4.0, bg);
                 painter.galley(pos, g, warn);
