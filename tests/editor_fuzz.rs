@@ -880,15 +880,20 @@ fn random_event_sequences_keep_the_editor_sound_second_half() {
     run(seed ^ 0x5eed_0000_0000_0001, half_of_the_events());
 }
 
-/// Renders a frame; a wait that timed out on the software rasteriser (kittest waits a fixed time
-/// for the GPU, which a loaded 2-core machine can exceed) is waited for again, up to 4 times. Any
-/// other error, or a fifth timeout, is returned.
+/// Renders a frame. kittest waits a fixed 10 s for the GPU, which the software rasteriser on a
+/// loaded 2-core machine can exceed; the work goes on after the wait gives up, so a timed-out
+/// frame is given time to finish (a pause that grows with each try) before it is drawn again, up
+/// to 3 times. Any other error, or a fourth timeout, is returned.
 fn render_patiently<S>(h: &mut egui_kittest::Harness<'_, S>) -> Result<(), String> {
-    let mut tries = 0;
+    let mut tries = 0u64;
     loop {
         match h.render() {
             Ok(_) => return Ok(()),
-            Err(e) if e.contains("PollError") && tries < 4 => tries += 1,
+            Err(e) if e.contains("PollError") && tries < 3 => {
+                tries += 1;
+                eprintln!("editor_fuzz: the GPU wait timed out (try {tries}); waiting for it");
+                std::thread::sleep(std::time::Duration::from_secs(10 * tries));
+            }
             Err(e) => return Err(e),
         }
     }

@@ -315,7 +315,7 @@ const MAX_FN_LINES: usize = 120;
 /// Functions allowed to be longer: (file below `src/geom`, name, why).
 const LONGER: &[(&str, &str, &str)] = &[(
     "quadratic_run/fit.rs",
-    "fit_run",
+    "fit_core",
     "the font conversion's run fit, being reworked on the fonts branch (issue 16 leaves \
      quadratic_run to it but for its error types)",
 )];
