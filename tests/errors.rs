@@ -243,3 +243,44 @@ fn a_construction_that_leaves_the_curve_says_after_how_many_edges() {
         "{err}"
     );
 }
+
+#[test]
+fn a_font_segment_that_is_a_point_is_named() {
+    // A closed contour whose second segment (from its second on-curve point) is a cubic with
+    // all four points at (100, 0): no tangent for the run that ends there.
+    let dir = std::env::temp_dir().join(format!("conica-errors-font-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let ufo = dir.join("point.ufo");
+    let mut font = norad::Font::new();
+    let mut g = norad::Glyph::new("a");
+    let p = |x: f64, y: f64, t| norad::ContourPoint::new(x, y, t, false, None, None);
+    use norad::PointType::{Curve, Line, OffCurve};
+    g.contours.push(norad::Contour::new(
+        vec![
+            p(0.0, 0.0, Line),
+            p(100.0, 0.0, Line),
+            p(100.0, 0.0, OffCurve),
+            p(100.0, 0.0, OffCurve),
+            p(100.0, 0.0, Curve),
+            p(50.0, 80.0, Line),
+        ],
+        None,
+    ));
+    font.default_layer_mut().insert_glyph(g);
+    font.save(&ufo).expect("save");
+    let out = dir.join("never.ufo");
+    expect(
+        &[
+            "font-quadratic",
+            ufo.to_str().expect("utf-8 path"),
+            out.to_str().expect("utf-8 path"),
+            "-t",
+            "1",
+        ],
+        "glyph 'a', contour 0: degenerate curve: segment 1 is a point (a run that starts or ends \
+         there needs its tangent)",
+    );
+    assert!(!out.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir);
+}

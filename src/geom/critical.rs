@@ -20,7 +20,7 @@ use super::bezier::Bezier;
 use super::curve::{ParamCurve, det};
 use super::invariants::affine_local;
 use super::numeric::bracketed_root;
-use super::numeric::tolerance::CORNER_PROBE;
+use super::numeric::tolerance::{CORNER_PROBE, PARAM_ROUNDING, SPLIT_MERGE};
 
 /// Grid intervals per smooth piece for curves without polynomial structure.
 pub const GRID_SAMPLES: usize = 4096;
@@ -406,8 +406,8 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
         }
     }
     let span = (tb - ta).abs();
-    out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > 1e-9 * span));
-    sorted_unique(out, 1e-12 * span)
+    out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > SPLIT_MERGE * span));
+    sorted_unique(out, PARAM_ROUNDING * span)
 }
 
 /// All sextactic points: parameters where dk/dr changes sign (the osculating conic has 6-point
@@ -483,8 +483,8 @@ fn sextactic_excluding(
         };
         out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > 1e-6 * span));
     }
-    out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > 1e-9 * span));
-    sorted_unique(out, 1e-12 * span)
+    out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > SPLIT_MERGE * span));
+    sorted_unique(out, PARAM_ROUNDING * span)
 }
 
 #[cfg(test)]

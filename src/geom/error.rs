@@ -502,10 +502,10 @@ pub enum Degenerate {
         corners: Vec<f64>,
     },
     /// A segment that is one point where a run needs its tangent.
-    #[error("the {which} segment is a point")]
+    #[error("segment {segment} is a point (a run that starts or ends there needs its tangent)")]
     PointSegment {
-        /// Which: "first", "last", "run's end".
-        which: &'static str,
+        /// The segment (in the target's or the contour's numbering, from 0).
+        segment: usize,
     },
     /// f' = 0 at a parameter (a cusp) where the operation needs a regular point.
     #[error("a cusp at t = {t} (f' = 0)")]

@@ -224,7 +224,11 @@ fn run_target(
     };
     match (t0, t1) {
         (Some(a), Some(b)) => Ok((target, (a, b))),
-        _ => Err(Degenerate::PointSegment { which: "run's end" }.into()),
+        (None, _) => Err(Degenerate::PointSegment { segment: first }.into()),
+        (Some(_), None) => Err(Degenerate::PointSegment {
+            segment: (first + count + m - 1) % m,
+        }
+        .into()),
     }
 }
 

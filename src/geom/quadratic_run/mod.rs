@@ -77,9 +77,10 @@ impl Default for RunOptions {
 /// a single point.
 pub fn end_tangents(target: &Target) -> Result<(DVec2, DVec2), GeomError> {
     let segs = target.segments();
-    let t0 = target::start_tangent(&segs[0]).ok_or(Degenerate::PointSegment { which: "first" })?;
-    let t1 = target::end_tangent(&segs[segs.len() - 1])
-        .ok_or(Degenerate::PointSegment { which: "last" })?;
+    let t0 = target::start_tangent(&segs[0]).ok_or(Degenerate::PointSegment { segment: 0 })?;
+    let t1 = target::end_tangent(&segs[segs.len() - 1]).ok_or(Degenerate::PointSegment {
+        segment: segs.len() - 1,
+    })?;
     Ok((t0, t1))
 }
 
