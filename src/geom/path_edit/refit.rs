@@ -24,7 +24,7 @@ const FIT_SAMPLES: usize = 32;
 /// Most Gauss–Newton steps of the fit.
 const FIT_ROUNDS: usize = 50;
 /// Samples per curve of [`two_sided_deviation`] (each refined by Newton projection).
-const DEVIATION_SAMPLES: usize = 128;
+const DEVIATION_SAMPLES: usize = 64;
 
 /// The result of [`delete_node`].
 #[derive(Debug, Clone, PartialEq)]

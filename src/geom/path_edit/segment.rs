@@ -86,20 +86,54 @@ pub fn nearest_parameter(curve: &impl ParamCurve, p: DVec2) -> Option<(f64, f64)
     let mut knots = vec![a];
     knots.extend(curve.breaks());
     knots.push(b);
+    let pieces = curve.bernstein_pieces();
     knots
         .windows(2)
-        .filter_map(|w| nearest_on_piece(curve, p, w[0], w[1]))
+        .filter_map(|w| nearest_on_piece(curve, pieces.as_deref(), p, w[0], w[1]))
         .min_by(|x, y| x.1.total_cmp(&y.1))
 }
 
-/// [`nearest_parameter`] on the piece [t0, t1], by branch and bound over the sample
-/// intervals: on an interval whose end points are at distances d_k, d_{k+1} and a chord c_k
-/// apart, no point is nearer than min(d_k, d_{k+1}) − [`ARC_OVER_CHORD`] · c_k / 2 (the arc
-/// between two samples is taken at most that much longer than its chord); intervals are
-/// refined in order of that bound until none can beat the best point found. A curve that
-/// folds back within one sample step (a tight turn) is therefore still searched where the
-/// sampled distances have no local minimum.
-fn nearest_on_piece(curve: &impl ParamCurve, p: DVec2, t0: f64, t1: f64) -> Option<(f64, f64)> {
+/// An interval [a, b] with the distances at its ends and its lower bound, ordered so that a
+/// max-heap pops the lowest bound first.
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    bound: f64,
+    a: f64,
+    b: f64,
+    da: f64,
+    db: f64,
+}
+
+impl PartialEq for Interval {
+    fn eq(&self, o: &Self) -> bool {
+        self.bound.total_cmp(&o.bound).is_eq()
+    }
+}
+impl Eq for Interval {}
+impl PartialOrd for Interval {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Interval {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        o.bound.total_cmp(&self.bound)
+    }
+}
+
+/// [`nearest_parameter`] on the piece [t0, t1], by branch and bound over parameter intervals:
+/// with M a bound on the speed |f'| over the piece ([`speed_bound`]), every point of the arc
+/// over [a, b] is within (b − a) M / 2 along the curve of an end, so none is nearer to p than
+/// min(d_a, d_b) − (b − a) M / 2. Intervals whose bound cannot beat the best point found are
+/// dropped, the others halved, down to a width where [`refine_foot`] finishes. A curve that
+/// folds back between two samples (a tight turn) is searched there too.
+fn nearest_on_piece(
+    curve: &impl ParamCurve,
+    pieces: Option<&[(Bezier, f64, f64)]>,
+    p: DVec2,
+    t0: f64,
+    t1: f64,
+) -> Option<(f64, f64)> {
     let h = (t1 - t0) / NEAREST_SAMPLES as f64;
     let ts: Vec<f64> = (0..=NEAREST_SAMPLES)
         .map(|k| {
@@ -110,38 +144,107 @@ fn nearest_on_piece(curve: &impl ParamCurve, p: DVec2, t0: f64, t1: f64) -> Opti
             }
         })
         .collect();
-    let pts: Vec<DVec2> = ts.iter().map(|&t| curve.eval(t)).collect();
-    if pts.iter().any(|q| !q.is_finite()) {
+    let ds: Vec<f64> = ts.iter().map(|&t| (curve.eval(t) - p).length()).collect();
+    if ds.iter().any(|d| !d.is_finite()) {
         return None;
     }
-    let ds: Vec<f64> = pts.iter().map(|q| (*q - p).length()).collect();
-    let (mut best_t, mut best_d) = ts
-        .iter()
-        .zip(&ds)
-        .map(|(t, d)| (*t, *d))
-        .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    let mut bounds: Vec<(f64, usize)> = (0..NEAREST_SAMPLES)
-        .map(|k| {
-            let chord = (pts[k + 1] - pts[k]).length();
-            (ds[k].min(ds[k + 1]) - 0.5 * ARC_OVER_CHORD * chord, k)
-        })
+    let k_best = (0..ds.len()).min_by(|&i, &j| ds[i].total_cmp(&ds[j]))?;
+    let (mut best_t, mut best_d) = (ts[k_best], ds[k_best]);
+    // The intervals beside the nearest sample first: usually the answer, so that the search
+    // below only has to confirm it.
+    for k in [k_best.saturating_sub(1), k_best] {
+        if k < NEAREST_SAMPLES {
+            let (t, d) = refine_foot(curve, p, ts[k], ds[k], ts[k], ts[k + 1]);
+            if d < best_d {
+                (best_t, best_d) = (t, d);
+            }
+        }
+    }
+    let speed = SpeedBound::new(pieces, t0, t1);
+    // A distance this small is zero to rounding: nothing can be nearer in a meaningful way.
+    let zero = 1e-13 * (p.length() + speed.over(curve, t0, t1) * (t1 - t0));
+    if best_d <= zero {
+        return Some((best_t, best_d));
+    }
+    let interval = |a: f64, b: f64, da: f64, db: f64| Interval {
+        bound: da.min(db) - 0.5 * (b - a) * speed.over(curve, a, b),
+        a,
+        b,
+        da,
+        db,
+    };
+    let mut heap: std::collections::BinaryHeap<Interval> = (0..NEAREST_SAMPLES)
+        .map(|k| interval(ts[k], ts[k + 1], ds[k], ds[k + 1]))
         .collect();
-    bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (bound, k) in bounds {
-        if bound >= best_d {
-            break;
+    let leaf = h / LEAF_DIVISOR;
+    let mut budget = MAX_INTERVALS;
+    while let Some(iv) = heap.pop() {
+        if iv.bound >= best_d || best_d <= zero {
+            break; // the lowest bound left cannot win
         }
-        let (t, d) = refine_foot(curve, p, ts[k], ds[k], ts[k], ts[k + 1]);
-        if d < best_d {
-            (best_t, best_d) = (t, d);
+        budget = budget.saturating_sub(1);
+        if iv.b - iv.a <= leaf || budget == 0 {
+            let (t, d) = refine_foot(curve, p, iv.a, iv.da, iv.a, iv.b);
+            if d < best_d {
+                (best_t, best_d) = (t, d);
+            }
+            continue;
         }
+        let m = 0.5 * (iv.a + iv.b);
+        let dm = (curve.eval(m) - p).length();
+        if dm < best_d {
+            (best_t, best_d) = (m, dm);
+        }
+        heap.push(interval(iv.a, m, iv.da, dm));
+        heap.push(interval(m, iv.b, dm, iv.db));
     }
     Some((best_t, best_d))
 }
 
-/// How much longer than its chord the arc between two samples of [`nearest_on_piece`] is
-/// taken to be at most (1 for a straight piece; a 90° turn within one step gives about 1.1).
-const ARC_OVER_CHORD: f64 = 1.5;
+/// Intervals of [`nearest_on_piece`] are refined directly below the sample step divided by this.
+const LEAF_DIVISOR: f64 = 4.0;
+
+/// Most intervals one [`nearest_on_piece`] search splits before refining what is left directly.
+const MAX_INTERVALS: usize = 4096;
+
+/// Bounds on the speed |f'| over sub-intervals of one smooth piece [t0, t1].
+struct SpeedBound {
+    /// The hodograph of the polynomial piece covering [t0, t1] and that piece's span (a, b) in
+    /// the curve's parameter, where the curve has Bernstein pieces.
+    hodograph: Option<(Bezier, f64, f64)>,
+}
+
+impl SpeedBound {
+    fn new(pieces: Option<&[(Bezier, f64, f64)]>, t0: f64, t1: f64) -> Self {
+        let hodograph = pieces.and_then(|ps| {
+            ps.iter()
+                .find(|(_, a, b)| *a <= t0 && *b >= t1 && b > a)
+                .and_then(|(bz, a, b)| {
+                    let h = Bezier::new(bz.hodograph_points()).ok()?;
+                    Some((h, *a, *b))
+                })
+        });
+        Self { hodograph }
+    }
+
+    /// A bound on |f'| over [a, b]: for a polynomial piece the largest control point of its
+    /// hodograph restricted to [a, b] (the convex hull property; exact up to rounding),
+    /// otherwise twice the largest of |f'| at a, (a + b)/2 and b (a safety factor, not a proof).
+    fn over(&self, curve: &impl ParamCurve, a: f64, b: f64) -> f64 {
+        if let Some((h, pa, pb)) = &self.hodograph {
+            let w = pb - pa;
+            let part = h.segment((a - pa) / w, (b - pa) / w);
+            let m = part.points().iter().map(|v| v.length()).fold(0.0, f64::max);
+            if m.is_finite() {
+                return m / w;
+            }
+        }
+        2.0 * [a, 0.5 * (a + b), b]
+            .iter()
+            .map(|&t| curve.deriv(t).length())
+            .fold(0.0, f64::max)
+    }
+}
 
 /// The nearest point to p on [lo, hi] (the sample t at distance `dist` being one candidate):
 /// golden section on |f(s) − p|² (robust where Newton's step overshoots, at a tight turn where
@@ -161,7 +264,7 @@ fn refine_foot(
         |s| (curve.eval(s) - p).length_squared(),
         lo,
         hi,
-        1e-12 * (hi - lo),
+        1e-9 * (hi - lo),
     );
     let (mut best_t, mut best_d) = if at(g) < dist { (g, at(g)) } else { (t, dist) };
     let mut s = g;

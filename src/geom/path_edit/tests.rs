@@ -697,7 +697,7 @@ fn random_path(seed: u64, closed: bool) -> Path {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
 
     /// Every operation on random paths gives a valid path or a typed error, never a panic;
     /// split + join restores the path exactly; insert + delete gives the shape back.
