@@ -2293,3 +2293,50 @@ fn default_document_and_quit_ask_and_save_goes_on() {
     assert!(clean.state().files.allow_close);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// README: long computations run on a worker thread with progress, and the last good result
+/// stays on screen. A polyline with very many samples is sent to the worker; while it runs, the
+/// status bar says "computing…" and the cache (what the canvas draws) still holds the previous
+/// polyline; when it lands, it is geom's polyline for the new settings.
+#[test]
+fn a_background_job_shows_progress_and_keeps_the_last_result() {
+    let mut app = EditorApp::new(default_document(), None);
+    app.cache.policy = BackgroundPolicy::Always;
+    let mut h = harness(app);
+    settle_jobs(&mut h);
+    let polyline = |h: &Harness<'static, EditorApp>| {
+        h.state().cache.entries[0]
+            .as_ref()
+            .and_then(|e| e.polyline.clone())
+            .map(|p| p.vertices.clone())
+    };
+    let old = polyline(&h).expect("first polyline");
+    assert!(h.query_by_label_contains("computing…").is_none());
+    h.state_mut().doc.polyline.edges = old.len() + 5;
+    h.state_mut().doc.polyline.samples = Some(300_000);
+    let t0 = std::time::Instant::now();
+    h.run_steps(1);
+    assert!(
+        h.state().cache.pending(),
+        "the polyline runs in the background"
+    );
+    h.run_steps(1);
+    let still_running = h.state().cache.pending();
+    assert!(
+        h.query_by_label_contains("computing…").is_some(),
+        "the status bar says so"
+    );
+    assert_eq!(
+        polyline(&h).as_ref(),
+        Some(&old),
+        "the last polyline stays meanwhile"
+    );
+    settle_jobs(&mut h);
+    println!(
+        "background polyline: {:?} (still running after two frames: {still_running})",
+        t0.elapsed()
+    );
+    let direct = direct_polyline(&bezier_of(&h.state().doc, 0), &h.state().doc.polyline);
+    assert_eq!(polyline(&h), Some(direct.vertices));
+    assert!(h.query_by_label_contains("computing…").is_none());
+}
