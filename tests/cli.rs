@@ -191,3 +191,30 @@ fn without_the_gui_feature_the_window_and_renderer_say_so() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert!((v["length"].as_f64().expect("length") - 5.0).abs() < 1e-12);
 }
+
+/// `conica FILE` opens the editor on FILE; a file it cannot open is a clear error with a
+/// non-zero exit before any window opens (missing, or a broken project file: its line).
+#[cfg(feature = "gui")]
+#[test]
+fn the_editor_on_a_file_it_cannot_open_says_why_before_any_window() {
+    let (code, out, err) = conica(&["/nonexistent/drawing.svg"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty());
+    assert!(
+        err.starts_with("error: /nonexistent/drawing.svg: "),
+        "{err}"
+    );
+    let broken = std::env::temp_dir().join(format!(
+        "conica-cli-broken-{}.conica.json",
+        std::process::id()
+    ));
+    std::fs::write(&broken, "{\"version\": 1,\n \"document\": [").expect("write");
+    let b = broken.to_str().expect("utf-8");
+    let (code, _, err) = conica(&[b]);
+    let _ = std::fs::remove_file(&broken);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.starts_with(&format!("error: {b}: ")) && err.contains("line 2"),
+        "{err}"
+    );
+}
