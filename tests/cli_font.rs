@@ -192,15 +192,16 @@ fn font_quadratic_end_to_end_and_nothing_written_on_error() {
         "--glyphs",
         "A,no-such-glyph",
     ]);
-    assert!(!ok && err.contains("no glyph named 'no-such-glyph'"), "{err}");
+    assert!(
+        !ok && err.contains("no glyph named 'no-such-glyph'"),
+        "{err}"
+    );
     assert!(!o2.exists());
     let lone = dir.join("lone.ufo");
     let mut f = norad::Font::new();
     let mut g = norad::Glyph::new("a");
-    g.contours.push(norad::Contour::new(
-        vec![p(10.0, 10.0, OffCurve)],
-        None,
-    ));
+    g.contours
+        .push(norad::Contour::new(vec![p(10.0, 10.0, OffCurve)], None));
     f.default_layer_mut().insert_glyph(g);
     f.save(&lone).expect("save");
     let (ok, _, err) = conica(&[

@@ -364,11 +364,8 @@ struct Counts {
 /// sign change of the source's curvature.
 fn sweep(chars: &str, modes: &[(Mode, bool)], tols: &[f64]) -> Counts {
     let data = shared_data();
-    let dir = std::env::temp_dir().join(format!(
-        "conica-fq-{}-{}",
-        std::process::id(),
-        chars.len()
-    ));
+    let dir =
+        std::env::temp_dir().join(format!("conica-fq-{}-{}", std::process::id(), chars.len()));
     std::fs::create_dir_all(&dir).expect("dir");
     let mut counts = Counts::default();
     for font in ["fonts/NimbusRoman-Regular.otf", "fonts/DejaVuSans.ttf"] {
@@ -383,8 +380,10 @@ fn sweep(chars: &str, modes: &[(Mode, bool)], tols: &[f64]) -> Counts {
                     let written = back.default_layer().get_glyph(&g.name).expect("written");
                     assert_eq!(written.contours.len(), g.contours.len());
                     for (ci, (c, w)) in g.contours.iter().zip(&written.contours).enumerate() {
-                        let what =
-                            format!("{font} {mode:?} smooth {smooth} {tol} {} contour {ci}", g.name);
+                        let what = format!(
+                            "{font} {mode:?} smooth {smooth} {tol} {} contour {ci}",
+                            g.name
+                        );
                         counts.contours += 1;
                         // Read back: the same points.
                         assert_eq!(w.points.len(), c.points.len(), "{what}");
@@ -618,6 +617,9 @@ fn keep_extrema_keeps_every_axis_extremum() {
             }
         }
         assert!(kept > 30, "{kept} extrema checked");
-        assert!(dropped_without > 0, "contour mode keeps every extremum anyway");
+        assert!(
+            dropped_without > 0,
+            "contour mode keeps every extremum anyway"
+        );
     }
 }

@@ -366,7 +366,12 @@ mod tests {
         // the joint.
         assert!(target_inflections(&quarter()).is_empty());
         let c = quarter().segments()[0];
-        let mirrored = [c[3], c[3] * 2.0 - c[2], c[3] * 2.0 - c[1], c[3] * 2.0 - c[0]];
+        let mirrored = [
+            c[3],
+            c[3] * 2.0 - c[2],
+            c[3] * 2.0 - c[1],
+            c[3] * 2.0 - c[0],
+        ];
         let two = Target::new(vec![c, mirrored]).expect("target");
         let inf = target_inflections(&two);
         assert_eq!(inf, vec![1.0]);
@@ -397,7 +402,12 @@ mod tests {
             // small factor of it.
             let plain = fit_run(&t, n, t0, t1, 8, 0.0).expect("fit");
             let bp = hausdorff_bound(&t, &plain.run, &plain.joint_feet, 0.0, 0.005).expect("b");
-            assert!(b.upper <= 3.0 * bp.upper, "n = {n}: G2 {} plain {}", b.upper, bp.upper);
+            assert!(
+                b.upper <= 3.0 * bp.upper,
+                "n = {n}: G2 {} plain {}",
+                b.upper,
+                bp.upper
+            );
         }
     }
 
