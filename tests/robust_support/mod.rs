@@ -68,6 +68,7 @@ impl Rig {
                 Ok(_) => return Ok(()),
                 Err(e) if e.contains("PollError") && tries < 2 => {
                     tries += 1;
+                    eprintln!("render: the GPU wait timed out (try {tries}); waiting for it");
                     self.device
                         .poll(wgpu::PollType::Wait {
                             submission_index: None,
