@@ -22,6 +22,9 @@ use super::target::Target;
 /// Samples per arc.
 pub const SAMPLES: usize = 6;
 
+/// Newton steps of the samples' feet per iteration after the first.
+const FOOT_STEPS: usize = 1;
+
 /// A fitted run with the target parameters of its joints' feet and its largest sampled distance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fitted {
@@ -300,24 +303,29 @@ pub(super) fn fit_core<const W: usize>(
     // Feet and residuals of the initial run.
     let mut r = vec![0.0; ns];
     let mut normals = vec![DVec2::ZERO; ns];
-    let measure =
-        |run: &QuadraticRun, feet: &mut [f64], r: &mut [f64], normals: &mut [DVec2]| -> f64 {
-            let mut worst = 0.0f64;
-            for j in 0..ns {
-                let (p, u) = params[j];
-                let b = sample_point(run, p, u);
-                let t = target.foot(b, feet[j]);
-                feet[j] = t;
-                let [c, d, _] = target.derivs(t);
-                let nv = d.perp().normalize_or_zero();
-                normals[j] = nv;
-                r[j] = nv.dot(b - c);
-                worst = worst.max(r[j].abs());
-            }
-            worst
-        };
+    // `steps`: Newton steps of the feet (warm-started from the last iterate's: one is enough
+    // after the first measure, see `Target::foot_steps`).
+    let measure = |run: &QuadraticRun,
+                   feet: &mut [f64],
+                   r: &mut [f64],
+                   normals: &mut [DVec2],
+                   steps: usize|
+     -> f64 {
+        let mut worst = 0.0f64;
+        for j in 0..ns {
+            let (p, u) = params[j];
+            let b = sample_point(run, p, u);
+            let (t, [c, d, _]) = target.foot_steps(b, feet[j], steps);
+            feet[j] = t;
+            let nv = d.perp().normalize_or_zero();
+            normals[j] = nv;
+            r[j] = nv.dot(b - c);
+            worst = worst.max(r[j].abs());
+        }
+        worst
+    };
     apply(&x, &mut run);
-    let mut best = measure(&run, &mut feet, &mut r, &mut normals);
+    let mut best = measure(&run, &mut feet, &mut r, &mut normals, 12);
     let mut best_x = x.clone();
     let mut best_feet = feet.clone();
     let mut band = vec![[0.0; W]; nu];
@@ -391,7 +399,7 @@ pub(super) fn fit_core<const W: usize>(
             break;
         }
         apply(&x, &mut run);
-        let worst = measure(&run, &mut feet, &mut r, &mut normals);
+        let worst = measure(&run, &mut feet, &mut r, &mut normals, FOOT_STEPS);
         if worst < best {
             best = worst;
             best_x.copy_from_slice(&x);

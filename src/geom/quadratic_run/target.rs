@@ -130,10 +130,22 @@ impl Target {
     /// into the neighbouring segment where a step leaves the current one, clamped to [0, m].
     /// A local solve: the caller's start must be near the foot.
     pub fn foot(&self, p: DVec2, t0: f64) -> f64 {
+        self.foot_steps(p, t0, 12).0
+    }
+
+    /// [`Target::foot`] with at most `steps` Newton steps, and the point and derivatives at the
+    /// parameter returned (evaluated there: the last evaluation is at the answer, so that a
+    /// caller that measures there needs no other). From a start near the foot one step leaves
+    /// the tangential error squared, which moves the normal distance to second order only.
+    pub fn foot_steps(&self, p: DVec2, t0: f64, steps: usize) -> (f64, [DVec2; 3]) {
         let m = self.segs.len() as f64;
         let mut t = t0.clamp(0.0, m);
-        for _ in 0..12 {
-            let [c, d1, d2] = self.derivs(t);
+        for k in 0..=steps {
+            let derivs = self.derivs(t);
+            if k == steps {
+                return (t, derivs);
+            }
+            let [c, d1, d2] = derivs;
             let r = c - p;
             let g = r.dot(d1);
             let gp = d1.length_squared() + r.dot(d2);
@@ -142,20 +154,19 @@ impl Target {
                 let step = -g / d1.length_squared().max(1e-300);
                 let nt = (t + step.clamp(-0.25, 0.25)).clamp(0.0, m);
                 if (nt - t).abs() < 1e-15 {
-                    break;
+                    return (t, derivs);
                 }
                 t = nt;
                 continue;
             }
             let step = (-g / gp).clamp(-0.5, 0.5);
             let nt = (t + step).clamp(0.0, m);
-            let done = (nt - t).abs() < 1e-13;
-            t = nt;
-            if done {
-                break;
+            if (nt - t).abs() < 1e-13 {
+                return (nt, if nt == t { derivs } else { self.derivs(nt) });
             }
+            t = nt;
         }
-        t
+        (t, self.derivs(t))
     }
 }
 
