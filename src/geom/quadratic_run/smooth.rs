@@ -45,6 +45,9 @@ pub(super) struct Frame {
     pub t1: DVec2,
 }
 
+/// One equal-area row: g, its sparse gradient (unknown index, value) and its areas' size.
+type Row = (f64, Vec<(usize, f64)>, f64);
+
 /// ∂A/∂(P, Q, R) for A = det(Q − P, R − Q).
 fn area_gradient(p: DVec2, q: DVec2, r: DVec2) -> [DVec2; 3] {
     let (u, v) = (q - p, r - q);
@@ -80,7 +83,7 @@ impl Frame {
 
     /// The row of joint p: g = A_p − A_{p+1}, its gradient (unknown index, value; sorted, at
     /// most 8 entries) and the size max(|A_p|, |A_{p+1}|).
-    fn row(&self, x: &[f64], p: usize) -> (f64, Vec<(usize, f64)>, f64) {
+    fn row(&self, x: &[f64], p: usize) -> Row {
         let vs: Vec<(DVec2, [(usize, DVec2); 2])> =
             (p - 1..=p + 2).map(|v| self.vertex(x, v)).collect();
         let pts: Vec<DVec2> = vs.iter().map(|v| v.0).collect();
@@ -118,8 +121,7 @@ impl Frame {
         band: &mut [[f64; W]],
         rhs: &mut [f64],
     ) {
-        let rows: Vec<(f64, Vec<(usize, f64)>, f64)> =
-            joints.iter().map(|&p| self.row(x, p)).collect();
+        let rows: Vec<Row> = joints.iter().map(|&p| self.row(x, p)).collect();
         let g2 = rows
             .iter()
             .map(|r| r.1.iter().map(|e| e.1 * e.1).sum::<f64>())
@@ -151,8 +153,7 @@ impl Frame {
         // Rows p and p' share unknowns only for |p − p'| ≤ 3: GGᵀ has half bandwidth 3.
         const WP: usize = 4;
         for _ in 0..30 {
-            let rows: Vec<(f64, Vec<(usize, f64)>, f64)> =
-                joints.iter().map(|&p| self.row(x, p)).collect();
+            let rows: Vec<Row> = joints.iter().map(|&p| self.row(x, p)).collect();
             let floor = 1e-16 * chord * chord;
             if rows
                 .iter()
