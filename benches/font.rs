@@ -3,6 +3,11 @@
 //! cu2qu's timing also leaves reading out), the certified distance of the report left to the
 //! first bound below T; and the same on all cores.
 //! `examples/font_compare.rs` prints it per cubic segment beside cu2qu and kurbo.
+//!
+//! Budget (issue 18, item 5): less time per core than compiled cu2qu on the same machine, i.e.
+//! 8 875 cubics × cu2qu's µs per segment (`python3 examples/cu2qu_font.py FONT OUT ALL`: 1.9 µs on
+//! an idle core, so ≤ 17 ms for the one-core case). Not met yet: the README has the measured
+//! ratio (about 1.8× cu2qu's time).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
