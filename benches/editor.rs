@@ -45,8 +45,9 @@ fn bench(c: &mut Criterion) {
     });
     let pal = Palette::of(ThemeKind::Dark);
     let extras = SceneExtras {
-        selected_curve: Some(0),
-        selected_points: vec![4],
+        focus: Some(0),
+        selected_curves: vec![0],
+        selected_points: vec![(0, 4)],
         ..SceneExtras::default()
     };
     c.bench_function("editor/build_scene", |b| {

@@ -63,9 +63,9 @@ fn glyph_picker_opens_and_adds_glyphs() {
     h.run_steps(3);
     let app = h.state();
     assert!(app.glyph_picker.is_none());
-    assert_eq!(app.doc.curves.len(), contours("B") + contours("o"));
-    assert!(app.doc.curves[0].name.starts_with("B, contour 0"));
-    let last = app.doc.curves.last().expect("curve");
+    assert_eq!(app.doc().curves.len(), contours("B") + contours("o"));
+    assert!(app.doc().curves[0].name.starts_with("B, contour 0"));
+    let last = app.doc().curves.last().expect("curve");
     assert!(last.name.starts_with("o, contour"));
     // o sits right of B: its curves start beyond B's advance.
     let b_adv = font.glyph("B").expect("B").advance;
@@ -73,7 +73,7 @@ fn glyph_picker_opens_and_adds_glyphs() {
     let x0 = last.curve.derivs(last.curve.domain().0, 0)[0].x;
     assert!(x0 > b_adv, "{x0} <= {b_adv}");
     // Add: one undo step adds the contours of "A".
-    let before = h.state().doc.curves.len();
+    let before = h.state().doc().curves.len();
     let mut app2 = std::mem::replace(h.state_mut(), EditorApp::new(default_document(), None));
     app2.open_path(&path);
     let mut h = harness(app2);
@@ -83,7 +83,7 @@ fn glyph_picker_opens_and_adds_glyphs() {
     h.run_steps(2);
     h.get_by_label("Add to document").click();
     h.run_steps(3);
-    assert_eq!(h.state().doc.curves.len(), before + contours("A"));
+    assert_eq!(h.state().doc().curves.len(), before + contours("A"));
     // A file that is not a font: a clear status, no picker.
     let junk = std::env::temp_dir().join(format!("conica-junk-{}.ttf", std::process::id()));
     std::fs::write(&junk, b"junk").expect("write");

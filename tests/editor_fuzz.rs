@@ -308,7 +308,7 @@ impl Fuzz {
 
     fn canvas(&self) -> egui::Rect {
         self.app()
-            .last_xf
+            .view.last
             .map(|x| x.rect)
             .unwrap_or(egui::Rect::from_min_size(pos2(0.0, 0.0), vec2(W, H)))
     }
@@ -329,11 +329,11 @@ impl Fuzz {
     /// canvas point).
     fn curve_point(&mut self) -> Pos2 {
         let app = self.r.h.state();
-        let Some(xf) = app.last_xf else {
+        let Some(xf) = app.view.last else {
             return self.canvas_point();
         };
         let mut cands: Vec<Pos2> = Vec::new();
-        for (it, e) in app.doc.curves.iter().zip(&app.cache.entries) {
+        for (it, e) in app.doc().curves.iter().zip(&app.cache.entries) {
             if let Some(e) = e {
                 cands.extend(
                     e.smooth
@@ -612,7 +612,7 @@ impl Fuzz {
     fn settle(&mut self) {
         let t0 = std::time::Instant::now();
         for _ in 0..2000 {
-            let pencil = self.app().pencil.fitting();
+            let pencil = self.app().tools.pencil.fitting();
             let cache = self.app().cache.pending() && t0.elapsed().as_secs_f64() < 0.03;
             if !(pencil || cache) {
                 break;
@@ -642,18 +642,18 @@ impl Fuzz {
 
     /// Records the document at the current undo depth (deeper records are unreachable now).
     fn record(&mut self) {
-        let d = self.app().history.undo_len();
+        let d = self.app().history().undo_len();
         self.snapshots.truncate(d + 1);
         while self.snapshots.len() <= d {
             self.snapshots.push(None);
         }
-        self.snapshots[d] = Some(self.app().doc.clone());
+        self.snapshots[d] = Some(self.app().doc().clone());
     }
 
     /// Undo to a random earlier depth must give that depth's document; redo back, the current
     /// one.
     fn check_undo(&mut self) -> Result<(), String> {
-        let d = self.app().history.undo_len();
+        let d = self.app().history().undo_len();
         if d == 0 || self.snapshots.len() <= d {
             return Ok(());
         }
@@ -662,21 +662,21 @@ impl Fuzz {
             return Ok(());
         }
         let k = *self.rng.pick(&known);
-        let now = self.app().doc.clone();
+        let now = self.app().doc().clone();
         for _ in k..d {
             self.r.h.state_mut().undo();
         }
         let want = self.snapshots[k].clone().unwrap_or_default();
-        if self.app().doc != want {
+        if *self.app().doc() != want {
             return Err(format!(
                 "undo from depth {d} to {k} does not give that step's document: {}",
-                doc_diff(&self.app().doc, &want)
+                doc_diff(&self.app().doc(), &want)
             ));
         }
         for _ in k..d {
             self.r.h.state_mut().redo();
         }
-        if self.app().doc != now {
+        if *self.app().doc() != now {
             return Err(format!(
                 "redo from depth {k} to {d} does not give the document back"
             ));
@@ -759,7 +759,7 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
                         if let Some(e) = e {
                             eprintln!(
                                 "       curve {ci} {}: polyline {:.1} ms fit {:.1} ms psi {:.1} ms, frame {:.1} ms",
-                                app.doc.curves[ci].curve.kind_name(),
+                                app.doc().curves[ci].curve.kind_name(),
                                 e.poly.last_ms(),
                                 e.fit.last_ms(),
                                 e.psi.last_ms(),
@@ -767,7 +767,7 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
                             );
                         }
                     }
-                    eprintln!("       polyline settings {:?}", app.doc.polyline);
+                    eprintln!("       polyline settings {:?}", app.doc().polyline);
                 }
             }
             f.events += 1;

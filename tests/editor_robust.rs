@@ -32,20 +32,20 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
         let curve = doc.curves[ci].curve.clone();
         let (a, b) = curve.domain();
         let target = curve.eval(a + (b - a) / 3.0);
-        let xf = r.h.state().last_xf.expect("canvas");
+        let xf = r.h.state().view.last.expect("canvas");
         let p = xf.pos_on_screen(target);
         assert!(xf.rect.contains(p), "curve {ci} starts on screen");
         r.h.hover_at(p);
         r.h.run_steps(1);
         let mut notches = 0;
         let mut p = p;
-        while r.h.state().zoom < MAX_ZOOM && notches < 200 {
+        while r.h.state().view.zoom() < MAX_ZOOM && notches < 200 {
             wheel(&mut r.h, 1.0);
             r.h.run_steps(1);
             notches += 1;
             // Follow the curve point as a user would: the pointer's position is rounded to f32,
             // so the zoom centre drifts from it by that rounding (times the zoom).
-            let xf = r.h.state().last_xf.expect("canvas");
+            let xf = r.h.state().view.last.expect("canvas");
             let q = xf.pos_on_screen(target);
             if xf.rect.shrink(50.0).contains(q) {
                 p = q;
@@ -60,9 +60,9 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
             }
         }
         assert!(
-            r.h.state().zoom >= MAX_ZOOM * 0.999,
+            r.h.state().view.zoom() >= MAX_ZOOM * 0.999,
             "curve {ci}: zoom {} after {notches} notches",
-            r.h.state().zoom
+            r.h.state().view.zoom()
         );
         // Beyond the cap: more notches change nothing and break nothing.
         for _ in 0..5 {
@@ -74,7 +74,7 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
         let app = r.h.state();
         let st = app.gpu_status.as_ref().expect("renderer").get();
         assert!(!st.upload.truncated, "curve {ci}: the scene was cut");
-        let xf = app.last_xf.expect("canvas");
+        let xf = app.view.last.expect("canvas");
         let e = app.cache.entries[ci].as_ref().expect("entry");
         let drawn = e.drawn();
         let d = screen_dist_to_polyline(&xf, p, drawn);
@@ -82,12 +82,12 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
             d < 1.0,
             "curve {ci} ({}): the drawing passes {d} px from the pointer at zoom {}",
             kinds[ci],
-            app.zoom
+            app.view.zoom()
         );
         // The point under the pointer stayed under it (to a pixel).
         let under = xf.pos_in_doc(p);
         assert!(
-            (under - target).length() * app.zoom < 2.0,
+            (under - target).length() * app.view.zoom() < 2.0,
             "curve {ci}: {under} under the pointer, {target} wanted"
         );
         // Cost follows what is visible: few vertices for the view.
@@ -99,7 +99,7 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
         // The scene is cut to the view region (the viewport with one viewport of margin): every
         // vertex the GPU sees lies within a few viewports of the view.
         let region = app.cache.view_region.expect("view region");
-        let size = DVec2::new(f64::from(xf.rect.width()), f64::from(xf.rect.height())) / app.zoom;
+        let size = DVec2::new(f64::from(xf.rect.width()), f64::from(xf.rect.height())) / app.view.zoom();
         // (Made at most a factor 2 of zoom ago.)
         assert!(region.size().x <= 6.01 * size.x && region.size().y <= 6.01 * size.y);
         for s in &app.scene().strokes {
@@ -180,7 +180,7 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     r.h.run_steps(2);
     r.h.get_by_label("Open").click();
     r.h.step();
-    assert_eq!(r.h.state().doc.curves, other.curves, "opened");
+    assert_eq!(r.h.state().doc().curves, other.curves, "opened");
     assert!(
         asks_next_frame_now(&r.h),
         "the frame that opened the file asks for the next one at once"
@@ -208,7 +208,7 @@ fn the_canvas_shows_an_opened_or_restored_document_in_the_next_frame() {
     r.h.render().expect("render");
     r.h.get_by_label("Restore").click();
     r.h.step();
-    assert_eq!(r.h.state().doc.curves, changed.curves, "restored");
+    assert_eq!(r.h.state().doc().curves, changed.curves, "restored");
     assert!(asks_next_frame_now(&r.h));
     r.h.step();
     r.h.render().expect("render");

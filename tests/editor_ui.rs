@@ -63,11 +63,11 @@ fn settle(h: &mut Harness<'static, EditorApp>) {
 }
 
 fn screen(h: &Harness<'static, EditorApp>, p: DVec2) -> Pos2 {
-    h.state().last_xf.expect("canvas shown").pos_on_screen(p)
+    h.state().view.last.expect("canvas shown").pos_on_screen(p)
 }
 
 fn doc_at(h: &Harness<'static, EditorApp>, p: Pos2) -> DVec2 {
-    h.state().last_xf.expect("canvas shown").pos_in_doc(p)
+    h.state().view.last.expect("canvas shown").pos_in_doc(p)
 }
 
 fn press(h: &mut Harness<'static, EditorApp>, p: Pos2, pressed: bool) {
@@ -116,7 +116,7 @@ fn bezier_of(doc: &Document, i: usize) -> Bezier {
 #[test]
 fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let before_doc = h.state().doc.clone();
+    let before_doc = h.state().doc().clone();
     let before_poly = h.state().cache.entries[0]
         .as_ref()
         .and_then(|e| e.polyline.clone())
@@ -129,13 +129,13 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let a = screen(&h, p4);
     let b = a + egui::vec2(30.0, -20.0);
     let (da, db) = (doc_at(&h, a), doc_at(&h, b));
-    let undo_before = h.state().history.undo_len();
+    let undo_before = h.state().history().undo_len();
     drag(&mut h, a, b, 6);
     settle(&mut h);
 
     let app = h.state();
     // The document: point 4 moved by the pointer's displacement in document units.
-    let moved = bezier_of(&app.doc, 0);
+    let moved = bezier_of(&app.doc(), 0);
     let expect = p4 + (db - da);
     assert!(
         (moved.points()[4] - expect).length() < 1e-9,
@@ -153,7 +153,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
         }
     }
     assert_eq!(
-        app.history.undo_len(),
+        app.history().undo_len(),
         undo_before + 1,
         "a drag is one undo step"
     );
@@ -162,7 +162,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let mut pts = bezier_of(&before_doc, 0).points().to_vec();
     pts[4] = moved.points()[4];
     let direct_curve = Bezier::new(pts).expect("bezier");
-    let direct = direct_polyline(&direct_curve, &app.doc.polyline);
+    let direct = direct_polyline(&direct_curve, &app.doc().polyline);
     let entry = app.cache.entries[0].as_ref().expect("entry");
     let poly = entry.polyline.as_ref().expect("polyline");
     assert_eq!(poly.vertices, direct.vertices);
@@ -209,11 +209,11 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     assert!(plot.points.iter().all(|p| p[0] > 0.0 && p[0] < total));
 
     // Undo restores exactly; redo re-applies.
-    let after_doc = app.doc.clone();
+    let after_doc = app.doc().clone();
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
     assert_eq!(
-        h.state().doc,
+        h.state().doc(),
         before_doc,
         "undo restores the document exactly"
     );
@@ -226,7 +226,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     );
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
     settle(&mut h);
-    assert_eq!(h.state().doc, after_doc, "redo re-applies the drag");
+    assert_eq!(h.state().doc(), after_doc, "redo re-applies the drag");
     assert!(
         h.state().title().ends_with(" •"),
         "unsaved marker: {}",
@@ -265,7 +265,7 @@ fn each_overlay_toggles_and_draws() {
         // Toggle through the side panel's checkbox.
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(id.get(&h.state().doc.overlays), "{id:?} switched on");
+        assert!(id.get(&h.state().doc().overlays), "{id:?} switched on");
         let n = count_colour(h.state().scene(), col);
         if id == OverlayId::OsculatingConic {
             assert!(h.state().cache.osculating.is_some());
@@ -273,7 +273,7 @@ fn each_overlay_toggles_and_draws() {
         assert!(n > 0, "{id:?} on draws");
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(!id.get(&h.state().doc.overlays));
+        assert!(!id.get(&h.state().doc().overlays));
         assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off again");
     }
     // And the image shows it: the polyline's green appears when it is on.
@@ -328,23 +328,23 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
         if kind == FitKind::Parabolic {
             h.get_by_label("parabolic").click();
             settle_jobs(&mut h);
-            assert_eq!(h.state().doc.fit.kind, FitKind::Parabolic);
+            assert_eq!(h.state().doc().fit.kind, FitKind::Parabolic);
         }
         let rect = h
             .get_by_role_and_label(egui::accesskit::Role::Slider, "ε")
             .rect();
         // Three positions along the slider (logarithmic: left is small ε).
         for f in [0.85f32, 0.55, 0.3] {
-            let x0 = h.state().doc.fit.epsilon;
+            let x0 = h.state().doc().fit.epsilon;
             let handle = rect.left() + 6.0 + (rect.width() - 12.0) * 0.5;
             let a = pos2(handle, rect.center().y);
             let b = pos2(rect.left() + rect.width() * f, rect.center().y);
             // Click at a then drag to b: the value follows the pointer.
             drag(&mut h, a, b, 4);
             settle_jobs(&mut h);
-            let eps = h.state().doc.fit.epsilon;
+            let eps = h.state().doc().fit.epsilon;
             assert_ne!(eps, x0, "the slider moved ε");
-            let curve = &h.state().doc.curves[0].curve;
+            let curve = &h.state().doc().curves[0].curve;
             let tol = Tolerance::Relative(eps);
             let direct = match kind {
                 FitKind::Conic => optimal_conic_spline(curve, tol),
@@ -373,10 +373,10 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
         }
     }
     // The whole slider drag is undoable.
-    let before = h.state().doc.fit.clone();
+    let before = h.state().doc().fit.clone();
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
-    assert_ne!(h.state().doc.fit, before);
+    assert_ne!(h.state().doc().fit, before);
 }
 
 /// Test 4: the Bézier and pen tools create the curves their clicks describe; the formula dialog
@@ -389,7 +389,7 @@ fn tools_create_the_curves_their_clicks_describe() {
     // Bézier: B, four clicks, Enter.
     h.key_press(egui::Key::B);
     h.run_steps(1);
-    assert_eq!(h.state().tool, ToolKind::Bezier);
+    assert_eq!(h.state().tools.active, ToolKind::Bezier);
     let clicks = [
         pos2(500.0, 300.0),
         pos2(560.0, 200.0),
@@ -402,8 +402,8 @@ fn tools_create_the_curves_their_clicks_describe() {
     }
     h.key_press(egui::Key::Enter);
     settle(&mut h);
-    assert_eq!(h.state().doc.curves.len(), 1);
-    let b = bezier_of(&h.state().doc, 0);
+    assert_eq!(h.state().doc().curves.len(), 1);
+    let b = bezier_of(&h.state().doc(), 0);
     assert_eq!(b.degree(), 3);
     for (p, q) in b.points().iter().zip(&expect) {
         assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
@@ -429,8 +429,8 @@ fn tools_create_the_curves_their_clicks_describe() {
     click(&mut h, c2);
     h.key_press(egui::Key::Enter);
     settle(&mut h);
-    assert_eq!(h.state().doc.curves.len(), 2);
-    let AnyCurve::Path { path } = &h.state().doc.curves[1].curve else {
+    assert_eq!(h.state().doc().curves.len(), 2);
+    let AnyCurve::Path { path } = &h.state().doc().curves[1].curve else {
         panic!("pen makes a path")
     };
     assert_eq!(path.len(), 2);
@@ -445,10 +445,10 @@ fn tools_create_the_curves_their_clicks_describe() {
     }
 
     // Formula dialog.
-    h.state_mut().formula.open = true;
-    h.state_mut().formula.formula = "t*cos(t; t".into();
+    h.state_mut().tools.formula.open = true;
+    h.state_mut().tools.formula.formula = "t*cos(t; t".into();
     h.run_steps(2);
-    let check = h.state().formula.check();
+    let check = h.state().tools.formula.check();
     // The ';' that should have been ')' is the 8th character: column 7 (0-based).
     assert_eq!("t*cos(t; t".find(';'), Some(7));
     assert_eq!(check.at, Some((FormulaPart::Formula, 7)));
@@ -468,7 +468,7 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     h.hover_at(p);
     h.run_steps(1);
     let before = doc_at(&h, p);
-    let z0 = h.state().zoom;
+    let z0 = h.state().view.zoom();
     h.event(Event::MouseWheel {
         unit: egui::MouseWheelUnit::Line,
         delta: egui::vec2(0.0, 2.0),
@@ -477,7 +477,7 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
         source: egui::MouseWheelSource::Wheel,
     });
     h.run_steps(2);
-    let z1 = h.state().zoom;
+    let z1 = h.state().view.zoom();
     assert!(
         (z1 / z0 - 1.44).abs() < 1e-9,
         "two wheel lines zoom by 1.2²: {}",
@@ -488,7 +488,7 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
 
     // Touchpad scroll pans by the scrolled points; middle drag pans with the pointer: the document
     // point under the pointer stays under it.
-    let c0 = h.state().centre;
+    let c0 = h.state().view.centre();
     h.event(Event::MouseWheel {
         unit: egui::MouseWheelUnit::Point,
         delta: egui::vec2(30.0, -12.0),
@@ -497,8 +497,8 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
         source: egui::MouseWheelSource::Trackpad,
     });
     h.run_steps(2);
-    let z = h.state().zoom;
-    let d = h.state().centre - c0;
+    let z = h.state().view.zoom();
+    let d = h.state().view.centre() - c0;
     assert!(
         (d - DVec2::new(-30.0 / z, -12.0 / z)).length() < 1e-9,
         "scroll pan by {d}"
@@ -526,12 +526,12 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
     assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
 
     // Pan far away, then F frames every curve inside the canvas.
-    h.state_mut().centre += DVec2::new(500.0, 500.0);
+    h.state_mut().view.camera.centre += DVec2::new(500.0, 500.0);
     h.run_steps(1);
     h.key_press(egui::Key::F);
     h.run_steps(2);
     let app = h.state();
-    let xf = app.last_xf.expect("xf");
+    let xf = app.view.last.expect("xf");
     for e in app.cache.entries.iter().flatten() {
         for q in &e.smooth.flattened {
             let s = xf.pos_on_screen(*q);
@@ -542,14 +542,14 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
             );
         }
     }
-    for it in &app.doc.curves {
+    for it in &app.doc().curves {
         for q in it.curve.control_points() {
             let s = xf.pos_on_screen(q);
             assert!(xf.rect.expand(0.5).contains(s), "control point {q} outside");
         }
     }
     // The box touches the margin on one axis (it is framed, not just contained).
-    let (lo, hi) = app.cache.bbox(&app.doc).expect("bbox");
+    let (lo, hi) = app.cache.bbox(&app.doc()).expect("bbox");
     let (a, b) = (xf.pos_on_screen(lo), xf.pos_on_screen(hi));
     let wx = (b.x - a.x).abs();
     let wy = (b.y - a.y).abs();
@@ -661,7 +661,7 @@ fn snapshot_of_the_default_document() {
 /// Runs the window until the pencil's background fits are done (60 s at most).
 fn wait_for_pencil(h: &mut Harness<'static, EditorApp>) {
     let t0 = std::time::Instant::now();
-    while h.state().pencil.fitting() {
+    while h.state().tools.pencil.fitting() {
         assert!(t0.elapsed().as_secs() < 60, "the pencil fit never finished");
         std::thread::sleep(std::time::Duration::from_millis(5));
         h.run_steps(1);
@@ -676,9 +676,9 @@ fn refit_and_wait(h: &mut Harness<'static, EditorApp>) {
     // (A short fit can land within that frame already: what it did is checked by the caller.)
     wait_for_pencil(h);
     assert!(
-        h.state().pencil.error.is_none(),
+        h.state().tools.pencil.error.is_none(),
         "re-fit: {:?}",
-        h.state().pencil.error
+        h.state().tools.pencil.error
     );
 }
 
@@ -689,8 +689,8 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let mut h = harness(EditorApp::new(doc, None));
     h.key_press(egui::Key::D);
     h.run_steps(1);
-    assert_eq!(h.state().tool, ToolKind::Pencil);
-    h.state_mut().pencil.options.accuracy_px = 4.0;
+    assert_eq!(h.state().tools.active, ToolKind::Pencil);
+    h.state_mut().tools.pencil.options.accuracy_px = 4.0;
     // A half circle of radius 150 px, one pointer event per step.
     let c = pos2(760.0, 380.0);
     let at = |k: usize| {
@@ -706,10 +706,10 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         h.run_steps(1);
         if k == 40 {
             // The live preview: the smooth curve of the stroke so far, near its samples.
-            let (raw, smooth) = h.state().pencil.preview();
+            let (raw, smooth) = h.state().tools.pencil.preview();
             assert_eq!(raw.len(), 41, "every pointer event is a sample");
             assert!(smooth.len() >= 2, "a live preview curve while drawing");
-            let xf = h.state().last_xf.expect("xf");
+            let xf = h.state().view.last.expect("xf");
             let d = conica::app::editor::tools::screen_dist_to_polyline(&xf, at(20), &smooth);
             assert!(d < 6.0, "preview within {d} px of the stroke");
         }
@@ -719,9 +719,9 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     // The curve is fitted on a background thread; the window keeps running meanwhile.
     wait_for_pencil(&mut h);
     let app = h.state();
-    assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
+    assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
     // A stroke without corners: the document's B-spline curve kind, curvature continuous.
-    let AnyCurve::BSpline { bspline } = &app.doc.curves[0].curve else {
+    let AnyCurve::BSpline { bspline } = &app.doc().curves[0].curve else {
         panic!("the pencil makes a B-spline")
     };
     assert!(conica::app::editor::scene::broken_joints(bspline).is_empty());
@@ -742,9 +742,9 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     }
     // The curve follows the stroke: every stroke point within accuracy + 2.5 × smoothing (an
     // RMS target, so its maximum is larger) of the curve.
-    let o = app.pencil.options;
+    let o = app.tools.pencil.options;
     let bound = (o.accuracy_px + 2.5 * o.smoothing_px) as f32;
-    let xf = app.last_xf.expect("xf");
+    let xf = app.view.last.expect("xf");
     let flat = &app.cache.entries[0]
         .as_ref()
         .expect("entry")
@@ -757,19 +757,19 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
             "stroke point {k} is {d} px from the curve (bound {bound})"
         );
     }
-    let n1 = app.pencil.kept.as_ref().expect("kept").control_points;
+    let n1 = app.tools.pencil.kept.as_ref().expect("kept").control_points;
     // Re-fit with a finer accuracy: more control points, one undo step.
-    h.state_mut().pencil.options.accuracy_px = 0.2;
+    h.state_mut().tools.pencil.options.accuracy_px = 0.2;
     refit_and_wait(&mut h);
-    let n2 = h.state().pencil.kept.as_ref().expect("kept").control_points;
+    let n2 = h.state().tools.pencil.kept.as_ref().expect("kept").control_points;
     assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
     // Re-fit as the optimal parabolic spline: its arcs, exactly those geom computes for the
     // same stroke and tolerances.
-    h.state_mut().pencil.options.output =
+    h.state_mut().tools.pencil.options.output =
         conica::app::editor::tools::pencil::PencilOutput::ParabolicSpline;
-    h.state_mut().pencil.options.accuracy_px = 1.0;
+    h.state_mut().tools.pencil.options.accuracy_px = 1.0;
     refit_and_wait(&mut h);
-    let kept = h.state().pencil.kept.clone().expect("kept");
+    let kept = h.state().tools.pencil.kept.clone().expect("kept");
     let opts = conica::geom::stroke::StrokeOptions {
         smoothing_tolerance: 1.5 / kept.zoom,
         corner_window: 10.0 / kept.zoom,
@@ -778,7 +778,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
     let direct = optimal_parabolic_spline(&fit.path, Tolerance::Absolute(1.0 / kept.zoom))
         .expect("parabolic spline");
-    let AnyCurve::Path { path } = &h.state().doc.curves[0].curve else {
+    let AnyCurve::Path { path } = &h.state().doc().curves[0].curve else {
         panic!("a path")
     };
     assert_eq!(path.segments().len(), direct.count);
@@ -787,7 +787,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         assert!(s.degree() <= 2);
     }
     // Re-fit as the optimal conic spline: the document's conic kind, the arcs geom computes.
-    h.state_mut().pencil.options.output =
+    h.state_mut().tools.pencil.options.output =
         conica::app::editor::tools::pencil::PencilOutput::ConicSpline;
     refit_and_wait(&mut h);
     let direct = conica::geom::conic_spline::optimal_conic_spline(
@@ -795,7 +795,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         Tolerance::Absolute(1.0 / kept.zoom),
     )
     .expect("conic spline");
-    let AnyCurve::Conic { conic } = &h.state().doc.curves[0].curve else {
+    let AnyCurve::Conic { conic } = &h.state().doc().curves[0].curve else {
         panic!("a conic path")
     };
     assert_eq!(conic.pieces().len(), direct.count);
@@ -805,16 +805,16 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     }
     // A re-fit whose curve goes away before the fit lands is dropped, with a message; the
     // document keeps the user's edit.
-    let doc = h.state().doc.clone();
-    assert!(h.state_mut().pencil.refit(&doc));
-    let item = h.state().doc.curves[0].clone();
+    let doc = h.state().doc().clone();
+    assert!(h.state_mut().tools.pencil.refit(&doc));
+    let item = h.state().doc().curves[0].clone();
     h.state_mut().apply_command(
         conica::app::editor::commands::Command::RemoveCurve { index: 0, item },
         "Delete",
     );
     wait_for_pencil(&mut h);
-    assert!(h.state().doc.curves.is_empty());
-    let err = h.state().pencil.error.clone().unwrap_or_default();
+    assert!(h.state().doc().curves.is_empty());
+    let err = h.state().tools.pencil.error.clone().unwrap_or_default();
     assert!(err.contains("re-fit dropped"), "{err}");
     // Undo: the deletion, the three re-fits, the stroke.
     for _ in 0..5 {
@@ -822,7 +822,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         h.run_steps(1);
     }
     assert!(
-        h.state().doc.curves.is_empty(),
+        h.state().doc().curves.is_empty(),
         "undo removes the pencil curve"
     );
 }
@@ -851,14 +851,14 @@ fn unsaved_changes_prompt_and_help() {
     );
     h.get_by_label("Cancel").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc.curves.len(), 2, "cancel keeps the document");
+    assert_eq!(h.state().doc().curves.len(), 2, "cancel keeps the document");
     assert!(h.query_by_label("Unsaved changes").is_none());
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
     h.run_steps(2);
     h.get_by_label("Discard changes").click();
     h.run_steps(2);
-    assert!(h.state().doc.curves.is_empty(), "discard runs New");
-    assert!(!h.state().history.is_dirty());
+    assert!(h.state().doc().curves.is_empty(), "discard runs New");
+    assert!(!h.state().history().is_dirty());
 
     assert!(h.query_by_label("Fit to content").is_none());
     h.key_press(egui::Key::F1);
@@ -880,7 +880,7 @@ fn png_and_csv_exports_of_the_canvas_and_the_curve() {
     std::fs::create_dir_all(&dir).expect("dir");
     let png = dir.join("canvas.png");
     h.state().export_png(&png).expect("png export");
-    let rect = h.state().last_xf.expect("canvas laid out").rect;
+    let rect = h.state().view.last.expect("canvas laid out").rect;
     let img = image::open(&png).expect("a PNG").to_rgba8();
     assert_eq!(
         img.dimensions(),
@@ -902,7 +902,7 @@ fn png_and_csv_exports_of_the_canvas_and_the_curve() {
     let curve_rows = lines.iter().filter(|l| l.starts_with("curve,")).count();
     let poly_rows = lines.iter().filter(|l| l.starts_with("polyline,")).count();
     assert_eq!(curve_rows, 1001);
-    assert_eq!(poly_rows, h.state().doc.polyline.edges + 1);
+    assert_eq!(poly_rows, h.state().doc().polyline.edges + 1);
 }
 
 /// Save As through the file dialog writes a project that reads back equal; Open (after the
@@ -925,14 +925,14 @@ fn save_as_open_and_export_through_the_file_dialog() {
     let path = dir.join("saved.conica.json");
     assert!(h.state().files.dialog.is_none(), "the dialog closed");
     let back = conica::app::project::read_project(&path).expect("the project was written");
-    assert_eq!(back.curves, h.state().doc.curves);
-    assert_eq!(h.state().path.as_deref(), Some(path.as_path()));
+    assert_eq!(back.curves, h.state().doc().curves);
+    assert_eq!(h.state().document.path.as_deref(), Some(path.as_path()));
     assert!(h.state().title().contains("saved.conica.json") && !h.state().title().ends_with(" •"));
     assert_eq!(h.state().settings.recent.first(), Some(&path));
 
     // Change the document, then open the saved file: the prompt comes first.
-    let saved = h.state().doc.curves.clone();
-    let mut b = bezier_of(&h.state().doc, 0);
+    let saved = h.state().doc().curves.clone();
+    let mut b = bezier_of(&h.state().doc(), 0);
     let before = b.points()[2];
     b.points_mut()[2] += DVec2::new(1.0, 1.0);
     h.state_mut().apply_command(
@@ -943,14 +943,14 @@ fn save_as_open_and_export_through_the_file_dialog() {
         "Move",
     );
     h.run_steps(1);
-    assert_ne!(h.state().doc.curves, saved);
+    assert_ne!(h.state().doc().curves, saved);
     h.state_mut()
         .request(conica::app::editor::files::Discarding::Open(path.clone()));
     h.run_steps(2);
     h.get_by_label("Discard changes").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc.curves, saved, "the saved curves are back");
-    assert!(!h.state().history.is_dirty());
+    assert_eq!(h.state().doc().curves, saved, "the saved curves are back");
+    assert!(!h.state().history().is_dirty());
 
     // Export SVG.
     h.state_mut().open_dialog(Purpose::ExportSvg);
@@ -982,7 +982,7 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
     let p = screen(&h, s.point);
     h.hover_at(p);
     h.run_steps(2);
-    let link = h.state().hover.expect("hovering the curve");
+    let link = h.state().hover.link.expect("hovering the curve");
     assert_eq!(link.curve, 0);
     assert!(
         (link.t - s.t).abs() <= 1.0 / 400.0 + 1e-12,
@@ -1012,7 +1012,7 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
     for x in [400.0, 900.0] {
         h.hover_at(pos2(x, y));
         h.run_steps(2);
-        let l = h.state().hover.expect("hovering the plot");
+        let l = h.state().hover.link.expect("hovering the plot");
         assert_eq!(l.curve, 0);
         let samples = &h.state().cache.entries[0]
             .as_ref()
@@ -1027,7 +1027,7 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
     // Over the side panel: no hover, no highlight.
     h.hover_at(pos2(150.0, 300.0));
     h.run_steps(2);
-    assert!(h.state().hover.is_none());
+    assert!(h.state().hover.link.is_none());
     assert!(marked(&h).is_empty());
 
     // Light theme.
@@ -1051,11 +1051,11 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
 #[test]
 fn select_nudge_delete_and_elevate() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let b0 = bezier_of(&h.state().doc, 0);
+    let b0 = bezier_of(&h.state().doc(), 0);
     let p3 = screen(&h, b0.points()[3]);
     click(&mut h, p3);
-    assert_eq!(h.state().selection.curve, Some(0));
-    assert_eq!(h.state().selection.points, vec![3]);
+    assert_eq!(h.state().selection.focus, Some(0));
+    assert_eq!(h.state().selection.points_of(0), vec![3]);
     // Shift-click adds point 5.
     let p5 = screen(&h, b0.points()[5]);
     h.hover_at(p5);
@@ -1072,15 +1072,15 @@ fn select_nudge_delete_and_elevate() {
     }
     h.event(Event::ModifiersChanged(Modifiers::NONE));
     h.run_steps(2);
-    let mut sel = h.state().selection.points.clone();
+    let mut sel = h.state().selection.points_of(0);
     sel.sort_unstable();
     assert_eq!(sel, vec![3, 5]);
 
     // Nudge right: both move by exactly one pixel in document units.
-    let zoom = h.state().zoom;
+    let zoom = h.state().view.zoom();
     h.key_press(egui::Key::ArrowRight);
     h.run_steps(1);
-    let b1 = bezier_of(&h.state().doc, 0);
+    let b1 = bezier_of(&h.state().doc(), 0);
     for i in 0..b0.points().len() {
         let d = b1.points()[i] - b0.points()[i];
         let want = if i == 3 || i == 5 {
@@ -1092,7 +1092,7 @@ fn select_nudge_delete_and_elevate() {
     }
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
 
     // Box select around points 0 and 1 of curve 0 only.
     let (q0, q1) = (screen(&h, b0.points()[0]), screen(&h, b0.points()[1]));
@@ -1107,15 +1107,15 @@ fn select_nudge_delete_and_elevate() {
         .collect();
     assert!(inside.contains(&0) && inside.contains(&1));
     drag(&mut h, lo, hi, 4);
-    assert_eq!(bezier_of(&h.state().doc, 0), b0, "a box drag moves nothing");
-    let mut sel = h.state().selection.points.clone();
+    assert_eq!(bezier_of(&h.state().doc(), 0), b0, "a box drag moves nothing");
+    let mut sel = h.state().selection.points_of(0);
     sel.sort_unstable();
     assert_eq!(sel, inside, "the box selects the points inside it");
 
     // Delete them: a Bézier with the other points.
     h.key_press(egui::Key::Delete);
     h.run_steps(1);
-    let b2 = bezier_of(&h.state().doc, 0);
+    let b2 = bezier_of(&h.state().doc(), 0);
     let want: Vec<DVec2> = b0
         .points()
         .iter()
@@ -1126,12 +1126,12 @@ fn select_nudge_delete_and_elevate() {
     assert_eq!(b2.points(), want.as_slice());
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
 
     // Elevate the degree: one more point, the same curve.
     h.get_by_label("Elevate degree").click();
     h.run_steps(2);
-    let b3 = bezier_of(&h.state().doc, 0);
+    let b3 = bezier_of(&h.state().doc(), 0);
     assert_eq!(b3.degree(), b0.degree() + 1);
     for k in 0..=20 {
         let t = k as f64 / 20.0;
@@ -1139,7 +1139,7 @@ fn select_nudge_delete_and_elevate() {
     }
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc, 0), b0);
+    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
 }
 
 /// The ψ(t1) tab: ψ over the golden section's bracket, its smallest value at the optimum the
@@ -1215,7 +1215,7 @@ fn recovery_copy_is_written_offered_and_restored() {
         "Hide",
     );
     h.run_steps(2);
-    let changed = h.state().doc.clone();
+    let changed = h.state().doc().clone();
     let store = RecoveryStore::at(&dir);
     let (found, bad) = store.list().expect("list");
     assert!(bad.is_empty());
@@ -1228,8 +1228,8 @@ fn recovery_copy_is_written_offered_and_restored() {
     assert!(h.query_by_label("Recover unsaved work").is_some());
     h.get_by_label("Restore").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc, changed, "the changed document is back");
-    assert!(h.state().history.is_dirty(), "and unsaved");
+    assert_eq!(h.state().doc(), changed, "the changed document is back");
+    assert!(h.state().history().is_dirty(), "and unsaved");
     assert!(h.query_by_label("Recover unsaved work").is_none());
     assert_eq!(
         store.list().expect("list").0.len(),
@@ -1273,7 +1273,7 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
     // Drag control point 6 outward through the UI.
     let a = screen(&h, ctrl[6]);
     drag(&mut h, a, a + egui::vec2(25.0, -15.0), 4);
-    let AnyCurve::BSpline { bspline: edited } = h.state().doc.curves[0].curve.clone() else {
+    let AnyCurve::BSpline { bspline: edited } = h.state().doc().curves[0].curve.clone() else {
         panic!("still a B-spline")
     };
     assert_ne!(edited.control()[6], ctrl[6]);
@@ -1299,7 +1299,7 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
 
     h.get_by_label("Restore AAL (re-fit)").click();
     h.run_steps(2);
-    let AnyCurve::BSpline { bspline: fixed } = h.state().doc.curves[0].curve.clone() else {
+    let AnyCurve::BSpline { bspline: fixed } = h.state().doc().curves[0].curve.clone() else {
         panic!("still a B-spline")
     };
     assert_eq!(fixed.control().len(), ctrl.len());
@@ -1325,7 +1325,7 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
     assert_eq!(
-        h.state().doc.curves[0].curve,
+        h.state().doc().curves[0].curve,
         edited.clone().into(),
         "restore is one undo step"
     );
@@ -1334,7 +1334,7 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
     let dir = std::env::temp_dir().join(format!("conica-bspline-svg-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let p = dir.join("b.svg");
-    conica::app::editor::files::export_svg_file(&p, &h.state().doc).expect("export");
+    conica::app::editor::files::export_svg_file(&p, &h.state().doc()).expect("export");
     let text = std::fs::read_to_string(&p).expect("read");
     assert!(text.contains('Q'), "quadratic segments in the path data");
     let (imported, _) = conica::app::editor::files::open_file(&p).expect("import");
@@ -1369,10 +1369,10 @@ fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
     );
     let mut h = harness(EditorApp::new(default_document(), None));
     settle(&mut h);
-    let before = h.state().doc.clone();
+    let before = h.state().doc().clone();
     h.state_mut().import_svg(&svg);
     settle(&mut h);
-    let doc = &h.state().doc;
+    let doc = &h.state().doc();
     assert_eq!(
         doc.curves.len(),
         before.curves.len() + direct.document.curves.len()
@@ -1392,7 +1392,7 @@ fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
     }
     // One undo step removes them all.
     h.state_mut().undo();
-    assert_eq!(h.state().doc, before);
+    assert_eq!(h.state().doc(), before);
 }
 
 /// File > Export SVG with overlays writes the curves and each overlay shown on the canvas as its
@@ -1444,9 +1444,9 @@ fn import_svg_with_exact_arcs_gives_an_exact_circle() {
     .expect("write");
     let mut h = harness(EditorApp::new(default_document(), None));
     h.state_mut().settings.exact_arcs = true;
-    let n = h.state().doc.curves.len();
+    let n = h.state().doc().curves.len();
     h.state_mut().import_svg(&p);
-    let doc = &h.state().doc;
+    let doc = &h.state().doc();
     assert_eq!(doc.curves.len(), n + 1);
     let c = &doc.curves[n].curve;
     assert!(matches!(c, AnyCurve::Formula { .. }));
@@ -1463,9 +1463,9 @@ fn import_svg_with_exact_arcs_gives_an_exact_circle() {
 /// primary drag there hits nothing).
 fn empty_canvas_point(h: &Harness<'static, EditorApp>) -> Pos2 {
     let app = h.state();
-    let xf = app.last_xf.expect("xf");
+    let xf = app.view.last.expect("xf");
     let mut pts: Vec<Pos2> = vec![];
-    for it in &app.doc.curves {
+    for it in &app.doc().curves {
         pts.extend(
             it.curve
                 .control_points()
@@ -1493,11 +1493,11 @@ fn empty_canvas_point(h: &Harness<'static, EditorApp>) -> Pos2 {
 #[test]
 fn ctrl_y_and_ctrl_shift_z_redo() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let before = h.state().doc.clone();
+    let before = h.state().doc().clone();
     let p4 = bezier_of(&before, 0).points()[4];
     let a = screen(&h, p4);
     drag(&mut h, a, a + egui::vec2(30.0, -20.0), 4);
-    let changed = h.state().doc.clone();
+    let changed = h.state().doc().clone();
     assert_ne!(changed, before, "the drag changed the curve");
     for redo in [
         (Modifiers::COMMAND, egui::Key::Y),
@@ -1505,12 +1505,12 @@ fn ctrl_y_and_ctrl_shift_z_redo() {
     ] {
         h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
         h.run_steps(1);
-        assert_eq!(h.state().doc, before, "Ctrl+Z undoes");
-        assert_eq!(h.state().history.redo_len(), 1);
+        assert_eq!(h.state().doc(), before, "Ctrl+Z undoes");
+        assert_eq!(h.state().history().redo_len(), 1);
         h.key_press_modifiers(redo.0, redo.1);
         h.run_steps(1);
-        assert_eq!(h.state().doc, changed, "{redo:?} redoes");
-        assert_eq!(h.state().history.redo_len(), 0);
+        assert_eq!(h.state().doc(), changed, "{redo:?} redoes");
+        assert_eq!(h.state().history().redo_len(), 0);
     }
 }
 
@@ -1520,11 +1520,11 @@ fn ctrl_y_and_ctrl_shift_z_redo() {
 #[test]
 fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let doc = h.state().doc.clone();
+    let doc = h.state().doc().clone();
     let a = empty_canvas_point(&h);
     let b = a + egui::vec2(-70.0, 45.0);
     let grabbed = doc_at(&h, a);
-    let (c0, z0) = (h.state().centre, h.state().zoom);
+    let (c0, z0) = (h.state().view.centre(), h.state().view.zoom());
     h.key_down(egui::Key::Space);
     h.run_steps(1);
     drag(&mut h, a, b, 5);
@@ -1532,14 +1532,14 @@ fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
     h.run_steps(1);
     let under = doc_at(&h, b);
     assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
-    assert_ne!(h.state().centre, c0);
-    assert_eq!(h.state().zoom, z0);
-    assert_eq!(h.state().doc, doc, "panning edits nothing");
-    assert!(h.state().selection.points.is_empty(), "and selects nothing");
+    assert_ne!(h.state().view.centre(), c0);
+    assert_eq!(h.state().view.zoom(), z0);
+    assert_eq!(h.state().doc(), doc, "panning edits nothing");
+    assert!(h.state().selection.is_empty(), "and selects nothing");
     // Without space the drag is the select tool's box: the view stays.
-    let c1 = h.state().centre;
+    let c1 = h.state().view.centre();
     drag(&mut h, a, b, 5);
-    assert_eq!(h.state().centre, c1, "no pan without space");
+    assert_eq!(h.state().view.centre(), c1, "no pan without space");
 
     let p = empty_canvas_point(&h);
     h.hover_at(p);
@@ -1550,15 +1550,15 @@ fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
         (egui::Key::Equals, 1.25),
     ] {
         let at = doc_at(&h, p);
-        let z = h.state().zoom;
+        let z = h.state().view.zoom();
         h.key_press(key);
         h.run_steps(2);
-        let z1 = h.state().zoom;
+        let z1 = h.state().view.zoom();
         assert!((z1 / z - factor).abs() < 1e-12, "{key:?}: ×{}", z1 / z);
         let after = doc_at(&h, p);
         assert!((after - at).length() < 1e-6 / z1, "{key:?}: {at} → {after}");
     }
-    assert_eq!(h.state().doc, doc);
+    assert_eq!(h.state().doc(), doc);
 }
 
 /// Issue 15 item 11: a file dropped on the window opens (a project: the document and its path;
@@ -1601,10 +1601,10 @@ fn dropped_files_open_and_ask_before_discarding_changes() {
 
     let mut h = harness(EditorApp::new(default_document(), None));
     drop(&mut h, &proj);
-    assert_eq!(h.state().doc, written, "the dropped project is open");
-    assert_eq!(h.state().path.as_deref(), Some(proj.as_path()));
+    assert_eq!(h.state().doc(), written, "the dropped project is open");
+    assert_eq!(h.state().document.path.as_deref(), Some(proj.as_path()));
     assert!(h.state().title().contains("dropped.conica.json"));
-    assert!(!h.state().history.is_dirty());
+    assert!(!h.state().history().is_dirty());
 
     // Unsaved changes: the drop asks; Cancel keeps the document, Discard opens the file.
     h.state_mut().apply_command(
@@ -1615,17 +1615,17 @@ fn dropped_files_open_and_ask_before_discarding_changes() {
         "Hide",
     );
     h.run_steps(1);
-    let edited = h.state().doc.clone();
+    let edited = h.state().doc().clone();
     drop(&mut h, &svg);
     assert!(h.query_by_label("Unsaved changes").is_some(), "asks first");
-    assert_eq!(h.state().doc, edited, "nothing replaced yet");
+    assert_eq!(h.state().doc(), edited, "nothing replaced yet");
     h.get_by_label("Cancel").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc, edited, "Cancel keeps the edit");
+    assert_eq!(h.state().doc(), edited, "Cancel keeps the edit");
     drop(&mut h, &svg);
     h.get_by_label("Discard changes").click();
     h.run_steps(2);
-    let doc = &h.state().doc;
+    let doc = &h.state().doc();
     assert_eq!(doc.curves.len(), 1);
     let CurveItem { curve, .. } = &doc.curves[0];
     // The SVG's cubic, y flipped on import.
@@ -1655,7 +1655,7 @@ fn curvature_tab_plots_kappa_against_arc_length() {
     assert_eq!(h.state().settings.plot_tab, PlotTab::Curvature);
     let e = h.state().cache.entries[0].as_ref().expect("entry");
     let data = plot_data(e, PlotTab::Curvature);
-    let b = bezier_of(&h.state().doc, 0);
+    let b = bezier_of(&h.state().doc(), 0);
     assert_eq!(data.line.len(), e.smooth.samples.len());
     assert!(data.line.len() >= 100 && data.points.is_empty());
     let speed = |t: f64| b.derivs(t, 1)[1].length();
@@ -1714,7 +1714,7 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     h.get_by_label("cubic path").click();
     h.run_steps(1);
     assert_eq!(
-        h.state().pencil.options.output,
+        h.state().tools.pencil.options.output,
         conica::app::editor::tools::pencil::PencilOutput::CubicPath
     );
     // An S: two half circles of radius 90 px.
@@ -1739,9 +1739,9 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     h.run_steps(1);
     wait_for_pencil(&mut h);
     let app = h.state();
-    assert_eq!(app.doc.curves.len(), 1, "{:?}", app.pencil.error);
-    let AnyCurve::Path { path } = &app.doc.curves[0].curve else {
-        panic!("a cubic path, not {}", app.doc.curves[0].curve.kind_name())
+    assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
+    let AnyCurve::Path { path } = &app.doc().curves[0].curve else {
+        panic!("a cubic path, not {}", app.doc().curves[0].curve.kind_name())
     };
     assert!(path.segments().iter().all(|s| s.degree() == 3));
     for w in path.segments().windows(2) {
@@ -1753,10 +1753,10 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
             "G1 joint"
         );
     }
-    let kept = app.pencil.kept.as_ref().expect("kept");
+    let kept = app.tools.pencil.kept.as_ref().expect("kept");
     assert_eq!(kept.samples.len(), 120, "every pointer event is a sample");
     assert_eq!(kept.control_points, 1 + 3 * path.segments().len());
-    let o = app.pencil.options;
+    let o = app.tools.pencil.options;
     let opts = conica::geom::stroke::StrokeOptions {
         smoothing_tolerance: o.smoothing_px / kept.zoom,
         corner_window: 10.0 / kept.zoom,
@@ -1764,7 +1764,7 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     };
     let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
     assert_eq!(*path, fit.path, "the smoothing spline itself");
-    let xf = app.last_xf.expect("xf");
+    let xf = app.view.last.expect("xf");
     let flat = &app.cache.entries[0]
         .as_ref()
         .expect("entry")
@@ -1811,8 +1811,8 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             h.run_steps(2);
             let mut want = default_document();
             want.curves[1].visible = false;
-            assert_eq!(h.state().doc, want, "the edit is back");
-            assert!(h.state().history.is_dirty(), "and unsaved");
+            assert_eq!(h.state().doc(), want, "the edit is back");
+            assert!(h.state().history().is_dirty(), "and unsaved");
             println!("\nRESTORED");
             return;
         }
@@ -1826,7 +1826,7 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             h.get_by_label("Discard all").click();
             h.run_steps(2);
             assert!(h.query_by_label("Recover unsaved work").is_none());
-            assert_eq!(h.state().doc, default_document());
+            assert_eq!(h.state().doc(), default_document());
             let store = h.state().files.recovery.clone().expect("store");
             assert!(store.list().expect("list").0.is_empty(), "discarded");
             println!("\nDISCARDED");
@@ -1901,7 +1901,7 @@ fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
     press(&mut h, last, false);
     h.run_steps(1);
     assert_eq!(
-        h.state().bezier.points.len(),
+        h.state().tools.bezier.points.len(),
         4,
         "the first click adds the point"
     );
@@ -1910,16 +1910,16 @@ fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
     h.run_steps(1);
     settle(&mut h);
     assert_eq!(
-        h.state().doc.curves.len(),
+        h.state().doc().curves.len(),
         1,
         "the double-click finished the curve"
     );
-    let b = bezier_of(&h.state().doc, 0);
+    let b = bezier_of(&h.state().doc(), 0);
     assert_eq!(b.points().len(), 4);
     for (p, q) in b.points().iter().zip(&expect) {
         assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
     }
-    assert!(h.state().bezier.points.is_empty(), "the tool starts afresh");
+    assert!(h.state().tools.bezier.points.is_empty(), "the tool starts afresh");
 
     assert!(!h.state().show_help);
     h.key_press(egui::Key::Questionmark);
@@ -1933,10 +1933,10 @@ fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
     let p = empty_canvas_point(&h);
     h.hover_at(p);
     h.run_steps(1);
-    let (at, z) = (doc_at(&h, p), h.state().zoom);
+    let (at, z) = (doc_at(&h, p), h.state().view.zoom());
     h.event(Event::Zoom(1.5));
     h.run_steps(2);
-    let z1 = h.state().zoom;
+    let z1 = h.state().view.zoom();
     assert!((z1 / z - 1.5).abs() < 1e-6, "pinch ×{}", z1 / z);
     assert!((doc_at(&h, p) - at).length() < 1e-6 / z1);
 }
@@ -1982,29 +1982,29 @@ fn file_shortcuts_and_open_recent() {
         "Hide",
     );
     h.run_steps(1);
-    assert!(h.state().history.is_dirty());
+    assert!(h.state().history().is_dirty());
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::S);
     h.run_steps(2);
     assert!(h.state().files.dialog.is_none(), "no dialog");
-    assert!(!h.state().history.is_dirty(), "saved");
+    assert!(!h.state().history().is_dirty(), "saved");
     let on_disk = conica::app::project::read_project(&p).expect("read");
     // (The file also keeps the canvas's view at saving.)
-    let mut shown = h.state().doc.clone();
+    let mut shown = h.state().doc().clone();
     shown.view = on_disk.view.clone();
     assert_eq!(on_disk, shown);
     // Open recent: a new document, then File > Open recent > the file.
     h.state_mut().settings.recent = vec![p.clone()];
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::N);
     h.run_steps(2);
-    assert!(h.state().doc.curves.is_empty(), "a new, empty document");
+    assert!(h.state().doc().curves.is_empty(), "a new, empty document");
     h.get_by_label("File").click();
     h.run_steps(2);
     h.get_by_label("Open recent").click();
     h.run_steps(2);
     h.get_by_label(&p.display().to_string()).click();
     h.run_steps(2);
-    assert_eq!(h.state().doc, on_disk, "reopened");
-    assert_eq!(h.state().path.as_deref(), Some(p.as_path()));
+    assert_eq!(h.state().doc(), on_disk, "reopened");
+    assert_eq!(h.state().document.path.as_deref(), Some(p.as_path()));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -2014,7 +2014,7 @@ fn file_shortcuts_and_open_recent() {
 #[test]
 fn polyline_settings_reach_the_polyline() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let before = h.state().doc.polyline.clone();
+    let before = h.state().doc().polyline.clone();
     let after = PolylineSettings {
         edges: 23,
         samples: Some(301),
@@ -2029,7 +2029,7 @@ fn polyline_settings_reach_the_polyline() {
         "Polyline",
     );
     settle_jobs(&mut h);
-    for (i, it) in h.state().doc.curves.iter().enumerate() {
+    for (i, it) in h.state().doc().curves.iter().enumerate() {
         let direct = direct_polyline(&it.curve, &after);
         let e = h.state().cache.entries[i].as_ref().expect("entry");
         let poly = e.polyline.as_ref().expect("polyline");
@@ -2064,8 +2064,8 @@ fn pencil_refit_is_refused_after_an_edit() {
     press(&mut h, at(60), false);
     h.run_steps(1);
     wait_for_pencil(&mut h);
-    assert_eq!(h.state().doc.curves.len(), 1);
-    let q = h.state().doc.curves[0].curve.control_points()[2];
+    assert_eq!(h.state().doc().curves.len(), 1);
+    let q = h.state().doc().curves[0].curve.control_points()[2];
     h.state_mut().apply_command(
         conica::app::editor::commands::Command::MovePoints {
             curve: 0,
@@ -2074,13 +2074,13 @@ fn pencil_refit_is_refused_after_an_edit() {
         "Move",
     );
     h.run_steps(1);
-    let edited = h.state().doc.clone();
+    let edited = h.state().doc().clone();
     let doc = edited.clone();
-    assert!(!h.state_mut().pencil.refit(&doc), "refused");
-    let err = h.state().pencil.error.clone().unwrap_or_default();
+    assert!(!h.state_mut().tools.pencil.refit(&doc), "refused");
+    let err = h.state().tools.pencil.error.clone().unwrap_or_default();
     assert!(err.contains("edited"), "{err}");
     wait_for_pencil(&mut h);
-    assert_eq!(h.state().doc, edited, "the edit stands");
+    assert_eq!(h.state().doc(), edited, "the edit stands");
 }
 
 /// README: the fit controls — unticking "ε relative to the curve's size" makes ε absolute: the
@@ -2094,16 +2094,16 @@ fn fit_absolute_toggle_and_read_outs() {
     doc.fit.epsilon = 1e-3;
     doc.fit.relative = true;
     let mut app = EditorApp::new(doc, None);
-    app.selection.curve = Some(0);
+    app.selection.focus = Some(0);
     app.settings.show_plots = false;
     let mut h = harness_sized(app, W, 1600.0);
     settle_jobs(&mut h);
-    let curve = h.state().doc.curves[0].curve.clone();
+    let curve = h.state().doc().curves[0].curve.clone();
     let rel = optimal_conic_spline(&curve, Tolerance::Relative(1e-3)).expect("fit");
     assert_eq!(fit_count(&h, 0), Some(rel.count));
     h.get_by_label("ε relative to the curve's size").click();
     settle_jobs(&mut h);
-    assert!(!h.state().doc.fit.relative, "the checkbox made ε absolute");
+    assert!(!h.state().doc().fit.relative, "the checkbox made ε absolute");
     let abs = optimal_conic_spline(&curve, Tolerance::Absolute(1e-3)).expect("fit");
     assert_ne!(
         abs.count, rel.count,

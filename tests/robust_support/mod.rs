@@ -145,7 +145,7 @@ pub fn wheel(h: &mut Harness<'static, EditorApp>, lines: f32) {
 /// the device's buffer limits and the vertex budget, and (when the canvas rendered) an upload
 /// that neither failed nor was cut. Returns the failure, if any.
 pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String> {
-    for (i, it) in app.doc.curves.iter().enumerate() {
+    for (i, it) in app.doc().curves.iter().enumerate() {
         if let Some(p) = it.curve.control_points().iter().find(|p| !p.is_finite()) {
             return Err(format!("curve {i} has a non-finite control point {p}"));
         }
@@ -156,8 +156,8 @@ pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String>
             }
         }
     }
-    if !(app.zoom.is_finite() && app.zoom > 0.0 && app.centre.is_finite()) {
-        return Err(format!("view {} at zoom {}", app.centre, app.zoom));
+    if !(app.view.zoom().is_finite() && app.view.zoom() > 0.0 && app.view.centre().is_finite()) {
+        return Err(format!("view {} at zoom {}", app.view.centre(), app.view.zoom()));
     }
     let data = SceneData::build(app.scene());
     if !data.fits(limits.max_buffer_size) {
@@ -168,7 +168,7 @@ pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String>
         ));
     }
     let budget = conica::app::editor::derived::VIEW_POINT_BUDGET
-        + conica::app::editor::derived::COARSE_MAX_POINTS * app.doc.curves.len().max(1);
+        + conica::app::editor::derived::COARSE_MAX_POINTS * app.doc().curves.len().max(1);
     if data.points.len() > 4 * budget {
         return Err(format!("{} stroke points in the scene", data.points.len()));
     }

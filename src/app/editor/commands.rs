@@ -381,10 +381,20 @@ impl History {
             && self.open_gesture == Some(g)
             && let Some(step) = self.undo.last_mut()
         {
-            if let Some(last) = step.commands.last_mut()
-                && last.merge(&cmd)
-            {
-                return Ok(());
+            // Merge into the latest command of the step that changes the same thing; moves of
+            // other curves' points commute with it (a drag of points on several curves).
+            for c in step.commands.iter_mut().rev() {
+                if c.merge(&cmd) {
+                    return Ok(());
+                }
+                let commutes = matches!(
+                    (&*c, &cmd),
+                    (Command::MovePoints { curve: a, .. }, Command::MovePoints { curve: b, .. })
+                        if a != b
+                );
+                if !commutes {
+                    break;
+                }
             }
             step.commands.push(cmd);
             return Ok(());
@@ -396,6 +406,35 @@ impl History {
         self.undo.push(Step {
             label: label.to_string(),
             commands: vec![cmd],
+        });
+        Ok(())
+    }
+
+    /// Applies `commands` in order as one undo step labelled `label`. All or nothing: when
+    /// one is refused, those applied before it are reverted and the document is as it was.
+    pub fn apply_all(
+        &mut self,
+        doc: &mut Document,
+        commands: Vec<Command>,
+        label: &str,
+    ) -> Result<(), CommandError> {
+        if commands.is_empty() {
+            return Ok(());
+        }
+        for (k, c) in commands.iter().enumerate() {
+            if let Err(e) = c.apply(doc) {
+                for done in commands[..k].iter().rev() {
+                    let _ = done.revert(doc);
+                }
+                return Err(e);
+            }
+        }
+        self.redo.clear();
+        self.bump();
+        self.open_gesture = None;
+        self.undo.push(Step {
+            label: label.to_string(),
+            commands,
         });
         Ok(())
     }
@@ -483,6 +522,31 @@ mod tests {
         assert_eq!(d, orig);
         assert!(h.redo(&mut d));
         assert_eq!(d, moved);
+    }
+
+    #[test]
+    fn apply_all_is_one_step_or_nothing() {
+        let mut d = doc();
+        let orig = d.clone();
+        let mut h = History::new();
+        let item = d.curves[0].clone();
+        let add = Command::AddCurve { index: 1, item };
+        let bad = Command::SetVisible {
+            curve: 9,
+            visible: false,
+        };
+        assert!(h.apply_all(&mut d, vec![add.clone(), bad], "Both").is_err());
+        assert_eq!(d, orig, "the first command was reverted");
+        assert_eq!(h.undo_len(), 0);
+        let hide = Command::SetVisible {
+            curve: 1,
+            visible: false,
+        };
+        h.apply_all(&mut d, vec![add, hide], "Both").expect("valid");
+        assert_eq!((d.curves.len(), d.curves[1].visible), (2, false));
+        assert_eq!(h.undo_len(), 1);
+        assert!(h.undo(&mut d));
+        assert_eq!(d, orig);
     }
 
     #[test]

@@ -8,7 +8,8 @@ use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
-use super::tools::{Edit, Selection, ToolKind};
+use super::actions::Action;
+use super::tools::{Edit, ToolKind};
 use crate::app::document::FitKind;
 use crate::geom::AnyCurve;
 use crate::geom::conic_spline::ArcType;
@@ -112,26 +113,7 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ui.close();
             }
         });
-        ui.menu_button("Edit", |ui| {
-            let ul = app.history.undo_label().map(str::to_string);
-            if ui
-                .add_enabled(
-                    ul.is_some(),
-                    egui::Button::new(format!("Undo {}", ul.unwrap_or_default())),
-                )
-                .clicked()
-            {
-                app.undo();
-                ui.close();
-            }
-            if ui
-                .add_enabled(app.history.redo_len() > 0, egui::Button::new("Redo"))
-                .clicked()
-            {
-                app.redo();
-                ui.close();
-            }
-        });
+        ui.menu_button("Edit", |ui| edit_menu(app, ui));
         ui.menu_button("View", |ui| {
             ui.checkbox(&mut app.settings.show_side_panel, "Side panel");
             ui.checkbox(&mut app.settings.show_plots, "Plots");
@@ -144,7 +126,7 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.radio_value(&mut app.settings.theme, ThemeKind::Light, "Light theme");
             ui.separator();
             if ui.button("Fit to content (F)").clicked()
-                && let Some(xf) = app.last_xf
+                && let Some(xf) = app.view.last
             {
                 app.fit_to_content(xf.rect);
                 ui.close();
@@ -159,17 +141,38 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
+/// The Edit menu: every [`Action`] with its shortcut (greyed out where it does not apply).
+pub fn edit_menu(app: &mut EditorApp, ui: &mut egui::Ui) {
+    for a in Action::ALL {
+        if let Some(a) = action_button(app, ui, a) {
+            app.run(a);
+            ui.close();
+        }
+    }
+}
+
+/// A menu button for `a` with its shortcut; `Some(a)` when clicked.
+pub fn action_button(app: &EditorApp, ui: &mut egui::Ui, a: Action) -> Option<Action> {
+    let label = match (a, app.history().undo_label()) {
+        (Action::Undo, Some(l)) => format!("Undo {l}"),
+        _ => a.label().to_string(),
+    };
+    let sc = ui.ctx().format_shortcut(&a.shortcut());
+    let b = egui::Button::new(label).shortcut_text(sc);
+    ui.add_enabled(a.enabled(app), b).clicked().then_some(a)
+}
+
 /// The status bar: cursor coordinates, zoom, background progress, frame time, messages.
 pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
-        match app.cursor_doc {
+        match app.hover.cursor_doc {
             Some(p) => ui.monospace(format!("x {:>10.4}  y {:>10.4}", p.x, p.y)),
             None => ui.monospace("x —  y —"),
         };
         ui.separator();
-        ui.monospace(format!("zoom {:.3} px/unit", app.zoom));
+        ui.monospace(format!("zoom {:.3} px/unit", app.view.zoom()));
         ui.separator();
-        ui.label(app.tool.label());
+        ui.label(app.tools.active.label());
         if let Some(p) = app.cache.progress() {
             ui.separator();
             if p > 0.0 {
@@ -217,7 +220,7 @@ pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.selectable_value(&mut app.settings.plot_tab, t, t.label());
         }
     });
-    let ci = app.selection.curve.unwrap_or(0);
+    let ci = app.selection.focus.unwrap_or(0);
     let entry = app.cache.entries.get(ci).and_then(|e| e.as_ref());
     let pal = Palette::of(app.settings.theme);
     let line = to_color32(pal.curve);
@@ -227,12 +230,12 @@ pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
         entry,
         ci,
         app.settings.plot_tab,
-        app.plot_link,
+        app.hover.plot_link,
         line,
         pts,
     );
     if hover.is_some() {
-        app.hover = hover;
+        app.hover.link = hover;
     }
 }
 
@@ -251,15 +254,15 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             ToolKind::Pen,
             ToolKind::Pencil,
         ] {
-            if ui.selectable_label(app.tool == t, t.label()).clicked() {
+            if ui.selectable_label(app.tools.active == t, t.label()).clicked() {
                 app.set_tool(t);
             }
         }
         if ui.button("Formula…").clicked() {
-            app.formula.open = true;
+            app.tools.formula.open = true;
         }
     });
-    if app.tool == ToolKind::Pencil {
+    if app.tools.active == ToolKind::Pencil {
         pencil_options(app, ui);
     }
     curve_list(app, ui);
@@ -275,7 +278,7 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
 
 fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
     use super::tools::pencil::PencilOutput;
-    let o = &mut app.pencil.options;
+    let o = &mut app.tools.pencil.options;
     ui.horizontal_wrapped(|ui| {
         ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
         ui.radio_value(
@@ -298,19 +301,19 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("accuracy (px)"),
     );
     ui.horizontal(|ui| {
-        if app.pencil.fitting() {
+        if app.tools.pencil.fitting() {
             ui.spinner();
             ui.label("fitting the stroke…");
-        } else if let Some(k) = &app.pencil.kept {
+        } else if let Some(k) = &app.tools.pencil.kept {
             ui.label(format!("last: {} control points", k.control_points));
         }
-        let can = app.pencil.kept.is_some() && !app.pencil.fitting();
+        let can = app.tools.pencil.kept.is_some() && !app.tools.pencil.fitting();
         if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked() {
             // On a background thread; the canvas pass adds the edit when it is done.
-            app.pencil.refit(&app.doc);
+            app.tools.pencil.refit(app.document.doc());
         }
     });
-    if let Some(e) = &app.pencil.error {
+    if let Some(e) = &app.tools.pencil.error {
         let t = super::messages::displayable(ui.ctx(), e).into_owned();
         ui.colored_label(ui.visuals().warn_fg_color, t);
     }
@@ -321,7 +324,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Curves");
     let mut edits = Vec::new();
     let mut select = None;
-    for (i, it) in app.doc.curves.iter().enumerate() {
+    for (i, it) in app.document.doc().curves.iter().enumerate() {
         ui.horizontal(|ui| {
             let mut vis = it.visible;
             if ui
@@ -338,7 +341,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
                     label: "Show/hide curve",
                 });
             }
-            let sel = app.selection.curve == Some(i);
+            let sel = app.selection.focus == Some(i);
             let id = ui.scope_id().with(("curve-name", i));
             let mut name = ui
                 .data(|d| d.get_temp::<String>(id))
@@ -388,10 +391,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if let Some(i) = select {
-        app.selection = Selection {
-            curve: Some(i),
-            points: Vec::new(),
-        };
+        app.selection.select_curve(i, false);
     }
     for e in edits {
         app.apply(e);
@@ -399,10 +399,10 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.curve else {
+    let Some(ci) = app.selection.focus else {
         return;
     };
-    let Some(item) = app.doc.curves.get(ci) else {
+    let Some(item) = app.document.doc().curves.get(ci) else {
         return;
     };
     let AnyCurve::Bezier { bezier } = &item.curve else {
@@ -416,7 +416,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut edit = None;
     ui.horizontal(|ui| {
         ui.label(format!("degree {}", bezier.degree()));
-        let after = app.selection.points.iter().max().copied();
+        let after = app.selection.points_of(ci).into_iter().max();
         let can_insert = after.and_then(|i| with_point_after(bezier, i));
         if (ui
             .add_enabled(can_insert.is_some(), egui::Button::new("Insert point"))
@@ -454,7 +454,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
 fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Overlays");
     let pal = Palette::of(app.settings.theme);
-    let before = app.doc.overlays.clone();
+    let before = app.document.doc().overlays.clone();
     let mut o = before.clone();
     let mut gesture = None;
     let mut stopped = false;
@@ -537,13 +537,13 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if stopped {
-        app.history.end_gesture();
+        app.document.history_mut().end_gesture();
     }
 }
 
 fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Polyline parameters");
-    let before = app.doc.polyline.clone();
+    let before = app.document.doc().polyline.clone();
     let mut p = before.clone();
     let mut dragging = false;
     let r1 = ui.add(
@@ -581,7 +581,7 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     for r in [&r1, &r2, &r3, &r4] {
         dragging |= r.dragged();
     }
-    if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
             let t = super::messages::displayable(ui.ctx(), err).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
@@ -608,13 +608,13 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if r1.drag_stopped() || r2.drag_stopped() || r3.drag_stopped() || r4.drag_stopped() {
-        app.history.end_gesture();
+        app.document.history_mut().end_gesture();
     }
 }
 
 fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Spline fit");
-    let before = app.doc.fit.clone();
+    let before = app.document.doc().fit.clone();
     let mut f = before.clone();
     ui.horizontal(|ui| {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
@@ -628,7 +628,7 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("ε"),
     );
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
-    if let Some(Some(e)) = app.selection.curve.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
             let t = super::messages::displayable(ui.ctx(), err).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {t}"));
@@ -642,9 +642,9 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             if e.fit.pending() {
                 ui.small("recomputing…");
             }
-        } else if app.doc.overlays.fit && e.fit.pending() {
+        } else if app.document.doc().overlays.fit && e.fit.pending() {
             ui.small("computing the fit…");
-        } else if !app.doc.overlays.fit {
+        } else if !app.document.doc().overlays.fit {
             ui.small("Switch the fit overlay on to compute it.");
         }
     }
@@ -661,18 +661,30 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if r.drag_stopped() {
-        app.history.end_gesture();
+        app.document.history_mut().end_gesture();
     }
 }
 
 fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.curve else {
+    let Some(ci) = app.selection.focus else {
         return;
     };
     ui.separator();
-    ui.heading("Read-outs");
+    // The read-outs name the curve they show (the focus: the last curve clicked).
+    let name = app
+        .document
+        .doc()
+        .curves
+        .get(ci)
+        .map(|it| it.name.clone())
+        .unwrap_or_default();
+    ui.heading(format!("Read-outs: {name}"));
+    let n_sel = app.selection.touched().len();
+    if n_sel > 1 {
+        ui.label(format!("({n_sel} curves selected; this one shown)"));
+    }
     let mut restore = None;
-    if let Some(item) = app.doc.curves.get(ci)
+    if let Some(item) = app.document.doc().curves.get(ci)
         && let AnyCurve::BSpline { bspline } = &item.curve
     {
         let broken = super::scene::broken_joints(bspline);
@@ -746,7 +758,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
         ));
     }
-    if let Some((ci, ai)) = app.hovered_arc
+    if let Some((ci, ai)) = app.hover.arc
         && let Some(Some(e)) = app.cache.entries.get(ci)
         && let Some(a) = e.fit().and_then(|f| f.spline.arcs.get(ai))
     {
@@ -755,7 +767,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             a.arc_type, a.hausdorff
         ));
     }
-    if let Some(h) = app.hover
+    if let Some(h) = app.hover.link
         && let Some(Some(e)) = app.cache.entries.get(h.curve)
         && let Some(s) = e
             .smooth

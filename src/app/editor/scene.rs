@@ -12,10 +12,14 @@ use crate::render::{Dash, Grid, Marker, MarkerShape, Rgba, Scene, StrokeStyle};
 /// What the scene is built from besides the document and the cache.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneExtras {
-    /// The selected curve.
-    pub selected_curve: Option<usize>,
-    /// Selected control points of the selected curve.
-    pub selected_points: Vec<usize>,
+    /// The curve in focus (the side panel's).
+    pub focus: Option<usize>,
+    /// The curves with anything selected (drawn highlighted), ascending.
+    pub selected_curves: Vec<usize>,
+    /// The curves selected as a whole, ascending (drawn with a halo).
+    pub whole_curves: Vec<usize>,
+    /// Selected control points (curve, index), ascending.
+    pub selected_points: Vec<(usize, usize)>,
     /// A point to highlight (linked hover from a plot or the canvas).
     pub highlight: Option<DVec2>,
     /// The polyline vertex under the cursor (curve, index).
@@ -207,13 +211,20 @@ pub fn build_scene(
                 s.marker(m);
             }
         }
-        // The curve itself.
-        let selected = extras.selected_curve == Some(ci);
+        // The curve itself; a curve selected whole gets a halo under it.
+        let selected = extras.selected_curves.binary_search(&ci).is_ok()
+            || (extras.selected_curves.is_empty() && extras.focus == Some(ci));
         let col = if selected {
             pal.curve_selected
         } else {
             pal.curve
         };
+        if extras.whole_curves.binary_search(&ci).is_ok() {
+            s.polyline(
+                e.drawn().to_vec(),
+                StrokeStyle::solid(7.0, pal.curve_selected.with_alpha(0.28)),
+            );
+        }
         s.polyline(
             e.drawn().to_vec(),
             StrokeStyle::solid(if selected { 2.5 } else { 2.0 }, col),
@@ -227,7 +238,7 @@ pub fn build_scene(
                     StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)),
                 );
                 for (i, p) in cp.iter().enumerate() {
-                    let sel = selected && extras.selected_points.contains(&i);
+                    let sel = extras.selected_points.binary_search(&(ci, i)).is_ok();
                     let mut m = Marker::new(
                         *p,
                         MarkerShape::Square,

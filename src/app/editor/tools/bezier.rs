@@ -3,7 +3,8 @@
 
 use glam::DVec2;
 
-use super::ToolCx;
+use super::{Tool, ToolCx, ToolKind};
+use crate::app::editor::scene::SceneExtras;
 use crate::geom::Bezier;
 use crate::geom::bezier::MAX_DEGREE;
 
@@ -23,7 +24,7 @@ impl BezierTool {
     }
 
     /// Handles one frame of input.
-    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+    fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
         let typing = ui.ctx().egui_wants_keyboard_input();
         let (enter, escape) = ui.input(|i| {
@@ -53,6 +54,25 @@ impl BezierTool {
         if let Some(b) = self.curve() {
             cx.add_curve("Bézier", b.into(), "Add Bézier curve");
         }
+        self.points.clear();
+    }
+}
+
+impl Tool for BezierTool {
+    fn kind(&self) -> ToolKind {
+        ToolKind::Bezier
+    }
+
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        self.handle(cx, ui);
+    }
+
+    fn overlay(&self, ex: &mut SceneExtras) {
+        ex.preview_line = self.points.clone();
+        ex.preview_points = self.points.clone();
+    }
+
+    fn reset(&mut self) {
         self.points.clear();
     }
 }

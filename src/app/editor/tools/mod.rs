@@ -1,5 +1,7 @@
-//! Canvas tools. Each tool turns pointer and key input into [`Edit`]s (commands with their edit
-//! kind); it never touches the document itself.
+//! Canvas tools. Each tool ([`Tool`]) turns pointer and key input into [`Edit`]s (commands with
+//! their edit kind), draws its overlay (a preview, a rubber band) and picks the pointer's cursor;
+//! it never touches the document itself. One file per tool; [`Tools`] holds them all and knows
+//! which is active.
 
 pub mod bezier;
 pub mod formula;
@@ -11,7 +13,77 @@ use glam::DVec2;
 
 use super::commands::{Command, EditKind};
 use super::derived::DerivedCache;
+use super::scene::SceneExtras;
+pub use super::selection::Selection;
+pub use super::view::ViewXf;
 use crate::app::document::Document;
+
+/// One canvas tool.
+pub trait Tool {
+    /// Which tool this is.
+    fn kind(&self) -> ToolKind;
+
+    /// Turns this frame's canvas input into edits (in `cx.edits`) and selection changes.
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui);
+
+    /// What the tool draws over the document this frame (a preview, a rubber band).
+    fn overlay(&self, _extras: &mut SceneExtras) {}
+
+    /// The pointer's cursor over the canvas at `pointer` (screen).
+    fn cursor(&self, _cx: &ToolCx<'_>, _pointer: egui::Pos2) -> egui::CursorIcon {
+        egui::CursorIcon::Crosshair
+    }
+
+    /// Drops unfinished work (another tool was chosen).
+    fn reset(&mut self) {}
+}
+
+/// Every tool's state and the active one.
+#[derive(Debug, Default)]
+pub struct Tools {
+    /// The active tool.
+    pub active: ToolKind,
+    /// Select tool state.
+    pub select: select::SelectTool,
+    /// Bézier tool state.
+    pub bezier: bezier::BezierTool,
+    /// Pen tool state.
+    pub pen: pen::PenTool,
+    /// Pencil tool state.
+    pub pencil: pencil::PencilTool,
+    /// The formula dialog (not a canvas tool: it adds a curve from its text).
+    pub formula: formula::FormulaDialog,
+}
+
+impl Tools {
+    /// The active tool.
+    pub fn current(&self) -> &dyn Tool {
+        match self.active {
+            ToolKind::Select => &self.select,
+            ToolKind::Bezier => &self.bezier,
+            ToolKind::Pen => &self.pen,
+            ToolKind::Pencil => &self.pencil,
+        }
+    }
+
+    /// The active tool, to give it input.
+    pub fn current_mut(&mut self) -> &mut dyn Tool {
+        match self.active {
+            ToolKind::Select => &mut self.select,
+            ToolKind::Bezier => &mut self.bezier,
+            ToolKind::Pen => &mut self.pen,
+            ToolKind::Pencil => &mut self.pencil,
+        }
+    }
+
+    /// Switches the tool; the one left drops its unfinished work.
+    pub fn set(&mut self, t: ToolKind) {
+        if t != self.active {
+            self.current_mut().reset();
+            self.active = t;
+        }
+    }
+}
 
 /// Which tool is active.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -50,56 +122,6 @@ pub struct Edit {
     pub label: &'static str,
 }
 
-/// The selection: a curve and some of its control points.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Selection {
-    /// The selected curve.
-    pub curve: Option<usize>,
-    /// Selected control point indices of that curve.
-    pub points: Vec<usize>,
-}
-
-/// Screen ↔ document transform of the canvas (egui points; y up in the document).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ViewXf {
-    /// The canvas rectangle.
-    pub rect: egui::Rect,
-    /// Document point at the rectangle's centre.
-    pub centre: DVec2,
-    /// Points per document unit.
-    pub zoom: f64,
-}
-
-impl ViewXf {
-    /// The document point under a screen position.
-    pub fn pos_in_doc(&self, p: egui::Pos2) -> DVec2 {
-        let c = self.rect.center();
-        DVec2::new(
-            self.centre.x + f64::from(p.x - c.x) / self.zoom,
-            self.centre.y - f64::from(p.y - c.y) / self.zoom,
-        )
-    }
-
-    /// The screen position of a document point in f64 (exact far outside the canvas, where the
-    /// f32 of [`Self::pos_on_screen`] is not).
-    pub fn pos_on_screen_f64(&self, d: DVec2) -> DVec2 {
-        let c = self.rect.center();
-        DVec2::new(
-            f64::from(c.x) + (d.x - self.centre.x) * self.zoom,
-            f64::from(c.y) - (d.y - self.centre.y) * self.zoom,
-        )
-    }
-
-    /// The screen position of a document point.
-    pub fn pos_on_screen(&self, d: DVec2) -> egui::Pos2 {
-        let c = self.rect.center();
-        egui::pos2(
-            c.x + ((d.x - self.centre.x) * self.zoom) as f32,
-            c.y - ((d.y - self.centre.y) * self.zoom) as f32,
-        )
-    }
-}
-
 /// What a tool sees in one frame.
 #[derive(Debug)]
 pub struct ToolCx<'a> {
@@ -111,6 +133,8 @@ pub struct ToolCx<'a> {
     pub xf: ViewXf,
     /// The canvas response.
     pub response: &'a egui::Response,
+    /// The osculating-conic marker (curve, position) when it is shown.
+    pub osculating_marker: Option<(usize, DVec2)>,
     /// The selection (tools may change it).
     pub selection: &'a mut Selection,
     /// Edits produced.
@@ -149,8 +173,7 @@ impl ToolCx<'_> {
             kind: EditKind::Discrete,
             label,
         });
-        self.selection.curve = Some(index);
-        self.selection.points.clear();
+        self.selection.select_curve(index, false);
         index
     }
 }

@@ -9,7 +9,8 @@
 
 use glam::DVec2;
 
-use super::ToolCx;
+use super::{Tool, ToolCx, ToolKind};
+use crate::app::editor::scene::SceneExtras;
 use crate::geom::Bezier;
 use crate::geom::path::Path;
 
@@ -60,12 +61,10 @@ impl PenTool {
     pub fn preview(&self) -> (Vec<DVec2>, Vec<DVec2>) {
         let mut line = Vec::new();
         for s in pen_segments(&self.nodes) {
-            let pts = s.points();
             let n = 24;
             for k in 0..=n {
                 line.push(s.eval(k as f64 / n as f64));
             }
-            let _ = pts;
         }
         let mut pts: Vec<DVec2> = self.nodes.iter().map(|n| n.pos).collect();
         for n in &self.nodes {
@@ -78,7 +77,7 @@ impl PenTool {
     }
 
     /// Handles one frame of input.
-    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+    fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
         let typing = ui.ctx().egui_wants_keyboard_input();
         let (enter, escape, origin, pointer) = ui.input(|i| {
@@ -139,6 +138,27 @@ impl PenTool {
         if let Some(path) = self.path() {
             cx.add_curve("Path", path.into(), "Add path");
         }
+        self.nodes.clear();
+        self.dragging = false;
+    }
+}
+
+impl Tool for PenTool {
+    fn kind(&self) -> ToolKind {
+        ToolKind::Pen
+    }
+
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        self.handle(cx, ui);
+    }
+
+    fn overlay(&self, ex: &mut SceneExtras) {
+        let (l, p) = self.preview();
+        ex.preview_line = l;
+        ex.preview_points = p;
+    }
+
+    fn reset(&mut self) {
         self.nodes.clear();
         self.dragging = false;
     }

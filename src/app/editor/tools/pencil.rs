@@ -307,7 +307,7 @@ impl PencilTool {
     }
 
     /// Handles one frame of input.
-    pub fn canvas(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+    fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
         let (time, origin, moves, pressed, released) = ui.input(|i| {
             let moves: Vec<egui::Pos2> = i
@@ -349,7 +349,7 @@ impl PencilTool {
                     self.stroke.push(StrokeSample { pos, time });
                 }
             }
-            self.update_live(cx.xf.zoom);
+            self.update_live(cx.xf.zoom());
         }
         if self.drawing && released {
             self.drawing = false;
@@ -367,7 +367,7 @@ impl PencilTool {
         self.jobs.push_back(PencilJob::start(
             samples,
             self.options,
-            cx.xf.zoom,
+            cx.xf.zoom(),
             JobTarget::New,
         ));
     }
@@ -492,4 +492,26 @@ pub fn restore_aal(b: &QuadraticBSpline) -> Result<QuadraticBSpline, String> {
     let poly = affine_arc_length_polyline(&ExtendedBSpline(b), &AalParams::new(edges))
         .map_err(|e| e.to_string())?;
     QuadraticBSpline::new(poly.vertices).map_err(|e| e.to_string())
+}
+
+impl super::Tool for PencilTool {
+    fn kind(&self) -> super::ToolKind {
+        super::ToolKind::Pencil
+    }
+
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        self.handle(cx, ui);
+    }
+
+    fn overlay(&self, ex: &mut crate::app::editor::scene::SceneExtras) {
+        let (raw, smooth) = self.preview();
+        ex.preview_line = raw;
+        ex.preview_curve = smooth;
+    }
+
+    fn reset(&mut self) {
+        self.stroke.clear();
+        self.drawing = false;
+        self.live = None;
+    }
 }

@@ -1,12 +1,14 @@
-//! The select tool: click / shift-click / box select control points, drag them (one undo step per
-//! drag), drag the osculating-conic marker along its curve, nudge with the arrow keys, delete
-//! points, insert a point, elevate the degree.
+//! The select tool: click / shift-click / box select control points of any visible curves, click a
+//! curve to select it whole, drag what is selected (one undo step per drag, across curves), drag
+//! the osculating-conic marker along its curve, nudge with the arrow keys. Deleting, selecting all
+//! and the other commands on the selection are the app's (`EditorApp::delete_selection` …): the
+//! menus, the keys and the context menu share them.
 
 use glam::DVec2;
 
-use super::{Edit, Selection, ToolCx, screen_dist_to_polyline};
+use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
 use crate::app::editor::commands::{Command, EditKind};
-use crate::geom::{AnyCurve, Bezier, ParamCurve};
+use crate::geom::{Bezier, ParamCurve};
 
 /// Hit radius for control points, in screen points.
 pub const HIT_POINT: f32 = 8.0;
@@ -15,11 +17,10 @@ pub const HIT_CURVE: f32 = 6.0;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Drag {
-    /// Moving points of a curve: their positions when the drag started.
+    /// Moving points: their positions when the drag started, by curve.
     Points {
-        curve: usize,
         start: DVec2,
-        origin: Vec<(usize, DVec2)>,
+        origin: Vec<(usize, Vec<(usize, DVec2)>)>,
         gesture: u64,
     },
     /// Moving the osculating marker.
@@ -40,7 +41,7 @@ pub struct SelectTool {
 pub fn hit_point(cx: &ToolCx<'_>, pos: egui::Pos2) -> Option<(usize, usize)> {
     let order: Vec<usize> = cx
         .selection
-        .curve
+        .focus
         .into_iter()
         .chain(0..cx.doc.curves.len())
         .collect();
@@ -122,13 +123,13 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 }
 
 impl SelectTool {
+    /// Whether a drag of points or of the marker is under way.
+    pub fn dragging(&self) -> bool {
+        matches!(self.drag, Some(Drag::Points { .. } | Drag::Marker { .. }))
+    }
+
     /// Handles one frame of input.
-    pub fn canvas(
-        &mut self,
-        cx: &mut ToolCx<'_>,
-        ui: &egui::Ui,
-        osculating_marker: Option<(usize, DVec2)>,
-    ) {
+    fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
         let (shift, press_origin, pointer) = ui.input(|i| {
             (
@@ -140,46 +141,7 @@ impl SelectTool {
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
-            let start = cx.xf.pos_in_doc(p0);
-            let marker_hit =
-                osculating_marker.filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
-            if let Some((ci, _)) = marker_hit {
-                cx.selection.curve = Some(ci);
-                let g = cx.new_gesture();
-                self.drag = Some(Drag::Marker { gesture: g });
-            } else if let Some((ci, pi)) = hit_point(cx, p0) {
-                if cx.selection.curve != Some(ci) {
-                    cx.selection.curve = Some(ci);
-                    cx.selection.points.clear();
-                }
-                if !cx.selection.points.contains(&pi) {
-                    if !shift {
-                        cx.selection.points.clear();
-                    }
-                    cx.selection.points.push(pi);
-                }
-                let cps = cx
-                    .doc
-                    .curves
-                    .get(ci)
-                    .map(|it| it.curve.control_points())
-                    .unwrap_or_default();
-                let origin = cx
-                    .selection
-                    .points
-                    .iter()
-                    .filter_map(|&i| cps.get(i).map(|p| (i, *p)))
-                    .collect();
-                let g = cx.new_gesture();
-                self.drag = Some(Drag::Points {
-                    curve: ci,
-                    start,
-                    origin,
-                    gesture: g,
-                });
-            } else {
-                self.drag = Some(Drag::Box { start });
-            }
+            self.start_drag(cx, p0, shift);
         }
         if let (Some(drag), Some(p)) = (&self.drag, pointer)
             && r.dragged_by(egui::PointerButton::Primary)
@@ -187,36 +149,12 @@ impl SelectTool {
             let here = cx.xf.pos_in_doc(p);
             match drag {
                 Drag::Points {
-                    curve,
                     start,
                     origin,
                     gesture,
-                } => {
-                    let cps = cx
-                        .doc
-                        .curves
-                        .get(*curve)
-                        .map(|it| it.curve.control_points())
-                        .unwrap_or_default();
-                    let d = here - *start;
-                    let moves: Vec<(usize, DVec2, DVec2)> = origin
-                        .iter()
-                        .filter_map(|&(i, o)| cps.get(i).map(|&now| (i, now, o + d)))
-                        .filter(|(_, now, to)| now != to)
-                        .collect();
-                    if !moves.is_empty() {
-                        cx.edits.push(Edit {
-                            command: Command::MovePoints {
-                                curve: *curve,
-                                moves,
-                            },
-                            kind: EditKind::Gesture(*gesture),
-                            label: "Move points",
-                        });
-                    }
-                }
+                } => drag_points(cx, here - *start, origin, *gesture),
                 Drag::Marker { gesture } => {
-                    if let Some(ci) = cx.selection.curve
+                    if let Some(ci) = cx.selection.focus
                         && let Some(f) = nearest_fraction(cx, ci, p)
                         && f != cx.doc.overlays.osculating_at
                     {
@@ -237,7 +175,7 @@ impl SelectTool {
             if let Some(Drag::Box { .. }) = self.drag
                 && let Some((a, b)) = self.band.take()
             {
-                self.box_select(cx, a, b, shift);
+                cx.selection.select_box(cx.doc, a, b, shift);
             }
             self.drag = None;
             self.band = None;
@@ -246,91 +184,85 @@ impl SelectTool {
         if r.clicked()
             && let Some(p) = pointer
         {
-            if let Some((ci, pi)) = hit_point(cx, p) {
-                if cx.selection.curve != Some(ci) {
-                    *cx.selection = Selection {
-                        curve: Some(ci),
-                        points: Vec::new(),
-                    };
-                }
-                if shift {
-                    if let Some(k) = cx.selection.points.iter().position(|&q| q == pi) {
-                        cx.selection.points.remove(k);
-                    } else {
-                        cx.selection.points.push(pi);
-                    }
-                } else {
-                    cx.selection.points = vec![pi];
-                }
-            } else if let Some(ci) = hit_curve(cx, p) {
-                *cx.selection = Selection {
-                    curve: Some(ci),
-                    points: Vec::new(),
-                };
-            } else if !shift {
-                cx.selection.points.clear();
-            }
+            self.click(cx, p, shift);
         }
-        self.keys(cx, ui);
+        self.nudge(cx, ui);
     }
 
-    fn box_select(&self, cx: &mut ToolCx<'_>, a: DVec2, b: DVec2, add: bool) {
-        let (lo, hi) = (a.min(b), a.max(b));
-        let inside = |p: &DVec2| p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y;
-        // The curve with the most points inside (the selected one on ties).
-        let mut best: Option<(usize, Vec<usize>)> = None;
-        for (ci, it) in cx.doc.curves.iter().enumerate() {
-            if !it.visible {
-                continue;
-            }
-            let idx: Vec<usize> = it
-                .curve
-                .control_points()
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| inside(p))
-                .map(|(i, _)| i)
-                .collect();
-            let better = match &best {
-                None => !idx.is_empty(),
-                Some((bc, bi)) => {
-                    idx.len() > bi.len()
-                        || (idx.len() == bi.len() && cx.selection.curve == Some(ci) && *bc != ci)
-                }
-            };
-            if better {
-                best = Some((ci, idx));
-            }
-        }
-        match best {
-            Some((ci, idx)) => {
-                if add && cx.selection.curve == Some(ci) {
-                    for i in idx {
-                        if !cx.selection.points.contains(&i) {
-                            cx.selection.points.push(i);
-                        }
-                    }
-                } else {
-                    *cx.selection = Selection {
-                        curve: Some(ci),
-                        points: idx,
-                    };
-                }
-            }
-            None if !add => cx.selection.points.clear(),
-            None => {}
-        }
-    }
-
-    fn keys(&self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
-        if ui.ctx().egui_wants_keyboard_input() {
+    /// A press that became a drag: on the marker, on a point (selecting it unless it is
+    /// selected), or a rubber band.
+    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool) {
+        let start = cx.xf.pos_in_doc(p0);
+        let marker_hit = cx
+            .osculating_marker
+            .filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
+        if let Some((ci, _)) = marker_hit {
+            cx.selection.focus = Some(ci);
+            let g = cx.new_gesture();
+            self.drag = Some(Drag::Marker { gesture: g });
             return;
         }
-        let Some(ci) = cx.selection.curve else { return };
-        let Some(item) = cx.doc.curves.get(ci) else {
+        let hit = hit_point(cx, p0)
+            .map(|(c, i)| (c, Some(i)))
+            .or_else(|| hit_curve(cx, p0).map(|c| (c, None)));
+        let Some((ci, pi)) = hit else {
+            self.drag = Some(Drag::Box { start });
             return;
         };
-        let (nudge, delete) = ui.input(|i| {
+        match pi {
+            Some(pi) if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) => {
+                cx.selection.select_point(ci, pi, shift)
+            }
+            None if !cx.selection.has_curve(ci) => cx.selection.select_curve(ci, shift),
+            _ => cx.selection.focus = Some(ci),
+        }
+        let origin = cx
+            .selection
+            .moved_points(cx.doc)
+            .into_iter()
+            .map(|(c, idx)| {
+                let cps = cx.doc.curves[c].curve.control_points();
+                let o = idx
+                    .into_iter()
+                    .filter_map(|i| cps.get(i).map(|p| (i, *p)))
+                    .collect();
+                (c, o)
+            })
+            .collect();
+        let g = cx.new_gesture();
+        self.drag = Some(Drag::Points {
+            start,
+            origin,
+            gesture: g,
+        });
+    }
+
+    /// A click: a point (shift toggles it), a curve (selected whole; shift toggles it), or the
+    /// empty canvas (deselects, unless shift).
+    fn click(&mut self, cx: &mut ToolCx<'_>, p: egui::Pos2, shift: bool) {
+        if let Some((ci, pi)) = hit_point(cx, p) {
+            if shift {
+                cx.selection.toggle_point(ci, pi);
+            } else {
+                cx.selection.select_point(ci, pi, false);
+            }
+        } else if let Some(ci) = hit_curve(cx, p) {
+            if shift {
+                cx.selection.toggle_curve(ci);
+            } else {
+                cx.selection.select_curve(ci, false);
+            }
+        } else if !shift {
+            cx.selection.clear();
+        }
+    }
+
+    /// The arrow keys move the selection by one screen point (shift: ten).
+    fn nudge(&self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        if ui.ctx().egui_wants_keyboard_input() || cx.selection.is_empty() {
+            return;
+        }
+        let nudge = ui.input(|i| {
             let step = if i.modifiers.shift { 10.0 } else { 1.0 };
             let mut d = DVec2::ZERO;
             if i.key_pressed(egui::Key::ArrowLeft) {
@@ -345,19 +277,17 @@ impl SelectTool {
             if i.key_pressed(egui::Key::ArrowDown) {
                 d.y -= step;
             }
-            (
-                d,
-                i.key_pressed(egui::Key::Delete) || i.key_pressed(egui::Key::Backspace),
-            )
+            d
         });
-        if nudge != DVec2::ZERO && !cx.selection.points.is_empty() {
-            let cps = item.curve.control_points();
-            let d = nudge / cx.xf.zoom;
-            let moves = cx
-                .selection
-                .points
-                .iter()
-                .filter_map(|&i| cps.get(i).map(|&p| (i, p, p + d)))
+        if nudge == DVec2::ZERO {
+            return;
+        }
+        let d = nudge / cx.xf.zoom();
+        for (ci, idx) in cx.selection.moved_points(cx.doc) {
+            let cps = cx.doc.curves[ci].curve.control_points();
+            let moves = idx
+                .into_iter()
+                .filter_map(|i| cps.get(i).map(|&p| (i, p, p + d)))
                 .collect();
             cx.edits.push(Edit {
                 command: Command::MovePoints { curve: ci, moves },
@@ -365,33 +295,68 @@ impl SelectTool {
                 label: "Nudge",
             });
         }
-        if delete {
-            if !cx.selection.points.is_empty() {
-                if let AnyCurve::Bezier { bezier } = &item.curve
-                    && let Some(nb) = without_points(bezier, &cx.selection.points)
-                {
-                    cx.edits.push(Edit {
-                        command: Command::SetCurve {
-                            curve: ci,
-                            before: item.curve.clone(),
-                            after: nb.into(),
-                        },
-                        kind: EditKind::Discrete,
-                        label: "Delete points",
-                    });
-                    cx.selection.points.clear();
-                }
-            } else {
-                cx.edits.push(Edit {
-                    command: Command::RemoveCurve {
-                        index: ci,
-                        item: item.clone(),
-                    },
-                    kind: EditKind::Discrete,
-                    label: "Delete curve",
-                });
-                *cx.selection = Selection::default();
-            }
+    }
+}
+
+/// The edits of a drag by `d` (document units) from the positions in `origin`.
+fn drag_points(
+    cx: &mut ToolCx<'_>,
+    d: DVec2,
+    origin: &[(usize, Vec<(usize, DVec2)>)],
+    gesture: u64,
+) {
+    for (curve, pts) in origin {
+        let cps = cx
+            .doc
+            .curves
+            .get(*curve)
+            .map(|it| it.curve.control_points())
+            .unwrap_or_default();
+        let moves: Vec<(usize, DVec2, DVec2)> = pts
+            .iter()
+            .filter_map(|&(i, o)| cps.get(i).map(|&now| (i, now, o + d)))
+            .filter(|(_, now, to)| now != to)
+            .collect();
+        if !moves.is_empty() {
+            cx.edits.push(Edit {
+                command: Command::MovePoints {
+                    curve: *curve,
+                    moves,
+                },
+                kind: EditKind::Gesture(gesture),
+                label: "Move points",
+            });
         }
+    }
+}
+
+impl Tool for SelectTool {
+    fn kind(&self) -> ToolKind {
+        ToolKind::Select
+    }
+
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        self.handle(cx, ui);
+    }
+
+    fn overlay(&self, ex: &mut crate::app::editor::scene::SceneExtras) {
+        ex.selection_box = self.band;
+    }
+
+    fn cursor(&self, cx: &ToolCx<'_>, pointer: egui::Pos2) -> egui::CursorIcon {
+        if self.dragging() {
+            egui::CursorIcon::Grabbing
+        } else if hit_point(cx, pointer).is_some() {
+            egui::CursorIcon::Grab
+        } else if hit_curve(cx, pointer).is_some() {
+            egui::CursorIcon::PointingHand
+        } else {
+            egui::CursorIcon::Default
+        }
+    }
+
+    fn reset(&mut self) {
+        self.drag = None;
+        self.band = None;
     }
 }

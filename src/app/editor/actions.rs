@@ -1,0 +1,189 @@
+//! The editor's commands on the selection and the document, in one table ([`Action`]): the Edit
+//! menu lists them with their shortcuts, the keyboard runs them through the same table, and the
+//! canvas's context menu offers those that apply. Each one that changes the document is one
+//! undo step.
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::EditorApp;
+use super::commands::Command;
+use crate::geom::AnyCurve;
+
+/// One command of the Edit menu.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// Undo the last step.
+    Undo,
+    /// Redo the last undone step.
+    Redo,
+    /// Select every visible curve.
+    SelectAll,
+    /// Select nothing.
+    Deselect,
+    /// Delete the selected points (Bézier curves) or the selected curves.
+    Delete,
+}
+
+impl Action {
+    /// Every action, in Edit-menu order.
+    pub const ALL: [Action; 5] = [
+        Action::Undo,
+        Action::Redo,
+        Action::SelectAll,
+        Action::Deselect,
+        Action::Delete,
+    ];
+
+    /// The menu label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Action::Undo => "Undo",
+            Action::Redo => "Redo",
+            Action::SelectAll => "Select all",
+            Action::Deselect => "Deselect",
+            Action::Delete => "Delete",
+        }
+    }
+
+    /// The keyboard shortcut (also shown in the menu).
+    pub fn shortcut(self) -> KeyboardShortcut {
+        match self {
+            Action::Undo => KeyboardShortcut::new(Modifiers::COMMAND, Key::Z),
+            Action::Redo => KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
+            Action::SelectAll => KeyboardShortcut::new(Modifiers::COMMAND, Key::A),
+            Action::Deselect => KeyboardShortcut::new(Modifiers::NONE, Key::Escape),
+            Action::Delete => KeyboardShortcut::new(Modifiers::NONE, Key::Delete),
+        }
+    }
+
+    /// Whether the action can run now (greyed out in the menus otherwise).
+    pub fn enabled(self, app: &EditorApp) -> bool {
+        match self {
+            Action::Undo => app.document.history().undo_len() > 0,
+            Action::Redo => app.document.history().redo_len() > 0,
+            Action::SelectAll => !app.document.doc().curves.is_empty(),
+            Action::Deselect | Action::Delete => !app.selection.is_empty(),
+        }
+    }
+}
+
+impl EditorApp {
+    /// Runs an action.
+    pub fn run(&mut self, a: Action) {
+        match a {
+            Action::Undo => self.undo(),
+            Action::Redo => self.redo(),
+            Action::SelectAll => self.selection.select_all(self.document.doc()),
+            Action::Deselect => self.selection.clear(),
+            Action::Delete => self.delete_selection(),
+        }
+    }
+
+    /// Deletes what is selected, as one undo step: the curves selected as a whole, and the
+    /// selected points of Bézier curves (a Bézier left with fewer than two points goes); a
+    /// curve kind whose points cannot be deleted says so in the status bar and stays.
+    pub fn delete_selection(&mut self) {
+        let doc = self.document.doc();
+        let whole: Vec<usize> = self.selection.curves().collect();
+        let mut remove: Vec<usize> = whole.clone();
+        let mut commands = Vec::new();
+        let mut refused: Vec<String> = Vec::new();
+        for ci in self.selection.touched() {
+            if whole.contains(&ci) {
+                continue;
+            }
+            let Some(item) = doc.curves.get(ci) else {
+                continue;
+            };
+            let pts = self.selection.points_of(ci);
+            match &item.curve {
+                AnyCurve::Bezier { bezier } => {
+                    match super::tools::select::without_points(bezier, &pts) {
+                        Some(nb) => commands.push(Command::SetCurve {
+                            curve: ci,
+                            before: item.curve.clone(),
+                            after: nb.into(),
+                        }),
+                        None => remove.push(ci),
+                    }
+                }
+                _ => refused.push(format!(
+                    "{}: deleting points of this curve kind is not supported (select the curve \
+                     to delete it)",
+                    item.name
+                )),
+            }
+        }
+        // Removals last, highest index first (the indices of the others stay valid).
+        remove.sort_unstable();
+        remove.dedup();
+        for &ci in remove.iter().rev() {
+            if let Some(item) = doc.curves.get(ci) {
+                commands.push(Command::RemoveCurve {
+                    index: ci,
+                    item: item.clone(),
+                });
+            }
+        }
+        if commands.is_empty() {
+            if let Some(r) = refused.into_iter().next() {
+                self.status = Some(r);
+            }
+            return;
+        }
+        let label = if remove.is_empty() {
+            "Delete points"
+        } else {
+            "Delete"
+        };
+        match self.document.apply_all(commands, label) {
+            Ok(()) => {
+                self.selection.clear();
+                for &ci in remove.iter().rev() {
+                    self.selection.curve_removed(ci);
+                }
+                self.clamp_selection();
+                if let Some(r) = refused.into_iter().next() {
+                    self.status = Some(r);
+                }
+            }
+            Err(e) => self.status = Some(e.to_string()),
+        }
+    }
+
+    /// The keyboard shortcuts of [`Action::ALL`] (not while a text field has the keyboard; Esc
+    /// only with the select tool, whose drawing tools use it to cancel).
+    pub(super) fn action_shortcuts(&mut self, ctx: &egui::Context) {
+        let typing = ctx.egui_wants_keyboard_input();
+        let select = self.tools.active == super::tools::ToolKind::Select;
+        let mut fired = Vec::new();
+        // Longer chords first: `consume_shortcut` matches logically (Ctrl+Z would also take
+        // Ctrl+Shift+Z).
+        let mut order = Action::ALL.to_vec();
+        order.sort_by_key(|a| std::cmp::Reverse(a.shortcut().modifiers.shift));
+        ctx.input_mut(|i| {
+            for a in order {
+                let text_key = matches!(a, Action::SelectAll | Action::Deselect | Action::Delete);
+                if typing && text_key {
+                    continue;
+                }
+                if a == Action::Deselect && !select {
+                    continue;
+                }
+                let mut hit = i.consume_shortcut(&a.shortcut());
+                if a == Action::Redo {
+                    hit |= i.consume_key(Modifiers::COMMAND, Key::Y);
+                }
+                if a == Action::Delete {
+                    hit |= i.consume_key(Modifiers::NONE, Key::Backspace);
+                }
+                if hit {
+                    fired.push(a);
+                }
+            }
+        });
+        for a in fired {
+            self.run(a);
+        }
+    }
+}

@@ -1,0 +1,431 @@
+//! The canvas of one frame, in named steps: [`EditorApp::canvas`] lays it out, then
+//! [`pan_and_zoom`](EditorApp::pan_and_zoom) → [`run_tool`](EditorApp::run_tool) →
+//! [`update_hover`](EditorApp::update_hover) → [`rebuild_scene`](EditorApp::rebuild_scene) →
+//! [`paint`](EditorApp::paint) (the GPU callback, the notes next to curves, the empty-document
+//! hint).
+
+use std::sync::Arc;
+
+use glam::DVec2;
+
+use super::plots::{HoverLink, PlotTab};
+use super::scene::{self, SceneExtras};
+use super::theme::{self, Palette, ThemeKind};
+use super::tools::ToolCx;
+use super::{EditorApp, ViewXf, derived, messages, next_scene_revision};
+use crate::app::canvas::CanvasCallback;
+use crate::render::{Region, Scene};
+
+/// The inputs of [`scene::build_scene`] besides the document's curves (which the cache's
+/// generation follows).
+#[derive(Debug, Clone, PartialEq)]
+struct SceneKey {
+    revision: u64,
+    generation: u64,
+    overlays: crate::app::document::Overlays,
+    visible: Vec<bool>,
+    extras: SceneExtras,
+    theme: ThemeKind,
+    region: Option<Region>,
+}
+
+/// The last scene, its revision (from [`next_scene_revision`]: never repeats, even across
+/// documents, so the canvas always uploads a new scene) and what it was built from (it is
+/// rebuilt only when that changes).
+#[derive(Debug)]
+pub struct SceneState {
+    pub(super) scene: Arc<Scene>,
+    pub(super) revision: u64,
+    key: Option<SceneKey>,
+}
+
+impl Default for SceneState {
+    fn default() -> Self {
+        SceneState {
+            scene: Arc::new(Scene::new()),
+            revision: next_scene_revision(),
+            key: None,
+        }
+    }
+}
+
+impl EditorApp {
+    /// Brings the cache up to date (pixel ratio `ppp`).
+    pub fn update_cache(&mut self, ppp: f32) -> bool {
+        let focus = self.selection.focus;
+        self.cache.hovered_vertex = self.hover.vertex;
+        let plots = self.settings.show_plots;
+        self.cache.want_psi =
+            (plots && self.settings.plot_tab == PlotTab::Psi).then_some(focus.unwrap_or(0));
+        self.cache.want_fit = plots && self.settings.plot_tab == PlotTab::Hausdorff;
+        let scale = self.scale(ppp);
+        self.cache.view_region = self.view.region.map(|r| r.0);
+        self.cache.update(self.document.doc(), scale, focus)
+    }
+
+    /// The scene extras of the current state: the selection, the hover, the active tool's
+    /// overlay.
+    pub fn scene_extras(&self) -> SceneExtras {
+        let mut ex = SceneExtras {
+            focus: self.selection.focus,
+            selected_curves: self.selection.touched(),
+            whole_curves: self.selection.curves().collect(),
+            selected_points: self.selection.points().collect(),
+            hovered_vertex: self.hover.vertex,
+            hovered_arc: self.hover.arc,
+            ..SceneExtras::default()
+        };
+        if let Some(h) = self.hover.link
+            && let Some(Some(e)) = self.cache.entries.get(h.curve)
+            && let Some(s) = e
+                .smooth
+                .samples
+                .iter()
+                .min_by(|a, b| (a.t - h.t).abs().total_cmp(&(b.t - h.t).abs()))
+        {
+            ex.highlight = Some(s.point);
+        }
+        self.tools.current().overlay(&mut ex);
+        ex
+    }
+
+    /// Rebuilds the scene when what it is made of changed (the document, the cache, the
+    /// selection and hover, the theme, the view region), cut to the view region; bumps its
+    /// revision only when it changed (so the GPU upload is skipped on frames where nothing
+    /// moved).
+    pub fn rebuild_scene(&mut self) {
+        let extras = self.scene_extras();
+        let region = self.view.region.map(|r| r.0);
+        let doc = self.document.doc();
+        let key = SceneKey {
+            revision: self.document.revision(),
+            generation: self.cache.generation,
+            overlays: doc.overlays.clone(),
+            visible: doc.curves.iter().map(|c| c.visible).collect(),
+            extras,
+            theme: self.settings.theme,
+            region,
+        };
+        if self.drawn.key.as_ref() == Some(&key) {
+            return;
+        }
+        let pal = Palette::of(self.settings.theme);
+        let mut s = scene::build_scene(doc, &self.cache, &key.extras, &pal);
+        if let Some(r) = region {
+            s.clip_to(&r, self.view.zoom());
+        }
+        self.drawn.key = Some(key);
+        if *self.drawn.scene != s {
+            self.drawn.scene = Arc::new(s);
+            self.drawn.revision = next_scene_revision();
+        }
+    }
+
+    /// The region near the view that the curves are flattened finely in
+    /// ([`super::View::update_region`] at this frame's flattening tolerance).
+    pub fn update_view_region(&mut self, rect: egui::Rect, ppp: f32) -> Option<Region> {
+        let tol = derived::flatten_tolerance(self.scale(ppp));
+        self.view.update_region(rect, tol)
+    }
+
+    /// The canvas of one frame.
+    pub(super) fn canvas(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let ppp = ui.ctx().pixels_per_point();
+        if self.fit_pending && rect.width() > 50.0 {
+            self.update_cache(ppp);
+            self.fit_to_content(rect);
+            self.fit_pending = false;
+        }
+        let panning = self.pan_and_zoom(ui, &response, rect);
+        let xf = self.view.xf(rect);
+        self.view.last = Some(xf);
+        self.update_view_region(rect, ppp);
+        if !panning {
+            self.run_tool(ui, &response, xf);
+        }
+        self.update_cache(ppp);
+        self.update_hover(&response, &xf);
+        self.rebuild_scene();
+        self.paint(ui, &response, &xf);
+        if self.cache.pending() {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    /// Pan: middle drag, or space + primary drag; trackpad scroll pans; wheel and pinch zoom at
+    /// the pointer. Returns whether a pan owns the pointer (no tool input then).
+    fn pan_and_zoom(&mut self, ui: &egui::Ui, response: &egui::Response, rect: egui::Rect) -> bool {
+        let space = ui.input(|i| i.key_down(egui::Key::Space));
+        let pan_drag = response.dragged_by(egui::PointerButton::Middle)
+            || (space && response.dragged_by(egui::PointerButton::Primary));
+        if pan_drag {
+            self.view.pan_screen(response.drag_delta());
+        }
+        if response.hovered() {
+            let (events, zoom_delta, hover, command) = ui.input(|i| {
+                (
+                    i.events.clone(),
+                    i.zoom_delta(),
+                    i.pointer.hover_pos(),
+                    i.modifiers.command,
+                )
+            });
+            let anchor = hover.unwrap_or(rect.center());
+            if command || (zoom_delta - 1.0).abs() > 1e-6 {
+                if (zoom_delta - 1.0).abs() > 1e-6 {
+                    self.view.zoom_at(rect, anchor, f64::from(zoom_delta));
+                }
+            } else {
+                for ev in events {
+                    if let egui::Event::MouseWheel { unit, delta, .. } = ev {
+                        match unit {
+                            egui::MouseWheelUnit::Point => {
+                                self.view.pan_screen(-delta);
+                            }
+                            _ => {
+                                let f = 1.2f64.powf(f64::from(delta.y));
+                                self.view.zoom_at(rect, anchor, f);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        pan_drag || space
+    }
+
+    /// The active tool turns this frame's input into edits; they are applied (a drag's merge
+    /// into one undo step), and the tool's cursor is set.
+    fn run_tool(&mut self, ui: &egui::Ui, response: &egui::Response, xf: ViewXf) {
+        let osculating_marker = self
+            .cache
+            .osculating
+            .as_ref()
+            .filter(|_| self.document.doc().overlays.osculating_conic)
+            .map(|o| (o.curve, o.point));
+        let (doc, next_gesture) = self.document.parts();
+        let mut cx = ToolCx {
+            doc,
+            cache: &self.cache,
+            xf,
+            response,
+            osculating_marker,
+            selection: &mut self.selection,
+            edits: Vec::new(),
+            next_gesture,
+            gesture_ended: false,
+        };
+        // Finished pencil strokes land whatever tool is active by then.
+        self.tools.pencil.poll_jobs(&mut cx, ui);
+        self.tools.current_mut().input(&mut cx, ui);
+        if let Some(p) = response.hover_pos() {
+            let icon = self.tools.current().cursor(&cx, p);
+            ui.ctx().set_cursor_icon(icon);
+        }
+        let (edits, ended) = (std::mem::take(&mut cx.edits), cx.gesture_ended);
+        for e in edits {
+            self.apply(e);
+        }
+        if ended {
+            self.document.history_mut().end_gesture();
+        }
+    }
+
+    /// Hover: cursor coordinates, the polyline vertex, the curve point and the fitted arc
+    /// under the cursor.
+    fn update_hover(&mut self, response: &egui::Response, xf: &ViewXf) {
+        let doc = self.document.doc();
+        self.hover.cursor_doc = response.hover_pos().map(|p| xf.pos_in_doc(p));
+        self.hover.vertex = None;
+        if let Some(p) = response.hover_pos() {
+            let mut best: Option<(f32, HoverLink)> = None;
+            for (ci, (e, it)) in self.cache.entries.iter().zip(&doc.curves).enumerate() {
+                let Some(e) = e else { continue };
+                if !it.visible {
+                    continue;
+                }
+                if (doc.overlays.aal_polyline || doc.overlays.discrete_conics)
+                    && let Some(pl) = &e.polyline
+                {
+                    for (i, v) in pl.vertices.iter().enumerate() {
+                        if xf.pos_on_screen(*v).distance(p) < 6.0 {
+                            self.hover.vertex = Some((ci, i));
+                        }
+                    }
+                }
+                for s in &e.smooth.samples {
+                    let d = xf.pos_on_screen(s.point).distance(p);
+                    if d < 12.0 && best.is_none_or(|b| d < b.0) {
+                        best = Some((d, HoverLink { curve: ci, t: s.t }));
+                    }
+                }
+            }
+            self.hover.link = best.map(|b| b.1);
+        }
+        self.hover.arc = self.hover.link.and_then(|h| {
+            if !doc.overlays.fit {
+                return None;
+            }
+            let f = self.cache.entries.get(h.curve)?.as_ref()?.fit()?;
+            f.spline
+                .arcs
+                .iter()
+                .position(|a| h.t >= a.t0.min(a.t1) && h.t <= a.t0.max(a.t1))
+                .map(|i| (h.curve, i))
+        });
+    }
+
+    /// Paints the background, the GPU scene, the notes next to curves and, on an empty
+    /// document, the first-run hint.
+    fn paint(&mut self, ui: &egui::Ui, response: &egui::Response, xf: &ViewXf) {
+        let rect = xf.rect;
+        let bg = Palette::of(self.settings.theme).background;
+        ui.painter().rect_filled(rect, 0.0, theme::to_color32(bg));
+        if self.has_renderer {
+            let cb = CanvasCallback {
+                scene: self.drawn.scene.clone(),
+                revision: self.drawn.revision,
+                camera: self.view.camera,
+                rect,
+            };
+            ui.painter().add(cb.into_shape());
+        }
+        self.canvas_notes = self.collect_notes();
+        self.paint_notes(ui, xf, response.hover_pos());
+    }
+
+    /// The notes for curves that cannot show an overlay that is on (their polyline or fit
+    /// failed), whose drawing the vertex budget simplified, and for a scene the GPU cut.
+    pub fn collect_notes(&self) -> Vec<messages::CanvasNote> {
+        use messages::{CanvasNote, NoteTopic, short_reason};
+        let ov = &self.doc().overlays;
+        let wants_polyline = ov.aal_polyline
+            || ov.discrete_normals
+            || ov.discrete_evolute
+            || ov.discrete_conics
+            || ov.bspline
+            || ov.chaikin_levels > 0;
+        let mut notes = Vec::new();
+        for (ci, (it, e)) in self.doc().curves.iter().zip(&self.cache.entries).enumerate() {
+            let Some(e) = e.as_ref().filter(|_| it.visible) else {
+                continue;
+            };
+            let mut note = |topic, full: &str| {
+                notes.push(CanvasNote {
+                    curve: ci,
+                    topic,
+                    short: short_reason(topic, full),
+                    full: full.to_string(),
+                });
+            };
+            if wants_polyline && let Some(err) = &e.poly.error {
+                note(NoteTopic::Polyline, err);
+            }
+            if ov.fit
+                && let Some(err) = &e.fit.error
+            {
+                note(NoteTopic::Fit, err);
+            }
+            if e.simplified() {
+                note(
+                    NoteTopic::Drawing,
+                    "this curve needs more vertices at this zoom than the canvas draws per \
+                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)",
+                );
+            }
+        }
+        if let Some(g) = &self.gpu_status {
+            let st = g.get();
+            if st.upload.truncated {
+                notes.push(CanvasNote {
+                    curve: usize::MAX,
+                    topic: NoteTopic::Drawing,
+                    short: "drawing cut to the GPU's buffer limit".into(),
+                    full: "the scene is larger than the GPU's largest buffer: what is past the \
+                           limit is not drawn (hide overlays or curves to see it all)"
+                        .into(),
+                });
+            }
+            if let Some(e) = st.upload.error {
+                notes.push(CanvasNote {
+                    curve: usize::MAX,
+                    topic: NoteTopic::Drawing,
+                    short: "the GPU refused the scene: nothing drawn".into(),
+                    full: e,
+                });
+            }
+        }
+        notes
+    }
+
+    /// Paints the canvas notes next to their curves (at the curve's visible sample nearest the
+    /// canvas centre; notes of curves out of view, and of the whole canvas, at its top left);
+    /// the full message replaces the short one under the pointer.
+    fn paint_notes(&self, ui: &egui::Ui, xf: &ViewXf, pointer: Option<egui::Pos2>) {
+        if self.canvas_notes.is_empty() {
+            return;
+        }
+        let rect = xf.rect;
+        let inner = rect.shrink(24.0);
+        let painter = ui.painter().with_clip_rect(rect);
+        let ctx = ui.ctx();
+        let warn = ui.visuals().warn_fg_color;
+        let bg = ui.visuals().extreme_bg_color.gamma_multiply(0.9);
+        let font = egui::FontId::proportional(12.5);
+        let mut corner = rect.left_top() + egui::vec2(8.0, 8.0);
+        let mut placed: Vec<egui::Rect> = Vec::new();
+        for n in &self.canvas_notes {
+            let anchor = self
+                .cache
+                .entries
+                .get(n.curve)
+                .and_then(|e| e.as_ref())
+                .and_then(|e| {
+                    e.smooth
+                        .samples
+                        .iter()
+                        .map(|s| xf.pos_on_screen(s.point))
+                        .filter(|p| inner.contains(*p))
+                        .min_by(|a, b| {
+                            a.distance_sq(rect.center())
+                                .total_cmp(&b.distance_sq(rect.center()))
+                        })
+                });
+            let label = format!("curve {}: {}", n.curve.wrapping_add(1), n.short);
+            let label = if n.curve == usize::MAX {
+                n.short.clone()
+            } else {
+                label
+            };
+            let short = messages::displayable(ctx, &label).into_owned();
+            let galley = painter.layout_no_wrap(short, font.clone(), warn);
+            let mut pos = match anchor {
+                Some(p) => p + egui::vec2(10.0, 10.0),
+                None => {
+                    let p = corner;
+                    corner.y += galley.size().y + 10.0;
+                    p
+                }
+            };
+            let mut frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
+            while placed.iter().any(|r| r.intersects(frame)) {
+                pos.y += galley.size().y + 10.0;
+                frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
+            }
+            placed.push(frame);
+            let hovered = pointer.is_some_and(|p| frame.contains(p));
+            if hovered {
+                let full = messages::displayable(ctx, &n.full).into_owned();
+                let g = painter.layout(full, font.clone(), warn, 420.0);
+                let r = egui::Rect::from_min_size(pos, g.size()).expand(4.0);
+                painter.rect_filled(r, 4.0, bg);
+                painter.galley(pos, g, warn);
+            } else {
+                painter.rect_filled(frame, 4.0, bg);
+                painter.galley(pos, galley, warn);
+            }
+        }
+    }
+}
