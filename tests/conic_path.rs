@@ -202,6 +202,7 @@ fn an_invalid_joint_move_is_refused_and_the_document_stays() {
         curves: vec![CurveItem {
             name: "conic".into(),
             visible: true,
+            nodes: Vec::new(),
             curve: AnyCurve::Conic { conic: p.clone() },
         }],
         ..Document::default()

@@ -34,6 +34,7 @@ fn rich_document() -> Document {
     doc.curves.push(CurveItem {
         name: "quintic".into(),
         visible: true,
+        nodes: Vec::new(),
         curve: Bezier::new(vec![
             v(0.1, 0.2),
             v(1.0 / 3.0, -7e-300),
@@ -48,6 +49,7 @@ fn rich_document() -> Document {
     doc.curves.push(CurveItem {
         name: "path «ü»".into(),
         visible: false,
+        nodes: Vec::new(),
         curve: Path::from_beziers(
             vec![
                 Bezier::new(vec![v(0., 0.), v(1., 2.), v(3., 0.)]).expect("q"),
@@ -61,6 +63,7 @@ fn rich_document() -> Document {
     doc.curves.push(CurveItem {
         name: "formula".into(),
         visible: true,
+        nodes: Vec::new(),
         curve: FormulaCurve::parse("t^2 - 1; sin(3*t)/3", "-pi/2, 3*pi/4")
             .expect("f")
             .into(),

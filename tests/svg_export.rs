@@ -117,6 +117,7 @@ fn path_doc(p: Path) -> Document {
         curves: vec![CurveItem {
             name: "c".into(),
             visible: true,
+            nodes: Vec::new(),
             curve: p.into(),
         }],
         ..Document::default()
@@ -334,6 +335,7 @@ fn high_degree_bezier_becomes_cubics_within_tolerance() {
             curves: vec![CurveItem {
                 name: "b".into(),
                 visible: true,
+                nodes: Vec::new(),
                 curve: b.clone().into(),
             }],
             ..Document::default()
@@ -498,11 +500,13 @@ fn hidden_curves_are_not_exported() {
             CurveItem {
                 name: "a".into(),
                 visible: true,
+                nodes: Vec::new(),
                 curve: a.into(),
             },
             CurveItem {
                 name: "b".into(),
                 visible: false,
+                nodes: Vec::new(),
                 curve: b.into(),
             },
         ],
@@ -657,6 +661,7 @@ fn conic_curve_kind_exports_exactly_and_round_trips() {
         curves: vec![CurveItem {
             name: "c".into(),
             visible: true,
+            nodes: Vec::new(),
             curve: conic.clone().into(),
         }],
         ..Document::default()

@@ -412,6 +412,7 @@ impl InputArgs {
             curves: vec![CurveItem {
                 name: "curve".into(),
                 visible: true,
+                nodes: Vec::new(),
                 curve,
             }],
             ..Document::default()

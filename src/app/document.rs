@@ -16,6 +16,35 @@ pub struct CurveItem {
     pub visible: bool,
     /// The geometry.
     pub curve: AnyCurve,
+    /// A path's node types, one per anchor (`app::editor::nodes`); empty, or not one per
+    /// anchor, means "read them off the geometry".
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub nodes: Vec<NodeKind>,
+}
+
+impl CurveItem {
+    /// A visible curve named `name` (node types from its geometry).
+    pub fn new(name: impl Into<String>, curve: AnyCurve) -> Self {
+        CurveItem {
+            name: name.into(),
+            visible: true,
+            curve,
+            nodes: Vec::new(),
+        }
+    }
+}
+
+/// The type of a path's node (anchor): how its two handles move together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeKind {
+    /// The handles move independently.
+    #[default]
+    Corner,
+    /// The handles stay collinear through the anchor; their lengths are free.
+    Smooth,
+    /// The handles are mirror images through the anchor.
+    Symmetric,
 }
 
 fn yes() -> bool {

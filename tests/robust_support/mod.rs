@@ -52,6 +52,7 @@ pub fn item(name: &str, curve: AnyCurve) -> CurveItem {
     CurveItem {
         name: name.into(),
         visible: true,
+        nodes: Vec::new(),
         curve,
     }
 }

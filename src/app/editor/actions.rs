@@ -7,6 +7,7 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::EditorApp;
 use super::commands::Command;
+use super::nodes::{NodeKind, Role, Topology, set_kind_commands};
 use crate::geom::AnyCurve;
 
 /// One command of the Edit menu.
@@ -22,17 +23,32 @@ pub enum Action {
     Deselect,
     /// Delete the selected points (Bézier curves) or the selected curves.
     Delete,
+    /// Make the selected path nodes corners.
+    NodeCorner,
+    /// Make the selected path nodes smooth.
+    NodeSmooth,
+    /// Make the selected path nodes symmetric.
+    NodeSymmetric,
+    /// Snapping to the grid and to points on or off.
+    ToggleSnap,
 }
 
 impl Action {
     /// Every action, in Edit-menu order.
-    pub const ALL: [Action; 5] = [
+    pub const ALL: [Action; 9] = [
         Action::Undo,
         Action::Redo,
         Action::SelectAll,
         Action::Deselect,
         Action::Delete,
+        Action::NodeCorner,
+        Action::NodeSmooth,
+        Action::NodeSymmetric,
+        Action::ToggleSnap,
     ];
+
+    /// The node-type actions.
+    pub const NODES: [Action; 3] = [Action::NodeCorner, Action::NodeSmooth, Action::NodeSymmetric];
 
     /// The menu label.
     pub fn label(self) -> &'static str {
@@ -42,6 +58,10 @@ impl Action {
             Action::SelectAll => "Select all",
             Action::Deselect => "Deselect",
             Action::Delete => "Delete",
+            Action::NodeCorner => "Node: corner",
+            Action::NodeSmooth => "Node: smooth",
+            Action::NodeSymmetric => "Node: symmetric",
+            Action::ToggleSnap => "Snap to grid and points",
         }
     }
 
@@ -53,6 +73,11 @@ impl Action {
             Action::SelectAll => KeyboardShortcut::new(Modifiers::COMMAND, Key::A),
             Action::Deselect => KeyboardShortcut::new(Modifiers::NONE, Key::Escape),
             Action::Delete => KeyboardShortcut::new(Modifiers::NONE, Key::Delete),
+            // Inkscape's keys.
+            Action::NodeCorner => KeyboardShortcut::new(Modifiers::SHIFT, Key::C),
+            Action::NodeSmooth => KeyboardShortcut::new(Modifiers::SHIFT, Key::S),
+            Action::NodeSymmetric => KeyboardShortcut::new(Modifiers::SHIFT, Key::Y),
+            Action::ToggleSnap => KeyboardShortcut::new(Modifiers::SHIFT, Key::G),
         }
     }
 
@@ -63,6 +88,10 @@ impl Action {
             Action::Redo => app.document.history().redo_len() > 0,
             Action::SelectAll => !app.document.doc().curves.is_empty(),
             Action::Deselect | Action::Delete => !app.selection.is_empty(),
+            Action::NodeCorner | Action::NodeSmooth | Action::NodeSymmetric => {
+                !app.selected_anchors().is_empty()
+            }
+            Action::ToggleSnap => true,
         }
     }
 }
@@ -76,7 +105,62 @@ impl EditorApp {
             Action::SelectAll => self.selection.select_all(self.document.doc()),
             Action::Deselect => self.selection.clear(),
             Action::Delete => self.delete_selection(),
+            Action::NodeCorner => self.set_node_kind(NodeKind::Corner),
+            Action::NodeSmooth => self.set_node_kind(NodeKind::Smooth),
+            Action::NodeSymmetric => self.set_node_kind(NodeKind::Symmetric),
+            Action::ToggleSnap => self.settings.snap = !self.settings.snap,
         }
+    }
+
+    /// The path anchors the selection names, by curve: its anchor points, the anchors of its
+    /// handles, every anchor of a path selected whole.
+    pub fn selected_anchors(&self) -> Vec<(usize, Vec<usize>)> {
+        let doc = self.document.doc();
+        let mut out = Vec::new();
+        for ci in self.selection.touched() {
+            let Some(AnyCurve::Path { path }) = doc.curves.get(ci).map(|it| &it.curve) else {
+                continue;
+            };
+            let topo = Topology::of(path);
+            let mut ks: Vec<usize> = if self.selection.has_curve(ci) {
+                (0..topo.anchors.len()).collect()
+            } else {
+                self.selection
+                    .points_of(ci)
+                    .into_iter()
+                    .filter_map(|i| match topo.role(i) {
+                        Role::Anchor(k) | Role::Handle { anchor: k, .. } => Some(k),
+                        Role::Free => None,
+                    })
+                    .collect()
+            };
+            ks.sort_unstable();
+            ks.dedup();
+            if !ks.is_empty() {
+                out.push((ci, ks));
+            }
+        }
+        out
+    }
+
+    /// Makes the selected path nodes `kind` (smooth and symmetric align their handles), one
+    /// undo step; says so when no path node is selected.
+    pub fn set_node_kind(&mut self, kind: NodeKind) {
+        let doc = self.document.doc();
+        let mut commands = Vec::new();
+        for (ci, ks) in self.selected_anchors() {
+            commands.extend(set_kind_commands(&doc.curves[ci], ci, &ks, kind));
+        }
+        if self.selected_anchors().is_empty() {
+            self.status = Some("select nodes of a path (or a path) to set their type".into());
+            return;
+        }
+        let label = match kind {
+            NodeKind::Corner => "Node: corner",
+            NodeKind::Smooth => "Node: smooth",
+            NodeKind::Symmetric => "Node: symmetric",
+        };
+        self.apply_all(commands, label);
     }
 
     /// Deletes what is selected, as one undo step: the curves selected as a whole, and the
@@ -163,7 +247,7 @@ impl EditorApp {
         order.sort_by_key(|a| std::cmp::Reverse(a.shortcut().modifiers.shift));
         ctx.input_mut(|i| {
             for a in order {
-                let text_key = matches!(a, Action::SelectAll | Action::Deselect | Action::Delete);
+                let text_key = !matches!(a, Action::Undo | Action::Redo);
                 if typing && text_key {
                     continue;
                 }

@@ -145,6 +145,7 @@ impl EditorApp {
         if !panning {
             self.run_tool(ui, &response, xf);
         }
+        response.context_menu(|ui| self.context_menu(ui));
         self.update_cache(ppp);
         self.update_hover(&response, &xf);
         self.rebuild_scene();
@@ -212,6 +213,7 @@ impl EditorApp {
             xf,
             response,
             osculating_marker,
+            snap: self.settings.snap,
             selection: &mut self.selection,
             edits: Vec::new(),
             next_gesture,
@@ -294,6 +296,31 @@ impl EditorApp {
         }
         self.canvas_notes = self.collect_notes();
         self.paint_notes(ui, xf, response.hover_pos());
+        if self.document.doc().curves.is_empty() {
+            paint_empty_hint(ui, rect);
+        }
+    }
+
+    /// The canvas's context menu: the commands that apply to what is selected (a right click
+    /// selects what is under the pointer first), each with its shortcut.
+    fn context_menu(&mut self, ui: &mut egui::Ui) {
+        use super::actions::Action;
+        let mut items: Vec<Action> = Vec::new();
+        if !self.selection.is_empty() {
+            items.push(Action::Delete);
+            if !self.selected_anchors().is_empty() {
+                items.extend(Action::NODES);
+            }
+            items.push(Action::Deselect);
+        }
+        items.push(Action::SelectAll);
+        items.push(Action::ToggleSnap);
+        for a in items {
+            if let Some(a) = super::panels::action_button(self, ui, a) {
+                self.run(a);
+                ui.close();
+            }
+        }
     }
 
     /// The notes for curves that cannot show an overlay that is on (their polyline or fit
@@ -428,4 +455,22 @@ impl EditorApp {
             }
         }
     }
+}
+
+/// The text the canvas shows on an empty document.
+pub const EMPTY_HINT: &str = "This document is empty.\n\n\
+    Draw: Bézier (B): click control points, Enter to finish · Pen (P): click corners, drag \
+    smooth points · Pencil (D): draw freehand · Formula… in the side panel\n\
+    Open a project, an SVG or a font: File > Open (Ctrl+O), or drop a file on the window\n\
+    File > Default document shows an example · F1: every shortcut";
+
+/// Paints [`EMPTY_HINT`] in the middle of the canvas.
+fn paint_empty_hint(ui: &egui::Ui, rect: egui::Rect) {
+    let painter = ui.painter().with_clip_rect(rect);
+    let col = ui.visuals().weak_text_color();
+    let width = (rect.width() - 80.0).clamp(120.0, 560.0);
+    let text = messages::displayable(ui.ctx(), EMPTY_HINT).into_owned();
+    let g = painter.layout(text, egui::FontId::proportional(15.0), col, width);
+    let pos = rect.center() - 0.5 * g.size();
+    painter.galley(pos, g, col);
 }

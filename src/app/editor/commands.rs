@@ -8,7 +8,9 @@
 
 use glam::DVec2;
 
-use crate::app::document::{CurveItem, Document, FitSettings, Overlays, PolylineSettings};
+use crate::app::document::{
+    CurveItem, Document, FitSettings, NodeKind, Overlays, PolylineSettings,
+};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::{AnyCurve, Bezier};
 
@@ -89,6 +91,15 @@ pub enum Command {
         /// After.
         after: FitSettings,
     },
+    /// Change a path's node types (`CurveItem::nodes`).
+    SetNodes {
+        /// Curve index.
+        curve: usize,
+        /// Before.
+        before: Vec<NodeKind>,
+        /// After.
+        after: Vec<NodeKind>,
+    },
 }
 
 /// Why a command could not be applied (stale indices: the command does not match the document).
@@ -109,13 +120,21 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
         AnyCurve::Path { path } => {
             // Rebuild the path with point i (in `control_points` numbering) moved.
             let mut segs: Vec<Bezier> = path.segments().to_vec();
+            let closed = path.is_closed();
+            let last: usize = segs.iter().map(|s| s.points().len().saturating_sub(1)).sum();
+            // A closed path's first and last points are one point: moving one moves both.
+            let twin = match i {
+                0 if closed => Some(last),
+                _ if closed && i == last => Some(0),
+                _ => None,
+            };
             // Segment si's point j has number base + j; base advances by len − 1 (shared joints).
             let mut base = 0usize;
             let mut hit = false;
             for seg in segs.iter_mut() {
                 let pts = seg.points_mut();
                 for (j, q) in pts.iter_mut().enumerate() {
-                    if base + j == i {
+                    if base + j == i || Some(base + j) == twin {
                         *q = p;
                         hit = true;
                     }
@@ -125,7 +144,6 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
             if !hit {
                 return Err(CommandError(format!("no control point {i}")));
             }
-            let closed = path.is_closed();
             let rebuilt = crate::geom::path::Path::from_beziers(segs, closed)
                 .map_err(|e| CommandError(e.to_string()))?;
             *path = rebuilt;
@@ -238,6 +256,13 @@ impl Command {
             Command::SetFit { before, after } => {
                 doc.fit = if back { before } else { after }.clone();
             }
+            Command::SetNodes {
+                curve,
+                before,
+                after,
+            } => {
+                Self::item(doc, *curve)?.nodes = if back { before } else { after }.clone();
+            }
         }
         Ok(())
     }
@@ -270,6 +295,17 @@ impl Command {
                 true
             }
             (Command::SetFit { after, .. }, Command::SetFit { after: a2, .. }) => {
+                *after = a2.clone();
+                true
+            }
+            (
+                Command::SetNodes { curve, after, .. },
+                Command::SetNodes {
+                    curve: c2,
+                    after: a2,
+                    ..
+                },
+            ) if curve == c2 => {
                 *after = a2.clone();
                 true
             }
@@ -439,6 +475,11 @@ impl History {
         Ok(())
     }
 
+    /// The gesture whose step is open (its edits merge into the top step).
+    pub fn open_gesture(&self) -> Option<u64> {
+        self.open_gesture
+    }
+
     /// Closes the open gesture: the next command starts a new step.
     pub fn end_gesture(&mut self) {
         self.open_gesture = None;
@@ -489,6 +530,7 @@ mod tests {
             curves: vec![CurveItem {
                 name: "a".into(),
                 visible: true,
+                nodes: Vec::new(),
                 curve: b.into(),
             }],
             ..Document::default()

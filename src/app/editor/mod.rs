@@ -21,6 +21,7 @@ pub mod file_actions;
 pub mod files;
 pub mod glyph_picker;
 pub mod messages;
+pub mod nodes;
 pub mod panels;
 pub mod plots;
 pub mod scene;
@@ -77,6 +78,9 @@ pub struct Settings {
     /// SVG import keeps elliptical arcs exact (formula curves) instead of cubics.
     #[serde(default)]
     pub exact_arcs: bool,
+    /// Dragged points snap to the grid and to other curves' points.
+    #[serde(default)]
+    pub snap: bool,
 }
 
 impl Default for Settings {
@@ -89,6 +93,7 @@ impl Default for Settings {
             show_frame_time: false,
             recent: Vec::new(),
             exact_arcs: false,
+            snap: false,
         }
     }
 }

@@ -267,6 +267,8 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     curve_list(app, ui);
     selection_tools(app, ui);
+    point_editor(app, ui);
+    ui.checkbox(&mut app.settings.snap, "Snap to grid and points (Shift+G)");
     ui.separator();
     overlays(app, ui);
     ui.separator();
@@ -274,6 +276,81 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.separator();
     fit_controls(app, ui);
     readouts(app, ui);
+}
+
+/// x, y of the selected point, or of the centre of several (editing moves them all by the
+/// difference): one undo step per edit, a drag of the number one step per drag.
+fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let doc = app.document.doc();
+    let mut pts: Vec<(usize, usize, glam::DVec2)> = Vec::new();
+    for (ci, idx) in app.selection.moved_points(doc) {
+        let cps = doc.curves[ci].curve.control_points();
+        pts.extend(idx.into_iter().filter_map(|i| cps.get(i).map(|p| (ci, i, *p))));
+    }
+    if pts.is_empty() {
+        return;
+    }
+    let centre = pts.iter().map(|p| p.2).sum::<glam::DVec2>() / pts.len() as f64;
+    let (mut x, mut y) = (centre.x, centre.y);
+    let mut dragging = false;
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        if pts.len() == 1 {
+            ui.label(format!("point {} of curve {}", pts[0].1, pts[0].0 + 1));
+        } else {
+            ui.label(format!("{} points, centre", pts.len()));
+        }
+    });
+    ui.horizontal(|ui| {
+        for (v, name) in [(&mut x, "x"), (&mut y, "y")] {
+            ui.label(name);
+            let r = ui.add(
+                egui::DragValue::new(v)
+                    .speed(1.0 / app.view.zoom())
+                    .max_decimals(12),
+            );
+            changed |= r.changed();
+            dragging |= r.dragged();
+            if r.drag_stopped() {
+                app.document.history_mut().end_gesture();
+            }
+        }
+    });
+    if !changed || !(x.is_finite() && y.is_finite()) {
+        return;
+    }
+    let target = glam::DVec2::new(x, y);
+    let d = target - centre;
+    let kind = if dragging {
+        EditKind::Gesture(ui.scope_id().with("point-editor").value())
+    } else {
+        EditKind::Discrete
+    };
+    let single = pts.len() == 1;
+    let mut by_curve: Vec<(usize, Vec<(usize, glam::DVec2, glam::DVec2)>)> = Vec::new();
+    for (ci, i, p) in pts {
+        // One point lands exactly on the typed numbers.
+        let to = if single { target } else { p + d };
+        match by_curve.iter_mut().find(|(c, _)| *c == ci) {
+            Some((_, m)) => m.push((i, p, to)),
+            None => by_curve.push((ci, vec![(i, p, to)])),
+        }
+    }
+    if kind == EditKind::Discrete {
+        let cmds = by_curve
+            .into_iter()
+            .map(|(curve, moves)| Command::MovePoints { curve, moves })
+            .collect();
+        app.apply_all(cmds, "Move points (numeric)");
+    } else {
+        for (curve, moves) in by_curve {
+            app.apply(Edit {
+                command: Command::MovePoints { curve, moves },
+                kind,
+                label: "Move points (numeric)",
+            });
+        }
+    }
 }
 
 fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {

@@ -34,6 +34,8 @@ pub struct SceneExtras {
     pub selection_box: Option<(DVec2, DVec2)>,
     /// The fitted arc under the cursor (curve, arc index).
     pub hovered_arc: Option<(usize, usize)>,
+    /// Where a dragged point snapped (drawn as a ring with a cross).
+    pub snap_target: Option<DVec2>,
 }
 
 /// Relative curvature jump above which a B-spline joint counts as not curvature continuous.
@@ -50,6 +52,27 @@ pub fn broken_joints(b: &crate::geom::bspline::QuadraticBSpline) -> Vec<usize> {
                 .collect()
         })
         .unwrap_or_default()
+}
+
+/// The marker of each control point: on paths, anchors by node type (corner: square, smooth:
+/// circle, symmetric: diamond) and handles as small circles; squares elsewhere.
+pub fn marker_shapes(item: &crate::app::document::CurveItem) -> Vec<(MarkerShape, f32)> {
+    use super::nodes::{NodeKind, Role, Topology, nodes_of};
+    let crate::geom::AnyCurve::Path { path } = &item.curve else {
+        return Vec::new();
+    };
+    let topo = Topology::of(path);
+    let kinds = nodes_of(&item.nodes, path, &topo);
+    (0..topo.points)
+        .map(|i| match topo.role(i) {
+            Role::Anchor(k) => match kinds.get(k) {
+                Some(NodeKind::Smooth) => (MarkerShape::Circle, 8.0),
+                Some(NodeKind::Symmetric) => (MarkerShape::Diamond, 9.0),
+                _ => (MarkerShape::Square, 7.0),
+            },
+            Role::Handle { .. } | Role::Free => (MarkerShape::Circle, 5.5),
+        })
+        .collect()
 }
 
 /// Builds the scene (lengths of markers and strokes are in screen pixels; the renderer scales).
@@ -237,12 +260,14 @@ pub fn build_scene(
                     cp.clone(),
                     StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)),
                 );
+                let shapes = marker_shapes(item);
                 for (i, p) in cp.iter().enumerate() {
                     let sel = extras.selected_points.binary_search(&(ci, i)).is_ok();
+                    let (shape, size) = shapes.get(i).copied().unwrap_or((MarkerShape::Square, 7.0));
                     let mut m = Marker::new(
                         *p,
-                        MarkerShape::Square,
-                        if sel { 9.0 } else { 7.0 },
+                        shape,
+                        if sel { size + 2.0 } else { size },
                         if sel {
                             pal.handle_selected
                         } else {
@@ -330,6 +355,15 @@ pub fn build_scene(
     }
     for p in &extras.preview_points {
         s.marker(Marker::new(*p, MarkerShape::Square, 7.0, pal.preview));
+    }
+    if let Some(p) = extras.snap_target {
+        let mut m = Marker::new(p, MarkerShape::Circle, 16.0, Rgba::TRANSPARENT);
+        m.outline = pal.highlight;
+        m.outline_width = 2.0;
+        s.marker(m);
+        let mut x = Marker::new(p, MarkerShape::Cross, 10.0, pal.highlight);
+        x.outline_width = 0.0;
+        s.marker(x);
     }
     if let Some((a, b)) = extras.selection_box {
         let corners = vec![a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)];

@@ -213,6 +213,7 @@ mod tests {
         let mk = |dx: f64| CurveItem {
             name: format!("c{dx}"),
             visible: true,
+            nodes: Vec::new(),
             curve: Bezier::new(vec![
                 DVec2::new(dx, 0.0),
                 DVec2::new(dx + 1.0, 1.0),

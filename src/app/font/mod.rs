@@ -523,6 +523,7 @@ pub fn glyphs_document(
             curves.push(CurveItem {
                 name: format!("{}, contour {i}", g.name),
                 visible: true,
+                nodes: Vec::new(),
                 curve: path.into(),
             });
         }

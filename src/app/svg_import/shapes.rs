@@ -221,6 +221,7 @@ impl<'a, 'input> Walker<'a, 'input> {
                                 label.clone()
                             },
                             visible: !st.hidden,
+                            nodes: Vec::new(),
                             curve,
                         });
                     }

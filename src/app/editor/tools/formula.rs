@@ -116,6 +116,7 @@ impl FormulaDialog {
                                 item: CurveItem {
                                     name: c.formula(),
                                     visible: true,
+                                    nodes: Vec::new(),
                                     curve: c.into(),
                                 },
                             },

@@ -135,6 +135,8 @@ pub struct ToolCx<'a> {
     pub response: &'a egui::Response,
     /// The osculating-conic marker (curve, position) when it is shown.
     pub osculating_marker: Option<(usize, DVec2)>,
+    /// Whether dragged points snap to the grid and to points.
+    pub snap: bool,
     /// The selection (tools may change it).
     pub selection: &'a mut Selection,
     /// Edits produced.
@@ -167,6 +169,7 @@ impl ToolCx<'_> {
                 item: crate::app::document::CurveItem {
                     name: format!("{name} {}", index + 1),
                     visible: true,
+                    nodes: Vec::new(),
                     curve,
                 },
             },

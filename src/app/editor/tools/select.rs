@@ -8,6 +8,10 @@ use glam::DVec2;
 
 use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
 use crate::app::editor::commands::{Command, EditKind};
+use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of, opposite_handle};
+use crate::app::editor::selection::Selection;
+use crate::app::document::Document;
+use crate::geom::AnyCurve;
 use crate::geom::{Bezier, ParamCurve};
 
 /// Hit radius for control points, in screen points.
@@ -17,10 +21,14 @@ pub const HIT_CURVE: f32 = 6.0;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Drag {
-    /// Moving points: their positions when the drag started, by curve.
+    /// Moving points: their positions when the drag started, by curve, and a handle of a
+    /// smooth or symmetric node whose opposite handle turns with it.
     Points {
         start: DVec2,
         origin: Vec<(usize, Vec<(usize, DVec2)>)>,
+        pair: Option<Pair>,
+        /// The point grabbed (curve, index, position at the start): it is the one that snaps.
+        lead: Option<(usize, usize, DVec2)>,
         gesture: u64,
     },
     /// Moving the osculating marker.
@@ -29,12 +37,26 @@ enum Drag {
     Box { start: DVec2 },
 }
 
+/// A dragged handle of a smooth or symmetric path node and its opposite handle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pair {
+    curve: usize,
+    handle: usize,
+    opposite: usize,
+    anchor: DVec2,
+    /// The opposite handle's length when the drag started (a smooth node keeps it).
+    opposite_len: f64,
+    kind: NodeKind,
+}
+
 /// The select tool's state.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SelectTool {
     drag: Option<Drag>,
     /// The current rubber band (for the scene).
     pub band: Option<(DVec2, DVec2)>,
+    /// Where the dragged point snapped this frame (shown on the canvas).
+    pub snapped: Option<DVec2>,
 }
 
 /// The control point of any visible curve under `pos`, the selected curve first.
@@ -131,9 +153,10 @@ impl SelectTool {
     /// Handles one frame of input.
     fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (shift, press_origin, pointer) = ui.input(|i| {
+        let (shift, alt, press_origin, pointer) = ui.input(|i| {
             (
                 i.modifiers.shift,
+                i.modifiers.alt,
                 i.pointer.press_origin(),
                 i.pointer.interact_pos(),
             )
@@ -141,18 +164,33 @@ impl SelectTool {
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
-            self.start_drag(cx, p0, shift);
+            self.start_drag(cx, p0, shift, alt);
         }
         if let (Some(drag), Some(p)) = (&self.drag, pointer)
             && r.dragged_by(egui::PointerButton::Primary)
         {
             let here = cx.xf.pos_in_doc(p);
+            let mut snapped = None;
             match drag {
                 Drag::Points {
                     start,
                     origin,
+                    pair,
+                    lead,
                     gesture,
-                } => drag_points(cx, here - *start, origin, *gesture),
+                } => {
+                    let mut d = here - *start;
+                    let mut exact = None;
+                    if cx.snap
+                        && let Some((lc, li, lo)) = *lead
+                        && let Some(s) = snap_target(cx, lo + d, origin)
+                    {
+                        d = s - lo;
+                        exact = Some((lc, li, s));
+                        snapped = Some(s);
+                    }
+                    drag_points(cx, d, origin, *pair, exact, *gesture)
+                }
                 Drag::Marker { gesture } => {
                     if let Some(ci) = cx.selection.focus
                         && let Some(f) = nearest_fraction(cx, ci, p)
@@ -170,6 +208,7 @@ impl SelectTool {
                 }
                 Drag::Box { start } => self.band = Some((*start, here)),
             }
+            self.snapped = snapped;
         }
         if r.drag_stopped_by(egui::PointerButton::Primary) {
             if let Some(Drag::Box { .. }) = self.drag
@@ -179,6 +218,7 @@ impl SelectTool {
             }
             self.drag = None;
             self.band = None;
+            self.snapped = None;
             cx.gesture_ended = true;
         }
         if r.clicked()
@@ -186,12 +226,29 @@ impl SelectTool {
         {
             self.click(cx, p, shift);
         }
+        // A right click selects what is under the pointer unless it is selected (the context
+        // menu then acts on it).
+        if r.secondary_clicked()
+            && let Some(p) = pointer
+        {
+            if let Some((ci, pi)) = hit_point(cx, p) {
+                if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) {
+                    cx.selection.select_point(ci, pi, false);
+                }
+            } else if let Some(ci) = hit_curve(cx, p) {
+                if !cx.selection.touched().contains(&ci) {
+                    cx.selection.select_curve(ci, false);
+                }
+            } else {
+                cx.selection.clear();
+            }
+        }
         self.nudge(cx, ui);
     }
 
     /// A press that became a drag: on the marker, on a point (selecting it unless it is
     /// selected), or a rubber band.
-    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool) {
+    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool, alt: bool) {
         let start = cx.xf.pos_in_doc(p0);
         let marker_hit = cx
             .osculating_marker
@@ -216,23 +273,39 @@ impl SelectTool {
             None if !cx.selection.has_curve(ci) => cx.selection.select_curve(ci, shift),
             _ => cx.selection.focus = Some(ci),
         }
-        let origin = cx
-            .selection
-            .moved_points(cx.doc)
-            .into_iter()
-            .map(|(c, idx)| {
-                let cps = cx.doc.curves[c].curve.control_points();
-                let o = idx
-                    .into_iter()
-                    .filter_map(|i| cps.get(i).map(|p| (i, *p)))
-                    .collect();
-                (c, o)
-            })
-            .collect();
+        let origin = drag_origin(cx.doc, cx.selection);
+        let lead = pi.and_then(|i| {
+            let p = *cx.doc.curves.get(ci)?.curve.control_points().get(i)?;
+            Some((ci, i, p))
+        });
         let g = cx.new_gesture();
+        let mut pair = paired_handle(cx.doc, &origin);
+        // Alt breaks the pair: the node becomes a corner (in the drag's undo step).
+        if alt && let Some(p) = pair.take() {
+            let item = &cx.doc.curves[p.curve];
+            if let AnyCurve::Path { path } = &item.curve {
+                let topo = Topology::of(path);
+                let before = item.nodes.clone();
+                let mut after = nodes_of(&item.nodes, path, &topo);
+                if let Role::Handle { anchor, .. } = topo.role(p.handle) {
+                    after[anchor] = NodeKind::Corner;
+                }
+                cx.edits.push(Edit {
+                    command: Command::SetNodes {
+                        curve: p.curve,
+                        before,
+                        after,
+                    },
+                    kind: EditKind::Gesture(g),
+                    label: "Move points",
+                });
+            }
+        }
         self.drag = Some(Drag::Points {
             start,
             origin,
+            pair,
+            lead,
             gesture: g,
         });
     }
@@ -298,11 +371,125 @@ impl SelectTool {
     }
 }
 
-/// The edits of a drag by `d` (document units) from the positions in `origin`.
+/// Distance in screen points within which a dragged point snaps to another curve's point.
+pub const SNAP_POINT: f32 = 8.0;
+
+/// Where a dragged point at `p` snaps: the nearest control point of a visible curve (not one
+/// being moved) within [`SNAP_POINT`], else the nearest node of the canvas's grid (the minor
+/// spacing `render::grid_spacing(zoom, 12)` the canvas draws).
+pub fn snap_target(
+    cx: &ToolCx<'_>,
+    p: DVec2,
+    moving: &[(usize, Vec<(usize, DVec2)>)],
+) -> Option<DVec2> {
+    if !p.is_finite() {
+        return None;
+    }
+    let sp = cx.xf.pos_on_screen(p);
+    let mut best: Option<(f32, DVec2)> = None;
+    for (ci, it) in cx.doc.curves.iter().enumerate() {
+        if !it.visible {
+            continue;
+        }
+        let moved = moving.iter().find(|(c, _)| *c == ci);
+        for (i, q) in it.curve.control_points().iter().enumerate() {
+            if moved.is_some_and(|(_, m)| m.iter().any(|(j, _)| *j == i)) {
+                continue;
+            }
+            let dist = cx.xf.pos_on_screen(*q).distance(sp);
+            if dist <= SNAP_POINT && best.is_none_or(|b| dist < b.0) {
+                best = Some((dist, *q));
+            }
+        }
+    }
+    if let Some((_, q)) = best {
+        return Some(q);
+    }
+    let s = crate::render::grid_spacing(cx.xf.zoom(), GRID_MIN_PX);
+    let g = DVec2::new((p.x / s).round() * s, (p.y / s).round() * s);
+    g.is_finite().then_some(g)
+}
+
+/// The canvas grid's smallest minor spacing on screen (`render::Grid::default`), logical px.
+pub const GRID_MIN_PX: f64 = 12.0;
+
+/// The points a drag moves, with their positions now, by curve: the selection's, and on paths
+/// the handles of every moved anchor (they travel with it) and a closed path's twin of its first
+/// point.
+fn drag_origin(doc: &Document, sel: &Selection) -> Vec<(usize, Vec<(usize, DVec2)>)> {
+    sel.moved_points(doc)
+        .into_iter()
+        .map(|(c, mut idx)| {
+            let item = &doc.curves[c];
+            let cps = item.curve.control_points();
+            if let AnyCurve::Path { path } = &item.curve {
+                let topo = Topology::of(path);
+                let mut extra = Vec::new();
+                for &i in &idx {
+                    if let Role::Anchor(k) = topo.role(i) {
+                        let (hin, hout) = topo.handles[k];
+                        extra.extend(hin);
+                        extra.extend(hout);
+                    }
+                    extra.extend(topo.twin(i));
+                }
+                idx.extend(extra);
+                idx.sort_unstable();
+                idx.dedup();
+            }
+            let o = idx
+                .into_iter()
+                .filter_map(|i| cps.get(i).map(|p| (i, *p)))
+                .collect();
+            (c, o)
+        })
+        .collect()
+}
+
+/// When the drag moves exactly one point and it is a handle of a smooth or symmetric path node
+/// whose other side is a cubic: the pair.
+fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Option<Pair> {
+    let [(curve, pts)] = origin else { return None };
+    let [(handle, _)] = pts.as_slice() else {
+        return None;
+    };
+    let item = doc.curves.get(*curve)?;
+    let AnyCurve::Path { path } = &item.curve else {
+        return None;
+    };
+    let topo = Topology::of(path);
+    let Role::Handle {
+        anchor,
+        anchor_point,
+        opposite: Some(opposite),
+    } = topo.role(*handle)
+    else {
+        return None;
+    };
+    let kind = *nodes_of(&item.nodes, path, &topo).get(anchor)?;
+    if kind == NodeKind::Corner {
+        return None;
+    }
+    let cps = item.curve.control_points();
+    let a = *cps.get(anchor_point)?;
+    Some(Pair {
+        curve: *curve,
+        handle: *handle,
+        opposite,
+        anchor: a,
+        opposite_len: (*cps.get(opposite)? - a).length(),
+        kind,
+    })
+}
+
+/// The edits of a drag by `d` (document units) from the positions in `origin`; a paired handle
+/// turns (smooth) or mirrors (symmetric) its opposite handle.
 fn drag_points(
     cx: &mut ToolCx<'_>,
     d: DVec2,
     origin: &[(usize, Vec<(usize, DVec2)>)],
+    pair: Option<Pair>,
+    exact: Option<(usize, usize, DVec2)>,
     gesture: u64,
 ) {
     for (curve, pts) in origin {
@@ -312,9 +499,23 @@ fn drag_points(
             .get(*curve)
             .map(|it| it.curve.control_points())
             .unwrap_or_default();
-        let moves: Vec<(usize, DVec2, DVec2)> = pts
+        // The snapped point lands exactly on its target (o + (s − o) may miss it by a bit).
+        let mut targets: Vec<(usize, DVec2)> = pts
             .iter()
-            .filter_map(|&(i, o)| cps.get(i).map(|&now| (i, now, o + d)))
+            .map(|&(i, o)| match exact {
+                Some((c, li, s)) if c == *curve && li == i => (i, s),
+                _ => (i, o + d),
+            })
+            .collect();
+        if let Some(p) = pair.filter(|p| p.curve == *curve)
+            && let Some(&(_, h)) = targets.iter().find(|t| t.0 == p.handle)
+            && let Some(o) = opposite_handle(p.kind, p.anchor, h, p.opposite_len)
+        {
+            targets.push((p.opposite, o));
+        }
+        let moves: Vec<(usize, DVec2, DVec2)> = targets
+            .into_iter()
+            .filter_map(|(i, to)| cps.get(i).map(|&now| (i, now, to)))
             .filter(|(_, now, to)| now != to)
             .collect();
         if !moves.is_empty() {
@@ -341,6 +542,7 @@ impl Tool for SelectTool {
 
     fn overlay(&self, ex: &mut crate::app::editor::scene::SceneExtras) {
         ex.selection_box = self.band;
+        ex.snap_target = self.snapped;
     }
 
     fn cursor(&self, cx: &ToolCx<'_>, pointer: egui::Pos2) -> egui::CursorIcon {
@@ -358,5 +560,6 @@ impl Tool for SelectTool {
     fn reset(&mut self) {
         self.drag = None;
         self.band = None;
+        self.snapped = None;
     }
 }
