@@ -233,6 +233,8 @@ enum Ev {
     Type(String),
     Pencil(Pos2, usize),
     UndoRedo(bool),
+    AltDrag(Pos2, Pos2),
+    RightClick(Pos2),
 }
 
 const KEYS: &[Key] = &[
@@ -269,6 +271,12 @@ const SHORTCUTS: &[(Key, Modifiers)] = &[
     (Key::N, Modifiers::COMMAND),
     (Key::ArrowLeft, Modifiers::SHIFT),
     (Key::ArrowUp, Modifiers::SHIFT),
+    // Issue 17's Edit commands: select all, node types, snapping.
+    (Key::A, Modifiers::COMMAND),
+    (Key::C, Modifiers::SHIFT),
+    (Key::S, Modifiers::SHIFT),
+    (Key::Y, Modifiers::SHIFT),
+    (Key::G, Modifiers::SHIFT),
 ];
 
 const TEXTS: &[&str] = &[
@@ -462,6 +470,15 @@ impl Fuzz {
             }
             13..=14 => {
                 let p = self.curve_point();
+                if self.rng.chance(0.5) {
+                    // The canvas's context menu (a random widget click may then hit it).
+                    self.frame(vec![
+                        Event::PointerMoved(p),
+                        Self::button(p, PointerButton::Secondary, true),
+                    ]);
+                    self.frame(vec![Self::button(p, PointerButton::Secondary, false)]);
+                    return Ev::RightClick(p);
+                }
                 self.click(p);
                 self.click(p);
                 Ev::DoubleClick(p)
@@ -478,6 +495,13 @@ impl Fuzz {
                     a + vec2(self.rng.range(-150.0, 150.0), self.rng.range(-150.0, 150.0))
                 };
                 let moves = 1 + self.rng.below(4);
+                if self.rng.chance(0.2) {
+                    // Alt breaks a smooth node's handle pair.
+                    self.frame(vec![Event::ModifiersChanged(Modifiers::ALT)]);
+                    self.drag(a, b, PointerButton::Primary, moves);
+                    self.frame(vec![Event::ModifiersChanged(Modifiers::NONE)]);
+                    return Ev::AltDrag(a, b);
+                }
                 self.drag(a, b, PointerButton::Primary, moves);
                 Ev::Drag(a, b)
             }
@@ -670,7 +694,7 @@ impl Fuzz {
         if *self.app().doc() != want {
             return Err(format!(
                 "undo from depth {d} to {k} does not give that step's document: {}",
-                doc_diff(&self.app().doc(), &want)
+                doc_diff(self.app().doc(), &want)
             ));
         }
         for _ in k..d {

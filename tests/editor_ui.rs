@@ -135,7 +135,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
 
     let app = h.state();
     // The document: point 4 moved by the pointer's displacement in document units.
-    let moved = bezier_of(&app.doc(), 0);
+    let moved = bezier_of(app.doc(), 0);
     let expect = p4 + (db - da);
     assert!(
         (moved.points()[4] - expect).length() < 1e-9,
@@ -162,7 +162,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let mut pts = bezier_of(&before_doc, 0).points().to_vec();
     pts[4] = moved.points()[4];
     let direct_curve = Bezier::new(pts).expect("bezier");
-    let direct = direct_polyline(&direct_curve, &app.doc().polyline);
+    let direct = direct_polyline(&direct_curve, app.doc().polyline);
     let entry = app.cache.entries[0].as_ref().expect("entry");
     let poly = entry.polyline.as_ref().expect("polyline");
     assert_eq!(poly.vertices, direct.vertices);
@@ -213,7 +213,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
     assert_eq!(
-        h.state().doc(),
+        *h.state().doc(),
         before_doc,
         "undo restores the document exactly"
     );
@@ -226,7 +226,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     );
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
     settle(&mut h);
-    assert_eq!(h.state().doc(), after_doc, "redo re-applies the drag");
+    assert_eq!(*h.state().doc(), after_doc, "redo re-applies the drag");
     assert!(
         h.state().title().ends_with(" •"),
         "unsaved marker: {}",
@@ -265,7 +265,7 @@ fn each_overlay_toggles_and_draws() {
         // Toggle through the side panel's checkbox.
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(id.get(&h.state().doc().overlays), "{id:?} switched on");
+        assert!(id.get(h.state().doc().overlays), "{id:?} switched on");
         let n = count_colour(h.state().scene(), col);
         if id == OverlayId::OsculatingConic {
             assert!(h.state().cache.osculating.is_some());
@@ -273,7 +273,7 @@ fn each_overlay_toggles_and_draws() {
         assert!(n > 0, "{id:?} on draws");
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(!id.get(&h.state().doc().overlays));
+        assert!(!id.get(h.state().doc().overlays));
         assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off again");
     }
     // And the image shows it: the polyline's green appears when it is on.
@@ -344,7 +344,7 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
             settle_jobs(&mut h);
             let eps = h.state().doc().fit.epsilon;
             assert_ne!(eps, x0, "the slider moved ε");
-            let curve = &h.state().doc().curves[0].curve;
+            let curve = h.state().doc().curves[0].curve;
             let tol = Tolerance::Relative(eps);
             let direct = match kind {
                 FitKind::Conic => optimal_conic_spline(curve, tol),
@@ -403,7 +403,7 @@ fn tools_create_the_curves_their_clicks_describe() {
     h.key_press(egui::Key::Enter);
     settle(&mut h);
     assert_eq!(h.state().doc().curves.len(), 1);
-    let b = bezier_of(&h.state().doc(), 0);
+    let b = bezier_of(h.state().doc(), 0);
     assert_eq!(b.degree(), 3);
     for (p, q) in b.points().iter().zip(&expect) {
         assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
@@ -430,7 +430,7 @@ fn tools_create_the_curves_their_clicks_describe() {
     h.key_press(egui::Key::Enter);
     settle(&mut h);
     assert_eq!(h.state().doc().curves.len(), 2);
-    let AnyCurve::Path { path } = &h.state().doc().curves[1].curve else {
+    let AnyCurve::Path { path } = h.state().doc().curves[1].curve else {
         panic!("pen makes a path")
     };
     assert_eq!(path.len(), 2);
@@ -542,14 +542,14 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
             );
         }
     }
-    for it in &app.doc().curves {
+    for it in app.doc().curves {
         for q in it.curve.control_points() {
             let s = xf.pos_on_screen(q);
             assert!(xf.rect.expand(0.5).contains(s), "control point {q} outside");
         }
     }
     // The box touches the margin on one axis (it is framed, not just contained).
-    let (lo, hi) = app.cache.bbox(&app.doc()).expect("bbox");
+    let (lo, hi) = app.cache.bbox(app.doc()).expect("bbox");
     let (a, b) = (xf.pos_on_screen(lo), xf.pos_on_screen(hi));
     let wx = (b.x - a.x).abs();
     let wy = (b.y - a.y).abs();
@@ -721,7 +721,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let app = h.state();
     assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
     // A stroke without corners: the document's B-spline curve kind, curvature continuous.
-    let AnyCurve::BSpline { bspline } = &app.doc().curves[0].curve else {
+    let AnyCurve::BSpline { bspline } = app.doc().curves[0].curve else {
         panic!("the pencil makes a B-spline")
     };
     assert!(conica::app::editor::scene::broken_joints(bspline).is_empty());
@@ -778,7 +778,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
     let direct = optimal_parabolic_spline(&fit.path, Tolerance::Absolute(1.0 / kept.zoom))
         .expect("parabolic spline");
-    let AnyCurve::Path { path } = &h.state().doc().curves[0].curve else {
+    let AnyCurve::Path { path } = h.state().doc().curves[0].curve else {
         panic!("a path")
     };
     assert_eq!(path.segments().len(), direct.count);
@@ -795,7 +795,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         Tolerance::Absolute(1.0 / kept.zoom),
     )
     .expect("conic spline");
-    let AnyCurve::Conic { conic } = &h.state().doc().curves[0].curve else {
+    let AnyCurve::Conic { conic } = h.state().doc().curves[0].curve else {
         panic!("a conic path")
     };
     assert_eq!(conic.pieces().len(), direct.count);
@@ -932,7 +932,7 @@ fn save_as_open_and_export_through_the_file_dialog() {
 
     // Change the document, then open the saved file: the prompt comes first.
     let saved = h.state().doc().curves.clone();
-    let mut b = bezier_of(&h.state().doc(), 0);
+    let mut b = bezier_of(h.state().doc(), 0);
     let before = b.points()[2];
     b.points_mut()[2] += DVec2::new(1.0, 1.0);
     h.state_mut().apply_command(
@@ -1051,7 +1051,7 @@ fn hover_links_canvas_and_plot_and_theme_switches() {
 #[test]
 fn select_nudge_delete_and_elevate() {
     let mut h = harness(EditorApp::new(default_document(), None));
-    let b0 = bezier_of(&h.state().doc(), 0);
+    let b0 = bezier_of(h.state().doc(), 0);
     let p3 = screen(&h, b0.points()[3]);
     click(&mut h, p3);
     assert_eq!(h.state().selection.focus, Some(0));
@@ -1080,7 +1080,7 @@ fn select_nudge_delete_and_elevate() {
     let zoom = h.state().view.zoom();
     h.key_press(egui::Key::ArrowRight);
     h.run_steps(1);
-    let b1 = bezier_of(&h.state().doc(), 0);
+    let b1 = bezier_of(h.state().doc(), 0);
     for i in 0..b0.points().len() {
         let d = b1.points()[i] - b0.points()[i];
         let want = if i == 3 || i == 5 {
@@ -1092,7 +1092,7 @@ fn select_nudge_delete_and_elevate() {
     }
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
+    assert_eq!(bezier_of(h.state().doc(), 0), b0);
 
     // Box select around points 0 and 1 of curve 0 only.
     let (q0, q1) = (screen(&h, b0.points()[0]), screen(&h, b0.points()[1]));
@@ -1107,7 +1107,7 @@ fn select_nudge_delete_and_elevate() {
         .collect();
     assert!(inside.contains(&0) && inside.contains(&1));
     drag(&mut h, lo, hi, 4);
-    assert_eq!(bezier_of(&h.state().doc(), 0), b0, "a box drag moves nothing");
+    assert_eq!(bezier_of(h.state().doc(), 0), b0, "a box drag moves nothing");
     let mut sel = h.state().selection.points_of(0);
     sel.sort_unstable();
     assert_eq!(sel, inside, "the box selects the points inside it");
@@ -1115,7 +1115,7 @@ fn select_nudge_delete_and_elevate() {
     // Delete them: a Bézier with the other points.
     h.key_press(egui::Key::Delete);
     h.run_steps(1);
-    let b2 = bezier_of(&h.state().doc(), 0);
+    let b2 = bezier_of(h.state().doc(), 0);
     let want: Vec<DVec2> = b0
         .points()
         .iter()
@@ -1126,12 +1126,12 @@ fn select_nudge_delete_and_elevate() {
     assert_eq!(b2.points(), want.as_slice());
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
+    assert_eq!(bezier_of(h.state().doc(), 0), b0);
 
     // Elevate the degree: one more point, the same curve.
     h.get_by_label("Elevate degree").click();
     h.run_steps(2);
-    let b3 = bezier_of(&h.state().doc(), 0);
+    let b3 = bezier_of(h.state().doc(), 0);
     assert_eq!(b3.degree(), b0.degree() + 1);
     for k in 0..=20 {
         let t = k as f64 / 20.0;
@@ -1139,7 +1139,7 @@ fn select_nudge_delete_and_elevate() {
     }
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(1);
-    assert_eq!(bezier_of(&h.state().doc(), 0), b0);
+    assert_eq!(bezier_of(h.state().doc(), 0), b0);
 }
 
 /// The ψ(t1) tab: ψ over the golden section's bracket, its smallest value at the optimum the
@@ -1228,7 +1228,7 @@ fn recovery_copy_is_written_offered_and_restored() {
     assert!(h.query_by_label("Recover unsaved work").is_some());
     h.get_by_label("Restore").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc(), changed, "the changed document is back");
+    assert_eq!(*h.state().doc(), changed, "the changed document is back");
     assert!(h.state().history().is_dirty(), "and unsaved");
     assert!(h.query_by_label("Recover unsaved work").is_none());
     assert_eq!(
@@ -1334,7 +1334,7 @@ fn bspline_kind_edit_shows_broken_joints_and_restore_refits() {
     let dir = std::env::temp_dir().join(format!("conica-bspline-svg-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let p = dir.join("b.svg");
-    conica::app::editor::files::export_svg_file(&p, &h.state().doc()).expect("export");
+    conica::app::editor::files::export_svg_file(&p, h.state().doc()).expect("export");
     let text = std::fs::read_to_string(&p).expect("read");
     assert!(text.contains('Q'), "quadratic segments in the path data");
     let (imported, _) = conica::app::editor::files::open_file(&p).expect("import");
@@ -1372,7 +1372,7 @@ fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
     let before = h.state().doc().clone();
     h.state_mut().import_svg(&svg);
     settle(&mut h);
-    let doc = &h.state().doc();
+    let doc = h.state().doc();
     assert_eq!(
         doc.curves.len(),
         before.curves.len() + direct.document.curves.len()
@@ -1392,7 +1392,7 @@ fn import_svg_adds_curves_as_one_step_and_reports_what_was_skipped() {
     }
     // One undo step removes them all.
     h.state_mut().undo();
-    assert_eq!(h.state().doc(), before);
+    assert_eq!(*h.state().doc(), before);
 }
 
 /// File > Export SVG with overlays writes the curves and each overlay shown on the canvas as its
@@ -1446,7 +1446,7 @@ fn import_svg_with_exact_arcs_gives_an_exact_circle() {
     h.state_mut().settings.exact_arcs = true;
     let n = h.state().doc().curves.len();
     h.state_mut().import_svg(&p);
-    let doc = &h.state().doc();
+    let doc = h.state().doc();
     assert_eq!(doc.curves.len(), n + 1);
     let c = &doc.curves[n].curve;
     assert!(matches!(c, AnyCurve::Formula { .. }));
@@ -1465,7 +1465,7 @@ fn empty_canvas_point(h: &Harness<'static, EditorApp>) -> Pos2 {
     let app = h.state();
     let xf = app.view.last.expect("xf");
     let mut pts: Vec<Pos2> = vec![];
-    for it in &app.doc().curves {
+    for it in app.doc().curves {
         pts.extend(
             it.curve
                 .control_points()
@@ -1505,11 +1505,11 @@ fn ctrl_y_and_ctrl_shift_z_redo() {
     ] {
         h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
         h.run_steps(1);
-        assert_eq!(h.state().doc(), before, "Ctrl+Z undoes");
+        assert_eq!(*h.state().doc(), before, "Ctrl+Z undoes");
         assert_eq!(h.state().history().redo_len(), 1);
         h.key_press_modifiers(redo.0, redo.1);
         h.run_steps(1);
-        assert_eq!(h.state().doc(), changed, "{redo:?} redoes");
+        assert_eq!(*h.state().doc(), changed, "{redo:?} redoes");
         assert_eq!(h.state().history().redo_len(), 0);
     }
 }
@@ -1534,7 +1534,7 @@ fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
     assert!((under - grabbed).length() < 1e-9, "{under} vs {grabbed}");
     assert_ne!(h.state().view.centre(), c0);
     assert_eq!(h.state().view.zoom(), z0);
-    assert_eq!(h.state().doc(), doc, "panning edits nothing");
+    assert_eq!(*h.state().doc(), doc, "panning edits nothing");
     assert!(h.state().selection.is_empty(), "and selects nothing");
     // Without space the drag is the select tool's box: the view stays.
     let c1 = h.state().view.centre();
@@ -1558,7 +1558,7 @@ fn space_drag_pans_and_plus_minus_zoom_at_the_cursor() {
         let after = doc_at(&h, p);
         assert!((after - at).length() < 1e-6 / z1, "{key:?}: {at} → {after}");
     }
-    assert_eq!(h.state().doc(), doc);
+    assert_eq!(*h.state().doc(), doc);
 }
 
 /// Issue 15 item 11: a file dropped on the window opens (a project: the document and its path;
@@ -1601,7 +1601,7 @@ fn dropped_files_open_and_ask_before_discarding_changes() {
 
     let mut h = harness(EditorApp::new(default_document(), None));
     drop(&mut h, &proj);
-    assert_eq!(h.state().doc(), written, "the dropped project is open");
+    assert_eq!(*h.state().doc(), written, "the dropped project is open");
     assert_eq!(h.state().document.path.as_deref(), Some(proj.as_path()));
     assert!(h.state().title().contains("dropped.conica.json"));
     assert!(!h.state().history().is_dirty());
@@ -1618,14 +1618,14 @@ fn dropped_files_open_and_ask_before_discarding_changes() {
     let edited = h.state().doc().clone();
     drop(&mut h, &svg);
     assert!(h.query_by_label("Unsaved changes").is_some(), "asks first");
-    assert_eq!(h.state().doc(), edited, "nothing replaced yet");
+    assert_eq!(*h.state().doc(), edited, "nothing replaced yet");
     h.get_by_label("Cancel").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc(), edited, "Cancel keeps the edit");
+    assert_eq!(*h.state().doc(), edited, "Cancel keeps the edit");
     drop(&mut h, &svg);
     h.get_by_label("Discard changes").click();
     h.run_steps(2);
-    let doc = &h.state().doc();
+    let doc = h.state().doc();
     assert_eq!(doc.curves.len(), 1);
     let CurveItem { curve, .. } = &doc.curves[0];
     // The SVG's cubic, y flipped on import.
@@ -1655,7 +1655,7 @@ fn curvature_tab_plots_kappa_against_arc_length() {
     assert_eq!(h.state().settings.plot_tab, PlotTab::Curvature);
     let e = h.state().cache.entries[0].as_ref().expect("entry");
     let data = plot_data(e, PlotTab::Curvature);
-    let b = bezier_of(&h.state().doc(), 0);
+    let b = bezier_of(h.state().doc(), 0);
     assert_eq!(data.line.len(), e.smooth.samples.len());
     assert!(data.line.len() >= 100 && data.points.is_empty());
     let speed = |t: f64| b.derivs(t, 1)[1].length();
@@ -1740,7 +1740,7 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     wait_for_pencil(&mut h);
     let app = h.state();
     assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
-    let AnyCurve::Path { path } = &app.doc().curves[0].curve else {
+    let AnyCurve::Path { path } = app.doc().curves[0].curve else {
         panic!("a cubic path, not {}", app.doc().curves[0].curve.kind_name())
     };
     assert!(path.segments().iter().all(|s| s.degree() == 3));
@@ -1811,7 +1811,7 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             h.run_steps(2);
             let mut want = default_document();
             want.curves[1].visible = false;
-            assert_eq!(h.state().doc(), want, "the edit is back");
+            assert_eq!(*h.state().doc(), want, "the edit is back");
             assert!(h.state().history().is_dirty(), "and unsaved");
             println!("\nRESTORED");
             return;
@@ -1826,7 +1826,7 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             h.get_by_label("Discard all").click();
             h.run_steps(2);
             assert!(h.query_by_label("Recover unsaved work").is_none());
-            assert_eq!(h.state().doc(), default_document());
+            assert_eq!(*h.state().doc(), default_document());
             let store = h.state().files.recovery.clone().expect("store");
             assert!(store.list().expect("list").0.is_empty(), "discarded");
             println!("\nDISCARDED");
@@ -1914,7 +1914,7 @@ fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
         1,
         "the double-click finished the curve"
     );
-    let b = bezier_of(&h.state().doc(), 0);
+    let b = bezier_of(h.state().doc(), 0);
     assert_eq!(b.points().len(), 4);
     for (p, q) in b.points().iter().zip(&expect) {
         assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
@@ -2003,7 +2003,7 @@ fn file_shortcuts_and_open_recent() {
     h.run_steps(2);
     h.get_by_label(&p.display().to_string()).click();
     h.run_steps(2);
-    assert_eq!(h.state().doc(), on_disk, "reopened");
+    assert_eq!(*h.state().doc(), on_disk, "reopened");
     assert_eq!(h.state().document.path.as_deref(), Some(p.as_path()));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -2080,7 +2080,7 @@ fn pencil_refit_is_refused_after_an_edit() {
     let err = h.state().tools.pencil.error.clone().unwrap_or_default();
     assert!(err.contains("edited"), "{err}");
     wait_for_pencil(&mut h);
-    assert_eq!(h.state().doc(), edited, "the edit stands");
+    assert_eq!(*h.state().doc(), edited, "the edit stands");
 }
 
 /// README: the fit controls — unticking "ε relative to the curve's size" makes ε absolute: the

@@ -302,13 +302,15 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     });
     ui.horizontal(|ui| {
-        for (v, name) in [(&mut x, "x"), (&mut y, "y")] {
-            ui.label(name);
-            let r = ui.add(
-                egui::DragValue::new(v)
-                    .speed(1.0 / app.view.zoom())
-                    .max_decimals(12),
-            );
+        for (v, name) in [(&mut x, "x:"), (&mut y, "y:")] {
+            let l = ui.label(name);
+            let r = ui
+                .add(
+                    egui::DragValue::new(v)
+                        .speed(1.0 / app.view.zoom())
+                        .max_decimals(12),
+                )
+                .labelled_by(l.id);
             changed |= r.changed();
             dragging |= r.dragged();
             if r.drag_stopped() {

@@ -1,0 +1,326 @@
+//! Issue 17 (editing like a vector editor), driven through egui_kittest with the wgpu renderer on
+//! the software adapter: node types on paths, the selection across curves, numeric editing,
+//! snapping, and every Edit-menu command with its shortcut, each one undo step.
+#![cfg(feature = "gui")]
+
+use conica::app::document::{CurveItem, Document, NodeKind};
+use conica::app::editor::EditorApp;
+use conica::app::editor::actions::Action;
+use conica::geom::path::Path;
+use conica::geom::{AnyCurve, Bezier};
+use egui::{Event, Modifiers, PointerButton, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::DVec2;
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let mut app = app;
+    app.install_renderer(&render_state);
+    app.settings.show_plots = false;
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_pixels_per_point(1.0)
+        .with_max_steps(40)
+        .renderer(renderer)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run_steps(3);
+    h
+}
+
+fn screen(h: &Harness<'static, EditorApp>, p: DVec2) -> Pos2 {
+    h.state().view.last.expect("canvas shown").pos_on_screen(p)
+}
+
+fn doc_at(h: &Harness<'static, EditorApp>, p: Pos2) -> DVec2 {
+    h.state().view.last.expect("canvas shown").pos_in_doc(p)
+}
+
+fn button(h: &mut Harness<'static, EditorApp>, p: Pos2, pressed: bool, modifiers: Modifiers) {
+    h.event(Event::PointerButton {
+        pos: p,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers,
+    });
+}
+
+fn click(h: &mut Harness<'static, EditorApp>, p: Pos2) {
+    h.hover_at(p);
+    h.run_steps(1);
+    button(h, p, true, Modifiers::NONE);
+    h.run_steps(1);
+    button(h, p, false, Modifiers::NONE);
+    h.run_steps(2);
+}
+
+/// A drag from a to b in `n` moves, with `modifiers` held.
+fn drag_with(h: &mut Harness<'static, EditorApp>, a: Pos2, b: Pos2, n: usize, modifiers: Modifiers) {
+    h.event(Event::ModifiersChanged(modifiers));
+    h.hover_at(a);
+    h.run_steps(1);
+    button(h, a, true, modifiers);
+    h.run_steps(1);
+    for k in 1..=n {
+        let f = k as f32 / n as f32;
+        h.hover_at(a + (b - a) * f);
+        h.run_steps(1);
+    }
+    button(h, b, false, modifiers);
+    h.run_steps(1);
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    h.run_steps(2);
+}
+
+fn drag(h: &mut Harness<'static, EditorApp>, a: Pos2, b: Pos2, n: usize) {
+    drag_with(h, a, b, n, Modifiers::NONE);
+}
+
+fn points(h: &Harness<'static, EditorApp>, ci: usize) -> Vec<DVec2> {
+    h.state().doc().curves[ci].curve.control_points()
+}
+
+/// A path of two cubics meeting at anchor (0, 0) (control point 3) whose handles 2 and 4 are
+/// collinear with lengths 3 and 5: a smooth node by its geometry.
+fn smooth_path_doc() -> Document {
+    let v = DVec2::new;
+    let dir = v(0.8, 0.6);
+    let a = v(0.0, 0.0);
+    let s1 = Bezier::new(vec![v(-10.0, -4.0), v(-8.0, 3.0), a - 3.0 * dir, a]).expect("c1");
+    let s2 = Bezier::new(vec![a, a + 5.0 * dir, v(8.0, -3.0), v(10.0, 2.0)]).expect("c2");
+    let path = Path::from_beziers(vec![s1, s2], false).expect("path");
+    let mut doc = Document::default();
+    doc.overlays.aal_polyline = false;
+    doc.overlays.fit = false;
+    doc.overlays.control_polygon = true;
+    doc.curves.push(CurveItem::new("smooth path", path.into()));
+    doc
+}
+
+fn collinearity(a: DVec2, h1: DVec2, h2: DVec2) -> f64 {
+    let (u, v) = (h1 - a, h2 - a);
+    u.perp_dot(v).abs() / (u.length() * v.length())
+}
+
+/// Issue 17 test 1: dragging one handle of a smooth node turns the other (the three points
+/// collinear to 1e-12, the other handle's length kept); symmetric keeps both lengths equal;
+/// corner moves one handle only; Alt breaks a smooth pair (the node becomes a corner). Each drag
+/// and each type change is one undo step.
+#[test]
+fn node_types_drive_the_opposite_handle() {
+    let mut h = harness(EditorApp::new(smooth_path_doc(), None));
+    let p0 = points(&h, 0);
+    let (a, opp_len) = (p0[3], (p0[4] - p0[3]).length());
+    // The inferred node type is smooth: the anchor is drawn as a circle.
+    assert_eq!(
+        conica::app::editor::scene::marker_shapes(&h.state().doc().curves[0])[3].0,
+        conica::render::MarkerShape::Circle
+    );
+
+    // Smooth: drag handle 2.
+    let undo0 = h.state().history().undo_len();
+    let from = screen(&h, p0[2]);
+    let to = from + egui::vec2(-25.0, 40.0);
+    drag(&mut h, from, to, 5);
+    let p1 = points(&h, 0);
+    let want = p0[2] + (doc_at(&h, to) - doc_at(&h, from));
+    assert!((p1[2] - want).length() < 1e-9, "the handle follows the pointer");
+    assert_eq!(p1[3], a, "the anchor stays");
+    assert!(collinearity(a, p1[2], p1[4]) <= 1e-12, "collinear");
+    assert!((p1[2] - a).dot(p1[4] - a) < 0.0, "on opposite sides");
+    assert!(
+        ((p1[4] - a).length() - opp_len).abs() <= 1e-12 * opp_len,
+        "the other handle keeps its length"
+    );
+    assert_ne!(p1[4], p0[4], "the other handle turned");
+    assert_eq!(h.state().history().undo_len(), undo0 + 1, "one drag, one step");
+
+    // Symmetric: select the anchor, Shift+Y (the handles become mirror images), then drag.
+    click(&mut h, screen(&h, a));
+    assert!(h.state().selection.has_point(0, 3));
+    h.key_press_modifiers(Modifiers::SHIFT, egui::Key::Y);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Symmetric);
+    assert_eq!(h.state().history().undo_len(), undo0 + 2);
+    let p2 = points(&h, 0);
+    assert!(((p2[2] - a).length() - (p2[4] - a).length()).abs() < 1e-12);
+    let from = screen(&h, p2[4]);
+    drag(&mut h, from, from + egui::vec2(30.0, 10.0), 4);
+    let p3 = points(&h, 0);
+    assert_eq!(p3[2], 2.0 * a - p3[4], "mirrored");
+    assert_eq!(h.state().history().undo_len(), undo0 + 3);
+
+    // Corner: Shift+C, then a drag moves one handle only.
+    click(&mut h, screen(&h, a));
+    h.key_press_modifiers(Modifiers::SHIFT, egui::Key::C);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Corner);
+    let from = screen(&h, p3[4]);
+    drag(&mut h, from, from + egui::vec2(0.0, 30.0), 3);
+    let p4 = points(&h, 0);
+    assert_eq!(p4[2], p3[2], "a corner's other handle stays");
+    assert_ne!(p4[4], p3[4]);
+
+    // Alt breaks a smooth pair: smooth again (Shift+S aligns), then an Alt drag.
+    click(&mut h, screen(&h, a));
+    h.key_press_modifiers(Modifiers::SHIFT, egui::Key::S);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Smooth);
+    let p5 = points(&h, 0);
+    assert!(collinearity(a, p5[2], p5[4]) <= 1e-12, "Shift+S aligns the handles");
+    let steps = h.state().history().undo_len();
+    let from = screen(&h, p5[2]);
+    drag_with(&mut h, from, from + egui::vec2(0.0, -35.0), 3, Modifiers::ALT);
+    let p6 = points(&h, 0);
+    assert_eq!(p6[4], p5[4], "Alt: the other handle stays");
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Corner);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+    // One undo brings back the smooth node and its handle together.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(points(&h, 0), p5);
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Smooth);
+}
+
+fn three_curves_doc() -> Document {
+    let mut doc = Document::default();
+    doc.overlays.aal_polyline = false;
+    doc.overlays.fit = false;
+    doc.overlays.control_polygon = true;
+    for k in 0..3 {
+        let dx = 12.0 * f64::from(k);
+        let b = Bezier::new(vec![
+            DVec2::new(dx, 0.0),
+            DVec2::new(dx + 3.0, 6.0),
+            DVec2::new(dx + 6.0, -2.0),
+            DVec2::new(dx + 9.0, 1.0),
+        ])
+        .expect("bezier");
+        doc.curves.push(CurveItem::new(format!("c{k}"), b.into()));
+    }
+    doc
+}
+
+/// Issue 17 test 2: a box over three curves selects the points of all three (those inside the
+/// box on screen); Ctrl+A then Delete empties the document in one undo step, and undo brings it
+/// back exactly.
+#[test]
+fn box_select_across_curves_select_all_delete_and_undo() {
+    let mut h = harness(EditorApp::new(three_curves_doc(), None));
+    let before = h.state().doc().clone();
+    // A band through the lower half of every curve, starting and ending on empty canvas.
+    let xf = h.state().view.last.expect("canvas");
+    let lo = screen(&h, DVec2::new(-2.0, 1.5));
+    let hi = screen(&h, DVec2::new(35.0, -4.0));
+    let band = egui::Rect::from_two_pos(lo, hi);
+    drag(&mut h, lo, hi, 5);
+    let mut want = Vec::new();
+    for (ci, it) in before.curves.iter().enumerate() {
+        for (i, p) in it.curve.control_points().iter().enumerate() {
+            if band.contains(xf.pos_on_screen(*p)) {
+                want.push((ci, i));
+            }
+        }
+    }
+    let got: Vec<(usize, usize)> = h.state().selection.points().collect();
+    assert_eq!(got, want);
+    for ci in 0..3 {
+        assert!(got.iter().any(|&(c, _)| c == ci), "curve {ci} has points in the box");
+    }
+    assert_eq!(h.state().doc(), &before, "a box drag moves nothing");
+
+    // Ctrl+A selects every curve; Delete removes them all in one step; undo restores exactly.
+    let steps = h.state().history().undo_len();
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    assert_eq!(h.state().selection.curves().collect::<Vec<_>>(), vec![0, 1, 2]);
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    assert!(h.state().doc().curves.is_empty());
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc(), &before, "undo restores the document exactly");
+    // Esc deselects.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    assert!(!h.state().selection.is_empty());
+    h.key_press(egui::Key::Escape);
+    h.run_steps(1);
+    assert!(h.state().selection.is_empty());
+}
+
+/// Issue 17 test 6: typing x and y of the selected point moves it exactly there (one undo step
+/// each); with snapping on, a dragged point lands exactly on a node of the canvas's grid.
+#[test]
+fn numeric_edit_is_exact_and_snapping_lands_on_the_grid() {
+    let mut h = harness(EditorApp::new(three_curves_doc(), None));
+    let p = points(&h, 1)[2];
+    click(&mut h, screen(&h, p));
+    assert!(h.state().selection.has_point(1, 2));
+    let steps = h.state().history().undo_len();
+    h.get_by_label("x:").set_value_accesskit(17.125_432_1);
+    h.run_steps(2);
+    h.get_by_label("y:").set_value_accesskit(-3.000_000_7);
+    h.run_steps(2);
+    let q = points(&h, 1)[2];
+    assert_eq!(q, DVec2::new(17.125_432_1, -3.000_000_7));
+    assert_eq!(h.state().history().undo_len(), steps + 2);
+    for (i, (a, b)) in points(&h, 1).iter().zip(h.state().doc().curves[1].curve.control_points()).enumerate() {
+        assert_eq!(*a, b, "point {i}");
+    }
+
+    // Snapping: Shift+G turns it on; a drag ends exactly on a grid node of the spacing the
+    // canvas draws (render::grid_spacing at this zoom, 12 px minimum).
+    h.key_press_modifiers(Modifiers::SHIFT, egui::Key::G);
+    h.run_steps(1);
+    assert!(h.state().settings.snap);
+    let from = screen(&h, q);
+    drag(&mut h, from, from + egui::vec2(23.3, -17.7), 4);
+    let r = points(&h, 1)[2];
+    let s = conica::render::grid_spacing(h.state().view.zoom(), 12.0);
+    assert_eq!(r.x, (r.x / s).round() * s, "x on the grid (spacing {s})");
+    assert_eq!(r.y, (r.y / s).round() * s, "y on the grid (spacing {s})");
+    assert!((r - q).length() > 0.0, "it moved");
+}
+
+/// Issue 17 test 7: every Edit-menu command is in the menu with its shortcut shown, and each
+/// that changes the document is one undo step.
+#[test]
+fn every_edit_command_is_in_the_menu_with_its_shortcut() {
+    let mut h = harness(EditorApp::new(smooth_path_doc(), None));
+    h.get_by_label("Edit").click();
+    h.run_steps(2);
+    let ctx = h.ctx.clone();
+    for a in Action::ALL {
+        let sc = ctx.format_shortcut(&a.shortcut());
+        assert!(!sc.is_empty(), "{a:?} has a shortcut");
+        let label = a.label();
+        let found = h.query_all_by_label_contains(label).next().is_some();
+        assert!(found, "{label} is in the Edit menu");
+        let with_sc = h
+            .query_all_by_label_contains(&sc)
+            .next()
+            .is_some();
+        assert!(with_sc, "the shortcut {sc} of {label} is shown");
+    }
+    h.key_press(egui::Key::Escape);
+    h.run_steps(1);
+    // One undo step each: select the anchor, run each node type from the menu.
+    let a = points(&h, 0)[3];
+    click(&mut h, screen(&h, a));
+    for a in Action::NODES {
+        let steps = h.state().history().undo_len();
+        h.get_by_label("Edit").click();
+        h.run_steps(2);
+        h.get_by_label_contains(a.label()).click();
+        h.run_steps(2);
+        assert_eq!(h.state().history().undo_len(), steps + 1, "{a:?}: one step");
+    }
+    assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Symmetric);
+    assert!(matches!(h.state().doc().curves[0].curve, AnyCurve::Path { .. }));
+}
