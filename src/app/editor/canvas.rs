@@ -339,27 +339,29 @@ impl EditorApp {
             let Some(e) = e.as_ref().filter(|_| it.visible) else {
                 continue;
             };
-            let mut note = |topic, full: &str| {
+            let mut note = |topic, err: Option<&derived::DerivedError>, full: String| {
                 notes.push(CanvasNote {
                     curve: ci,
                     topic,
-                    short: short_reason(topic, full),
-                    full: full.to_string(),
+                    short: short_reason(topic, err),
+                    full,
                 });
             };
             if wants_polyline && let Some(err) = &e.poly.error {
-                note(NoteTopic::Polyline, err);
+                note(NoteTopic::Polyline, Some(err), err.to_string());
             }
             if ov.fit
                 && let Some(err) = &e.fit.error
             {
-                note(NoteTopic::Fit, err);
+                note(NoteTopic::Fit, Some(err), err.to_string());
             }
             if e.simplified() {
                 note(
                     NoteTopic::Drawing,
+                    None,
                     "this curve needs more vertices at this zoom than the canvas draws per \
-                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)",
+                     frame: it is drawn with a coarser tolerance (zoom in or out to refine)"
+                        .into(),
                 );
             }
         }

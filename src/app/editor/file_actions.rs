@@ -86,7 +86,7 @@ impl EditorApp {
                 }
                 self.show_import_report(p, report);
             }
-            Err(e) => self.status = Some(e),
+            Err(e) => self.status = Some(e.to_string()),
         }
     }
 
@@ -218,39 +218,40 @@ impl EditorApp {
 
     /// Writes the curvature data of the selected (else the first visible) curve as CSV
     /// ([`crate::app::curvature_csv`]), with the document's polyline settings.
-    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_csv(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
+        let doc = self.document.doc();
         let item = self
             .selection
-            .curve
-            .and_then(|i| self.document.doc().curves.get(i))
-            .or_else(|| self.document.doc().curves.iter().find(|c| c.visible))
-            .ok_or_else(|| "no curve to export".to_string())?;
+            .focus
+            .and_then(|i| doc.curves.get(i))
+            .or_else(|| doc.curves.iter().find(|c| c.visible))
+            .ok_or(files::FilesError::NoCurve)?;
         let p = crate::geom::aal::affine_arc_length_polyline(
             &item.curve,
-            &crate::app::layers::aal_params(&self.document.doc().polyline),
+            &crate::app::layers::aal_params(&doc.polyline),
         );
         let text = crate::app::curvature_csv::curvature_csv(&item.curve, 1000, p.as_ref().ok());
-        crate::app::fileio::atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())
+        Ok(crate::app::fileio::atomic_write(path, text.as_bytes())?)
     }
 
     /// Renders the canvas's current scene and view offscreen (the same pipelines) into a PNG
     /// of the canvas's size, written atomically.
-    pub fn export_png(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn export_png(&self, path: &std::path::Path) -> Result<(), files::FilesError> {
         let size = self
-            .last_xf
+            .view
+            .last
             .map(|x| x.rect.size())
             .unwrap_or(egui::vec2(1280.0, 800.0));
         let (w, h) = (
             size.x.round().max(1.0) as u32,
             size.y.round().max(1.0) as u32,
         );
-        let mut r = crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+        let mut r = crate::render::OffscreenRenderer::new()?;
         let bg = Palette::of(self.settings.theme).background;
-        let img = r
-            .render(&self.drawn.scene, &Camera::new(self.view.camera.centre, self.view.camera.zoom), w, h, bg)
-            .map_err(|e| e.to_string())?;
-        let bytes = crate::render::encode_png(&img).map_err(|e| e.to_string())?;
-        crate::app::fileio::atomic_write(path, &bytes).map_err(|e| e.to_string())
+        let cam = Camera::new(self.view.centre(), self.view.zoom());
+        let img = r.render(&self.drawn.scene, &cam, w, h, bg)?;
+        let bytes = crate::render::encode_png(&img)?;
+        Ok(crate::app::fileio::atomic_write(path, &bytes)?)
     }
 
     /// Acts on a file chosen in a dialog.

@@ -22,12 +22,11 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
 };
-
 
 /// The spline fit of one curve (`geom::conic_spline`, Ghosh–Petitjean–Vegter) with its arcs
 /// sampled for drawing.
@@ -51,7 +50,7 @@ pub fn fit_tolerance(settings: &FitSettings) -> Tolerance {
 
 /// The optimal parabolic or conic spline of `curve` within the settings' ε
 /// (`optimal_parabolic_spline` / `optimal_conic_spline`, exactly as `geom` computes it).
-pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, String> {
+pub fn fit_derived(curve: &AnyCurve, settings: &FitSettings) -> Result<FitDerived, DerivedError> {
     fit_derived_observed(curve, settings, &mut |_| true)
 }
 
@@ -62,11 +61,10 @@ pub fn fit_derived_observed(
     curve: &AnyCurve,
     settings: &FitSettings,
     observe: &mut dyn FnMut(f64) -> bool,
-) -> Result<FitDerived, String> {
+) -> Result<FitDerived, DerivedError> {
     let tol = fit_tolerance(settings);
     let kind = crate::app::layers::spline_kind(settings.kind);
-    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)
-        .map_err(|e| e.to_string())?;
+    let spline = optimal_spline_observed(curve, tol, kind, &SplineOptions::default(), observe)?;
     let arcs = spline
         .arcs
         .iter()
@@ -100,9 +98,9 @@ pub struct PsiDerived {
 pub const PSI_POINTS: usize = 48;
 
 /// Evaluates ψ(t1) of piece 0 at [`PSI_POINTS`] + 1 values around its optimum.
-pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, String> {
+pub fn psi_derived(curve: &AnyCurve, poly: &PolylineDerived) -> Result<PsiDerived, DerivedError> {
     let pieces = &poly.aal.pieces;
-    let first = pieces.first().ok_or("no polyline piece")?;
+    let first = pieces.first().ok_or(DerivedError::NoPolylinePiece)?;
     // Around the optimum: a tenth of the golden section's initial bracket on each side (further
     // out the construction often leaves the curve and ψ is undefined).
     let (b0, b1) = first.golden.initial_bracket;

@@ -39,12 +39,31 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
 };
 
+/// Why a derived result (polyline, fit, ψ plot) is missing: shown in its place.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DerivedError {
+    /// The geometry refused the curve (`geom`'s kind and data).
+    #[error(transparent)]
+    Geom(#[from] GeomError),
+    /// The curve does not evaluate at a parameter (its formula or range).
+    #[error(
+        "the curve is not defined at t = {t:.6} (a coordinate or a derivative is not a finite \
+         number): change its formula or its range"
+    )]
+    Undefined {
+        /// The first parameter found where it does not evaluate.
+        t: f64,
+    },
+    /// The polyline has no piece to plot ψ(t1) of.
+    #[error("no polyline piece")]
+    NoPolylinePiece,
+}
 
 /// What a curve's view flattening is made for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -274,7 +293,7 @@ impl DerivedCache {
                 }
                 _ => 1.0,
             };
-            let undefined = e.smooth.undefined_at.map(undefined_message);
+            let undefined = e.smooth.undefined_at.map(|t| DerivedError::Undefined { t });
             changed |= match (&poly_want, &undefined) {
                 (Some(w), Some(msg)) => e.poly.fail(w.clone(), msg.clone()),
                 _ => e

@@ -23,12 +23,11 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
 };
-
 
 /// The affine arc length polyline of one curve (`geom::aal`, Käferböck section 4) and its
 /// discrete invariants.
@@ -90,9 +89,8 @@ pub fn polyline_derived(
     curve: &AnyCurve,
     settings: &PolylineSettings,
     samples: &[Sample],
-) -> Result<PolylineDerived, String> {
-    let aal =
-        affine_arc_length_polyline(curve, &aal_params(settings)).map_err(|e| e.to_string())?;
+) -> Result<PolylineDerived, DerivedError> {
+    let aal = affine_arc_length_polyline(curve, &aal_params(settings))?;
     let vertices = aal.vertices.clone();
     Ok(PolylineDerived {
         settings: settings.clone(),

@@ -22,12 +22,11 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
 };
-
 
 /// Where a slot's computation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -53,8 +52,8 @@ pub struct Slot<K, R> {
     /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
-    pub error: Option<String>,
-    worker: Worker<(Result<R, String>, f64)>,
+    pub error: Option<DerivedError>,
+    worker: Worker<(Result<R, DerivedError>, f64)>,
     queued: Option<K>,
     last_ms: f64,
     /// Completed computations (synchronous or background).
@@ -84,7 +83,7 @@ where
     K: Clone + PartialEq + Send + 'static,
     R: Send + 'static,
 {
-    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, String>) {
+    fn start(&mut self, key: K, compute: fn(&K, &JobCtl) -> Result<R, DerivedError>) {
         self.worker.submit(move |ctl| {
             let t0 = Instant::now();
             let r = compute(&key, ctl);
@@ -108,7 +107,7 @@ where
         want: Option<K>,
         policy: BackgroundPolicy,
         cost_ratio: f64,
-        compute: fn(&K, &JobCtl) -> Result<R, String>,
+        compute: fn(&K, &JobCtl) -> Result<R, DerivedError>,
     ) -> bool {
         let mut changed = false;
         let Some(want) = want else {
@@ -182,20 +181,20 @@ where
         changed
     }
 
-    /// Brings the slot to `want` with the error `msg` instead of computing it (its input is
+    /// Brings the slot to `want` with the error `err` instead of computing it (its input is
     /// known to have no result). Returns true when the value or error changed.
-    pub fn fail(&mut self, want: K, msg: String) -> bool {
-        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&msg) {
+    pub fn fail(&mut self, want: K, err: DerivedError) -> bool {
+        if self.key.as_ref() == Some(&want) && self.error.as_ref() == Some(&err) {
             return false;
         }
         self.worker.supersede();
         self.queued = None;
         self.key = Some(want);
-        self.set(Err(msg));
+        self.set(Err(err));
         true
     }
 
-    fn set(&mut self, r: Result<R, String>) {
+    fn set(&mut self, r: Result<R, DerivedError>) {
         self.runs += 1;
         match r {
             Ok(v) => {
@@ -233,11 +232,11 @@ where
 
 pub(super) type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
 
-pub(super) fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, String> {
+pub(super) fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, DerivedError> {
     polyline_derived(&k.0, &k.1, &k.2.0.samples)
 }
 
-pub(super) fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, String> {
+pub(super) fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, DerivedError> {
     // Progress is the fraction of the domain covered by accepted arcs; a newer request cancels.
     fit_derived_observed(&k.0, &k.1, &mut |f| {
         ctl.set_progress(f as f32);
@@ -245,7 +244,10 @@ pub(super) fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<F
     })
 }
 
-pub(super) fn compute_psi(k: &(AnyCurve, ById<PolylineDerived>), _ctl: &JobCtl) -> Result<PsiDerived, String> {
+pub(super) fn compute_psi(
+    k: &(AnyCurve, ById<PolylineDerived>),
+    _ctl: &JobCtl,
+) -> Result<PsiDerived, DerivedError> {
     psi_derived(&k.0, &k.1.0)
 }
 
@@ -259,6 +261,7 @@ impl<T> PartialEq for ById<T> {
     }
 }
 
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -268,7 +271,7 @@ mod tests {
     static CALLS: [AtomicUsize; 8] = [const { AtomicUsize::new(0) }; 8];
 
     /// Sleeps `k.0` ms, counts the call for `k.1`, returns `k.1`.
-    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, String> {
+    fn slow(k: &(u64, usize), _: &JobCtl) -> Result<usize, DerivedError> {
         CALLS[k.1].fetch_add(1, Ordering::SeqCst);
         std::thread::sleep(Duration::from_millis(k.0));
         Ok(k.1)
@@ -323,17 +326,17 @@ mod tests {
 
     #[test]
     fn an_error_replaces_the_value_by_its_message() {
-        fn fails(_: &u8, _: &JobCtl) -> Result<u8, String> {
-            Err("no".into())
+        fn fails(_: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
+            Err(DerivedError::NoPolylinePiece)
         }
-        fn ok(k: &u8, _: &JobCtl) -> Result<u8, String> {
+        fn ok(k: &u8, _: &JobCtl) -> Result<u8, DerivedError> {
             Ok(*k)
         }
         let mut s: Slot<u8, u8> = Slot::default();
         s.update(Some(1), BackgroundPolicy::Never, 1.0, ok);
         s.update(Some(2), BackgroundPolicy::Never, 1.0, fails);
         assert!(s.value.is_none());
-        assert_eq!(s.error.as_deref(), Some("no"));
+        assert_eq!(s.error, Some(DerivedError::NoPolylinePiece));
         s.update(Some(3), BackgroundPolicy::Never, 1.0, ok);
         assert_eq!(s.value.as_deref(), Some(&3));
         assert!(s.error.is_none());

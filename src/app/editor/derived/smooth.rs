@@ -22,7 +22,7 @@ use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
     euclidean_evolute, osculating_conic, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, ParamCurve, det};
+use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
 use crate::render::Region;
 use crate::render::flatten::{
     FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
@@ -150,13 +150,6 @@ pub fn curve_size(curve: &AnyCurve) -> f64 {
     if d.is_finite() { d } else { 0.0 }
 }
 
-/// The message for a curve that does not evaluate at `t`.
-pub fn undefined_message(t: f64) -> String {
-    format!(
-        "the curve is not defined at t = {t:.6} (a coordinate or a derivative is not a finite \
-         number): change its formula or its range"
-    )
-}
 
 /// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
 pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {
