@@ -438,12 +438,25 @@ impl EditorApp {
 
         self.hover.plot_link = self.hover.link.take();
         egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
-        egui::Panel::bottom("conica-status").show(ui, |ui| panels::status_bar(self, ui));
+        let status_view = panels::StatusView::of(self);
+        egui::Panel::bottom("conica-status")
+            .show(ui, |ui| panels::status_bar(ui, &status_view, &mut self.status));
         if self.settings.show_plots {
-            egui::Panel::bottom("conica-plots")
+            let ci = self.selection.focus.unwrap_or(0);
+            let entry = self.cache.entries.get(ci).and_then(|e| e.as_ref());
+            let (tab, theme, link) = (
+                &mut self.settings.plot_tab,
+                self.settings.theme,
+                self.hover.plot_link,
+            );
+            let hover = egui::Panel::bottom("conica-plots")
                 .resizable(true)
                 .default_size(220.0)
-                .show(ui, |ui| panels::plot_panel(self, ui));
+                .show(ui, |ui| panels::plot_panel(ui, tab, theme, entry, ci, link))
+                .inner;
+            if hover.is_some() {
+                self.hover.link = hover;
+            }
         }
         if self.settings.show_side_panel {
             egui::Panel::left("conica-side")

@@ -162,18 +162,50 @@ pub fn action_button(app: &EditorApp, ui: &mut egui::Ui, a: Action) -> Option<Ac
     ui.add_enabled(a.enabled(app), b).clicked().then_some(a)
 }
 
-/// The status bar: cursor coordinates, zoom, background progress, frame time, messages.
-pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// What the status bar shows (it borrows nothing else of the editor).
+#[derive(Debug, Clone, Copy)]
+pub struct StatusView {
+    /// The pointer in the document.
+    pub cursor: Option<glam::DVec2>,
+    /// Logical px per unit.
+    pub zoom: f64,
+    /// The active tool.
+    pub tool: ToolKind,
+    /// Background work: `Some(fraction)` while running (0: unknown).
+    pub progress: Option<f32>,
+    /// The mean frame time, when shown.
+    pub frame_ms: Option<f64>,
+}
+
+impl StatusView {
+    /// The status of `app`.
+    pub fn of(app: &EditorApp) -> Self {
+        StatusView {
+            cursor: app.hover.cursor_doc,
+            zoom: app.view.zoom(),
+            tool: app.tools.active,
+            progress: app.cache.progress(),
+            frame_ms: app
+                .settings
+                .show_frame_time
+                .then_some(app.frame_stats.mean_ms),
+        }
+    }
+}
+
+/// The status bar: cursor coordinates, zoom, background progress, frame time, the message (a
+/// click dismisses it).
+pub fn status_bar(ui: &mut egui::Ui, v: &StatusView, status: &mut Option<String>) {
     ui.horizontal(|ui| {
-        match app.hover.cursor_doc {
+        match v.cursor {
             Some(p) => ui.monospace(format!("x {:>10.4}  y {:>10.4}", p.x, p.y)),
             None => ui.monospace("x —  y —"),
         };
         ui.separator();
-        ui.monospace(format!("zoom {:.3} px/unit", app.view.zoom()));
+        ui.monospace(format!("zoom {:.3} px/unit", v.zoom));
         ui.separator();
-        ui.label(app.tools.active.label());
-        if let Some(p) = app.cache.progress() {
+        ui.label(v.tool.label());
+        if let Some(p) = v.progress {
             ui.separator();
             if p > 0.0 {
                 ui.add(
@@ -188,11 +220,11 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ui.label("computing…");
             }
         }
-        if app.settings.show_frame_time {
+        if let Some(ms) = v.frame_ms {
             ui.separator();
-            ui.monospace(format!("frame {:.2} ms", app.frame_stats.mean_ms));
+            ui.monospace(format!("frame {ms:.2} ms"));
         }
-        if let Some(s) = app.status.clone() {
+        if let Some(s) = status.clone() {
             ui.separator();
             // One line, cut with "…" at the bar's edge; the whole message on hover; a click
             // dismisses it.
@@ -207,36 +239,30 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 )
                 .on_hover_text(format!("{text}\n(click to dismiss)"));
             if r.clicked() {
-                app.status = None;
+                *status = None;
             }
         }
     });
 }
 
-/// The plot panel with its tabs.
-pub fn plot_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// The plot panel with its tabs, for the curve in focus (`ci`); returns the plot's hover link.
+pub fn plot_panel(
+    ui: &mut egui::Ui,
+    tab: &mut PlotTab,
+    theme: ThemeKind,
+    entry: Option<&super::derived::CurveEntry>,
+    ci: usize,
+    link: Option<super::plots::HoverLink>,
+) -> Option<super::plots::HoverLink> {
     ui.horizontal(|ui| {
         for t in PlotTab::ALL {
-            ui.selectable_value(&mut app.settings.plot_tab, t, t.label());
+            ui.selectable_value(tab, t, t.label());
         }
     });
-    let ci = app.selection.focus.unwrap_or(0);
-    let entry = app.cache.entries.get(ci).and_then(|e| e.as_ref());
-    let pal = Palette::of(app.settings.theme);
+    let pal = Palette::of(theme);
     let line = to_color32(pal.curve);
     let pts = to_color32(pal.overlay(OverlayId::AalPolyline));
-    let hover = plots::show_plot(
-        ui,
-        entry,
-        ci,
-        app.settings.plot_tab,
-        app.hover.plot_link,
-        line,
-        pts,
-    );
-    if hover.is_some() {
-        app.hover.link = hover;
-    }
+    plots::show_plot(ui, entry, ci, *tab, link, line, pts)
 }
 
 fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
