@@ -10,6 +10,7 @@ use conica::geom::path::Path;
 use conica::geom::{AnyCurve, Bezier};
 use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::Harness;
+use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use glam::DVec2;
 
@@ -297,16 +298,14 @@ fn every_edit_command_is_in_the_menu_with_its_shortcut() {
     h.run_steps(2);
     let ctx = h.ctx.clone();
     for a in Action::ALL {
+        // A menu button's accessible label is its text and its shortcut text.
         let sc = ctx.format_shortcut(&a.shortcut());
         assert!(!sc.is_empty(), "{a:?} has a shortcut");
-        let label = a.label();
-        let found = h.query_all_by_label_contains(label).next().is_some();
-        assert!(found, "{label} is in the Edit menu");
-        let with_sc = h
-            .query_all_by_label_contains(&sc)
-            .next()
-            .is_some();
-        assert!(with_sc, "the shortcut {sc} of {label} is shown");
+        let label = format!("{} {sc}", a.label());
+        assert!(
+            h.query_by_role_and_label(Role::Button, &label).is_some(),
+            "the Edit menu has \"{label}\""
+        );
     }
     h.key_press(egui::Key::Escape);
     h.run_steps(1);
@@ -317,7 +316,9 @@ fn every_edit_command_is_in_the_menu_with_its_shortcut() {
         let steps = h.state().history().undo_len();
         h.get_by_label("Edit").click();
         h.run_steps(2);
-        h.get_by_label_contains(a.label()).click();
+        let sc = h.ctx.format_shortcut(&a.shortcut());
+        h.get_by_role_and_label(Role::Button, &format!("{} {sc}", a.label()))
+            .click();
         h.run_steps(2);
         assert_eq!(h.state().history().undo_len(), steps + 1, "{a:?}: one step");
     }
