@@ -36,7 +36,7 @@ impl EditorApp {
         }
     }
 
-    fn perform(&mut self, action: files::Discarding) {
+    pub(super) fn perform(&mut self, action: files::Discarding) {
         match action {
             files::Discarding::New => self.load_document(Document::default(), None),
             files::Discarding::Default => self.load_document(default_document(), None),
@@ -156,12 +156,14 @@ impl EditorApp {
     /// Opens the in-app file dialog.
     pub fn open_dialog(&mut self, purpose: files::Purpose) {
         let dir = self
+            .document
             .path
             .as_ref()
             .and_then(|p| p.parent().map(PathBuf::from))
             .or_else(|| std::env::current_dir().ok())
             .unwrap_or_else(|| PathBuf::from("."));
         let stem = self
+            .document
             .path
             .as_ref()
             .and_then(|p| p.file_name())
@@ -337,7 +339,7 @@ impl EditorApp {
     }
 
     /// Dialogs, prompts, drag-and-drop, the close request and recovery copies.
-    fn file_ui(&mut self, ctx: &egui::Context) {
+    pub(super) fn file_ui(&mut self, ctx: &egui::Context) {
         if let Some(p) = &mut self.glyph_picker
             && let Some(action) = p.show(ctx)
         {

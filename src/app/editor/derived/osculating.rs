@@ -6,7 +6,8 @@ use glam::DVec2;
 
 use std::time::Instant;
 
-use super::worker::{JobCtl, Worker};
+use super::*;
+use crate::app::editor::worker::{JobCtl, Worker};
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;

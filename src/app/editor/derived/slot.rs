@@ -7,7 +7,8 @@ use glam::DVec2;
 
 use std::time::Instant;
 
-use super::worker::{JobCtl, Worker};
+use super::*;
+use crate::app::editor::worker::{JobCtl, Worker};
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
 use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
 use crate::geom::bspline::QuadraticBSpline;
@@ -48,7 +49,7 @@ pub const SYNC_BUDGET_MS: f64 = 8.0;
 /// job still occupies the worker thread, only the newest request waits (no pile-up of threads).
 #[derive(Debug)]
 pub struct Slot<K, R> {
-    key: Option<K>,
+    pub(super) key: Option<K>,
     /// The last good result (kept while a newer request is computed; `None` after an error).
     pub value: Option<Arc<R>>,
     /// The last error (the newest request's).
