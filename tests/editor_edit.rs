@@ -8,9 +8,9 @@ use conica::app::editor::EditorApp;
 use conica::app::editor::actions::Action;
 use conica::geom::path::Path;
 use conica::geom::{AnyCurve, Bezier};
+use egui::accesskit::Role;
 use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::Harness;
-use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use glam::DVec2;
 
@@ -60,7 +60,13 @@ fn click(h: &mut Harness<'static, EditorApp>, p: Pos2) {
 }
 
 /// A drag from a to b in `n` moves, with `modifiers` held.
-fn drag_with(h: &mut Harness<'static, EditorApp>, a: Pos2, b: Pos2, n: usize, modifiers: Modifiers) {
+fn drag_with(
+    h: &mut Harness<'static, EditorApp>,
+    a: Pos2,
+    b: Pos2,
+    n: usize,
+    modifiers: Modifiers,
+) {
     h.event(Event::ModifiersChanged(modifiers));
     h.hover_at(a);
     h.run_steps(1);
@@ -129,7 +135,10 @@ fn node_types_drive_the_opposite_handle() {
     drag(&mut h, from, to, 5);
     let p1 = points(&h, 0);
     let want = p0[2] + (doc_at(&h, to) - doc_at(&h, from));
-    assert!((p1[2] - want).length() < 1e-9, "the handle follows the pointer");
+    assert!(
+        (p1[2] - want).length() < 1e-9,
+        "the handle follows the pointer"
+    );
     assert_eq!(p1[3], a, "the anchor stays");
     assert!(collinearity(a, p1[2], p1[4]) <= 1e-12, "collinear");
     assert!((p1[2] - a).dot(p1[4] - a) < 0.0, "on opposite sides");
@@ -138,7 +147,11 @@ fn node_types_drive_the_opposite_handle() {
         "the other handle keeps its length"
     );
     assert_ne!(p1[4], p0[4], "the other handle turned");
-    assert_eq!(h.state().history().undo_len(), undo0 + 1, "one drag, one step");
+    assert_eq!(
+        h.state().history().undo_len(),
+        undo0 + 1,
+        "one drag, one step"
+    );
 
     // Symmetric: select the anchor, Shift+Y (the handles become mirror images), then drag.
     click(&mut h, screen(&h, a));
@@ -172,10 +185,19 @@ fn node_types_drive_the_opposite_handle() {
     h.run_steps(2);
     assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Smooth);
     let p5 = points(&h, 0);
-    assert!(collinearity(a, p5[2], p5[4]) <= 1e-12, "Shift+S aligns the handles");
+    assert!(
+        collinearity(a, p5[2], p5[4]) <= 1e-12,
+        "Shift+S aligns the handles"
+    );
     let steps = h.state().history().undo_len();
     let from = screen(&h, p5[2]);
-    drag_with(&mut h, from, from + egui::vec2(0.0, -35.0), 3, Modifiers::ALT);
+    drag_with(
+        &mut h,
+        from,
+        from + egui::vec2(0.0, -35.0),
+        3,
+        Modifiers::ALT,
+    );
     let p6 = points(&h, 0);
     assert_eq!(p6[4], p5[4], "Alt: the other handle stays");
     assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Corner);
@@ -230,7 +252,10 @@ fn box_select_across_curves_select_all_delete_and_undo() {
     let got: Vec<(usize, usize)> = h.state().selection.points().collect();
     assert_eq!(got, want);
     for ci in 0..3 {
-        assert!(got.iter().any(|&(c, _)| c == ci), "curve {ci} has points in the box");
+        assert!(
+            got.iter().any(|&(c, _)| c == ci),
+            "curve {ci} has points in the box"
+        );
     }
     assert_eq!(h.state().doc(), &before, "a box drag moves nothing");
 
@@ -238,14 +263,21 @@ fn box_select_across_curves_select_all_delete_and_undo() {
     let steps = h.state().history().undo_len();
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
     h.run_steps(1);
-    assert_eq!(h.state().selection.curves().collect::<Vec<_>>(), vec![0, 1, 2]);
+    assert_eq!(
+        h.state().selection.curves().collect::<Vec<_>>(),
+        vec![0, 1, 2]
+    );
     h.key_press(egui::Key::Delete);
     h.run_steps(2);
     assert!(h.state().doc().curves.is_empty());
     assert_eq!(h.state().history().undo_len(), steps + 1);
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().doc(), &before, "undo restores the document exactly");
+    assert_eq!(
+        h.state().doc(),
+        &before,
+        "undo restores the document exactly"
+    );
     // Esc deselects.
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
     h.run_steps(1);
@@ -271,7 +303,11 @@ fn numeric_edit_is_exact_and_snapping_lands_on_the_grid() {
     let q = points(&h, 1)[2];
     assert_eq!(q, DVec2::new(17.125_432_1, -3.000_000_7));
     assert_eq!(h.state().history().undo_len(), steps + 2);
-    for (i, (a, b)) in points(&h, 1).iter().zip(h.state().doc().curves[1].curve.control_points()).enumerate() {
+    for (i, (a, b)) in points(&h, 1)
+        .iter()
+        .zip(h.state().doc().curves[1].curve.control_points())
+        .enumerate()
+    {
         assert_eq!(*a, b, "point {i}");
     }
 
@@ -323,5 +359,8 @@ fn every_edit_command_is_in_the_menu_with_its_shortcut() {
         assert_eq!(h.state().history().undo_len(), steps + 1, "{a:?}: one step");
     }
     assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Symmetric);
-    assert!(matches!(h.state().doc().curves[0].curve, AnyCurve::Path { .. }));
+    assert!(matches!(
+        h.state().doc().curves[0].curve,
+        AnyCurve::Path { .. }
+    ));
 }

@@ -316,7 +316,8 @@ impl Fuzz {
 
     fn canvas(&self) -> egui::Rect {
         self.app()
-            .view.last
+            .view
+            .last
             .map(|x| x.rect)
             .unwrap_or(egui::Rect::from_min_size(pos2(0.0, 0.0), vec2(W, H)))
     }

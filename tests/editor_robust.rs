@@ -99,7 +99,8 @@ fn wheel_zoom_to_the_cap_over_every_curve_kind() {
         // The scene is cut to the view region (the viewport with one viewport of margin): every
         // vertex the GPU sees lies within a few viewports of the view.
         let region = app.cache.view_region.expect("view region");
-        let size = DVec2::new(f64::from(xf.rect.width()), f64::from(xf.rect.height())) / app.view.zoom();
+        let size =
+            DVec2::new(f64::from(xf.rect.width()), f64::from(xf.rect.height())) / app.view.zoom();
         // (Made at most a factor 2 of zoom ago.)
         assert!(region.size().x <= 6.01 * size.x && region.size().y <= 6.01 * size.y);
         for s in &app.scene().strokes {

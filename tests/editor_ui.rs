@@ -761,7 +761,14 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     // Re-fit with a finer accuracy: more control points, one undo step.
     h.state_mut().tools.pencil.options.accuracy_px = 0.2;
     refit_and_wait(&mut h);
-    let n2 = h.state().tools.pencil.kept.as_ref().expect("kept").control_points;
+    let n2 = h
+        .state()
+        .tools
+        .pencil
+        .kept
+        .as_ref()
+        .expect("kept")
+        .control_points;
     assert!(n2 > n1, "finer accuracy, more control points: {n1} → {n2}");
     // Re-fit as the optimal parabolic spline: its arcs, exactly those geom computes for the
     // same stroke and tolerances.
@@ -1107,7 +1114,11 @@ fn select_nudge_delete_and_elevate() {
         .collect();
     assert!(inside.contains(&0) && inside.contains(&1));
     drag(&mut h, lo, hi, 4);
-    assert_eq!(bezier_of(h.state().doc(), 0), b0, "a box drag moves nothing");
+    assert_eq!(
+        bezier_of(h.state().doc(), 0),
+        b0,
+        "a box drag moves nothing"
+    );
     let mut sel = h.state().selection.points_of(0);
     sel.sort_unstable();
     assert_eq!(sel, inside, "the box selects the points inside it");
@@ -1741,7 +1752,10 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     let app = h.state();
     assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
     let AnyCurve::Path { path } = app.doc().curves[0].curve else {
-        panic!("a cubic path, not {}", app.doc().curves[0].curve.kind_name())
+        panic!(
+            "a cubic path, not {}",
+            app.doc().curves[0].curve.kind_name()
+        )
     };
     assert!(path.segments().iter().all(|s| s.degree() == 3));
     for w in path.segments().windows(2) {
@@ -1919,7 +1933,10 @@ fn double_click_finishes_a_bezier_question_mark_helps_and_pinch_zooms() {
     for (p, q) in b.points().iter().zip(&expect) {
         assert!((*p - *q).length() < 1e-12, "{p} vs {q}");
     }
-    assert!(h.state().tools.bezier.points.is_empty(), "the tool starts afresh");
+    assert!(
+        h.state().tools.bezier.points.is_empty(),
+        "the tool starts afresh"
+    );
 
     assert!(!h.state().show_help);
     h.key_press(egui::Key::Questionmark);
@@ -2103,7 +2120,10 @@ fn fit_absolute_toggle_and_read_outs() {
     assert_eq!(fit_count(&h, 0), Some(rel.count));
     h.get_by_label("ε relative to the curve's size").click();
     settle_jobs(&mut h);
-    assert!(!h.state().doc().fit.relative, "the checkbox made ε absolute");
+    assert!(
+        !h.state().doc().fit.relative,
+        "the checkbox made ε absolute"
+    );
     let abs = optimal_conic_spline(&curve, Tolerance::Absolute(1e-3)).expect("fit");
     assert_ne!(
         abs.count, rel.count,

@@ -158,7 +158,11 @@ pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String>
         }
     }
     if !(app.view.zoom().is_finite() && app.view.zoom() > 0.0 && app.view.centre().is_finite()) {
-        return Err(format!("view {} at zoom {}", app.view.centre(), app.view.zoom()));
+        return Err(format!(
+            "view {} at zoom {}",
+            app.view.centre(),
+            app.view.zoom()
+        ));
     }
     let data = SceneData::build(app.scene());
     if !data.fits(limits.max_buffer_size) {

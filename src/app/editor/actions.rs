@@ -48,7 +48,11 @@ impl Action {
     ];
 
     /// The node-type actions.
-    pub const NODES: [Action; 3] = [Action::NodeCorner, Action::NodeSmooth, Action::NodeSymmetric];
+    pub const NODES: [Action; 3] = [
+        Action::NodeCorner,
+        Action::NodeSmooth,
+        Action::NodeSymmetric,
+    ];
 
     /// The menu label.
     pub fn label(self) -> &'static str {

@@ -6,8 +6,6 @@
 
 use std::sync::Arc;
 
-use glam::DVec2;
-
 use super::plots::{HoverLink, PlotTab};
 use super::scene::{self, SceneExtras};
 use super::theme::{self, Palette, ThemeKind};
@@ -335,7 +333,13 @@ impl EditorApp {
             || ov.bspline
             || ov.chaikin_levels > 0;
         let mut notes = Vec::new();
-        for (ci, (it, e)) in self.doc().curves.iter().zip(&self.cache.entries).enumerate() {
+        for (ci, (it, e)) in self
+            .doc()
+            .curves
+            .iter()
+            .zip(&self.cache.entries)
+            .enumerate()
+        {
             let Some(e) = e.as_ref().filter(|_| it.visible) else {
                 continue;
             };

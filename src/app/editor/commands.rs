@@ -121,7 +121,10 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
             // Rebuild the path with point i (in `control_points` numbering) moved.
             let mut segs: Vec<Bezier> = path.segments().to_vec();
             let closed = path.is_closed();
-            let last: usize = segs.iter().map(|s| s.points().len().saturating_sub(1)).sum();
+            let last: usize = segs
+                .iter()
+                .map(|s| s.points().len().saturating_sub(1))
+                .sum();
             // A closed path's first and last points are one point: moving one moves both.
             let twin = match i {
                 0 if closed => Some(last),

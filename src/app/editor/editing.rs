@@ -54,7 +54,8 @@ impl DocState {
 
     /// Applies one edit.
     pub fn apply(&mut self, e: Edit) -> Result<(), CommandError> {
-        self.history.apply(&mut self.doc, e.command, e.kind, e.label)
+        self.history
+            .apply(&mut self.doc, e.command, e.kind, e.label)
     }
 
     /// Applies several commands as one undo step (all or nothing).
@@ -63,7 +64,11 @@ impl DocState {
     }
 
     /// Applies a command as its own undo step.
-    pub fn apply_command(&mut self, command: Command, label: &'static str) -> Result<(), CommandError> {
+    pub fn apply_command(
+        &mut self,
+        command: Command,
+        label: &'static str,
+    ) -> Result<(), CommandError> {
         self.apply(Edit {
             command,
             kind: EditKind::Discrete,

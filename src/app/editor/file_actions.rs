@@ -50,8 +50,10 @@ impl EditorApp {
                     // Loading discarded the previous document's copy (which may have been this
                     // one): write the recovered document's copy again at once.
                     if let Some(store) = &self.files.recovery
-                        && let Err(e) =
-                            store.write(&files::FileState::key(self.document.path.as_deref()), self.document.doc())
+                        && let Err(e) = store.write(
+                            &files::FileState::key(self.document.path.as_deref()),
+                            self.document.doc(),
+                        )
                     {
                         self.status = Some(format!("cannot write the recovery copy: {e}"));
                     }
@@ -479,4 +481,5 @@ impl EditorApp {
             self.document.history().revision(),
             self.document.history().is_dirty(),
         );
-    }}
+    }
+}

@@ -281,7 +281,11 @@ impl EditorApp {
             .map(|n| n.to_string_lossy().into_owned())
             .or_else(|| self.document.source_name.clone())
             .unwrap_or_else(|| "Untitled".into());
-        let dot = if self.history().is_dirty() { " •" } else { "" };
+        let dot = if self.history().is_dirty() {
+            " •"
+        } else {
+            ""
+        };
         format!("Conica — {name}{dot}")
     }
 
@@ -439,8 +443,9 @@ impl EditorApp {
         self.hover.plot_link = self.hover.link.take();
         egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
         let status_view = panels::StatusView::of(self);
-        egui::Panel::bottom("conica-status")
-            .show(ui, |ui| panels::status_bar(ui, &status_view, &mut self.status));
+        egui::Panel::bottom("conica-status").show(ui, |ui| {
+            panels::status_bar(ui, &status_view, &mut self.status)
+        });
         if self.settings.show_plots {
             let ci = self.selection.focus.unwrap_or(0);
             let entry = self.cache.entries.get(ci).and_then(|e| e.as_ref());
@@ -475,7 +480,11 @@ impl EditorApp {
             self.document.doc().curves.len(),
         );
 
-        if let Some(e) = self.tools.formula.show(&ctx, self.document.doc().curves.len()) {
+        if let Some(e) = self
+            .tools
+            .formula
+            .show(&ctx, self.document.doc().curves.len())
+        {
             let idx = self.document.doc().curves.len();
             self.apply(e);
             self.selection.select_curve(idx, false);
@@ -564,7 +573,6 @@ impl EditorApp {
             }
         }
     }
-
 }
 
 impl eframe::App for EditorApp {

@@ -284,7 +284,10 @@ mod tests {
             Bezier::new(vec![p(5.0, 0.0), p(6.0, 0.0), p(7.0, 1.0), p(8.0, 0.0)]).expect("c"),
         ];
         if closed {
-            segs.push(Bezier::new(vec![p(8.0, 0.0), p(8.0, -3.0), p(-1.0, -1.0), p(0.0, 0.0)]).expect("c"));
+            segs.push(
+                Bezier::new(vec![p(8.0, 0.0), p(8.0, -3.0), p(-1.0, -1.0), p(0.0, 0.0)])
+                    .expect("c"),
+            );
         }
         Path::from_beziers(segs, closed).expect("path")
     }
@@ -296,7 +299,11 @@ mod tests {
         assert_eq!(t.points, 9);
         assert_eq!(t.anchors, vec![0, 3, 5, 8]);
         assert_eq!(t.role(3), Role::Anchor(1));
-        assert_eq!(t.role(4), Role::Free, "a quadratic's control point pairs with nothing");
+        assert_eq!(
+            t.role(4),
+            Role::Free,
+            "a quadratic's control point pairs with nothing"
+        );
         assert_eq!(
             t.role(2),
             Role::Handle {
@@ -340,8 +347,10 @@ mod tests {
         let (hin, hout) = (DVec2::new(0.0, 2.5), DVec2::new(2.0, 3.0));
         for kind in [NodeKind::Smooth, NodeKind::Symmetric] {
             let (i, o) = align_handles(kind, a, hin, hout).expect("aligned");
-            let seg1 = Bezier::new(vec![DVec2::new(-3.0, 0.0), DVec2::new(-2.0, 1.0), i, a]).expect("c");
-            let seg2 = Bezier::new(vec![a, o, DVec2::new(4.0, 1.0), DVec2::new(5.0, 0.0)]).expect("c");
+            let seg1 =
+                Bezier::new(vec![DVec2::new(-3.0, 0.0), DVec2::new(-2.0, 1.0), i, a]).expect("c");
+            let seg2 =
+                Bezier::new(vec![a, o, DVec2::new(4.0, 1.0), DVec2::new(5.0, 0.0)]).expect("c");
             let p = Path::from_beziers(vec![seg1, seg2], false).expect("path");
             let t = Topology::of(&p);
             assert_eq!(infer_nodes(&p, &t)[1], kind);

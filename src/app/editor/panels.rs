@@ -3,12 +3,12 @@
 //! document; every change they make is a command.
 
 use super::EditorApp;
+use super::actions::Action;
 use super::commands::{Command, EditKind};
 use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
-use super::actions::Action;
 use super::tools::{Edit, ToolKind};
 use crate::app::document::FitKind;
 use crate::geom::AnyCurve;
@@ -280,7 +280,10 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             ToolKind::Pen,
             ToolKind::Pencil,
         ] {
-            if ui.selectable_label(app.tools.active == t, t.label()).clicked() {
+            if ui
+                .selectable_label(app.tools.active == t, t.label())
+                .clicked()
+            {
                 app.set_tool(t);
             }
         }
@@ -311,7 +314,10 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut pts: Vec<(usize, usize, glam::DVec2)> = Vec::new();
     for (ci, idx) in app.selection.moved_points(doc) {
         let cps = doc.curves[ci].curve.control_points();
-        pts.extend(idx.into_iter().filter_map(|i| cps.get(i).map(|p| (ci, i, *p))));
+        pts.extend(
+            idx.into_iter()
+                .filter_map(|i| cps.get(i).map(|p| (ci, i, *p))),
+        );
     }
     if pts.is_empty() {
         return;

@@ -263,7 +263,8 @@ pub fn build_scene(
                 let shapes = marker_shapes(item);
                 for (i, p) in cp.iter().enumerate() {
                     let sel = extras.selected_points.binary_search(&(ci, i)).is_ok();
-                    let (shape, size) = shapes.get(i).copied().unwrap_or((MarkerShape::Square, 7.0));
+                    let (shape, size) =
+                        shapes.get(i).copied().unwrap_or((MarkerShape::Square, 7.0));
                     let mut m = Marker::new(
                         *p,
                         shape,

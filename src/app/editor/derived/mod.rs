@@ -5,7 +5,6 @@
 //! [`SYNC_BUDGET_MS`]; the last good result stays until the new one is ready, and a superseded
 //! result is dropped.
 
-
 mod fit;
 mod osculating;
 mod polyline;
@@ -22,28 +21,12 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
-use std::time::Instant;
-
-use super::worker::{JobCtl, Worker};
 use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
-use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
-};
-use crate::geom::critical::critical_points;
-use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
-};
-use crate::geom::invariants::{
-    CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
-    euclidean_evolute, osculating_conic, smooth_affine_evolute,
-};
-use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
+use crate::geom::aal::default_samples;
+use crate::geom::discrete::osculating_conics;
+use crate::geom::{AnyCurve, GeomError, ParamCurve};
 use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
+use crate::render::flatten::{ViewFlattening, doc_tolerance, flatten_visible};
 
 /// Why a derived result (polyline, fit, ψ plot) is missing: shown in its place.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

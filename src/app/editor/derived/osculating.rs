@@ -1,32 +1,10 @@
 //! The osculating conic at the marker, with its read-outs.
 
-use std::sync::Arc;
-
 use glam::DVec2;
 
-use std::time::Instant;
-
 use super::*;
-use crate::app::editor::worker::{JobCtl, Worker};
-use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
-use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
-};
-use crate::geom::critical::critical_points;
-use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
-};
-use crate::geom::invariants::{
-    CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
-    euclidean_evolute, osculating_conic, smooth_affine_evolute,
-};
-use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
-use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
+use crate::geom::invariants::{affine_curvature, euclidean_curvature, osculating_conic};
+use crate::geom::{AnyCurve, ConicKind, ParamCurve};
 
 /// The osculating conic at a marker, with its read-outs.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,33 +2,14 @@
 //! derived from it: discrete normals, ξ_i, the quadratic B-spline and Chaikin levels, the
 //! discrete osculating conics.
 
-use std::sync::Arc;
-
 use glam::DVec2;
 
-use std::time::Instant;
-
 use super::*;
-use crate::app::editor::worker::{JobCtl, Worker};
-use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
+use crate::app::document::PolylineSettings;
+use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline};
 use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
-};
-use crate::geom::critical::critical_points;
-use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
-};
-use crate::geom::invariants::{
-    CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
-    euclidean_evolute, osculating_conic, smooth_affine_evolute,
-};
-use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
-use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
+use crate::geom::discrete::{OsculatingConics, affine_evolute, chaikin, discrete_affine_normals};
+use crate::geom::{AnyCurve, Conic, ConicKind};
 
 /// The affine arc length polyline of one curve (`geom::aal`, Käferböck section 4) and its
 /// discrete invariants.
@@ -104,7 +85,6 @@ pub fn polyline_derived(
         aal,
     })
 }
-
 
 /// Relative area tolerance for the discrete osculating conics of the polyline (`geom::aal`
 /// builds A_i equal to rounding; quadruples across a piece boundary fail it).

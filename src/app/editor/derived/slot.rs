@@ -3,31 +3,12 @@
 
 use std::sync::Arc;
 
-use glam::DVec2;
-
 use std::time::Instant;
 
 use super::*;
+use crate::app::document::{FitSettings, PolylineSettings};
 use crate::app::editor::worker::{JobCtl, Worker};
-use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
-use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
-};
-use crate::geom::critical::critical_points;
-use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
-};
-use crate::geom::invariants::{
-    CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
-    euclidean_evolute, osculating_conic, smooth_affine_evolute,
-};
-use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
-use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
+use crate::geom::AnyCurve;
 
 /// Where a slot's computation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -233,11 +214,17 @@ where
 
 pub(super) type PolyKey = (AnyCurve, PolylineSettings, ById<SmoothDerived>);
 
-pub(super) fn compute_polyline(k: &PolyKey, _ctl: &JobCtl) -> Result<PolylineDerived, DerivedError> {
+pub(super) fn compute_polyline(
+    k: &PolyKey,
+    _ctl: &JobCtl,
+) -> Result<PolylineDerived, DerivedError> {
     polyline_derived(&k.0, &k.1, &k.2.0.samples)
 }
 
-pub(super) fn compute_fit(k: &(AnyCurve, FitSettings), ctl: &JobCtl) -> Result<FitDerived, DerivedError> {
+pub(super) fn compute_fit(
+    k: &(AnyCurve, FitSettings),
+    ctl: &JobCtl,
+) -> Result<FitDerived, DerivedError> {
     // Progress is the fraction of the domain covered by accepted arcs; a newer request cancels.
     fit_derived_observed(&k.0, &k.1, &mut |f| {
         ctl.set_progress(f as f32);
@@ -261,7 +248,6 @@ impl<T> PartialEq for ById<T> {
         Arc::ptr_eq(&self.0, &other.0)
     }
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -1,34 +1,15 @@
 //! A curve's smooth overlays: parameter samples with s, r, κ, k, the comb, evolutes, inflections
 //! and sextactic points (everything independent of the polyline settings and of the view).
 
-use std::sync::Arc;
-
 use glam::DVec2;
 
-use std::time::Instant;
-
-use super::*;
-use crate::app::editor::worker::{JobCtl, Worker};
-use crate::app::document::{Document, FitKind, FitSettings, PolylineSettings};
-use crate::geom::aal::{AalParams, AalPolyline, affine_arc_length_polyline, default_samples};
-use crate::geom::bspline::QuadraticBSpline;
-use crate::geom::conic_spline::{
-    ArcType, ConicSpline, SplineOptions, Tolerance, optimal_spline_observed,
-};
 use crate::geom::critical::critical_points;
-use crate::geom::discrete::{
-    OsculatingConics, affine_evolute, chaikin, discrete_affine_normals, osculating_conics,
-};
 use crate::geom::invariants::{
     CombTooth, affine_curvature, affine_frame, curvature_comb, euclidean_curvature,
-    euclidean_evolute, osculating_conic, smooth_affine_evolute,
+    euclidean_evolute, smooth_affine_evolute,
 };
-use crate::geom::{AnyCurve, Conic, ConicKind, GeomError, ParamCurve, det};
-use crate::render::Region;
-use crate::render::flatten::{
-    FlattenError, ViewFlattening, doc_tolerance, flatten_samples, flatten_visible,
-};
-
+use crate::geom::{AnyCurve, ParamCurve, det};
+use crate::render::flatten::{FlattenError, flatten_samples};
 
 /// Parameter samples per curve for plots and sampled overlays.
 pub const PLOT_SAMPLES: usize = 400;
@@ -90,7 +71,6 @@ pub struct SmoothDerived {
     pub bbox: (DVec2, DVec2),
 }
 
-
 /// Splits a sampled locus into drawable pieces: undefined points, points farther than 50·size
 /// from `centre`, and jumps longer than `size` break it.
 pub(super) fn split_pieces(
@@ -150,7 +130,6 @@ pub fn curve_size(curve: &AnyCurve) -> f64 {
     let d = (hi - lo).length();
     if d.is_finite() { d } else { 0.0 }
 }
-
 
 /// Computes a curve's smooth overlays (`comb_density`: the number of teeth).
 pub fn smooth_derived(curve: &AnyCurve, comb_density: usize) -> SmoothDerived {

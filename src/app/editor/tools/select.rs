@@ -7,10 +7,10 @@
 use glam::DVec2;
 
 use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
+use crate::app::document::Document;
 use crate::app::editor::commands::{Command, EditKind};
 use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of, opposite_handle};
 use crate::app::editor::selection::Selection;
-use crate::app::document::Document;
 use crate::geom::AnyCurve;
 use crate::geom::{Bezier, ParamCurve};
 
