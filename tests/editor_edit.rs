@@ -154,7 +154,8 @@ fn node_types_drive_the_opposite_handle() {
     );
 
     // Symmetric: select the anchor, Shift+Y (the handles become mirror images), then drag.
-    click(&mut h, screen(&h, a));
+    let at = screen(&h, a);
+    click(&mut h, at);
     assert!(h.state().selection.has_point(0, 3));
     h.key_press_modifiers(Modifiers::SHIFT, egui::Key::Y);
     h.run_steps(2);
@@ -169,7 +170,8 @@ fn node_types_drive_the_opposite_handle() {
     assert_eq!(h.state().history().undo_len(), undo0 + 3);
 
     // Corner: Shift+C, then a drag moves one handle only.
-    click(&mut h, screen(&h, a));
+    let at = screen(&h, a);
+    click(&mut h, at);
     h.key_press_modifiers(Modifiers::SHIFT, egui::Key::C);
     h.run_steps(2);
     assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Corner);
@@ -180,7 +182,8 @@ fn node_types_drive_the_opposite_handle() {
     assert_ne!(p4[4], p3[4]);
 
     // Alt breaks a smooth pair: smooth again (Shift+S aligns), then an Alt drag.
-    click(&mut h, screen(&h, a));
+    let at = screen(&h, a);
+    click(&mut h, at);
     h.key_press_modifiers(Modifiers::SHIFT, egui::Key::S);
     h.run_steps(2);
     assert_eq!(h.state().doc().curves[0].nodes[1], NodeKind::Smooth);
@@ -293,7 +296,8 @@ fn box_select_across_curves_select_all_delete_and_undo() {
 fn numeric_edit_is_exact_and_snapping_lands_on_the_grid() {
     let mut h = harness(EditorApp::new(three_curves_doc(), None));
     let p = points(&h, 1)[2];
-    click(&mut h, screen(&h, p));
+    let at = screen(&h, p);
+    click(&mut h, at);
     assert!(h.state().selection.has_point(1, 2));
     let steps = h.state().history().undo_len();
     h.get_by_label("x:").set_value_accesskit(17.125_432_1);
@@ -347,7 +351,8 @@ fn every_edit_command_is_in_the_menu_with_its_shortcut() {
     h.run_steps(1);
     // One undo step each: select the anchor, run each node type from the menu.
     let a = points(&h, 0)[3];
-    click(&mut h, screen(&h, a));
+    let at = screen(&h, a);
+    click(&mut h, at);
     for a in Action::NODES {
         let steps = h.state().history().undo_len();
         h.get_by_label("Edit").click();

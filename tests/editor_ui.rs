@@ -162,7 +162,7 @@ fn drag_moves_polyline_and_plot_and_undo_is_one_step() {
     let mut pts = bezier_of(&before_doc, 0).points().to_vec();
     pts[4] = moved.points()[4];
     let direct_curve = Bezier::new(pts).expect("bezier");
-    let direct = direct_polyline(&direct_curve, app.doc().polyline);
+    let direct = direct_polyline(&direct_curve, &app.doc().polyline);
     let entry = app.cache.entries[0].as_ref().expect("entry");
     let poly = entry.polyline.as_ref().expect("polyline");
     assert_eq!(poly.vertices, direct.vertices);
@@ -265,7 +265,7 @@ fn each_overlay_toggles_and_draws() {
         // Toggle through the side panel's checkbox.
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(id.get(h.state().doc().overlays), "{id:?} switched on");
+        assert!(id.get(&h.state().doc().overlays), "{id:?} switched on");
         let n = count_colour(h.state().scene(), col);
         if id == OverlayId::OsculatingConic {
             assert!(h.state().cache.osculating.is_some());
@@ -273,7 +273,7 @@ fn each_overlay_toggles_and_draws() {
         assert!(n > 0, "{id:?} on draws");
         h.get_by_label(id.label()).click();
         settle(&mut h);
-        assert!(!id.get(h.state().doc().overlays));
+        assert!(!id.get(&h.state().doc().overlays));
         assert_eq!(count_colour(h.state().scene(), col), 0, "{id:?} off again");
     }
     // And the image shows it: the polyline's green appears when it is on.
@@ -344,7 +344,7 @@ fn epsilon_slider_changes_the_fit_count_like_geom() {
             settle_jobs(&mut h);
             let eps = h.state().doc().fit.epsilon;
             assert_ne!(eps, x0, "the slider moved ε");
-            let curve = h.state().doc().curves[0].curve;
+            let curve = &h.state().doc().curves[0].curve;
             let tol = Tolerance::Relative(eps);
             let direct = match kind {
                 FitKind::Conic => optimal_conic_spline(curve, tol),
@@ -430,7 +430,7 @@ fn tools_create_the_curves_their_clicks_describe() {
     h.key_press(egui::Key::Enter);
     settle(&mut h);
     assert_eq!(h.state().doc().curves.len(), 2);
-    let AnyCurve::Path { path } = h.state().doc().curves[1].curve else {
+    let AnyCurve::Path { path } = &h.state().doc().curves[1].curve else {
         panic!("pen makes a path")
     };
     assert_eq!(path.len(), 2);
@@ -542,7 +542,7 @@ fn zoom_keeps_cursor_point_and_fit_frames_everything() {
             );
         }
     }
-    for it in app.doc().curves {
+    for it in &app.doc().curves {
         for q in it.curve.control_points() {
             let s = xf.pos_on_screen(q);
             assert!(xf.rect.expand(0.5).contains(s), "control point {q} outside");
@@ -721,7 +721,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let app = h.state();
     assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
     // A stroke without corners: the document's B-spline curve kind, curvature continuous.
-    let AnyCurve::BSpline { bspline } = app.doc().curves[0].curve else {
+    let AnyCurve::BSpline { bspline } = &app.doc().curves[0].curve else {
         panic!("the pencil makes a B-spline")
     };
     assert!(conica::app::editor::scene::broken_joints(bspline).is_empty());
@@ -785,7 +785,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
     let fit = conica::geom::stroke::fit_stroke(&kept.samples, &opts).expect("fit");
     let direct = optimal_parabolic_spline(&fit.path, Tolerance::Absolute(1.0 / kept.zoom))
         .expect("parabolic spline");
-    let AnyCurve::Path { path } = h.state().doc().curves[0].curve else {
+    let AnyCurve::Path { path } = &h.state().doc().curves[0].curve else {
         panic!("a path")
     };
     assert_eq!(path.segments().len(), direct.count);
@@ -802,7 +802,7 @@ fn pencil_stroke_makes_one_curve_undo_and_refit() {
         Tolerance::Absolute(1.0 / kept.zoom),
     )
     .expect("conic spline");
-    let AnyCurve::Conic { conic } = h.state().doc().curves[0].curve else {
+    let AnyCurve::Conic { conic } = &h.state().doc().curves[0].curve else {
         panic!("a conic path")
     };
     assert_eq!(conic.pieces().len(), direct.count);
@@ -1476,7 +1476,7 @@ fn empty_canvas_point(h: &Harness<'static, EditorApp>) -> Pos2 {
     let app = h.state();
     let xf = app.view.last.expect("xf");
     let mut pts: Vec<Pos2> = vec![];
-    for it in app.doc().curves {
+    for it in &app.doc().curves {
         pts.extend(
             it.curve
                 .control_points()
@@ -1751,7 +1751,7 @@ fn pencil_cubic_path_output_is_the_smoothing_spline() {
     wait_for_pencil(&mut h);
     let app = h.state();
     assert_eq!(app.doc().curves.len(), 1, "{:?}", app.tools.pencil.error);
-    let AnyCurve::Path { path } = app.doc().curves[0].curve else {
+    let AnyCurve::Path { path } = &app.doc().curves[0].curve else {
         panic!(
             "a cubic path, not {}",
             app.doc().curves[0].curve.kind_name()
