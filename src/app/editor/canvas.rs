@@ -181,7 +181,7 @@ impl EditorApp {
                     if let egui::Event::MouseWheel { unit, delta, .. } = ev {
                         match unit {
                             egui::MouseWheelUnit::Point => {
-                                self.view.pan_screen(-delta);
+                                self.view.pan_screen(delta);
                             }
                             _ => {
                                 let f = 1.2f64.powf(f64::from(delta.y));
