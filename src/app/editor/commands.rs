@@ -107,6 +107,15 @@ pub enum Command {
 #[error("command does not apply to this document: {0}")]
 pub struct CommandError(pub String);
 
+/// The points of `curve` moved to `to` (in order); see [`Command::moving`].
+pub fn moved_curve(curve: &AnyCurve, to: &[(usize, DVec2)]) -> Result<AnyCurve, CommandError> {
+    let mut c = curve.clone();
+    for &(i, p) in to {
+        set_point(&mut c, i, p)?;
+    }
+    Ok(c)
+}
+
 fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandError> {
     match curve {
         AnyCurve::Bezier { bezier } => {
@@ -172,6 +181,34 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
 }
 
 impl Command {
+    /// The command that moves points `(index, from, to)` of curve `ci`: [`Command::MovePoints`],
+    /// or for a conic path (whose joint moves recompute the arcs' shapes, so that moving back
+    /// need not give the same bits) a [`Command::SetCurve`] with the whole curve before and
+    /// after, so that undo is exact. `None` when the move is refused.
+    pub fn moving(curve: &AnyCurve, ci: usize, moves: Vec<(usize, DVec2, DVec2)>) -> Option<Self> {
+        match curve {
+            AnyCurve::Conic { .. } => {
+                let to: Vec<(usize, DVec2)> = moves.iter().map(|m| (m.0, m.2)).collect();
+                let after = moved_curve(curve, &to).ok()?;
+                Some(Command::SetCurve {
+                    curve: ci,
+                    before: curve.clone(),
+                    after,
+                })
+            }
+            _ => Some(Command::MovePoints { curve: ci, moves }),
+        }
+    }
+
+    /// The curve whose geometry a point move or curve replacement changes (those commute
+    /// with each other when their curves differ).
+    fn moved_curve(&self) -> Option<usize> {
+        match self {
+            Command::MovePoints { curve, .. } | Command::SetCurve { curve, .. } => Some(*curve),
+            _ => None,
+        }
+    }
+
     /// Applies the command (forward).
     pub fn apply(&self, doc: &mut Document) -> Result<(), CommandError> {
         self.run(doc, false)
@@ -427,9 +464,8 @@ impl History {
                     return Ok(());
                 }
                 let commutes = matches!(
-                    (&*c, &cmd),
-                    (Command::MovePoints { curve: a, .. }, Command::MovePoints { curve: b, .. })
-                        if a != b
+                    (c.moved_curve(), cmd.moved_curve()),
+                    (Some(a), Some(b)) if a != b
                 );
                 if !commutes {
                     break;

@@ -370,16 +370,17 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
             None => by_curve.push((ci, vec![(i, p, to)])),
         }
     }
+    let doc = app.document.doc();
+    let cmds: Vec<Command> = by_curve
+        .into_iter()
+        .filter_map(|(ci, moves)| Command::moving(&doc.curves.get(ci)?.curve, ci, moves))
+        .collect();
     if kind == EditKind::Discrete {
-        let cmds = by_curve
-            .into_iter()
-            .map(|(curve, moves)| Command::MovePoints { curve, moves })
-            .collect();
         app.apply_all(cmds, "Move points (numeric)");
     } else {
-        for (curve, moves) in by_curve {
+        for command in cmds {
             app.apply(Edit {
-                command: Command::MovePoints { curve, moves },
+                command,
                 kind,
                 label: "Move points (numeric)",
             });

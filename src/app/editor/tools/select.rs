@@ -362,11 +362,13 @@ impl SelectTool {
                 .into_iter()
                 .filter_map(|i| cps.get(i).map(|&p| (i, p, p + d)))
                 .collect();
-            cx.edits.push(Edit {
-                command: Command::MovePoints { curve: ci, moves },
-                kind: EditKind::Discrete,
-                label: "Nudge",
-            });
+            if let Some(command) = Command::moving(&cx.doc.curves[ci].curve, ci, moves) {
+                cx.edits.push(Edit {
+                    command,
+                    kind: EditKind::Discrete,
+                    label: "Nudge",
+                });
+            }
         }
     }
 }
@@ -518,12 +520,12 @@ fn drag_points(
             .filter_map(|(i, to)| cps.get(i).map(|&now| (i, now, to)))
             .filter(|(_, now, to)| now != to)
             .collect();
-        if !moves.is_empty() {
+        if !moves.is_empty()
+            && let Some(item) = cx.doc.curves.get(*curve)
+            && let Some(command) = Command::moving(&item.curve, *curve, moves)
+        {
             cx.edits.push(Edit {
-                command: Command::MovePoints {
-                    curve: *curve,
-                    moves,
-                },
+                command,
                 kind: EditKind::Gesture(gesture),
                 label: "Move points",
             });
