@@ -242,7 +242,10 @@ fn box_select_across_curves_select_all_delete_and_undo() {
     let xf = h.state().view.last.expect("canvas");
     let lo = screen(&h, DVec2::new(-0.5, 1.5));
     let hi = screen(&h, DVec2::new(33.5, -3.0));
-    assert!(xf.rect.contains(lo) && xf.rect.contains(hi), "the band is on the canvas");
+    assert!(
+        xf.rect.contains(lo) && xf.rect.contains(hi),
+        "the band is on the canvas"
+    );
     let band = egui::Rect::from_two_pos(lo, hi);
     drag(&mut h, lo, hi, 5);
     let mut want = Vec::new();

@@ -307,6 +307,9 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     readouts(app, ui);
 }
 
+/// A point move: index, from, to.
+type PointMove = (usize, glam::DVec2, glam::DVec2);
+
 /// x, y of the selected point, or of the centre of several (editing moves them all by the
 /// difference): one undo step per edit, a drag of the number one step per drag.
 fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -350,7 +353,7 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
             }
         }
     });
-    if !changed || !(x.is_finite() && y.is_finite()) {
+    if !(changed && x.is_finite() && y.is_finite()) {
         return;
     }
     let target = glam::DVec2::new(x, y);
@@ -361,7 +364,7 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
         EditKind::Discrete
     };
     let single = pts.len() == 1;
-    let mut by_curve: Vec<(usize, Vec<(usize, glam::DVec2, glam::DVec2)>)> = Vec::new();
+    let mut by_curve: Vec<(usize, Vec<PointMove>)> = Vec::new();
     for (ci, i, p) in pts {
         // One point lands exactly on the typed numbers.
         let to = if single { target } else { p + d };
