@@ -502,6 +502,7 @@ fn three_curve_project(name: &str, hide_1: bool, with_1: bool) -> PathBuf {
     let item = |name: &str, visible: bool, pts: Vec<glam::DVec2>| CurveItem {
         name: name.into(),
         visible,
+        nodes: Vec::new(),
         curve: Bezier::new(pts).expect("bezier").into(),
     };
     let mut curves = vec![item("line", true, vec![v(0.0, 0.0), v(4.0, 1.0)])];
