@@ -1840,7 +1840,7 @@ fn recovery_after_a_crash_is_offered_at_start_and_restored() {
             h.get_by_label("Later").click();
             h.run_steps(2);
             assert!(h.query_by_label("Recover unsaved work").is_none());
-            assert_eq!(h.state().doc, default_document());
+            assert_eq!(*h.state().doc(), default_document());
             let store = h.state().files.recovery.clone().expect("store");
             assert_eq!(store.list().expect("list").0.len(), 1, "kept for later");
             // Editing this session's untitled document writes its own copy beside the kept one,
@@ -2222,7 +2222,7 @@ fn closing_the_window_with_unsaved_changes_asks() {
         "Hide",
     );
     h.run_steps(1);
-    let edited = h.state().doc.clone();
+    let edited = h.state().doc().clone();
     close(&mut h);
     assert_eq!(h.state().files.confirm, Some(Discarding::Quit));
     assert!(h.query_by_label("Unsaved changes").is_some());
@@ -2230,7 +2230,7 @@ fn closing_the_window_with_unsaved_changes_asks() {
     h.run_steps(2);
     assert_eq!(h.state().files.confirm, None);
     assert!(!h.state().files.allow_close, "the window stays");
-    assert_eq!(h.state().doc, edited);
+    assert_eq!(*h.state().doc(), edited);
     close(&mut h);
     h.get_by_label("Discard changes").click();
     h.run_steps(2);
@@ -2258,7 +2258,7 @@ fn default_document_and_quit_ask_and_save_goes_on() {
         "Hide",
     );
     h.run_steps(1);
-    let edited = h.state().doc.clone();
+    let edited = h.state().doc().clone();
     let menu = |h: &mut Harness<'static, EditorApp>, item: &str| {
         h.get_by_label("File").click();
         h.run_steps(2);
@@ -2267,7 +2267,7 @@ fn default_document_and_quit_ask_and_save_goes_on() {
     };
     menu(&mut h, "Default document");
     assert_eq!(h.state().files.confirm, Some(Discarding::Default));
-    assert_eq!(h.state().doc, edited, "nothing replaced while asking");
+    assert_eq!(*h.state().doc(), edited, "nothing replaced while asking");
     h.get_by_label("Save").click();
     h.run_steps(2);
     assert_eq!(h.state().files.confirm, None);
@@ -2279,11 +2279,11 @@ fn default_document_and_quit_ask_and_save_goes_on() {
         "Save wrote the edited document"
     );
     assert_eq!(
-        h.state().doc.curves,
+        h.state().doc().curves,
         default_document().curves,
         "then the default document"
     );
-    assert!(!h.state().history.is_dirty());
+    assert!(!h.state().history().is_dirty());
     // Quit: a clean document closes at once; a dirty one asks, Cancel keeps it.
     h.state_mut().apply_command(
         conica::app::editor::commands::Command::SetVisible {
