@@ -9,6 +9,7 @@ use super::EditorApp;
 use super::commands::Command;
 use super::nodes::{NodeKind, Role, Topology, set_kind_commands};
 use crate::geom::AnyCurve;
+use crate::geom::affine_map::Flip;
 
 /// One command of the Edit menu.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,19 +32,67 @@ pub enum Action {
     NodeSymmetric,
     /// Snapping to the grid and to points on or off.
     ToggleSnap,
+    /// Copy the selected curves to the clipboard as SVG path data.
+    Copy,
+    /// Copy, then delete the selected curves.
+    Cut,
+    /// Paste curves (the system clipboard's text with Ctrl+V; the last copy from the menu).
+    Paste,
+    /// Copies of the selected curves one paste step away.
+    Duplicate,
+    /// Split the selected curves at every corner.
+    SplitAtCorners,
+    /// Split a path at the selected node.
+    SplitAtNode,
+    /// Join two selected paths at their nearest ends, or close one.
+    Join,
+    /// Reverse the direction of the selected curves.
+    Reverse,
+    /// Insert a node in the segment after each selected node.
+    InsertNode,
+    /// The segment after each selected node becomes a cubic.
+    SegmentToCurve,
+    /// The segment after each selected node becomes a line.
+    SegmentToLine,
+    /// Rotate the selection by 90° counter-clockwise.
+    Rotate90,
+    /// Rotate the selection by 90° clockwise.
+    RotateMinus90,
+    /// Flip the selection left-right.
+    FlipHorizontal,
+    /// Flip the selection up-down.
+    FlipVertical,
+    /// The transform window (translation, angle, scale, 2×2 matrix).
+    Transform,
 }
 
 impl Action {
     /// Every action, in Edit-menu order.
-    pub const ALL: [Action; 9] = [
+    pub const ALL: [Action; 25] = [
         Action::Undo,
         Action::Redo,
+        Action::Copy,
+        Action::Cut,
+        Action::Paste,
+        Action::Duplicate,
         Action::SelectAll,
         Action::Deselect,
         Action::Delete,
         Action::NodeCorner,
         Action::NodeSmooth,
         Action::NodeSymmetric,
+        Action::InsertNode,
+        Action::SegmentToCurve,
+        Action::SegmentToLine,
+        Action::SplitAtCorners,
+        Action::SplitAtNode,
+        Action::Join,
+        Action::Reverse,
+        Action::Rotate90,
+        Action::RotateMinus90,
+        Action::FlipHorizontal,
+        Action::FlipVertical,
+        Action::Transform,
         Action::ToggleSnap,
     ];
 
@@ -66,6 +115,22 @@ impl Action {
             Action::NodeSmooth => "Node: smooth",
             Action::NodeSymmetric => "Node: symmetric",
             Action::ToggleSnap => "Snap to grid and points",
+            Action::Copy => "Copy",
+            Action::Cut => "Cut",
+            Action::Paste => "Paste",
+            Action::Duplicate => "Duplicate",
+            Action::SplitAtCorners => "Split at corners",
+            Action::SplitAtNode => "Split at node",
+            Action::Join => "Join / close paths",
+            Action::Reverse => "Reverse direction",
+            Action::InsertNode => "Insert node",
+            Action::SegmentToCurve => "Segment to curve",
+            Action::SegmentToLine => "Segment to line",
+            Action::Rotate90 => "Rotate 90° left",
+            Action::RotateMinus90 => "Rotate 90° right",
+            Action::FlipHorizontal => "Flip horizontally",
+            Action::FlipVertical => "Flip vertically",
+            Action::Transform => "Transform…",
         }
     }
 
@@ -82,6 +147,26 @@ impl Action {
             Action::NodeSmooth => KeyboardShortcut::new(Modifiers::SHIFT, Key::S),
             Action::NodeSymmetric => KeyboardShortcut::new(Modifiers::SHIFT, Key::Y),
             Action::ToggleSnap => KeyboardShortcut::new(Modifiers::SHIFT, Key::G),
+            Action::Copy => KeyboardShortcut::new(Modifiers::COMMAND, Key::C),
+            Action::Cut => KeyboardShortcut::new(Modifiers::COMMAND, Key::X),
+            Action::Paste => KeyboardShortcut::new(Modifiers::COMMAND, Key::V),
+            Action::Duplicate => KeyboardShortcut::new(Modifiers::COMMAND, Key::D),
+            Action::SplitAtCorners => {
+                KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::K)
+            }
+            Action::SplitAtNode => KeyboardShortcut::new(Modifiers::SHIFT, Key::B),
+            Action::Join => KeyboardShortcut::new(Modifiers::COMMAND, Key::J),
+            Action::Reverse => KeyboardShortcut::new(Modifiers::SHIFT, Key::R),
+            Action::InsertNode => KeyboardShortcut::new(Modifiers::NONE, Key::Insert),
+            Action::SegmentToCurve => KeyboardShortcut::new(Modifiers::SHIFT, Key::U),
+            Action::SegmentToLine => KeyboardShortcut::new(Modifiers::SHIFT, Key::L),
+            Action::Rotate90 => KeyboardShortcut::new(Modifiers::COMMAND, Key::OpenBracket),
+            Action::RotateMinus90 => KeyboardShortcut::new(Modifiers::COMMAND, Key::CloseBracket),
+            Action::FlipHorizontal => KeyboardShortcut::new(Modifiers::NONE, Key::H),
+            Action::FlipVertical => KeyboardShortcut::new(Modifiers::SHIFT, Key::H),
+            Action::Transform => {
+                KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::M)
+            }
         }
     }
 
@@ -95,7 +180,20 @@ impl Action {
             Action::NodeCorner | Action::NodeSmooth | Action::NodeSymmetric => {
                 !app.selected_anchors().is_empty()
             }
-            Action::ToggleSnap => true,
+            Action::ToggleSnap | Action::Transform => true,
+            Action::Copy | Action::Cut | Action::Duplicate => !app.selection.is_empty(),
+            Action::Paste => app.clipboard_text.is_some(),
+            Action::SplitAtCorners
+            | Action::Join
+            | Action::Reverse
+            | Action::Rotate90
+            | Action::RotateMinus90
+            | Action::FlipHorizontal
+            | Action::FlipVertical => !app.target_curves().is_empty(),
+            Action::SplitAtNode
+            | Action::InsertNode
+            | Action::SegmentToCurve
+            | Action::SegmentToLine => !app.selected_anchors().is_empty(),
         }
     }
 }
@@ -113,6 +211,33 @@ impl EditorApp {
             Action::NodeSmooth => self.set_node_kind(NodeKind::Smooth),
             Action::NodeSymmetric => self.set_node_kind(NodeKind::Symmetric),
             Action::ToggleSnap => self.settings.snap = !self.settings.snap,
+            Action::Copy => {
+                if let Some(t) = self.copy_selection() {
+                    self.pending_copy = Some(t);
+                }
+            }
+            Action::Cut => {
+                if let Some(t) = self.cut_selection() {
+                    self.pending_copy = Some(t);
+                }
+            }
+            Action::Paste => match self.clipboard_text.clone() {
+                Some(t) => self.paste_text(&t),
+                None => self.status = Some("nothing copied yet (Ctrl+V pastes the system clipboard)".into()),
+            },
+            Action::Duplicate => self.duplicate_selection(),
+            Action::SplitAtCorners => self.split_at_corners(),
+            Action::SplitAtNode => self.split_at_nodes(),
+            Action::Join => self.join_selection(),
+            Action::Reverse => self.reverse_selection(),
+            Action::InsertNode => self.insert_nodes(),
+            Action::SegmentToCurve => self.toggle_segment_kind(true),
+            Action::SegmentToLine => self.toggle_segment_kind(false),
+            Action::Rotate90 => self.rotate_selection(90.0),
+            Action::RotateMinus90 => self.rotate_selection(-90.0),
+            Action::FlipHorizontal => self.flip_selection(Flip::Horizontal),
+            Action::FlipVertical => self.flip_selection(Flip::Vertical),
+            Action::Transform => self.transform.open = true,
         }
     }
 
@@ -195,6 +320,29 @@ impl EditorApp {
                         None => remove.push(ci),
                     }
                 }
+                AnyCurve::Path { path } => {
+                    // Nodes go with a refit of their neighbours; handles alone are not deleted.
+                    let topo = super::nodes::Topology::of(path);
+                    let mut ks: Vec<usize> = pts.iter().filter_map(|&i| topo.anchor_of(i)).collect();
+                    ks.sort_unstable();
+                    ks.dedup();
+                    if ks.is_empty() {
+                        refused.push(format!(
+                            "{}: select nodes (not handles) to delete them",
+                            item.name
+                        ));
+                    } else if ks.len() >= super::path_edit_nodes(path) {
+                        remove.push(ci);
+                    } else {
+                        match self.delete_path_nodes(ci, &ks) {
+                            Ok((c, note)) => {
+                                commands.push(c);
+                                refused.push(note);
+                            }
+                            Err(e) => refused.push(format!("{}: {e}", item.name)),
+                        }
+                    }
+                }
                 _ => refused.push(format!(
                     "{}: deleting points of this curve kind is not supported (select the curve \
                      to delete it)",
@@ -270,6 +418,34 @@ impl EditorApp {
                 }
             }
         });
+        // The platform turns Ctrl+C / X / V into Copy, Cut and Paste(text) events (the key
+        // events may come too): each runs once, and a paste takes the system clipboard's text.
+        let (copy, cut, pasted) = if typing {
+            (false, false, None)
+        } else {
+            ctx.input(|i| {
+                let mut r = (false, false, None);
+                for e in &i.events {
+                    match e {
+                        egui::Event::Copy => r.0 = true,
+                        egui::Event::Cut => r.1 = true,
+                        egui::Event::Paste(t) => r.2 = Some(t.clone()),
+                        _ => {}
+                    }
+                }
+                r
+            })
+        };
+        if copy && !fired.contains(&Action::Copy) {
+            fired.push(Action::Copy);
+        }
+        if cut && !fired.contains(&Action::Cut) {
+            fired.push(Action::Cut);
+        }
+        if let Some(t) = pasted {
+            fired.retain(|a| *a != Action::Paste);
+            self.paste_text(&t);
+        }
         for a in fired {
             self.run(a);
         }

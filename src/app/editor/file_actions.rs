@@ -17,7 +17,11 @@ impl EditorApp {
         let mut files = std::mem::take(&mut self.files);
         files.saved(self.document.path.as_deref());
         let gpu = self.gpu_status.take();
+        let clipboard = std::mem::take(&mut self.clipboard);
+        let clipboard_text = self.clipboard_text.take();
         *self = EditorApp::new(doc, path);
+        self.clipboard = clipboard;
+        self.clipboard_text = clipboard_text;
         self.settings = settings;
         self.has_renderer = has;
         self.gpu_status = gpu;

@@ -23,6 +23,7 @@ pub mod glyph_picker;
 pub mod messages;
 pub mod nodes;
 pub mod panels;
+pub mod path_actions;
 pub mod plots;
 pub mod scene;
 pub mod selection;
@@ -119,6 +120,11 @@ pub struct FrameStats {
     pub frames: u64,
 }
 
+/// The number of nodes of a path (`geom::path_edit::node_count`).
+pub(crate) fn path_edit_nodes(path: &crate::geom::path::Path) -> usize {
+    crate::geom::path_edit::node_count(path)
+}
+
 /// What the pointer is over (this frame's canvas and plot hover).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Hover {
@@ -182,6 +188,15 @@ pub struct EditorApp {
     pub has_renderer: bool,
     /// Dialogs, prompts and recovery.
     pub files: files::FileState,
+    /// What Conica last copied (exact pastes of its own copies).
+    pub clipboard: crate::app::clipboard::Clipboard,
+    /// The text of the last copy (what went to the system clipboard; the Edit menu's Paste
+    /// uses it).
+    pub clipboard_text: Option<String>,
+    /// The transform window.
+    pub transform: path_actions::TransformPanel,
+    /// Text to put on the system clipboard at the end of the frame (a copy or cut).
+    pending_copy: Option<String>,
 }
 
 impl EditorApp {
@@ -216,6 +231,10 @@ impl EditorApp {
             canvas_notes: Vec::new(),
             has_renderer: false,
             files: files::FileState::default(),
+            clipboard: crate::app::clipboard::Clipboard::default(),
+            clipboard_text: None,
+            transform: path_actions::TransformPanel::default(),
+            pending_copy: None,
         }
     }
 
@@ -388,6 +407,11 @@ impl EditorApp {
                 return (false, false, false, false, None);
             }
             let help = i.key_pressed(egui::Key::F1) || i.key_pressed(egui::Key::Questionmark);
+            // Letters with Shift or Alt are Edit commands (Shift+C, Shift+B, …), not tools.
+            if i.modifiers.shift || i.modifiers.alt {
+                let zin = i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals);
+                return (help, false, zin, i.key_pressed(egui::Key::Minus), None);
+            }
             let fit = i.key_pressed(egui::Key::F);
             let zin = i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals);
             let zout = i.key_pressed(egui::Key::Minus);
@@ -490,6 +514,10 @@ impl EditorApp {
             self.selection.select_curve(idx, false);
         }
         panels::help_window(self, &ctx);
+        self.transform_window(&ctx);
+        if let Some(t) = self.pending_copy.take() {
+            ctx.copy_text(t);
+        }
         self.file_ui(&ctx);
 
         if (

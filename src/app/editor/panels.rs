@@ -696,10 +696,24 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     for r in [&r1, &r2, &r3, &r4] {
         dragging |= r.dragged();
     }
+    let mut split = false;
     if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
             let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
+            // "Split it there": the corners message offers the split (one undo step).
+            if matches!(
+                err,
+                super::derived::DerivedError::Geom(crate::geom::GeomError::Degenerate(
+                    crate::geom::Degenerate::AtCorners { .. }
+                ))
+            ) && ui
+                .button("Split at corners")
+                .on_hover_text("Each piece between corners becomes a curve with its own polyline")
+                .clicked()
+            {
+                split = true;
+            }
         } else if let Some(pl) = &e.polyline {
             ui.small(format!(
                 "{} piece(s), ψ = {:.3e}, {} samples, {:.2} ms",
@@ -724,6 +738,9 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if r1.drag_stopped() || r2.drag_stopped() || r3.drag_stopped() || r4.drag_stopped() {
         app.document.history_mut().end_gesture();
+    }
+    if split && let Some(f) = app.selection.focus {
+        app.split_at_corners_of(vec![f]);
     }
 }
 
