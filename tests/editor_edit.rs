@@ -15,6 +15,10 @@ use egui_kittest::kittest::Queryable;
 use glam::DVec2;
 
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    harness_sized(app, 800.0)
+}
+
+fn harness_sized(app: EditorApp, height: f32) -> Harness<'static, EditorApp> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -24,7 +28,7 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
     app.settings.show_plots = false;
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
     let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
+        .with_size(egui::vec2(1280.0, height))
         .with_pixels_per_point(1.0)
         .with_max_steps(40)
         .renderer(renderer)
@@ -372,4 +376,298 @@ fn every_edit_command_is_in_the_menu_with_its_shortcut() {
         h.state().doc().curves[0].curve,
         AnyCurve::Path { .. }
     ));
+}
+
+/// The cubic control points of SVG path data, read by `svgtypes` (an independent parser), y
+/// negated back into document coordinates.
+fn svgtypes_cubics(text: &str) -> Vec<[DVec2; 4]> {
+    use svgtypes::SimplePathSegment as S;
+    let mut out = Vec::new();
+    let mut at = DVec2::ZERO;
+    for seg in svgtypes::SimplifyingPathParser::from(text) {
+        match seg.expect("valid path data") {
+            S::MoveTo { x, y } | S::LineTo { x, y } => at = DVec2::new(x, -y),
+            S::CurveTo {
+                x1,
+                y1,
+                x2,
+                y2,
+                x,
+                y,
+            } => {
+                let q = [
+                    at,
+                    DVec2::new(x1, -y1),
+                    DVec2::new(x2, -y2),
+                    DVec2::new(x, -y),
+                ];
+                at = q[3];
+                out.push(q);
+            }
+            other => panic!("unexpected segment {other:?}"),
+        }
+    }
+    out
+}
+
+/// Issue 17 test 4 through the window: Ctrl+C (the platform's Copy event) puts the selected
+/// curve on the clipboard as SVG path data that `svgtypes` reads back to the same points within
+/// 1e-9; Ctrl+V (a Paste event with that text) adds an identical curve offset by the paste step
+/// (10 px right and down); pasting an SVG `<path>` element's text adds its curve. Each paste is
+/// one undo step.
+#[test]
+fn copy_paste_through_the_system_clipboard() {
+    let mut h = harness(EditorApp::new(three_curves_doc(), None));
+    let original = points(&h, 1);
+    // Select curve 1 by clicking its drawing (between its control points).
+    let on_curve = {
+        let AnyCurve::Bezier { bezier } = &h.state().doc().curves[1].curve else {
+            panic!("bezier")
+        };
+        conica::geom::ParamCurve::eval(bezier, 0.5)
+    };
+    let at = screen(&h, on_curve);
+    click(&mut h, at);
+    assert!(
+        h.state().selection.has_curve(1),
+        "the click selects curve 1 whole"
+    );
+    h.event(Event::Copy);
+    h.run_steps(2);
+    let text = h.state().clipboard_text.clone().expect("copied");
+    let cubics = svgtypes_cubics(&text);
+    assert_eq!(cubics.len(), 1);
+    for (p, q) in cubics[0].iter().zip(&original) {
+        assert!((*p - *q).length() <= 1e-9, "{p} vs {q}");
+    }
+
+    let steps = h.state().history().undo_len();
+    let zoom = h.state().view.zoom();
+    h.event(Event::Paste(text.clone()));
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 4);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+    let off = DVec2::new(10.0, -10.0) / zoom;
+    for (p, q) in points(&h, 3).iter().zip(&original) {
+        assert!((*p - (*q + off)).length() <= 1e-12, "{p} vs {q} + {off}");
+    }
+    assert!(
+        h.state().selection.has_curve(3),
+        "the pasted curve is selected"
+    );
+
+    // An SVG element from another program: placed where its coordinates say (y flipped).
+    h.event(Event::Paste(
+        "<path d=\"M 0 0 C 10 20 30 20 40 0\" style=\"fill:none\"/>".into(),
+    ));
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 5);
+    let want = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(10.0, -20.0),
+        DVec2::new(30.0, -20.0),
+        DVec2::new(40.0, 0.0),
+    ];
+    assert_eq!(points(&h, 4), want.to_vec());
+    // Undo takes the two pastes back, one step each.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    assert_eq!(*h.state().doc(), three_curves_doc());
+}
+
+/// A path of three cubics meeting at two corners.
+fn cornered_path_doc() -> Document {
+    let v = DVec2::new;
+    let s1 = Bezier::new(vec![v(0.0, 0.0), v(1.0, 2.0), v(3.0, 3.0), v(4.0, 1.0)]).expect("c");
+    let s2 = Bezier::new(vec![v(4.0, 1.0), v(6.0, 2.0), v(7.0, -1.0), v(8.0, 0.0)]).expect("c");
+    let s3 = Bezier::new(vec![v(8.0, 0.0), v(8.5, 3.0), v(10.0, 2.0), v(12.0, 3.0)]).expect("c");
+    let path = Path::from_beziers(vec![s1, s2, s3], false).expect("path");
+    let mut doc = Document::default();
+    doc.overlays.aal_polyline = true;
+    doc.overlays.fit = false;
+    doc.curves.push(CurveItem::new("cornered", path.into()));
+    doc
+}
+
+fn settle(h: &mut Harness<'static, EditorApp>) {
+    for _ in 0..200 {
+        h.run_steps(1);
+        if !h.state().cache.pending() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+/// Issue 17 test 3 through the window: the polyline's corners message has "Split at corners";
+/// a path with k = 2 corners becomes k + 1 = 3 curves, each with its affine arc length
+/// polyline, in one undo step; joining the pieces (Ctrl+J, two at a time) gives the path back.
+#[test]
+fn split_at_corners_from_the_message_and_join_back() {
+    // Tall enough for the side panel's polyline message to be in view.
+    let mut h = harness_sized(EditorApp::new(cornered_path_doc(), None), 1300.0);
+    settle(&mut h);
+    let original = h.state().doc().curves[0].curve.clone();
+    assert!(
+        h.state().cache.entries[0]
+            .as_ref()
+            .expect("entry")
+            .poly
+            .error
+            .is_some()
+    );
+    let steps = h.state().history().undo_len();
+    h.get_by_label("Split at corners").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc().curves.len(),
+        3,
+        "two corners: three pieces ({:?})",
+        h.state().status
+    );
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    for (i, e) in h.state().cache.entries.iter().enumerate() {
+        let e = e.as_ref().expect("entry");
+        assert!(
+            e.polyline.is_some(),
+            "piece {i} has its polyline: {:?}",
+            e.poly.error
+        );
+    }
+    // Join pieces 0 and 1, then the result and the last piece: the path comes back exactly.
+    for _ in 0..2 {
+        h.key_press(egui::Key::Escape);
+        h.run_steps(1);
+        let doc = h.state().doc().clone();
+        for (k, ci) in [0usize, 1].into_iter().enumerate() {
+            let AnyCurve::Path { path } = &doc.curves[ci].curve else {
+                panic!("path")
+            };
+            let mid = conica::geom::ParamCurve::eval(path, 0.5);
+            let at = screen(&h, mid);
+            if k == 0 {
+                click(&mut h, at);
+            } else {
+                h.hover_at(at);
+                h.run_steps(1);
+                h.event(Event::ModifiersChanged(Modifiers::SHIFT));
+                button(&mut h, at, true, Modifiers::SHIFT);
+                h.run_steps(1);
+                button(&mut h, at, false, Modifiers::SHIFT);
+                h.run_steps(1);
+                h.event(Event::ModifiersChanged(Modifiers::NONE));
+                h.run_steps(2);
+            }
+        }
+        assert_eq!(h.state().selection.curves().collect::<Vec<_>>(), vec![0, 1]);
+        let before = h.state().history().undo_len();
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::J);
+        h.run_steps(2);
+        assert_eq!(
+            h.state().history().undo_len(),
+            before + 1,
+            "a join is one step"
+        );
+    }
+    assert_eq!(h.state().doc().curves.len(), 1);
+    assert_eq!(
+        h.state().doc().curves[0].curve,
+        original,
+        "joined back exactly"
+    );
+}
+
+/// Issue 17 test 5 through the window: Ctrl+[ four times (rotate by 90°) is the identity to
+/// 1e-12; a map with det = 1 typed into the Transform window leaves every curve's affine arc
+/// length unchanged to 1e-9 relative and maps the polyline's vertices onto the transformed
+/// curve's polyline; each transform is one undo step.
+#[test]
+fn transforms_rotate_and_equi_affine_map() {
+    let mut h = harness(EditorApp::new(
+        conica::app::editor::default_document(),
+        None,
+    ));
+    settle(&mut h);
+    let before = h.state().doc().clone();
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    let steps = h.state().history().undo_len();
+    for _ in 0..4 {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::OpenBracket);
+        h.run_steps(1);
+    }
+    assert_eq!(
+        h.state().history().undo_len(),
+        steps + 4,
+        "one step per rotation"
+    );
+    for (a, b) in h.state().doc().curves.iter().zip(&before.curves) {
+        for (p, q) in a
+            .curve
+            .control_points()
+            .iter()
+            .zip(b.curve.control_points())
+        {
+            assert!(
+                (*p - q).length() <= 1e-12 * q.length().max(1.0),
+                "{p} vs {q}"
+            );
+        }
+    }
+    let doc0 = h.state().doc().clone();
+    let poly0: Vec<Vec<DVec2>> = h
+        .state()
+        .cache
+        .entries
+        .iter()
+        .map(|e| {
+            e.as_ref()
+                .and_then(|e| e.polyline.clone())
+                .expect("polyline")
+                .vertices
+                .clone()
+        })
+        .collect();
+    // det [[2, 1], [3, 2]] = 1.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::M);
+    h.run_steps(2);
+    let centre = h.state().selection_centre().expect("centre");
+    for (name, v) in [("a:", 2.0), ("b:", 1.0), ("c:", 3.0), ("d:", 2.0)] {
+        h.get_by_label(name).set_value_accesskit(v);
+        h.run_steps(1);
+    }
+    assert!(
+        h.query_by_label_contains("equi-affine: both unchanged")
+            .is_some(),
+        "the read-out says the affine length and curvature stay"
+    );
+    h.get_by_label("Apply matrix").click();
+    h.run_steps(2);
+    settle(&mut h);
+    let a = glam::DMat2::from_cols(DVec2::new(2.0, 3.0), DVec2::new(1.0, 2.0));
+    let map = |p: DVec2| centre + a * (p - centre);
+    for (ci, (it, old)) in h.state().doc().curves.iter().zip(&doc0.curves).enumerate() {
+        let l1 = conica::geom::invariants::total_affine_arc_length(&it.curve, 0.0, 1.0, 1e-12);
+        let l0 = conica::geom::invariants::total_affine_arc_length(&old.curve, 0.0, 1.0, 1e-12);
+        assert!(
+            (l1 - l0).abs() <= 1e-9 * l0,
+            "curve {ci}: affine length {l0} → {l1}"
+        );
+        let v1 = &h.state().cache.entries[ci]
+            .as_ref()
+            .and_then(|e| e.polyline.clone())
+            .expect("polyline")
+            .vertices;
+        let size = conica::app::editor::derived::curve_size(&it.curve);
+        assert_eq!(v1.len(), poly0[ci].len());
+        for (p, q) in v1.iter().zip(&poly0[ci]) {
+            assert!(
+                (*p - map(*q)).length() <= 1e-7 * size,
+                "curve {ci}: {p} vs A{q}"
+            );
+        }
+    }
 }

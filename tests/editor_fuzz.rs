@@ -235,6 +235,7 @@ enum Ev {
     UndoRedo(bool),
     AltDrag(Pos2, Pos2),
     RightClick(Pos2),
+    Clipboard(String),
 }
 
 const KEYS: &[Key] = &[
@@ -277,6 +278,18 @@ const SHORTCUTS: &[(Key, Modifiers)] = &[
     (Key::S, Modifiers::SHIFT),
     (Key::Y, Modifiers::SHIFT),
     (Key::G, Modifiers::SHIFT),
+    (Key::D, Modifiers::COMMAND),
+    (Key::K, Modifiers::COMMAND.plus(Modifiers::SHIFT)),
+    (Key::J, Modifiers::COMMAND),
+    (Key::R, Modifiers::SHIFT),
+    (Key::B, Modifiers::SHIFT),
+    (Key::Insert, Modifiers::NONE),
+    (Key::U, Modifiers::SHIFT),
+    (Key::L, Modifiers::SHIFT),
+    (Key::OpenBracket, Modifiers::COMMAND),
+    (Key::CloseBracket, Modifiers::COMMAND),
+    (Key::H, Modifiers::NONE),
+    (Key::H, Modifiers::SHIFT),
 ];
 
 const TEXTS: &[&str] = &[
@@ -576,6 +589,31 @@ impl Fuzz {
                 let p = rect.center();
                 self.click(p);
                 Ev::Widget(label, p)
+            }
+            78..=81 if self.rng.chance(0.3) => {
+                // The clipboard: the platform's Copy / Cut events, or a paste of what was
+                // copied last, of junk or of an SVG element.
+                let ev = match self.rng.below(4) {
+                    0 => Event::Copy,
+                    1 => Event::Cut,
+                    2 => Event::Paste(
+                        self.app()
+                            .clipboard_text
+                            .clone()
+                            .unwrap_or_else(|| "M 0 0 L 1 1".into()),
+                    ),
+                    _ => Event::Paste(
+                        [
+                            "<path d=\"M 0 0 C 10 20 30 20 40 0\"/>",
+                            "M 1e308 0 L",
+                            "x",
+                            "",
+                        ][self.rng.below(4)]
+                        .into(),
+                    ),
+                };
+                self.frame(vec![ev.clone()]);
+                Ev::Clipboard(format!("{ev:?}"))
             }
             78..=81 => {
                 let t = self.rng.pick(TEXTS).to_string();

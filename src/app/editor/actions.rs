@@ -223,7 +223,10 @@ impl EditorApp {
             }
             Action::Paste => match self.clipboard_text.clone() {
                 Some(t) => self.paste_text(&t),
-                None => self.status = Some("nothing copied yet (Ctrl+V pastes the system clipboard)".into()),
+                None => {
+                    self.status =
+                        Some("nothing copied yet (Ctrl+V pastes the system clipboard)".into())
+                }
             },
             Action::Duplicate => self.duplicate_selection(),
             Action::SplitAtCorners => self.split_at_corners(),
@@ -323,7 +326,8 @@ impl EditorApp {
                 AnyCurve::Path { path } => {
                     // Nodes go with a refit of their neighbours; handles alone are not deleted.
                     let topo = super::nodes::Topology::of(path);
-                    let mut ks: Vec<usize> = pts.iter().filter_map(|&i| topo.anchor_of(i)).collect();
+                    let mut ks: Vec<usize> =
+                        pts.iter().filter_map(|&i| topo.anchor_of(i)).collect();
                     ks.sort_unstable();
                     ks.dedup();
                     if ks.is_empty() {

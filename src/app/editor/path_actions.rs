@@ -308,7 +308,11 @@ impl EditorApp {
                         let item_a = doc.curves[a].clone();
                         let item_b = doc.curves[b].clone();
                         let (lo, hi) = (a.min(b), a.max(b));
-                        let hi_item = if hi == a { item_a.clone() } else { item_b.clone() };
+                        let hi_item = if hi == a {
+                            item_a.clone()
+                        } else {
+                            item_b.clone()
+                        };
                         let mut joined_item = item_a.clone();
                         joined_item.curve = joined.into();
                         joined_item.nodes = Vec::new();
@@ -396,7 +400,10 @@ impl EditorApp {
             p = d.path;
         }
         let note = if within {
-            format!("deleted {} node(s): the shape moved at most {worst:.3e} (ε {eps:.3e})", ks.len())
+            format!(
+                "deleted {} node(s): the shape moved at most {worst:.3e} (ε {eps:.3e})",
+                ks.len()
+            )
         } else {
             format!(
                 "deleted {} node(s): the refit deviates {worst:.3e}, more than ε {eps:.3e}",
@@ -578,7 +585,10 @@ impl EditorApp {
                     ui.label("Select curves to transform.");
                     return;
                 };
-                ui.label(format!("about the selection's centre ({:.4}, {:.4})", c.x, c.y));
+                ui.label(format!(
+                    "about the selection's centre ({:.4}, {:.4})",
+                    c.x, c.y
+                ));
                 let num = |ui: &mut egui::Ui, v: &mut f64, name: &str| {
                     let l = ui.label(name);
                     ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(12))

@@ -201,6 +201,9 @@ impl DerivedCache {
                         e.smooth = smooth;
                         e.key_curve = item.curve.clone();
                         e.key_density = ov.comb_density;
+                        // The old curve's fine flattening goes too (when the new curve needs
+                        // none, `view_key` stays `None` and nothing below would replace it).
+                        e.view = None;
                         e.view_key = None;
                     }
                     None => {
