@@ -59,8 +59,9 @@ fn bench(c: &mut Criterion) {
     });
     let pal = Palette::of(ThemeKind::Dark);
     let extras = SceneExtras {
-        selected_curve: Some(0),
-        selected_points: vec![4],
+        focus: Some(0),
+        selected_curves: vec![0],
+        selected_points: vec![(0, 4)],
         ..SceneExtras::default()
     };
     c.bench_function("editor/build_scene", |b| {
@@ -140,14 +141,14 @@ fn settle(h: &mut Harness<'static, EditorApp>, at: egui::Pos2, max: Duration) {
 /// Puts the view at `zoom` (clamped to the cap there) centred on `anchor`; returns the zoom
 /// set and the anchor on screen.
 fn view_at(h: &mut Harness<'static, EditorApp>, anchor: DVec2, zoom: f64) -> (f64, egui::Pos2) {
-    let z = zoom.min(EditorApp::max_zoom_at(anchor));
+    let z = zoom.min(conica::app::editor::view::View::max_zoom_at(anchor));
     {
         let app = h.state_mut();
-        app.zoom = z;
-        app.centre = anchor;
+        app.view.camera.zoom = z;
+        app.view.camera.centre = anchor;
     }
     h.step();
-    let xf = h.state().last_xf.expect("the canvas was laid out");
+    let xf = h.state().view.last.expect("the canvas was laid out");
     (z, xf.pos_on_screen(anchor))
 }
 
@@ -180,7 +181,7 @@ fn zoom_sweep(c: &mut Criterion) {
         let curves = doc.curves.len();
         let mut h = window(doc);
         // Everything the overlays need at the fitted view, as a user waits for it once.
-        let rect = h.state().last_xf.expect("canvas").rect;
+        let rect = h.state().view.last.expect("canvas").rect;
         h.state_mut().fit_to_content(rect);
         settle(&mut h, rect.center(), Duration::from_secs(60));
         // A point a third along the longest-drawn curve: the sweep zooms in on it.
@@ -193,7 +194,7 @@ fn zoom_sweep(c: &mut Criterion) {
                         .map_or(0, |e| e.smooth.samples.len())
                 })
                 .unwrap_or(0);
-            let cv = &app.doc.curves[ci].curve;
+            let cv = &app.doc().curves[ci].curve;
             let (a, b) = cv.domain();
             cv.eval(a + (b - a) / 3.0)
         };

@@ -236,6 +236,9 @@ enum Ev {
     Type(String),
     Pencil(Pos2, usize),
     UndoRedo(bool),
+    AltDrag(Pos2, Pos2),
+    RightClick(Pos2),
+    Clipboard(String),
 }
 
 const KEYS: &[Key] = &[
@@ -272,6 +275,24 @@ const SHORTCUTS: &[(Key, Modifiers)] = &[
     (Key::N, Modifiers::COMMAND),
     (Key::ArrowLeft, Modifiers::SHIFT),
     (Key::ArrowUp, Modifiers::SHIFT),
+    // Issue 17's Edit commands: select all, node types, snapping.
+    (Key::A, Modifiers::COMMAND),
+    (Key::C, Modifiers::SHIFT),
+    (Key::S, Modifiers::SHIFT),
+    (Key::Y, Modifiers::SHIFT),
+    (Key::G, Modifiers::SHIFT),
+    (Key::D, Modifiers::COMMAND),
+    (Key::K, Modifiers::COMMAND.plus(Modifiers::SHIFT)),
+    (Key::J, Modifiers::COMMAND),
+    (Key::R, Modifiers::SHIFT),
+    (Key::B, Modifiers::SHIFT),
+    (Key::Insert, Modifiers::NONE),
+    (Key::U, Modifiers::SHIFT),
+    (Key::L, Modifiers::SHIFT),
+    (Key::OpenBracket, Modifiers::COMMAND),
+    (Key::CloseBracket, Modifiers::COMMAND),
+    (Key::H, Modifiers::NONE),
+    (Key::H, Modifiers::SHIFT),
 ];
 
 const TEXTS: &[&str] = &[
@@ -311,7 +332,8 @@ impl Fuzz {
 
     fn canvas(&self) -> egui::Rect {
         self.app()
-            .last_xf
+            .view
+            .last
             .map(|x| x.rect)
             .unwrap_or(egui::Rect::from_min_size(pos2(0.0, 0.0), vec2(W, H)))
     }
@@ -332,11 +354,11 @@ impl Fuzz {
     /// canvas point).
     fn curve_point(&mut self) -> Pos2 {
         let app = self.r.h.state();
-        let Some(xf) = app.last_xf else {
+        let Some(xf) = app.view.last else {
             return self.canvas_point();
         };
         let mut cands: Vec<Pos2> = Vec::new();
-        for (it, e) in app.doc.curves.iter().zip(&app.cache.entries) {
+        for (it, e) in app.doc().curves.iter().zip(&app.cache.entries) {
             if let Some(e) = e {
                 cands.extend(
                     e.smooth
@@ -468,6 +490,15 @@ impl Fuzz {
             }
             13..=14 => {
                 let p = self.curve_point();
+                if self.rng.chance(0.5) {
+                    // The canvas's context menu (a random widget click may then hit it).
+                    self.frame(vec![
+                        Event::PointerMoved(p),
+                        Self::button(p, PointerButton::Secondary, true),
+                    ]);
+                    self.frame(vec![Self::button(p, PointerButton::Secondary, false)]);
+                    return Ev::RightClick(p);
+                }
                 self.click(p);
                 self.click(p);
                 Ev::DoubleClick(p)
@@ -484,6 +515,13 @@ impl Fuzz {
                     a + vec2(self.rng.range(-150.0, 150.0), self.rng.range(-150.0, 150.0))
                 };
                 let moves = 1 + self.rng.below(4);
+                if self.rng.chance(0.2) {
+                    // Alt breaks a smooth node's handle pair.
+                    self.frame(vec![Event::ModifiersChanged(Modifiers::ALT)]);
+                    self.drag(a, b, PointerButton::Primary, moves);
+                    self.frame(vec![Event::ModifiersChanged(Modifiers::NONE)]);
+                    return Ev::AltDrag(a, b);
+                }
                 self.drag(a, b, PointerButton::Primary, moves);
                 Ev::Drag(a, b)
             }
@@ -558,6 +596,31 @@ impl Fuzz {
                 self.click(p);
                 Ev::Widget(label, p)
             }
+            78..=81 if self.rng.chance(0.3) => {
+                // The clipboard: the platform's Copy / Cut events, or a paste of what was
+                // copied last, of junk or of an SVG element.
+                let ev = match self.rng.below(4) {
+                    0 => Event::Copy,
+                    1 => Event::Cut,
+                    2 => Event::Paste(
+                        self.app()
+                            .clipboard_text
+                            .clone()
+                            .unwrap_or_else(|| "M 0 0 L 1 1".into()),
+                    ),
+                    _ => Event::Paste(
+                        [
+                            "<path d=\"M 0 0 C 10 20 30 20 40 0\"/>",
+                            "M 1e308 0 L",
+                            "x",
+                            "",
+                        ][self.rng.below(4)]
+                        .into(),
+                    ),
+                };
+                self.frame(vec![ev.clone()]);
+                Ev::Clipboard(format!("{ev:?}"))
+            }
             78..=81 => {
                 let t = self.rng.pick(TEXTS).to_string();
                 let mut evs = vec![Event::Text(t.clone())];
@@ -618,7 +681,7 @@ impl Fuzz {
     fn settle(&mut self) {
         let t0 = std::time::Instant::now();
         for _ in 0..2000 {
-            let pencil = self.app().pencil.fitting();
+            let pencil = self.app().tools.pencil.fitting();
             let cache = self.app().cache.pending() && t0.elapsed().as_secs_f64() < 0.03;
             if !(pencil || cache) {
                 break;
@@ -648,18 +711,18 @@ impl Fuzz {
 
     /// Records the document at the current undo depth (deeper records are unreachable now).
     fn record(&mut self) {
-        let d = self.app().history.undo_len();
+        let d = self.app().history().undo_len();
         self.snapshots.truncate(d + 1);
         while self.snapshots.len() <= d {
             self.snapshots.push(None);
         }
-        self.snapshots[d] = Some(self.app().doc.clone());
+        self.snapshots[d] = Some(self.app().doc().clone());
     }
 
     /// Undo to a random earlier depth must give that depth's document; redo back, the current
     /// one.
     fn check_undo(&mut self) -> Result<(), String> {
-        let d = self.app().history.undo_len();
+        let d = self.app().history().undo_len();
         if d == 0 || self.snapshots.len() <= d {
             return Ok(());
         }
@@ -668,21 +731,21 @@ impl Fuzz {
             return Ok(());
         }
         let k = *self.rng.pick(&known);
-        let now = self.app().doc.clone();
+        let now = self.app().doc().clone();
         for _ in k..d {
             self.r.h.state_mut().undo();
         }
         let want = self.snapshots[k].clone().unwrap_or_default();
-        if self.app().doc != want {
+        if *self.app().doc() != want {
             return Err(format!(
                 "undo from depth {d} to {k} does not give that step's document: {}",
-                doc_diff(&self.app().doc, &want)
+                doc_diff(self.app().doc(), &want)
             ));
         }
         for _ in k..d {
             self.r.h.state_mut().redo();
         }
-        if self.app().doc != now {
+        if *self.app().doc() != now {
             return Err(format!(
                 "redo from depth {k} to {d} does not give the document back"
             ));
@@ -767,7 +830,7 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
                         if let Some(e) = e {
                             eprintln!(
                                 "       curve {ci} {}: polyline {:.1} ms fit {:.1} ms psi {:.1} ms, frame {:.1} ms",
-                                app.doc.curves[ci].curve.kind_name(),
+                                app.doc().curves[ci].curve.kind_name(),
                                 e.poly.last_ms(),
                                 e.fit.last_ms(),
                                 e.psi.last_ms(),
@@ -775,7 +838,7 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
                             );
                         }
                     }
-                    eprintln!("       polyline settings {:?}", app.doc.polyline);
+                    eprintln!("       polyline settings {:?}", app.doc().polyline);
                 }
             }
             f.events += 1;

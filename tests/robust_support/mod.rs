@@ -95,6 +95,7 @@ pub fn item(name: &str, curve: AnyCurve) -> CurveItem {
     CurveItem {
         name: name.into(),
         visible: true,
+        nodes: Vec::new(),
         curve,
     }
 }
@@ -188,7 +189,7 @@ pub fn wheel(h: &mut Harness<'static, EditorApp>, lines: f32) {
 /// the device's buffer limits and the vertex budget, and (when the canvas rendered) an upload
 /// that neither failed nor was cut. Returns the failure, if any.
 pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String> {
-    for (i, it) in app.doc.curves.iter().enumerate() {
+    for (i, it) in app.doc().curves.iter().enumerate() {
         if let Some(p) = it.curve.control_points().iter().find(|p| !p.is_finite()) {
             return Err(format!("curve {i} has a non-finite control point {p}"));
         }
@@ -199,8 +200,12 @@ pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String>
             }
         }
     }
-    if !(app.zoom.is_finite() && app.zoom > 0.0 && app.centre.is_finite()) {
-        return Err(format!("view {} at zoom {}", app.centre, app.zoom));
+    if !(app.view.zoom().is_finite() && app.view.zoom() > 0.0 && app.view.centre().is_finite()) {
+        return Err(format!(
+            "view {} at zoom {}",
+            app.view.centre(),
+            app.view.zoom()
+        ));
     }
     let data = SceneData::build(app.scene());
     if !data.fits(limits.max_buffer_size) {
@@ -211,7 +216,7 @@ pub fn check_state(app: &EditorApp, limits: &wgpu::Limits) -> Result<(), String>
         ));
     }
     let budget = conica::app::editor::derived::VIEW_POINT_BUDGET
-        + conica::app::editor::derived::COARSE_MAX_POINTS * app.doc.curves.len().max(1);
+        + conica::app::editor::derived::COARSE_MAX_POINTS * app.doc().curves.len().max(1);
     if data.points.len() > 4 * budget {
         return Err(format!("{} stroke points in the scene", data.points.len()));
     }

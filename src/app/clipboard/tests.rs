@@ -16,11 +16,7 @@ fn pt(x: f64, y: f64) -> DVec2 {
 }
 
 fn item(name: &str, curve: AnyCurve) -> CurveItem {
-    CurveItem {
-        name: name.to_string(),
-        visible: true,
-        curve,
-    }
+    CurveItem::new(name, curve)
 }
 
 /// An open path of a line, a quadratic and a cubic with awkward numbers, and a closed one.

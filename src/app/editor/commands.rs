@@ -8,7 +8,9 @@
 
 use glam::DVec2;
 
-use crate::app::document::{CurveItem, Document, FitSettings, Overlays, PolylineSettings};
+use crate::app::document::{
+    CurveItem, Document, FitSettings, NodeKind, Overlays, PolylineSettings,
+};
 use crate::geom::bspline::QuadraticBSpline;
 use crate::geom::{AnyCurve, Bezier};
 
@@ -89,12 +91,30 @@ pub enum Command {
         /// After.
         after: FitSettings,
     },
+    /// Change a path's node types (`CurveItem::nodes`).
+    SetNodes {
+        /// Curve index.
+        curve: usize,
+        /// Before.
+        before: Vec<NodeKind>,
+        /// After.
+        after: Vec<NodeKind>,
+    },
 }
 
 /// Why a command could not be applied (stale indices: the command does not match the document).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("command does not apply to this document: {0}")]
 pub struct CommandError(pub String);
+
+/// The points of `curve` moved to `to` (in order); see [`Command::moving`].
+pub fn moved_curve(curve: &AnyCurve, to: &[(usize, DVec2)]) -> Result<AnyCurve, CommandError> {
+    let mut c = curve.clone();
+    for &(i, p) in to {
+        set_point(&mut c, i, p)?;
+    }
+    Ok(c)
+}
 
 fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandError> {
     match curve {
@@ -109,13 +129,24 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
         AnyCurve::Path { path } => {
             // Rebuild the path with point i (in `control_points` numbering) moved.
             let mut segs: Vec<Bezier> = path.segments().to_vec();
+            let closed = path.is_closed();
+            let last: usize = segs
+                .iter()
+                .map(|s| s.points().len().saturating_sub(1))
+                .sum();
+            // A closed path's first and last points are one point: moving one moves both.
+            let twin = match i {
+                0 if closed => Some(last),
+                _ if closed && i == last => Some(0),
+                _ => None,
+            };
             // Segment si's point j has number base + j; base advances by len − 1 (shared joints).
             let mut base = 0usize;
             let mut hit = false;
             for seg in segs.iter_mut() {
                 let pts = seg.points_mut();
                 for (j, q) in pts.iter_mut().enumerate() {
-                    if base + j == i {
+                    if base + j == i || Some(base + j) == twin {
                         *q = p;
                         hit = true;
                     }
@@ -125,7 +156,6 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
             if !hit {
                 return Err(CommandError(format!("no control point {i}")));
             }
-            let closed = path.is_closed();
             let rebuilt = crate::geom::path::Path::from_beziers(segs, closed)
                 .map_err(|e| CommandError(e.to_string()))?;
             *path = rebuilt;
@@ -151,6 +181,34 @@ fn set_point(curve: &mut AnyCurve, i: usize, p: DVec2) -> Result<(), CommandErro
 }
 
 impl Command {
+    /// The command that moves points `(index, from, to)` of curve `ci`: [`Command::MovePoints`],
+    /// or for a conic path (whose joint moves recompute the arcs' shapes, so that moving back
+    /// need not give the same bits) a [`Command::SetCurve`] with the whole curve before and
+    /// after, so that undo is exact. `None` when the move is refused.
+    pub fn moving(curve: &AnyCurve, ci: usize, moves: Vec<(usize, DVec2, DVec2)>) -> Option<Self> {
+        match curve {
+            AnyCurve::Conic { .. } => {
+                let to: Vec<(usize, DVec2)> = moves.iter().map(|m| (m.0, m.2)).collect();
+                let after = moved_curve(curve, &to).ok()?;
+                Some(Command::SetCurve {
+                    curve: ci,
+                    before: curve.clone(),
+                    after,
+                })
+            }
+            _ => Some(Command::MovePoints { curve: ci, moves }),
+        }
+    }
+
+    /// The curve whose geometry a point move or curve replacement changes (those commute
+    /// with each other when their curves differ).
+    fn moved_curve(&self) -> Option<usize> {
+        match self {
+            Command::MovePoints { curve, .. } | Command::SetCurve { curve, .. } => Some(*curve),
+            _ => None,
+        }
+    }
+
     /// Applies the command (forward).
     pub fn apply(&self, doc: &mut Document) -> Result<(), CommandError> {
         self.run(doc, false)
@@ -238,6 +296,13 @@ impl Command {
             Command::SetFit { before, after } => {
                 doc.fit = if back { before } else { after }.clone();
             }
+            Command::SetNodes {
+                curve,
+                before,
+                after,
+            } => {
+                Self::item(doc, *curve)?.nodes = if back { before } else { after }.clone();
+            }
         }
         Ok(())
     }
@@ -270,6 +335,17 @@ impl Command {
                 true
             }
             (Command::SetFit { after, .. }, Command::SetFit { after: a2, .. }) => {
+                *after = a2.clone();
+                true
+            }
+            (
+                Command::SetNodes { curve, after, .. },
+                Command::SetNodes {
+                    curve: c2,
+                    after: a2,
+                    ..
+                },
+            ) if curve == c2 => {
                 *after = a2.clone();
                 true
             }
@@ -381,10 +457,19 @@ impl History {
             && self.open_gesture == Some(g)
             && let Some(step) = self.undo.last_mut()
         {
-            if let Some(last) = step.commands.last_mut()
-                && last.merge(&cmd)
-            {
-                return Ok(());
+            // Merge into the latest command of the step that changes the same thing; moves of
+            // other curves' points commute with it (a drag of points on several curves).
+            for c in step.commands.iter_mut().rev() {
+                if c.merge(&cmd) {
+                    return Ok(());
+                }
+                let commutes = matches!(
+                    (c.moved_curve(), cmd.moved_curve()),
+                    (Some(a), Some(b)) if a != b
+                );
+                if !commutes {
+                    break;
+                }
             }
             step.commands.push(cmd);
             return Ok(());
@@ -398,6 +483,40 @@ impl History {
             commands: vec![cmd],
         });
         Ok(())
+    }
+
+    /// Applies `commands` in order as one undo step labelled `label`. All or nothing: when
+    /// one is refused, those applied before it are reverted and the document is as it was.
+    pub fn apply_all(
+        &mut self,
+        doc: &mut Document,
+        commands: Vec<Command>,
+        label: &str,
+    ) -> Result<(), CommandError> {
+        if commands.is_empty() {
+            return Ok(());
+        }
+        for (k, c) in commands.iter().enumerate() {
+            if let Err(e) = c.apply(doc) {
+                for done in commands[..k].iter().rev() {
+                    let _ = done.revert(doc);
+                }
+                return Err(e);
+            }
+        }
+        self.redo.clear();
+        self.bump();
+        self.open_gesture = None;
+        self.undo.push(Step {
+            label: label.to_string(),
+            commands,
+        });
+        Ok(())
+    }
+
+    /// The gesture whose step is open (its edits merge into the top step).
+    pub fn open_gesture(&self) -> Option<u64> {
+        self.open_gesture
     }
 
     /// Closes the open gesture: the next command starts a new step.
@@ -450,6 +569,7 @@ mod tests {
             curves: vec![CurveItem {
                 name: "a".into(),
                 visible: true,
+                nodes: Vec::new(),
                 curve: b.into(),
             }],
             ..Document::default()
@@ -483,6 +603,31 @@ mod tests {
         assert_eq!(d, orig);
         assert!(h.redo(&mut d));
         assert_eq!(d, moved);
+    }
+
+    #[test]
+    fn apply_all_is_one_step_or_nothing() {
+        let mut d = doc();
+        let orig = d.clone();
+        let mut h = History::new();
+        let item = d.curves[0].clone();
+        let add = Command::AddCurve { index: 1, item };
+        let bad = Command::SetVisible {
+            curve: 9,
+            visible: false,
+        };
+        assert!(h.apply_all(&mut d, vec![add.clone(), bad], "Both").is_err());
+        assert_eq!(d, orig, "the first command was reverted");
+        assert_eq!(h.undo_len(), 0);
+        let hide = Command::SetVisible {
+            curve: 1,
+            visible: false,
+        };
+        h.apply_all(&mut d, vec![add, hide], "Both").expect("valid");
+        assert_eq!((d.curves.len(), d.curves[1].visible), (2, false));
+        assert_eq!(h.undo_len(), 1);
+        assert!(h.undo(&mut d));
+        assert_eq!(d, orig);
     }
 
     #[test]

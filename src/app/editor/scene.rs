@@ -12,10 +12,14 @@ use crate::render::{Dash, Grid, Marker, MarkerShape, Rgba, Scene, StrokeStyle};
 /// What the scene is built from besides the document and the cache.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneExtras {
-    /// The selected curve.
-    pub selected_curve: Option<usize>,
-    /// Selected control points of the selected curve.
-    pub selected_points: Vec<usize>,
+    /// The curve in focus (the side panel's).
+    pub focus: Option<usize>,
+    /// The curves with anything selected (drawn highlighted), ascending.
+    pub selected_curves: Vec<usize>,
+    /// The curves selected as a whole, ascending (drawn with a halo).
+    pub whole_curves: Vec<usize>,
+    /// Selected control points (curve, index), ascending.
+    pub selected_points: Vec<(usize, usize)>,
     /// A point to highlight (linked hover from a plot or the canvas).
     pub highlight: Option<DVec2>,
     /// The polyline vertex under the cursor (curve, index).
@@ -30,6 +34,8 @@ pub struct SceneExtras {
     pub selection_box: Option<(DVec2, DVec2)>,
     /// The fitted arc under the cursor (curve, arc index).
     pub hovered_arc: Option<(usize, usize)>,
+    /// Where a dragged point snapped (drawn as a ring with a cross).
+    pub snap_target: Option<DVec2>,
 }
 
 /// Relative curvature jump above which a B-spline joint counts as not curvature continuous.
@@ -60,6 +66,27 @@ fn joints_of_kind(
                 .collect()
         })
         .unwrap_or_default()
+}
+
+/// The marker of each control point: on paths, anchors by node type (corner: square, smooth:
+/// circle, symmetric: diamond) and handles as small circles; squares elsewhere.
+pub fn marker_shapes(item: &crate::app::document::CurveItem) -> Vec<(MarkerShape, f32)> {
+    use super::nodes::{NodeKind, Role, Topology, nodes_of};
+    let crate::geom::AnyCurve::Path { path } = &item.curve else {
+        return Vec::new();
+    };
+    let topo = Topology::of(path);
+    let kinds = nodes_of(&item.nodes, path, &topo);
+    (0..topo.points)
+        .map(|i| match topo.role(i) {
+            Role::Anchor(k) => match kinds.get(k) {
+                Some(NodeKind::Smooth) => (MarkerShape::Circle, 8.0),
+                Some(NodeKind::Symmetric) => (MarkerShape::Diamond, 9.0),
+                _ => (MarkerShape::Square, 7.0),
+            },
+            Role::Handle { .. } | Role::Free => (MarkerShape::Circle, 5.5),
+        })
+        .collect()
 }
 
 /// Builds the scene (lengths of markers and strokes are in screen pixels; the renderer scales).
@@ -221,13 +248,20 @@ pub fn build_scene(
                 s.marker(m);
             }
         }
-        // The curve itself.
-        let selected = extras.selected_curve == Some(ci);
+        // The curve itself; a curve selected whole gets a halo under it.
+        let selected = extras.selected_curves.binary_search(&ci).is_ok()
+            || (extras.selected_curves.is_empty() && extras.focus == Some(ci));
         let col = if selected {
             pal.curve_selected
         } else {
             pal.curve
         };
+        if extras.whole_curves.binary_search(&ci).is_ok() {
+            s.polyline(
+                e.drawn().to_vec(),
+                StrokeStyle::solid(7.0, pal.curve_selected.with_alpha(0.28)),
+            );
+        }
         s.polyline(
             e.drawn().to_vec(),
             StrokeStyle::solid(if selected { 2.5 } else { 2.0 }, col),
@@ -240,12 +274,15 @@ pub fn build_scene(
                     cp.clone(),
                     StrokeStyle::solid(1.0, col).dashed(Dash::new(4.0, 3.0)),
                 );
+                let shapes = marker_shapes(item);
                 for (i, p) in cp.iter().enumerate() {
-                    let sel = selected && extras.selected_points.contains(&i);
+                    let sel = extras.selected_points.binary_search(&(ci, i)).is_ok();
+                    let (shape, size) =
+                        shapes.get(i).copied().unwrap_or((MarkerShape::Square, 7.0));
                     let mut m = Marker::new(
                         *p,
-                        MarkerShape::Square,
-                        if sel { 9.0 } else { 7.0 },
+                        shape,
+                        if sel { size + 2.0 } else { size },
                         if sel {
                             pal.handle_selected
                         } else {
@@ -332,6 +369,15 @@ pub fn build_scene(
     }
     for p in &extras.preview_points {
         s.marker(Marker::new(*p, MarkerShape::Square, 7.0, pal.preview));
+    }
+    if let Some(p) = extras.snap_target {
+        let mut m = Marker::new(p, MarkerShape::Circle, 16.0, Rgba::TRANSPARENT);
+        m.outline = pal.highlight;
+        m.outline_width = 2.0;
+        s.marker(m);
+        let mut x = Marker::new(p, MarkerShape::Cross, 10.0, pal.highlight);
+        x.outline_width = 0.0;
+        s.marker(x);
     }
     if let Some((a, b)) = extras.selection_box {
         let corners = vec![a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)];

@@ -1,12 +1,18 @@
-//! The select tool: click / shift-click / box select control points, drag them (one undo step per
-//! drag), drag the osculating-conic marker along its curve, nudge with the arrow keys, delete
-//! points, insert a point, elevate the degree.
+//! The select tool: click / shift-click / box select control points of any visible curves, click a
+//! curve to select it whole, drag what is selected (one undo step per drag, across curves), drag
+//! the osculating-conic marker along its curve, nudge with the arrow keys. Deleting, selecting all
+//! and the other commands on the selection are the app's (`EditorApp::delete_selection` …): the
+//! menus, the keys and the context menu share them.
 
 use glam::DVec2;
 
-use super::{Edit, Selection, ToolCx, screen_dist_to_polyline};
+use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
+use crate::app::document::Document;
 use crate::app::editor::commands::{Command, EditKind};
-use crate::geom::{AnyCurve, Bezier, ParamCurve};
+use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of, opposite_handle};
+use crate::app::editor::selection::Selection;
+use crate::geom::AnyCurve;
+use crate::geom::{Bezier, ParamCurve};
 
 /// Hit radius for control points, in screen points.
 pub const HIT_POINT: f32 = 8.0;
@@ -15,11 +21,14 @@ pub const HIT_CURVE: f32 = 6.0;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Drag {
-    /// Moving points of a curve: their positions when the drag started.
+    /// Moving points: their positions when the drag started, by curve, and a handle of a
+    /// smooth or symmetric node whose opposite handle turns with it.
     Points {
-        curve: usize,
         start: DVec2,
-        origin: Vec<(usize, DVec2)>,
+        origin: Vec<(usize, Vec<(usize, DVec2)>)>,
+        pair: Option<Pair>,
+        /// The point grabbed (curve, index, position at the start): it is the one that snaps.
+        lead: Option<(usize, usize, DVec2)>,
         gesture: u64,
     },
     /// Moving the osculating marker.
@@ -28,19 +37,33 @@ enum Drag {
     Box { start: DVec2 },
 }
 
+/// A dragged handle of a smooth or symmetric path node and its opposite handle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pair {
+    curve: usize,
+    handle: usize,
+    opposite: usize,
+    anchor: DVec2,
+    /// The opposite handle's length when the drag started (a smooth node keeps it).
+    opposite_len: f64,
+    kind: NodeKind,
+}
+
 /// The select tool's state.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SelectTool {
     drag: Option<Drag>,
     /// The current rubber band (for the scene).
     pub band: Option<(DVec2, DVec2)>,
+    /// Where the dragged point snapped this frame (shown on the canvas).
+    pub snapped: Option<DVec2>,
 }
 
 /// The control point of any visible curve under `pos`, the selected curve first.
 pub fn hit_point(cx: &ToolCx<'_>, pos: egui::Pos2) -> Option<(usize, usize)> {
     let order: Vec<usize> = cx
         .selection
-        .curve
+        .focus
         .into_iter()
         .chain(0..cx.doc.curves.len())
         .collect();
@@ -122,17 +145,18 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 }
 
 impl SelectTool {
+    /// Whether a drag of points or of the marker is under way.
+    pub fn dragging(&self) -> bool {
+        matches!(self.drag, Some(Drag::Points { .. } | Drag::Marker { .. }))
+    }
+
     /// Handles one frame of input.
-    pub fn canvas(
-        &mut self,
-        cx: &mut ToolCx<'_>,
-        ui: &egui::Ui,
-        osculating_marker: Option<(usize, DVec2)>,
-    ) {
+    fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (shift, press_origin, pointer) = ui.input(|i| {
+        let (shift, alt, press_origin, pointer) = ui.input(|i| {
             (
                 i.modifiers.shift,
+                i.modifiers.alt,
                 i.pointer.press_origin(),
                 i.pointer.interact_pos(),
             )
@@ -140,83 +164,35 @@ impl SelectTool {
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
-            let start = cx.xf.pos_in_doc(p0);
-            let marker_hit =
-                osculating_marker.filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
-            if let Some((ci, _)) = marker_hit {
-                cx.selection.curve = Some(ci);
-                let g = cx.new_gesture();
-                self.drag = Some(Drag::Marker { gesture: g });
-            } else if let Some((ci, pi)) = hit_point(cx, p0) {
-                if cx.selection.curve != Some(ci) {
-                    cx.selection.curve = Some(ci);
-                    cx.selection.points.clear();
-                }
-                if !cx.selection.points.contains(&pi) {
-                    if !shift {
-                        cx.selection.points.clear();
-                    }
-                    cx.selection.points.push(pi);
-                }
-                let cps = cx
-                    .doc
-                    .curves
-                    .get(ci)
-                    .map(|it| it.curve.control_points())
-                    .unwrap_or_default();
-                let origin = cx
-                    .selection
-                    .points
-                    .iter()
-                    .filter_map(|&i| cps.get(i).map(|p| (i, *p)))
-                    .collect();
-                let g = cx.new_gesture();
-                self.drag = Some(Drag::Points {
-                    curve: ci,
-                    start,
-                    origin,
-                    gesture: g,
-                });
-            } else {
-                self.drag = Some(Drag::Box { start });
-            }
+            self.start_drag(cx, p0, shift, alt);
         }
         if let (Some(drag), Some(p)) = (&self.drag, pointer)
             && r.dragged_by(egui::PointerButton::Primary)
         {
             let here = cx.xf.pos_in_doc(p);
+            let mut snapped = None;
             match drag {
                 Drag::Points {
-                    curve,
                     start,
                     origin,
+                    pair,
+                    lead,
                     gesture,
                 } => {
-                    let cps = cx
-                        .doc
-                        .curves
-                        .get(*curve)
-                        .map(|it| it.curve.control_points())
-                        .unwrap_or_default();
-                    let d = here - *start;
-                    let moves: Vec<(usize, DVec2, DVec2)> = origin
-                        .iter()
-                        .filter_map(|&(i, o)| cps.get(i).map(|&now| (i, now, o + d)))
-                        .filter(|(_, now, to)| now != to)
-                        .collect();
-                    if !moves.is_empty() {
-                        cx.edits.push(Edit {
-                            command: Command::MovePoints {
-                                curve: *curve,
-                                moves,
-                            },
-                            kind: EditKind::Gesture(*gesture),
-                            label: "Move points",
-                        });
+                    let mut d = here - *start;
+                    let mut exact = None;
+                    if cx.snap
+                        && let Some((lc, li, lo)) = *lead
+                        && let Some(s) = snap_target(cx, lo + d, origin)
+                    {
+                        d = s - lo;
+                        exact = Some((lc, li, s));
+                        snapped = Some(s);
                     }
+                    drag_points(cx, d, origin, *pair, exact, *gesture)
                 }
                 Drag::Marker { gesture } => {
-                    if let Some(ci) = cx.selection.curve
+                    if let Some(ci) = cx.selection.focus
                         && let Some(f) = nearest_fraction(cx, ci, p)
                         && f != cx.doc.overlays.osculating_at
                     {
@@ -232,105 +208,134 @@ impl SelectTool {
                 }
                 Drag::Box { start } => self.band = Some((*start, here)),
             }
+            self.snapped = snapped;
         }
         if r.drag_stopped_by(egui::PointerButton::Primary) {
             if let Some(Drag::Box { .. }) = self.drag
                 && let Some((a, b)) = self.band.take()
             {
-                self.box_select(cx, a, b, shift);
+                cx.selection.select_box(cx.doc, a, b, shift);
             }
             self.drag = None;
             self.band = None;
+            self.snapped = None;
             cx.gesture_ended = true;
         }
         if r.clicked()
             && let Some(p) = pointer
         {
+            self.click(cx, p, shift);
+        }
+        // A right click selects what is under the pointer unless it is selected (the context
+        // menu then acts on it).
+        if r.secondary_clicked()
+            && let Some(p) = pointer
+        {
             if let Some((ci, pi)) = hit_point(cx, p) {
-                if cx.selection.curve != Some(ci) {
-                    *cx.selection = Selection {
-                        curve: Some(ci),
-                        points: Vec::new(),
-                    };
-                }
-                if shift {
-                    if let Some(k) = cx.selection.points.iter().position(|&q| q == pi) {
-                        cx.selection.points.remove(k);
-                    } else {
-                        cx.selection.points.push(pi);
-                    }
-                } else {
-                    cx.selection.points = vec![pi];
+                if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) {
+                    cx.selection.select_point(ci, pi, false);
                 }
             } else if let Some(ci) = hit_curve(cx, p) {
-                *cx.selection = Selection {
-                    curve: Some(ci),
-                    points: Vec::new(),
-                };
-            } else if !shift {
-                cx.selection.points.clear();
+                if !cx.selection.touched().contains(&ci) {
+                    cx.selection.select_curve(ci, false);
+                }
+            } else {
+                cx.selection.clear();
             }
         }
-        self.keys(cx, ui);
+        self.nudge(cx, ui);
     }
 
-    fn box_select(&self, cx: &mut ToolCx<'_>, a: DVec2, b: DVec2, add: bool) {
-        let (lo, hi) = (a.min(b), a.max(b));
-        let inside = |p: &DVec2| p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y;
-        // The curve with the most points inside (the selected one on ties).
-        let mut best: Option<(usize, Vec<usize>)> = None;
-        for (ci, it) in cx.doc.curves.iter().enumerate() {
-            if !it.visible {
-                continue;
-            }
-            let idx: Vec<usize> = it
-                .curve
-                .control_points()
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| inside(p))
-                .map(|(i, _)| i)
-                .collect();
-            let better = match &best {
-                None => !idx.is_empty(),
-                Some((bc, bi)) => {
-                    idx.len() > bi.len()
-                        || (idx.len() == bi.len() && cx.selection.curve == Some(ci) && *bc != ci)
-                }
-            };
-            if better {
-                best = Some((ci, idx));
-            }
-        }
-        match best {
-            Some((ci, idx)) => {
-                if add && cx.selection.curve == Some(ci) {
-                    for i in idx {
-                        if !cx.selection.points.contains(&i) {
-                            cx.selection.points.push(i);
-                        }
-                    }
-                } else {
-                    *cx.selection = Selection {
-                        curve: Some(ci),
-                        points: idx,
-                    };
-                }
-            }
-            None if !add => cx.selection.points.clear(),
-            None => {}
-        }
-    }
-
-    fn keys(&self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
-        if ui.ctx().egui_wants_keyboard_input() {
+    /// A press that became a drag: on the marker, on a point (selecting it unless it is
+    /// selected), or a rubber band.
+    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool, alt: bool) {
+        let start = cx.xf.pos_in_doc(p0);
+        let marker_hit = cx
+            .osculating_marker
+            .filter(|(_, m)| cx.xf.pos_on_screen(*m).distance(p0) <= 10.0);
+        if let Some((ci, _)) = marker_hit {
+            cx.selection.focus = Some(ci);
+            let g = cx.new_gesture();
+            self.drag = Some(Drag::Marker { gesture: g });
             return;
         }
-        let Some(ci) = cx.selection.curve else { return };
-        let Some(item) = cx.doc.curves.get(ci) else {
+        let hit = hit_point(cx, p0)
+            .map(|(c, i)| (c, Some(i)))
+            .or_else(|| hit_curve(cx, p0).map(|c| (c, None)));
+        let Some((ci, pi)) = hit else {
+            self.drag = Some(Drag::Box { start });
             return;
         };
-        let (nudge, delete) = ui.input(|i| {
+        match pi {
+            Some(pi) if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) => {
+                cx.selection.select_point(ci, pi, shift)
+            }
+            None if !cx.selection.has_curve(ci) => cx.selection.select_curve(ci, shift),
+            _ => cx.selection.focus = Some(ci),
+        }
+        let origin = drag_origin(cx.doc, cx.selection);
+        let lead = pi.and_then(|i| {
+            let p = *cx.doc.curves.get(ci)?.curve.control_points().get(i)?;
+            Some((ci, i, p))
+        });
+        let g = cx.new_gesture();
+        let mut pair = paired_handle(cx.doc, &origin);
+        // Alt breaks the pair: the node becomes a corner (in the drag's undo step).
+        if alt && let Some(p) = pair.take() {
+            let item = &cx.doc.curves[p.curve];
+            if let AnyCurve::Path { path } = &item.curve {
+                let topo = Topology::of(path);
+                let before = item.nodes.clone();
+                let mut after = nodes_of(&item.nodes, path, &topo);
+                if let Role::Handle { anchor, .. } = topo.role(p.handle) {
+                    after[anchor] = NodeKind::Corner;
+                }
+                cx.edits.push(Edit {
+                    command: Command::SetNodes {
+                        curve: p.curve,
+                        before,
+                        after,
+                    },
+                    kind: EditKind::Gesture(g),
+                    label: "Move points",
+                });
+            }
+        }
+        self.drag = Some(Drag::Points {
+            start,
+            origin,
+            pair,
+            lead,
+            gesture: g,
+        });
+    }
+
+    /// A click: a point (shift toggles it), a curve (selected whole; shift toggles it), or the
+    /// empty canvas (deselects, unless shift).
+    fn click(&mut self, cx: &mut ToolCx<'_>, p: egui::Pos2, shift: bool) {
+        if let Some((ci, pi)) = hit_point(cx, p) {
+            if shift {
+                cx.selection.toggle_point(ci, pi);
+            } else {
+                cx.selection.select_point(ci, pi, false);
+            }
+        } else if let Some(ci) = hit_curve(cx, p) {
+            if shift {
+                cx.selection.toggle_curve(ci);
+            } else {
+                cx.selection.select_curve(ci, false);
+            }
+        } else if !shift {
+            cx.selection.clear();
+        }
+    }
+
+    /// The arrow keys move the selection by one screen point (shift: ten).
+    fn nudge(&self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        if ui.ctx().egui_wants_keyboard_input() || cx.selection.is_empty() {
+            return;
+        }
+        let nudge = ui.input(|i| {
             let step = if i.modifiers.shift { 10.0 } else { 1.0 };
             let mut d = DVec2::ZERO;
             if i.key_pressed(egui::Key::ArrowLeft) {
@@ -345,53 +350,218 @@ impl SelectTool {
             if i.key_pressed(egui::Key::ArrowDown) {
                 d.y -= step;
             }
-            (
-                d,
-                i.key_pressed(egui::Key::Delete) || i.key_pressed(egui::Key::Backspace),
-            )
+            d
         });
-        if nudge != DVec2::ZERO && !cx.selection.points.is_empty() {
-            let cps = item.curve.control_points();
-            let d = nudge / cx.xf.zoom;
-            let moves = cx
-                .selection
-                .points
-                .iter()
-                .filter_map(|&i| cps.get(i).map(|&p| (i, p, p + d)))
-                .collect();
-            cx.edits.push(Edit {
-                command: Command::MovePoints { curve: ci, moves },
-                kind: EditKind::Discrete,
-                label: "Nudge",
-            });
+        if nudge == DVec2::ZERO {
+            return;
         }
-        if delete {
-            if !cx.selection.points.is_empty() {
-                if let AnyCurve::Bezier { bezier } = &item.curve
-                    && let Some(nb) = without_points(bezier, &cx.selection.points)
-                {
-                    cx.edits.push(Edit {
-                        command: Command::SetCurve {
-                            curve: ci,
-                            before: item.curve.clone(),
-                            after: nb.into(),
-                        },
-                        kind: EditKind::Discrete,
-                        label: "Delete points",
-                    });
-                    cx.selection.points.clear();
-                }
-            } else {
+        let d = nudge / cx.xf.zoom();
+        for (ci, idx) in cx.selection.moved_points(cx.doc) {
+            let cps = cx.doc.curves[ci].curve.control_points();
+            let moves = idx
+                .into_iter()
+                .filter_map(|i| cps.get(i).map(|&p| (i, p, p + d)))
+                .collect();
+            if let Some(command) = Command::moving(&cx.doc.curves[ci].curve, ci, moves) {
                 cx.edits.push(Edit {
-                    command: Command::RemoveCurve {
-                        index: ci,
-                        item: item.clone(),
-                    },
+                    command,
                     kind: EditKind::Discrete,
-                    label: "Delete curve",
+                    label: "Nudge",
                 });
-                *cx.selection = Selection::default();
             }
         }
+    }
+}
+
+/// Distance in screen points within which a dragged point snaps to another curve's point.
+pub const SNAP_POINT: f32 = 8.0;
+
+/// Where a dragged point at `p` snaps: the nearest control point of a visible curve (not one
+/// being moved) within [`SNAP_POINT`], else the nearest node of the canvas's grid (the minor
+/// spacing `render::grid_spacing(zoom, 12)` the canvas draws).
+pub fn snap_target(
+    cx: &ToolCx<'_>,
+    p: DVec2,
+    moving: &[(usize, Vec<(usize, DVec2)>)],
+) -> Option<DVec2> {
+    if !p.is_finite() {
+        return None;
+    }
+    let sp = cx.xf.pos_on_screen(p);
+    let mut best: Option<(f32, DVec2)> = None;
+    for (ci, it) in cx.doc.curves.iter().enumerate() {
+        if !it.visible {
+            continue;
+        }
+        let moved = moving.iter().find(|(c, _)| *c == ci);
+        for (i, q) in it.curve.control_points().iter().enumerate() {
+            if moved.is_some_and(|(_, m)| m.iter().any(|(j, _)| *j == i)) {
+                continue;
+            }
+            let dist = cx.xf.pos_on_screen(*q).distance(sp);
+            if dist <= SNAP_POINT && best.is_none_or(|b| dist < b.0) {
+                best = Some((dist, *q));
+            }
+        }
+    }
+    if let Some((_, q)) = best {
+        return Some(q);
+    }
+    let s = crate::render::grid_spacing(cx.xf.zoom(), GRID_MIN_PX);
+    let g = DVec2::new((p.x / s).round() * s, (p.y / s).round() * s);
+    g.is_finite().then_some(g)
+}
+
+/// The canvas grid's smallest minor spacing on screen (`render::Grid::default`), logical px.
+pub const GRID_MIN_PX: f64 = 12.0;
+
+/// The points a drag moves, with their positions now, by curve: the selection's, and on paths
+/// the handles of every moved anchor (they travel with it) and a closed path's twin of its first
+/// point.
+fn drag_origin(doc: &Document, sel: &Selection) -> Vec<(usize, Vec<(usize, DVec2)>)> {
+    sel.moved_points(doc)
+        .into_iter()
+        .map(|(c, mut idx)| {
+            let item = &doc.curves[c];
+            let cps = item.curve.control_points();
+            if let AnyCurve::Path { path } = &item.curve {
+                let topo = Topology::of(path);
+                let mut extra = Vec::new();
+                for &i in &idx {
+                    if let Role::Anchor(k) = topo.role(i) {
+                        let (hin, hout) = topo.handles[k];
+                        extra.extend(hin);
+                        extra.extend(hout);
+                    }
+                    extra.extend(topo.twin(i));
+                }
+                idx.extend(extra);
+                idx.sort_unstable();
+                idx.dedup();
+            }
+            let o = idx
+                .into_iter()
+                .filter_map(|i| cps.get(i).map(|p| (i, *p)))
+                .collect();
+            (c, o)
+        })
+        .collect()
+}
+
+/// When the drag moves exactly one point and it is a handle of a smooth or symmetric path node
+/// whose other side is a cubic: the pair.
+fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Option<Pair> {
+    let [(curve, pts)] = origin else { return None };
+    let [(handle, _)] = pts.as_slice() else {
+        return None;
+    };
+    let item = doc.curves.get(*curve)?;
+    let AnyCurve::Path { path } = &item.curve else {
+        return None;
+    };
+    let topo = Topology::of(path);
+    let Role::Handle {
+        anchor,
+        anchor_point,
+        opposite: Some(opposite),
+    } = topo.role(*handle)
+    else {
+        return None;
+    };
+    let kind = *nodes_of(&item.nodes, path, &topo).get(anchor)?;
+    if kind == NodeKind::Corner {
+        return None;
+    }
+    let cps = item.curve.control_points();
+    let a = *cps.get(anchor_point)?;
+    Some(Pair {
+        curve: *curve,
+        handle: *handle,
+        opposite,
+        anchor: a,
+        opposite_len: (*cps.get(opposite)? - a).length(),
+        kind,
+    })
+}
+
+/// The edits of a drag by `d` (document units) from the positions in `origin`; a paired handle
+/// turns (smooth) or mirrors (symmetric) its opposite handle.
+fn drag_points(
+    cx: &mut ToolCx<'_>,
+    d: DVec2,
+    origin: &[(usize, Vec<(usize, DVec2)>)],
+    pair: Option<Pair>,
+    exact: Option<(usize, usize, DVec2)>,
+    gesture: u64,
+) {
+    for (curve, pts) in origin {
+        let cps = cx
+            .doc
+            .curves
+            .get(*curve)
+            .map(|it| it.curve.control_points())
+            .unwrap_or_default();
+        // The snapped point lands exactly on its target (o + (s − o) may miss it by a bit).
+        let mut targets: Vec<(usize, DVec2)> = pts
+            .iter()
+            .map(|&(i, o)| match exact {
+                Some((c, li, s)) if c == *curve && li == i => (i, s),
+                _ => (i, o + d),
+            })
+            .collect();
+        if let Some(p) = pair.filter(|p| p.curve == *curve)
+            && let Some(&(_, h)) = targets.iter().find(|t| t.0 == p.handle)
+            && let Some(o) = opposite_handle(p.kind, p.anchor, h, p.opposite_len)
+        {
+            targets.push((p.opposite, o));
+        }
+        let moves: Vec<(usize, DVec2, DVec2)> = targets
+            .into_iter()
+            .filter_map(|(i, to)| cps.get(i).map(|&now| (i, now, to)))
+            .filter(|(_, now, to)| now != to)
+            .collect();
+        if !moves.is_empty()
+            && let Some(item) = cx.doc.curves.get(*curve)
+            && let Some(command) = Command::moving(&item.curve, *curve, moves)
+        {
+            cx.edits.push(Edit {
+                command,
+                kind: EditKind::Gesture(gesture),
+                label: "Move points",
+            });
+        }
+    }
+}
+
+impl Tool for SelectTool {
+    fn kind(&self) -> ToolKind {
+        ToolKind::Select
+    }
+
+    fn input(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
+        self.handle(cx, ui);
+    }
+
+    fn overlay(&self, ex: &mut crate::app::editor::scene::SceneExtras) {
+        ex.selection_box = self.band;
+        ex.snap_target = self.snapped;
+    }
+
+    fn cursor(&self, cx: &ToolCx<'_>, pointer: egui::Pos2) -> egui::CursorIcon {
+        if self.dragging() {
+            egui::CursorIcon::Grabbing
+        } else if hit_point(cx, pointer).is_some() {
+            egui::CursorIcon::Grab
+        } else if hit_curve(cx, pointer).is_some() {
+            egui::CursorIcon::PointingHand
+        } else {
+            egui::CursorIcon::Default
+        }
+    }
+
+    fn reset(&mut self) {
+        self.drag = None;
+        self.band = None;
+        self.snapped = None;
     }
 }
