@@ -50,36 +50,38 @@ pub fn rig(app: EditorApp, w: f32, h: f32) -> Rig {
 impl Rig {
     /// Renders a frame through the wgpu renderer. kittest waits at most 10 s for the GPU; on the
     /// software rasteriser of a loaded 2-core machine a frame can take longer (it passed alone
-    /// where it timed out under a load of 14–20). After such a timeout this waits for the work
-    /// in flight (at most [`GPU_PATIENCE`]) and renders again, twice at most; any other error,
-    /// or a GPU that does not finish in that time (a real hang), is returned.
+    /// where it timed out under a load of 14–20), and so can the next one, so drawing it again
+    /// does not help. After such a timeout this waits for the work in flight (at most
+    /// [`GPU_PATIENCE`]): once the GPU has finished the frame, it was drawn (only kittest's
+    /// read-back of the image was given up, and the callers do not look at it). Any other
+    /// error, or a GPU that does not finish in that time (a real hang), is returned.
     ///
     /// Frames of the tests of one binary are drawn one at a time ([`RENDER_LOCK`]): with two
     /// test threads, each with its own device on the software rasteriser, both renders timed
-    /// out together whenever they met (both halves of the fuzzer, at the same event, while one
-    /// alone passed).
+    /// out together whenever they met.
     pub fn render(&mut self) -> Result<(), String> {
         let _one_at_a_time = RENDER_LOCK
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let mut tries = 0;
-        loop {
-            match self.h.render() {
-                Ok(_) => return Ok(()),
-                Err(e) if e.contains("PollError") && tries < 2 => {
-                    tries += 1;
-                    eprintln!("render: the GPU wait timed out (try {tries}); waiting for it");
-                    self.device
-                        .poll(wgpu::PollType::Wait {
-                            submission_index: None,
-                            timeout: Some(GPU_PATIENCE),
-                        })
-                        .map_err(|w| {
-                            format!("{e}; then the GPU did not finish in {GPU_PATIENCE:?}: {w}")
-                        })?;
-                }
-                Err(e) => return Err(e),
+        match self.h.render() {
+            Ok(_) => Ok(()),
+            Err(e) if e.contains("PollError") => {
+                let t = std::time::Instant::now();
+                self.device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: None,
+                        timeout: Some(GPU_PATIENCE),
+                    })
+                    .map_err(|w| {
+                        format!("{e}; then the GPU did not finish in {GPU_PATIENCE:?}: {w}")
+                    })?;
+                eprintln!(
+                    "render: kittest's GPU wait timed out; the frame finished {:.1} s later",
+                    t.elapsed().as_secs_f64()
+                );
+                Ok(())
             }
+            Err(e) => Err(e),
         }
     }
 }
