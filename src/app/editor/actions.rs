@@ -396,6 +396,7 @@ impl EditorApp {
     pub(super) fn action_shortcuts(&mut self, ctx: &egui::Context) {
         let typing = ctx.egui_wants_keyboard_input();
         let select = self.tools.active == super::tools::ToolKind::Select;
+        let popup_open = egui::Popup::is_any_open(ctx);
         let mut fired = Vec::new();
         // Longer chords first: `consume_shortcut` matches logically (Ctrl+Z would also take
         // Ctrl+Shift+Z).
@@ -407,7 +408,8 @@ impl EditorApp {
                 if typing && text_key {
                     continue;
                 }
-                if a == Action::Deselect && !select {
+                // Esc closes an open menu or popup first; with the drawing tools it cancels.
+                if a == Action::Deselect && (!select || popup_open) {
                     continue;
                 }
                 let mut hit = i.consume_shortcut(&a.shortcut());

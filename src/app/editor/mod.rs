@@ -653,17 +653,25 @@ pub fn app_icon() -> egui::IconData {
 
 /// Opens the editor window on `file` (or the default document); returns the exit code.
 pub fn run_editor(file: Option<PathBuf>) -> i32 {
-    let (doc, file) = match file {
+    let (doc, file, source) = match file {
         Some(p) => match files::open_file(&p) {
-            Ok((d, project)) => (d, project.then_some(p)),
+            Ok((d, project)) => {
+                // An SVG opened at start: the title names it (saving asks for a project file).
+                let source = (!project)
+                    .then(|| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+                    .flatten();
+                (d, project.then_some(p), source)
+            }
             Err(e) => {
                 eprintln!("error: {}: {e}", p.display());
                 return 1;
             }
         },
-        None => (default_document(), None),
+        None => (default_document(), None, None),
     };
-    let title = EditorApp::new(Document::default(), file.clone()).title();
+    let mut probe = EditorApp::new(Document::default(), file.clone());
+    probe.document.source_name = source.clone();
+    let title = probe.title();
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title(title)
@@ -676,7 +684,9 @@ pub fn run_editor(file: Option<PathBuf>) -> i32 {
         "Conica",
         options,
         Box::new(move |cc| {
-            let app: Box<dyn eframe::App> = Box::new(EditorApp::from_creation(cc, doc, file));
+            let mut app = EditorApp::from_creation(cc, doc, file);
+            app.document.source_name = source;
+            let app: Box<dyn eframe::App> = Box::new(app);
             Ok(app)
         }),
     );
