@@ -671,3 +671,62 @@ fn transforms_rotate_and_equi_affine_map() {
         }
     }
 }
+
+/// Insert node and line ↔ curve act on the segment after each selected node of a path, each one
+/// undo step; a selection with no path node says so and changes nothing. The expected geometry is
+/// computed here from the segment's control points (de Casteljau at the midpoint, the chord).
+#[test]
+fn insert_node_and_segment_kind_act_after_the_selected_node() {
+    let doc = smooth_path_doc();
+    let AnyCurve::Path { path } = doc.curves[0].curve.clone() else {
+        panic!("a path")
+    };
+    let seg0: Vec<DVec2> = path.segments()[0].points().to_vec();
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    h.run();
+    // Nothing selected: a message, no change.
+    h.state_mut().insert_nodes();
+    assert_eq!(h.state().doc(), &doc);
+    assert!(
+        h.state()
+            .status
+            .as_deref()
+            .is_some_and(|s| s.contains("select a node"))
+    );
+    // Node 0 selected (its anchor is control point 0): the first segment is split at t = 1/2.
+    h.state_mut().selection.select_point(0, 0, false);
+    h.state_mut().insert_nodes();
+    let AnyCurve::Path { path: p1 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    assert_eq!(p1.len(), path.len() + 1);
+    let lerp = |a: DVec2, b: DVec2| (a + b) * 0.5;
+    let (a, b, c) = (
+        lerp(seg0[0], seg0[1]),
+        lerp(seg0[1], seg0[2]),
+        lerp(seg0[2], seg0[3]),
+    );
+    let (d, e) = (lerp(a, b), lerp(b, c));
+    let mid = lerp(d, e);
+    let want_first = [seg0[0], a, d, mid];
+    for (got, want) in p1.segments()[0].points().iter().zip(want_first) {
+        assert!(got.distance(want) < 1e-12, "{got} vs {want}");
+    }
+    h.state_mut().undo();
+    assert_eq!(h.state().doc(), &doc, "one undo step restores the path");
+    // Curve -> line on the segment after node 0: its inner points lie on the chord.
+    h.state_mut().selection.select_point(0, 0, false);
+    h.state_mut().toggle_segment_kind(false);
+    let AnyCurve::Path { path: p2 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    let s = p2.segments()[0].points();
+    let (s0, s3) = (seg0[0], seg0[3]);
+    for q in s {
+        let off = (*q - s0).perp_dot(s3 - s0).abs() / (s3 - s0).length();
+        assert!(off < 1e-12, "{q} is {off} off the chord");
+    }
+    assert_eq!(p2.segments()[1].points(), path.segments()[1].points());
+    h.state_mut().undo();
+    assert_eq!(h.state().doc(), &doc);
+}

@@ -9,7 +9,7 @@ use super::EditorApp;
 use super::commands::Command;
 use crate::app::document::CurveItem;
 use crate::geom::affine_map::{self, Flip};
-use crate::geom::path::JointTolerances;
+use crate::geom::path::{JointTolerances, Path};
 use crate::geom::path_edit::{self, JoinMode, PathEnd};
 use crate::geom::{AnyCurve, ParamCurve};
 
@@ -423,61 +423,65 @@ impl EditorApp {
     /// Insert a node in the middle of the segment after each selected node (exact subdivision,
     /// `geom::path_edit::insert_node`). One undo step.
     pub fn insert_nodes(&mut self) {
-        let doc = self.document.doc();
-        let mut commands = Vec::new();
-        for (ci, ks) in self.selected_anchors() {
-            let Some(AnyCurve::Path { path }) = doc.curves.get(ci).map(|i| &i.curve) else {
-                continue;
-            };
-            let mut p = path.clone();
-            for &k in ks.iter().rev() {
-                if k >= p.len() {
-                    continue;
-                }
-                match path_edit::insert_node(&p, k as f64 + 0.5) {
-                    Ok((np, _)) => p = np,
-                    Err(e) => {
-                        self.status = Some(format!("cannot insert a node: {e}"));
-                        return;
-                    }
-                }
-            }
-            commands.push(Command::SetCurve {
-                curve: ci,
-                before: doc.curves[ci].curve.clone(),
-                after: p.into(),
-            });
-        }
-        if commands.is_empty() {
-            self.status = Some("select a node of a path: a node goes in after it".into());
-            return;
-        }
-        self.apply_all(commands, "Insert node");
+        // From the last selected node back: an insertion leaves the earlier indices as they are.
+        self.edit_selected_nodes(
+            "Insert node",
+            "select a node of a path: a node goes in after it",
+            "cannot insert a node",
+            true,
+            |p, k| path_edit::insert_node(p, k as f64 + 0.5).map(|(np, _)| np),
+        );
     }
 
     /// Line ↔ curve for the segment after each selected node: a line becomes a cubic of the same
     /// shape, a curve its chord. One undo step.
     pub fn toggle_segment_kind(&mut self, to_curve: bool) {
+        let label = if to_curve {
+            "Segment to curve"
+        } else {
+            "Segment to line"
+        };
+        self.edit_selected_nodes(
+            label,
+            "select a node of a path: its next segment converts",
+            "cannot convert the segment",
+            false,
+            |p, k| {
+                if to_curve {
+                    path_edit::line_to_curve(p, k)
+                } else {
+                    path_edit::curve_to_line(p, k)
+                }
+            },
+        );
+    }
+
+    /// Applies `edit` at each selected node of every path with selected nodes (from the last
+    /// node back when `backwards`), all paths as one undo step `label`. The first refusal says
+    /// `refused: …` in the status bar and changes nothing; no selected path node says `none`.
+    fn edit_selected_nodes(
+        &mut self,
+        label: &str,
+        none: &str,
+        refused: &str,
+        backwards: bool,
+        edit: impl Fn(&Path, usize) -> Result<Path, path_edit::EditError>,
+    ) {
         let doc = self.document.doc();
         let mut commands = Vec::new();
-        for (ci, ks) in self.selected_anchors() {
+        for (ci, mut ks) in self.selected_anchors() {
             let Some(AnyCurve::Path { path }) = doc.curves.get(ci).map(|i| &i.curve) else {
                 continue;
             };
+            if backwards {
+                ks.reverse();
+            }
             let mut p = path.clone();
-            for &k in &ks {
-                if k >= p.len() {
-                    continue;
-                }
-                let r = if to_curve {
-                    path_edit::line_to_curve(&p, k)
-                } else {
-                    path_edit::curve_to_line(&p, k)
-                };
-                match r {
+            for k in ks.into_iter().filter(|&k| k < path.len()) {
+                match edit(&p, k) {
                     Ok(np) => p = np,
                     Err(e) => {
-                        self.status = Some(format!("cannot convert the segment: {e}"));
+                        self.status = Some(format!("{refused}: {e}"));
                         return;
                     }
                 }
@@ -489,18 +493,12 @@ impl EditorApp {
             });
         }
         if commands.is_empty() {
-            self.status = Some("select a node of a path: its next segment converts".into());
+            self.status = Some(none.into());
             return;
         }
-        let label = if to_curve {
-            "Segment to curve"
-        } else {
-            "Segment to line"
-        };
         self.apply_all(commands, label);
     }
 
-    /// The centre of the target curves' control boxes (the fixed point of rotations, scalings
     /// and flips).
     pub fn selection_centre(&self) -> Option<DVec2> {
         let doc = self.document.doc();
