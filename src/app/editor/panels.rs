@@ -202,7 +202,7 @@ pub fn status_bar(ui: &mut egui::Ui, v: &StatusView, status: &mut Option<String>
             None => ui.monospace("x —  y —"),
         };
         ui.separator();
-        ui.monospace(format!("zoom {:.3} px/unit", v.zoom));
+        ui.monospace(zoom_text(v.zoom));
         ui.separator();
         ui.label(v.tool.label());
         if let Some(p) = v.progress {
@@ -948,4 +948,27 @@ pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
             });
         });
     app.show_help = open;
+}
+
+/// The status bar's zoom: three decimals where they say something, else scientific notation (the
+/// zoom runs from 1e-6 to 1e12 px/unit; "0.000" at the far end said nothing).
+fn zoom_text(zoom: f64) -> String {
+    if (0.01..1e6).contains(&zoom) {
+        format!("zoom {zoom:.3} px/unit")
+    } else {
+        format!("zoom {zoom:.3e} px/unit")
+    }
+}
+
+#[cfg(test)]
+mod zoom_text_tests {
+    use super::zoom_text;
+
+    #[test]
+    fn both_ends_of_the_zoom_range_read_as_numbers() {
+        assert_eq!(zoom_text(16.2071), "zoom 16.207 px/unit");
+        assert_eq!(zoom_text(1e-6), "zoom 1.000e-6 px/unit");
+        assert_eq!(zoom_text(1e12), "zoom 1.000e12 px/unit");
+        assert_eq!(zoom_text(0.004), "zoom 4.000e-3 px/unit");
+    }
 }
