@@ -244,43 +244,158 @@ fn a_construction_that_leaves_the_curve_says_after_how_many_edges() {
     );
 }
 
-#[test]
-fn a_font_segment_that_is_a_point_is_named() {
-    // A closed contour whose second segment (from its second on-curve point) is a cubic with
-    // all four points at (100, 0): no tangent for the run that ends there.
-    let dir = std::env::temp_dir().join(format!("conica-errors-font-{}", std::process::id()));
+/// A UFO (written by norad into a fresh temporary folder `tag`) with one glyph 'a' of one
+/// closed contour; returns the folder, the UFO and the path of an output UFO that does not exist.
+fn one_glyph_ufo(
+    tag: &str,
+    points: &[(f64, f64, norad::PointType)],
+) -> (std::path::PathBuf, std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("conica-errors-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let ufo = dir.join("point.ufo");
+    let ufo = dir.join("in.ufo");
     let mut font = norad::Font::new();
     let mut g = norad::Glyph::new("a");
-    let p = |x: f64, y: f64, t| norad::ContourPoint::new(x, y, t, false, None, None);
-    use norad::PointType::{Curve, Line, OffCurve};
     g.contours.push(norad::Contour::new(
-        vec![
-            p(0.0, 0.0, Line),
-            p(100.0, 0.0, Line),
-            p(100.0, 0.0, OffCurve),
-            p(100.0, 0.0, OffCurve),
-            p(100.0, 0.0, Curve),
-            p(50.0, 80.0, Line),
-        ],
+        points
+            .iter()
+            .map(|&(x, y, t)| norad::ContourPoint::new(x, y, t, false, None, None))
+            .collect(),
         None,
     ));
     font.default_layer_mut().insert_glyph(g);
     font.save(&ufo).expect("save");
     let out = dir.join("never.ufo");
+    (dir, ufo, out)
+}
+
+/// `font-quadratic IN OUT -t tol` fails with `want`, and writes nothing.
+fn expect_font_error(tag: &str, points: &[(f64, f64, norad::PointType)], tol: &str, want: &str) {
+    let (dir, ufo, out) = one_glyph_ufo(tag, points);
     expect(
         &[
             "font-quadratic",
             ufo.to_str().expect("utf-8 path"),
             out.to_str().expect("utf-8 path"),
             "-t",
-            "1",
+            tol,
         ],
+        want,
+    );
+    assert!(!out.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_font_segment_that_is_a_point_is_named() {
+    // A closed contour whose second segment (from its second on-curve point) is a cubic with
+    // all four points at (100, 0): no tangent for the run that ends there.
+    use norad::PointType::{Curve, Line, OffCurve};
+    expect_font_error(
+        "font",
+        &[
+            (0.0, 0.0, Line),
+            (100.0, 0.0, Line),
+            (100.0, 0.0, OffCurve),
+            (100.0, 0.0, OffCurve),
+            (100.0, 0.0, Curve),
+            (50.0, 80.0, Line),
+        ],
+        "1",
         "glyph 'a', contour 0: degenerate curve: segment 1 is a point (a run that starts or ends \
          there needs its tangent)",
     );
-    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn a_font_cusp_that_halving_cannot_pass_names_its_parameter() {
+    // The cubic P0 = P1 = (1000, 0), P2 = (1000, 3e-11), P3 = (1000, -3e-11) has
+    // f'(1/2) = (3/4)(P3 + P2 − P1 − P0) = 0: a cusp at t = 1/2. No run is certified within
+    // 1e-14 (a tenth of the spacing of f64 numbers at 1000, 2^-43 ≈ 1.1e-13), so the conversion
+    // halves the segment; the half up to the cusp has its control points within 7.5e-12 of its
+    // end, below the tangent threshold (1e-14 of the coordinates' size, 1e-11): no tangent there.
+    use norad::PointType::{Curve, Line, OffCurve};
+    expect_font_error(
+        "cusp",
+        &[
+            (0.0, 0.0, Line),
+            (1000.0, 0.0, Line),
+            (1000.0, 0.0, OffCurve),
+            (1000.0, 3e-11, OffCurve),
+            (1000.0, -3e-11, Curve),
+            (500.0, 800.0, Line),
+        ],
+        "1e-14",
+        &format!(
+            "glyph 'a', contour 0: degenerate curve: a cusp at t = {} (f' = 0)",
+            0.5
+        ),
+    );
+}
+
+#[test]
+fn no_run_certified_within_a_tolerance_below_rounding() {
+    // An arc of size 1e-8 at x = 1000, where f64 numbers are 2^-43 ≈ 1.1e-13 apart: no run, and
+    // no half of it down to the last halving, is certified within 1e-14.
+    use norad::PointType::{Curve, Line, OffCurve};
+    expect_font_error(
+        "no-run",
+        &[
+            (0.0, 0.0, Line),
+            (1000.0, 0.0, Line),
+            (1000.0 + 3e-9, 4e-9, OffCurve),
+            (1000.0 + 7e-9, 4e-9, OffCurve),
+            (1000.0 + 1e-8, 0.0, Curve),
+            (500.0, 800.0, Line),
+        ],
+        "1e-14",
+        &format!(
+            "glyph 'a', contour 0: no convergence: no run is certified within {:e} (the search \
+             gave up at its ceiling)",
+            1e-14
+        ),
+    );
+}
+
+#[test]
+fn a_project_path_segment_of_five_points_is_refused() {
+    // A project file whose path's second segment has 5 control points (a quartic): paths hold
+    // lines, quadratics and cubics only.
+    use conica::app::document::{CurveItem, Document};
+    use conica::geom::Bezier;
+    use conica::geom::path::Path;
+    let v = glam::DVec2::new;
+    let segs = vec![
+        Bezier::new(vec![v(0.0, 0.0), v(1.0, 2.0), v(3.0, 2.0), v(4.0, 0.0)]).expect("cubic"),
+        Bezier::new(vec![v(4.0, 0.0), v(6.0, -1.0), v(8.0, 0.0)]).expect("quadratic"),
+    ];
+    let path = Path::from_beziers(segs, false).expect("path");
+    let doc = Document {
+        curves: vec![CurveItem::new("p", path.into())],
+        ..Document::default()
+    };
+    let text = conica::app::project::project_to_string(&doc).expect("project");
+    let mut val: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let seg = &mut val["document"]["curves"][0]["curve"]["path"]["segments"][1]["points"];
+    assert_eq!(seg.as_array().map(Vec::len), Some(3), "{seg}");
+    *seg = serde_json::json!([
+        [4.0, 0.0],
+        [5.0, -1.0],
+        [6.0, -1.0],
+        [7.0, -1.0],
+        [8.0, 0.0]
+    ]);
+    let dir = std::env::temp_dir().join(format!("conica-errors-seg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join("quartic.conica.json");
+    std::fs::write(&file, serde_json::to_string(&val).expect("json")).expect("write");
+    expect(
+        &["info", file.to_str().expect("utf-8 path")],
+        &format!(
+            "invalid input: path segment {} has {} control points; lines, quadratics and cubics \
+             (2 to 4) are allowed",
+            1, 5
+        ),
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -662,13 +662,13 @@ pub enum NoConvergence {
         accuracy: f64,
     },
     /// No quadratic run is certified within the tolerance.
-    #[error("no run is certified within {tol} (the search gave up at its ceiling)")]
+    #[error("no run is certified within {tol:e} (the search gave up at its ceiling)")]
     NoRunCertified {
         /// The tolerance.
         tol: f64,
     },
     /// No common segment count certifies every master of a font.
-    #[error("no common count certifies every master within {tol}")]
+    #[error("no common count certifies every master within {tol:e}")]
     NoCommonCount {
         /// The tolerance.
         tol: f64,
