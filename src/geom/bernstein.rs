@@ -3,6 +3,7 @@
 //! subdivision, then a bracketed refinement). Used for inflections (det(f', f'')), sextactic
 //! points and bounding boxes of Bézier curves.
 
+use crate::geom::numeric::tolerance::{DOUBLE_ROOT_MERGE, DOUBLE_ROOT_VALUE, ISOLATION_FLOOR};
 use std::sync::OnceLock;
 
 use super::bezier::binomial;
@@ -197,7 +198,9 @@ pub fn roots_in_unit(c: &[f64], tol: f64) -> Vec<f64> {
     let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     if c.len() > 2 && scale > 0.0 && scale.is_finite() {
         for r in sign_change_roots(&deriv(c), tol) {
-            if eval(c, r).abs() <= 1e-12 * scale && roots.iter().all(|&x| (x - r).abs() > 1e-9) {
+            if eval(c, r).abs() <= DOUBLE_ROOT_VALUE * scale
+                && roots.iter().all(|&x| (x - r).abs() > DOUBLE_ROOT_MERGE)
+            {
                 roots.push(r);
             }
         }
@@ -220,7 +223,7 @@ pub fn sign_change_roots(c: &[f64], tol: f64) -> Vec<f64> {
     }
     let c: Vec<f64> = c.iter().map(|x| x / scale).collect();
     let mut roots = Vec::new();
-    let tol = tol.max(1e-16);
+    let tol = tol.max(ISOLATION_FLOOR);
     isolate(&c, 0.0, 1.0, tol, 0, &mut roots);
     roots.sort_by(f64::total_cmp);
     // Merge duplicates found on both sides of a subdivision point.

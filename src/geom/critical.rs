@@ -32,7 +32,11 @@ use super::bezier::Bezier;
 use super::curve::{ParamCurve, det};
 use super::invariants::affine_local;
 use super::numeric::bracketed_root;
-use super::numeric::tolerance::{CORNER_PROBE, PARAM_ROUNDING, SPLIT_MERGE};
+use super::numeric::tolerance::{
+    CANCELLED_TERMS, COEFFICIENT_ZERO, CONIC_DK_DR, CORNER_COSINE_GAP, CORNER_PROBE, CORNER_SINE,
+    CUSP_MINIMUM_PARAM, CUSP_SPEED, DET_VANISHES, NEAR_INFLECTION, PARAM_ROUNDING, POLE_RATIO,
+    SPLIT_MERGE, STRETCH_JOIN,
+};
 
 /// Grid intervals per smooth piece for curves without polynomial structure.
 pub const GRID_SAMPLES: usize = 4096;
@@ -131,7 +135,7 @@ fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
     let size = 6.0 * md * md1 * e + 8.0 * md1 * (12.0 * md * e + 5.0 * md1 * md1) + md.powi(3);
     let nmax = 10.0 * 648.0 * md1 * m(&r);
     let mut out = Vec::new();
-    if md == 0.0 || nmax <= 1e-10 * size {
+    if md == 0.0 || nmax <= CANCELLED_TERMS * size {
         return Some(out);
     }
     // The vertex of D: the root of the linear factor, where it changes sign.
@@ -140,7 +144,7 @@ fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
         .into_iter()
         .chain(bernstein::sign_change_roots(&r, ROOT_TOL))
     {
-        if u > 0.0 && u < 1.0 && bernstein::eval(&d_bern, u).abs() > 1e-10 * md {
+        if u > 0.0 && u < 1.0 && bernstein::eval(&d_bern, u).abs() > DET_VANISHES * md {
             out.push(u);
         }
     }
@@ -200,7 +204,7 @@ fn grid_sign_changes(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> Vec<f6
                 && ft != 0.0
                 && let Some(r) = bracketed_root(&f, t_prev, t, ROOT_TOL * (b - a).abs().max(1.0))
                 // A sign change through a pole (|f| large at the "root") is not a zero.
-                && f(r).abs() <= 1e-6 * f_prev.abs().max(ft.abs())
+                && f(r).abs() <= POLE_RATIO * f_prev.abs().max(ft.abs())
             {
                 out.push(r);
             }
@@ -333,7 +337,7 @@ impl GridScan {
                     bracketed_root(d_at, ta, tb, ROOT_TOL * span.max(1.0))
                 };
                 if let Some(r) = r
-                    && d_at(r).abs() <= 1e-6 * self.d[i].abs().max(self.d[j].abs())
+                    && d_at(r).abs() <= POLE_RATIO * self.d[i].abs().max(self.d[j].abs())
                 {
                     out.push(r);
                 }
@@ -389,7 +393,7 @@ pub fn is_straight(c: &impl ParamCurve) -> bool {
     let (ta, tb) = c.domain();
     let st = straight_stretches(c);
     let mut at = ta;
-    let tol = 1e-9 * (tb - ta).abs();
+    let tol = STRETCH_JOIN * (tb - ta).abs();
     for (a, b) in st {
         if a > at + tol.max(2.0 * (tb - ta).abs() / GRID_SAMPLES as f64) {
             return false;
@@ -422,7 +426,7 @@ pub fn corners(c: &impl ParamCurve) -> Vec<f64> {
 pub(crate) fn is_corner(c: &impl ParamCurve, t: f64, h: f64) -> bool {
     let tl = c.deriv(t - h).normalize_or_zero();
     let tr = c.deriv(t + h).normalize_or_zero();
-    tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4
+    tl.dot(tr) < 1.0 - CORNER_COSINE_GAP || det(tl, tr).abs() > CORNER_SINE
 }
 
 /// Parameters where f' = 0 (cusps and other singular points), sorted. For polynomial pieces the
@@ -481,7 +485,7 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
                 bernstein::roots_in_unit(&hx, ROOT_TOL)
             };
             for u in cand {
-                if de_len(&h, u) <= 1e-9 * scale {
+                if de_len(&h, u) <= CUSP_SPEED * scale {
                     out.push(t0 + u * (t1 - t0));
                 }
             }
@@ -514,16 +518,16 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
                         |t| c.deriv(t).length(),
                         a + h * (i - 1) as f64,
                         a + h * (i + 1) as f64,
-                        1e-14 * (b - a),
+                        CUSP_MINIMUM_PARAM * (b - a),
                     );
-                    if v <= 1e-9 * typical {
+                    if v <= CUSP_SPEED * typical {
                         out.push(t);
                     }
                 }
             }
         }
     }
-    sorted_unique(out, 1e-12)
+    sorted_unique(out, PARAM_ROUNDING)
 }
 
 fn de_len(h: &[DVec2], u: f64) -> f64 {
@@ -587,14 +591,18 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
             let start = d
                 .iter()
                 .copied()
-                .find(|&x| x.abs() > 1e-14 * scale)
+                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale)
                 .unwrap_or(0.0);
             if let Some(s) = prev_end_sign
                 && s * start < 0.0
             {
                 out.push(*t0);
             }
-            prev_end_sign = d.iter().rev().copied().find(|&x| x.abs() > 1e-14 * scale);
+            prev_end_sign = d
+                .iter()
+                .rev()
+                .copied()
+                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale);
         }
     } else {
         let size = sampled_size(c);
@@ -642,11 +650,11 @@ fn sextactic_excluding(
             }
             let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if dscale == 0.0 || nmax <= 1e-10 * size {
+            if dscale == 0.0 || nmax <= CANCELLED_TERMS * size {
                 continue;
             }
             for u in bernstein::sign_change_roots(&n, ROOT_TOL) {
-                if u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > 1e-10 * dscale {
+                if u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > DET_VANISHES * dscale {
                     out.push(t0 + u * (t1 - t0));
                 }
             }
@@ -669,7 +677,7 @@ fn sextactic_excluding(
                     kap2_max = kap2_max.max(kap * kap);
                 }
             }
-            if dk_max <= 1e-9 * kap2_max {
+            if dk_max <= CONIC_DK_DR * kap2_max {
                 continue;
             }
             // dk/dr is undefined on straight stretches (k has D in its denominator): no
@@ -699,7 +707,7 @@ fn sextactic_excluding(
             Some(v) => v.to_vec(),
             None => inflections_excluding(c, None, cusp),
         };
-        out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > 1e-6 * span));
+        out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > NEAR_INFLECTION * span));
     }
     out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > SPLIT_MERGE * span));
     sorted_unique(out, PARAM_ROUNDING * span)

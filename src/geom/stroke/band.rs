@@ -1,6 +1,7 @@
 //! Banded least squares by Givens rotations, for the stroke smoothing's penalised fit (the rows
 //! of a P-spline touch at most [`W`] consecutive coefficients).
 
+use crate::geom::numeric::tolerance::BAND_PIVOT;
 use glam::DVec2;
 
 /// Row width: the difference penalty of order 4 touches 5 consecutive coefficients.
@@ -74,7 +75,7 @@ impl BandQr {
         let mut c = vec![DVec2::ZERO; n];
         for i in (0..n).rev() {
             let d = self.r[i][0];
-            if !self.filled[i] || d.is_nan() || d.abs() <= 1e-13 * big {
+            if !self.filled[i] || d.is_nan() || d.abs() <= BAND_PIVOT * big {
                 return None;
             }
             let mut v = self.y[i];

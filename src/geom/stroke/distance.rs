@@ -1,6 +1,7 @@
 //! Two-sided distances between curves by dense polylines and a uniform grid of their segments
 //! (the pencil's measure of how far an output is from the smooth fit).
 
+use crate::geom::numeric::tolerance::GRID_CELL_FLOOR;
 use glam::DVec2;
 
 use super::super::curve::{ParamCurve, segment_distance};
@@ -43,11 +44,11 @@ impl Grid {
             lo = lo.min(*p);
             hi = hi.max(*p);
         }
-        let ext = (hi - lo).max(DVec2::splat(1e-12));
+        let ext = (hi - lo).max(DVec2::splat(GRID_CELL_FLOOR));
         let nseg = poly.len().saturating_sub(1).max(1);
         let cell = ((ext.x * ext.y / nseg as f64).sqrt())
             .max(ext.max_element() / 256.0)
-            .max(1e-12);
+            .max(GRID_CELL_FLOOR);
         let nx = ((ext.x / cell) as usize + 1).min(1024);
         let ny = ((ext.y / cell) as usize + 1).min(1024);
         let mut buckets = vec![Vec::new(); nx * ny];

@@ -52,6 +52,7 @@
 //!
 //! Units: everything is in the stroke's units (the editor converts its pixel tolerances).
 
+use crate::geom::numeric::tolerance::STROKE_MERGE;
 use glam::DVec2;
 
 use super::bezier::Bezier;
@@ -260,7 +261,11 @@ pub fn fit_stroke(samples: &[StrokeSample], opts: &StrokeOptions) -> Result<Stro
     }
     let path = Path::from_beziers(segs, false)?;
     let span = path.domain().1;
-    let near_corner = |t: f64| corner_params.iter().any(|&c| (c - t).abs() < 1e-9 * span);
+    let near_corner = |t: f64| {
+        corner_params
+            .iter()
+            .any(|&c| (c - t).abs() < STROKE_MERGE * span)
+    };
     infl.retain(|&t| !near_corner(t));
     let sext: Vec<f64> = sextactic_points(&path)
         .into_iter()
@@ -353,7 +358,7 @@ fn clean_samples(samples: &[StrokeSample]) -> Result<Vec<DVec2>, GeomError> {
     for s in samples {
         if pts
             .last()
-            .is_none_or(|q| (s.pos - *q).length() > 1e-9 * extent)
+            .is_none_or(|q| (s.pos - *q).length() > STROKE_MERGE * extent)
         {
             pts.push(s.pos);
         }

@@ -1,6 +1,9 @@
 //! The pencil's outputs beyond the cubic path: the curvature-continuous quadratic B-spline
 //! (Käferböck sections 2.5, 4, 4.4) and the parabolic/conic spline selection.
 
+use crate::geom::numeric::tolerance::{
+    FOOT_STEP, MAX_STROKE_EDGES, NEWTON_DET_FLOOR, STROKE_MERGE,
+};
 use glam::DVec2;
 
 use super::super::aal::{
@@ -132,7 +135,7 @@ impl Offsets {
         let mut out = Self::default();
         for (t, o) in samples {
             if let (Some(lt), Some(lo)) = (out.t.last(), out.o.last_mut())
-                && t - *lt < 1e-9
+                && t - *lt < STROKE_MERGE
             {
                 *lo = 0.5 * (*lo + o);
                 continue;
@@ -252,7 +255,7 @@ pub(super) fn foot_param(f: &Path, q: DVec2, t: f64) -> f64 {
             break;
         }
         let next = (t - e.dot(d[1]) / den).clamp(a, b);
-        let done = (next - t).abs() < 1e-13 * (b - a).max(1.0);
+        let done = (next - t).abs() < FOOT_STEP * (b - a).max(1.0);
         t = next;
         if done {
             break;
@@ -367,7 +370,7 @@ fn matched_polyline(
         let end = 0.5 * (v[k - 2] + v[k - 1]);
         let d = [(start - pa).dot(ua), (pb - end).dot(ub)];
         let miss = d[0].abs().max(d[1].abs());
-        let done = miss <= tol.max(1e-9 * size);
+        let done = miss <= tol.max(STROKE_MERGE * size);
         if best.as_ref().is_none_or(|b| miss < b.0) {
             best = Some((miss, (poly, ext, shift)));
             state.e = e;
@@ -391,7 +394,7 @@ fn matched_polyline(
         prev = Some((e, d));
         // Newton step: e ← e − J⁻¹ d (extensions stay ≥ 0).
         let dt = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        let step = if dt.abs() > 1e-12 && dt.is_finite() {
+        let step = if dt.abs() > NEWTON_DET_FLOOR && dt.is_finite() {
             [
                 (jac[1][1] * d[0] - jac[0][1] * d[1]) / dt,
                 (-jac[1][0] * d[0] + jac[0][0] * d[1]) / dt,
@@ -590,9 +593,9 @@ fn run_bspline(run: &StrokeRun, accuracy: f64) -> Result<RunBSpline, GeomError> 
             2 * hi
         };
         hi = grow.clamp(hi + 1, 2 * hi);
-        if hi > 4096 {
+        if hi > MAX_STROKE_EDGES {
             return Err(NoConvergence::NoBSpline {
-                max_edges: 4096,
+                max_edges: MAX_STROKE_EDGES,
                 accuracy,
             }
             .into());

@@ -32,6 +32,9 @@
 //! Cost per step: the banded elimination is O(n b²) (b ≈ 10), but the Gauss–Newton matrix is
 //! assembled dense, O(n²); the search uses it up to [`MAX_EDGES`] edges.
 
+use crate::geom::numeric::tolerance::{
+    DIVISION_FLOOR, END_MARGIN, LM_DAMPING_FLOOR, LM_DAMPING_START, LM_DIAGONAL_FLOOR, SYSTEM_ZERO,
+};
 use glam::DVec2;
 
 use super::super::bspline::QuadraticBSpline;
@@ -165,7 +168,7 @@ fn solve_banded(a: &mut [f64], b: &mut [f64], n: usize, bw: usize) -> bool {
         let piv = (col..rows_end)
             .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
             .unwrap_or(col);
-        if a[piv * n + col].abs() <= 1e-14 * scale {
+        if a[piv * n + col].abs() <= SYSTEM_ZERO * scale {
             return false;
         }
         if piv != col {
@@ -208,11 +211,11 @@ fn project(
         .windows(2)
         .map(|w| (w[1] - w[0]).length_squared())
         .fold(0.0, f64::max)
-        .max(1e-300);
+        .max(DIVISION_FLOOR);
     for _ in 0..12 {
         let c = constraints(&x, pieces, start, end);
         let worst = c.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if worst <= 1e-14 * scale {
+        if worst <= SYSTEM_ZERO * scale {
             return Some(x);
         }
         // (C Cᵀ) y = c, Δ = −Cᵀ y.
@@ -315,7 +318,7 @@ fn feet(f: &Path, pts: &[DVec2], ts: Option<&[f64]>, table: &[(f64, DVec2)]) -> 
         // whose gradient with respect to q is ±e/|e| (not the normal).
         let e = q - d[0];
         let along = e.dot(n);
-        let (r, grad) = if (t <= a || t >= b) && e.length() > along.abs() * (1.0 + 1e-9) {
+        let (r, grad) = if (t <= a || t >= b) && e.length() > along.abs() * (1.0 + END_MARGIN) {
             let sign = if along < 0.0 { -1.0 } else { 1.0 };
             (sign * e.length(), sign * e / e.length())
         } else {
@@ -350,7 +353,10 @@ fn gauss_newton(
     p: f64,
     nv: usize,
 ) -> (Vec<f64>, Vec<f64>) {
-    let rmax = ft.r.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    let rmax =
+        ft.r.iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(DIVISION_FLOOR);
     let mut h = vec![0.0; nv * nv];
     let mut g = vec![0.0; nv];
     for (&(j, b, _), (&r, &n)) in smp.iter().zip(ft.r.iter().zip(&ft.n)) {
@@ -462,7 +468,7 @@ pub(super) fn refine(
         return best;
     }
     for p in [2.0, 8.0, 32.0] {
-        let mut mu = 1e-3;
+        let mut mu = LM_DAMPING_START;
         let mut obj = p_norm(&ft.r, p);
         for _ in 0..STEPS_PER_P {
             let (h, g) = gauss_newton(&samples(&x), &ft, p, nv);
@@ -471,7 +477,8 @@ pub(super) fn refine(
             let pos = kkt_order(k, &cons.anchors);
             let mut improved = false;
             for _ in 0..6 {
-                let Some(rhs) = kkt_step(&h, &g, mu * diag.max(1e-12), &cons, &pos) else {
+                let Some(rhs) = kkt_step(&h, &g, mu * diag.max(LM_DIAGONAL_FLOOR), &cons, &pos)
+                else {
                     mu *= 10.0;
                     continue;
                 };
@@ -490,7 +497,7 @@ pub(super) fn refine(
                     x = trial;
                     ft = tf;
                     obj = tobj;
-                    mu = (mu / 3.0).max(1e-9);
+                    mu = (mu / 3.0).max(LM_DAMPING_FLOOR);
                     improved = true;
                     break;
                 }

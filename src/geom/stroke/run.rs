@@ -2,6 +2,7 @@
 //! cubic B-spline (a P-spline) with λ chosen for the smoothing tolerance, the foot-point
 //! reparametrisation, and the stiffening of lobes that are noise, not shape.
 
+use crate::geom::numeric::tolerance::{BRACKET_WIDTH, ILLINOIS_MARGIN};
 use glam::DVec2;
 
 use super::super::bezier::Bezier;
@@ -477,12 +478,12 @@ impl LambdaSearch<'_> {
     fn illinois(&self, mut lo: LoEnd, mut hi: (f64, f64)) -> LoEnd {
         let mut side = 0i8;
         for _ in 0..60 {
-            if -lo.1 < 0.01 || hi.0 - lo.0 < 1e-9 {
+            if -lo.1 < 0.01 || hi.0 - lo.0 < BRACKET_WIDTH {
                 break;
             }
             let l = if hi.1.is_finite() && lo.1.is_finite() && hi.1 > lo.1 {
                 let l = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-                let margin = 1e-3 * (hi.0 - lo.0);
+                let margin = ILLINOIS_MARGIN * (hi.0 - lo.0);
                 l.clamp(lo.0 + margin, hi.0 - margin)
             } else {
                 0.5 * (lo.0 + hi.0)

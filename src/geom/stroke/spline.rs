@@ -1,6 +1,7 @@
 //! Clamped uniform cubic B-splines on [0, L] with m intervals of length h = L / m (the stroke
 //! smoothing's curve; Cox–de Boor basis, The NURBS Book A2.2) and their Bézier segments.
 
+use crate::geom::numeric::tolerance::KNOT_INTERVAL;
 use glam::DVec2;
 
 use super::super::bezier::Bezier;
@@ -153,7 +154,7 @@ impl Spline {
             } else {
                 1.0
             };
-            if u1 - u0 < 1e-9 && i1 > i0 {
+            if u1 - u0 < KNOT_INTERVAL && i1 > i0 {
                 continue;
             }
             out.push(if u0 == 0.0 && u1 == 1.0 {
