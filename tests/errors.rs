@@ -399,3 +399,24 @@ fn a_project_path_segment_of_five_points_is_refused() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_export_option_out_of_range_names_it_and_its_value() {
+    let dir = std::env::temp_dir().join(format!("conica-errors-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("never.svg");
+    expect(
+        &[
+            "export",
+            "--bezier",
+            CUBIC,
+            "-o",
+            out.to_str().expect("utf-8 path"),
+            "--approx-tolerance",
+            "0",
+        ],
+        &format!("export: tolerance must be a positive number, got {}", 0.0),
+    );
+    assert!(!out.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir);
+}

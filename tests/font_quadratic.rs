@@ -623,3 +623,17 @@ fn keep_extrema_keeps_every_axis_extremum() {
         );
     }
 }
+
+#[test]
+fn a_tolerance_that_is_not_positive_is_refused_with_its_value() {
+    use conica::app::font::convert::ConvertError;
+    for t in [0.0, -1.0, f64::NAN] {
+        let r = convert_outlines(&[], &[], &ConvertOptions::new(t, Mode::Segment));
+        match r {
+            Err(ConvertError::Tolerance(v)) => {
+                assert!(v.to_bits() == t.to_bits(), "{v} vs {t}")
+            }
+            other => panic!("{t}: {other:?}"),
+        }
+    }
+}

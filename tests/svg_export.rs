@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use conica::app::document::{CurveItem, Document};
 use conica::app::numfmt::Precision;
 use conica::app::svg_export::{
-    Colour, ExportError, ExportOptions, Geometry, Layer, Style, document_layer, export_svg,
+    Colour, ExportError, ExportOptions, Geometry, InvalidExport, Layer, Style, document_layer,
+    export_svg,
 };
 use conica::app::svg_import::{ImportOptions, import_svg};
 use conica::geom::conic::ConicParam;
@@ -474,12 +475,27 @@ fn bad_input_is_an_error_not_a_panic() {
         width_px: f64::NAN,
         ..Style::default()
     };
-    assert!(export_svg(&[document_layer(&doc, bad_w)], &ExportOptions::default()).is_err());
+    let e = export_svg(&[document_layer(&doc, bad_w)], &ExportOptions::default()).err();
+    assert!(
+        matches!(
+            &e,
+            Some(ExportError::Invalid(InvalidExport::StrokeWidth { layer, width }))
+                if layer == "curves" && width.is_nan()
+        ),
+        "{e:?}"
+    );
     let bad_tol = ExportOptions {
         tolerance: 0.0,
         ..ExportOptions::default()
     };
-    assert!(export_svg(&[document_layer(&doc, Style::default())], &bad_tol).is_err());
+    assert_eq!(
+        export_svg(&[document_layer(&doc, Style::default())], &bad_tol).err(),
+        Some(ExportError::Invalid(InvalidExport::Option {
+            name: "tolerance",
+            allowed: "a positive number",
+            value: 0.0
+        }))
+    );
     let short = Layer {
         name: "s".into(),
         style: Style::default(),
@@ -488,7 +504,42 @@ fn bad_input_is_an_error_not_a_panic() {
             closed: false,
         }],
     };
-    assert!(export_svg(&[short], &ExportOptions::default()).is_err());
+    assert_eq!(
+        export_svg(&[short], &ExportOptions::default()).err(),
+        Some(ExportError::Invalid(InvalidExport::TooFew {
+            what: "a quadratic B-spline",
+            items: "control points",
+            needed: 3,
+            got: 2
+        }))
+    );
+    let dot = Layer {
+        name: "d".into(),
+        style: Style::default(),
+        items: vec![Geometry::Polyline {
+            points: vec![v(0., 0.)],
+            closed: false,
+        }],
+    };
+    assert_eq!(
+        export_svg(&[dot], &ExportOptions::default()).err(),
+        Some(ExportError::Invalid(InvalidExport::TooFew {
+            what: "a polyline",
+            items: "points",
+            needed: 2,
+            got: 1
+        }))
+    );
+    let flat_box = ExportOptions {
+        view_box: Some([0.0, 0.0, 10.0, 0.0]),
+        ..ExportOptions::default()
+    };
+    assert_eq!(
+        export_svg(&[document_layer(&doc, Style::default())], &flat_box).err(),
+        Some(ExportError::Invalid(InvalidExport::ViewBox([
+            0.0, 0.0, 10.0, 0.0
+        ])))
+    );
 }
 
 #[test]

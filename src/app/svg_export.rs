@@ -186,7 +186,7 @@ pub enum ExportError {
     NonFinite(#[from] NonFiniteNumber),
     /// Bad input (option or geometry).
     #[error("{0}")]
-    Invalid(String),
+    Invalid(#[from] InvalidExport),
     /// The approximation did not reach the tolerance.
     #[error("cannot approximate {what} within ε = {eps:e}")]
     NoConvergence {
@@ -194,6 +194,52 @@ pub enum ExportError {
         what: String,
         /// The tolerance.
         eps: f64,
+    },
+}
+
+/// What is wrong with an export's options or geometry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InvalidExport {
+    /// An option (or a tolerance) outside its range.
+    #[error("{name} must be {allowed}, got {value}")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Its range in words.
+        allowed: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A conic arc's parameter range that is not finite or empty.
+    #[error("conic arc parameters {th0}..{th1} must be finite and different")]
+    ConicArcParams {
+        /// Start.
+        th0: f64,
+        /// End.
+        th1: f64,
+    },
+    /// Geometry with too few points.
+    #[error("{what} needs {needed} {items}, got {got}")]
+    TooFew {
+        /// The geometry, e.g. "a polyline".
+        what: &'static str,
+        /// Its items, e.g. "points".
+        items: &'static str,
+        /// How many it needs.
+        needed: usize,
+        /// How many it has.
+        got: usize,
+    },
+    /// A viewBox that is not finite or has no area.
+    #[error("invalid viewBox {0:?}")]
+    ViewBox([f64; 4]),
+    /// A layer's stroke width that is negative or not a number.
+    #[error("layer {layer}: stroke width {width} is not a non-negative number")]
+    StrokeWidth {
+        /// The layer's name.
+        layer: String,
+        /// The width given.
+        width: f64,
     },
 }
 
@@ -392,9 +438,7 @@ impl Builder<'_> {
         prims: &mut Vec<Prim>,
     ) -> Result<(), ExportError> {
         if !(th0.is_finite() && th1.is_finite()) || th0 == th1 {
-            return Err(ExportError::Invalid(format!(
-                "conic arc parameters {th0}..{th1} must be finite and different"
-            )));
+            return Err(InvalidExport::ConicArcParams { th0, th1 }.into());
         }
         match *param {
             ConicParam::Ellipse { centre, u, v } => {
@@ -483,9 +527,12 @@ impl Builder<'_> {
         prims: &mut Vec<Prim>,
     ) -> Result<(), ExportError> {
         if !(hyperbola_tol.is_finite() && hyperbola_tol > 0.0) {
-            return Err(ExportError::Invalid(format!(
-                "hyperbola tolerance must be a positive number, got {hyperbola_tol}"
-            )));
+            return Err(InvalidExport::Option {
+                name: "hyperbola tolerance",
+                allowed: "a positive number",
+                value: hyperbola_tol,
+            }
+            .into());
         }
         let mut cur: Option<DVec2> = None;
         for &(arc_type, p0, p2, ref arc) in arcs {
@@ -592,10 +639,13 @@ impl Builder<'_> {
             Geometry::Curve(c) => self.curve(c, &mut prims)?,
             Geometry::Polyline { points, closed } => {
                 if points.len() < 2 {
-                    return Err(ExportError::Invalid(format!(
-                        "a polyline needs 2 points, got {}",
-                        points.len()
-                    )));
+                    return Err(InvalidExport::TooFew {
+                        what: "a polyline",
+                        items: "points",
+                        needed: 2,
+                        got: points.len(),
+                    }
+                    .into());
                 }
                 prims.push(Prim::Move(points[0]));
                 for &p in &points[1..] {
@@ -608,9 +658,13 @@ impl Builder<'_> {
             Geometry::QuadBSpline { control, closed } => {
                 let n = control.len();
                 if n < 3 {
-                    return Err(ExportError::Invalid(format!(
-                        "a quadratic B-spline needs 3 control points, got {n}"
-                    )));
+                    return Err(InvalidExport::TooFew {
+                        what: "a quadratic B-spline",
+                        items: "control points",
+                        needed: 3,
+                        got: n,
+                    }
+                    .into());
                 }
                 let mid = |i: usize, j: usize| (control[i % n] + control[j % n]) * 0.5;
                 let count = if *closed { n } else { n - 2 };
@@ -770,22 +824,28 @@ pub fn export_svg(
     opts: &ExportOptions,
 ) -> Result<(String, ExportStats), ExportError> {
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
-        return Err(ExportError::Invalid(format!(
-            "tolerance must be a positive number, got {}",
-            opts.tolerance
-        )));
+        return Err(InvalidExport::Option {
+            name: "tolerance",
+            allowed: "a positive number",
+            value: opts.tolerance,
+        }
+        .into());
     }
     if !(opts.width_px.is_finite() && opts.width_px > 0.0) {
-        return Err(ExportError::Invalid(format!(
-            "width must be positive, got {}",
-            opts.width_px
-        )));
+        return Err(InvalidExport::Option {
+            name: "width",
+            allowed: "positive",
+            value: opts.width_px,
+        }
+        .into());
     }
     if !(opts.margin.is_finite() && opts.margin >= 0.0) {
-        return Err(ExportError::Invalid(format!(
-            "margin must be ≥ 0, got {}",
-            opts.margin
-        )));
+        return Err(InvalidExport::Option {
+            name: "margin",
+            allowed: "≥ 0",
+            value: opts.margin,
+        }
+        .into());
     }
     // Content bounds (document coordinates).
     let mut lo = DVec2::splat(f64::INFINITY);
@@ -809,7 +869,7 @@ pub fn export_svg(
     let vb = match opts.view_box {
         Some(v) => {
             if !(v.iter().all(|x| x.is_finite()) && v[2] > 0.0 && v[3] > 0.0) {
-                return Err(ExportError::Invalid(format!("invalid viewBox {v:?}")));
+                return Err(InvalidExport::ViewBox(v).into());
             }
             v
         }
@@ -844,10 +904,11 @@ pub fn export_svg(
     for layer in layers {
         let st = layer.style;
         if !(st.width_px.is_finite() && st.width_px >= 0.0) {
-            return Err(ExportError::Invalid(format!(
-                "layer {}: stroke width {} is not a non-negative number",
-                layer.name, st.width_px
-            )));
+            return Err(InvalidExport::StrokeWidth {
+                layer: layer.name.clone(),
+                width: st.width_px,
+            }
+            .into());
         }
         let _ = write!(
             body,
@@ -958,10 +1019,12 @@ pub fn path_data(
     opts: &ExportOptions,
 ) -> Result<(String, ExportStats), ExportError> {
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
-        return Err(ExportError::Invalid(format!(
-            "tolerance must be a positive number, got {}",
-            opts.tolerance
-        )));
+        return Err(InvalidExport::Option {
+            name: "tolerance",
+            allowed: "a positive number",
+            value: opts.tolerance,
+        }
+        .into());
     }
     let items: Vec<Geometry> = curves.iter().cloned().map(Geometry::Curve).collect();
     let mut lo = DVec2::splat(f64::INFINITY);

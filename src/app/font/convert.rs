@@ -92,9 +92,9 @@ pub enum ConvertError {
     /// Masters that do not share their structure.
     #[error("masters are not compatible: {0}")]
     Incompatible(String),
-    /// Bad options.
-    #[error("{0}")]
-    Options(String),
+    /// A tolerance that is not a positive number.
+    #[error("--tolerance must be a positive number, got {0}")]
+    Tolerance(f64),
 }
 
 /// One converted contour.
@@ -573,10 +573,7 @@ pub fn convert_outlines(
     opts: &ConvertOptions,
 ) -> Result<(Vec<Vec<ConvertedGlyph>>, Summary), ConvertError> {
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
-        return Err(ConvertError::Options(format!(
-            "--tolerance must be a positive number, got {}",
-            opts.tolerance
-        )));
+        return Err(ConvertError::Tolerance(opts.tolerance));
     }
     let masters = outlines.first().map_or(0, Vec::len);
     let t = Instant::now();
