@@ -833,3 +833,70 @@ fn an_inflection_near_an_end_gets_an_end_piece_of_two_edges_on_request() {
         assert_eq!(j.kind, want, "joint {} ({:?})", j.joint.t, j.joint);
     }
 }
+
+/// Affine arc length of the spiral f(t) = (t cos t / 3 + 5, t sin t / 3 − 6) from t0 to t1:
+/// det(f', f'') = (2 + t²)/9 in closed form, so ∫ ((2 + t²)/9)^(1/3) dt (composite Simpson,
+/// 2000 panels: exact to ~1e-12 on these intervals).
+fn spiral_affine_len(t0: f64, t1: f64) -> f64 {
+    let d = |t: f64| ((2.0 + t * t) / 9.0).cbrt();
+    let m = 2000;
+    let h = (t1 - t0) / m as f64;
+    let mut s = d(t0) + d(t1);
+    for i in 1..m {
+        s += d(t0 + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+#[test]
+fn spiral_from_its_centre_over_three_turns_gets_a_polyline() {
+    // Regression: the spiral from its centre over [0, 6π] gave no polyline for n = 8..60
+    // ("vertices run past the curve's end"). With A = (S/n)³ the equal-area edges near the centre,
+    // where the affine curvature is large against the edges, are longer than |A|^(1/3), and every
+    // t1 of the search ended the polygon more than an edge past the end. Each polyline here is
+    // checked against the curve itself: its vertices lie on f, consecutive areas are equal, its
+    // inner edges have equal affine arc length (closed-form density, quadrature) to the
+    // construction's ~10 %, and it ends within half an edge of f(6π).
+    let f = conica::geom::formula::FormulaCurve::new(
+        "t*cos(t)/3+5",
+        "t*sin(t)/3-6",
+        (0.0, 6.0 * std::f64::consts::PI),
+    )
+    .expect("formula");
+    let end = 6.0 * std::f64::consts::PI;
+    let on_f = |t: f64| DVec2::new(t * t.cos() / 3.0 + 5.0, t * t.sin() / 3.0 - 6.0);
+    for n in 42..=60 {
+        let res = affine_arc_length_polyline(&f, &AalParams::new(n))
+            .unwrap_or_else(|e| panic!("n = {n}: {e}"));
+        assert_eq!(res.vertices.len(), n + 1, "n = {n}");
+        assert_eq!(res.pieces.len(), 1, "n = {n}");
+        let a = res.pieces[0].a;
+        let edge = a.abs().cbrt();
+        for (i, (x, &t)) in res.vertices.iter().zip(&res.params).enumerate() {
+            // f̃ interpolates f at 3n + 1 samples: within 1e-4 of the curve's size (≈ 12.6).
+            let miss = (*x - on_f(t)).length();
+            assert!(miss < 1.3e-3, "n = {n}, x_{i}: {miss} from f({t})");
+        }
+        for i in 1..n {
+            let (p, q, r) = (res.vertices[i - 1], res.vertices[i], res.vertices[i + 1]);
+            let ai = det(q - p, r - q);
+            assert!(
+                (ai - a).abs() <= 1e-9 * a.abs(),
+                "n = {n}, A_{i} = {ai} vs {a}"
+            );
+        }
+        for i in 1..n - 1 {
+            let s = spiral_affine_len(res.params[i], res.params[i + 1]) / edge;
+            assert!((s - 1.0).abs() < 0.12, "n = {n}, edge {i}: {s} edges long");
+        }
+        let tail = spiral_affine_len(res.params[n].min(end), end) / edge;
+        assert!(tail.abs() < 0.5, "n = {n}: ends {tail} edges before f(6π)");
+    }
+    // Coarser, the inner turn is too much for an equal-area polygon: at n = 8 one edge would
+    // turn the tangent by S/(8 (2/9)^(1/3)) ≈ 8 rad there. That stays a clear error.
+    let e = affine_arc_length_polyline(&f, &AalParams::new(8)).expect_err("n = 8");
+    assert!(
+        matches!(&e, GeomError::Degenerate(d) if d.is_construction_failure()),
+        "{e}"
+    );
+}

@@ -18,6 +18,9 @@ pub(super) struct Built {
     pub(super) tau: Vec<f64>,
     /// Vertices that could not be constructed (0 when complete).
     pub(super) missing: usize,
+    /// Vertices before the last past the curve's end, on its continued last arc (counted only
+    /// with [`PieceSpec::strict_end`]).
+    pub(super) past_end: usize,
     pub(super) psi: f64,
 }
 
@@ -25,6 +28,12 @@ impl Built {
     /// Lexicographic (missing, ψ): a total order without infinities.
     fn better_than(&self, other: &Built) -> bool {
         (self.missing, self.psi) < (other.missing, other.psi)
+    }
+
+    /// Lexicographic (missing, past_end, ψ): a construction whose vertices stay on the curve
+    /// before any whose vertices run past its end, whatever their ψ.
+    fn better_on_curve(&self, other: &Built) -> bool {
+        (self.missing, self.past_end, self.psi) < (other.missing, other.past_end, other.psi)
     }
 }
 
@@ -41,6 +50,10 @@ pub(super) struct PieceSpec {
     /// For a piece that ends at an interior split: the split's τ, taken as the last vertex when
     /// the line construction finds no intersection before the curve turns away (at a cusp).
     pub(super) end_fallback: Option<f64>,
+    /// Whether the search ranks constructions whose vertices before the last run past the curve's
+    /// end below all that stay on it ([`Built::better_on_curve`]; else [`Built::better_than`],
+    /// Käferböck's ψ alone).
+    pub(super) strict_end: bool,
 }
 
 pub(super) fn construct(
@@ -58,12 +71,17 @@ pub(super) fn construct(
     out.x.push(rep.eval(tau1));
     out.tau.push(tau1);
     out.missing = 0;
+    out.past_end = 0;
     out.psi = 0.0;
+    let end = rep.arcs() as f64;
     let mut prev_k: Option<f64> = None;
     for i in 1..spec.m {
         let v = out.x[i] - out.x[i - 1];
         match rep.next_vertex(v, out.x[i], out.tau[i], spec.a, spec.arc_limit, spec.extend) {
             Some((tau, pt)) => {
+                if spec.strict_end && tau > end && i + 1 < spec.m {
+                    out.past_end += 1;
+                }
                 out.x.push(pt);
                 out.tau.push(tau);
             }
@@ -109,9 +127,14 @@ pub(super) fn golden(
     tol: f64,
     max_iter: usize,
 ) -> Golden<Built> {
+    let better = if spec.strict_end {
+        Built::better_on_curve
+    } else {
+        Built::better_than
+    };
     golden_search(
         |t1, out: &mut Built| construct(rep, spec, x0, tau0, t1, out),
-        Built::better_than,
+        better,
         lo0,
         hi0,
         tol * (hi0 - lo0),

@@ -20,6 +20,13 @@
 //!    [t_start, t_start + 2 (t1 − t_start)]; the interior points are recomputed from the bracket
 //!    ends every step (the paper's update (a, b, c, d) ↦ (a, a + c − b, b, c) drifts) and the
 //!    search stops when the bracket is shorter than `tolerance` times its initial width.
+//!    Where no t1 ends the polygon within [`AalPiece::end_offset`]'s bounds (the equal-area
+//!    edges are longer than |A|^(1/3) where the affine curvature is large against them, as in
+//!    the inner turns of a spiral, and ψ does not see a polygon that leaves the curve), the piece
+//!    is built again: first with constructions that stay on the curve preferred in the search,
+//!    then with |A|^(1/3) scaled by the affine length still to cover over the length covered;
+//!    such a piece is kept only if its inner edges stay within a factor 1.5 of |A|^(1/3).
+//!    Pieces that end well at once keep A = (S/n)³.
 //! 5. **Inflections (4.4).** f is split at its inflections (zeros of det(f', f'') with a sign
 //!    change); each inflection is a sample with its exact tangent. Piece i gets n_i − n_{i−1}
 //!    edges with S̃_1 : … : S̃_k : S̃ ≈ n_1 : … : n_k : n, its own signed

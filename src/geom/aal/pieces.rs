@@ -35,6 +35,16 @@ const MIN_FIRST_EDGE: f64 = 1e-9;
 /// means it did not.
 const MAX_END_OFFSET: f64 = 2.0;
 
+/// How often a piece's A may be rescaled when its polygon ends off the piece's end (see
+/// [`PieceContext::construct_piece`]): the covered length is nearly proportional to |A|^(1/3),
+/// so one or two rescales normally land the end within an edge.
+const MAX_RESCALES: usize = 8;
+
+/// A piece built again may have inner edges between 1/1.5 and 1.5 edges |A|^(1/3) long in affine
+/// arc length ([`PieceContext::follows`]): where the polygon follows the curve they stay within
+/// ~10 % of |A|^(1/3), while one that zig-zags has edges 5 to 10 times apart.
+const FOLLOW_RATIO: f64 = 1.5;
+
 /// As [`affine_arc_length_polyline`](super::affine_arc_length_polyline), with the inflection
 /// parameters given (sorted, strictly inside the domain; others are ignored). Each gives a piece
 /// boundary, a sample with the exact tangent, and a shared vertex.
@@ -291,6 +301,19 @@ impl FirstEdge {
 impl PieceContext<'_> {
     /// Piece i from x0 = f̃(τ0): its [`AalPiece`] (span and t1_curve left for the caller) and its
     /// vertices, or the error where the construction does not follow the curve.
+    ///
+    /// First as Käferböck 4.2 has it: A = ±(S_i/m)³ and t1 minimising ψ. The edges of an
+    /// equal-area polygon are only approximately |A|^(1/3) long in affine arc length: where the
+    /// affine curvature is large against the edges (the inner turns of a spiral) each edge is
+    /// longer (or shorter) by a fraction that adds up over the piece; and ψ does not see whether
+    /// the polygon follows the curve (on the parabola continued past the end its k are nearly
+    /// constant, so a t1 whose polygon leaves the curve early can have the smallest ψ). Where
+    /// that construction ends off the piece's end ([`Degenerate::RunsPastEnd`],
+    /// [`Degenerate::MissesEnd`]), the piece is built again with constructions whose vertices
+    /// stay on the curve preferred in the search ([`PieceSpec::strict_end`]), then with the edge
+    /// |A|^(1/3) scaled by T / C (T the affine length from x_0 to the piece's end, C the length
+    /// the polygon covered; geometric bisection once the end is bracketed), up to
+    /// [`MAX_RESCALES`] times. A piece that ends within the tolerances at once is unchanged.
     fn construct_piece(
         &self,
         i: usize,
@@ -299,15 +322,59 @@ impl PieceContext<'_> {
     ) -> Result<(AalPiece, Built), GeomError> {
         let (rep, e) = (self.rep, self.edges);
         let m = e.nb[i + 1] - e.nb[i];
-        let edge = e.piece_len[i] / m as f64;
-        let spec = self.spec(i, m, e.piece_sign[i] * edge.powi(3));
-        let n_arcs = rep.arcs();
-        let t1_init = rep
-            .tau_at_length(rep.length_at(tau0) + edge)
-            .max(tau0 + MIN_FIRST_EDGE * edge.max(1e-300))
-            .min(n_arcs as f64);
-        let first = self.first_edge(i, &spec, x0, tau0, t1_init)?;
-        let end_offset = self.check_piece(i, &spec, &first.built, tau0, edge)?;
+        let mut edge = e.piece_len[i] / m as f64;
+        let mut strict_end = false;
+        let mut first_error: Option<GeomError> = None;
+        // Edges whose polygon ended short of the piece's end, and past it.
+        let (mut short, mut long): (Option<f64>, Option<f64>) = (None, None);
+        let mut rescales = 0;
+        let (spec, first, end_offset) = loop {
+            let mut spec = self.spec(i, m, e.piece_sign[i] * edge.powi(3));
+            spec.strict_end = strict_end;
+            let first = match self.first_edge(i, &spec, x0, tau0, self.t1_init(tau0, edge)) {
+                Ok(first) => first,
+                Err(err) => return Err(first_error.unwrap_or(err)),
+            };
+            let err = match self.check_piece(i, &spec, &first.built, tau0, edge) {
+                Ok(end_offset) if !strict_end || self.follows(&first.built, edge) => {
+                    break (spec, first, end_offset);
+                }
+                Ok(_) => match first_error {
+                    Some(err) => return Err(err),
+                    None => unreachable!("strict_end is set after the first error"),
+                },
+                Err(err) => err,
+            };
+            let ends_off = matches!(
+                err,
+                GeomError::Degenerate(
+                    Degenerate::RunsPastEnd { .. } | Degenerate::MissesEnd { .. }
+                )
+            );
+            let tau_last = *first.built.tau.last().unwrap_or(&tau0);
+            let covered = rep.length_at(tau_last) - rep.length_at(tau0);
+            let target = rep.cum[self.end_arc] - rep.length_at(tau0);
+            let first_error = first_error.get_or_insert(err);
+            if !(ends_off && rescales < MAX_RESCALES && covered > 0.0 && target > 0.0) {
+                return Err(first_error.clone());
+            }
+            if !strict_end {
+                strict_end = true;
+                continue;
+            }
+            if covered < target {
+                short = Some(edge);
+            } else {
+                long = Some(edge);
+            }
+            let guess = edge * target / covered;
+            edge = match (short, long) {
+                (Some(s), Some(l)) if !(guess > s.min(l) && guess < s.max(l)) => (s * l).sqrt(),
+                _ => guess,
+            };
+            rescales += 1;
+        };
+        let t1_init = self.t1_init(tau0, edge);
         let piece = AalPiece {
             first: e.nb[i],
             last: e.nb[i + 1],
@@ -328,6 +395,29 @@ impl PieceContext<'_> {
             },
         };
         Ok((piece, first.built))
+    }
+
+    /// Whether every inner edge (all but the first, which the search moves, and the last) of a
+    /// construction covers between 1/[`FOLLOW_RATIO`] and [`FOLLOW_RATIO`] edges |A|^(1/3) of
+    /// affine arc length on f̃: the test a piece built again ([`Self::construct_piece`]) must
+    /// pass, so that a changed A or search order never gives a polygon that zig-zags along the
+    /// curve (edges alternately short and long, as where an edge would span the inner turns of
+    /// a spiral).
+    fn follows(&self, built: &Built, edge: f64) -> bool {
+        let inner = &built.tau[1..built.tau.len().saturating_sub(1).max(1)];
+        inner.windows(2).all(|w| {
+            let covered = (self.rep.length_at(w[1]) - self.rep.length_at(w[0])) / edge;
+            covered >= 1.0 / FOLLOW_RATIO && covered <= FOLLOW_RATIO
+        })
+    }
+
+    /// The initial first-edge end: where the affine arc length of f̃ from τ0 reaches one edge
+    /// (Käferböck 4.2), at least [`MIN_FIRST_EDGE`] of an edge beyond τ0, at most f̃'s end.
+    fn t1_init(&self, tau0: f64, edge: f64) -> f64 {
+        let rep = self.rep;
+        rep.tau_at_length(rep.length_at(tau0) + edge)
+            .max(tau0 + MIN_FIRST_EDGE * edge.max(1e-300))
+            .min(rep.arcs() as f64)
     }
 
     /// The construction's specification for piece i with m edges and area a: where it may scan
@@ -362,6 +452,7 @@ impl PieceContext<'_> {
             } else {
                 Some(self.end_arc as f64)
             },
+            strict_end: false,
         }
     }
 
