@@ -285,6 +285,18 @@ fn grid_scan(c: &impl ParamCurve, a: f64, b: f64, size: f64) -> GridScan {
     scan
 }
 
+/// A curve without polynomial structure on the grid, one [`GridScan`] per smooth piece (with the
+/// piece's ends): the scan the inflections and the sextactic points' straight stretches share.
+type PieceScans = Vec<(f64, f64, GridScan)>;
+
+fn piece_scans(c: &impl ParamCurve) -> PieceScans {
+    let size = sampled_size(c);
+    smooth_pieces(c)
+        .into_iter()
+        .map(|(a, b)| (a, b, grid_scan(c, a, b, size)))
+        .collect()
+}
+
 impl GridScan {
     /// The runs of at least two flat samples: straight stretches, as parameter intervals.
     fn stretches(&self) -> Vec<(f64, f64)> {
@@ -541,7 +553,7 @@ pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
         return conic_chain_inflections(c, &signs);
     }
     let pieces = c.bernstein_pieces();
-    inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()))
+    inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
 }
 
 /// Cusps, inflections and (when `sextactic`) sextactic points together, the cusps found once:
@@ -560,17 +572,28 @@ pub(crate) fn critical_points_in(
         return (Vec::new(), conic_chain_inflections(c, &signs), Vec::new());
     }
     let cusp = cusps_in(c, pieces);
-    let infl = inflections_excluding(c, pieces, &cusp);
+    // Without polynomial pieces both scan the same grid: once.
+    let scans = if pieces.is_none() {
+        Some(piece_scans(c))
+    } else {
+        None
+    };
+    let infl = inflections_excluding(c, pieces, &cusp, scans.as_deref());
     let sext = if sextactic {
-        sextactic_excluding(c, pieces, &cusp, Some(&infl))
+        sextactic_excluding(c, pieces, &cusp, Some(&infl), scans.as_deref())
     } else {
         Vec::new()
     };
     (cusp, infl, sext)
 }
 
-/// [`inflections`] with the cusps given.
-fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> Vec<f64> {
+/// [`inflections`] with the cusps given (and the grid scans, for a curve without `pieces`).
+fn inflections_excluding(
+    c: &impl ParamCurve,
+    pieces: Pieces,
+    cusp: &[f64],
+    scans: Option<&[(f64, f64, GridScan)]>,
+) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let mut out = Vec::new();
     if let Some(pieces) = pieces {
@@ -605,9 +628,16 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
                 .find(|&x| x.abs() > COEFFICIENT_ZERO * scale);
         }
     } else {
-        let size = sampled_size(c);
-        for (a, b) in smooth_pieces(c) {
-            out.extend(grid_scan(c, a, b, size).inflections(c));
+        let own;
+        let scans = match scans {
+            Some(s) => s,
+            None => {
+                own = piece_scans(c);
+                &own
+            }
+        };
+        for (_, _, scan) in scans {
+            out.extend(scan.inflections(c));
         }
     }
     let span = (tb - ta).abs();
@@ -622,15 +652,23 @@ pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
         return Vec::new();
     }
     let pieces = c.bernstein_pieces();
-    sextactic_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
+    sextactic_excluding(
+        c,
+        pieces.as_deref(),
+        &cusps_in(c, pieces.as_deref()),
+        None,
+        None,
+    )
 }
 
-/// [`sextactic_points`] with the cusps given (and the inflections, if already known).
+/// [`sextactic_points`] with the cusps given (and the inflections and, for a curve without
+/// `pieces`, the grid scans, if already known).
 fn sextactic_excluding(
     c: &impl ParamCurve,
     pieces: Pieces,
     cusp: &[f64],
     infl: Option<&[f64]>,
+    scans: Option<&[(f64, f64, GridScan)]>,
 ) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let span = (tb - ta).abs();
@@ -660,8 +698,15 @@ fn sextactic_excluding(
             }
         }
     } else {
-        let size = sampled_size(c);
-        for (a, b) in smooth_pieces(c) {
+        let own;
+        let scans = match scans {
+            Some(s) => s,
+            None => {
+                own = piece_scans(c);
+                &own
+            }
+        };
+        for &(a, b, ref scan) in scans {
             // A conic arc (dk/dr ≡ 0 to rounding, measured against κ², which has the units of
             // dk/dr) has every point sextactic: report none.
             let probe = (0..=64).map(|i| a + (b - a) * i as f64 / 64.0);
@@ -683,7 +728,7 @@ fn sextactic_excluding(
             // dk/dr is undefined on straight stretches (k has D in its denominator): no
             // sextactic point there or within two grid steps of one.
             let margin = 2.0 * (b - a) / GRID_SAMPLES as f64;
-            let straight = grid_scan(c, a, b, size).stretches();
+            let straight = scan.stretches();
             let on_straight = |t: f64| {
                 straight
                     .iter()
@@ -705,7 +750,7 @@ fn sextactic_excluding(
         // Sign changes of dk/dr through the pole at an inflection are not sextactic points.
         let infl = match infl {
             Some(v) => v.to_vec(),
-            None => inflections_excluding(c, None, cusp),
+            None => inflections_excluding(c, None, cusp, Some(scans)),
         };
         out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > NEAR_INFLECTION * span));
     }
