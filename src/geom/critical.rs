@@ -360,6 +360,23 @@ impl GridScan {
     }
 }
 
+/// [`piece_is_straight`] with D computed here; for a cubic from its three determinants without
+/// allocating (the same four coefficients as [`inflection_polynomial`], so the same verdict).
+fn bezier_is_straight(b: &Bezier) -> bool {
+    match cubic_dets(b.points()) {
+        Some(CubicDets { a, b: bb, c }) => {
+            let d = [
+                18.0 * a,
+                18.0 * (a + c) / 3.0,
+                18.0 * (bb + c) / 3.0,
+                18.0 * bb,
+            ];
+            piece_is_straight(b, &d)
+        }
+        None => piece_is_straight(b, &inflection_polynomial(b)),
+    }
+}
+
 /// Whether a Bézier piece is straight: D vanishes to rounding ([`STRAIGHT_PIECE`]).
 fn piece_is_straight(b: &Bezier, d: &[f64]) -> bool {
     let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -388,7 +405,7 @@ pub fn straight_stretches(c: &impl ParamCurve) -> Vec<(f64, f64)> {
     if let Some(pieces) = c.bernstein_pieces() {
         return pieces
             .iter()
-            .filter(|(b, _, _)| piece_is_straight(b, &inflection_polynomial(b)))
+            .filter(|(b, _, _)| bezier_is_straight(b))
             .map(|&(_, t0, t1)| (t0, t1))
             .collect();
     }
@@ -676,7 +693,8 @@ fn sextactic_excluding(
     if let Some(pieces) = pieces {
         for (b, t0, t1) in pieces {
             if let Some(us) = cubic_sextactic(b.points()) {
-                if !piece_is_straight(b, &inflection_polynomial(b)) {
+                // The straightness test only where there is something to drop.
+                if !us.is_empty() && !bezier_is_straight(b) {
                     out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
                 }
                 continue;

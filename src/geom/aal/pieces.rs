@@ -407,7 +407,7 @@ impl PieceContext<'_> {
         let inner = &built.tau[1..built.tau.len().saturating_sub(1).max(1)];
         inner.windows(2).all(|w| {
             let covered = (self.rep.length_at(w[1]) - self.rep.length_at(w[0])) / edge;
-            covered >= 1.0 / FOLLOW_RATIO && covered <= FOLLOW_RATIO
+            (1.0 / FOLLOW_RATIO..=FOLLOW_RATIO).contains(&covered)
         })
     }
 

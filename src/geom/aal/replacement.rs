@@ -66,6 +66,7 @@ impl Replacement {
 
     /// The first τ > tau on arcs tau..arc_limit (exclusive) where det(v, f̃(τ) − x) = a; on the
     /// last arc of the curve (when `extend`) the parabola is continued past u = 1.
+    #[inline]
     pub(super) fn next_vertex(
         &self,
         v: DVec2,

@@ -163,6 +163,7 @@ impl BreakSearch {
 
     /// The next trial end, or `None` when the search is over: the bracket is tight, the feasible
     /// end is at ε to within [`STOP_Y`], it is the whole piece, or the trials ran out.
+    #[inline]
     fn next_trial(&self) -> Option<f64> {
         let (b, lo, hi) = (self.b, self.lo, self.hi);
         let tol = self.tol();
@@ -235,6 +236,7 @@ impl BreakSearch {
 
     /// The verdict of the trial at t: its arc and distance (`None`: no admissible arc, which is
     /// infeasible), whether it is a certificate, and ε.
+    #[inline]
     fn record(&mut self, t: f64, tr: Option<Trial>, certified: bool, eps: f64) {
         self.trials += 1;
         let ok = tr.as_ref().is_some_and(|x| x.h <= eps);

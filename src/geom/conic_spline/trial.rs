@@ -65,6 +65,7 @@ pub(super) enum Quick {
 ///
 /// `start` is the end sample at t0 ([`CurveSample::new_at_end`], shared by the trials of a
 /// search).
+#[inline]
 pub(super) fn quick_parabolic(
     curve: &impl ParamCurve,
     start: Option<&CurveSample>,

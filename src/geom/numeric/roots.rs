@@ -6,6 +6,7 @@
 /// Brent's root finder on [a, b] with f(a) = fa, f(b) = fb of opposite signs (or one zero), to a
 /// parameter accuracy of `xtol` (plus 2 ulp of the root), in at most `max_iterations` steps.
 /// Returns `None` if the bracket is invalid or f returns a non-finite value.
+#[inline]
 pub fn brent_root(
     mut f: impl FnMut(f64) -> f64,
     a: f64,

@@ -1,0 +1,219 @@
+//! The bodies of `benches/{aal,conic_spline,discrete,geom}.rs` run a fixed number of times, for
+//! instruction counts under callgrind that compare two commits exactly (criterion's adaptive
+//! iteration counts and a shared machine's timing noise do not): `bench_calls NAME ITERS`, the
+//! cost of one iteration being (I(ITERS) − I(0)) / ITERS. See `docs/bench-callgrind.md`.
+#[path = "common/glyphs.rs"]
+mod glyphs;
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+use conica::geom::Bezier;
+use conica::geom::aal::{AalParams, affine_arc_length_polyline};
+use conica::geom::conic_spline::{
+    SplineKind, SplineOptions, Tolerance, optimal_conic_spline, optimal_parabolic_spline,
+    optimal_spline_with,
+};
+use conica::geom::critical::{inflections, sextactic_points};
+use conica::geom::curve::{Derivs, FnCurve};
+use conica::geom::discrete::osculating_conics;
+use conica::geom::invariants::{affine_curvature, affine_curvature_dr};
+use glam::DVec2;
+
+#[derive(serde::Deserialize)]
+struct Asset {
+    control_points: Vec<[f64; 2]>,
+}
+fn asset(text: &str) -> Bezier {
+    let a: Asset = serde_json::from_str(text).expect("asset");
+    Bezier::new(
+        a.control_points
+            .iter()
+            .map(|p| DVec2::new(p[0], p[1]))
+            .collect(),
+    )
+    .expect("valid")
+}
+fn spiral() -> FnCurve<impl Fn(f64, usize) -> Derivs> {
+    FnCurve {
+        domain: (PI / 6.0, 2.0 * PI),
+        f: |t: f64, _o: usize| {
+            let mut d = [DVec2::ZERO; 7];
+            for (k, dk) in d.iter_mut().enumerate() {
+                let e = |j: usize| {
+                    let a = t + j as f64 * 0.5 * PI;
+                    DVec2::new(a.cos(), a.sin())
+                };
+                *dk = e(k) * t
+                    + if k > 0 {
+                        e(k - 1) * k as f64
+                    } else {
+                        DVec2::ZERO
+                    };
+            }
+            d
+        },
+    }
+}
+fn segments() -> Vec<Bezier> {
+    glyphs::glyph_segments(glyphs::SEGMENTS_JSON).expect("the glyph segments")
+}
+
+fn aal_seq(n: usize) -> Vec<DVec2> {
+    let mut x = vec![DVec2::ZERO, DVec2::new(0.2, 0.0), DVec2::new(0.38, 0.05)];
+    let mut i = 1;
+    while x.len() < n {
+        let k = if i % 2 == 0 { 0.3 } else { 0.5 };
+        let next = x[i - 1] + (3.0 - k) * (x[i + 1] - x[i]);
+        x.push(next);
+        i += 1;
+    }
+    x
+}
+fn degree8() -> Bezier {
+    let pts = [
+        (0.0, 0.0),
+        (1.0, 2.0),
+        (2.5, 2.6),
+        (4.0, 1.0),
+        (5.0, -1.5),
+        (6.5, -2.0),
+        (8.0, 0.5),
+        (9.0, 2.5),
+        (10.0, 1.0),
+    ];
+    Bezier::new(pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()).expect("finite")
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (Some(name), Some(iters)) = (args.get(1), args.get(2)) else {
+        eprintln!("usage: bench_calls NAME ITERS");
+        std::process::exit(2);
+    };
+    let name = name.as_str();
+    let iters: usize = iters.parse().expect("ITERS: a count");
+    let def = asset(include_str!("../assets/default-degree8.json"));
+    match name {
+        "aal_default_degree8_n60" => {
+            let p = AalParams::new(60);
+            for _ in 0..iters {
+                black_box(affine_arc_length_polyline(black_box(&def), black_box(&p)).ok());
+            }
+        }
+        "aal_parts_inflections_and_cusps" => {
+            for _ in 0..iters {
+                let mut s = conica::geom::critical::inflections(black_box(&def));
+                s.extend(conica::geom::critical::cusps(black_box(&def)));
+                black_box(s);
+            }
+        }
+        "aal_parts_fixed_t1" => {
+            let p = AalParams::new(60);
+            let t1 = affine_arc_length_polyline(&def, &p).expect("aal").pieces[0]
+                .golden
+                .t1;
+            let mut fixed = p.clone();
+            fixed.fixed_t1 = Some(vec![t1]);
+            for _ in 0..iters {
+                black_box(affine_arc_length_polyline(black_box(&def), black_box(&fixed)).ok());
+            }
+        }
+        "aal_two_inflections_n50" => {
+            let two = asset(include_str!("../assets/two-inflections.json"));
+            let p = AalParams::new(50);
+            for _ in 0..iters {
+                black_box(affine_arc_length_polyline(black_box(&two), black_box(&p)).ok());
+            }
+        }
+        "table1_all_16_splines" => {
+            let s = spiral();
+            let eps = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+            for _ in 0..iters {
+                for &e in &eps {
+                    black_box(
+                        optimal_parabolic_spline(&s, Tolerance::Absolute(e))
+                            .map(|x| x.count)
+                            .ok(),
+                    );
+                    black_box(
+                        optimal_conic_spline(&s, Tolerance::Absolute(e))
+                            .map(|x| x.count)
+                            .ok(),
+                    );
+                }
+            }
+        }
+        "spiral_1e-8_parabolic" => {
+            let s = spiral();
+            for _ in 0..iters {
+                black_box(
+                    optimal_parabolic_spline(&s, Tolerance::Absolute(1e-8))
+                        .map(|x| x.count)
+                        .ok(),
+                );
+            }
+        }
+        "spiral_1e-8_conic" => {
+            let s = spiral();
+            for _ in 0..iters {
+                black_box(
+                    optimal_conic_spline(&s, Tolerance::Absolute(1e-8))
+                        .map(|x| x.count)
+                        .ok(),
+                );
+            }
+        }
+        g if g.starts_with("glyphs_") => {
+            // glyphs_{split,across}_{0.1,0.01}
+            let parts: Vec<&str> = g.split('_').collect();
+            let split_sextactic = parts[1] == "split";
+            let tol: f64 = parts[2].parse().expect("tol");
+            let segs = segments();
+            let opts = SplineOptions {
+                predict: false,
+                split_sextactic,
+            };
+            for _ in 0..iters {
+                for seg in &segs {
+                    black_box(
+                        optimal_spline_with(
+                            seg,
+                            Tolerance::Absolute(tol),
+                            SplineKind::Parabolic,
+                            &opts,
+                        )
+                        .map(|x| x.count)
+                        .ok(),
+                    );
+                }
+            }
+        }
+        "osculating_conics" => {
+            let x = aal_seq(60);
+            let quad = [x[10], x[11], x[12], x[13]];
+            for _ in 0..iters {
+                black_box(osculating_conics(black_box(&quad), 1e-9).ok());
+            }
+        }
+        "affine_curvature" => {
+            let b = degree8();
+            for _ in 0..iters {
+                black_box(affine_curvature(black_box(&b), black_box(0.37)));
+            }
+        }
+        "affine_curvature_dr" => {
+            let b = degree8();
+            for _ in 0..iters {
+                black_box(affine_curvature_dr(black_box(&b), black_box(0.37)));
+            }
+        }
+        "inflections_sextactic" => {
+            let b = degree8();
+            for _ in 0..iters {
+                black_box((inflections(black_box(&b)), sextactic_points(black_box(&b))));
+            }
+        }
+        _ => panic!("unknown {name}"),
+    }
+}
