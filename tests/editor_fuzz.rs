@@ -20,7 +20,11 @@
 //! with a fresh window and document each); a failure prints the seed of its episode and the
 //! events before it, and `CONICA_FUZZ_EPISODE=<seed>` replays that episode alone (background
 //! pencil fits are waited for after every event, so a replay sees the same states).
-//! `CONICA_FUZZ_KEEP_GOING=1` makes a long run report a failing episode and go on. No event
+//! `CONICA_FUZZ_KEEP_GOING=1` makes a long run report a failing episode and go on;
+//! `CONICA_FUZZ_SKIP=k` starts a run at its episode k (to resume a long run). Memory is bounded:
+//! a watchdog aborts the process, naming the episode and event, when its resident set exceeds
+//! `CONICA_FUZZ_RSS_MB` (default [`RSS_LIMIT_MB`]), and a run fails when its resident set grows
+//! by more than [`RSS_GROWTH_MB`] from its 5th episode to its last. No event
 //! writes into the repository: the dialogs start in the episode's temporary folder, and after
 //! every episode the repository's files are compared with those before the run.
 #![cfg(feature = "gui")]
@@ -47,6 +51,19 @@ use robust_support::{Rig, bezier, check_state, every_kind, formula, item, rig};
 const EPISODE: usize = 250;
 /// The seed when `CONICA_FUZZ_SEED` is not set.
 const DEFAULT_SEED: u64 = 0x13c0_41ca;
+/// The resident set (MB) at which the watchdog aborts a run: an episode holds a window, a
+/// device and a few documents (~150–250 MB measured), so a few GB means a runaway.
+const RSS_LIMIT_MB: u64 = 3072;
+/// The most a run's resident set may grow from its 5th episode to its last: every episode
+/// starts afresh, so growth across episodes is a leak (measured ~5 MB per episode of the
+/// software rasteriser's caches, levelling off).
+const RSS_GROWTH_MB: u64 = 600;
+/// Episodes that once failed, replayed at the start of every run (their seed, and what they
+/// found).
+const REGRESSIONS: &[(u64, &str)] = &[(
+    0xa8c6_d821_ac34_e260,
+    "a degree-12 Bezier's affine arc length table halved its noise panels to 2^40 (past 20 GB)",
+)];
 /// Window size.
 const W: f32 = 1000.0;
 const H: f32 = 720.0;
@@ -87,6 +104,56 @@ fn env_u64(name: &str) -> Option<u64> {
         Some(h) => u64::from_str_radix(h, 16).ok(),
         None => v.parse().ok(),
     }
+}
+
+/// This process's resident set in MB (Linux; 0 where /proc is not there).
+fn rss_mb() -> u64 {
+    std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|t| t.split_whitespace().nth(1)?.parse::<u64>().ok())
+        .map_or(0, |pages| pages * 4096 / (1 << 20))
+}
+
+/// The episode and event each fuzz thread is at, for the memory watchdog's report.
+static PLACES: std::sync::Mutex<Vec<Option<(u64, usize)>>> = std::sync::Mutex::new(Vec::new());
+
+/// Sets this thread's place (slot `slot`) for the watchdog.
+fn set_place(slot: usize, seed: u64, event: usize) {
+    let mut p = PLACES
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if p.len() <= slot {
+        p.resize(slot + 1, None);
+    }
+    p[slot] = Some((seed, event));
+}
+
+/// Starts (once) a thread that aborts the process when its resident set exceeds the limit,
+/// printing where every fuzz thread was: a runaway allocation would otherwise take the machine
+/// down with it, and no panic would name the episode.
+fn start_watchdog() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let limit = env_u64("CONICA_FUZZ_RSS_MB").unwrap_or(RSS_LIMIT_MB);
+        std::thread::spawn(move || {
+            loop {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+                let mb = rss_mb();
+                if mb > limit {
+                    let places = PLACES
+                        .lock()
+                        .unwrap_or_else(std::sync::PoisonError::into_inner)
+                        .clone();
+                    for (seed, event) in places.into_iter().flatten() {
+                        eprintln!(
+                            "editor_fuzz: resident set {mb} MB > {limit} MB: a thread was at episode {seed:#x} event {event} (replay: CONICA_FUZZ_EPISODE={seed:#x} CONICA_FUZZ_VERBOSE=1)"
+                        );
+                    }
+                    std::process::abort();
+                }
+            }
+        });
+    });
 }
 
 /// `shared/data/svg` beside the repository (as the SVG import tests find it).
@@ -778,7 +845,8 @@ fn doc_diff(a: &Document, b: &Document) -> String {
 }
 
 /// One episode: a random document, `n` random events.
-fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
+fn episode(seed: u64, n: usize, svgs: &[PathBuf], slot: usize) -> usize {
+    start_watchdog();
     let mut rng = Rng(seed);
     let doc = random_document(&mut rng, svgs);
     if std::env::var_os("CONICA_FUZZ_VERBOSE").is_some() {
@@ -812,6 +880,7 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
     f.record();
     let result = catch_unwind(AssertUnwindSafe(|| {
         for i in 0..n {
+            set_place(slot, seed, i);
             let t0 = std::time::Instant::now();
             let ev = f.event();
             let t1 = t0.elapsed().as_secs_f64() * 1e3;
@@ -927,7 +996,7 @@ fn repo_files() -> std::collections::BTreeSet<PathBuf> {
 /// `CONICA_FUZZ_KEEP_GOING` set (long runs), a failing episode is reported and the run goes on;
 /// the test fails at the end with every failing seed. A progress line every 20 episodes of a
 /// run longer than the default.
-fn run(seed: u64, total: usize) {
+fn run(seed: u64, total: usize, slot: usize) {
     let svgs = shared_svgs();
     let before = repo_files();
     let keep_going = std::env::var_os("CONICA_FUZZ_KEEP_GOING").is_some();
@@ -936,12 +1005,18 @@ fn run(seed: u64, total: usize) {
     let mut done = 0;
     let mut episodes = 0;
     let mut failed: Vec<u64> = Vec::new();
+    // Resuming a long run: its first episodes are skipped (each episode depends on its seed only).
+    for _ in 0..env_u64("CONICA_FUZZ_SKIP").unwrap_or(0) {
+        master.next();
+        done += EPISODE;
+    }
+    let mut rss_early = None;
     while done < total {
         let n = EPISODE.min(total - done);
         let e0 = std::time::Instant::now();
         let s = master.next();
         if keep_going {
-            match catch_unwind(AssertUnwindSafe(|| episode(s, n, &svgs))) {
+            match catch_unwind(AssertUnwindSafe(|| episode(s, n, &svgs, slot))) {
                 Ok(k) => done += k,
                 Err(_) => {
                     // The panic message (with the seed and the last events) is on stderr.
@@ -951,7 +1026,7 @@ fn run(seed: u64, total: usize) {
                 }
             }
         } else {
-            done += episode(s, n, &svgs);
+            done += episode(s, n, &svgs, slot);
         }
         episodes += 1;
         // Nothing an event saved or exported lands in the repository.
@@ -961,13 +1036,21 @@ fn run(seed: u64, total: usize) {
             "episode {s:#x} wrote into the repository: {new:?} (replay: CONICA_FUZZ_EPISODE={s:#x})"
         );
         if std::env::var_os("CONICA_FUZZ_VERBOSE").is_some() {
-            eprintln!("episode {s:#x}: {:.1} s", e0.elapsed().as_secs_f64());
+            eprintln!(
+                "episode {s:#x}: {:.1} s, resident set {} MB",
+                e0.elapsed().as_secs_f64(),
+                rss_mb()
+            );
+        }
+        if episodes == 5 {
+            rss_early = Some(rss_mb());
         }
         if total > 10_000 && episodes % 20 == 0 {
             eprintln!(
-                "editor_fuzz: seed {seed:#x}: {done} of {total} events, {} failed episode(s), {:.0} s",
+                "editor_fuzz: seed {seed:#x}: {done} of {total} events, {} failed episode(s), {:.0} s, resident set {} MB",
                 failed.len(),
-                t0.elapsed().as_secs_f64()
+                t0.elapsed().as_secs_f64(),
+                rss_mb()
             );
         }
     }
@@ -975,6 +1058,15 @@ fn run(seed: u64, total: usize) {
         "editor_fuzz: seed {seed:#x}: {done} events in {episodes} episodes, {:.1} s",
         t0.elapsed().as_secs_f64()
     );
+    // No leak across episodes (both halves run in one process, so the bound is on the sum).
+    if let Some(early) = rss_early {
+        let last = rss_mb();
+        eprintln!("editor_fuzz: resident set {early} MB after 5 episodes, {last} MB at the end");
+        assert!(
+            last <= early + RSS_GROWTH_MB,
+            "the resident set grew from {early} MB (5th episode) to {last} MB: a leak across episodes"
+        );
+    }
     assert!(
         failed.is_empty(),
         "{} episode(s) failed: {}",
@@ -1000,12 +1092,16 @@ fn half_of_the_events() -> usize {
 fn random_event_sequences_keep_the_editor_sound() {
     if let Some(seed) = env_u64("CONICA_FUZZ_EPISODE") {
         let n = env_u64("CONICA_FUZZ_EVENTS").map_or(EPISODE, |v| v as usize);
-        let done = episode(seed, n, &shared_svgs());
+        let done = episode(seed, n, &shared_svgs(), 0);
         eprintln!("editor_fuzz: episode {seed:#x}: {done} events");
         return;
     }
+    for &(s, what) in REGRESSIONS {
+        eprintln!("editor_fuzz: regression episode {s:#x} ({what})");
+        episode(s, EPISODE, &shared_svgs(), 0);
+    }
     let seed = env_u64("CONICA_FUZZ_SEED").unwrap_or(DEFAULT_SEED);
-    run(seed, half_of_the_events());
+    run(seed, half_of_the_events(), 0);
 }
 
 #[test]
@@ -1014,5 +1110,5 @@ fn random_event_sequences_keep_the_editor_sound_second_half() {
         return;
     }
     let seed = env_u64("CONICA_FUZZ_SEED").unwrap_or(DEFAULT_SEED);
-    run(seed ^ 0x5eed_0000_0000_0001, half_of_the_events());
+    run(seed ^ 0x5eed_0000_0000_0001, half_of_the_events(), 1);
 }

@@ -240,6 +240,17 @@ const MIN_PANELS: usize = 8;
 /// parameter itself starts to round): a kink or jump that no polynomial resolves stops there.
 const MAX_PANEL_DEPTH: usize = 40;
 
+/// A table has at most this many panels per panel of its first partition (and at least
+/// [`MAX_PANELS`]): a density that is rounding noise (∛|det(f', f'')| on a stretch where the
+/// determinant is below its rounding error, e.g. a degree-12 Bézier's flat top) never meets a
+/// relative tolerance, and halving every panel to [`MAX_PANEL_DEPTH`] would make 2^40 of them
+/// (the editor fuzzer's episode 0xa8c6d821ac34e260 went past 20 GB). Past the budget, panels are
+/// kept as they are: the table is then as good as its density.
+const PANELS_PER_FIRST_PANEL: usize = 64;
+/// The least panel budget: 16 384 panels (1.4 MB, 131 072 density values, tens of milliseconds)
+/// are far more than a smooth density needs at a relative tolerance of 1e-11 (tens to hundreds).
+const MAX_PANELS: usize = 1 << 14;
+
 /// Breaks within this fraction of the interval's length of an end, or of each other, are that
 /// end (rounding of joint parameters), not a panel of their own.
 const BREAK_MERGE: f64 = 1e-12;
@@ -252,7 +263,8 @@ const INVERT_STEP_TOL: f64 = 1e-14;
 /// first panels end at given breaks (joints of a path, where the density may have a kink or a
 /// jump that no polynomial panel resolves: a panel across one would be halved 40 times), a panel
 /// is halved until the sum of |c_6| and |c_7| (the interpolant's highest terms) times its width
-/// is at most `rel_tol` of the total.
+/// is at most `rel_tol` of the total, within a budget of panels ([`MAX_PANELS`]: a noisy
+/// density gets a table of bounded size, as accurate as the noise allows).
 #[derive(Debug, Clone)]
 pub struct CumulativeIntegral {
     panels: Vec<LegendrePanel>,
@@ -294,10 +306,12 @@ impl CumulativeIntegral {
             return None;
         }
         let tol = rel_tol * estimate;
+        let budget = MAX_PANELS.max(PANELS_PER_FIRST_PANEL * stack.len());
         let mut panels = Vec::new();
         while let Some((p, depth)) = stack.pop() {
             let tail = (p.c[6].abs() + p.c[7].abs()) * (p.tb - p.ta);
-            if tail <= tol || depth >= MAX_PANEL_DEPTH {
+            let full = panels.len() + stack.len() + 2 > budget;
+            if tail <= tol || depth >= MAX_PANEL_DEPTH || full {
                 panels.push(p);
             } else {
                 let mid = 0.5 * (p.ta + p.tb);
@@ -495,5 +509,35 @@ mod tests {
         assert!((c.invert(2.5) - 1.5).abs() < 1e-13);
         assert!(c.panels() <= 2 * MIN_PANELS);
         assert!(CumulativeIntegral::new(|_| f64::NAN, 0.0, 1.0, vec![], 1e-11).is_none());
+    }
+
+    #[test]
+    fn cumulative_integral_of_noise_stays_within_its_budget() {
+        // A density that is rounding noise: values in [1, 2) from a hash of t's bits, so no
+        // panel ever meets the tolerance. The table must stop at its budget (without it, 2^40
+        // panels), and its total lies between the noise's bounds times the interval's length.
+        let noise = |t: f64| {
+            let mut z = t.to_bits().wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            z ^= z >> 29;
+            z = z.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            1.0 + (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let c = CumulativeIntegral::new(noise, 0.25, 0.75, vec![], 1e-11).expect("finite");
+        assert!(c.panels() <= MAX_PANELS, "{} panels", c.panels());
+        assert!(c.panels() > MIN_PANELS, "the noise was not refined at all");
+        // Each panel's Gauss-Legendre sum of values in [1, 2) lies in [1, 2) × its width.
+        assert!(
+            c.total() >= 0.5 && c.total() < 1.0,
+            "total {} outside [0.5, 1)",
+            c.total()
+        );
+        // The table is monotone and inverts within its range.
+        let r = 0.5 * c.total();
+        let t = c.invert(r);
+        assert!(t > 0.25 && t < 0.75, "{t}");
+        // A first partition of many panels (a long path's segments) gets a budget in proportion.
+        let breaks: Vec<f64> = (1..1000).map(|i| i as f64 / 1000.0).collect();
+        let c = CumulativeIntegral::new(noise, 0.0, 1.0, breaks, 1e-11).expect("finite");
+        assert!(c.panels() >= 1000 && c.panels() <= PANELS_PER_FIRST_PANEL * 1000);
     }
 }
