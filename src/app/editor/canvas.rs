@@ -394,7 +394,8 @@ impl EditorApp {
     }
 
     /// Paints the canvas notes next to their curves (at the curve's visible sample nearest the
-    /// canvas centre; notes of curves out of view, and of the whole canvas, at its top left);
+    /// canvas centre; a curve out of view gets its note at the canvas's edge towards it, with an
+    /// arrow; notes of the whole canvas at its top left);
     /// the full message replaces the short one under the pointer.
     fn paint_notes(&self, ui: &egui::Ui, xf: &ViewXf, pointer: Option<egui::Pos2>) {
         if self.canvas_notes.is_empty() {
@@ -410,27 +411,36 @@ impl EditorApp {
         let mut corner = rect.left_top() + egui::vec2(8.0, 8.0);
         let mut placed: Vec<egui::Rect> = Vec::new();
         for n in &messages::notes_to_show(&self.canvas_notes) {
-            let anchor = self
+            let samples = self
                 .cache
                 .entries
                 .get(n.curve)
                 .and_then(|e| e.as_ref())
-                .and_then(|e| {
-                    e.smooth
-                        .samples
-                        .iter()
-                        .map(|s| xf.pos_on_screen(s.point))
-                        .filter(|p| inner.contains(*p))
-                        .min_by(|a, b| {
-                            a.distance_sq(rect.center())
-                                .total_cmp(&b.distance_sq(rect.center()))
-                        })
-                });
-            let label = messages::note_label(n);
+                .map_or(&[][..], |e| e.smooth.samples.as_slice());
+            let place = note_anchor(samples.iter().map(|s| xf.pos_on_screen(s.point)), inner);
+            let mut label = messages::note_label(n);
+            if let Some(NoteAnchor::Off(arrow, _)) = place {
+                label = format!("{arrow} {label}");
+            }
             let short = messages::displayable(ctx, &label).into_owned();
             let galley = painter.layout_no_wrap(short, font.clone(), warn);
-            let mut pos = match anchor {
-                Some(p) => p + egui::vec2(10.0, 10.0),
+            let mut pos = match place {
+                Some(NoteAnchor::On(p)) => p + egui::vec2(10.0, 10.0),
+                // Towards the curve, at the canvas's edge (its label inside).
+                Some(NoteAnchor::Off(_, p)) => {
+                    p - egui::vec2(
+                        if p.x >= inner.max.x {
+                            galley.size().x
+                        } else {
+                            0.0
+                        },
+                        if p.y >= inner.max.y {
+                            galley.size().y
+                        } else {
+                            0.0
+                        },
+                    )
+                }
                 None => {
                     let p = corner;
                     corner.y += galley.size().y + 10.0;
@@ -487,4 +497,102 @@ fn paint_empty_hint(ui: &egui::Ui, rect: egui::Rect) {
     let g = painter.layout(text, egui::FontId::proportional(15.0), col, width);
     let pos = rect.center() - 0.5 * g.size();
     painter.galley(pos, g, col);
+}
+
+/// Where a curve's canvas note goes: next to a visible point of the curve, or (the curve out of
+/// view) at the edge of the canvas towards the curve's point nearest the canvas centre, with
+/// the arrow that points there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NoteAnchor {
+    /// The curve's visible point nearest the canvas centre.
+    On(egui::Pos2),
+    /// An arrow towards the curve and the point on the edge of `inner` where the note goes.
+    Off(char, egui::Pos2),
+}
+
+/// The anchor of a note for a curve with these screen points (`None`: no finite point) within
+/// the canvas's inner rectangle `inner`.
+pub fn note_anchor(
+    points: impl Iterator<Item = egui::Pos2>,
+    inner: egui::Rect,
+) -> Option<NoteAnchor> {
+    let c = inner.center();
+    let mut visible: Option<egui::Pos2> = None;
+    let mut nearest: Option<egui::Pos2> = None;
+    let closer = |best: Option<egui::Pos2>, p: egui::Pos2| {
+        best.is_none_or(|b| p.distance_sq(c) < b.distance_sq(c))
+    };
+    for p in points.filter(|p| p.x.is_finite() && p.y.is_finite()) {
+        if inner.contains(p) {
+            if closer(visible, p) {
+                visible = Some(p);
+            }
+        } else if closer(nearest, p) {
+            nearest = Some(p);
+        }
+    }
+    if let Some(p) = visible {
+        return Some(NoteAnchor::On(p));
+    }
+    let p = nearest?;
+    // The edge point on the ray from the centre to p.
+    let d = p - c;
+    let sx = if d.x != 0.0 {
+        inner.width() * 0.5 / d.x.abs()
+    } else {
+        f32::INFINITY
+    };
+    let sy = if d.y != 0.0 {
+        inner.height() * 0.5 / d.y.abs()
+    } else {
+        f32::INFINITY
+    };
+    let s = sx.min(sy).min(1.0);
+    let e = c + d * s;
+    let arrow = if sx <= sy {
+        if d.x > 0.0 { '\u{2192}' } else { '\u{2190}' }
+    } else if d.y > 0.0 {
+        '\u{2193}'
+    } else {
+        '\u{2191}'
+    };
+    Some(NoteAnchor::Off(arrow, inner.clamp(e)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{NoteAnchor, note_anchor};
+    use egui::{Rect, pos2};
+
+    #[test]
+    fn notes_of_curves_out_of_view_point_towards_them_from_the_edge() {
+        let inner = Rect::from_min_max(pos2(0.0, 0.0), pos2(200.0, 100.0));
+        // A visible point: the note goes there (the visible point nearest the centre wins).
+        let a = note_anchor(
+            [pos2(10.0, 10.0), pos2(90.0, 40.0), pos2(500.0, 50.0)].into_iter(),
+            inner,
+        );
+        assert_eq!(a, Some(NoteAnchor::On(pos2(90.0, 40.0))));
+        // Far to the right on the centre's height: the right edge's midpoint, arrow right.
+        let a = note_anchor([pos2(1e9, 50.0), pos2(2e9, 50.0)].into_iter(), inner);
+        assert_eq!(a, Some(NoteAnchor::Off('\u{2192}', pos2(200.0, 50.0))));
+        // Up and a little left: the ray from the centre (100, 50) to (60, -150) leaves through
+        // the top edge at y = 0, where x = 100 − 40 · 50/200 = 90.
+        let a = note_anchor([pos2(60.0, -150.0)].into_iter(), inner);
+        let Some(NoteAnchor::Off(arrow, p)) = a else {
+            panic!("{a:?}");
+        };
+        assert_eq!(arrow, '\u{2191}');
+        assert!((p.x - 90.0).abs() < 1e-4 && p.y.abs() < 1e-4, "{p:?}");
+        // Left and below: (−300, 70) leaves through the left edge at y = 50 + 20 · 100/400 = 55.
+        let Some(NoteAnchor::Off(arrow, p)) = note_anchor([pos2(-300.0, 70.0)].into_iter(), inner)
+        else {
+            panic!("no anchor");
+        };
+        assert_eq!(arrow, '\u{2190}');
+        assert!(p.x.abs() < 1e-4 && (p.y - 55.0).abs() < 1e-4, "{p:?}");
+        // No finite point: no anchor (the note goes to the top left with the canvas's notes).
+        assert_eq!(note_anchor([pos2(f32::NAN, 0.0)].into_iter(), inner), None);
+        assert_eq!(note_anchor(std::iter::empty(), inner), None);
+    }
 }
