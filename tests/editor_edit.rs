@@ -730,3 +730,95 @@ fn insert_node_and_segment_kind_act_after_the_selected_node() {
     h.state_mut().undo();
     assert_eq!(h.state().doc(), &doc);
 }
+
+/// The bounding box of the control points of `doc`'s curves, computed here.
+fn control_box(doc: &Document) -> (DVec2, DVec2) {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for it in &doc.curves {
+        for p in it.curve.control_points() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (lo, hi)
+}
+
+fn all_points(doc: &Document) -> Vec<DVec2> {
+    doc.curves
+        .iter()
+        .flat_map(|it| it.curve.control_points())
+        .collect()
+}
+
+/// The selection box: dragging its top right corner handle scales the selected curves with the
+/// bottom left corner fixed (every point maps by the factors the test computes from the
+/// pointer's travel in document units); the rotate handle turns them about the box centre by
+/// the angle between the pointer's start and end as seen from the centre (found here with
+/// acos and the sign of the cross product); a drag inside the box moves them by the pointer's
+/// travel. Each drag is one undo step, and undo restores the curves exactly.
+#[test]
+fn selection_box_handles_scale_rotate_and_move() {
+    use conica::app::editor::tools::transform_box::{HANDLE_OFFSET, ROTATE_OFFSET};
+    let doc = three_curves_doc();
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(2);
+    let (lo, hi) = control_box(&doc);
+    let before = all_points(&doc);
+
+    // Scale: the top right corner handle, 8 px out along the diagonal (screen y runs down).
+    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
+    let a = screen(&h, hi) + diag;
+    let b = a + egui::vec2(60.0, -35.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 6);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(&h, b) - doc_at(&h, a);
+    let (sx, sy) = (
+        (hi.x + d.x - lo.x) / (hi.x - lo.x),
+        (hi.y + d.y - lo.y) / (hi.y - lo.y),
+    );
+    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    let size = (hi - lo).length();
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        let want = lo + DVec2::new(sx * (q.x - lo.x), sy * (q.y - lo.y));
+        assert!((*p - want).length() <= 1e-9 * size, "{p} vs {want}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc, "undo restores the curves exactly");
+
+    // Rotate: the handle above the middle of the top edge, dragged a quarter of the way round.
+    let c = 0.5 * (lo + hi);
+    let a = screen(&h, DVec2::new(c.x, hi.y)) - egui::vec2(0.0, ROTATE_OFFSET);
+    let cs = screen(&h, c);
+    let b = cs + egui::vec2(-(a.y - cs.y) * 0.8, (a.y - cs.y) * 0.6);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 8);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let (u, v) = (doc_at(&h, a) - c, doc_at(&h, b) - c);
+    let cos = (u.dot(v) / (u.length() * v.length())).clamp(-1.0, 1.0);
+    let angle = cos.acos() * u.perp_dot(v).signum();
+    assert!(angle.abs() > 0.5, "a real turn ({angle} rad)");
+    let (s, co) = angle.sin_cos();
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        let r = *q - c;
+        let want = c + DVec2::new(co * r.x - s * r.y, s * r.x + co * r.y);
+        assert!((*p - want).length() <= 1e-9 * size, "{p} vs {want}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc);
+
+    // Move: from inside the box where no curve or point is (below the first curve's hump).
+    let a = screen(&h, DVec2::new(3.0, -1.5));
+    let b = a + egui::vec2(40.0, 25.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 5);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(&h, b) - doc_at(&h, a);
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        assert!((*p - (*q + d)).length() <= 1e-9 * size, "{p} vs {q} + {d}");
+    }
+}

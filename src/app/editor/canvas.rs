@@ -10,6 +10,7 @@ use super::plots::{HoverLink, PlotTab};
 use super::scene::{self, SceneExtras};
 use super::theme::{self, Palette, ThemeKind};
 use super::tools::ToolCx;
+use super::tools::transform_box::SelBox;
 use super::{EditorApp, ViewXf, derived, messages, next_scene_revision};
 use crate::app::canvas::CanvasCallback;
 use crate::render::{Region, Scene};
@@ -292,10 +293,26 @@ impl EditorApp {
             };
             ui.painter().add(cb.into_shape());
         }
+        self.paint_selection_box(ui, xf);
         self.canvas_notes = self.collect_notes();
         self.paint_notes(ui, xf, response.hover_pos());
         if self.document.doc().curves.is_empty() {
             paint_empty_hint(ui, rect);
+        }
+    }
+
+    /// The select tool's selection box with its handles, around the curves selected whole
+    /// (hidden while points are dragged).
+    fn paint_selection_box(&self, ui: &egui::Ui, xf: &ViewXf) {
+        let sel = &self.tools.select;
+        if self.tools.active != super::tools::ToolKind::Select
+            || (sel.dragging() && !sel.transforming())
+        {
+            return;
+        }
+        if let Some(b) = SelBox::of(self.document.doc(), &self.selection) {
+            let col = theme::to_color32(Palette::of(self.settings.theme).curve_selected);
+            b.paint(&ui.painter().with_clip_rect(xf.rect), xf, col);
         }
     }
 

@@ -8,6 +8,7 @@ pub mod formula;
 pub mod pen;
 pub mod pencil;
 pub mod select;
+pub mod transform_box;
 
 use glam::DVec2;
 

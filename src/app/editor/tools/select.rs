@@ -6,6 +6,7 @@
 
 use glam::DVec2;
 
+use super::transform_box::{Grip, SelBox};
 use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
 use crate::app::document::Document;
 use crate::app::editor::commands::{Command, EditKind};
@@ -35,6 +36,15 @@ enum Drag {
     Marker { gesture: u64 },
     /// Rubber band from a document point.
     Box { start: DVec2 },
+    /// Scaling, rotating or moving the curves selected whole by the selection box: the box and
+    /// the curves when the drag started.
+    Transform {
+        grip: Grip,
+        bx: SelBox,
+        start: DVec2,
+        originals: Vec<(usize, AnyCurve)>,
+        gesture: u64,
+    },
 }
 
 /// A dragged handle of a smooth or symmetric path node and its opposite handle.
@@ -145,18 +155,27 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 }
 
 impl SelectTool {
-    /// Whether a drag of points or of the marker is under way.
+    /// Whether a drag of points, of the marker or of the selection box is under way.
     pub fn dragging(&self) -> bool {
-        matches!(self.drag, Some(Drag::Points { .. } | Drag::Marker { .. }))
+        matches!(
+            self.drag,
+            Some(Drag::Points { .. } | Drag::Marker { .. } | Drag::Transform { .. })
+        )
+    }
+
+    /// Whether the selection box is being dragged.
+    pub fn transforming(&self) -> bool {
+        matches!(self.drag, Some(Drag::Transform { .. }))
     }
 
     /// Handles one frame of input.
     fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (shift, alt, press_origin, pointer) = ui.input(|i| {
+        let (shift, alt, ctrl, press_origin, pointer) = ui.input(|i| {
             (
                 i.modifiers.shift,
                 i.modifiers.alt,
+                i.modifiers.command,
                 i.pointer.press_origin(),
                 i.pointer.interact_pos(),
             )
@@ -164,7 +183,7 @@ impl SelectTool {
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
-            self.start_drag(cx, p0, shift, alt);
+            self.start_drag(cx, p0, shift, alt, ctrl);
         }
         if let (Some(drag), Some(p)) = (&self.drag, pointer)
             && r.dragged_by(egui::PointerButton::Primary)
@@ -207,6 +226,13 @@ impl SelectTool {
                     }
                 }
                 Drag::Box { start } => self.band = Some((*start, here)),
+                Drag::Transform {
+                    grip,
+                    bx,
+                    start,
+                    originals,
+                    gesture,
+                } => transform_curves(cx, bx, *grip, *start, here, shift, originals, *gesture),
             }
             self.snapped = snapped;
         }
@@ -248,7 +274,14 @@ impl SelectTool {
 
     /// A press that became a drag: on the marker, on a point (selecting it unless it is
     /// selected), or a rubber band.
-    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool, alt: bool) {
+    fn start_drag(
+        &mut self,
+        cx: &mut ToolCx<'_>,
+        p0: egui::Pos2,
+        shift: bool,
+        alt: bool,
+        ctrl: bool,
+    ) {
         let start = cx.xf.pos_in_doc(p0);
         let marker_hit = cx
             .osculating_marker
@@ -259,11 +292,23 @@ impl SelectTool {
             self.drag = Some(Drag::Marker { gesture: g });
             return;
         }
+        // The selection box's handles come before the points under them.
+        let bx = SelBox::of(cx.doc, cx.selection);
+        let grip = bx.and_then(|b| b.grip_at(&cx.xf, p0, ctrl));
+        if let (Some(b), Some(g @ (Grip::Scale { .. } | Grip::Rotate))) = (bx, grip) {
+            self.start_transform(cx, g, b, start);
+            return;
+        }
         let hit = hit_point(cx, p0)
             .map(|(c, i)| (c, Some(i)))
             .or_else(|| hit_curve(cx, p0).map(|c| (c, None)));
         let Some((ci, pi)) = hit else {
-            self.drag = Some(Drag::Box { start });
+            // Inside the box: move the selection; elsewhere a rubber band.
+            if let (Some(b), Some(Grip::Move)) = (bx, grip) {
+                self.start_transform(cx, Grip::Move, b, start);
+            } else {
+                self.drag = Some(Drag::Box { start });
+            }
             return;
         };
         match pi {
@@ -307,6 +352,23 @@ impl SelectTool {
             pair,
             lead,
             gesture: g,
+        });
+    }
+
+    /// Starts a drag of the selection box.
+    fn start_transform(&mut self, cx: &mut ToolCx<'_>, grip: Grip, bx: SelBox, start: DVec2) {
+        let originals = cx
+            .selection
+            .curves()
+            .filter_map(|c| Some((c, cx.doc.curves.get(c)?.curve.clone())))
+            .collect();
+        let gesture = cx.new_gesture();
+        self.drag = Some(Drag::Transform {
+            grip,
+            bx,
+            start,
+            originals,
+            gesture,
         });
     }
 
@@ -533,6 +595,48 @@ fn drag_points(
     }
 }
 
+/// The edits of a drag of the selection box from `start` to `here`: every curve of
+/// `originals` mapped from where it was when the drag started (one undo step: the gesture's
+/// edits of a curve merge). A map that would be singular changes nothing this frame.
+fn transform_curves(
+    cx: &mut ToolCx<'_>,
+    bx: &SelBox,
+    grip: Grip,
+    start: DVec2,
+    here: DVec2,
+    uniform: bool,
+    originals: &[(usize, AnyCurve)],
+    gesture: u64,
+) {
+    let Some(map) = bx.map(grip, start, here, uniform) else {
+        return;
+    };
+    let label = match grip {
+        Grip::Move => "Move",
+        Grip::Scale { .. } => "Scale",
+        Grip::Rotate => "Rotate",
+    };
+    for (ci, orig) in originals {
+        let Some(item) = cx.doc.curves.get(*ci) else {
+            continue;
+        };
+        let Ok(after) = crate::geom::affine_map::apply_map(orig, &map) else {
+            continue;
+        };
+        if after != item.curve {
+            cx.edits.push(Edit {
+                command: Command::SetCurve {
+                    curve: *ci,
+                    before: item.curve.clone(),
+                    after,
+                },
+                kind: EditKind::Gesture(gesture),
+                label,
+            });
+        }
+    }
+}
+
 impl Tool for SelectTool {
     fn kind(&self) -> ToolKind {
         ToolKind::Select
@@ -548,8 +652,14 @@ impl Tool for SelectTool {
     }
 
     fn cursor(&self, cx: &ToolCx<'_>, pointer: egui::Pos2) -> egui::CursorIcon {
-        if self.dragging() {
+        if let Some(Drag::Transform { grip, .. }) = &self.drag {
+            super::transform_box::cursor(*grip)
+        } else if self.dragging() {
             egui::CursorIcon::Grabbing
+        } else if let Some(g @ (Grip::Scale { .. } | Grip::Rotate)) =
+            SelBox::of(cx.doc, cx.selection).and_then(|b| b.grip_at(&cx.xf, pointer, false))
+        {
+            super::transform_box::cursor(g)
         } else if hit_point(cx, pointer).is_some() {
             egui::CursorIcon::Grab
         } else if hit_curve(cx, pointer).is_some() {
