@@ -19,6 +19,12 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
 }
 
 fn harness_sized(app: EditorApp, height: f32) -> Harness<'static, EditorApp> {
+    harness_stepped(app, height, 0.25)
+}
+
+/// A harness whose frames are `step_dt` seconds apart (kittest runs one frame per event: a
+/// double click needs frames closer than egui's 0.3 s double-click delay).
+fn harness_stepped(app: EditorApp, height: f32, step_dt: f32) -> Harness<'static, EditorApp> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -31,6 +37,7 @@ fn harness_sized(app: EditorApp, height: f32) -> Harness<'static, EditorApp> {
         .with_size(egui::vec2(1280.0, height))
         .with_pixels_per_point(1.0)
         .with_max_steps(40)
+        .with_step_dt(step_dt)
         .renderer(renderer)
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run_steps(3);
@@ -821,4 +828,139 @@ fn selection_box_handles_scale_rotate_and_move() {
     for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
         assert!((*p - (*q + d)).length() <= 1e-9 * size, "{p} vs {q} + {d}");
     }
+}
+
+fn double_click(h: &mut Harness<'static, EditorApp>, p: Pos2) {
+    h.hover_at(p);
+    h.run_steps(1);
+    for _ in 0..2 {
+        button(h, p, true, Modifiers::NONE);
+        h.run_steps(1);
+        button(h, p, false, Modifiers::NONE);
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+}
+
+/// The parameter u at which `left` (the first half of a de Casteljau split of `old`) ends,
+/// read off its first handle: left.p1 = p0 + u (p1 − p0).
+fn split_parameter(old: &Bezier, left: &Bezier) -> f64 {
+    let (p, q) = (old.points(), left.points());
+    (q[1] - p[0]).length() / (p[1] - p[0]).length()
+}
+
+/// Checks that segment `si` of `old` became segments si, si + 1 of `new` with the shape kept
+/// (200 samples of the old segment lie on the new pair within 1e-9, each at the parameter the
+/// split maps it to), and that the new node is the old curve's point nearest to `click`
+/// (no point of 20 001 samples of the old path is nearer by more than 1e-9).
+fn check_insertion(old: &Path, new: &Path, si: usize, click: DVec2) {
+    use conica::geom::ParamCurve;
+    assert_eq!(new.len(), old.len() + 1, "one more segment");
+    let seg = &old.segments()[si];
+    let (left, right) = (&new.segments()[si], &new.segments()[si + 1]);
+    let u = split_parameter(seg, left);
+    assert!(u > 0.0 && u < 1.0, "inside the segment: u = {u}");
+    for j in 0..=200 {
+        let s = f64::from(j) / 200.0;
+        let want = seg.eval(s);
+        let got = if s <= u {
+            left.eval(s / u)
+        } else {
+            right.eval((s - u) / (1.0 - u))
+        };
+        assert!((got - want).length() <= 1e-9, "s = {s}: {got} vs {want}");
+    }
+    let node = left.points()[left.points().len() - 1];
+    assert!((node - seg.eval(u)).length() <= 1e-9);
+    let n = old.len() as f64;
+    let nearest = (0..=20_000)
+        .map(|j| (old.eval(n * f64::from(j) / 20_000.0) - click).length())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (node - click).length() <= nearest + 1e-9,
+        "the node is the nearest point: {} vs {nearest}",
+        (node - click).length()
+    );
+    for (i, s) in old.segments().iter().enumerate().filter(|(i, _)| *i != si) {
+        let j = if i < si { i } else { i + 1 };
+        assert_eq!(
+            s.points(),
+            new.segments()[j].points(),
+            "segment {i} unchanged"
+        );
+    }
+}
+
+/// Insert a node at the clicked position: a double click on the first segment of a path, and
+/// the canvas context menu's "Insert node here" on the second, each split the segment at the
+/// parameter of the curve point nearest to the click (exact de Casteljau: the old segment's
+/// points lie on the new pair within 1e-9), one undo step each, the new node selected.
+#[test]
+fn insert_node_at_the_clicked_position() {
+    use conica::geom::ParamCurve;
+    let doc = smooth_path_doc();
+    let AnyCurve::Path { path: p0 } = doc.curves[0].curve.clone() else {
+        panic!("a path")
+    };
+    let mut h = harness_stepped(EditorApp::new(doc.clone(), None), 800.0, 1.0 / 60.0);
+    // A point 2 px off the curve at t = 0.3 (segment 0), along the normal.
+    let off_curve = |h: &Harness<'static, EditorApp>, p: &Path, t: f64| {
+        let q = screen(h, p.eval(t));
+        let d = screen(h, p.eval(t + 1e-4)) - q;
+        q + egui::vec2(-d.y, d.x).normalized() * 2.0
+    };
+    let at = off_curve(&h, &p0, 0.3);
+    let click = doc_at(&h, at);
+    let steps = h.state().history().undo_len();
+    double_click(&mut h, at);
+    assert_eq!(
+        h.state().history().undo_len(),
+        steps + 1,
+        "one undo step ({:?})",
+        h.state().status
+    );
+    let AnyCurve::Path { path: p1 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    check_insertion(&p0, &p1, 0, click);
+    // The new node (anchor 1, control point 3) is selected.
+    assert_eq!(
+        h.state().selection.points().collect::<Vec<_>>(),
+        vec![(0, 3)]
+    );
+
+    // The context menu on the last segment (now segment 2, t = 2.6 of the new path).
+    let at = off_curve(&h, &p1, 2.6);
+    let click = doc_at(&h, at);
+    h.hover_at(at);
+    h.run_steps(1);
+    h.event(Event::PointerButton {
+        pos: at,
+        button: PointerButton::Secondary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.run_steps(1);
+    h.event(Event::PointerButton {
+        pos: at,
+        button: PointerButton::Secondary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    h.run_steps(2);
+    let steps = h.state().history().undo_len();
+    h.get_by_role_and_label(Role::Button, "Insert node here Double-click")
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let AnyCurve::Path { path: p2 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    check_insertion(&p1, &p2, 2, click);
+    // Undo twice: the path as it was.
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+    }
+    assert_eq!(*h.state().doc(), doc);
 }

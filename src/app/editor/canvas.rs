@@ -232,6 +232,9 @@ impl EditorApp {
         if ended {
             self.document.history_mut().end_gesture();
         }
+        if let Some((ci, at)) = self.tools.select.take_insert() {
+            self.insert_node_at(ci, at);
+        }
     }
 
     /// Hover: cursor coordinates, the polyline vertex, the curve point and the fitted arc
@@ -330,6 +333,24 @@ impl EditorApp {
         }
         items.push(Action::SelectAll);
         items.push(Action::ToggleSnap);
+        // On a segment of a path (or of a curve that is one exactly): a node where the right
+        // click was.
+        let on_path = self.tools.select.context_at.filter(|(ci, _)| {
+            self.document
+                .doc()
+                .curves
+                .get(*ci)
+                .is_some_and(|it| crate::geom::path_edit::as_path(&it.curve).is_some())
+        });
+        if self.tools.active == super::tools::ToolKind::Select
+            && let Some((ci, at)) = on_path
+            && ui
+                .add(egui::Button::new("Insert node here").shortcut_text("Double-click"))
+                .clicked()
+        {
+            self.insert_node_at(ci, at);
+            ui.close();
+        }
         for a in items {
             if let Some(a) = super::panels::action_button(self, ui, a) {
                 self.run(a);

@@ -433,6 +433,64 @@ impl EditorApp {
         );
     }
 
+    /// Insert a node on curve `ci` at the curve point nearest to `at` (document units; a double
+    /// click on a segment, or the context menu's "Insert node here"): the nearest parameter t
+    /// (`geom::path_edit::nearest_parameter`), the segment split there exactly by de Casteljau
+    /// (`insert_node`: the shape does not change). A Bézier of degree ≤ 3 or a B-spline becomes
+    /// a path. The stored node types get a smooth node at the new one (the halves' handles are
+    /// collinear through it). One undo step; the new node is selected.
+    pub fn insert_node_at(&mut self, ci: usize, at: DVec2) {
+        let doc = self.document.doc();
+        let Some(item) = doc.curves.get(ci) else {
+            return;
+        };
+        let Some(path) = path_edit::as_path(&item.curve) else {
+            self.status = Some(format!(
+                "cannot insert a node: {} is a {}, not a path",
+                item.name,
+                item.curve.kind_name()
+            ));
+            return;
+        };
+        let Some((t, _)) = path_edit::nearest_parameter(&path, at) else {
+            self.status = Some("cannot insert a node: no nearest point on the curve".into());
+            return;
+        };
+        let (np, k) = match path_edit::insert_node(&path, t) {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = Some(format!("cannot insert a node: {e}"));
+                return;
+            }
+        };
+        let mut commands = Vec::new();
+        let old_topo = super::nodes::Topology::of(&path);
+        let new_topo = super::nodes::Topology::of(&np);
+        if matches!(item.curve, AnyCurve::Path { .. }) && item.nodes.len() == old_topo.anchors.len()
+        {
+            let mut nodes = item.nodes.clone();
+            nodes.insert(k.min(nodes.len()), super::nodes::NodeKind::Smooth);
+            commands.push(Command::SetNodes {
+                curve: ci,
+                before: item.nodes.clone(),
+                after: nodes,
+            });
+        }
+        commands.insert(
+            0,
+            Command::SetCurve {
+                curve: ci,
+                before: item.curve.clone(),
+                after: np.into(),
+            },
+        );
+        if self.apply_all(commands, "Insert node")
+            && let Some(&p) = new_topo.anchors.get(k)
+        {
+            self.selection.select_point(ci, p, false);
+        }
+    }
+
     /// Line ↔ curve for the segment after each selected node: a line becomes a cubic of the same
     /// shape, a curve its chord. One undo step.
     pub fn toggle_segment_kind(&mut self, to_curve: bool) {

@@ -67,6 +67,12 @@ pub struct SelectTool {
     pub band: Option<(DVec2, DVec2)>,
     /// Where the dragged point snapped this frame (shown on the canvas).
     pub snapped: Option<DVec2>,
+    /// A double click on a curve asks for a node there: (curve, document point). The app takes
+    /// it ([`SelectTool::take_insert`]) and inserts the node.
+    insert: Option<(usize, DVec2)>,
+    /// The curve and the document point of the last right click on a curve (the context
+    /// menu's "Insert node here" acts there).
+    pub context_at: Option<(usize, DVec2)>,
 }
 
 /// The control point of any visible curve under `pos`, the selected curve first.
@@ -155,6 +161,11 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 }
 
 impl SelectTool {
+    /// The node insertion a double click asked for this frame, if any.
+    pub fn take_insert(&mut self) -> Option<(usize, DVec2)> {
+        self.insert.take()
+    }
+
     /// Whether a drag of points, of the marker or of the selection box is under way.
     pub fn dragging(&self) -> bool {
         matches!(
@@ -252,11 +263,19 @@ impl SelectTool {
         {
             self.click(cx, p, shift);
         }
+        if r.double_clicked()
+            && let Some(p) = pointer
+            && hit_point(cx, p).is_none()
+            && let Some(ci) = hit_curve(cx, p)
+        {
+            self.insert = Some((ci, cx.xf.pos_in_doc(p)));
+        }
         // A right click selects what is under the pointer unless it is selected (the context
         // menu then acts on it).
         if r.secondary_clicked()
             && let Some(p) = pointer
         {
+            self.context_at = hit_curve(cx, p).map(|ci| (ci, cx.xf.pos_in_doc(p)));
             if let Some((ci, pi)) = hit_point(cx, p) {
                 if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) {
                     cx.selection.select_point(ci, pi, false);
@@ -670,6 +689,8 @@ impl Tool for SelectTool {
     }
 
     fn reset(&mut self) {
+        self.insert = None;
+        self.context_at = None;
         self.drag = None;
         self.band = None;
         self.snapped = None;
