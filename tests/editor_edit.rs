@@ -526,7 +526,11 @@ fn split_at_corners_from_the_message_and_join_back() {
             .is_some()
     );
     let steps = h.state().history().undo_len();
-    h.get_by_label("Split at corners").click();
+    // The side panel's message and the canvas note both offer it; either acts on this curve.
+    h.get_all_by_label("Split at corners")
+        .next()
+        .expect("a Split at corners button")
+        .click();
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(
@@ -962,5 +966,85 @@ fn insert_node_at_the_clicked_position() {
         h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
         h.run_steps(1);
     }
+    assert_eq!(*h.state().doc(), doc);
+}
+
+/// The corners of a path counted here: joints where the incoming and outgoing tangent
+/// directions (the last and first non-coincident control point differences) are not parallel
+/// and pointing the same way.
+fn corners_of(path: &Path) -> usize {
+    let segs = path.segments();
+    segs.windows(2)
+        .filter(|w| {
+            let (a, b) = (w[0].points(), w[1].points());
+            let tin = a[a.len() - 1] - a[a.len() - 2];
+            let tout = b[1] - b[0];
+            let cos = tin.dot(tout) / (tin.length() * tout.length());
+            cos < 1.0 - 1e-9
+        })
+        .count()
+}
+
+/// The canvas note of a curve whose polyline needs a curve without corners has a "Split at
+/// corners" button: with the focus on another curve (so the side panel offers no split), the
+/// note's button splits the cornered path (k corners, counted here) into k + 1 curves, each with
+/// its affine arc length polyline, in one undo step; undo brings the document back exactly.
+#[test]
+fn the_corners_note_on_the_canvas_offers_the_split() {
+    let mut doc = cornered_path_doc();
+    let v = DVec2::new;
+    let arc = Bezier::new(vec![v(0.0, -6.0), v(2.0, -2.0), v(6.0, -2.0), v(8.0, -6.0)]).expect("c");
+    doc.curves.insert(0, CurveItem::new("arc", arc.into()));
+    let AnyCurve::Path { path } = doc.curves[1].curve.clone() else {
+        panic!("a path")
+    };
+    let k = corners_of(&path);
+    assert_eq!(k, 2);
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    settle(&mut h);
+    assert_eq!(
+        h.state().selection.focus,
+        Some(0),
+        "the focus is on the arc"
+    );
+    let note = h
+        .state()
+        .canvas_notes
+        .iter()
+        .find(|n| n.curve == 1)
+        .cloned()
+        .expect("a note on the cornered path");
+    assert!(note.split_at_corners, "{note:?}");
+    let steps = h.state().history().undo_len();
+    // Only the canvas note offers it (the side panel shows the arc).
+    h.get_by_label("Split at corners").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    assert_eq!(
+        h.state().doc().curves.len(),
+        1 + k + 1,
+        "{:?}",
+        h.state().status
+    );
+    assert_eq!(
+        h.state().doc().curves[0],
+        doc.curves[0],
+        "the arc is untouched"
+    );
+    for (i, e) in h.state().cache.entries.iter().enumerate() {
+        let e = e.as_ref().expect("entry");
+        assert!(
+            e.polyline.is_some(),
+            "curve {i} has its polyline: {:?}",
+            e.poly.error
+        );
+    }
+    assert!(
+        h.state().canvas_notes.iter().all(|n| !n.split_at_corners),
+        "no corners note any more"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
     assert_eq!(*h.state().doc(), doc);
 }

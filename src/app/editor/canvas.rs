@@ -283,7 +283,7 @@ impl EditorApp {
 
     /// Paints the background, the GPU scene, the notes next to curves and, on an empty
     /// document, the first-run hint.
-    fn paint(&mut self, ui: &egui::Ui, response: &egui::Response, xf: &ViewXf) {
+    fn paint(&mut self, ui: &mut egui::Ui, response: &egui::Response, xf: &ViewXf) {
         let rect = xf.rect;
         let bg = Palette::of(self.settings.theme).background;
         ui.painter().rect_filled(rect, 0.0, theme::to_color32(bg));
@@ -298,7 +298,10 @@ impl EditorApp {
         }
         self.paint_selection_box(ui, xf);
         self.canvas_notes = self.collect_notes();
-        self.paint_notes(ui, xf, response.hover_pos());
+        // "Split at corners" on a note: one undo step, the pieces selected.
+        if let Some(ci) = self.paint_notes(ui, xf, response.hover_pos()) {
+            self.split_at_corners_of(vec![ci]);
+        }
         if self.document.doc().curves.is_empty() {
             paint_empty_hint(ui, rect);
         }
@@ -382,11 +385,22 @@ impl EditorApp {
                 continue;
             };
             let mut note = |topic, err: Option<&derived::DerivedError>, full: String| {
+                // The polyline needs a curve without corners: the note offers the split.
+                let split_at_corners = topic == NoteTopic::Polyline
+                    && matches!(
+                        err,
+                        Some(derived::DerivedError::Geom(
+                            crate::geom::GeomError::Degenerate(
+                                crate::geom::Degenerate::AtCorners { .. }
+                            )
+                        ))
+                    );
                 notes.push(CanvasNote {
                     curve: ci,
                     topic,
                     short: short_reason(topic, err),
                     full,
+                    split_at_corners,
                 });
             };
             if wants_polyline && let Some(err) = &e.poly.error {
@@ -417,6 +431,7 @@ impl EditorApp {
                     full: "the scene is larger than the GPU's largest buffer: what is past the \
                            limit is not drawn (hide overlays or curves to see it all)"
                         .into(),
+                    split_at_corners: false,
                 });
             }
             if let Some(e) = st.upload.error {
@@ -425,6 +440,7 @@ impl EditorApp {
                     topic: NoteTopic::Drawing,
                     short: "the GPU refused the scene: nothing drawn".into(),
                     full: e,
+                    split_at_corners: false,
                 });
             }
         }
@@ -433,15 +449,23 @@ impl EditorApp {
 
     /// Paints the canvas notes next to their curves (at the curve's visible sample nearest the
     /// canvas centre; notes of curves out of view, and of the whole canvas, at its top left);
-    /// the full message replaces the short one under the pointer.
-    fn paint_notes(&self, ui: &egui::Ui, xf: &ViewXf, pointer: Option<egui::Pos2>) {
+    /// the full message replaces the short one under the pointer. A note on a polyline that
+    /// needs a curve without corners has a "Split at corners" button after it; returns the
+    /// curve whose button was clicked.
+    fn paint_notes(
+        &self,
+        ui: &mut egui::Ui,
+        xf: &ViewXf,
+        pointer: Option<egui::Pos2>,
+    ) -> Option<usize> {
         if self.canvas_notes.is_empty() {
-            return;
+            return None;
         }
+        let mut clicked = None;
         let rect = xf.rect;
         let inner = rect.shrink(24.0);
         let painter = ui.painter().with_clip_rect(rect);
-        let ctx = ui.ctx();
+        let ctx = &ui.ctx().clone();
         let warn = ui.visuals().warn_fg_color;
         let bg = ui.visuals().extreme_bg_color.gamma_multiply(0.9);
         let font = egui::FontId::proportional(12.5);
@@ -486,6 +510,24 @@ impl EditorApp {
                 frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
             }
             placed.push(frame);
+            if n.split_at_corners {
+                let size = egui::vec2(120.0, frame.height());
+                let mut at = egui::pos2(frame.max.x + 6.0, frame.min.y);
+                if at.x + size.x > rect.max.x - 8.0 {
+                    at = egui::pos2(frame.min.x, frame.max.y + 4.0);
+                }
+                let r = egui::Rect::from_min_size(at, size);
+                placed.push(r);
+                if ui
+                    .put(r, egui::Button::new("Split at corners").small())
+                    .on_hover_text(
+                        "Each piece between corners becomes a curve with its own polyline",
+                    )
+                    .clicked()
+                {
+                    clicked = Some(n.curve);
+                }
+            }
             let hovered = pointer.is_some_and(|p| frame.contains(p));
             if hovered {
                 let full = messages::displayable(ctx, &n.full).into_owned();
@@ -506,6 +548,7 @@ impl EditorApp {
                 painter.galley(pos, galley, warn);
             }
         }
+        clicked
     }
 }
 

@@ -125,6 +125,9 @@ pub struct CanvasNote {
     pub short: String,
     /// The whole message (shown on hover).
     pub full: String,
+    /// Whether the note offers "Split at corners" as a button (the polyline needs a curve
+    /// without corners).
+    pub split_at_corners: bool,
 }
 
 /// The most notes the canvas shows one by one; beyond that the last line summarises the rest
@@ -157,6 +160,7 @@ pub fn notes_to_show(notes: &[CanvasNote]) -> Vec<CanvasNote> {
         topic: rest[0].topic,
         short: format!("{} more notes (hover to list them)", rest.len()),
         full: rest.iter().map(note_label).collect::<Vec<_>>().join("\n"),
+        split_at_corners: false,
     });
     out
 }
@@ -227,6 +231,7 @@ mod tests {
             topic: NoteTopic::Polyline,
             short: format!("reason {curve}"),
             full: String::new(),
+            split_at_corners: false,
         };
         let few: Vec<CanvasNote> = (0..MAX_CANVAS_NOTES).map(note).collect();
         assert_eq!(notes_to_show(&few), few);
