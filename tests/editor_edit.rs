@@ -1048,3 +1048,92 @@ fn the_corners_note_on_the_canvas_offers_the_split() {
     h.run_steps(2);
     assert_eq!(*h.state().doc(), doc);
 }
+
+/// Paste from the Edit menu and from the canvas context menu reads the clipboard source (the
+/// system clipboard in the app; fixed text here, so the test does not depend on the machine's
+/// clipboard): an SVG `<path>` copied from another program adds its curve, placed where its
+/// coordinates say (y flipped, computed here; the second paste of the same text one paste step
+/// further), one undo step each. With no clipboard and no copy
+/// of Conica's own, the status bar says why and the document stays as it was; with a copy of
+/// Conica's own, that copy is pasted and the status bar says the clipboard could not be read.
+/// The app's real source, with no display to hold a clipboard (as under CI), fails with a
+/// message naming the clipboard.
+#[test]
+fn menu_paste_reads_the_system_clipboard() {
+    use conica::app::editor::path_actions::{PasteSource, read_system_clipboard};
+    let doc = three_curves_doc();
+    let mut app = EditorApp::new(doc.clone(), None);
+    app.paste_source = PasteSource::Fixed(Ok(
+        "<path d=\"M 1 2 C 10 20 30 20 40 2\" style=\"fill:none\"/>".into(),
+    ));
+    let mut h = harness(app);
+    let want = vec![
+        DVec2::new(1.0, -2.0),
+        DVec2::new(10.0, -20.0),
+        DVec2::new(30.0, -20.0),
+        DVec2::new(40.0, -2.0),
+    ];
+    let steps = h.state().history().undo_len();
+    h.get_by_label("Edit").click();
+    h.run_steps(2);
+    let sc = h.ctx.format_shortcut(&Action::Paste.shortcut());
+    h.get_by_role_and_label(Role::Button, &format!("Paste {sc}"))
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 4, "{:?}", h.state().status);
+    assert_eq!(points(&h, 3), want);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+
+    // The context menu on empty canvas.
+    let at = screen(&h, DVec2::new(3.0, -8.0));
+    h.hover_at(at);
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: at,
+            button: PointerButton::Secondary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::Button, &format!("Paste {sc}"))
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 5);
+    // The same text again: one paste step (10 px right and down) further.
+    let off = DVec2::new(10.0, -10.0) / h.state().view.zoom();
+    for (p, q) in points(&h, 4).iter().zip(&want) {
+        assert!((*p - (*q + off)).length() <= 1e-12, "{p} vs {q} + {off}");
+    }
+    assert_eq!(h.state().history().undo_len(), steps + 2);
+
+    // No clipboard, nothing copied: a message, no change.
+    let now = h.state().doc().clone();
+    h.state_mut().paste_source = PasteSource::Fixed(Err("no system clipboard is available".into()));
+    h.state_mut().run(Action::Paste);
+    h.run_steps(1);
+    assert_eq!(*h.state().doc(), now);
+    let st = h.state().status.clone().unwrap_or_default();
+    assert!(
+        st.contains("cannot paste") && st.contains("no system clipboard"),
+        "{st}"
+    );
+    // No clipboard, a copy of Conica's own: that copy, said so.
+    h.state_mut().selection.select_curve(0, false);
+    h.state_mut().run(Action::Copy);
+    h.state_mut().run(Action::Paste);
+    h.run_steps(1);
+    assert_eq!(h.state().doc().curves.len(), 6);
+    let st = h.state().status.clone().unwrap_or_default();
+    assert!(
+        st.contains("no system clipboard") && st.contains("last copy"),
+        "{st}"
+    );
+
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        let e = read_system_clipboard().expect_err("no display: no clipboard");
+        assert!(e.contains("clipboard"), "{e}");
+    }
+}

@@ -237,6 +237,7 @@ enum Ev {
     Pencil(Pos2, usize),
     UndoRedo(bool),
     AltDrag(Pos2, Pos2),
+    BoxDrag(Pos2, Pos2, Modifiers),
     RightClick(Pos2),
     Clipboard(String),
 }
@@ -432,6 +433,34 @@ impl Fuzz {
         }
     }
 
+    /// A frame 50 ms after the last one (kittest's frames are 0.25 s apart: too slow for a
+    /// double click).
+    fn quick_frame(&mut self, evs: Vec<Event>) {
+        let t = self.r.h.ctx.input(|i| i.time) + 0.05;
+        self.r.h.input_mut().time = Some(t);
+        self.frame(evs);
+    }
+
+    /// A double click that egui sees as one (a node inserted on a path segment).
+    fn double_click(&mut self, p: Pos2) {
+        self.click(p);
+        self.quick_frame(vec![Self::button(p, PointerButton::Primary, true)]);
+        self.quick_frame(vec![Self::button(p, PointerButton::Primary, false)]);
+    }
+
+    /// A point to start a drag of the selection box from: one of its handles or inside it,
+    /// when curves are selected whole.
+    fn box_grip_point(&mut self) -> Option<Pos2> {
+        use conica::app::editor::tools::transform_box::SelBox;
+        let app = self.app();
+        let xf = app.view.last?;
+        let b = SelBox::of(app.doc(), &app.selection)?;
+        let mut pts: Vec<Pos2> = b.handles(&xf).into_iter().map(|(_, p)| p).collect();
+        pts.push(xf.pos_on_screen(b.centre()));
+        let k = self.rng.below(pts.len());
+        Some(pts[k])
+    }
+
     fn click(&mut self, p: Pos2) {
         self.frame(vec![
             Event::PointerMoved(p),
@@ -499,12 +528,18 @@ impl Fuzz {
                     self.frame(vec![Self::button(p, PointerButton::Secondary, false)]);
                     return Ev::RightClick(p);
                 }
-                self.click(p);
-                self.click(p);
+                self.double_click(p);
                 Ev::DoubleClick(p)
             }
             15..=24 => {
-                let a = self.curve_point();
+                // A third of the drags, where curves are selected whole: the selection box's
+                // handles (scale, rotate; Shift uniform) or its inside (move).
+                let grip = if self.rng.chance(0.33) {
+                    self.box_grip_point()
+                } else {
+                    None
+                };
+                let a = grip.unwrap_or_else(|| self.curve_point());
                 let b = if self.rng.chance(0.2) {
                     // Far off the canvas: the pointer leaves the window.
                     a + vec2(
@@ -515,6 +550,18 @@ impl Fuzz {
                     a + vec2(self.rng.range(-150.0, 150.0), self.rng.range(-150.0, 150.0))
                 };
                 let moves = 1 + self.rng.below(4);
+                if grip.is_some() && self.rng.chance(0.4) {
+                    // Shift: uniform scale, 15° rotation steps; Ctrl: a corner rotates.
+                    let m = if self.rng.chance(0.5) {
+                        Modifiers::SHIFT
+                    } else {
+                        Modifiers::COMMAND
+                    };
+                    self.frame(vec![Event::ModifiersChanged(m)]);
+                    self.drag(a, b, PointerButton::Primary, moves);
+                    self.frame(vec![Event::ModifiersChanged(Modifiers::NONE)]);
+                    return Ev::BoxDrag(a, b, m);
+                }
                 if self.rng.chance(0.2) {
                     // Alt breaks a smooth node's handle pair.
                     self.frame(vec![Event::ModifiersChanged(Modifiers::ALT)]);
@@ -791,6 +838,13 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf]) -> usize {
     // document: Ctrl+N, then Save As).
     let mut app = EditorApp::new(doc, Some(dir.join("fuzz.conica.json")));
     app.files.start_dir = Some(dir.clone());
+    // The menus' Paste reads fixed text, not this machine's clipboard (reproducible): an SVG
+    // path from another program, or no clipboard at all.
+    app.paste_source = conica::app::editor::path_actions::PasteSource::Fixed(if rng.chance(0.5) {
+        Ok("<path d=\"M 0 0 C 10 20 30 20 40 0 L 50 -5\"/>".into())
+    } else {
+        Err("no system clipboard is available (fuzzer)".into())
+    });
     // The app's own policy: slow work moves to workers (the fuzzer waits a little for it).
     app.cache.policy = BackgroundPolicy::Auto;
     app.settings.show_plots = rng.chance(0.7);

@@ -36,7 +36,8 @@ pub enum Action {
     Copy,
     /// Copy, then delete the selected curves.
     Cut,
-    /// Paste curves (the system clipboard's text with Ctrl+V; the last copy from the menu).
+    /// Paste curves from the system clipboard (Ctrl+V through egui's Paste event; the menus
+    /// read it themselves).
     Paste,
     /// Copies of the selected curves one paste step away.
     Duplicate,
@@ -182,7 +183,8 @@ impl Action {
             }
             Action::ToggleSnap | Action::Transform => true,
             Action::Copy | Action::Cut | Action::Duplicate => !app.selection.is_empty(),
-            Action::Paste => app.clipboard_text.is_some(),
+            // The system clipboard may hold text from another program.
+            Action::Paste => true,
             Action::SplitAtCorners
             | Action::Join
             | Action::Reverse
@@ -221,13 +223,7 @@ impl EditorApp {
                     self.pending_copy = Some(t);
                 }
             }
-            Action::Paste => match self.clipboard_text.clone() {
-                Some(t) => self.paste_text(&t),
-                None => {
-                    self.status =
-                        Some("nothing copied yet (Ctrl+V pastes the system clipboard)".into())
-                }
-            },
+            Action::Paste => self.paste_from_clipboard(),
             Action::Duplicate => self.duplicate_selection(),
             Action::SplitAtCorners => self.split_at_corners(),
             Action::SplitAtNode => self.split_at_nodes(),

@@ -328,12 +328,14 @@ impl EditorApp {
         use super::actions::Action;
         let mut items: Vec<Action> = Vec::new();
         if !self.selection.is_empty() {
+            items.extend([Action::Copy, Action::Cut, Action::Duplicate]);
             items.push(Action::Delete);
             if !self.selected_anchors().is_empty() {
                 items.extend(Action::NODES);
             }
             items.push(Action::Deselect);
         }
+        items.push(Action::Paste);
         items.push(Action::SelectAll);
         items.push(Action::ToggleSnap);
         // On a segment of a path (or of a curve that is one exactly): a node where the right

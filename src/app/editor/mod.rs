@@ -193,6 +193,8 @@ pub struct EditorApp {
     /// The text of the last copy (what went to the system clipboard; the Edit menu's Paste
     /// uses it).
     pub clipboard_text: Option<String>,
+    /// Where the Edit menu's and the context menu's Paste read text (the system clipboard).
+    pub paste_source: path_actions::PasteSource,
     /// The transform window.
     pub transform: path_actions::TransformPanel,
     /// Text to put on the system clipboard at the end of the frame (a copy or cut).
@@ -233,6 +235,7 @@ impl EditorApp {
             files: files::FileState::default(),
             clipboard: crate::app::clipboard::Clipboard::default(),
             clipboard_text: None,
+            paste_source: path_actions::PasteSource::default(),
             transform: path_actions::TransformPanel::default(),
             pending_copy: None,
         }

@@ -46,6 +46,39 @@ impl Default for TransformPanel {
     }
 }
 
+/// Where a Paste from a menu reads its text. egui hands over the system clipboard only with
+/// Ctrl+V (an `Event::Paste`); the menus read it themselves.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum PasteSource {
+    /// The system clipboard (through `arboard`).
+    #[default]
+    System,
+    /// Fixed text, or the reason there is none (scripts and tests that must not depend on the
+    /// machine's clipboard).
+    Fixed(Result<String, String>),
+}
+
+impl PasteSource {
+    /// The text to paste, or why there is none.
+    pub fn read(&self) -> Result<String, String> {
+        match self {
+            PasteSource::System => read_system_clipboard(),
+            PasteSource::Fixed(r) => r.clone(),
+        }
+    }
+}
+
+/// The system clipboard's text, or why it cannot be read (no clipboard: no display, as under a
+/// test; no text on it).
+pub fn read_system_clipboard() -> Result<String, String> {
+    let mut cb =
+        arboard::Clipboard::new().map_err(|e| format!("no system clipboard is available ({e})"))?;
+    cb.get_text().map_err(|e| match e {
+        arboard::Error::ContentNotAvailable => "the system clipboard holds no text".to_string(),
+        e => format!("cannot read the system clipboard ({e})"),
+    })
+}
+
 /// The 2×2 matrix `[[a, b], [c, d]]` (rows).
 pub fn matrix(m: [f64; 4]) -> DMat2 {
     DMat2::from_cols(DVec2::new(m[0], m[2]), DVec2::new(m[1], m[3]))
@@ -145,6 +178,23 @@ impl EditorApp {
                 }
             }
             Err(e) => self.status = Some(format!("cannot paste: {e}")),
+        }
+    }
+
+    /// Paste from a menu: the system clipboard's text ([`EditorApp::paste_source`]); when it
+    /// cannot be read, Conica's own last copy with a status message that says so, or only the
+    /// message (the document stays as it was).
+    pub fn paste_from_clipboard(&mut self) {
+        match self.paste_source.read() {
+            Ok(t) => self.paste_text(&t),
+            Err(why) => match self.clipboard_text.clone() {
+                Some(t) => {
+                    self.paste_text(&t);
+                    let done = self.status.take().unwrap_or_default();
+                    self.status = Some(format!("{why}: {done} from Conica's last copy"));
+                }
+                None => self.status = Some(format!("cannot paste: {why}")),
+            },
         }
     }
 
