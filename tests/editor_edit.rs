@@ -1137,3 +1137,38 @@ fn menu_paste_reads_the_system_clipboard() {
         assert!(e.contains("clipboard"), "{e}");
     }
 }
+
+/// The drag of a smooth node's handle uses the geometry core's node model
+/// (`geom::path_edit::move_handle`), which knows what the editor's old copy did not: next to a
+/// line the line's direction is the tangent, so the handle slides along the line's extension
+/// (its projection, computed here) and the line stays straight. One undo step.
+#[test]
+fn a_smooth_node_next_to_a_line_keeps_its_handle_on_the_line() {
+    let v = DVec2::new;
+    let line = Bezier::new(vec![v(-10.0, 0.0), v(0.0, 0.0)]).expect("line");
+    let cubic = Bezier::new(vec![v(0.0, 0.0), v(3.0, 0.0), v(6.0, 4.0), v(8.0, 2.0)]).expect("c");
+    let path = Path::from_beziers(vec![line, cubic], false).expect("path");
+    let mut doc = Document::default();
+    doc.overlays.aal_polyline = false;
+    doc.overlays.fit = false;
+    doc.overlays.control_polygon = true;
+    let mut item = CurveItem::new("line and curve", path.into());
+    item.nodes = vec![NodeKind::Corner, NodeKind::Smooth, NodeKind::Corner];
+    doc.curves.push(item);
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    // Control points: 0 (line start), 1 (the node), 2 (its out handle), 3, 4.
+    let p = points(&h, 0);
+    let a = screen(&h, p[2]);
+    let b = a + egui::vec2(40.0, -50.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 5);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+    let to = p[2] + (doc_at(&h, b) - doc_at(&h, a));
+    let dir = (p[1] - p[0]).normalize();
+    let want = p[1] + dir * (to - p[1]).dot(dir).max(0.0);
+    let q = points(&h, 0);
+    assert!((q[2] - want).length() <= 1e-9, "{} vs {want}", q[2]);
+    assert_eq!(q[0], p[0]);
+    assert_eq!(q[1], p[1]);
+    assert_eq!(&q[3..], &p[3..]);
+}

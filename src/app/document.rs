@@ -34,18 +34,10 @@ impl CurveItem {
     }
 }
 
-/// The type of a path's node (anchor): how its two handles move together.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum NodeKind {
-    /// The handles move independently.
-    #[default]
-    Corner,
-    /// The handles stay collinear through the anchor; their lengths are free.
-    Smooth,
-    /// The handles are mirror images through the anchor.
-    Symmetric,
-}
+/// The type of a path's node (anchor): how its two handles move together. One model for the
+/// geometry core and the editor: `geom::path_edit`'s (serialised as "corner", "smooth",
+/// "symmetric").
+pub use crate::geom::path_edit::NodeKind;
 
 fn yes() -> bool {
     true

@@ -167,44 +167,6 @@ pub fn nodes_of(stored: &[NodeKind], path: &Path, topo: &Topology) -> Vec<NodeKi
     }
 }
 
-/// Where the opposite handle goes when handle `h` of anchor `a` is dragged to `h`: smooth keeps
-/// its length `opp_len` and turns it onto the line through the anchor (collinear, on the other
-/// side); symmetric mirrors `h`. `None` for a corner (the other handle stays) and where `h` is
-/// on the anchor (no direction).
-pub fn opposite_handle(kind: NodeKind, a: DVec2, h: DVec2, opp_len: f64) -> Option<DVec2> {
-    match kind {
-        NodeKind::Corner => None,
-        NodeKind::Symmetric => Some(2.0 * a - h),
-        NodeKind::Smooth => {
-            let d = h - a;
-            let l = d.length();
-            (l > 0.0 && l.is_finite()).then(|| a - d * (opp_len / l))
-        }
-    }
-}
-
-/// The handles `(in, out)` of an anchor `a` made `kind`: smooth aligns both on the bisector of
-/// their directions (lengths kept), symmetric also gives both their mean length; corner leaves
-/// them. `None` where a handle is on the anchor.
-pub fn align_handles(kind: NodeKind, a: DVec2, hin: DVec2, hout: DVec2) -> Option<(DVec2, DVec2)> {
-    let (u, v) = (a - hin, hout - a);
-    let (lu, lv) = (u.length(), v.length());
-    if kind == NodeKind::Corner {
-        return Some((hin, hout));
-    }
-    if lu == 0.0 || lv == 0.0 {
-        return None;
-    }
-    let dir = (u / lu + v / lv).try_normalize().unwrap_or(v / lv);
-    let (lu, lv) = if kind == NodeKind::Symmetric {
-        let m = 0.5 * (lu + lv);
-        (m, m)
-    } else {
-        (lu, lv)
-    };
-    Some((a - dir * lu, a + dir * lv))
-}
-
 /// `path` with its control points (in `control_points` numbering) replaced by `pts` (the same
 /// count); `None` when the count differs or the result is no valid path.
 pub fn path_with_points(path: &Path, pts: &[DVec2]) -> Option<Path> {
@@ -223,8 +185,9 @@ pub fn path_with_points(path: &Path, pts: &[DVec2]) -> Option<Path> {
 }
 
 /// The commands that make the anchors `anchors` of curve `ci` (a path) nodes of `kind`: the
-/// node types, and for smooth / symmetric the handles aligned ([`align_handles`]). Empty when
-/// nothing changes or the curve is no path.
+/// node types, and for smooth / symmetric the handles aligned by
+/// `geom::path_edit::set_node_kind` (the one model of node kinds and their handle moves). Empty
+/// when nothing changes or the curve is no path.
 pub fn set_kind_commands(
     item: &crate::app::document::CurveItem,
     ci: usize,
@@ -238,23 +201,18 @@ pub fn set_kind_commands(
     let topo = Topology::of(path);
     let before = nodes_of(&item.nodes, path, &topo);
     let mut after = before.clone();
-    let mut pts = item.curve.control_points();
+    let mut np = path.clone();
     for &k in anchors {
         let Some(slot) = after.get_mut(k) else {
             continue;
         };
         *slot = kind;
-        if let (Some(i), Some(o)) = topo.handles[k]
-            && let Some((hi, ho)) = align_handles(kind, pts[topo.anchors[k]], pts[i], pts[o])
-        {
-            pts[i] = hi;
-            pts[o] = ho;
+        if let Ok(p) = crate::geom::path_edit::set_node_kind(&np, k, kind) {
+            np = p;
         }
     }
     let mut out = Vec::new();
-    if pts != item.curve.control_points()
-        && let Some(np) = path_with_points(path, &pts)
-    {
+    if &np != path {
         out.push(Command::SetCurve {
             curve: ci,
             before: item.curve.clone(),
@@ -328,36 +286,31 @@ mod tests {
     }
 
     #[test]
-    fn smooth_opposite_is_collinear_with_its_length_and_symmetric_mirrors() {
-        let a = DVec2::new(0.3, -1.7);
-        let h = DVec2::new(2.9, 0.4);
-        let o = opposite_handle(NodeKind::Smooth, a, h, 1.25).expect("smooth");
-        let (u, v) = (h - a, o - a);
-        assert!(u.perp_dot(v).abs() <= 1e-12 * u.length() * v.length());
-        assert!(u.dot(v) < 0.0, "on the other side");
-        assert!((v.length() - 1.25).abs() <= 1e-12);
-        let m = opposite_handle(NodeKind::Symmetric, a, h, 9.0).expect("symmetric");
-        assert_eq!(m, 2.0 * a - h);
-        assert_eq!(opposite_handle(NodeKind::Corner, a, h, 1.0), None);
-    }
-
-    #[test]
     fn aligning_makes_what_inference_reads_back() {
         let a = DVec2::new(1.0, 2.0);
         let (hin, hout) = (DVec2::new(0.0, 2.5), DVec2::new(2.0, 3.0));
+        let seg1 =
+            Bezier::new(vec![DVec2::new(-3.0, 0.0), DVec2::new(-2.0, 1.0), hin, a]).expect("c");
+        let seg2 =
+            Bezier::new(vec![a, hout, DVec2::new(4.0, 1.0), DVec2::new(5.0, 0.0)]).expect("c");
+        let p = Path::from_beziers(vec![seg1, seg2], false).expect("path");
+        let item = crate::app::document::CurveItem::new("p", p.clone().into());
         for kind in [NodeKind::Smooth, NodeKind::Symmetric] {
-            let (i, o) = align_handles(kind, a, hin, hout).expect("aligned");
-            let seg1 =
-                Bezier::new(vec![DVec2::new(-3.0, 0.0), DVec2::new(-2.0, 1.0), i, a]).expect("c");
-            let seg2 =
-                Bezier::new(vec![a, o, DVec2::new(4.0, 1.0), DVec2::new(5.0, 0.0)]).expect("c");
-            let p = Path::from_beziers(vec![seg1, seg2], false).expect("path");
-            let t = Topology::of(&p);
-            assert_eq!(infer_nodes(&p, &t)[1], kind);
+            let cmds = set_kind_commands(&item, 0, &[1], kind);
+            let Some(super::super::commands::Command::SetCurve {
+                after: crate::geom::AnyCurve::Path { path: q },
+                ..
+            }) = cmds.first()
+            else {
+                panic!("the handles move: {cmds:?}")
+            };
+            let t = Topology::of(q);
+            assert_eq!(infer_nodes(q, &t)[1], kind);
+            let pts = crate::geom::AnyCurve::Path { path: q.clone() }.control_points();
             if kind == NodeKind::Smooth {
                 // Lengths kept.
-                assert!(((a - i).length() - (a - hin).length()).abs() < 1e-12);
-                assert!(((o - a).length() - (hout - a).length()).abs() < 1e-12);
+                assert!(((a - pts[2]).length() - (a - hin).length()).abs() < 1e-12);
+                assert!(((pts[4] - a).length() - (hout - a).length()).abs() < 1e-12);
             }
         }
         let p = path(false);

@@ -10,9 +10,11 @@ use super::transform_box::{Grip, SelBox};
 use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
 use crate::app::document::Document;
 use crate::app::editor::commands::{Command, EditKind};
-use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of, opposite_handle};
+use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of};
 use crate::app::editor::selection::Selection;
 use crate::geom::AnyCurve;
+use crate::geom::path::Path;
+use crate::geom::path_edit::{HandleSide, move_handle};
 use crate::geom::{Bezier, ParamCurve};
 
 /// Hit radius for control points, in screen points.
@@ -47,16 +49,19 @@ enum Drag {
     },
 }
 
-/// A dragged handle of a smooth or symmetric path node and its opposite handle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A dragged handle of a smooth or symmetric path node: `geom::path_edit::move_handle` moves
+/// it on the path as it was when the drag started and keeps the node's constraint (the
+/// opposite handle turns with it, or mirrors it; next to a line the handle stays on the line's
+/// extension).
+#[derive(Debug, Clone, PartialEq)]
 struct Pair {
     curve: usize,
     handle: usize,
-    opposite: usize,
-    anchor: DVec2,
-    /// The opposite handle's length when the drag started (a smooth node keeps it).
-    opposite_len: f64,
+    node: usize,
+    side: HandleSide,
     kind: NodeKind,
+    /// The path when the drag started.
+    path: Path,
 }
 
 /// The select tool's state.
@@ -219,7 +224,7 @@ impl SelectTool {
                         exact = Some((lc, li, s));
                         snapped = Some(s);
                     }
-                    drag_points(cx, d, origin, *pair, exact, *gesture)
+                    drag_points(cx, d, origin, pair, exact, *gesture)
                 }
                 Drag::Marker { gesture } => {
                     if let Some(ci) = cx.selection.focus
@@ -529,8 +534,8 @@ fn drag_origin(doc: &Document, sel: &Selection) -> Vec<(usize, Vec<(usize, DVec2
         .collect()
 }
 
-/// When the drag moves exactly one point and it is a handle of a smooth or symmetric path node
-/// whose other side is a cubic: the pair.
+/// When the drag moves exactly one point and it is a cubic handle of a smooth or symmetric path
+/// node: the pair.
 fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Option<Pair> {
     let [(curve, pts)] = origin else { return None };
     let [(handle, _)] = pts.as_slice() else {
@@ -541,37 +546,35 @@ fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Opt
         return None;
     };
     let topo = Topology::of(path);
-    let Role::Handle {
-        anchor,
-        anchor_point,
-        opposite: Some(opposite),
-    } = topo.role(*handle)
-    else {
+    let Role::Handle { anchor, .. } = topo.role(*handle) else {
         return None;
     };
     let kind = *nodes_of(&item.nodes, path, &topo).get(anchor)?;
     if kind == NodeKind::Corner {
         return None;
     }
-    let cps = item.curve.control_points();
-    let a = *cps.get(anchor_point)?;
+    let side = if topo.handles.get(anchor)?.1 == Some(*handle) {
+        HandleSide::Out
+    } else {
+        HandleSide::In
+    };
     Some(Pair {
         curve: *curve,
         handle: *handle,
-        opposite,
-        anchor: a,
-        opposite_len: (*cps.get(opposite)? - a).length(),
+        node: anchor,
+        side,
         kind,
+        path: path.clone(),
     })
 }
 
 /// The edits of a drag by `d` (document units) from the positions in `origin`; a paired handle
-/// turns (smooth) or mirrors (symmetric) its opposite handle.
+/// moves by `geom::path_edit::move_handle` (its opposite handle turns with it or mirrors it).
 fn drag_points(
     cx: &mut ToolCx<'_>,
     d: DVec2,
     origin: &[(usize, Vec<(usize, DVec2)>)],
-    pair: Option<Pair>,
+    pair: &Option<Pair>,
     exact: Option<(usize, usize, DVec2)>,
     gesture: u64,
 ) {
@@ -590,11 +593,19 @@ fn drag_points(
                 _ => (i, o + d),
             })
             .collect();
-        if let Some(p) = pair.filter(|p| p.curve == *curve)
+        if let Some(p) = pair.as_ref().filter(|p| p.curve == *curve)
             && let Some(&(_, h)) = targets.iter().find(|t| t.0 == p.handle)
-            && let Some(o) = opposite_handle(p.kind, p.anchor, h, p.opposite_len)
         {
-            targets.push((p.opposite, o));
+            // The path as the constrained move leaves it (the handle, its opposite; the points
+            // that differ from now become the moves).
+            targets = match move_handle(&p.path, p.node, p.side, h, p.kind) {
+                Ok(moved) => AnyCurve::Path { path: moved }
+                    .control_points()
+                    .into_iter()
+                    .enumerate()
+                    .collect(),
+                Err(_) => Vec::new(),
+            };
         }
         let moves: Vec<(usize, DVec2, DVec2)> = targets
             .into_iter()
