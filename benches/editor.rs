@@ -1,6 +1,7 @@
 //! Editor budgets, with every overlay on:
 //! - recomputing the derived geometry after moving one control point (≤ 4 ms median; issue 5,
 //!   on the default document);
+//! - the same after scaling one curve (the selection box's edit; issue 17);
 //! - building the frame's scene (≤ 1 ms; issue 5);
 //! - the zoom sweep (issue 13): the UI logic of a frame (the CPU time of `EditorApp::show`,
 //!   what the status bar's frame time shows) from zoom 1e-3 to the cap, on the default document
@@ -54,6 +55,25 @@ fn bench(c: &mut Criterion) {
                 bezier.points_mut()[4] += DVec2::new(1e-3 * flip, 0.0);
             }
             flip = -flip;
+            black_box(cache.update(&doc, scale, Some(0)));
+        })
+    });
+    // The selection box's edits (issue 17): curve 0 scaled about its box corner by a factor and
+    // back, every kind of curve through `affine_map::apply_map` as the canvas does.
+    let lo = doc.curves[0]
+        .curve
+        .control_points()
+        .into_iter()
+        .fold(DVec2::splat(f64::INFINITY), DVec2::min);
+    let mut grow = true;
+    c.bench_function("editor/recompute_after_scaling_a_curve", |b| {
+        b.iter(|| {
+            let s = if grow { 1.001 } else { 1.0 / 1.001 };
+            grow = !grow;
+            let map = conica::geom::affine_map::scaling(lo, s, s);
+            if let Ok(c) = conica::geom::affine_map::apply_map(&doc.curves[0].curve, &map) {
+                doc.curves[0].curve = c;
+            }
             black_box(cache.update(&doc, scale, Some(0)));
         })
     });
