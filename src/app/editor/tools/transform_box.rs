@@ -267,6 +267,31 @@ mod tests {
     }
 
     #[test]
+    fn grips_sit_outside_the_box_and_ctrl_turns_a_corner_into_rotate() {
+        let b = bx();
+        let rect = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(400.0, 300.0));
+        let xf = ViewXf::new(rect, crate::render::Camera::new(b.centre(), 20.0));
+        let hs = b.handles(&xf);
+        assert_eq!(hs.len(), 9);
+        // The top right corner's handle: 8 px out along the diagonal (screen y down).
+        let (g, p) = hs[2];
+        assert_eq!(g, Grip::Scale { ix: 1, iy: 1 });
+        let c = xf.pos_on_screen(b.hi);
+        let d = p - c;
+        assert!((d.length() - HANDLE_OFFSET).abs() < 1e-4 && d.x > 0.0 && d.y < 0.0);
+        assert_eq!(b.grip_at(&xf, p, false), Some(Grip::Scale { ix: 1, iy: 1 }));
+        assert_eq!(b.grip_at(&xf, p, true), Some(Grip::Rotate));
+        // An edge handle stays a scale handle with Ctrl.
+        let (ge, pe) = hs[5];
+        assert_eq!(b.grip_at(&xf, pe, true), Some(ge));
+        assert_eq!(
+            b.grip_at(&xf, xf.pos_on_screen(b.centre()), false),
+            Some(Grip::Move)
+        );
+        assert_eq!(b.grip_at(&xf, egui::pos2(1.0, 1.0), false), None);
+    }
+
+    #[test]
     fn uniform_scale_and_rotation_steps() {
         let b = bx();
         let m = b
