@@ -19,6 +19,12 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
 }
 
 fn harness_sized(app: EditorApp, height: f32) -> Harness<'static, EditorApp> {
+    harness_stepped(app, height, 0.25)
+}
+
+/// A harness whose frames are `step_dt` seconds apart (kittest runs one frame per event: a
+/// double click needs frames closer than egui's 0.3 s double-click delay).
+fn harness_stepped(app: EditorApp, height: f32, step_dt: f32) -> Harness<'static, EditorApp> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -31,6 +37,7 @@ fn harness_sized(app: EditorApp, height: f32) -> Harness<'static, EditorApp> {
         .with_size(egui::vec2(1280.0, height))
         .with_pixels_per_point(1.0)
         .with_max_steps(40)
+        .with_step_dt(step_dt)
         .renderer(renderer)
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run_steps(3);
@@ -519,7 +526,11 @@ fn split_at_corners_from_the_message_and_join_back() {
             .is_some()
     );
     let steps = h.state().history().undo_len();
-    h.get_by_label("Split at corners").click();
+    // The side panel's message and the canvas note both offer it; either acts on this curve.
+    h.get_all_by_label("Split at corners")
+        .next()
+        .expect("a Split at corners button")
+        .click();
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(
@@ -729,4 +740,435 @@ fn insert_node_and_segment_kind_act_after_the_selected_node() {
     assert_eq!(p2.segments()[1].points(), path.segments()[1].points());
     h.state_mut().undo();
     assert_eq!(h.state().doc(), &doc);
+}
+
+/// The bounding box of the control points of `doc`'s curves, computed here.
+fn control_box(doc: &Document) -> (DVec2, DVec2) {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for it in &doc.curves {
+        for p in it.curve.control_points() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (lo, hi)
+}
+
+fn all_points(doc: &Document) -> Vec<DVec2> {
+    doc.curves
+        .iter()
+        .flat_map(|it| it.curve.control_points())
+        .collect()
+}
+
+/// The selection box: dragging its top right corner handle scales the selected curves with the
+/// bottom left corner fixed (every point maps by the factors the test computes from the
+/// pointer's travel in document units); the rotate handle turns them about the box centre by
+/// the angle between the pointer's start and end as seen from the centre (found here with
+/// acos and the sign of the cross product); a drag inside the box moves them by the pointer's
+/// travel. Each drag is one undo step, and undo restores the curves exactly.
+#[test]
+fn selection_box_handles_scale_rotate_and_move() {
+    use conica::app::editor::tools::transform_box::{HANDLE_OFFSET, ROTATE_OFFSET};
+    let doc = three_curves_doc();
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(2);
+    let (lo, hi) = control_box(&doc);
+    let before = all_points(&doc);
+
+    // Scale: the top right corner handle, 8 px out along the diagonal (screen y runs down).
+    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
+    let a = screen(&h, hi) + diag;
+    let b = a + egui::vec2(60.0, -35.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 6);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(&h, b) - doc_at(&h, a);
+    let (sx, sy) = (
+        (hi.x + d.x - lo.x) / (hi.x - lo.x),
+        (hi.y + d.y - lo.y) / (hi.y - lo.y),
+    );
+    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    let size = (hi - lo).length();
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        let want = lo + DVec2::new(sx * (q.x - lo.x), sy * (q.y - lo.y));
+        assert!((*p - want).length() <= 1e-9 * size, "{p} vs {want}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc, "undo restores the curves exactly");
+
+    // Rotate: the handle above the middle of the top edge, dragged a quarter of the way round.
+    let c = 0.5 * (lo + hi);
+    let a = screen(&h, DVec2::new(c.x, hi.y)) - egui::vec2(0.0, ROTATE_OFFSET);
+    let cs = screen(&h, c);
+    let b = cs + egui::vec2(-(a.y - cs.y) * 0.8, (a.y - cs.y) * 0.6);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 8);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let (u, v) = (doc_at(&h, a) - c, doc_at(&h, b) - c);
+    let cos = (u.dot(v) / (u.length() * v.length())).clamp(-1.0, 1.0);
+    let angle = cos.acos() * u.perp_dot(v).signum();
+    assert!(angle.abs() > 0.5, "a real turn ({angle} rad)");
+    let (s, co) = angle.sin_cos();
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        let r = *q - c;
+        let want = c + DVec2::new(co * r.x - s * r.y, s * r.x + co * r.y);
+        assert!((*p - want).length() <= 1e-9 * size, "{p} vs {want}");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc);
+
+    // Move: from inside the box where no curve or point is (below the first curve's hump).
+    let a = screen(&h, DVec2::new(3.0, -1.5));
+    let b = a + egui::vec2(40.0, 25.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 5);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(&h, b) - doc_at(&h, a);
+    for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
+        assert!((*p - (*q + d)).length() <= 1e-9 * size, "{p} vs {q} + {d}");
+    }
+}
+
+fn double_click(h: &mut Harness<'static, EditorApp>, p: Pos2) {
+    h.hover_at(p);
+    h.run_steps(1);
+    for _ in 0..2 {
+        button(h, p, true, Modifiers::NONE);
+        h.run_steps(1);
+        button(h, p, false, Modifiers::NONE);
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+}
+
+/// The parameter u at which `left` (the first half of a de Casteljau split of `old`) ends,
+/// read off its first handle: left.p1 = p0 + u (p1 − p0).
+fn split_parameter(old: &Bezier, left: &Bezier) -> f64 {
+    let (p, q) = (old.points(), left.points());
+    (q[1] - p[0]).length() / (p[1] - p[0]).length()
+}
+
+/// Checks that segment `si` of `old` became segments si, si + 1 of `new` with the shape kept
+/// (200 samples of the old segment lie on the new pair within 1e-9, each at the parameter the
+/// split maps it to), and that the new node is the old curve's point nearest to `click`
+/// (no point of 20 001 samples of the old path is nearer by more than 1e-9).
+fn check_insertion(old: &Path, new: &Path, si: usize, click: DVec2) {
+    use conica::geom::ParamCurve;
+    assert_eq!(new.len(), old.len() + 1, "one more segment");
+    let seg = &old.segments()[si];
+    let (left, right) = (&new.segments()[si], &new.segments()[si + 1]);
+    let u = split_parameter(seg, left);
+    assert!(u > 0.0 && u < 1.0, "inside the segment: u = {u}");
+    for j in 0..=200 {
+        let s = f64::from(j) / 200.0;
+        let want = seg.eval(s);
+        let got = if s <= u {
+            left.eval(s / u)
+        } else {
+            right.eval((s - u) / (1.0 - u))
+        };
+        assert!((got - want).length() <= 1e-9, "s = {s}: {got} vs {want}");
+    }
+    let node = left.points()[left.points().len() - 1];
+    assert!((node - seg.eval(u)).length() <= 1e-9);
+    let n = old.len() as f64;
+    let nearest = (0..=20_000)
+        .map(|j| (old.eval(n * f64::from(j) / 20_000.0) - click).length())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (node - click).length() <= nearest + 1e-9,
+        "the node is the nearest point: {} vs {nearest}",
+        (node - click).length()
+    );
+    for (i, s) in old.segments().iter().enumerate().filter(|(i, _)| *i != si) {
+        let j = if i < si { i } else { i + 1 };
+        assert_eq!(
+            s.points(),
+            new.segments()[j].points(),
+            "segment {i} unchanged"
+        );
+    }
+}
+
+/// Insert a node at the clicked position: a double click on the first segment of a path, and
+/// the canvas context menu's "Insert node here" on the second, each split the segment at the
+/// parameter of the curve point nearest to the click (exact de Casteljau: the old segment's
+/// points lie on the new pair within 1e-9), one undo step each, the new node selected.
+#[test]
+fn insert_node_at_the_clicked_position() {
+    use conica::geom::ParamCurve;
+    let doc = smooth_path_doc();
+    let AnyCurve::Path { path: p0 } = doc.curves[0].curve.clone() else {
+        panic!("a path")
+    };
+    let mut h = harness_stepped(EditorApp::new(doc.clone(), None), 800.0, 1.0 / 60.0);
+    // A point 2 px off the curve at t = 0.3 (segment 0), along the normal.
+    let off_curve = |h: &Harness<'static, EditorApp>, p: &Path, t: f64| {
+        let q = screen(h, p.eval(t));
+        let d = screen(h, p.eval(t + 1e-4)) - q;
+        q + egui::vec2(-d.y, d.x).normalized() * 2.0
+    };
+    let at = off_curve(&h, &p0, 0.3);
+    let click = doc_at(&h, at);
+    let steps = h.state().history().undo_len();
+    double_click(&mut h, at);
+    assert_eq!(
+        h.state().history().undo_len(),
+        steps + 1,
+        "one undo step ({:?})",
+        h.state().status
+    );
+    let AnyCurve::Path { path: p1 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    check_insertion(&p0, &p1, 0, click);
+    // The new node (anchor 1, control point 3) is selected.
+    assert_eq!(
+        h.state().selection.points().collect::<Vec<_>>(),
+        vec![(0, 3)]
+    );
+
+    // The context menu on the last segment (now segment 2, t = 2.6 of the new path).
+    let at = off_curve(&h, &p1, 2.6);
+    let click = doc_at(&h, at);
+    h.hover_at(at);
+    h.run_steps(1);
+    h.event(Event::PointerButton {
+        pos: at,
+        button: PointerButton::Secondary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.run_steps(1);
+    h.event(Event::PointerButton {
+        pos: at,
+        button: PointerButton::Secondary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    h.run_steps(2);
+    let steps = h.state().history().undo_len();
+    h.get_by_role_and_label(Role::Button, "Insert node here Double-click")
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let AnyCurve::Path { path: p2 } = h.state().doc().curves[0].curve.clone() else {
+        panic!("still a path")
+    };
+    check_insertion(&p1, &p2, 2, click);
+    // Undo twice: the path as it was.
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+    }
+    assert_eq!(*h.state().doc(), doc);
+}
+
+/// The corners of a path counted here: joints where the incoming and outgoing tangent
+/// directions (the last and first non-coincident control point differences) are not parallel
+/// and pointing the same way.
+fn corners_of(path: &Path) -> usize {
+    let segs = path.segments();
+    segs.windows(2)
+        .filter(|w| {
+            let (a, b) = (w[0].points(), w[1].points());
+            let tin = a[a.len() - 1] - a[a.len() - 2];
+            let tout = b[1] - b[0];
+            let cos = tin.dot(tout) / (tin.length() * tout.length());
+            cos < 1.0 - 1e-9
+        })
+        .count()
+}
+
+/// The canvas note of a curve whose polyline needs a curve without corners has a "Split at
+/// corners" button: with the focus on another curve (so the side panel offers no split), the
+/// note's button splits the cornered path (k corners, counted here) into k + 1 curves, each with
+/// its affine arc length polyline, in one undo step; undo brings the document back exactly.
+#[test]
+fn the_corners_note_on_the_canvas_offers_the_split() {
+    let mut doc = cornered_path_doc();
+    let v = DVec2::new;
+    let arc = Bezier::new(vec![v(0.0, -6.0), v(2.0, -2.0), v(6.0, -2.0), v(8.0, -6.0)]).expect("c");
+    doc.curves.insert(0, CurveItem::new("arc", arc.into()));
+    let AnyCurve::Path { path } = doc.curves[1].curve.clone() else {
+        panic!("a path")
+    };
+    let k = corners_of(&path);
+    assert_eq!(k, 2);
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    settle(&mut h);
+    assert_eq!(
+        h.state().selection.focus,
+        Some(0),
+        "the focus is on the arc"
+    );
+    let note = h
+        .state()
+        .canvas_notes
+        .iter()
+        .find(|n| n.curve == 1)
+        .cloned()
+        .expect("a note on the cornered path");
+    assert!(note.split_at_corners, "{note:?}");
+    let steps = h.state().history().undo_len();
+    // Only the canvas note offers it (the side panel shows the arc).
+    h.get_by_label("Split at corners").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    assert_eq!(
+        h.state().doc().curves.len(),
+        1 + k + 1,
+        "{:?}",
+        h.state().status
+    );
+    assert_eq!(
+        h.state().doc().curves[0],
+        doc.curves[0],
+        "the arc is untouched"
+    );
+    for (i, e) in h.state().cache.entries.iter().enumerate() {
+        let e = e.as_ref().expect("entry");
+        assert!(
+            e.polyline.is_some(),
+            "curve {i} has its polyline: {:?}",
+            e.poly.error
+        );
+    }
+    assert!(
+        h.state().canvas_notes.iter().all(|n| !n.split_at_corners),
+        "no corners note any more"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc);
+}
+
+/// Paste from the Edit menu and from the canvas context menu reads the clipboard source (the
+/// system clipboard in the app; fixed text here, so the test does not depend on the machine's
+/// clipboard): an SVG `<path>` copied from another program adds its curve, placed where its
+/// coordinates say (y flipped, computed here; the second paste of the same text one paste step
+/// further), one undo step each. With no clipboard and no copy
+/// of Conica's own, the status bar says why and the document stays as it was; with a copy of
+/// Conica's own, that copy is pasted and the status bar says the clipboard could not be read.
+/// The app's real source, with no display to hold a clipboard (as under CI), fails with a
+/// message naming the clipboard.
+#[test]
+fn menu_paste_reads_the_system_clipboard() {
+    use conica::app::editor::path_actions::{PasteSource, read_system_clipboard};
+    let doc = three_curves_doc();
+    let mut app = EditorApp::new(doc.clone(), None);
+    app.paste_source = PasteSource::Fixed(Ok(
+        "<path d=\"M 1 2 C 10 20 30 20 40 2\" style=\"fill:none\"/>".into(),
+    ));
+    let mut h = harness(app);
+    let want = vec![
+        DVec2::new(1.0, -2.0),
+        DVec2::new(10.0, -20.0),
+        DVec2::new(30.0, -20.0),
+        DVec2::new(40.0, -2.0),
+    ];
+    let steps = h.state().history().undo_len();
+    h.get_by_label("Edit").click();
+    h.run_steps(2);
+    let sc = h.ctx.format_shortcut(&Action::Paste.shortcut());
+    h.get_by_role_and_label(Role::Button, &format!("Paste {sc}"))
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 4, "{:?}", h.state().status);
+    assert_eq!(points(&h, 3), want);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+
+    // The context menu on empty canvas.
+    let at = screen(&h, DVec2::new(3.0, -8.0));
+    h.hover_at(at);
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: at,
+            button: PointerButton::Secondary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::Button, &format!("Paste {sc}"))
+        .click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc().curves.len(), 5);
+    // The same text again: one paste step (10 px right and down) further.
+    let off = DVec2::new(10.0, -10.0) / h.state().view.zoom();
+    for (p, q) in points(&h, 4).iter().zip(&want) {
+        assert!((*p - (*q + off)).length() <= 1e-12, "{p} vs {q} + {off}");
+    }
+    assert_eq!(h.state().history().undo_len(), steps + 2);
+
+    // No clipboard, nothing copied: a message, no change.
+    let now = h.state().doc().clone();
+    h.state_mut().paste_source = PasteSource::Fixed(Err("no system clipboard is available".into()));
+    h.state_mut().run(Action::Paste);
+    h.run_steps(1);
+    assert_eq!(*h.state().doc(), now);
+    let st = h.state().status.clone().unwrap_or_default();
+    assert!(
+        st.contains("cannot paste") && st.contains("no system clipboard"),
+        "{st}"
+    );
+    // No clipboard, a copy of Conica's own: that copy, said so.
+    h.state_mut().selection.select_curve(0, false);
+    h.state_mut().run(Action::Copy);
+    h.state_mut().run(Action::Paste);
+    h.run_steps(1);
+    assert_eq!(h.state().doc().curves.len(), 6);
+    let st = h.state().status.clone().unwrap_or_default();
+    assert!(
+        st.contains("no system clipboard") && st.contains("last copy"),
+        "{st}"
+    );
+
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        let e = read_system_clipboard().expect_err("no display: no clipboard");
+        assert!(e.contains("clipboard"), "{e}");
+    }
+}
+
+/// The drag of a smooth node's handle uses the geometry core's node model
+/// (`geom::path_edit::move_handle`), which knows what the editor's old copy did not: next to a
+/// line the line's direction is the tangent, so the handle slides along the line's extension
+/// (its projection, computed here) and the line stays straight. One undo step.
+#[test]
+fn a_smooth_node_next_to_a_line_keeps_its_handle_on_the_line() {
+    let v = DVec2::new;
+    let line = Bezier::new(vec![v(-10.0, 0.0), v(0.0, 0.0)]).expect("line");
+    let cubic = Bezier::new(vec![v(0.0, 0.0), v(3.0, 0.0), v(6.0, 4.0), v(8.0, 2.0)]).expect("c");
+    let path = Path::from_beziers(vec![line, cubic], false).expect("path");
+    let mut doc = Document::default();
+    doc.overlays.aal_polyline = false;
+    doc.overlays.fit = false;
+    doc.overlays.control_polygon = true;
+    let mut item = CurveItem::new("line and curve", path.into());
+    item.nodes = vec![NodeKind::Corner, NodeKind::Smooth, NodeKind::Corner];
+    doc.curves.push(item);
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    // Control points: 0 (line start), 1 (the node), 2 (its out handle), 3, 4.
+    let p = points(&h, 0);
+    let a = screen(&h, p[2]);
+    let b = a + egui::vec2(40.0, -50.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 5);
+    assert_eq!(h.state().history().undo_len(), steps + 1);
+    let to = p[2] + (doc_at(&h, b) - doc_at(&h, a));
+    let dir = (p[1] - p[0]).normalize();
+    let want = p[1] + dir * (to - p[1]).dot(dir).max(0.0);
+    let q = points(&h, 0);
+    assert!((q[2] - want).length() <= 1e-9, "{} vs {want}", q[2]);
+    assert_eq!(q[0], p[0]);
+    assert_eq!(q[1], p[1]);
+    assert_eq!(&q[3..], &p[3..]);
 }

@@ -46,6 +46,39 @@ impl Default for TransformPanel {
     }
 }
 
+/// Where a Paste from a menu reads its text. egui hands over the system clipboard only with
+/// Ctrl+V (an `Event::Paste`); the menus read it themselves.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum PasteSource {
+    /// The system clipboard (through `arboard`).
+    #[default]
+    System,
+    /// Fixed text, or the reason there is none (scripts and tests that must not depend on the
+    /// machine's clipboard).
+    Fixed(Result<String, String>),
+}
+
+impl PasteSource {
+    /// The text to paste, or why there is none.
+    pub fn read(&self) -> Result<String, String> {
+        match self {
+            PasteSource::System => read_system_clipboard(),
+            PasteSource::Fixed(r) => r.clone(),
+        }
+    }
+}
+
+/// The system clipboard's text, or why it cannot be read (no clipboard: no display, as under a
+/// test; no text on it).
+pub fn read_system_clipboard() -> Result<String, String> {
+    let mut cb =
+        arboard::Clipboard::new().map_err(|e| format!("no system clipboard is available ({e})"))?;
+    cb.get_text().map_err(|e| match e {
+        arboard::Error::ContentNotAvailable => "the system clipboard holds no text".to_string(),
+        e => format!("cannot read the system clipboard ({e})"),
+    })
+}
+
 /// The 2×2 matrix `[[a, b], [c, d]]` (rows).
 pub fn matrix(m: [f64; 4]) -> DMat2 {
     DMat2::from_cols(DVec2::new(m[0], m[2]), DVec2::new(m[1], m[3]))
@@ -145,6 +178,23 @@ impl EditorApp {
                 }
             }
             Err(e) => self.status = Some(format!("cannot paste: {e}")),
+        }
+    }
+
+    /// Paste from a menu: the system clipboard's text ([`EditorApp::paste_source`]); when it
+    /// cannot be read, Conica's own last copy with a status message that says so, or only the
+    /// message (the document stays as it was).
+    pub fn paste_from_clipboard(&mut self) {
+        match self.paste_source.read() {
+            Ok(t) => self.paste_text(&t),
+            Err(why) => match self.clipboard_text.clone() {
+                Some(t) => {
+                    self.paste_text(&t);
+                    let done = self.status.take().unwrap_or_default();
+                    self.status = Some(format!("{why}: {done} from Conica's last copy"));
+                }
+                None => self.status = Some(format!("cannot paste: {why}")),
+            },
         }
     }
 
@@ -431,6 +481,64 @@ impl EditorApp {
             true,
             |p, k| path_edit::insert_node(p, k as f64 + 0.5).map(|(np, _)| np),
         );
+    }
+
+    /// Insert a node on curve `ci` at the curve point nearest to `at` (document units; a double
+    /// click on a segment, or the context menu's "Insert node here"): the nearest parameter t
+    /// (`geom::path_edit::nearest_parameter`), the segment split there exactly by de Casteljau
+    /// (`insert_node`: the shape does not change). A Bézier of degree ≤ 3 or a B-spline becomes
+    /// a path. The stored node types get a smooth node at the new one (the halves' handles are
+    /// collinear through it). One undo step; the new node is selected.
+    pub fn insert_node_at(&mut self, ci: usize, at: DVec2) {
+        let doc = self.document.doc();
+        let Some(item) = doc.curves.get(ci) else {
+            return;
+        };
+        let Some(path) = path_edit::as_path(&item.curve) else {
+            self.status = Some(format!(
+                "cannot insert a node: {} is a {}, not a path",
+                item.name,
+                item.curve.kind_name()
+            ));
+            return;
+        };
+        let Some((t, _)) = path_edit::nearest_parameter(&path, at) else {
+            self.status = Some("cannot insert a node: no nearest point on the curve".into());
+            return;
+        };
+        let (np, k) = match path_edit::insert_node(&path, t) {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = Some(format!("cannot insert a node: {e}"));
+                return;
+            }
+        };
+        let mut commands = Vec::new();
+        let old_topo = super::nodes::Topology::of(&path);
+        let new_topo = super::nodes::Topology::of(&np);
+        if matches!(item.curve, AnyCurve::Path { .. }) && item.nodes.len() == old_topo.anchors.len()
+        {
+            let mut nodes = item.nodes.clone();
+            nodes.insert(k.min(nodes.len()), super::nodes::NodeKind::Smooth);
+            commands.push(Command::SetNodes {
+                curve: ci,
+                before: item.nodes.clone(),
+                after: nodes,
+            });
+        }
+        commands.insert(
+            0,
+            Command::SetCurve {
+                curve: ci,
+                before: item.curve.clone(),
+                after: np.into(),
+            },
+        );
+        if self.apply_all(commands, "Insert node")
+            && let Some(&p) = new_topo.anchors.get(k)
+        {
+            self.selection.select_point(ci, p, false);
+        }
     }
 
     /// Line ↔ curve for the segment after each selected node: a line becomes a cubic of the same
