@@ -209,7 +209,6 @@ fn joint_dirs(c: &Contour, j: usize) -> (Option<DVec2>, Option<DVec2>) {
 /// A run's target and end tangents in one master: segments first..first+count (mod m).
 fn run_target(
     c: &Contour,
-    st: &Structure,
     first: usize,
     count: usize,
 ) -> Result<(Target, (DVec2, DVec2)), GeomError> {
@@ -219,7 +218,6 @@ fn run_target(
         .collect::<Result<Vec<_>, _>>()?;
     let target = Target::new(segs)?;
     let end_j = (first + count) % m;
-    let _ = st;
     let t0 = joint_dirs(c, first).1;
     let t1 = if !c.closed && first + count == m {
         seg_end_tangent(&c.segments[m - 1])
@@ -326,7 +324,7 @@ pub fn convert_contour_masters(
         }
         let targets: Vec<(Target, (DVec2, DVec2))> = masters
             .iter()
-            .map(|c| run_target(c, &st, first, count))
+            .map(|c| run_target(c, first, count))
             .collect::<Result<_, _>>()
             .map_err(geo)?;
         // Segment-mode chains (always for segment mode; the fallback in contour mode).
@@ -334,13 +332,7 @@ pub fn convert_contour_masters(
             // k-th segment of the span in every master, compatible counts.
             let tg: Vec<(Target, (DVec2, DVec2))> = masters
                 .iter()
-                .map(|c| {
-                    let inner = Structure {
-                        kept: vec![true; m],
-                        ..st.clone()
-                    };
-                    run_target(c, &inner, (first + k) % m, 1)
-                })
+                .map(|c| run_target(c, (first + k) % m, 1))
                 .collect::<Result<_, _>>()
                 .map_err(geo)?;
             segment_chain(&tg, tol, opts, 0).map_err(geo)

@@ -124,8 +124,17 @@ fn halves(e: &[DVec2; 7]) -> ([DVec2; 7], [DVec2; 7]) {
 /// Branch and bound on one error polynomial: raises `state.upper` to a bound of its sup |E| and
 /// `state.attained` to the largest |E| met; stops halving where the bound is below
 /// max(goal, (1 + rel)·attained).
-fn sup_bound(e: [DVec2; 7], goal: f64, rel: f64, upper: &mut f64, attained: &mut f64) {
-    let mut stack: Vec<([DVec2; 7], u32)> = vec![(e, 0)];
+/// `stack`: scratch space (emptied first), kept by the caller between calls.
+fn sup_bound(
+    e: [DVec2; 7],
+    goal: f64,
+    rel: f64,
+    upper: &mut f64,
+    attained: &mut f64,
+    stack: &mut Vec<([DVec2; 7], u32)>,
+) {
+    stack.clear();
+    stack.push((e, 0));
     while let Some((e, depth)) = stack.pop() {
         let ends = e[0].length_squared().max(e[6].length_squared()).sqrt();
         if ends > *attained {
@@ -154,6 +163,94 @@ fn sup_bound(e: [DVec2; 7], goal: f64, rel: f64, upper: &mut f64, attained: &mut
     }
 }
 
+/// What a bound has found so far, and its scratch space.
+struct Acc {
+    upper: f64,
+    attained: f64,
+    scratch: Vec<([DVec2; 7], u32)>,
+    stack: Vec<(f64, f64, f64, f64, u32)>,
+}
+
+/// One knot interval's cubic segment `c` (on [base, base + 1]) and the run's arc `q` there.
+struct Piece<'a> {
+    c: &'a [DVec2; 4],
+    base: f64,
+    q: &'a [DVec2; 3],
+}
+
+impl Piece<'_> {
+    /// Bounds sup |E| on the target interval [t0, t1] mapped onto the arc's [f0, f1] (the map
+    /// refined where it strays from the feet, see the module notes) into `acc`; `true` once the
+    /// trial is decided (`acc.upper` = ∞).
+    fn bound(
+        &self,
+        (t0, t1, f0, f1): (f64, f64, f64, f64),
+        goal: f64,
+        rel: f64,
+        acc: &mut Acc,
+    ) -> bool {
+        let (c, base, q) = (self.c, self.base, self.q);
+        let q = *q;
+        acc.stack.clear();
+        acc.stack.push((t0, t1, f0, f1, 0u32));
+        while let Some((t0, t1, f0, f3, depth)) = acc.stack.pop() {
+            let (u0, u1) = (t0 - base, t1 - base);
+            let h = u1 - u0;
+            let [x0, d0, _] = cubic_derivs(c, u0);
+            let [x1, d1, _] = cubic_derivs(c, u1);
+            let chord = (f3 - f0) / h;
+            let s0 = foot_slope(&q, f0, x0, d0, chord);
+            let s1 = foot_slope(&q, f3, x1, d1, chord);
+            let f = [
+                f0,
+                (f0 + h * s0 / 3.0).clamp(0.0, 1.0),
+                (f3 - h * s1 / 3.0).clamp(0.0, 1.0),
+                f3,
+            ];
+            let e = error_poly(&cubic_segment(c, u0, u1), &q, &f);
+            let hull = e.iter().map(|p| p.length_squared()).fold(0.0, f64::max);
+            if goal > 0.0 && hull <= goal * goal {
+                // Within the goal on this map already (any map gives a bound): no need to
+                // refine it or to halve.
+                let ends = e[0].length_squared().max(e[6].length_squared()).sqrt();
+                acc.attained = acc.attained.max(ends);
+                acc.upper = acc.upper.max(hull.sqrt());
+                continue;
+            }
+            if depth < MAX_MAP_DEPTH {
+                // The Hermite map at the middle against the foot there: its tangential offset
+                // δ inflates |E| by about δ²/(2d); refine the map where δ is not small beside
+                // the distance (or a quarter of the goal).
+                let um = 0.5 * (u0 + u1);
+                let xm = cubic_derivs(c, um)[0];
+                let guess = (0.5 * (f0 + f3) + h * (s0 - s1) / 8.0).clamp(0.0, 1.0);
+                let sm = quad_foot(&q, xm, guess);
+                let (ym, dym) = quad_eval(&q, sm);
+                let delta = (guess - sm).abs() * dym.length();
+                let d = (xm - ym).length();
+                if delta > MAP_RATIO * d.max(0.25 * goal) {
+                    let tm = base + um;
+                    acc.stack.push((tm, t1, sm, f3, depth + 1));
+                    acc.stack.push((t0, tm, f0, sm, depth + 1));
+                    continue;
+                }
+            }
+            sup_bound(
+                e,
+                goal,
+                rel,
+                &mut acc.upper,
+                &mut acc.attained,
+                &mut acc.scratch,
+            );
+            if acc.upper.is_infinite() {
+                return true;
+            }
+        }
+        false
+    }
+}
+
 /// A certified upper bound on δ_H(target, run) (see the module notes). `joint_feet[p − 1]` is the
 /// target parameter of the foot of the run's joint m_p (p = 1 … k − 1): they must increase
 /// strictly inside (0, m), else `None`. `goal`: intervals whose bound is below it are not refined
@@ -173,14 +270,12 @@ pub fn hausdorff_bound(
     if joint_feet.len() + 1 != k {
         return None;
     }
-    let mut knots = Vec::with_capacity(k + 1);
-    knots.push(0.0);
-    knots.extend_from_slice(joint_feet);
-    knots.push(m);
-    if knots
-        .windows(2)
-        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-    {
+    let knot = |p: usize| match p {
+        0 => 0.0,
+        p if p == k => m,
+        p => joint_feet[p - 1],
+    };
+    if (0..k).any(|p| knot(p + 1).partial_cmp(&knot(p)) != Some(std::cmp::Ordering::Greater)) {
         return None;
     }
     let scale = run
@@ -189,21 +284,29 @@ pub fn hausdorff_bound(
         .chain([&run.start, &run.end])
         .map(|p| p.abs().max_element())
         .fold(0.0, f64::max);
-    let mut upper = 0.0f64;
-    let mut attained = 0.0f64;
+    let mut acc = Acc {
+        upper: 0.0,
+        attained: 0.0,
+        scratch: Vec::with_capacity(8),
+        stack: Vec::with_capacity(4),
+    };
     for p in 0..k {
         let q = run.arc(p);
-        let (a, b) = (knots[p], knots[p + 1]);
-        // Knot intervals: split at the target's segment boundaries, then each into SUB parts.
-        let mut cuts = vec![a];
-        let mut i = a.floor() + 1.0;
-        while i < b {
-            cuts.push(i);
-            i += 1.0;
-        }
-        cuts.push(b);
-        for w in cuts.windows(2) {
-            let (t0, t1) = (w[0], w[1]);
+        let (a, b) = (knot(p), knot(p + 1));
+        // Knot intervals: [a, b] split at the target's segment boundaries.
+        let first_cut = a.floor() + 1.0;
+        let inner = if first_cut < b {
+            (b - first_cut).ceil() as usize
+        } else {
+            0
+        };
+        let cut = |i: usize| match i {
+            0 => a,
+            i if i > inner => b,
+            i => first_cut + (i - 1) as f64,
+        };
+        for ci in 0..=inner {
+            let (t0, t1) = (cut(ci), cut(ci + 1));
             let seg = target.locate(0.5 * (t0 + t1)).0;
             let f0 = if t0 == a {
                 0.0
@@ -215,57 +318,22 @@ pub fn hausdorff_bound(
             } else {
                 quad_foot(&q, target.point(t1), (t1 - a) / (b - a))
             };
-            let mut stack = vec![(t0, t1, f0, f1, 0u32)];
-            while let Some((t0, t1, f0, f3, depth)) = stack.pop() {
-                let c = &target.segments()[seg];
-                let base = seg as f64;
-                let (u0, u1) = (t0 - base, t1 - base);
-                let h = u1 - u0;
-                let [x0, d0, _] = cubic_derivs(c, u0);
-                let [x1, d1, _] = cubic_derivs(c, u1);
-                let chord = (f3 - f0) / h;
-                let s0 = foot_slope(&q, f0, x0, d0, chord);
-                let s1 = foot_slope(&q, f3, x1, d1, chord);
-                if depth < MAX_MAP_DEPTH {
-                    // The Hermite map at the middle against the foot there: its tangential
-                    // offset δ inflates |E| by about δ²/(2d); refine the map where δ is not
-                    // small beside the distance (or a quarter of the goal).
-                    let um = 0.5 * (u0 + u1);
-                    let xm = cubic_derivs(c, um)[0];
-                    let guess = (0.5 * (f0 + f3) + h * (s0 - s1) / 8.0).clamp(0.0, 1.0);
-                    let sm = quad_foot(&q, xm, guess);
-                    let (ym, dym) = quad_eval(&q, sm);
-                    let delta = (guess - sm).abs() * dym.length();
-                    let d = (xm - ym).length();
-                    if delta > MAP_RATIO * d.max(0.25 * goal) {
-                        let tm = base + um;
-                        stack.push((tm, t1, sm, f3, depth + 1));
-                        stack.push((t0, tm, f0, sm, depth + 1));
-                        continue;
-                    }
-                }
-                let sub = cubic_segment(c, u0, u1);
-                let f = [
-                    f0,
-                    (f0 + h * s0 / 3.0).clamp(0.0, 1.0),
-                    (f3 - h * s1 / 3.0).clamp(0.0, 1.0),
-                    f3,
-                ];
-                sup_bound(
-                    error_poly(&sub, &q, &f),
-                    goal,
-                    rel,
-                    &mut upper,
-                    &mut attained,
-                );
-                if upper.is_infinite() {
-                    return Some(Bound { upper, attained });
-                }
+            let c = &target.segments()[seg];
+            let piece = Piece {
+                c,
+                base: seg as f64,
+                q: &q,
+            };
+            if piece.bound((t0, t1, f0, f1), goal, rel, &mut acc) {
+                return Some(Bound {
+                    upper: acc.upper,
+                    attained: acc.attained,
+                });
             }
         }
     }
     Some(Bound {
-        upper: upper * (1.0 + 1e-12) + 1e-12 * scale,
-        attained,
+        upper: acc.upper * (1.0 + 1e-12) + 1e-12 * scale,
+        attained: acc.attained,
     })
 }

@@ -25,6 +25,9 @@ pub const SAMPLES: usize = 6;
 /// Newton steps of the samples' feet per iteration after the first.
 const FOOT_STEPS: usize = 1;
 
+/// Newton steps of the samples' feet on the starting run (from the split parameters).
+const START_FOOT_STEPS: usize = 4;
+
 /// A fitted run with the target parameters of its joints' feet and its largest sampled distance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fitted {
@@ -50,10 +53,11 @@ pub fn tangent_intersection(s: DVec2, t0: DVec2, e: DVec2, t1: DVec2) -> Option<
 /// Split parameters σ_0 = 0 < … < σ_n = m at equal shares of ∫ |C'| (|κ| + κ_0)^(1/3) dτ (the
 /// affine arc length element, kept positive through inflections by κ_0 = 1/length).
 pub fn density_splits(target: &Target, n: usize) -> Vec<f64> {
-    const PER_SEG: usize = 16;
+    const PER_SEG: usize = 8;
     let m = target.len();
     let steps = m * PER_SEG;
-    let mut dens = Vec::with_capacity(steps + 1);
+    // First pass: speed and |κ| per sample (into `cum`, two slots each), and the length.
+    let mut cum = vec![0.0; 2 * (steps + 1)];
     let mut len = 0.0;
     let mut prev = target.start();
     for j in 0..=steps {
@@ -67,16 +71,22 @@ pub fn density_splits(target: &Target, n: usize) -> Vec<f64> {
         } else {
             0.0
         };
-        dens.push((sp, kappa));
+        cum[2 * j] = sp;
+        cum[2 * j + 1] = kappa;
     }
+    // Second pass: the cumulative density in place (slot j, read before it is written).
     let k0 = 1.0 / len.max(1e-300);
-    let rho: Vec<f64> = dens.iter().map(|&(sp, k)| sp * (k + k0).cbrt()).collect();
-    let mut cum = vec![0.0; steps + 1];
+    let mut last_rho = cum[0] * (cum[1] + k0).cbrt();
+    cum[0] = 0.0;
     for j in 1..=steps {
-        cum[j] = cum[j - 1] + 0.5 * (rho[j] + rho[j - 1]);
+        let rho = cum[2 * j] * (cum[2 * j + 1] + k0).cbrt();
+        cum[j] = cum[j - 1] + 0.5 * (rho + last_rho);
+        last_rho = rho;
     }
+    cum.truncate(steps + 1);
     let total = cum[steps];
-    let mut out = vec![0.0];
+    let mut out = Vec::with_capacity(n + 1);
+    out.push(0.0);
     let mut j = 0;
     for p in 1..n {
         let goal = total * p as f64 / n as f64;
@@ -325,7 +335,7 @@ pub(super) fn fit_core<const W: usize>(
         worst
     };
     apply(&x, &mut run);
-    let mut best = measure(&run, &mut feet, &mut r, &mut normals, 12);
+    let mut best = measure(&run, &mut feet, &mut r, &mut normals, START_FOOT_STEPS);
     let mut best_x = x.clone();
     let mut best_feet = feet.clone();
     let mut band = vec![[0.0; W]; nu];

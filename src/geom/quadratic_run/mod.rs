@@ -121,7 +121,40 @@ fn trial(
     (t0, t1): (DVec2, DVec2),
     opts: &RunOptions,
 ) -> Option<(Fitted, Bound)> {
-    // First a fit that stops once its samples are well inside T: the search needs some run
+    // First the fit's starting run itself (tangent intersections at the density splits, the
+    // splits as its joints' feet): a cubic that is a few quadratics' worth is often within T
+    // of it already, and certifying it costs a fraction of a fit.
+    if !opts.g2 && n >= 2 {
+        let (run, sig) = fit::initial_run(target, n, t0, t1);
+        // The joints' feet, from the splits (each joint lies on the tangent there).
+        let mut joint_feet: Vec<f64> = (1..n)
+            .map(|p| target.foot_steps(run.arc(p)[0], sig[p], 2).0)
+            .collect();
+        if joint_feet.windows(2).any(|w| w[1] <= w[0])
+            || joint_feet.first().is_some_and(|&t| t <= 0.0)
+            || joint_feet.last().is_some_and(|&t| t >= target.len() as f64)
+        {
+            joint_feet = sig[1..n].to_vec();
+        }
+        // The distance at each arc's middle first: where one is above T, so is the bound.
+        let near = (0..n).all(|p| {
+            let x = run.eval(p as f64 + 0.5).0;
+            let (_, [c, _, _]) = target.foot_steps(x, 0.5 * (sig[p] + sig[p + 1]), 3);
+            (x - c).length() <= tol
+        });
+        if near
+            && let Some(b) = hausdorff_bound(target, &run, &joint_feet, tol, opts.slack)
+            && b.upper <= tol
+        {
+            let fitted = Fitted {
+                run,
+                joint_feet,
+                sampled: b.attained,
+            };
+            return Some((fitted, b));
+        }
+    }
+    // Then a fit that stops once its samples are well inside T: the search needs some run
     // within T, not the best one. If the certificate refuses it, the full fit decides.
     let fit = |stop: f64| {
         if opts.g2 {
@@ -131,6 +164,21 @@ fn trial(
         }
     };
     let quick = fit(EARLY_STOP * tol)?;
+    if n == 1 {
+        // One arc, no freedom: the target's middle against it first (a distance above T
+        // there decides the trial without the bound).
+        let q = quick.run.arc(0);
+        let x = target.point(0.5 * target.len() as f64);
+        let (y, _) = run::quad_eval(&q, run::quad_foot(&q, x, 0.5));
+        if (x - y).length() > tol {
+            let attained = (x - y).length();
+            let b = Bound {
+                upper: f64::INFINITY,
+                attained,
+            };
+            return Some((quick, b));
+        }
+    }
     let b = hausdorff_bound(target, &quick.run, &quick.joint_feet, tol, opts.slack)?;
     if b.upper <= tol || n == 1 || quick.sampled >= EARLY_STOP * tol {
         return Some((quick, b));

@@ -110,7 +110,8 @@ impl Target {
     pub fn locate(&self, t: f64) -> (usize, f64) {
         let m = self.segs.len();
         let t = t.clamp(0.0, m as f64);
-        let i = (t.floor() as usize).min(m - 1);
+        // t ≥ 0 (NaN: 0): the cast truncates, as floor would.
+        let i = (t as usize).min(m - 1);
         (i, t - i as f64)
     }
 
