@@ -313,12 +313,7 @@ const MAX_FILE_LINES: usize = 800;
 /// Most lines of a function in `src/geom`, from its `fn` line to its closing brace.
 const MAX_FN_LINES: usize = 120;
 /// Functions allowed to be longer: (file below `src/geom`, name, why).
-const LONGER: &[(&str, &str, &str)] = &[(
-    "quadratic_run/fit.rs",
-    "fit_core",
-    "the font conversion's run fit, being reworked on the fonts branch (issue 16 leaves \
-     quadratic_run to it but for its error types)",
-)];
+const LONGER: &[(&str, &str, &str)] = &[];
 
 /// Each function with a body in `src`: (name, first line, lines from `fn` to its closing
 /// brace). Trait methods without a body and `fn` pointer types are skipped.

@@ -17,6 +17,7 @@
 use glam::DVec2;
 
 use super::run::QuadraticRun;
+use super::smooth::Frame;
 use super::target::Target;
 
 /// Samples per arc.
@@ -236,120 +237,88 @@ pub(super) struct G2Start<'a> {
     pub start: &'a Fitted,
 }
 
-/// The fit of [`fit_run`]; with `g2`, every iterate is projected onto the equal-area manifold of
-/// its joints ([`super::smooth`]) and each least squares step carries those rows linearised as
-/// a heavy penalty, so the minimax is sought among G2 runs. `W`: the band width of the normal
-/// equations ([`W_PLAIN`], or [`W_G2`] with `g2`).
-pub(super) fn fit_core<const W: usize>(
-    target: &Target,
-    n: usize,
-    (t0, t1): (DVec2, DVec2),
-    iters: usize,
-    stop_below: f64,
-    g2: Option<G2Start>,
-) -> Option<Fitted> {
-    let s = target.start();
-    let e = target.end();
-    let m = target.len() as f64;
-    if n == 1 {
-        let c = tangent_intersection(s, t0, e, t1)?;
-        let run = QuadraticRun {
-            start: s,
-            off: vec![c],
-            end: e,
-        };
-        return Some(Fitted {
-            run,
-            joint_feet: Vec::new(),
-            sampled: 0.0,
-        });
-    }
-    let (mut run, sig) = match &g2 {
-        Some(g) if g.start.run.off.len() == n && g.start.joint_feet.len() + 1 == n => {
-            let mut sig = Vec::with_capacity(n + 1);
-            sig.push(0.0);
-            sig.extend_from_slice(&g.start.joint_feet);
-            sig.push(m);
-            (g.start.run.clone(), sig)
+/// The samples of a fit: `SAMPLES` fixed parameters (arc p, s) per arc of the run, each with its
+/// foot τ_j on the target, the unit normal ν_j there, the residual r_j = ν_j·(B_j − C(τ_j)) and
+/// Lawson's weight w_j.
+struct Samples {
+    params: Vec<(usize, f64)>,
+    feet: Vec<f64>,
+    normals: Vec<DVec2>,
+    r: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Samples {
+    /// The samples of an n-arc run, their feet at the same share of the split parameters `sig`
+    /// (σ_0 … σ_n) as the samples of their arcs; unit weights.
+    fn new(n: usize, sig: &[f64]) -> Self {
+        let ns = n * SAMPLES;
+        let params: Vec<(usize, f64)> = (0..ns)
+            .map(|j| (j / SAMPLES, ((j % SAMPLES) as f64 + 0.5) / SAMPLES as f64))
+            .collect();
+        let feet = params
+            .iter()
+            .map(|&(p, u)| sig[p] + u * (sig[p + 1] - sig[p]))
+            .collect();
+        Self {
+            params,
+            feet,
+            normals: vec![DVec2::ZERO; ns],
+            r: vec![0.0; ns],
+            w: vec![1.0; ns],
         }
-        Some(_) => return None,
-        None => initial_run(target, n, t0, t1),
-    };
-    let joints: &[usize] = match &g2 {
-        Some(g) => g.joints,
-        None => &[],
-    };
-    let frame = super::smooth::Frame { n, s, e, t0, t1 };
-    let nu = 2 * n - 2;
-    // Unknowns: a, c_1.x, c_1.y, …, c_{n−2}.x, c_{n−2}.y, b.
-    let mut x = vec![0.0; nu];
-    x[0] = (run.off[0] - s).dot(t0);
-    for k in 1..n - 1 {
-        x[2 * k - 1] = run.off[k].x;
-        x[2 * k] = run.off[k].y;
     }
-    x[nu - 1] = (e - run.off[n - 1]).dot(t1);
-    if !joints.is_empty() && !frame.project(&mut x, joints) {
-        return None;
-    }
-    let ns = n * SAMPLES;
-    let params: Vec<(usize, f64)> = (0..ns)
-        .map(|j| (j / SAMPLES, ((j % SAMPLES) as f64 + 0.5) / SAMPLES as f64))
-        .collect();
-    let mut feet: Vec<f64> = params
-        .iter()
-        .map(|&(p, u)| sig[p] + u * (sig[p + 1] - sig[p]))
-        .collect();
-    let mut w = vec![1.0; ns];
-    let chord = (e - s).length().max(1e-300);
-    let apply = |x: &[f64], run: &mut QuadraticRun| {
-        run.off[0] = s + t0 * x[0];
-        for k in 1..n - 1 {
-            run.off[k] = DVec2::new(x[2 * k - 1], x[2 * k]);
-        }
-        run.off[n - 1] = e - t1 * x[nu - 1];
-    };
-    let sample_point = |run: &QuadraticRun, p: usize, u: f64| run.eval(p as f64 + u).0;
-    // Feet and residuals of the initial run.
-    let mut r = vec![0.0; ns];
-    let mut normals = vec![DVec2::ZERO; ns];
-    // `steps`: Newton steps of the feet (warm-started from the last iterate's: one is enough
-    // after the first measure, see `Target::foot_steps`).
-    let measure = |run: &QuadraticRun,
-                   feet: &mut [f64],
-                   r: &mut [f64],
-                   normals: &mut [DVec2],
-                   steps: usize|
-     -> f64 {
+
+    /// Moves every foot by at most `steps` Newton steps (warm-started from the last: one is
+    /// enough after the first measure, see [`Target::foot_steps`]) and sets the normals and
+    /// residuals there; returns the largest |r_j|.
+    fn measure(&mut self, target: &Target, run: &QuadraticRun, steps: usize) -> f64 {
         let mut worst = 0.0f64;
-        for j in 0..ns {
-            let (p, u) = params[j];
-            let b = sample_point(run, p, u);
-            let (t, [c, d, _]) = target.foot_steps(b, feet[j], steps);
-            feet[j] = t;
+        for (j, &(p, u)) in self.params.iter().enumerate() {
+            let b = run.eval(p as f64 + u).0;
+            let (t, [c, d, _]) = target.foot_steps(b, self.feet[j], steps);
+            self.feet[j] = t;
             let nv = d.perp().normalize_or_zero();
-            normals[j] = nv;
-            r[j] = nv.dot(b - c);
-            worst = worst.max(r[j].abs());
+            self.normals[j] = nv;
+            self.r[j] = nv.dot(b - c);
+            worst = worst.max(self.r[j].abs());
         }
         worst
-    };
-    apply(&x, &mut run);
-    let mut best = measure(&run, &mut feet, &mut r, &mut normals, START_FOOT_STEPS);
-    let mut best_x = x.clone();
-    let mut best_feet = feet.clone();
-    let mut band = vec![[0.0; W]; nu];
-    let mut rhs = vec![0.0; nu];
-    for it in 0..iters {
-        for row in band.iter_mut() {
-            *row = [0.0; W];
+    }
+
+    /// Lawson's update: w_j ← w_j |r_j|, normalised to a largest weight of 1 and floored at
+    /// 1e-8.
+    fn reweight(&mut self) {
+        let mut mx = 0.0f64;
+        for (w, r) in self.w.iter_mut().zip(&self.r) {
+            *w *= r.abs();
+            mx = mx.max(*w);
         }
+        if mx > 0.0 {
+            for w in self.w.iter_mut() {
+                *w = (*w / mx).max(1e-8);
+            }
+        }
+    }
+
+    /// The weighted least squares problem of the residuals linearised at the current feet
+    /// (fixed feet and normals: r_j is then linear in the unknowns), as banded normal equations
+    /// (`band` and `rhs` overwritten).
+    fn normal_equations<const W: usize>(
+        &self,
+        target: &Target,
+        frame: &Frame,
+        band: &mut [[f64; W]],
+        rhs: &mut [f64],
+    ) {
+        let Frame { n, s, e, t0, t1 } = *frame;
+        let nu = rhs.len();
+        band.iter_mut().for_each(|row| *row = [0.0; W]);
         rhs.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..ns {
-            let (p, u) = params[j];
+        for (j, &(p, u)) in self.params.iter().enumerate() {
             let (cw, ws, we) = basis(p, n, u);
-            let nv = normals[j];
-            let c = target.point(feet[j]);
+            let nv = self.normals[j];
+            let c = target.point(self.feet[j]);
             // Residual = f + Σ J_i x_i.
             let mut f = nv.dot(s * ws + e * we - c);
             let mut idx = [0usize; 6];
@@ -378,7 +347,7 @@ pub(super) fn fit_core<const W: usize>(
                     cnt += 2;
                 }
             }
-            let wj = w[j];
+            let wj = self.w[j];
             for a in 0..cnt {
                 rhs[idx[a]] -= wj * val[a] * f;
                 for b in 0..cnt {
@@ -388,58 +357,171 @@ pub(super) fn fit_core<const W: usize>(
                 }
             }
         }
-        // Light damping towards the current unknowns keeps weakly sampled points in place.
-        let mean_diag = band.iter().map(|r| r[0]).sum::<f64>() / nu as f64;
-        let lambda = 1e-9 * mean_diag.max(1e-300);
-        for i in 0..nu {
-            band[i][0] += lambda;
-            rhs[i] += lambda * x[i];
+    }
+}
+
+impl Frame {
+    /// The unknowns x = (a, c_1, …, c_{n−2}, b) of a run with n ≥ 2 off-curve points.
+    fn unknowns(&self, run: &QuadraticRun) -> Vec<f64> {
+        let n = self.n;
+        let nu = 2 * n - 2;
+        let mut x = vec![0.0; nu];
+        x[0] = (run.off[0] - self.s).dot(self.t0);
+        for k in 1..n - 1 {
+            x[2 * k - 1] = run.off[k].x;
+            x[2 * k] = run.off[k].y;
         }
-        if !joints.is_empty() {
-            frame.add_penalty(&x, joints, mean_diag, &mut band, &mut rhs);
+        x[nu - 1] = (self.e - run.off[n - 1]).dot(self.t1);
+        x
+    }
+
+    /// The run's off-curve points from the unknowns.
+    fn apply(&self, x: &[f64], run: &mut QuadraticRun) {
+        let n = self.n;
+        run.off[0] = self.s + self.t0 * x[0];
+        for k in 1..n - 1 {
+            run.off[k] = DVec2::new(x[2 * k - 1], x[2 * k]);
         }
-        if !solve_banded(&mut band, &mut rhs) || rhs.iter().any(|v| !v.is_finite()) {
+        run.off[n - 1] = self.e - self.t1 * x[x.len() - 1];
+    }
+}
+
+/// The run of one arc: its control point at the tangents' intersection (no freedom).
+fn single_arc(s: DVec2, t0: DVec2, e: DVec2, t1: DVec2) -> Option<Fitted> {
+    let c = tangent_intersection(s, t0, e, t1)?;
+    Some(Fitted {
+        run: QuadraticRun {
+            start: s,
+            off: vec![c],
+            end: e,
+        },
+        joint_feet: Vec::new(),
+        sampled: 0.0,
+    })
+}
+
+/// The starting run of a fit with n ≥ 2 points and its split parameters σ_0 … σ_n: the G2
+/// start's run with its joints' feet, or [`initial_run`]. `None` for a G2 start of another
+/// count.
+fn starting_run(
+    target: &Target,
+    n: usize,
+    (t0, t1): (DVec2, DVec2),
+    g2: &Option<G2Start>,
+) -> Option<(QuadraticRun, Vec<f64>)> {
+    match g2 {
+        Some(g) if g.start.run.off.len() == n && g.start.joint_feet.len() + 1 == n => {
+            let mut sig = Vec::with_capacity(n + 1);
+            sig.push(0.0);
+            sig.extend_from_slice(&g.start.joint_feet);
+            sig.push(target.len() as f64);
+            Some((g.start.run.clone(), sig))
+        }
+        Some(_) => None,
+        None => Some(initial_run(target, n, t0, t1)),
+    }
+}
+
+/// One damped least squares step from the unknowns x: the weighted normal equations of the
+/// samples, a light damping towards x (it keeps weakly sampled points in place) and with
+/// `joints` the equal-area penalty rows; `None` where the system is not positive definite or
+/// its solution not finite.
+fn least_squares_step<const W: usize>(
+    samples: &Samples,
+    target: &Target,
+    frame: &Frame,
+    x: &[f64],
+    joints: &[usize],
+) -> Option<Vec<f64>> {
+    let nu = x.len();
+    let mut band = vec![[0.0; W]; nu];
+    let mut rhs = vec![0.0; nu];
+    samples.normal_equations(target, frame, &mut band, &mut rhs);
+    let mean_diag = band.iter().map(|r| r[0]).sum::<f64>() / nu as f64;
+    let lambda = 1e-9 * mean_diag.max(1e-300);
+    for i in 0..nu {
+        band[i][0] += lambda;
+        rhs[i] += lambda * x[i];
+    }
+    if !joints.is_empty() {
+        frame.add_penalty(x, joints, mean_diag, &mut band, &mut rhs);
+    }
+    (solve_banded(&mut band, &mut rhs) && rhs.iter().all(|v| v.is_finite())).then_some(rhs)
+}
+
+/// The target parameters of the feet of the joints m_1 … m_{n−1} of a run, from the feet of
+/// the samples on either side.
+fn joint_feet_of(target: &Target, run: &QuadraticRun, feet: &[f64]) -> Vec<f64> {
+    let n = run.off.len();
+    let m = target.len() as f64;
+    (1..n)
+        .map(|p| {
+            let guess = 0.5 * (feet[p * SAMPLES - 1] + feet[p * SAMPLES]);
+            let mp = 0.5 * (run.off[p - 1] + run.off[p]);
+            target.foot(mp, guess).clamp(0.0, m)
+        })
+        .collect()
+}
+
+/// The fit of [`fit_run`]; with `g2`, every iterate is projected onto the equal-area manifold of
+/// its joints ([`super::smooth`]) and each least squares step carries those rows linearised as
+/// a heavy penalty, so the minimax is sought among G2 runs. `W`: the band width of the normal
+/// equations ([`W_PLAIN`], or [`W_G2`] with `g2`).
+pub(super) fn fit_core<const W: usize>(
+    target: &Target,
+    n: usize,
+    (t0, t1): (DVec2, DVec2),
+    iters: usize,
+    stop_below: f64,
+    g2: Option<G2Start>,
+) -> Option<Fitted> {
+    let s = target.start();
+    let e = target.end();
+    if n == 1 {
+        return single_arc(s, t0, e, t1);
+    }
+    let (mut run, sig) = starting_run(target, n, (t0, t1), &g2)?;
+    let joints: &[usize] = g2.as_ref().map_or(&[], |g| g.joints);
+    let frame = Frame { n, s, e, t0, t1 };
+    let mut x = frame.unknowns(&run);
+    if !joints.is_empty() && !frame.project(&mut x, joints) {
+        return None;
+    }
+    let nu = x.len();
+    let chord = (e - s).length().max(1e-300);
+    let mut samples = Samples::new(n, &sig);
+    frame.apply(&x, &mut run);
+    let mut best = samples.measure(target, &run, START_FOOT_STEPS);
+    let mut best_x = x.clone();
+    let mut best_feet = samples.feet.clone();
+    for it in 0..iters {
+        let Some(mut next) = least_squares_step::<W>(&samples, target, &frame, &x, joints) else {
             break;
-        }
-        x.copy_from_slice(&rhs);
-        x[0] = x[0].max(1e-6 * chord);
-        x[nu - 1] = x[nu - 1].max(1e-6 * chord);
-        if !joints.is_empty() && !frame.project(&mut x, joints) {
+        };
+        next[0] = next[0].max(1e-6 * chord);
+        next[nu - 1] = next[nu - 1].max(1e-6 * chord);
+        if !joints.is_empty() && !frame.project(&mut next, joints) {
             // The last feasible iterate stays the best one met.
             break;
         }
-        apply(&x, &mut run);
-        let worst = measure(&run, &mut feet, &mut r, &mut normals, FOOT_STEPS);
+        x = next;
+        frame.apply(&x, &mut run);
+        let worst = samples.measure(target, &run, FOOT_STEPS);
         if worst < best {
             best = worst;
             best_x.copy_from_slice(&x);
-            best_feet.copy_from_slice(&feet);
+            best_feet.copy_from_slice(&samples.feet);
         }
         if best < stop_below {
             break;
         }
         if it >= 1 {
             // Lawson's update (after two plain least squares steps have settled the feet).
-            let mut mx = 0.0f64;
-            for j in 0..ns {
-                w[j] *= r[j].abs();
-                mx = mx.max(w[j]);
-            }
-            if mx > 0.0 {
-                for wj in w.iter_mut() {
-                    *wj = (*wj / mx).max(1e-8);
-                }
-            }
+            samples.reweight();
         }
     }
-    apply(&best_x, &mut run);
-    // Feet of the joints: from the feet of the samples on either side.
-    let mut joint_feet = Vec::with_capacity(n - 1);
-    for p in 1..n {
-        let guess = 0.5 * (best_feet[p * SAMPLES - 1] + best_feet[p * SAMPLES]);
-        let mp = 0.5 * (run.off[p - 1] + run.off[p]);
-        joint_feet.push(target.foot(mp, guess).clamp(0.0, m));
-    }
+    frame.apply(&best_x, &mut run);
+    let joint_feet = joint_feet_of(target, &run, &best_feet);
     Some(Fitted {
         run,
         joint_feet,
