@@ -476,7 +476,8 @@ fn ufo_points(c: &Contour, f: &dyn Fn(DVec2) -> DVec2) -> Vec<norad::ContourPoin
 
 /// Item 4: two masters (the font, and the font under a smooth deformation of its points: the
 /// same structure, different shapes) converted with one count per run: equal point structure,
-/// each master within T by the independent measure.
+/// each master within T by the independent measure; with `--smooth` too, each master then G2
+/// at its implied points but one per inflection.
 #[test]
 fn compatible_masters_share_structure_each_within_tolerance() {
     let data = shared_data();
@@ -514,10 +515,11 @@ fn compatible_masters_share_structure_each_within_tolerance() {
         ufo.save(&path).expect("save");
         masters.push(FontFile::open(&path).expect("master"));
     }
-    for (mode, tol) in [
-        (Mode::Segment, 1.0),
-        (Mode::Contour, 1.0),
-        (Mode::Segment, 0.1),
+    for (mode, tol, smooth) in [
+        (Mode::Segment, 1.0, false),
+        (Mode::Contour, 1.0, false),
+        (Mode::Segment, 0.1, false),
+        (Mode::Contour, 1.0, true),
     ] {
         let outs = [dir.join("q0.ufo"), dir.join("q1.ufo")];
         let pairs: Vec<(FontFile, &Path)> = masters
@@ -527,7 +529,9 @@ fn compatible_masters_share_structure_each_within_tolerance() {
             .collect();
         let mut opts = ConvertOptions::new(tol, mode);
         opts.run.tight_report = true;
+        opts.run.g2 = smooth;
         let (glyphs, _) = convert_and_write(&pairs, Some(&names), &opts).expect("converts");
+        let mut implied = 0;
         let mut differ = 0;
         for (gi, n) in names.iter().enumerate() {
             let (a, b) = (&glyphs[0][gi], &glyphs[1][gi]);
@@ -535,7 +539,10 @@ fn compatible_masters_share_structure_each_within_tolerance() {
             for (ci, (ca, cb)) in a.contours.iter().zip(&b.contours).enumerate() {
                 let ta: Vec<PointType> = ca.points.iter().map(|p| p.typ).collect();
                 let tb: Vec<PointType> = cb.points.iter().map(|p| p.typ).collect();
-                assert_eq!(ta, tb, "{mode:?} {tol} {n} contour {ci}: structures differ");
+                assert_eq!(
+                    ta, tb,
+                    "{mode:?} {tol} smooth {smooth} {n} contour {ci}: structures differ"
+                );
                 differ += ca
                     .points
                     .iter()
@@ -547,12 +554,24 @@ fn compatible_masters_share_structure_each_within_tolerance() {
                     let d = hausdorff(&source.contours[ci], &c.points, tol);
                     assert!(
                         d <= tol * (1.0 + 1e-6),
-                        "{mode:?} {tol} master {mi} {n} {ci}: {d}"
+                        "{mode:?} {tol} smooth {smooth} master {mi} {n} {ci}: {d}"
                     );
+                    if smooth {
+                        // G2 in each master at every implied point but at most one per sign
+                        // change of that master's curvature.
+                        let (joints, jumps) = implied_joints(&c.points);
+                        let changes = source_sign_changes(&source.contours[ci]);
+                        assert!(
+                            jumps <= changes,
+                            "master {mi} {n} {ci}: {jumps} curvature jumps at {joints} implied points, {changes} sign changes"
+                        );
+                        implied += joints;
+                    }
                 }
             }
         }
         assert!(differ > 100, "the masters' outputs differ in shape");
+        assert!(!smooth || implied > 100, "smooth: {implied} implied points");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
