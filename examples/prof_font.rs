@@ -1,6 +1,7 @@
 //! Profiling aid: the whole of NimbusRoman-Regular.otf in `font-quadratic` segment mode on one
 //! core (`perf record target/release/examples/prof_font [TOL] [REPS]`), the report's distance left
-//! to the first bound below T as in `benches/font.rs`. Prints µs per cubic and the stored points.
+//! to the first bound below T as in `benches/font.rs`. Prints µs per cubic (best wall time, and
+//! the mean CPU time, which a loaded machine inflates less) and the stored points.
 
 use conica::app::font::convert::{ConvertOptions, Mode, convert_outlines, read_outlines};
 use conica::app::font::{FontFile, Segment};
@@ -36,10 +37,18 @@ fn main() -> anyhow::Result<()> {
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let mut best = f64::INFINITY;
     let mut summary = None;
+    let cpu0 = cpu_seconds();
     for _ in 0..reps {
         let r = one.install(|| convert_outlines(&names, &outlines, &opts))?;
         best = best.min(r.1.seconds);
         summary = Some(r.1);
+    }
+    let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
+    if let Some(c) = cpu {
+        println!(
+            "T = {tol}: {:.2} µs of CPU time per cubic (mean of {reps}, /proc/self/stat)",
+            c / (reps * cubics) as f64 * 1e6
+        );
     }
     if let Some(s) = summary {
         println!(
@@ -51,4 +60,16 @@ fn main() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// User + system CPU seconds of this process so far (Linux: /proc/self/stat, clock ticks of
+/// 1/100 s): a time that a loaded machine's waiting does not inflate.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name's closing parenthesis; utime and stime are fields 14, 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }

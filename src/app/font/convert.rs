@@ -322,11 +322,6 @@ pub fn convert_contour_masters(
             );
             continue;
         }
-        let targets: Vec<(Target, (DVec2, DVec2))> = masters
-            .iter()
-            .map(|c| run_target(c, first, count))
-            .collect::<Result<_, _>>()
-            .map_err(geo)?;
         // Segment-mode chains (always for segment mode; the fallback in contour mode).
         let per_segment = |k: usize| -> Result<Vec<Vec<CertifiedRun>>, ConvertError> {
             // k-th segment of the span in every master, compatible counts.
@@ -365,6 +360,12 @@ pub fn convert_contour_masters(
             .sum::<usize>()
             + count
             - 1;
+        // The whole span as one target in every master.
+        let targets: Vec<(Target, (DVec2, DVec2))> = masters
+            .iter()
+            .map(|c| run_target(c, first, count))
+            .collect::<Result<_, _>>()
+            .map_err(geo)?;
         let whole = compatible_runs(&targets, tol, Some(split_points.max(2) - 1), opts);
         match whole {
             // With G2 runs the whole stretch is one run (its inner points would be G1 only).
@@ -374,34 +375,34 @@ pub fn convert_contour_masters(
             _ => chains.push(split),
         }
     }
+    // Per master, the runs in order (moved out of the spans).
+    let mut per_master: Vec<Vec<(usize, usize, CertifiedRun)>> = vec![Vec::new(); nm];
+    for span in chains {
+        for (list, chain) in per_master.iter_mut().zip(span) {
+            list.extend(chain);
+        }
+    }
     // Assemble the UFO points per master.
     let mut out = Vec::with_capacity(nm);
-    for (mi, c) in masters.iter().enumerate() {
-        let mut items: Vec<(DVec2, bool, Vec<DVec2>)> = Vec::new();
-        let mut runs = Vec::new();
+    for (c, list) in masters.iter().zip(per_master) {
+        let r = list.len();
+        let stored_out: usize = list.iter().map(|(_, _, cr)| 1 + cr.run.off.len()).sum();
+        let mut points = Vec::with_capacity(stored_out);
         let mut distance = 0.0f64;
-        for span in &chains {
-            for (k, (first, count, r)) in span[mi].iter().enumerate() {
-                // A point inside a source segment (where a run was split) is smooth.
-                let inside = k > 0 && span[mi][k - 1].0 == *first;
-                let smooth = inside || st.g1[*first];
-                items.push((r.run.start, smooth, r.run.off.clone()));
-                distance = distance.max(r.distance);
-                runs.push((*first, *count, r.run.clone()));
-            }
-        }
-        let r = items.len();
-        let mut points = Vec::new();
         for k in 0..r {
-            let prev_offs = items[(k + r - 1) % r].2.len();
-            let typ = if prev_offs == 0 {
+            let (first, _, cr) = &list[k];
+            // A point inside a source segment (where a run was split) is smooth: the run
+            // before it replaces the same segment (spans cover distinct segments).
+            let inside = k > 0 && list[k - 1].0 == *first;
+            let smooth = inside || st.g1[*first];
+            let typ = if list[(k + r - 1) % r].2.run.off.is_empty() {
                 PointType::Line
             } else {
                 PointType::QCurve
             };
-            let (p, smooth, offs) = &items[k];
-            points.push(ContourPoint::new(p.x, p.y, typ, *smooth, None, None));
-            for o in offs {
+            let p = cr.run.start;
+            points.push(ContourPoint::new(p.x, p.y, typ, smooth, None, None));
+            for o in &cr.run.off {
                 points.push(ContourPoint::new(
                     o.x,
                     o.y,
@@ -411,7 +412,12 @@ pub fn convert_contour_masters(
                     None,
                 ));
             }
+            distance = distance.max(cr.distance);
         }
+        let runs = list
+            .into_iter()
+            .map(|(first, count, cr)| (first, count, cr.run))
+            .collect();
         let points_in = c.segments.iter().map(stored).sum();
         out.push(ConvertedContour {
             points_out: points.len(),

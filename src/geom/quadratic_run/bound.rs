@@ -134,8 +134,8 @@ fn sup_bound(
     stack: &mut Vec<([DVec2; 7], u32)>,
 ) {
     stack.clear();
-    stack.push((e, 0));
-    while let Some((e, depth)) = stack.pop() {
+    let mut next = Some((e, 0));
+    while let Some((e, depth)) = next.take().or_else(|| stack.pop()) {
         let ends = e[0].length_squared().max(e[6].length_squared()).sqrt();
         if ends > *attained {
             *attained = ends;
@@ -159,7 +159,7 @@ fn sup_bound(
         }
         let (l, r) = halves(&e);
         stack.push((r, depth + 1));
-        stack.push((l, depth + 1));
+        next = Some((l, depth + 1));
     }
 }
 
@@ -192,8 +192,8 @@ impl Piece<'_> {
         let (c, base, q) = (self.c, self.base, self.q);
         let q = *q;
         acc.stack.clear();
-        acc.stack.push((t0, t1, f0, f1, 0u32));
-        while let Some((t0, t1, f0, f3, depth)) = acc.stack.pop() {
+        let mut next = Some((t0, t1, f0, f1, 0u32));
+        while let Some((t0, t1, f0, f3, depth)) = next.take().or_else(|| acc.stack.pop()) {
             let (u0, u1) = (t0 - base, t1 - base);
             let h = u1 - u0;
             let [x0, d0, _] = cubic_derivs(c, u0);
@@ -231,7 +231,7 @@ impl Piece<'_> {
                 if delta > MAP_RATIO * d.max(0.25 * goal) {
                     let tm = base + um;
                     acc.stack.push((tm, t1, sm, f3, depth + 1));
-                    acc.stack.push((t0, tm, f0, sm, depth + 1));
+                    next = Some((t0, tm, f0, sm, depth + 1));
                     continue;
                 }
             }
@@ -287,8 +287,9 @@ pub fn hausdorff_bound(
     let mut acc = Acc {
         upper: 0.0,
         attained: 0.0,
-        scratch: Vec::with_capacity(8),
-        stack: Vec::with_capacity(4),
+        // Allocated only where an interval needs halving or a finer map.
+        scratch: Vec::new(),
+        stack: Vec::new(),
     };
     for p in 0..k {
         let q = run.arc(p);
