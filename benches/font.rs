@@ -6,8 +6,8 @@
 //!
 //! Budget (issue 18, item 5): less time per core than compiled cu2qu on the same machine, i.e.
 //! 8 875 cubics × cu2qu's µs per segment (`python3 examples/cu2qu_font.py FONT OUT ALL`: 1.9 µs on
-//! an idle core, so ≤ 17 ms for the one-core case). Not met yet: the README has the measured
-//! ratio (about 1.8× cu2qu's time).
+//! an idle core, so ≤ 17 ms for the one-core case). Measured on the loaded shared machine by CPU
+//! time (`examples/cu2qu_cpu.py` beside `examples/prof_font`): about 0.65× cu2qu's (README).
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};

@@ -2,12 +2,15 @@
 //! algorithm, compiled Rust) on the shared fonts.
 //!
 //! ```text
+//! python3 examples/cu2qu_compare.py ../shared/data/glyphs/segments.json
 //! python3 examples/cu2qu_font.py ../shared/data/fonts/NimbusRoman-Regular.otf target/cu2qu_glyphs.json
 //! python3 examples/cu2qu_font.py ../shared/data/fonts/NimbusRoman-Regular.otf target/cu2qu_all.json ALL
 //! cargo run --release --no-default-features --example font_compare [DATA_DIR]
 //! ```
 //!
-//! Prints, per tolerance (1, 0.1, 0.01 font units): the stored TrueType points of A–Z a–z 0–9
+//! Prints, per tolerance (1, 0.1, 0.01 font units): the stored points of the 962 cubics of
+//! `glyphs/segments.json`, each converted on its own as segment mode does (ours) beside cu2qu's
+//! (from `cu2qu_compare.py`'s JSON), each with its start point; the stored TrueType points of A–Z a–z 0–9
 //! (segment and contour mode, and contour mode with `--smooth`, ours; cu2qu's from its JSON; the
 //! source's), and for the whole font
 //! in segment mode at each tolerance the time per cubic segment on one core (rayon with one
@@ -21,7 +24,13 @@ use conica::app::font::convert::{
     ConvertOptions, Mode, convert_masters, convert_outlines, read_outlines,
 };
 use conica::app::font::{FontFile, Segment};
+use conica::geom::quadratic_run::{RunOptions, Target, end_tangents, minimal_run};
 use kurbo::{CubicBez, Point};
+
+// Its default path goes unused: the segments are read from the data folder given.
+#[allow(dead_code)]
+#[path = "common/glyphs.rs"]
+mod glyphs;
 
 const CHARS: &str = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
 
@@ -47,8 +56,60 @@ fn cu2qu(path: &str) -> Option<serde_json::Value> {
         .and_then(|t| serde_json::from_str(&t).ok())
 }
 
+/// Stored TrueType points of the segments of `glyphs/segments.json`, each converted on its
+/// own as segment mode converts a cubic (`minimal_run` with the cubic's own end tangents) and
+/// counted with its start point; beside cu2qu's from `target/cu2qu_splines.json`
+/// (`python3 examples/cu2qu_compare.py`), counted the same way.
+fn segments_table(data: &Path) -> anyhow::Result<()> {
+    let path = data.join("glyphs/segments.json");
+    let segs = glyphs::glyph_segments(&path.to_string_lossy())?;
+    let splines = cu2qu("target/cu2qu_splines.json");
+    println!(
+        "{} cubic segments of glyphs/segments.json, each with its start point:\n",
+        segs.len()
+    );
+    println!("| T | cu2qu | ours (segment mode per cubic) |");
+    println!("|---|---|---|");
+    for tol in [1.0, 0.1, 0.01] {
+        let mut ours = segs.len();
+        for b in &segs {
+            let p = b.points();
+            anyhow::ensure!(p.len() == 4, "a segment that is not a cubic");
+            let target = Target::new(vec![[p[0], p[1], p[2], p[3]]])?;
+            let tangents = end_tangents(&target)?;
+            let opts = RunOptions {
+                tight_report: false,
+                ..RunOptions::default()
+            };
+            ours += minimal_run(&target, tol, tangents, None, &opts)?
+                .run
+                .off
+                .len();
+        }
+        let key = format!("{tol:?}");
+        let theirs = splines.as_ref().and_then(|v| {
+            v[&key]["splines"].as_array().map(|a| {
+                a.iter()
+                    .map(|r| r.as_array().map_or(0, |r| r.len().saturating_sub(2)) + 1)
+                    .sum::<usize>()
+            })
+        });
+        println!(
+            "| {tol} | {} | {ours}{} |",
+            theirs.map_or("–".into(), |c| c.to_string()),
+            theirs.map_or(String::new(), |c| format!(
+                " ({:.3}×)",
+                ours as f64 / c as f64
+            ))
+        );
+    }
+    println!();
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let data = data_dir(std::env::args().nth(1));
+    segments_table(&data)?;
     let font = FontFile::open(&data.join("fonts/NimbusRoman-Regular.otf"))?;
     let glyph_cu2qu = cu2qu("target/cu2qu_glyphs.json");
     let all_cu2qu = cu2qu("target/cu2qu_all.json");
