@@ -499,11 +499,19 @@ fn cornered_path_doc() -> Document {
 }
 
 fn settle(h: &mut Harness<'static, EditorApp>) {
-    for _ in 0..200 {
+    // Until the background jobs are done, however long a loaded machine takes (a count of 200
+    // steps gave up under a load of 12 and left a polyline missing); a job that never finishes
+    // fails the test.
+    let t0 = std::time::Instant::now();
+    loop {
         h.run_steps(1);
         if !h.state().cache.pending() {
             break;
         }
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "background jobs never finished"
+        );
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }

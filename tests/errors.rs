@@ -358,6 +358,31 @@ fn no_run_certified_within_a_tolerance_below_rounding() {
 }
 
 #[test]
+fn a_tolerance_far_below_rounding_is_a_clear_error_not_an_overflow() {
+    // -t 1e-300 on an ordinary arc: the T^(-1/3) prediction of the point count (about 1e100)
+    // overflowed `2 * predicted` (a panic in debug builds); now it is capped at the most points
+    // a run may have, and the search ends with the no-run error.
+    use norad::PointType::{Curve, Line, OffCurve};
+    expect_font_error(
+        "tiny-tol",
+        &[
+            (0.0, 0.0, Line),
+            (100.0, 0.0, Line),
+            (160.0, 0.0, OffCurve),
+            (200.0, 40.0, OffCurve),
+            (200.0, 100.0, Curve),
+            (50.0, 80.0, Line),
+        ],
+        "1e-300",
+        &format!(
+            "glyph 'a', contour 0: no convergence: no run is certified within {:e} (the search \
+             gave up at its ceiling)",
+            1e-300
+        ),
+    );
+}
+
+#[test]
 fn a_project_path_segment_of_five_points_is_refused() {
     // A project file whose path's second segment has 5 control points (a quartic): paths hold
     // lines, quadratics and cubics only.

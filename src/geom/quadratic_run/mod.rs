@@ -276,8 +276,10 @@ pub fn minimal_run(
             None => {}
         }
     }
+    // At most MAX_OFF: a tolerance far below the estimate (1e-300) predicts more points than
+    // a usize holds (`2 * predicted` overflowed).
     let predicted = if estimate > tol {
-        (2.0 * (estimate / tol).cbrt()).ceil() as usize
+        (2.0 * (estimate / tol).cbrt()).ceil().min(MAX_OFF as f64) as usize
     } else {
         3
     };
