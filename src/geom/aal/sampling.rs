@@ -28,6 +28,7 @@ pub(super) struct BezPiece {
 /// Σ c_i B_{i,m}(u) from `cb[i] = c_i C(m, i)` by the Bernstein–Horner scheme: for u ≤ 1/2,
 /// (1 − u)^m Σ cb_i s^i with s = u / (1 − u); for u > 1/2 the mirrored sum in (1 − u)/u. All
 /// weights are positive, so it is as stable as de Casteljau at O(m) cost.
+#[inline]
 fn bernstein_horner(cb: &[f64], u: f64) -> f64 {
     let m = cb.len() - 1;
     if u <= 0.5 {
@@ -62,11 +63,13 @@ impl<'a, C: ParamCurve + ?Sized> Eval<'a, C> {
         }
     }
 
+    #[inline]
     fn piece(pieces: &[BezPiece], t: f64) -> &BezPiece {
         let i = pieces.partition_point(|p| p.t1 < t).min(pieces.len() - 1);
         &pieces[i]
     }
 
+    #[inline]
     pub(super) fn point(&self, t: f64) -> DVec2 {
         match self {
             Eval::Generic(c) => c.derivs(t, 0)[0],
@@ -78,6 +81,7 @@ impl<'a, C: ParamCurve + ?Sized> Eval<'a, C> {
     }
 
     /// f(t) and f'(t).
+    #[inline]
     pub(super) fn point_deriv(&self, t: f64) -> (DVec2, DVec2) {
         match self {
             Eval::Generic(c) => {
@@ -94,6 +98,7 @@ impl<'a, C: ParamCurve + ?Sized> Eval<'a, C> {
     }
 
     /// det(f'(t), f''(t)).
+    #[inline]
     pub(super) fn det12(&self, t: f64) -> f64 {
         match self {
             Eval::Generic(c) => {
