@@ -358,6 +358,62 @@ fn no_run_certified_within_a_tolerance_below_rounding() {
 }
 
 #[test]
+fn compatible_g2_masters_without_a_common_count_are_named() {
+    // Two masters of one glyph, --compatible --smooth at T = 1e-6 (found by a random search
+    // over master pairs; the counts below measured with quadratic_run's minimal_run and
+    // run_with_count as convert.rs calls them). Master A's cubic is exactly a parabola (control
+    // point (150, 120) degree-elevated); master B runs almost straight past its end (to
+    // x ≈ 400) and folds back to it (end tangent reversed), so no run is certified on its whole
+    // segment and both are halved. At the last halving (depth 8, the 1/256 piece RLLRRRLL next
+    // to the fold) A's piece is certified with 1 off-curve point, B's with 4; but A's piece has
+    // no G2 run at any count 4..19 (the G2 fit returns none) and B's G2 runs at 5..19 are
+    // beyond T: no common count in the 16 tried.
+    use norad::PointType::{Curve, Line, OffCurve};
+    let master = |tag: &str, p1: (f64, f64), p2: (f64, f64)| {
+        one_glyph_ufo(
+            tag,
+            &[
+                (0.0, 0.0, Line),
+                (p1.0, p1.1, OffCurve),
+                (p2.0, p2.1, OffCurve),
+                (300.0, 0.0, Curve),
+                (150.0, -400.0, Line),
+            ],
+        )
+    };
+    let (dir_a, in_a, out_a) = master("common-a", (100.0, 80.0), (200.0, 80.0));
+    let (dir_b, in_b, out_b) = master(
+        "common-b",
+        (459.775_939_726_797_7, 0.000_155_035_487_342_841_3),
+        (368.242_417_184_004_7, 0.000_464_853_505_799_707_9),
+    );
+    let path = |p: &std::path::Path| p.to_str().expect("utf-8 path").to_string();
+    let args = [
+        "font-quadratic".to_string(),
+        path(&in_a),
+        path(&out_a),
+        path(&in_b),
+        path(&out_b),
+        "--compatible".to_string(),
+        "--smooth".to_string(),
+        "-t".to_string(),
+        "1e-6".to_string(),
+    ];
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    expect(
+        &args,
+        &format!(
+            "glyph 'a', contour 0: no convergence: no common count certifies every master within \
+             {:e}",
+            1e-6
+        ),
+    );
+    assert!(!out_a.exists() && !out_b.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir_a);
+    let _ = std::fs::remove_dir_all(&dir_b);
+}
+
+#[test]
 fn a_project_path_segment_of_five_points_is_refused() {
     // A project file whose path's second segment has 5 control points (a quartic): paths hold
     // lines, quadratics and cubics only.
