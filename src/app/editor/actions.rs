@@ -7,7 +7,10 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::EditorApp;
 use super::commands::Command;
+use super::editing::DocState;
 use super::nodes::{NodeKind, Role, Topology, set_kind_commands};
+use super::selection::Selection;
+use crate::app::document::Document;
 use crate::geom::AnyCurve;
 use crate::geom::affine_map::Flip;
 
@@ -173,16 +176,22 @@ impl Action {
 
     /// Whether the action can run now (greyed out in the menus otherwise).
     pub fn enabled(self, app: &EditorApp) -> bool {
+        self.enabled_in(&app.document, &app.selection)
+    }
+
+    /// Whether the action applies to this document and selection (all it reads: the Edit menu
+    /// borrows no more).
+    pub fn enabled_in(self, doc: &DocState, sel: &Selection) -> bool {
         match self {
-            Action::Undo => app.document.history().undo_len() > 0,
-            Action::Redo => app.document.history().redo_len() > 0,
-            Action::SelectAll => !app.document.doc().curves.is_empty(),
-            Action::Deselect | Action::Delete => !app.selection.is_empty(),
+            Action::Undo => doc.history().undo_len() > 0,
+            Action::Redo => doc.history().redo_len() > 0,
+            Action::SelectAll => !doc.doc().curves.is_empty(),
+            Action::Deselect | Action::Delete => !sel.is_empty(),
             Action::NodeCorner | Action::NodeSmooth | Action::NodeSymmetric => {
-                !app.selected_anchors().is_empty()
+                !selected_anchors(doc.doc(), sel).is_empty()
             }
             Action::ToggleSnap | Action::Transform => true,
-            Action::Copy | Action::Cut | Action::Duplicate => !app.selection.is_empty(),
+            Action::Copy | Action::Cut | Action::Duplicate => !sel.is_empty(),
             // The system clipboard may hold text from another program.
             Action::Paste => true,
             Action::SplitAtCorners
@@ -191,11 +200,13 @@ impl Action {
             | Action::Rotate90
             | Action::RotateMinus90
             | Action::FlipHorizontal
-            | Action::FlipVertical => !app.target_curves().is_empty(),
+            | Action::FlipVertical => {
+                !super::path_actions::target_curves(doc.doc(), sel).is_empty()
+            }
             Action::SplitAtNode
             | Action::InsertNode
             | Action::SegmentToCurve
-            | Action::SegmentToLine => !app.selected_anchors().is_empty(),
+            | Action::SegmentToLine => !selected_anchors(doc.doc(), sel).is_empty(),
         }
     }
 }
@@ -243,32 +254,7 @@ impl EditorApp {
     /// The path anchors the selection names, by curve: its anchor points, the anchors of its
     /// handles, every anchor of a path selected whole.
     pub fn selected_anchors(&self) -> Vec<(usize, Vec<usize>)> {
-        let doc = self.document.doc();
-        let mut out = Vec::new();
-        for ci in self.selection.touched() {
-            let Some(AnyCurve::Path { path }) = doc.curves.get(ci).map(|it| &it.curve) else {
-                continue;
-            };
-            let topo = Topology::of(path);
-            let mut ks: Vec<usize> = if self.selection.has_curve(ci) {
-                (0..topo.anchors.len()).collect()
-            } else {
-                self.selection
-                    .points_of(ci)
-                    .into_iter()
-                    .filter_map(|i| match topo.role(i) {
-                        Role::Anchor(k) | Role::Handle { anchor: k, .. } => Some(k),
-                        Role::Free => None,
-                    })
-                    .collect()
-            };
-            ks.sort_unstable();
-            ks.dedup();
-            if !ks.is_empty() {
-                out.push((ci, ks));
-            }
-        }
-        out
+        selected_anchors(self.document.doc(), &self.selection)
     }
 
     /// Makes the selected path nodes `kind` (smooth and symmetric align their handles), one
@@ -457,4 +443,32 @@ impl EditorApp {
             self.run(a);
         }
     }
+}
+
+/// The path anchors `sel` names in `doc`, by curve ([`EditorApp::selected_anchors`]).
+pub fn selected_anchors(doc: &Document, sel: &Selection) -> Vec<(usize, Vec<usize>)> {
+    let mut out = Vec::new();
+    for ci in sel.touched() {
+        let Some(AnyCurve::Path { path }) = doc.curves.get(ci).map(|it| &it.curve) else {
+            continue;
+        };
+        let topo = Topology::of(path);
+        let mut ks: Vec<usize> = if sel.has_curve(ci) {
+            (0..topo.anchors.len()).collect()
+        } else {
+            sel.points_of(ci)
+                .into_iter()
+                .filter_map(|i| match topo.role(i) {
+                    Role::Anchor(k) | Role::Handle { anchor: k, .. } => Some(k),
+                    Role::Free => None,
+                })
+                .collect()
+        };
+        ks.sort_unstable();
+        ks.dedup();
+        if !ks.is_empty() {
+            out.push((ci, ks));
+        }
+    }
+    out
 }

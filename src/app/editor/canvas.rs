@@ -357,7 +357,7 @@ impl EditorApp {
             ui.close();
         }
         for a in items {
-            if let Some(a) = super::panels::action_button(self, ui, a) {
+            if let Some(a) = super::panels::action_button(&self.document, &self.selection, ui, a) {
                 self.run(a);
                 ui.close();
             }

@@ -473,7 +473,21 @@ impl EditorApp {
         self.update_cache(ctx.pixels_per_point());
 
         self.hover.plot_link = self.hover.link.take();
-        egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
+        let canvas = self.view.last.map(|xf| xf.rect);
+        let menu = egui::Panel::top("conica-menu")
+            .show(ui, |ui| {
+                panels::menu_bar(
+                    &mut self.settings,
+                    &self.document,
+                    &self.selection,
+                    canvas,
+                    ui,
+                )
+            })
+            .inner;
+        if let Some(intent) = menu {
+            self.apply_menu(intent);
+        }
         let status_view = panels::StatusView::of(self);
         egui::Panel::bottom("conica-status").show(ui, |ui| {
             panels::status_bar(ui, &status_view, &mut self.status)

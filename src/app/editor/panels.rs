@@ -2,14 +2,16 @@
 //! controls, read-outs), status bar, plot panel and the shortcut help. Panels only read the
 //! document; every change they make is a command.
 
-use super::EditorApp;
 use super::actions::Action;
 use super::commands::{Command, EditKind};
+use super::editing::DocState;
 use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
+use super::selection::Selection;
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::select::with_point_after;
 use super::tools::{Edit, ToolKind};
+use super::{EditorApp, Settings};
 use crate::app::document::FitKind;
 use crate::geom::AnyCurve;
 use crate::geom::conic_spline::ArcType;
@@ -51,48 +53,91 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("F1 or ?", "This help"),
 ];
 
-/// The menu bar.
-pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// What the menu bar asks of the editor: the commands that need more than the settings it
+/// edits in place ([`EditorApp::apply_menu`] carries them out).
+#[derive(Debug, Clone, PartialEq)]
+pub enum MenuIntent {
+    /// New, open (a recent file), the default document, quit: after asking about unsaved changes.
+    Request(Discarding),
+    /// A file dialog.
+    Dialog(Purpose),
+    /// Save to the project file (or ask where).
+    Save,
+    /// Frame the content in the canvas rectangle.
+    FitToContent(egui::Rect),
+    /// The shortcut help.
+    ShowHelp,
+    /// An Edit menu command.
+    Run(Action),
+}
+
+impl EditorApp {
+    /// Carries out what the menu bar asked.
+    pub fn apply_menu(&mut self, intent: MenuIntent) {
+        match intent {
+            MenuIntent::Request(d) => self.request(d),
+            MenuIntent::Dialog(p) => self.open_dialog(p),
+            MenuIntent::Save => {
+                self.save();
+            }
+            MenuIntent::FitToContent(rect) => self.fit_to_content(rect),
+            MenuIntent::ShowHelp => self.show_help = true,
+            MenuIntent::Run(a) => self.run(a),
+        }
+    }
+}
+
+/// The menu bar. It edits the settings in place and reads the document and selection (for the
+/// Edit menu); `canvas` is the canvas rectangle of the last frame (for Fit to content). What it
+/// asks beyond that it returns.
+pub fn menu_bar(
+    settings: &mut Settings,
+    doc: &DocState,
+    sel: &Selection,
+    canvas: Option<egui::Rect>,
+    ui: &mut egui::Ui,
+) -> Option<MenuIntent> {
+    let mut out = None;
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             if ui.button("New (Ctrl+N)").clicked() {
-                app.request(Discarding::New);
+                out = Some(MenuIntent::Request(Discarding::New));
                 ui.close();
             }
             if ui.button("Open… (Ctrl+O)").clicked() {
-                app.open_dialog(Purpose::Open);
+                out = Some(MenuIntent::Dialog(Purpose::Open));
                 ui.close();
             }
             ui.menu_button("Open recent", |ui| {
-                if app.settings.recent.is_empty() {
+                if settings.recent.is_empty() {
                     ui.label("(none)");
                 }
                 let mut pick = None;
-                for p in &app.settings.recent {
+                for p in &settings.recent {
                     if ui.button(p.display().to_string()).clicked() {
                         pick = Some(p.clone());
                     }
                 }
                 if let Some(p) = pick {
-                    app.request(Discarding::Open(p));
+                    out = Some(MenuIntent::Request(Discarding::Open(p)));
                     ui.close();
                 }
             });
             if ui.button("Default document").clicked() {
-                app.request(Discarding::Default);
+                out = Some(MenuIntent::Request(Discarding::Default));
                 ui.close();
             }
             ui.separator();
             if ui.button("Save (Ctrl+S)").clicked() {
-                app.save();
+                out = Some(MenuIntent::Save);
                 ui.close();
             }
             if ui.button("Save as… (Ctrl+Shift+S)").clicked() {
-                app.open_dialog(Purpose::SaveAs);
+                out = Some(MenuIntent::Dialog(Purpose::SaveAs));
                 ui.close();
             }
             ui.checkbox(
-                &mut app.settings.exact_arcs,
+                &mut settings.exact_arcs,
                 "SVG arcs stay exact (formula curves), not cubics",
             );
             for (label, purpose) in [
@@ -103,63 +148,78 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ("Export canvas as PNG…", Purpose::ExportPng),
             ] {
                 if ui.button(label).clicked() {
-                    app.open_dialog(purpose);
+                    out = Some(MenuIntent::Dialog(purpose));
                     ui.close();
                 }
             }
             ui.separator();
             if ui.button("Quit").clicked() {
-                app.request(Discarding::Quit);
+                out = Some(MenuIntent::Request(Discarding::Quit));
                 ui.close();
             }
         });
-        ui.menu_button("Edit", |ui| edit_menu(app, ui));
+        ui.menu_button("Edit", |ui| {
+            if let Some(a) = edit_menu(doc, sel, ui) {
+                out = Some(MenuIntent::Run(a));
+            }
+        });
         ui.menu_button("View", |ui| {
-            ui.checkbox(&mut app.settings.show_side_panel, "Side panel");
-            ui.checkbox(&mut app.settings.show_plots, "Plots");
+            ui.checkbox(&mut settings.show_side_panel, "Side panel");
+            ui.checkbox(&mut settings.show_plots, "Plots");
             ui.checkbox(
-                &mut app.settings.show_frame_time,
+                &mut settings.show_frame_time,
                 "Frame time in the status bar",
             );
             ui.separator();
-            ui.radio_value(&mut app.settings.theme, ThemeKind::Dark, "Dark theme");
-            ui.radio_value(&mut app.settings.theme, ThemeKind::Light, "Light theme");
+            ui.radio_value(&mut settings.theme, ThemeKind::Dark, "Dark theme");
+            ui.radio_value(&mut settings.theme, ThemeKind::Light, "Light theme");
             ui.separator();
             if ui.button("Fit to content (F)").clicked()
-                && let Some(xf) = app.view.last
+                && let Some(rect) = canvas
             {
-                app.fit_to_content(xf.rect);
+                out = Some(MenuIntent::FitToContent(rect));
                 ui.close();
             }
         });
         ui.menu_button("Help", |ui| {
             if ui.button("Keyboard shortcuts (F1)").clicked() {
-                app.show_help = true;
+                out = Some(MenuIntent::ShowHelp);
                 ui.close();
             }
         });
     });
+    out
 }
 
-/// The Edit menu: every [`Action`] with its shortcut (greyed out where it does not apply).
-pub fn edit_menu(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// The Edit menu: every [`Action`] with its shortcut (greyed out where it does not apply);
+/// the one clicked, for the caller to run.
+pub fn edit_menu(doc: &DocState, sel: &Selection, ui: &mut egui::Ui) -> Option<Action> {
+    let mut clicked = None;
     for a in Action::ALL {
-        if let Some(a) = action_button(app, ui, a) {
-            app.run(a);
+        if let Some(a) = action_button(doc, sel, ui, a) {
+            clicked = Some(a);
             ui.close();
         }
     }
+    clicked
 }
 
 /// A menu button for `a` with its shortcut; `Some(a)` when clicked.
-pub fn action_button(app: &EditorApp, ui: &mut egui::Ui, a: Action) -> Option<Action> {
-    let label = match (a, app.history().undo_label()) {
+pub fn action_button(
+    doc: &DocState,
+    sel: &Selection,
+    ui: &mut egui::Ui,
+    a: Action,
+) -> Option<Action> {
+    let label = match (a, doc.history().undo_label()) {
         (Action::Undo, Some(l)) => format!("Undo {l}"),
         _ => a.label().to_string(),
     };
     let sc = ui.ctx().format_shortcut(&a.shortcut());
     let b = egui::Button::new(label).shortcut_text(sc);
-    ui.add_enabled(a.enabled(app), b).clicked().then_some(a)
+    ui.add_enabled(a.enabled_in(doc, sel), b)
+        .clicked()
+        .then_some(a)
 }
 
 /// What the status bar shows (it borrows nothing else of the editor).

@@ -7,7 +7,8 @@ use glam::{DAffine2, DMat2, DVec2};
 
 use super::EditorApp;
 use super::commands::Command;
-use crate::app::document::CurveItem;
+use super::selection::Selection;
+use crate::app::document::{CurveItem, Document};
 use crate::geom::affine_map::{self, Flip};
 use crate::geom::path::{JointTolerances, Path};
 use crate::geom::path_edit::{self, JoinMode, PathEnd};
@@ -84,19 +85,23 @@ pub fn matrix(m: [f64; 4]) -> DMat2 {
     DMat2::from_cols(DVec2::new(m[0], m[2]), DVec2::new(m[1], m[3]))
 }
 
+/// The curves of `doc` the path operations and transforms act on ([`EditorApp::target_curves`]).
+pub fn target_curves(doc: &Document, sel: &Selection) -> Vec<usize> {
+    let t = sel.touched();
+    if !t.is_empty() {
+        return t;
+    }
+    sel.focus
+        .filter(|&f| f < doc.curves.len())
+        .into_iter()
+        .collect()
+}
+
 impl EditorApp {
     /// The curves the path operations and transforms act on: those with anything selected, else
     /// the curve in focus.
     pub fn target_curves(&self) -> Vec<usize> {
-        let t = self.selection.touched();
-        if !t.is_empty() {
-            return t;
-        }
-        self.selection
-            .focus
-            .filter(|&f| f < self.document.doc().curves.len())
-            .into_iter()
-            .collect()
+        target_curves(self.document.doc(), &self.selection)
     }
 
     fn items_of(&self, curves: &[usize]) -> Vec<CurveItem> {
