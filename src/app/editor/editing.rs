@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use super::commands::{Command, CommandError, EditKind, History};
+use super::selection::Selection;
 use super::tools::Edit;
 use crate::app::document::Document;
 
@@ -100,5 +101,42 @@ impl DocState {
     /// Splits the state into the document (read only) and the gesture key source.
     pub fn parts(&mut self) -> (&Document, &mut u64) {
         (&self.doc, &mut self.next_gesture)
+    }
+}
+
+/// The borrows a panel that edits the curves needs: the document with its history, the
+/// selection (kept valid after every edit) and the status line (where a refused command shows).
+/// [`super::EditorApp::apply`] is this, on the app's own parts.
+#[derive(Debug)]
+pub struct Editing<'a> {
+    /// The document and its history.
+    pub doc: &'a mut DocState,
+    /// The selection.
+    pub selection: &'a mut Selection,
+    /// The status bar's message.
+    pub status: &'a mut Option<String>,
+}
+
+impl Editing<'_> {
+    /// Applies one edit through the history; a refused command shows in the status bar.
+    pub fn apply(&mut self, e: Edit) {
+        if let Err(err) = self.doc.apply(e) {
+            *self.status = Some(err.to_string());
+        }
+        self.selection.clamp(self.doc.doc());
+    }
+
+    /// Applies several commands as one undo step (all or nothing; a refusal shows in the
+    /// status bar and leaves the document as it was). True when applied.
+    pub fn apply_all(&mut self, commands: Vec<Command>, label: &str) -> bool {
+        let r = self.doc.apply_all(commands, label);
+        self.selection.clamp(self.doc.doc());
+        match r {
+            Ok(()) => true,
+            Err(e) => {
+                *self.status = Some(e.to_string());
+                false
+            }
+        }
     }
 }

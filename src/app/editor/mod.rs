@@ -313,10 +313,17 @@ impl EditorApp {
 
     /// Applies one edit through the history; a refused command shows in the status bar.
     pub fn apply(&mut self, e: Edit) {
-        if let Err(err) = self.document.apply(e) {
-            self.status = Some(err.to_string());
+        self.editing().apply(e);
+    }
+
+    /// The document, the selection and the status line, borrowed together for a panel that
+    /// edits the curves.
+    pub fn editing(&mut self) -> editing::Editing<'_> {
+        editing::Editing {
+            doc: &mut self.document,
+            selection: &mut self.selection,
+            status: &mut self.status,
         }
-        self.clamp_selection();
     }
 
     /// Applies a command as its own undo step.
@@ -331,15 +338,7 @@ impl EditorApp {
     /// Applies several commands as one undo step (all or nothing; a refusal shows in the
     /// status bar and leaves the document as it was). True when applied.
     pub fn apply_all(&mut self, commands: Vec<Command>, label: &str) -> bool {
-        let r = self.document.apply_all(commands, label);
-        self.clamp_selection();
-        match r {
-            Ok(()) => true,
-            Err(e) => {
-                self.status = Some(e.to_string());
-                false
-            }
-        }
+        self.editing().apply_all(commands, label)
     }
 
     fn clamp_selection(&mut self) {

@@ -4,15 +4,16 @@
 
 use super::actions::Action;
 use super::commands::{Command, EditKind};
-use super::editing::DocState;
+use super::editing::{DocState, Editing};
 use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
 use super::selection::Selection;
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
+use super::tools::pencil::PencilTool;
 use super::tools::select::with_point_after;
 use super::tools::{Edit, ToolKind};
 use super::{EditorApp, Settings};
-use crate::app::document::FitKind;
+use crate::app::document::{Document, FitKind};
 use crate::geom::AnyCurve;
 use crate::geom::conic_spline::ArcType;
 
@@ -352,11 +353,12 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     });
     if app.tools.active == ToolKind::Pencil {
-        pencil_options(app, ui);
+        pencil_options(&mut app.tools.pencil, app.document.doc(), ui);
     }
-    curve_list(app, ui);
-    selection_tools(app, ui);
-    point_editor(app, ui);
+    curve_list(&mut app.editing(), ui);
+    selection_tools(&mut app.editing(), ui);
+    let zoom = app.view.zoom();
+    point_editor(&mut app.editing(), zoom, ui);
     ui.checkbox(&mut app.settings.snap, "Snap to grid and points (Shift+G)");
     ui.separator();
     overlays(app, ui);
@@ -372,10 +374,10 @@ type PointMove = (usize, glam::DVec2, glam::DVec2);
 
 /// x, y of the selected point, or of the centre of several (editing moves them all by the
 /// difference): one undo step per edit, a drag of the number one step per drag.
-fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let doc = app.document.doc();
+fn point_editor(ed: &mut Editing, zoom: f64, ui: &mut egui::Ui) {
+    let doc = ed.doc.doc();
     let mut pts: Vec<(usize, usize, glam::DVec2)> = Vec::new();
-    for (ci, idx) in app.selection.moved_points(doc) {
+    for (ci, idx) in ed.selection.moved_points(doc) {
         let cps = doc.curves[ci].curve.control_points();
         pts.extend(
             idx.into_iter()
@@ -400,16 +402,12 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
         for (v, name) in [(&mut x, "x:"), (&mut y, "y:")] {
             let l = ui.label(name);
             let r = ui
-                .add(
-                    egui::DragValue::new(v)
-                        .speed(1.0 / app.view.zoom())
-                        .max_decimals(12),
-                )
+                .add(egui::DragValue::new(v).speed(1.0 / zoom).max_decimals(12))
                 .labelled_by(l.id);
             changed |= r.changed();
             dragging |= r.dragged();
             if r.drag_stopped() {
-                app.document.history_mut().end_gesture();
+                ed.doc.history_mut().end_gesture();
             }
         }
     });
@@ -433,16 +431,16 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
             None => by_curve.push((ci, vec![(i, p, to)])),
         }
     }
-    let doc = app.document.doc();
+    let doc = ed.doc.doc();
     let cmds: Vec<Command> = by_curve
         .into_iter()
         .filter_map(|(ci, moves)| Command::moving(&doc.curves.get(ci)?.curve, ci, moves))
         .collect();
     if kind == EditKind::Discrete {
-        app.apply_all(cmds, "Move points (numeric)");
+        ed.apply_all(cmds, "Move points (numeric)");
     } else {
         for command in cmds {
-            app.apply(Edit {
+            ed.apply(Edit {
                 command,
                 kind,
                 label: "Move points (numeric)",
@@ -451,9 +449,9 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
 }
 
-fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn pencil_options(pencil: &mut PencilTool, doc: &Document, ui: &mut egui::Ui) {
     use super::tools::pencil::PencilOutput;
-    let o = &mut app.tools.pencil.options;
+    let o = &mut pencil.options;
     ui.horizontal_wrapped(|ui| {
         ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
         ui.radio_value(
@@ -476,30 +474,30 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("accuracy (px)"),
     );
     ui.horizontal(|ui| {
-        if app.tools.pencil.fitting() {
+        if pencil.fitting() {
             ui.spinner();
             ui.label("fitting the stroke…");
-        } else if let Some(k) = &app.tools.pencil.kept {
+        } else if let Some(k) = &pencil.kept {
             ui.label(format!("last: {} control points", k.control_points));
         }
-        let can = app.tools.pencil.kept.is_some() && !app.tools.pencil.fitting();
+        let can = pencil.kept.is_some() && !pencil.fitting();
         if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked() {
             // On a background thread; the canvas pass adds the edit when it is done.
-            app.tools.pencil.refit(app.document.doc());
+            pencil.refit(doc);
         }
     });
-    if let Some(e) = &app.tools.pencil.error {
+    if let Some(e) = &pencil.error {
         let t = super::messages::displayable(ui.ctx(), e).into_owned();
         ui.colored_label(ui.visuals().warn_fg_color, t);
     }
 }
 
-fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn curve_list(ed: &mut Editing, ui: &mut egui::Ui) {
     ui.separator();
     ui.heading("Curves");
     let mut edits = Vec::new();
     let mut select = None;
-    for (i, it) in app.document.doc().curves.iter().enumerate() {
+    for (i, it) in ed.doc.doc().curves.iter().enumerate() {
         ui.horizontal(|ui| {
             let mut vis = it.visible;
             if ui
@@ -516,7 +514,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
                     label: "Show/hide curve",
                 });
             }
-            let sel = app.selection.focus == Some(i);
+            let sel = ed.selection.focus == Some(i);
             let id = ui.scope_id().with(("curve-name", i));
             let mut name = ui
                 .data(|d| d.get_temp::<String>(id))
@@ -566,18 +564,18 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if let Some(i) = select {
-        app.selection.select_curve(i, false);
+        ed.selection.select_curve(i, false);
     }
     for e in edits {
-        app.apply(e);
+        ed.apply(e);
     }
 }
 
-fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.focus else {
+fn selection_tools(ed: &mut Editing, ui: &mut egui::Ui) {
+    let Some(ci) = ed.selection.focus else {
         return;
     };
-    let Some(item) = app.document.doc().curves.get(ci) else {
+    let Some(item) = ed.doc.doc().curves.get(ci) else {
         return;
     };
     let AnyCurve::Bezier { bezier } = &item.curve else {
@@ -591,7 +589,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut edit = None;
     ui.horizontal(|ui| {
         ui.label(format!("degree {}", bezier.degree()));
-        let after = app.selection.points_of(ci).into_iter().max();
+        let after = ed.selection.points_of(ci).into_iter().max();
         let can_insert = after.and_then(|i| with_point_after(bezier, i));
         if (ui
             .add_enabled(can_insert.is_some(), egui::Button::new("Insert point"))
@@ -614,7 +612,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     if let Some((nb, label)) = edit {
         let before = item.curve.clone();
-        app.apply(Edit {
+        ed.apply(Edit {
             command: Command::SetCurve {
                 curve: ci,
                 before,
