@@ -534,7 +534,7 @@ impl EditorApp {
             self.apply(e);
             self.selection.select_curve(idx, false);
         }
-        panels::help_window(self, &ctx);
+        panels::help_window(&mut self.show_help, &ctx);
         self.transform_window(&ctx);
         if let Some(t) = self.pending_copy.take() {
             ctx.copy_text(t);

@@ -1,9 +1,12 @@
 //! Menu bar, side panel (tools, curve list, overlays with their legend colours, polyline and fit
 //! controls, read-outs), status bar, plot panel and the shortcut help. Panels only read the
-//! document; every change they make is a command.
+//! document; every change they make is a command. Each panel borrows only the parts of the
+//! editor it uses; what needs the whole app (a file dialog, a split at corners) it returns as a
+//! value the caller applies ([`MenuIntent`], `PanelOut`).
 
 use super::actions::Action;
 use super::commands::{Command, EditKind};
+use super::derived::DerivedCache;
 use super::editing::{DocState, Editing};
 use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
@@ -11,7 +14,7 @@ use super::selection::Selection;
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
 use super::tools::pencil::PencilTool;
 use super::tools::select::with_point_after;
-use super::tools::{Edit, ToolKind};
+use super::tools::{Edit, ToolKind, Tools};
 use super::{EditorApp, Settings};
 use crate::app::document::{Document, FitKind};
 use crate::geom::AnyCurve;
@@ -331,27 +334,11 @@ fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
     p.rect_filled(r.rect.shrink(2.0), 2.0, c);
 }
 
-/// The side panel.
+/// The side panel: it hands each part only the borrows that part needs (the parts that edit
+/// the curves get an [`Editing`]; the settings panels the document; the read-outs shared
+/// borrows) and carries out what they return ([`PanelOut`]).
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
-    ui.heading("Tools");
-    ui.horizontal_wrapped(|ui| {
-        for t in [
-            ToolKind::Select,
-            ToolKind::Bezier,
-            ToolKind::Pen,
-            ToolKind::Pencil,
-        ] {
-            if ui
-                .selectable_label(app.tools.active == t, t.label())
-                .clicked()
-            {
-                app.set_tool(t);
-            }
-        }
-        if ui.button("Formula…").clicked() {
-            app.tools.formula.open = true;
-        }
-    });
+    tool_picker(&mut app.tools, ui);
     if app.tools.active == ToolKind::Pencil {
         pencil_options(&mut app.tools.pencil, app.document.doc(), ui);
     }
@@ -361,12 +348,91 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     point_editor(&mut app.editing(), zoom, ui);
     ui.checkbox(&mut app.settings.snap, "Snap to grid and points (Shift+G)");
     ui.separator();
-    overlays(app, ui);
+    let out = overlays(&mut app.document, app.settings.theme, ui);
+    app.take_panel_out(out);
     ui.separator();
-    polyline_controls(app, ui);
+    let out = polyline_controls(&mut app.document, app.selection.focus, &app.cache, ui);
+    app.take_panel_out(out);
     ui.separator();
-    fit_controls(app, ui);
-    readouts(app, ui);
+    let out = fit_controls(&mut app.document, app.selection.focus, &app.cache, ui);
+    app.take_panel_out(out);
+    let out = readouts(
+        Readouts {
+            doc: app.document.doc(),
+            selection: &app.selection,
+            cache: &app.cache,
+            hover: &app.hover,
+        },
+        ui,
+    );
+    app.take_panel_out(out);
+}
+
+/// What a side-panel part asks of the editor after it ran, beyond what it did through its
+/// borrows ([`EditorApp::take_panel_out`] carries it out, in field order).
+#[derive(Debug, Default)]
+#[must_use]
+struct PanelOut {
+    /// A message for the status bar (a refused command, a re-fit that failed).
+    status: Option<String>,
+    /// An edit to apply through [`EditorApp::apply`].
+    edit: Option<Edit>,
+    /// Split this curve at its corners (one undo step; needs the whole app:
+    /// [`EditorApp::split_at_corners_of`]).
+    split_at_corners: Option<usize>,
+}
+
+impl PanelOut {
+    /// Notes a refused command (as [`EditorApp::apply`] shows it).
+    fn refused(&mut self, r: Result<(), super::commands::CommandError>) {
+        if let Err(e) = r {
+            self.status = Some(e.to_string());
+        }
+    }
+}
+
+impl EditorApp {
+    fn take_panel_out(&mut self, out: PanelOut) {
+        if let Some(s) = out.status {
+            self.status = Some(s);
+        }
+        if let Some(e) = out.edit {
+            self.apply(e);
+        }
+        if let Some(c) = out.split_at_corners {
+            self.split_at_corners_of(vec![c]);
+        }
+    }
+}
+
+/// What the read-outs read (they change nothing themselves).
+#[derive(Debug, Clone, Copy)]
+struct Readouts<'a> {
+    doc: &'a Document,
+    selection: &'a Selection,
+    cache: &'a DerivedCache,
+    hover: &'a super::Hover,
+}
+
+/// The tool buttons (and the formula window's).
+fn tool_picker(tools: &mut Tools, ui: &mut egui::Ui) {
+    ui.heading("Tools");
+    ui.horizontal_wrapped(|ui| {
+        for t in [
+            ToolKind::Select,
+            ToolKind::Bezier,
+            ToolKind::Pen,
+            ToolKind::Pencil,
+        ] {
+            if ui.selectable_label(tools.active == t, t.label()).clicked() {
+                // As EditorApp::set_tool: an unfinished curve or stroke is dropped.
+                tools.set(t);
+            }
+        }
+        if ui.button("Formula…").clicked() {
+            tools.formula.open = true;
+        }
+    });
 }
 
 /// A point move: index, from, to.
@@ -624,10 +690,11 @@ fn selection_tools(ed: &mut Editing, ui: &mut egui::Ui) {
     }
 }
 
-fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn overlays(doc: &mut DocState, theme: ThemeKind, ui: &mut egui::Ui) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Overlays");
-    let pal = Palette::of(app.settings.theme);
-    let before = app.document.doc().overlays.clone();
+    let pal = Palette::of(theme);
+    let before = doc.doc().overlays.clone();
     let mut o = before.clone();
     let mut gesture = None;
     let mut stopped = false;
@@ -700,23 +767,30 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if o != before {
         let kind = gesture.map_or(EditKind::Discrete, EditKind::Gesture);
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetOverlays {
                 before: Box::new(before),
                 after: Box::new(o),
             },
             kind,
             label: "Change overlays",
-        });
+        }));
     }
     if stopped {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
+    out
 }
 
-fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn polyline_controls(
+    doc: &mut DocState,
+    focus: Option<usize>,
+    cache: &DerivedCache,
+    ui: &mut egui::Ui,
+) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Polyline parameters");
-    let before = app.document.doc().polyline.clone();
+    let before = doc.doc().polyline.clone();
     let mut p = before.clone();
     let mut dragging = false;
     let r1 = ui.add(
@@ -755,7 +829,7 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         dragging |= r.dragged();
     }
     let mut split = false;
-    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = focus.and_then(|c| cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
             let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
@@ -788,23 +862,30 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         } else {
             EditKind::Discrete
         };
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetPolyline { before, after: p },
             kind,
             label: "Polyline settings",
-        });
+        }));
     }
     if r1.drag_stopped() || r2.drag_stopped() || r3.drag_stopped() || r4.drag_stopped() {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
-    if split && let Some(f) = app.selection.focus {
-        app.split_at_corners_of(vec![f]);
+    if split {
+        out.split_at_corners = focus;
     }
+    out
 }
 
-fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn fit_controls(
+    doc: &mut DocState,
+    focus: Option<usize>,
+    cache: &DerivedCache,
+    ui: &mut egui::Ui,
+) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Spline fit");
-    let before = app.document.doc().fit.clone();
+    let before = doc.doc().fit.clone();
     let mut f = before.clone();
     ui.horizontal(|ui| {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
@@ -818,7 +899,7 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("ε"),
     );
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
-    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = focus.and_then(|c| cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
             let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {t}"));
@@ -832,9 +913,9 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             if e.fit.pending() {
                 ui.small("recomputing…");
             }
-        } else if app.document.doc().overlays.fit && e.fit.pending() {
+        } else if doc.doc().overlays.fit && e.fit.pending() {
             ui.small("computing the fit…");
-        } else if !app.document.doc().overlays.fit {
+        } else if !doc.doc().overlays.fit {
             ui.small("Switch the fit overlay on to compute it.");
         }
     }
@@ -844,37 +925,43 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         } else {
             EditKind::Discrete
         };
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetFit { before, after: f },
             kind,
             label: "Fit settings",
-        });
+        }));
     }
     if r.drag_stopped() {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
+    out
 }
 
-fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.focus else {
-        return;
+fn readouts(r: Readouts, ui: &mut egui::Ui) -> PanelOut {
+    let mut out = PanelOut::default();
+    let Readouts {
+        doc,
+        selection,
+        cache,
+        hover,
+    } = r;
+    let Some(ci) = selection.focus else {
+        return out;
     };
     ui.separator();
     // The read-outs name the curve they show (the focus: the last curve clicked).
-    let name = app
-        .document
-        .doc()
+    let name = doc
         .curves
         .get(ci)
         .map(|it| it.name.clone())
         .unwrap_or_default();
     ui.heading(format!("Read-outs: {name}"));
-    let n_sel = app.selection.touched().len();
+    let n_sel = selection.touched().len();
     if n_sel > 1 {
         ui.label(format!("({n_sel} curves selected; this one shown)"));
     }
     let mut restore = None;
-    if let Some(item) = app.document.doc().curves.get(ci)
+    if let Some(item) = doc.curves.get(ci)
         && let AnyCurve::BSpline { bspline } = &item.curve
     {
         let broken = super::scene::broken_joints(bspline);
@@ -913,13 +1000,13 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             if ui.button("Restore AAL (re-fit)").clicked() {
                 match super::tools::pencil::restore_aal(bspline) {
                     Ok(nb) => restore = Some((item.curve.clone(), nb)),
-                    Err(e) => app.status = Some(format!("cannot re-fit: {e}")),
+                    Err(e) => out.status = Some(format!("cannot re-fit: {e}")),
                 }
             }
         }
     }
     if let Some((before, nb)) = restore {
-        app.apply(Edit {
+        out.edit = Some(Edit {
             command: Command::SetCurve {
                 curve: ci,
                 before,
@@ -929,8 +1016,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             label: "Restore AAL",
         });
     }
-    let Some(Some(e)) = app.cache.entries.get(ci) else {
-        return;
+    let Some(Some(e)) = cache.entries.get(ci) else {
+        return out;
     };
     ui.label(format!(
         "inflections {}, sextactic points {}",
@@ -944,7 +1031,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             p.r.last().copied().unwrap_or(0.0)
         ));
     }
-    if let Some(o) = &app.cache.osculating {
+    if let Some(o) = &cache.osculating {
         ui.label(format!("osculating conic at t = {:.4}", o.t));
         ui.monospace(format!(
             "κ = {:.6}\nradius = {:.6}\nk = {:.6}\ntype: {}",
@@ -955,7 +1042,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
                 .map_or("— (inflection)".to_string(), |k| k.to_string())
         ));
     }
-    if let Some(dc) = &app.cache.discrete_conics
+    if let Some(dc) = &cache.discrete_conics
         && let Ok(k) = dc.conics.curvatures()
     {
         ui.label(format!(
@@ -967,8 +1054,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
         ));
     }
-    if let Some((ci, ai)) = app.hover.arc
-        && let Some(Some(e)) = app.cache.entries.get(ci)
+    if let Some((ci, ai)) = hover.arc
+        && let Some(Some(e)) = cache.entries.get(ci)
         && let Some(a) = e.fit().and_then(|f| f.spline.arcs.get(ai))
     {
         ui.monospace(format!(
@@ -976,8 +1063,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             a.arc_type, a.hausdorff
         ));
     }
-    if let Some(h) = app.hover.link
-        && let Some(Some(e)) = app.cache.entries.get(h.curve)
+    if let Some(h) = hover.link
+        && let Some(Some(e)) = cache.entries.get(h.curve)
         && let Some(s) = e
             .smooth
             .samples
@@ -989,11 +1076,12 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             s.t, s.kappa, s.k
         ));
     }
+    out
 }
 
 /// The keyboard shortcut help window.
-pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
-    let mut open = app.show_help;
+pub fn help_window(show: &mut bool, ctx: &egui::Context) {
+    let mut open = *show;
     egui::Window::new("Keyboard shortcuts")
         .open(&mut open)
         .show(ctx, |ui| {
@@ -1005,7 +1093,7 @@ pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
                 }
             });
         });
-    app.show_help = open;
+    *show = open;
 }
 
 /// The status bar's zoom: three decimals where they say something, else scientific notation (the
