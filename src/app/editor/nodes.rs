@@ -129,31 +129,17 @@ impl Topology {
 /// Relative tolerance for reading node types off the geometry.
 pub const INFER_TOL: f64 = 1e-9;
 
-/// The node types a path's geometry shows: symmetric where the two handles are mirror images,
-/// smooth where they are collinear through the anchor on opposite sides, corner otherwise (and
-/// at the ends of an open path, and where a side has no handle).
-pub fn infer_nodes(path: &Path, topo: &Topology) -> Vec<NodeKind> {
-    let pts = crate::geom::AnyCurve::Path { path: path.clone() }.control_points();
-    topo.anchors
-        .iter()
-        .zip(&topo.handles)
-        .map(|(&a, &(hin, hout))| {
-            let (Some(i), Some(o)) = (hin, hout) else {
-                return NodeKind::Corner;
-            };
-            let (u, v) = (pts[i] - pts[a], pts[o] - pts[a]);
-            let (lu, lv) = (u.length(), v.length());
-            if lu == 0.0 || lv == 0.0 {
-                return NodeKind::Corner;
-            }
-            let collinear = u.perp_dot(v).abs() <= INFER_TOL * lu * lv && u.dot(v) < 0.0;
-            if !collinear {
-                NodeKind::Corner
-            } else if (lu - lv).abs() <= INFER_TOL * lu.max(lv) {
-                NodeKind::Symmetric
-            } else {
-                NodeKind::Smooth
-            }
+/// The node types a path's geometry shows, as [`crate::geom::path_edit::infer_node_kind`] reads
+/// them (angle and length tolerance [`INFER_TOL`]): symmetric where the two handles are mirror
+/// images, smooth where they (or a handle and the line on the other side) are collinear through
+/// the anchor on opposite sides, corner otherwise (and at the ends of an open path). A
+/// quadratic's control point is a handle of both its ends there, as `set_node_kind` and
+/// `move_handle` treat it.
+pub fn infer_nodes(path: &Path) -> Vec<NodeKind> {
+    (0..crate::geom::path_edit::node_count(path))
+        .map(|k| {
+            crate::geom::path_edit::infer_node_kind(path, k, INFER_TOL, INFER_TOL)
+                .unwrap_or(NodeKind::Corner)
         })
         .collect()
 }
@@ -163,7 +149,7 @@ pub fn nodes_of(stored: &[NodeKind], path: &Path, topo: &Topology) -> Vec<NodeKi
     if stored.len() == topo.anchors.len() {
         stored.to_vec()
     } else {
-        infer_nodes(path, topo)
+        infer_nodes(path)
     }
 }
 
@@ -304,8 +290,7 @@ mod tests {
             else {
                 panic!("the handles move: {cmds:?}")
             };
-            let t = Topology::of(q);
-            assert_eq!(infer_nodes(q, &t)[1], kind);
+            assert_eq!(infer_nodes(q)[1], kind);
             let pts = crate::geom::AnyCurve::Path { path: q.clone() }.control_points();
             if kind == NodeKind::Smooth {
                 // Lengths kept.
@@ -314,7 +299,56 @@ mod tests {
             }
         }
         let p = path(false);
-        let t = Topology::of(&p);
-        assert_eq!(infer_nodes(&p, &t), vec![NodeKind::Corner; 4]);
+        // Node 1 at (3, 0): the cubic's in handle (2, 1) and the quadratic's control point
+        // (4, −1) are mirror images through it; node 2's arms (−1, −1) and (1, 0) are not
+        // collinear; the ends are corners.
+        assert_eq!(
+            infer_nodes(&p),
+            vec![
+                NodeKind::Corner,
+                NodeKind::Symmetric,
+                NodeKind::Corner,
+                NodeKind::Corner
+            ]
+        );
+    }
+
+    #[test]
+    fn a_quadratic_control_point_and_a_line_count_as_the_nodes_other_side() {
+        // Node 1 at a joins a quadratic (control point q) to a cubic (first handle h); both on
+        // the line through a with direction u, on opposite sides: smooth, and with equal arms
+        // symmetric. The old editor-only reading saw a corner here (no cubic on the in side).
+        let a = DVec2::new(1.0, 2.0);
+        let u = DVec2::new(3.0, 4.0) / 5.0;
+        let end = DVec2::new(6.0, 0.0);
+        let mk = |q: DVec2, h: DVec2| {
+            let s1 = Bezier::new(vec![DVec2::new(-4.0, 0.0), q, a]).expect("quadratic");
+            let s2 = Bezier::new(vec![a, h, DVec2::new(5.0, 1.0), end]).expect("cubic");
+            Path::from_beziers(vec![s1, s2], false).expect("path")
+        };
+        let smooth = mk(a - 2.0 * u, a + 3.0 * u);
+        assert_eq!(
+            infer_nodes(&smooth),
+            vec![NodeKind::Corner, NodeKind::Smooth, NodeKind::Corner]
+        );
+        let symmetric = mk(a - 2.0 * u, a + 2.0 * u);
+        assert_eq!(infer_nodes(&symmetric)[1], NodeKind::Symmetric);
+        // Turned by 1e-3 rad: a corner.
+        let r = DVec2::from_angle(1e-3).rotate(u);
+        assert_eq!(
+            infer_nodes(&mk(a - 2.0 * u, a + 3.0 * r))[1],
+            NodeKind::Corner
+        );
+        // A line into the node: its direction is the in side's tangent.
+        let l = Bezier::new(vec![a - 4.0 * u, a]).expect("line");
+        let c = Bezier::new(vec![a, a + 1.5 * u, DVec2::new(5.0, 1.0), end]).expect("cubic");
+        let line_cubic = Path::from_beziers(vec![l, c], false).expect("path");
+        assert_eq!(infer_nodes(&line_cubic)[1], NodeKind::Smooth);
+        // Setting a kind through set_node_kind reads back as that kind (both use geom's model).
+        let corner = mk(a - 2.0 * u, a + 3.0 * r);
+        for kind in [NodeKind::Smooth, NodeKind::Symmetric] {
+            let q = crate::geom::path_edit::set_node_kind(&corner, 1, kind).expect("set");
+            assert_eq!(infer_nodes(&q)[1], kind);
+        }
     }
 }

@@ -336,7 +336,7 @@ fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
 
 /// The side panel: it hands each part only the borrows that part needs (the parts that edit
 /// the curves get an [`Editing`]; the settings panels the document; the read-outs shared
-/// borrows) and carries out what they return ([`PanelOut`]).
+/// borrows) and carries out what they return (`PanelOut`).
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     tool_picker(&mut app.tools, ui);
     if app.tools.active == ToolKind::Pencil {
