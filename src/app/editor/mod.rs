@@ -313,10 +313,17 @@ impl EditorApp {
 
     /// Applies one edit through the history; a refused command shows in the status bar.
     pub fn apply(&mut self, e: Edit) {
-        if let Err(err) = self.document.apply(e) {
-            self.status = Some(err.to_string());
+        self.editing().apply(e);
+    }
+
+    /// The document, the selection and the status line, borrowed together for a panel that
+    /// edits the curves.
+    pub fn editing(&mut self) -> editing::Editing<'_> {
+        editing::Editing {
+            doc: &mut self.document,
+            selection: &mut self.selection,
+            status: &mut self.status,
         }
-        self.clamp_selection();
     }
 
     /// Applies a command as its own undo step.
@@ -331,15 +338,7 @@ impl EditorApp {
     /// Applies several commands as one undo step (all or nothing; a refusal shows in the
     /// status bar and leaves the document as it was). True when applied.
     pub fn apply_all(&mut self, commands: Vec<Command>, label: &str) -> bool {
-        let r = self.document.apply_all(commands, label);
-        self.clamp_selection();
-        match r {
-            Ok(()) => true,
-            Err(e) => {
-                self.status = Some(e.to_string());
-                false
-            }
-        }
+        self.editing().apply_all(commands, label)
     }
 
     fn clamp_selection(&mut self) {
@@ -473,7 +472,21 @@ impl EditorApp {
         self.update_cache(ctx.pixels_per_point());
 
         self.hover.plot_link = self.hover.link.take();
-        egui::Panel::top("conica-menu").show(ui, |ui| panels::menu_bar(self, ui));
+        let canvas = self.view.last.map(|xf| xf.rect);
+        let menu = egui::Panel::top("conica-menu")
+            .show(ui, |ui| {
+                panels::menu_bar(
+                    &mut self.settings,
+                    &self.document,
+                    &self.selection,
+                    canvas,
+                    ui,
+                )
+            })
+            .inner;
+        if let Some(intent) = menu {
+            self.apply_menu(intent);
+        }
         let status_view = panels::StatusView::of(self);
         egui::Panel::bottom("conica-status").show(ui, |ui| {
             panels::status_bar(ui, &status_view, &mut self.status)
@@ -521,7 +534,7 @@ impl EditorApp {
             self.apply(e);
             self.selection.select_curve(idx, false);
         }
-        panels::help_window(self, &ctx);
+        panels::help_window(&mut self.show_help, &ctx);
         self.transform_window(&ctx);
         if let Some(t) = self.pending_copy.take() {
             ctx.copy_text(t);

@@ -1,16 +1,22 @@
 //! Menu bar, side panel (tools, curve list, overlays with their legend colours, polyline and fit
 //! controls, read-outs), status bar, plot panel and the shortcut help. Panels only read the
-//! document; every change they make is a command.
+//! document; every change they make is a command. Each panel borrows only the parts of the
+//! editor it uses; what needs the whole app (a file dialog, a split at corners) it returns as a
+//! value the caller applies ([`MenuIntent`], `PanelOut`).
 
-use super::EditorApp;
 use super::actions::Action;
 use super::commands::{Command, EditKind};
+use super::derived::DerivedCache;
+use super::editing::{DocState, Editing};
 use super::files::{Discarding, Purpose};
 use super::plots::{self, PlotTab};
+use super::selection::Selection;
 use super::theme::{OverlayId, Palette, ThemeKind, to_color32};
+use super::tools::pencil::PencilTool;
 use super::tools::select::with_point_after;
-use super::tools::{Edit, ToolKind};
-use crate::app::document::FitKind;
+use super::tools::{Edit, ToolKind, Tools};
+use super::{EditorApp, Settings};
+use crate::app::document::{Document, FitKind};
 use crate::geom::AnyCurve;
 use crate::geom::conic_spline::ArcType;
 
@@ -51,48 +57,91 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("F1 or ?", "This help"),
 ];
 
-/// The menu bar.
-pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// What the menu bar asks of the editor: the commands that need more than the settings it
+/// edits in place ([`EditorApp::apply_menu`] carries them out).
+#[derive(Debug, Clone, PartialEq)]
+pub enum MenuIntent {
+    /// New, open (a recent file), the default document, quit: after asking about unsaved changes.
+    Request(Discarding),
+    /// A file dialog.
+    Dialog(Purpose),
+    /// Save to the project file (or ask where).
+    Save,
+    /// Frame the content in the canvas rectangle.
+    FitToContent(egui::Rect),
+    /// The shortcut help.
+    ShowHelp,
+    /// An Edit menu command.
+    Run(Action),
+}
+
+impl EditorApp {
+    /// Carries out what the menu bar asked.
+    pub fn apply_menu(&mut self, intent: MenuIntent) {
+        match intent {
+            MenuIntent::Request(d) => self.request(d),
+            MenuIntent::Dialog(p) => self.open_dialog(p),
+            MenuIntent::Save => {
+                self.save();
+            }
+            MenuIntent::FitToContent(rect) => self.fit_to_content(rect),
+            MenuIntent::ShowHelp => self.show_help = true,
+            MenuIntent::Run(a) => self.run(a),
+        }
+    }
+}
+
+/// The menu bar. It edits the settings in place and reads the document and selection (for the
+/// Edit menu); `canvas` is the canvas rectangle of the last frame (for Fit to content). What it
+/// asks beyond that it returns.
+pub fn menu_bar(
+    settings: &mut Settings,
+    doc: &DocState,
+    sel: &Selection,
+    canvas: Option<egui::Rect>,
+    ui: &mut egui::Ui,
+) -> Option<MenuIntent> {
+    let mut out = None;
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             if ui.button("New (Ctrl+N)").clicked() {
-                app.request(Discarding::New);
+                out = Some(MenuIntent::Request(Discarding::New));
                 ui.close();
             }
             if ui.button("Open… (Ctrl+O)").clicked() {
-                app.open_dialog(Purpose::Open);
+                out = Some(MenuIntent::Dialog(Purpose::Open));
                 ui.close();
             }
             ui.menu_button("Open recent", |ui| {
-                if app.settings.recent.is_empty() {
+                if settings.recent.is_empty() {
                     ui.label("(none)");
                 }
                 let mut pick = None;
-                for p in &app.settings.recent {
+                for p in &settings.recent {
                     if ui.button(p.display().to_string()).clicked() {
                         pick = Some(p.clone());
                     }
                 }
                 if let Some(p) = pick {
-                    app.request(Discarding::Open(p));
+                    out = Some(MenuIntent::Request(Discarding::Open(p)));
                     ui.close();
                 }
             });
             if ui.button("Default document").clicked() {
-                app.request(Discarding::Default);
+                out = Some(MenuIntent::Request(Discarding::Default));
                 ui.close();
             }
             ui.separator();
             if ui.button("Save (Ctrl+S)").clicked() {
-                app.save();
+                out = Some(MenuIntent::Save);
                 ui.close();
             }
             if ui.button("Save as… (Ctrl+Shift+S)").clicked() {
-                app.open_dialog(Purpose::SaveAs);
+                out = Some(MenuIntent::Dialog(Purpose::SaveAs));
                 ui.close();
             }
             ui.checkbox(
-                &mut app.settings.exact_arcs,
+                &mut settings.exact_arcs,
                 "SVG arcs stay exact (formula curves), not cubics",
             );
             for (label, purpose) in [
@@ -103,63 +152,78 @@ pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ("Export canvas as PNG…", Purpose::ExportPng),
             ] {
                 if ui.button(label).clicked() {
-                    app.open_dialog(purpose);
+                    out = Some(MenuIntent::Dialog(purpose));
                     ui.close();
                 }
             }
             ui.separator();
             if ui.button("Quit").clicked() {
-                app.request(Discarding::Quit);
+                out = Some(MenuIntent::Request(Discarding::Quit));
                 ui.close();
             }
         });
-        ui.menu_button("Edit", |ui| edit_menu(app, ui));
+        ui.menu_button("Edit", |ui| {
+            if let Some(a) = edit_menu(doc, sel, ui) {
+                out = Some(MenuIntent::Run(a));
+            }
+        });
         ui.menu_button("View", |ui| {
-            ui.checkbox(&mut app.settings.show_side_panel, "Side panel");
-            ui.checkbox(&mut app.settings.show_plots, "Plots");
+            ui.checkbox(&mut settings.show_side_panel, "Side panel");
+            ui.checkbox(&mut settings.show_plots, "Plots");
             ui.checkbox(
-                &mut app.settings.show_frame_time,
+                &mut settings.show_frame_time,
                 "Frame time in the status bar",
             );
             ui.separator();
-            ui.radio_value(&mut app.settings.theme, ThemeKind::Dark, "Dark theme");
-            ui.radio_value(&mut app.settings.theme, ThemeKind::Light, "Light theme");
+            ui.radio_value(&mut settings.theme, ThemeKind::Dark, "Dark theme");
+            ui.radio_value(&mut settings.theme, ThemeKind::Light, "Light theme");
             ui.separator();
             if ui.button("Fit to content (F)").clicked()
-                && let Some(xf) = app.view.last
+                && let Some(rect) = canvas
             {
-                app.fit_to_content(xf.rect);
+                out = Some(MenuIntent::FitToContent(rect));
                 ui.close();
             }
         });
         ui.menu_button("Help", |ui| {
             if ui.button("Keyboard shortcuts (F1)").clicked() {
-                app.show_help = true;
+                out = Some(MenuIntent::ShowHelp);
                 ui.close();
             }
         });
     });
+    out
 }
 
-/// The Edit menu: every [`Action`] with its shortcut (greyed out where it does not apply).
-pub fn edit_menu(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// The Edit menu: every [`Action`] with its shortcut (greyed out where it does not apply);
+/// the one clicked, for the caller to run.
+pub fn edit_menu(doc: &DocState, sel: &Selection, ui: &mut egui::Ui) -> Option<Action> {
+    let mut clicked = None;
     for a in Action::ALL {
-        if let Some(a) = action_button(app, ui, a) {
-            app.run(a);
+        if let Some(a) = action_button(doc, sel, ui, a) {
+            clicked = Some(a);
             ui.close();
         }
     }
+    clicked
 }
 
 /// A menu button for `a` with its shortcut; `Some(a)` when clicked.
-pub fn action_button(app: &EditorApp, ui: &mut egui::Ui, a: Action) -> Option<Action> {
-    let label = match (a, app.history().undo_label()) {
+pub fn action_button(
+    doc: &DocState,
+    sel: &Selection,
+    ui: &mut egui::Ui,
+    a: Action,
+) -> Option<Action> {
+    let label = match (a, doc.history().undo_label()) {
         (Action::Undo, Some(l)) => format!("Undo {l}"),
         _ => a.label().to_string(),
     };
     let sc = ui.ctx().format_shortcut(&a.shortcut());
     let b = egui::Button::new(label).shortcut_text(sc);
-    ui.add_enabled(a.enabled(app), b).clicked().then_some(a)
+    ui.add_enabled(a.enabled_in(doc, sel), b)
+        .clicked()
+        .then_some(a)
 }
 
 /// What the status bar shows (it borrows nothing else of the editor).
@@ -270,8 +334,88 @@ fn legend_swatch(ui: &mut egui::Ui, c: egui::Color32) {
     p.rect_filled(r.rect.shrink(2.0), 2.0, c);
 }
 
-/// The side panel.
+/// The side panel: it hands each part only the borrows that part needs (the parts that edit
+/// the curves get an [`Editing`]; the settings panels the document; the read-outs shared
+/// borrows) and carries out what they return (`PanelOut`).
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
+    tool_picker(&mut app.tools, ui);
+    if app.tools.active == ToolKind::Pencil {
+        pencil_options(&mut app.tools.pencil, app.document.doc(), ui);
+    }
+    curve_list(&mut app.editing(), ui);
+    selection_tools(&mut app.editing(), ui);
+    let zoom = app.view.zoom();
+    point_editor(&mut app.editing(), zoom, ui);
+    ui.checkbox(&mut app.settings.snap, "Snap to grid and points (Shift+G)");
+    ui.separator();
+    let out = overlays(&mut app.document, app.settings.theme, ui);
+    app.take_panel_out(out);
+    ui.separator();
+    let out = polyline_controls(&mut app.document, app.selection.focus, &app.cache, ui);
+    app.take_panel_out(out);
+    ui.separator();
+    let out = fit_controls(&mut app.document, app.selection.focus, &app.cache, ui);
+    app.take_panel_out(out);
+    let out = readouts(
+        Readouts {
+            doc: app.document.doc(),
+            selection: &app.selection,
+            cache: &app.cache,
+            hover: &app.hover,
+        },
+        ui,
+    );
+    app.take_panel_out(out);
+}
+
+/// What a side-panel part asks of the editor after it ran, beyond what it did through its
+/// borrows ([`EditorApp::take_panel_out`] carries it out, in field order).
+#[derive(Debug, Default)]
+#[must_use]
+struct PanelOut {
+    /// A message for the status bar (a refused command, a re-fit that failed).
+    status: Option<String>,
+    /// An edit to apply through [`EditorApp::apply`].
+    edit: Option<Edit>,
+    /// Split this curve at its corners (one undo step; needs the whole app:
+    /// [`EditorApp::split_at_corners_of`]).
+    split_at_corners: Option<usize>,
+}
+
+impl PanelOut {
+    /// Notes a refused command (as [`EditorApp::apply`] shows it).
+    fn refused(&mut self, r: Result<(), super::commands::CommandError>) {
+        if let Err(e) = r {
+            self.status = Some(e.to_string());
+        }
+    }
+}
+
+impl EditorApp {
+    fn take_panel_out(&mut self, out: PanelOut) {
+        if let Some(s) = out.status {
+            self.status = Some(s);
+        }
+        if let Some(e) = out.edit {
+            self.apply(e);
+        }
+        if let Some(c) = out.split_at_corners {
+            self.split_at_corners_of(vec![c]);
+        }
+    }
+}
+
+/// What the read-outs read (they change nothing themselves).
+#[derive(Debug, Clone, Copy)]
+struct Readouts<'a> {
+    doc: &'a Document,
+    selection: &'a Selection,
+    cache: &'a DerivedCache,
+    hover: &'a super::Hover,
+}
+
+/// The tool buttons (and the formula window's).
+fn tool_picker(tools: &mut Tools, ui: &mut egui::Ui) {
     ui.heading("Tools");
     ui.horizontal_wrapped(|ui| {
         for t in [
@@ -280,31 +424,15 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             ToolKind::Pen,
             ToolKind::Pencil,
         ] {
-            if ui
-                .selectable_label(app.tools.active == t, t.label())
-                .clicked()
-            {
-                app.set_tool(t);
+            if ui.selectable_label(tools.active == t, t.label()).clicked() {
+                // As EditorApp::set_tool: an unfinished curve or stroke is dropped.
+                tools.set(t);
             }
         }
         if ui.button("Formula…").clicked() {
-            app.tools.formula.open = true;
+            tools.formula.open = true;
         }
     });
-    if app.tools.active == ToolKind::Pencil {
-        pencil_options(app, ui);
-    }
-    curve_list(app, ui);
-    selection_tools(app, ui);
-    point_editor(app, ui);
-    ui.checkbox(&mut app.settings.snap, "Snap to grid and points (Shift+G)");
-    ui.separator();
-    overlays(app, ui);
-    ui.separator();
-    polyline_controls(app, ui);
-    ui.separator();
-    fit_controls(app, ui);
-    readouts(app, ui);
 }
 
 /// A point move: index, from, to.
@@ -312,10 +440,10 @@ type PointMove = (usize, glam::DVec2, glam::DVec2);
 
 /// x, y of the selected point, or of the centre of several (editing moves them all by the
 /// difference): one undo step per edit, a drag of the number one step per drag.
-fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let doc = app.document.doc();
+fn point_editor(ed: &mut Editing, zoom: f64, ui: &mut egui::Ui) {
+    let doc = ed.doc.doc();
     let mut pts: Vec<(usize, usize, glam::DVec2)> = Vec::new();
-    for (ci, idx) in app.selection.moved_points(doc) {
+    for (ci, idx) in ed.selection.moved_points(doc) {
         let cps = doc.curves[ci].curve.control_points();
         pts.extend(
             idx.into_iter()
@@ -340,16 +468,12 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
         for (v, name) in [(&mut x, "x:"), (&mut y, "y:")] {
             let l = ui.label(name);
             let r = ui
-                .add(
-                    egui::DragValue::new(v)
-                        .speed(1.0 / app.view.zoom())
-                        .max_decimals(12),
-                )
+                .add(egui::DragValue::new(v).speed(1.0 / zoom).max_decimals(12))
                 .labelled_by(l.id);
             changed |= r.changed();
             dragging |= r.dragged();
             if r.drag_stopped() {
-                app.document.history_mut().end_gesture();
+                ed.doc.history_mut().end_gesture();
             }
         }
     });
@@ -373,16 +497,16 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
             None => by_curve.push((ci, vec![(i, p, to)])),
         }
     }
-    let doc = app.document.doc();
+    let doc = ed.doc.doc();
     let cmds: Vec<Command> = by_curve
         .into_iter()
         .filter_map(|(ci, moves)| Command::moving(&doc.curves.get(ci)?.curve, ci, moves))
         .collect();
     if kind == EditKind::Discrete {
-        app.apply_all(cmds, "Move points (numeric)");
+        ed.apply_all(cmds, "Move points (numeric)");
     } else {
         for command in cmds {
-            app.apply(Edit {
+            ed.apply(Edit {
                 command,
                 kind,
                 label: "Move points (numeric)",
@@ -391,9 +515,9 @@ fn point_editor(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
 }
 
-fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn pencil_options(pencil: &mut PencilTool, doc: &Document, ui: &mut egui::Ui) {
     use super::tools::pencil::PencilOutput;
-    let o = &mut app.tools.pencil.options;
+    let o = &mut pencil.options;
     ui.horizontal_wrapped(|ui| {
         ui.radio_value(&mut o.output, PencilOutput::QuadraticBSpline, "G2 B-spline");
         ui.radio_value(
@@ -416,30 +540,30 @@ fn pencil_options(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("accuracy (px)"),
     );
     ui.horizontal(|ui| {
-        if app.tools.pencil.fitting() {
+        if pencil.fitting() {
             ui.spinner();
             ui.label("fitting the stroke…");
-        } else if let Some(k) = &app.tools.pencil.kept {
+        } else if let Some(k) = &pencil.kept {
             ui.label(format!("last: {} control points", k.control_points));
         }
-        let can = app.tools.pencil.kept.is_some() && !app.tools.pencil.fitting();
+        let can = pencil.kept.is_some() && !pencil.fitting();
         if ui.add_enabled(can, egui::Button::new("Re-fit")).clicked() {
             // On a background thread; the canvas pass adds the edit when it is done.
-            app.tools.pencil.refit(app.document.doc());
+            pencil.refit(doc);
         }
     });
-    if let Some(e) = &app.tools.pencil.error {
+    if let Some(e) = &pencil.error {
         let t = super::messages::displayable(ui.ctx(), e).into_owned();
         ui.colored_label(ui.visuals().warn_fg_color, t);
     }
 }
 
-fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn curve_list(ed: &mut Editing, ui: &mut egui::Ui) {
     ui.separator();
     ui.heading("Curves");
     let mut edits = Vec::new();
     let mut select = None;
-    for (i, it) in app.document.doc().curves.iter().enumerate() {
+    for (i, it) in ed.doc.doc().curves.iter().enumerate() {
         ui.horizontal(|ui| {
             let mut vis = it.visible;
             if ui
@@ -456,7 +580,7 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
                     label: "Show/hide curve",
                 });
             }
-            let sel = app.selection.focus == Some(i);
+            let sel = ed.selection.focus == Some(i);
             let id = ui.scope_id().with(("curve-name", i));
             let mut name = ui
                 .data(|d| d.get_temp::<String>(id))
@@ -506,18 +630,18 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if let Some(i) = select {
-        app.selection.select_curve(i, false);
+        ed.selection.select_curve(i, false);
     }
     for e in edits {
-        app.apply(e);
+        ed.apply(e);
     }
 }
 
-fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.focus else {
+fn selection_tools(ed: &mut Editing, ui: &mut egui::Ui) {
+    let Some(ci) = ed.selection.focus else {
         return;
     };
-    let Some(item) = app.document.doc().curves.get(ci) else {
+    let Some(item) = ed.doc.doc().curves.get(ci) else {
         return;
     };
     let AnyCurve::Bezier { bezier } = &item.curve else {
@@ -531,7 +655,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut edit = None;
     ui.horizontal(|ui| {
         ui.label(format!("degree {}", bezier.degree()));
-        let after = app.selection.points_of(ci).into_iter().max();
+        let after = ed.selection.points_of(ci).into_iter().max();
         let can_insert = after.and_then(|i| with_point_after(bezier, i));
         if (ui
             .add_enabled(can_insert.is_some(), egui::Button::new("Insert point"))
@@ -554,7 +678,7 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     if let Some((nb, label)) = edit {
         let before = item.curve.clone();
-        app.apply(Edit {
+        ed.apply(Edit {
             command: Command::SetCurve {
                 curve: ci,
                 before,
@@ -566,10 +690,11 @@ fn selection_tools(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
 }
 
-fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn overlays(doc: &mut DocState, theme: ThemeKind, ui: &mut egui::Ui) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Overlays");
-    let pal = Palette::of(app.settings.theme);
-    let before = app.document.doc().overlays.clone();
+    let pal = Palette::of(theme);
+    let before = doc.doc().overlays.clone();
     let mut o = before.clone();
     let mut gesture = None;
     let mut stopped = false;
@@ -642,23 +767,30 @@ fn overlays(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     if o != before {
         let kind = gesture.map_or(EditKind::Discrete, EditKind::Gesture);
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetOverlays {
                 before: Box::new(before),
                 after: Box::new(o),
             },
             kind,
             label: "Change overlays",
-        });
+        }));
     }
     if stopped {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
+    out
 }
 
-fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn polyline_controls(
+    doc: &mut DocState,
+    focus: Option<usize>,
+    cache: &DerivedCache,
+    ui: &mut egui::Ui,
+) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Polyline parameters");
-    let before = app.document.doc().polyline.clone();
+    let before = doc.doc().polyline.clone();
     let mut p = before.clone();
     let mut dragging = false;
     let r1 = ui.add(
@@ -697,7 +829,7 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         dragging |= r.dragged();
     }
     let mut split = false;
-    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = focus.and_then(|c| cache.entries.get(c)) {
         if let Some(err) = &e.poly.error {
             let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("polyline: {t}"));
@@ -730,23 +862,30 @@ fn polyline_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         } else {
             EditKind::Discrete
         };
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetPolyline { before, after: p },
             kind,
             label: "Polyline settings",
-        });
+        }));
     }
     if r1.drag_stopped() || r2.drag_stopped() || r3.drag_stopped() || r4.drag_stopped() {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
-    if split && let Some(f) = app.selection.focus {
-        app.split_at_corners_of(vec![f]);
+    if split {
+        out.split_at_corners = focus;
     }
+    out
 }
 
-fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn fit_controls(
+    doc: &mut DocState,
+    focus: Option<usize>,
+    cache: &DerivedCache,
+    ui: &mut egui::Ui,
+) -> PanelOut {
+    let mut out = PanelOut::default();
     ui.heading("Spline fit");
-    let before = app.document.doc().fit.clone();
+    let before = doc.doc().fit.clone();
     let mut f = before.clone();
     ui.horizontal(|ui| {
         ui.radio_value(&mut f.kind, FitKind::Parabolic, "parabolic");
@@ -760,7 +899,7 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("ε"),
     );
     ui.checkbox(&mut f.relative, "ε relative to the curve's size");
-    if let Some(Some(e)) = app.selection.focus.and_then(|c| app.cache.entries.get(c)) {
+    if let Some(Some(e)) = focus.and_then(|c| cache.entries.get(c)) {
         if let Some(err) = &e.fit.error {
             let t = super::messages::displayable(ui.ctx(), &err.to_string()).into_owned();
             ui.colored_label(ui.visuals().warn_fg_color, format!("fit: {t}"));
@@ -774,9 +913,9 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
             if e.fit.pending() {
                 ui.small("recomputing…");
             }
-        } else if app.document.doc().overlays.fit && e.fit.pending() {
+        } else if doc.doc().overlays.fit && e.fit.pending() {
             ui.small("computing the fit…");
-        } else if !app.document.doc().overlays.fit {
+        } else if !doc.doc().overlays.fit {
             ui.small("Switch the fit overlay on to compute it.");
         }
     }
@@ -786,37 +925,43 @@ fn fit_controls(app: &mut EditorApp, ui: &mut egui::Ui) {
         } else {
             EditKind::Discrete
         };
-        app.apply(Edit {
+        out.refused(doc.apply(Edit {
             command: Command::SetFit { before, after: f },
             kind,
             label: "Fit settings",
-        });
+        }));
     }
     if r.drag_stopped() {
-        app.document.history_mut().end_gesture();
+        doc.history_mut().end_gesture();
     }
+    out
 }
 
-fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(ci) = app.selection.focus else {
-        return;
+fn readouts(r: Readouts, ui: &mut egui::Ui) -> PanelOut {
+    let mut out = PanelOut::default();
+    let Readouts {
+        doc,
+        selection,
+        cache,
+        hover,
+    } = r;
+    let Some(ci) = selection.focus else {
+        return out;
     };
     ui.separator();
     // The read-outs name the curve they show (the focus: the last curve clicked).
-    let name = app
-        .document
-        .doc()
+    let name = doc
         .curves
         .get(ci)
         .map(|it| it.name.clone())
         .unwrap_or_default();
     ui.heading(format!("Read-outs: {name}"));
-    let n_sel = app.selection.touched().len();
+    let n_sel = selection.touched().len();
     if n_sel > 1 {
         ui.label(format!("({n_sel} curves selected; this one shown)"));
     }
     let mut restore = None;
-    if let Some(item) = app.document.doc().curves.get(ci)
+    if let Some(item) = doc.curves.get(ci)
         && let AnyCurve::BSpline { bspline } = &item.curve
     {
         let broken = super::scene::broken_joints(bspline);
@@ -855,13 +1000,13 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             if ui.button("Restore AAL (re-fit)").clicked() {
                 match super::tools::pencil::restore_aal(bspline) {
                     Ok(nb) => restore = Some((item.curve.clone(), nb)),
-                    Err(e) => app.status = Some(format!("cannot re-fit: {e}")),
+                    Err(e) => out.status = Some(format!("cannot re-fit: {e}")),
                 }
             }
         }
     }
     if let Some((before, nb)) = restore {
-        app.apply(Edit {
+        out.edit = Some(Edit {
             command: Command::SetCurve {
                 curve: ci,
                 before,
@@ -871,8 +1016,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             label: "Restore AAL",
         });
     }
-    let Some(Some(e)) = app.cache.entries.get(ci) else {
-        return;
+    let Some(Some(e)) = cache.entries.get(ci) else {
+        return out;
     };
     ui.label(format!(
         "inflections {}, sextactic points {}",
@@ -886,7 +1031,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             p.r.last().copied().unwrap_or(0.0)
         ));
     }
-    if let Some(o) = &app.cache.osculating {
+    if let Some(o) = &cache.osculating {
         ui.label(format!("osculating conic at t = {:.4}", o.t));
         ui.monospace(format!(
             "κ = {:.6}\nradius = {:.6}\nk = {:.6}\ntype: {}",
@@ -897,7 +1042,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
                 .map_or("— (inflection)".to_string(), |k| k.to_string())
         ));
     }
-    if let Some(dc) = &app.cache.discrete_conics
+    if let Some(dc) = &cache.discrete_conics
         && let Ok(k) = dc.conics.curvatures()
     {
         ui.label(format!(
@@ -909,8 +1054,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             dc.conics.quad.k, dc.conics.quad.a, k.inner, k.outer, k.middle
         ));
     }
-    if let Some((ci, ai)) = app.hover.arc
-        && let Some(Some(e)) = app.cache.entries.get(ci)
+    if let Some((ci, ai)) = hover.arc
+        && let Some(Some(e)) = cache.entries.get(ci)
         && let Some(a) = e.fit().and_then(|f| f.spline.arcs.get(ai))
     {
         ui.monospace(format!(
@@ -918,8 +1063,8 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             a.arc_type, a.hausdorff
         ));
     }
-    if let Some(h) = app.hover.link
-        && let Some(Some(e)) = app.cache.entries.get(h.curve)
+    if let Some(h) = hover.link
+        && let Some(Some(e)) = cache.entries.get(h.curve)
         && let Some(s) = e
             .smooth
             .samples
@@ -931,11 +1076,12 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui) {
             s.t, s.kappa, s.k
         ));
     }
+    out
 }
 
 /// The keyboard shortcut help window.
-pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
-    let mut open = app.show_help;
+pub fn help_window(show: &mut bool, ctx: &egui::Context) {
+    let mut open = *show;
     egui::Window::new("Keyboard shortcuts")
         .open(&mut open)
         .show(ctx, |ui| {
@@ -947,7 +1093,7 @@ pub fn help_window(app: &mut EditorApp, ctx: &egui::Context) {
                 }
             });
         });
-    app.show_help = open;
+    *show = open;
 }
 
 /// The status bar's zoom: three decimals where they say something, else scientific notation (the
