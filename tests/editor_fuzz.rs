@@ -786,6 +786,28 @@ impl Fuzz {
         self.snapshots[d] = Some(self.app().doc().clone());
     }
 
+    /// Undo one step at a time down to depth 0, each known depth's document checked, then redo
+    /// back (`CONICA_FUZZ_FULL_UNDO`, for replays: names the first step whose undo is wrong;
+    /// draws nothing from the random sequence, so the replay's events stay the same).
+    fn check_undo_all(&mut self) -> Result<(), String> {
+        let mut state = self.app().document.clone();
+        let d = state.history().undo_len();
+        let mut k = d;
+        while k > 0 {
+            state.undo();
+            k -= 1;
+            if let Some(Some(want)) = self.snapshots.get(k)
+                && *state.doc() != *want
+            {
+                return Err(format!(
+                    "undo from depth {d} to {k} (one step at a time, on a copy) does not give that step's document: {}",
+                    doc_diff(state.doc(), want)
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Undo to a random earlier depth must give that depth's document; redo back, the current
     /// one.
     fn check_undo(&mut self) -> Result<(), String> {
@@ -933,6 +955,11 @@ fn episode(seed: u64, n: usize, svgs: &[PathBuf], slot: usize) -> usize {
                 }
             }
             f.record();
+            if std::env::var_os("CONICA_FUZZ_FULL_UNDO").is_some()
+                && let Err(e) = f.check_undo_all()
+            {
+                return Err(format!("event {i}: {e}"));
+            }
             if i % 25 == 24
                 && let Err(e) = f.check_undo()
             {

@@ -384,7 +384,7 @@ pub struct Step {
 }
 
 /// Undo and redo stacks, and the document revision (bumped by every change).
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 pub struct History {
     undo: Vec<Step>,
     redo: Vec<Step>,

@@ -9,7 +9,7 @@ use super::tools::Edit;
 use crate::app::document::Document;
 
 /// The document, its history and its file.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 pub struct DocState {
     doc: Document,
     history: History,
