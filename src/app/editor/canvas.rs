@@ -10,6 +10,7 @@ use super::plots::{HoverLink, PlotTab};
 use super::scene::{self, SceneExtras};
 use super::theme::{self, Palette, ThemeKind};
 use super::tools::ToolCx;
+use super::tools::transform_box::SelBox;
 use super::{EditorApp, ViewXf, derived, messages, next_scene_revision};
 use crate::app::canvas::CanvasCallback;
 use crate::render::{Region, Scene};
@@ -231,6 +232,9 @@ impl EditorApp {
         if ended {
             self.document.history_mut().end_gesture();
         }
+        if let Some((ci, at)) = self.tools.select.take_insert() {
+            self.insert_node_at(ci, at);
+        }
     }
 
     /// Hover: cursor coordinates, the polyline vertex, the curve point and the fitted arc
@@ -279,7 +283,7 @@ impl EditorApp {
 
     /// Paints the background, the GPU scene, the notes next to curves and, on an empty
     /// document, the first-run hint.
-    fn paint(&mut self, ui: &egui::Ui, response: &egui::Response, xf: &ViewXf) {
+    fn paint(&mut self, ui: &mut egui::Ui, response: &egui::Response, xf: &ViewXf) {
         let rect = xf.rect;
         let bg = Palette::of(self.settings.theme).background;
         ui.painter().rect_filled(rect, 0.0, theme::to_color32(bg));
@@ -292,10 +296,29 @@ impl EditorApp {
             };
             ui.painter().add(cb.into_shape());
         }
+        self.paint_selection_box(ui, xf);
         self.canvas_notes = self.collect_notes();
-        self.paint_notes(ui, xf, response.hover_pos());
+        // "Split at corners" on a note: one undo step, the pieces selected.
+        if let Some(ci) = self.paint_notes(ui, xf, response.hover_pos()) {
+            self.split_at_corners_of(vec![ci]);
+        }
         if self.document.doc().curves.is_empty() {
             paint_empty_hint(ui, rect);
+        }
+    }
+
+    /// The select tool's selection box with its handles, around the curves selected whole
+    /// (hidden while points are dragged).
+    fn paint_selection_box(&self, ui: &egui::Ui, xf: &ViewXf) {
+        let sel = &self.tools.select;
+        if self.tools.active != super::tools::ToolKind::Select
+            || (sel.dragging() && !sel.transforming())
+        {
+            return;
+        }
+        if let Some(b) = SelBox::of(self.document.doc(), &self.selection) {
+            let col = theme::to_color32(Palette::of(self.settings.theme).curve_selected);
+            b.paint(&ui.painter().with_clip_rect(xf.rect), xf, col);
         }
     }
 
@@ -305,14 +328,34 @@ impl EditorApp {
         use super::actions::Action;
         let mut items: Vec<Action> = Vec::new();
         if !self.selection.is_empty() {
+            items.extend([Action::Copy, Action::Cut, Action::Duplicate]);
             items.push(Action::Delete);
             if !self.selected_anchors().is_empty() {
                 items.extend(Action::NODES);
             }
             items.push(Action::Deselect);
         }
+        items.push(Action::Paste);
         items.push(Action::SelectAll);
         items.push(Action::ToggleSnap);
+        // On a segment of a path (or of a curve that is one exactly): a node where the right
+        // click was.
+        let on_path = self.tools.select.context_at.filter(|(ci, _)| {
+            self.document
+                .doc()
+                .curves
+                .get(*ci)
+                .is_some_and(|it| crate::geom::path_edit::as_path(&it.curve).is_some())
+        });
+        if self.tools.active == super::tools::ToolKind::Select
+            && let Some((ci, at)) = on_path
+            && ui
+                .add(egui::Button::new("Insert node here").shortcut_text("Double-click"))
+                .clicked()
+        {
+            self.insert_node_at(ci, at);
+            ui.close();
+        }
         for a in items {
             if let Some(a) = super::panels::action_button(self, ui, a) {
                 self.run(a);
@@ -344,11 +387,22 @@ impl EditorApp {
                 continue;
             };
             let mut note = |topic, err: Option<&derived::DerivedError>, full: String| {
+                // The polyline needs a curve without corners: the note offers the split.
+                let split_at_corners = topic == NoteTopic::Polyline
+                    && matches!(
+                        err,
+                        Some(derived::DerivedError::Geom(
+                            crate::geom::GeomError::Degenerate(
+                                crate::geom::Degenerate::AtCorners { .. }
+                            )
+                        ))
+                    );
                 notes.push(CanvasNote {
                     curve: ci,
                     topic,
                     short: short_reason(topic, err),
                     full,
+                    split_at_corners,
                 });
             };
             if wants_polyline && let Some(err) = &e.poly.error {
@@ -379,6 +433,7 @@ impl EditorApp {
                     full: "the scene is larger than the GPU's largest buffer: what is past the \
                            limit is not drawn (hide overlays or curves to see it all)"
                         .into(),
+                    split_at_corners: false,
                 });
             }
             if let Some(e) = st.upload.error {
@@ -387,6 +442,7 @@ impl EditorApp {
                     topic: NoteTopic::Drawing,
                     short: "the GPU refused the scene: nothing drawn".into(),
                     full: e,
+                    split_at_corners: false,
                 });
             }
         }
@@ -395,16 +451,23 @@ impl EditorApp {
 
     /// Paints the canvas notes next to their curves (at the curve's visible sample nearest the
     /// canvas centre; a curve out of view gets its note at the canvas's edge towards it, with an
-    /// arrow; notes of the whole canvas at its top left);
-    /// the full message replaces the short one under the pointer.
-    fn paint_notes(&self, ui: &egui::Ui, xf: &ViewXf, pointer: Option<egui::Pos2>) {
+    /// arrow; notes of the whole canvas at its top left); the full message replaces the short one
+    /// under the pointer. A note on a polyline that needs a curve without corners has a "Split at
+    /// corners" button after it; returns the curve whose button was clicked.
+    fn paint_notes(
+        &self,
+        ui: &mut egui::Ui,
+        xf: &ViewXf,
+        pointer: Option<egui::Pos2>,
+    ) -> Option<usize> {
         if self.canvas_notes.is_empty() {
-            return;
+            return None;
         }
+        let mut clicked = None;
         let rect = xf.rect;
         let inner = rect.shrink(24.0);
         let painter = ui.painter().with_clip_rect(rect);
-        let ctx = ui.ctx();
+        let ctx = &ui.ctx().clone();
         let warn = ui.visuals().warn_fg_color;
         let bg = ui.visuals().extreme_bg_color.gamma_multiply(0.9);
         let font = egui::FontId::proportional(12.5);
@@ -458,6 +521,24 @@ impl EditorApp {
                 frame = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
             }
             placed.push(frame);
+            if n.split_at_corners {
+                let size = egui::vec2(120.0, frame.height());
+                let mut at = egui::pos2(frame.max.x + 6.0, frame.min.y);
+                if at.x + size.x > rect.max.x - 8.0 {
+                    at = egui::pos2(frame.min.x, frame.max.y + 4.0);
+                }
+                let r = egui::Rect::from_min_size(at, size);
+                placed.push(r);
+                if ui
+                    .put(r, egui::Button::new("Split at corners").small())
+                    .on_hover_text(
+                        "Each piece between corners becomes a curve with its own polyline",
+                    )
+                    .clicked()
+                {
+                    clicked = Some(n.curve);
+                }
+            }
             let hovered = pointer.is_some_and(|p| frame.contains(p));
             if hovered {
                 let full = messages::displayable(ctx, &n.full).into_owned();
@@ -478,6 +559,7 @@ impl EditorApp {
                 painter.galley(pos, galley, warn);
             }
         }
+        clicked
     }
 }
 

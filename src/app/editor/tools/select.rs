@@ -6,12 +6,15 @@
 
 use glam::DVec2;
 
+use super::transform_box::{Grip, SelBox};
 use super::{Edit, Tool, ToolCx, ToolKind, screen_dist_to_polyline};
 use crate::app::document::Document;
 use crate::app::editor::commands::{Command, EditKind};
-use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of, opposite_handle};
+use crate::app::editor::nodes::{NodeKind, Role, Topology, nodes_of};
 use crate::app::editor::selection::Selection;
 use crate::geom::AnyCurve;
+use crate::geom::path::Path;
+use crate::geom::path_edit::{HandleSide, move_handle};
 use crate::geom::{Bezier, ParamCurve};
 
 /// Hit radius for control points, in screen points.
@@ -35,18 +38,30 @@ enum Drag {
     Marker { gesture: u64 },
     /// Rubber band from a document point.
     Box { start: DVec2 },
+    /// Scaling, rotating or moving the curves selected whole by the selection box: the box and
+    /// the curves when the drag started.
+    Transform {
+        grip: Grip,
+        bx: SelBox,
+        start: DVec2,
+        originals: Vec<(usize, AnyCurve)>,
+        gesture: u64,
+    },
 }
 
-/// A dragged handle of a smooth or symmetric path node and its opposite handle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A dragged handle of a smooth or symmetric path node: `geom::path_edit::move_handle` moves
+/// it on the path as it was when the drag started and keeps the node's constraint (the
+/// opposite handle turns with it, or mirrors it; next to a line the handle stays on the line's
+/// extension).
+#[derive(Debug, Clone, PartialEq)]
 struct Pair {
     curve: usize,
     handle: usize,
-    opposite: usize,
-    anchor: DVec2,
-    /// The opposite handle's length when the drag started (a smooth node keeps it).
-    opposite_len: f64,
+    node: usize,
+    side: HandleSide,
     kind: NodeKind,
+    /// The path when the drag started.
+    path: Path,
 }
 
 /// The select tool's state.
@@ -57,6 +72,12 @@ pub struct SelectTool {
     pub band: Option<(DVec2, DVec2)>,
     /// Where the dragged point snapped this frame (shown on the canvas).
     pub snapped: Option<DVec2>,
+    /// A double click on a curve asks for a node there: (curve, document point). The app takes
+    /// it ([`SelectTool::take_insert`]) and inserts the node.
+    insert: Option<(usize, DVec2)>,
+    /// The curve and the document point of the last right click on a curve (the context
+    /// menu's "Insert node here" acts there).
+    pub context_at: Option<(usize, DVec2)>,
 }
 
 /// The control point of any visible curve under `pos`, the selected curve first.
@@ -145,18 +166,32 @@ pub fn with_point_after(b: &Bezier, i: usize) -> Option<Bezier> {
 }
 
 impl SelectTool {
-    /// Whether a drag of points or of the marker is under way.
+    /// The node insertion a double click asked for this frame, if any.
+    pub fn take_insert(&mut self) -> Option<(usize, DVec2)> {
+        self.insert.take()
+    }
+
+    /// Whether a drag of points, of the marker or of the selection box is under way.
     pub fn dragging(&self) -> bool {
-        matches!(self.drag, Some(Drag::Points { .. } | Drag::Marker { .. }))
+        matches!(
+            self.drag,
+            Some(Drag::Points { .. } | Drag::Marker { .. } | Drag::Transform { .. })
+        )
+    }
+
+    /// Whether the selection box is being dragged.
+    pub fn transforming(&self) -> bool {
+        matches!(self.drag, Some(Drag::Transform { .. }))
     }
 
     /// Handles one frame of input.
     fn handle(&mut self, cx: &mut ToolCx<'_>, ui: &egui::Ui) {
         let r = cx.response;
-        let (shift, alt, press_origin, pointer) = ui.input(|i| {
+        let (shift, alt, ctrl, press_origin, pointer) = ui.input(|i| {
             (
                 i.modifiers.shift,
                 i.modifiers.alt,
+                i.modifiers.command,
                 i.pointer.press_origin(),
                 i.pointer.interact_pos(),
             )
@@ -164,7 +199,7 @@ impl SelectTool {
         if r.drag_started_by(egui::PointerButton::Primary)
             && let Some(p0) = press_origin
         {
-            self.start_drag(cx, p0, shift, alt);
+            self.start_drag(cx, p0, shift, alt, ctrl);
         }
         if let (Some(drag), Some(p)) = (&self.drag, pointer)
             && r.dragged_by(egui::PointerButton::Primary)
@@ -189,7 +224,7 @@ impl SelectTool {
                         exact = Some((lc, li, s));
                         snapped = Some(s);
                     }
-                    drag_points(cx, d, origin, *pair, exact, *gesture)
+                    drag_points(cx, d, origin, pair, exact, *gesture)
                 }
                 Drag::Marker { gesture } => {
                     if let Some(ci) = cx.selection.focus
@@ -207,6 +242,13 @@ impl SelectTool {
                     }
                 }
                 Drag::Box { start } => self.band = Some((*start, here)),
+                Drag::Transform {
+                    grip,
+                    bx,
+                    start,
+                    originals,
+                    gesture,
+                } => transform_curves(cx, bx, *grip, *start, here, shift, originals, *gesture),
             }
             self.snapped = snapped;
         }
@@ -226,11 +268,19 @@ impl SelectTool {
         {
             self.click(cx, p, shift);
         }
+        if r.double_clicked()
+            && let Some(p) = pointer
+            && hit_point(cx, p).is_none()
+            && let Some(ci) = hit_curve(cx, p)
+        {
+            self.insert = Some((ci, cx.xf.pos_in_doc(p)));
+        }
         // A right click selects what is under the pointer unless it is selected (the context
         // menu then acts on it).
         if r.secondary_clicked()
             && let Some(p) = pointer
         {
+            self.context_at = hit_curve(cx, p).map(|ci| (ci, cx.xf.pos_in_doc(p)));
             if let Some((ci, pi)) = hit_point(cx, p) {
                 if !cx.selection.has_point(ci, pi) && !cx.selection.has_curve(ci) {
                     cx.selection.select_point(ci, pi, false);
@@ -248,7 +298,14 @@ impl SelectTool {
 
     /// A press that became a drag: on the marker, on a point (selecting it unless it is
     /// selected), or a rubber band.
-    fn start_drag(&mut self, cx: &mut ToolCx<'_>, p0: egui::Pos2, shift: bool, alt: bool) {
+    fn start_drag(
+        &mut self,
+        cx: &mut ToolCx<'_>,
+        p0: egui::Pos2,
+        shift: bool,
+        alt: bool,
+        ctrl: bool,
+    ) {
         let start = cx.xf.pos_in_doc(p0);
         let marker_hit = cx
             .osculating_marker
@@ -259,11 +316,23 @@ impl SelectTool {
             self.drag = Some(Drag::Marker { gesture: g });
             return;
         }
+        // The selection box's handles come before the points under them.
+        let bx = SelBox::of(cx.doc, cx.selection);
+        let grip = bx.and_then(|b| b.grip_at(&cx.xf, p0, ctrl));
+        if let (Some(b), Some(g @ (Grip::Scale { .. } | Grip::Rotate))) = (bx, grip) {
+            self.start_transform(cx, g, b, start);
+            return;
+        }
         let hit = hit_point(cx, p0)
             .map(|(c, i)| (c, Some(i)))
             .or_else(|| hit_curve(cx, p0).map(|c| (c, None)));
         let Some((ci, pi)) = hit else {
-            self.drag = Some(Drag::Box { start });
+            // Inside the box: move the selection; elsewhere a rubber band.
+            if let (Some(b), Some(Grip::Move)) = (bx, grip) {
+                self.start_transform(cx, Grip::Move, b, start);
+            } else {
+                self.drag = Some(Drag::Box { start });
+            }
             return;
         };
         match pi {
@@ -307,6 +376,23 @@ impl SelectTool {
             pair,
             lead,
             gesture: g,
+        });
+    }
+
+    /// Starts a drag of the selection box.
+    fn start_transform(&mut self, cx: &mut ToolCx<'_>, grip: Grip, bx: SelBox, start: DVec2) {
+        let originals = cx
+            .selection
+            .curves()
+            .filter_map(|c| Some((c, cx.doc.curves.get(c)?.curve.clone())))
+            .collect();
+        let gesture = cx.new_gesture();
+        self.drag = Some(Drag::Transform {
+            grip,
+            bx,
+            start,
+            originals,
+            gesture,
         });
     }
 
@@ -448,8 +534,8 @@ fn drag_origin(doc: &Document, sel: &Selection) -> Vec<(usize, Vec<(usize, DVec2
         .collect()
 }
 
-/// When the drag moves exactly one point and it is a handle of a smooth or symmetric path node
-/// whose other side is a cubic: the pair.
+/// When the drag moves exactly one point and it is a cubic handle of a smooth or symmetric path
+/// node: the pair.
 fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Option<Pair> {
     let [(curve, pts)] = origin else { return None };
     let [(handle, _)] = pts.as_slice() else {
@@ -460,37 +546,35 @@ fn paired_handle(doc: &Document, origin: &[(usize, Vec<(usize, DVec2)>)]) -> Opt
         return None;
     };
     let topo = Topology::of(path);
-    let Role::Handle {
-        anchor,
-        anchor_point,
-        opposite: Some(opposite),
-    } = topo.role(*handle)
-    else {
+    let Role::Handle { anchor, .. } = topo.role(*handle) else {
         return None;
     };
     let kind = *nodes_of(&item.nodes, path, &topo).get(anchor)?;
     if kind == NodeKind::Corner {
         return None;
     }
-    let cps = item.curve.control_points();
-    let a = *cps.get(anchor_point)?;
+    let side = if topo.handles.get(anchor)?.1 == Some(*handle) {
+        HandleSide::Out
+    } else {
+        HandleSide::In
+    };
     Some(Pair {
         curve: *curve,
         handle: *handle,
-        opposite,
-        anchor: a,
-        opposite_len: (*cps.get(opposite)? - a).length(),
+        node: anchor,
+        side,
         kind,
+        path: path.clone(),
     })
 }
 
 /// The edits of a drag by `d` (document units) from the positions in `origin`; a paired handle
-/// turns (smooth) or mirrors (symmetric) its opposite handle.
+/// moves by `geom::path_edit::move_handle` (its opposite handle turns with it or mirrors it).
 fn drag_points(
     cx: &mut ToolCx<'_>,
     d: DVec2,
     origin: &[(usize, Vec<(usize, DVec2)>)],
-    pair: Option<Pair>,
+    pair: &Option<Pair>,
     exact: Option<(usize, usize, DVec2)>,
     gesture: u64,
 ) {
@@ -509,11 +593,19 @@ fn drag_points(
                 _ => (i, o + d),
             })
             .collect();
-        if let Some(p) = pair.filter(|p| p.curve == *curve)
+        if let Some(p) = pair.as_ref().filter(|p| p.curve == *curve)
             && let Some(&(_, h)) = targets.iter().find(|t| t.0 == p.handle)
-            && let Some(o) = opposite_handle(p.kind, p.anchor, h, p.opposite_len)
         {
-            targets.push((p.opposite, o));
+            // The path as the constrained move leaves it (the handle, its opposite; the points
+            // that differ from now become the moves).
+            targets = match move_handle(&p.path, p.node, p.side, h, p.kind) {
+                Ok(moved) => AnyCurve::Path { path: moved }
+                    .control_points()
+                    .into_iter()
+                    .enumerate()
+                    .collect(),
+                Err(_) => Vec::new(),
+            };
         }
         let moves: Vec<(usize, DVec2, DVec2)> = targets
             .into_iter()
@@ -528,6 +620,48 @@ fn drag_points(
                 command,
                 kind: EditKind::Gesture(gesture),
                 label: "Move points",
+            });
+        }
+    }
+}
+
+/// The edits of a drag of the selection box from `start` to `here`: every curve of
+/// `originals` mapped from where it was when the drag started (one undo step: the gesture's
+/// edits of a curve merge). A map that would be singular changes nothing this frame.
+fn transform_curves(
+    cx: &mut ToolCx<'_>,
+    bx: &SelBox,
+    grip: Grip,
+    start: DVec2,
+    here: DVec2,
+    uniform: bool,
+    originals: &[(usize, AnyCurve)],
+    gesture: u64,
+) {
+    let Some(map) = bx.map(grip, start, here, uniform) else {
+        return;
+    };
+    let label = match grip {
+        Grip::Move => "Move",
+        Grip::Scale { .. } => "Scale",
+        Grip::Rotate => "Rotate",
+    };
+    for (ci, orig) in originals {
+        let Some(item) = cx.doc.curves.get(*ci) else {
+            continue;
+        };
+        let Ok(after) = crate::geom::affine_map::apply_map(orig, &map) else {
+            continue;
+        };
+        if after != item.curve {
+            cx.edits.push(Edit {
+                command: Command::SetCurve {
+                    curve: *ci,
+                    before: item.curve.clone(),
+                    after,
+                },
+                kind: EditKind::Gesture(gesture),
+                label,
             });
         }
     }
@@ -548,8 +682,14 @@ impl Tool for SelectTool {
     }
 
     fn cursor(&self, cx: &ToolCx<'_>, pointer: egui::Pos2) -> egui::CursorIcon {
-        if self.dragging() {
+        if let Some(Drag::Transform { grip, .. }) = &self.drag {
+            super::transform_box::cursor(*grip)
+        } else if self.dragging() {
             egui::CursorIcon::Grabbing
+        } else if let Some(g @ (Grip::Scale { .. } | Grip::Rotate)) =
+            SelBox::of(cx.doc, cx.selection).and_then(|b| b.grip_at(&cx.xf, pointer, false))
+        {
+            super::transform_box::cursor(g)
         } else if hit_point(cx, pointer).is_some() {
             egui::CursorIcon::Grab
         } else if hit_curve(cx, pointer).is_some() {
@@ -560,6 +700,8 @@ impl Tool for SelectTool {
     }
 
     fn reset(&mut self) {
+        self.insert = None;
+        self.context_at = None;
         self.drag = None;
         self.band = None;
         self.snapped = None;

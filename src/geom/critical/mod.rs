@@ -32,7 +32,11 @@ use super::bezier::Bezier;
 use super::curve::{ParamCurve, det};
 use super::invariants::affine_local;
 use super::numeric::bracketed_root;
-use super::numeric::tolerance::{CORNER_PROBE, PARAM_ROUNDING, SPLIT_MERGE};
+use super::numeric::tolerance::{
+    CANCELLED_TERMS, COEFFICIENT_ZERO, CONIC_DK_DR, CORNER_COSINE_GAP, CORNER_PROBE, CORNER_SINE,
+    CUSP_MINIMUM_PARAM, CUSP_SPEED, DET_VANISHES, NEAR_INFLECTION, PARAM_ROUNDING, POLE_RATIO,
+    SPLIT_MERGE, STRETCH_JOIN,
+};
 
 /// Grid intervals per smooth piece for curves without polynomial structure.
 pub const GRID_SAMPLES: usize = 4096;
@@ -131,7 +135,7 @@ fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
     let size = 6.0 * md * md1 * e + 8.0 * md1 * (12.0 * md * e + 5.0 * md1 * md1) + md.powi(3);
     let nmax = 10.0 * 648.0 * md1 * m(&r);
     let mut out = Vec::new();
-    if md == 0.0 || nmax <= 1e-10 * size {
+    if md == 0.0 || nmax <= CANCELLED_TERMS * size {
         return Some(out);
     }
     // The vertex of D: the root of the linear factor, where it changes sign.
@@ -140,7 +144,7 @@ fn cubic_sextactic(p: &[DVec2]) -> Option<Vec<f64>> {
         .into_iter()
         .chain(bernstein::sign_change_roots(&r, ROOT_TOL))
     {
-        if u > 0.0 && u < 1.0 && bernstein::eval(&d_bern, u).abs() > 1e-10 * md {
+        if u > 0.0 && u < 1.0 && bernstein::eval(&d_bern, u).abs() > DET_VANISHES * md {
             out.push(u);
         }
     }
@@ -200,7 +204,7 @@ fn grid_sign_changes(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> Vec<f6
                 && ft != 0.0
                 && let Some(r) = bracketed_root(&f, t_prev, t, ROOT_TOL * (b - a).abs().max(1.0))
                 // A sign change through a pole (|f| large at the "root") is not a zero.
-                && f(r).abs() <= 1e-6 * f_prev.abs().max(ft.abs())
+                && f(r).abs() <= POLE_RATIO * f_prev.abs().max(ft.abs())
             {
                 out.push(r);
             }
@@ -281,6 +285,18 @@ fn grid_scan(c: &impl ParamCurve, a: f64, b: f64, size: f64) -> GridScan {
     scan
 }
 
+/// A curve without polynomial structure on the grid, one [`GridScan`] per smooth piece (with the
+/// piece's ends): the scan the inflections and the sextactic points' straight stretches share.
+type PieceScans = Vec<(f64, f64, GridScan)>;
+
+fn piece_scans(c: &impl ParamCurve) -> PieceScans {
+    let size = sampled_size(c);
+    smooth_pieces(c)
+        .into_iter()
+        .map(|(a, b)| (a, b, grid_scan(c, a, b, size)))
+        .collect()
+}
+
 impl GridScan {
     /// The runs of at least two flat samples: straight stretches, as parameter intervals.
     fn stretches(&self) -> Vec<(f64, f64)> {
@@ -333,7 +349,7 @@ impl GridScan {
                     bracketed_root(d_at, ta, tb, ROOT_TOL * span.max(1.0))
                 };
                 if let Some(r) = r
-                    && d_at(r).abs() <= 1e-6 * self.d[i].abs().max(self.d[j].abs())
+                    && d_at(r).abs() <= POLE_RATIO * self.d[i].abs().max(self.d[j].abs())
                 {
                     out.push(r);
                 }
@@ -341,6 +357,23 @@ impl GridScan {
             last = Some(j);
         }
         out
+    }
+}
+
+/// [`piece_is_straight`] with D computed here; for a cubic from its three determinants without
+/// allocating (the same four coefficients as [`inflection_polynomial`], so the same verdict).
+fn bezier_is_straight(b: &Bezier) -> bool {
+    match cubic_dets(b.points()) {
+        Some(CubicDets { a, b: bb, c }) => {
+            let d = [
+                18.0 * a,
+                18.0 * (a + c) / 3.0,
+                18.0 * (bb + c) / 3.0,
+                18.0 * bb,
+            ];
+            piece_is_straight(b, &d)
+        }
+        None => piece_is_straight(b, &inflection_polynomial(b)),
     }
 }
 
@@ -372,7 +405,7 @@ pub fn straight_stretches(c: &impl ParamCurve) -> Vec<(f64, f64)> {
     if let Some(pieces) = c.bernstein_pieces() {
         return pieces
             .iter()
-            .filter(|(b, _, _)| piece_is_straight(b, &inflection_polynomial(b)))
+            .filter(|(b, _, _)| bezier_is_straight(b))
             .map(|&(_, t0, t1)| (t0, t1))
             .collect();
     }
@@ -389,7 +422,7 @@ pub fn is_straight(c: &impl ParamCurve) -> bool {
     let (ta, tb) = c.domain();
     let st = straight_stretches(c);
     let mut at = ta;
-    let tol = 1e-9 * (tb - ta).abs();
+    let tol = STRETCH_JOIN * (tb - ta).abs();
     for (a, b) in st {
         if a > at + tol.max(2.0 * (tb - ta).abs() / GRID_SAMPLES as f64) {
             return false;
@@ -422,7 +455,7 @@ pub fn corners(c: &impl ParamCurve) -> Vec<f64> {
 pub(crate) fn is_corner(c: &impl ParamCurve, t: f64, h: f64) -> bool {
     let tl = c.deriv(t - h).normalize_or_zero();
     let tr = c.deriv(t + h).normalize_or_zero();
-    tl.dot(tr) < 1.0 - 1e-8 || det(tl, tr).abs() > 1e-4
+    tl.dot(tr) < 1.0 - CORNER_COSINE_GAP || det(tl, tr).abs() > CORNER_SINE
 }
 
 /// Parameters where f' = 0 (cusps and other singular points), sorted. For polynomial pieces the
@@ -481,7 +514,7 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
                 bernstein::roots_in_unit(&hx, ROOT_TOL)
             };
             for u in cand {
-                if de_len(&h, u) <= 1e-9 * scale {
+                if de_len(&h, u) <= CUSP_SPEED * scale {
                     out.push(t0 + u * (t1 - t0));
                 }
             }
@@ -514,16 +547,16 @@ fn cusps_in(c: &impl ParamCurve, pieces: Pieces) -> Vec<f64> {
                         |t| c.deriv(t).length(),
                         a + h * (i - 1) as f64,
                         a + h * (i + 1) as f64,
-                        1e-14 * (b - a),
+                        CUSP_MINIMUM_PARAM * (b - a),
                     );
-                    if v <= 1e-9 * typical {
+                    if v <= CUSP_SPEED * typical {
                         out.push(t);
                     }
                 }
             }
         }
     }
-    sorted_unique(out, 1e-12)
+    sorted_unique(out, PARAM_ROUNDING)
 }
 
 fn de_len(h: &[DVec2], u: f64) -> f64 {
@@ -537,7 +570,7 @@ pub fn inflections(c: &impl ParamCurve) -> Vec<f64> {
         return conic_chain_inflections(c, &signs);
     }
     let pieces = c.bernstein_pieces();
-    inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()))
+    inflections_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
 }
 
 /// Cusps, inflections and (when `sextactic`) sextactic points together, the cusps found once:
@@ -556,17 +589,28 @@ pub(crate) fn critical_points_in(
         return (Vec::new(), conic_chain_inflections(c, &signs), Vec::new());
     }
     let cusp = cusps_in(c, pieces);
-    let infl = inflections_excluding(c, pieces, &cusp);
+    // Without polynomial pieces both scan the same grid: once.
+    let scans = if pieces.is_none() {
+        Some(piece_scans(c))
+    } else {
+        None
+    };
+    let infl = inflections_excluding(c, pieces, &cusp, scans.as_deref());
     let sext = if sextactic {
-        sextactic_excluding(c, pieces, &cusp, Some(&infl))
+        sextactic_excluding(c, pieces, &cusp, Some(&infl), scans.as_deref())
     } else {
         Vec::new()
     };
     (cusp, infl, sext)
 }
 
-/// [`inflections`] with the cusps given.
-fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> Vec<f64> {
+/// [`inflections`] with the cusps given (and the grid scans, for a curve without `pieces`).
+fn inflections_excluding(
+    c: &impl ParamCurve,
+    pieces: Pieces,
+    cusp: &[f64],
+    scans: Option<&[(f64, f64, GridScan)]>,
+) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let mut out = Vec::new();
     if let Some(pieces) = pieces {
@@ -587,19 +631,30 @@ fn inflections_excluding(c: &impl ParamCurve, pieces: Pieces, cusp: &[f64]) -> V
             let start = d
                 .iter()
                 .copied()
-                .find(|&x| x.abs() > 1e-14 * scale)
+                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale)
                 .unwrap_or(0.0);
             if let Some(s) = prev_end_sign
                 && s * start < 0.0
             {
                 out.push(*t0);
             }
-            prev_end_sign = d.iter().rev().copied().find(|&x| x.abs() > 1e-14 * scale);
+            prev_end_sign = d
+                .iter()
+                .rev()
+                .copied()
+                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale);
         }
     } else {
-        let size = sampled_size(c);
-        for (a, b) in smooth_pieces(c) {
-            out.extend(grid_scan(c, a, b, size).inflections(c));
+        let own;
+        let scans = match scans {
+            Some(s) => s,
+            None => {
+                own = piece_scans(c);
+                &own
+            }
+        };
+        for (_, _, scan) in scans {
+            out.extend(scan.inflections(c));
         }
     }
     let span = (tb - ta).abs();
@@ -614,15 +669,23 @@ pub fn sextactic_points(c: &impl ParamCurve) -> Vec<f64> {
         return Vec::new();
     }
     let pieces = c.bernstein_pieces();
-    sextactic_excluding(c, pieces.as_deref(), &cusps_in(c, pieces.as_deref()), None)
+    sextactic_excluding(
+        c,
+        pieces.as_deref(),
+        &cusps_in(c, pieces.as_deref()),
+        None,
+        None,
+    )
 }
 
-/// [`sextactic_points`] with the cusps given (and the inflections, if already known).
+/// [`sextactic_points`] with the cusps given (and the inflections and, for a curve without
+/// `pieces`, the grid scans, if already known).
 fn sextactic_excluding(
     c: &impl ParamCurve,
     pieces: Pieces,
     cusp: &[f64],
     infl: Option<&[f64]>,
+    scans: Option<&[(f64, f64, GridScan)]>,
 ) -> Vec<f64> {
     let (ta, tb) = c.domain();
     let span = (tb - ta).abs();
@@ -630,7 +693,8 @@ fn sextactic_excluding(
     if let Some(pieces) = pieces {
         for (b, t0, t1) in pieces {
             if let Some(us) = cubic_sextactic(b.points()) {
-                if !piece_is_straight(b, &inflection_polynomial(b)) {
+                // The straightness test only where there is something to drop.
+                if !us.is_empty() && !bezier_is_straight(b) {
                     out.extend(us.into_iter().map(|u| t0 + u * (t1 - t0)));
                 }
                 continue;
@@ -642,18 +706,25 @@ fn sextactic_excluding(
             }
             let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if dscale == 0.0 || nmax <= 1e-10 * size {
+            if dscale == 0.0 || nmax <= CANCELLED_TERMS * size {
                 continue;
             }
             for u in bernstein::sign_change_roots(&n, ROOT_TOL) {
-                if u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > 1e-10 * dscale {
+                if u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > DET_VANISHES * dscale {
                     out.push(t0 + u * (t1 - t0));
                 }
             }
         }
     } else {
-        let size = sampled_size(c);
-        for (a, b) in smooth_pieces(c) {
+        let own;
+        let scans = match scans {
+            Some(s) => s,
+            None => {
+                own = piece_scans(c);
+                &own
+            }
+        };
+        for &(a, b, ref scan) in scans {
             // A conic arc (dk/dr ≡ 0 to rounding, measured against κ², which has the units of
             // dk/dr) has every point sextactic: report none.
             let probe = (0..=64).map(|i| a + (b - a) * i as f64 / 64.0);
@@ -669,13 +740,13 @@ fn sextactic_excluding(
                     kap2_max = kap2_max.max(kap * kap);
                 }
             }
-            if dk_max <= 1e-9 * kap2_max {
+            if dk_max <= CONIC_DK_DR * kap2_max {
                 continue;
             }
             // dk/dr is undefined on straight stretches (k has D in its denominator): no
             // sextactic point there or within two grid steps of one.
             let margin = 2.0 * (b - a) / GRID_SAMPLES as f64;
-            let straight = grid_scan(c, a, b, size).stretches();
+            let straight = scan.stretches();
             let on_straight = |t: f64| {
                 straight
                     .iter()
@@ -697,97 +768,13 @@ fn sextactic_excluding(
         // Sign changes of dk/dr through the pole at an inflection are not sextactic points.
         let infl = match infl {
             Some(v) => v.to_vec(),
-            None => inflections_excluding(c, None, cusp),
+            None => inflections_excluding(c, None, cusp, Some(scans)),
         };
-        out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > 1e-6 * span));
+        out.retain(|&t| infl.iter().all(|&s| (s - t).abs() > NEAR_INFLECTION * span));
     }
     out.retain(|&t| t > ta && t < tb && cusp.iter().all(|&s| (s - t).abs() > SPLIT_MERGE * span));
     sorted_unique(out, PARAM_ROUNDING * span)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Deterministic pseudo-random cubics (a linear congruential generator), coordinates in
-    /// [−50, 50], plus a parabola drawn as a cubic and a cubic with two inflections.
-    fn cubics() -> Vec<Vec<DVec2>> {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 100.0
-        };
-        let mut out: Vec<Vec<DVec2>> = (0..400)
-            .map(|_| (0..4).map(|_| DVec2::new(next(), next())).collect())
-            .collect();
-        // The parabola (0,0) (1,2) (2,0) as a cubic: 0, 2/3, 4/3, 2 on x; 0, 4/3, 4/3, 0 on y.
-        out.push(vec![
-            DVec2::new(0.0, 0.0),
-            DVec2::new(2.0 / 3.0, 4.0 / 3.0),
-            DVec2::new(4.0 / 3.0, 4.0 / 3.0),
-            DVec2::new(2.0, 0.0),
-        ]);
-        out.push(vec![
-            DVec2::new(0.0, 0.0),
-            DVec2::new(10.0, 8.0),
-            DVec2::new(-2.0, 8.0),
-            DVec2::new(8.0, 0.0),
-        ]);
-        out
-    }
-
-    #[test]
-    fn cubic_inflection_polynomial_is_the_bernstein_product() {
-        for p in cubics() {
-            let b = Bezier::new(p.clone()).expect("cubic");
-            let closed = inflection_polynomial(&b);
-            let product = det_poly(&b.derivative_points(1), &b.derivative_points(2));
-            let scale = product.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            assert_eq!(closed.len(), product.len());
-            for (x, y) in closed.iter().zip(&product) {
-                assert!(
-                    (x - y).abs() <= 1e-13 * scale,
-                    "{p:?}: {closed:?} vs {product:?}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn cubic_sextactic_points_are_the_roots_of_the_general_numerator() {
-        let mut with_points = 0;
-        let mut three = 0;
-        for p in cubics() {
-            let b = Bezier::new(p.clone()).expect("cubic");
-            let fast = cubic_sextactic(&p).expect("cubic");
-            // The general numerator N = 3 Q' D − 8 D' Q from Bernstein products.
-            let (n, size) = sextactic_polynomial_and_scale(&b);
-            let d = det_poly(&b.derivative_points(1), &b.derivative_points(2));
-            let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let general: Vec<f64> = if nmax <= 1e-10 * size {
-                Vec::new()
-            } else {
-                bernstein::sign_change_roots(&n, ROOT_TOL)
-                    .into_iter()
-                    .filter(|&u| {
-                        u > 0.0 && u < 1.0 && bernstein::eval(&d, u).abs() > 1e-10 * dscale
-                    })
-                    .collect()
-            };
-            assert_eq!(fast.len(), general.len(), "{p:?}: {fast:?} vs {general:?}");
-            for (x, y) in fast.iter().zip(&general) {
-                assert!((x - y).abs() < 1e-9, "{p:?}: {fast:?} vs {general:?}");
-            }
-            with_points += usize::from(!fast.is_empty());
-            three += usize::from(fast.len() == 3);
-        }
-        // The sample exercises both factors.
-        assert!(with_points > 50 && three > 0, "{with_points} {three}");
-        // The parabola has none.
-        let parabola = &cubics()[400];
-        assert!(cubic_sextactic(parabola).expect("cubic").is_empty());
-    }
-}
+mod tests;
