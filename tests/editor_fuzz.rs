@@ -21,7 +21,11 @@
 //! events before it, and `CONICA_FUZZ_EPISODE=<seed>` replays that episode alone (background
 //! pencil fits are waited for after every event, so a replay sees the same states).
 //! `CONICA_FUZZ_KEEP_GOING=1` makes a long run report a failing episode and go on;
-//! `CONICA_FUZZ_SKIP=k` starts a run at its episode k (to resume a long run). Memory is bounded:
+//! `CONICA_FUZZ_SKIP=k` starts a run at its episode k (to resume a long run);
+//! `CONICA_FUZZ_FULL_UNDO=1` (for replays) checks undo to every earlier depth after every event.
+//! An episode's events depend on the event mix, so a failing seed is kept as a test of its own
+//! (the noise panels in geom::numeric::quadrature, the curve list's rename and delete in
+//! editor_robust), not as a seed. Memory is bounded:
 //! a watchdog aborts the process, naming the episode and event, when its resident set exceeds
 //! `CONICA_FUZZ_RSS_MB` (default [`RSS_LIMIT_MB`]), and a run fails when its resident set grows
 //! by more than [`RSS_GROWTH_MB`] from its 5th episode to its last. No event
@@ -58,12 +62,6 @@ const RSS_LIMIT_MB: u64 = 3072;
 /// starts afresh, so growth across episodes is a leak (measured ~5 MB per episode of the
 /// software rasteriser's caches, levelling off).
 const RSS_GROWTH_MB: u64 = 600;
-/// Episodes that once failed, replayed at the start of every run (their seed, and what they
-/// found).
-const REGRESSIONS: &[(u64, &str)] = &[(
-    0xa8c6_d821_ac34_e260,
-    "a degree-12 Bezier's affine arc length table halved its noise panels to 2^40 (past 20 GB)",
-)];
 /// Window size.
 const W: f32 = 1000.0;
 const H: f32 = 720.0;
@@ -1176,10 +1174,6 @@ fn random_event_sequences_keep_the_editor_sound() {
         let done = episode(seed, n, &shared_svgs(), 0);
         eprintln!("editor_fuzz: episode {seed:#x}: {done} events");
         return;
-    }
-    for &(s, what) in REGRESSIONS {
-        eprintln!("editor_fuzz: regression episode {s:#x} ({what})");
-        episode(s, EPISODE, &shared_svgs(), 0);
     }
     let seed = env_u64("CONICA_FUZZ_SEED").unwrap_or(DEFAULT_SEED);
     run(seed, half_of_the_events(), 0);

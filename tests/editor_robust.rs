@@ -254,3 +254,72 @@ fn tool_keys_wait_while_a_file_dialog_is_open() {
         "the dialog is closed"
     );
 }
+
+/// A name field losing its focus to a Delete click in the curve list: both edits come in one
+/// frame, made against the list as drawn. The fuzzer's episode 0x4d921167afbb284c found the
+/// delete applied first: the rename then hit the next curve, and undo wrote the wrong name.
+/// Here the rename lands on the curve whose field was typed into, and two undos give the
+/// document before both, exactly.
+#[test]
+fn a_rename_and_a_delete_in_one_frame_each_hit_their_own_curve() {
+    use egui::accesskit::Role;
+    use egui::{Event, PointerButton, Pos2};
+    let doc = every_kind();
+    let mut r = rig(EditorApp::new(doc.clone(), None), 1100.0, 1000.0);
+    r.h.run_steps(3);
+    let typed = doc.curves[2].name.clone();
+    let field =
+        r.h.query_all_by_role(Role::TextInput)
+            .find(|n| n.value().as_deref() == Some(typed.as_str()))
+            .expect("the third curve's name field")
+            .rect();
+    let press = |p: Pos2, pressed: bool| Event::PointerButton {
+        pos: p,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    let at = field.center();
+    r.h.input_mut()
+        .events
+        .extend([Event::PointerMoved(at), press(at, true)]);
+    r.h.step();
+    r.h.input_mut().events.push(press(at, false));
+    r.h.step();
+    r.h.input_mut().events.push(Event::Text(" x".into()));
+    r.h.step();
+    // The first row's Delete (the topmost of the list's Delete buttons).
+    let del =
+        r.h.get_all_by_label("Delete")
+            .map(|n| n.rect())
+            .min_by(|a, b| a.min.y.total_cmp(&b.min.y))
+            .expect("a Delete button")
+            .center();
+    r.h.input_mut()
+        .events
+        .extend([Event::PointerMoved(del), press(del, true)]);
+    r.h.step();
+    r.h.input_mut().events.push(press(del, false));
+    r.h.run_steps(2);
+    let mut want = doc.clone();
+    want.curves[2].name = format!("{typed} x");
+    let renamed = want.clone();
+    want.curves.remove(0);
+    let names = |d: &conica::app::document::Document| -> Vec<String> {
+        d.curves.iter().map(|c| c.name.clone()).collect()
+    };
+    assert_eq!(
+        names(r.h.state().doc()),
+        names(&want),
+        "rename, then delete"
+    );
+    assert_eq!(*r.h.state().doc(), want);
+    r.h.state_mut().undo();
+    assert_eq!(
+        *r.h.state().doc(),
+        renamed,
+        "the first undo brings the curve back"
+    );
+    r.h.state_mut().undo();
+    assert_eq!(*r.h.state().doc(), doc, "the second undo the name");
+}

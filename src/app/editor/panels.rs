@@ -508,6 +508,12 @@ fn curve_list(app: &mut EditorApp, ui: &mut egui::Ui) {
     if let Some(i) = select {
         app.selection.select_curve(i, false);
     }
+    // Every edit was made against the list as drawn: a rename (a name field losing focus) and
+    // a Delete click can come in one frame, and a delete applied first would shift the rows
+    // under the rename (it renamed the next curve, and its undo wrote the deleted curve's name
+    // there: the fuzzer's episode 0x4d921167afbb284c). Renames and show/hide first, the delete
+    // last.
+    edits.sort_by_key(|e| matches!(e.command, Command::RemoveCurve { .. }));
     for e in edits {
         app.apply(e);
     }
