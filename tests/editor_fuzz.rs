@@ -59,8 +59,9 @@ const DEFAULT_SEED: u64 = 0x13c0_41ca;
 /// device and a few documents (~150–250 MB measured), so a few GB means a runaway.
 const RSS_LIMIT_MB: u64 = 3072;
 /// The most a run's resident set may grow from its 5th episode to its last: every episode
-/// starts afresh, so growth across episodes is a leak (measured ~5 MB per episode of the
-/// software rasteriser's caches, levelling off).
+/// starts afresh, so growth across episodes is a leak. glibc's per-thread malloc arenas grow
+/// it without one (a 230 000-event run: 177 -> 368 MB in one process; with MALLOC_ARENA_MAX=1
+/// it stayed at 131-135 MB over 80 episodes), so a long run sets MALLOC_ARENA_MAX=1.
 const RSS_GROWTH_MB: u64 = 600;
 /// Window size.
 const W: f32 = 1000.0;
