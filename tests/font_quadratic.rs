@@ -430,7 +430,7 @@ const MODES: [(Mode, bool); 4] = [
 ];
 
 /// Item 2 in CI: a few glyphs with inflections, corners, lines and extrema (S s g 3 & co), both
-/// fonts, every mode, T = 1, 0.1, 0.01. The full sweep is the ignored test below.
+/// fonts, every mode, T = 1, 0.1, 0.01 (a quick first check; the full sweep follows).
 #[test]
 fn sample_glyphs_of_both_fonts_within_tolerance_g1_g2_and_read_back() {
     let c = sweep("BSags3", &MODES, &[1.0, 0.1, 0.01]);
@@ -439,11 +439,9 @@ fn sample_glyphs_of_both_fonts_within_tolerance_g1_g2_and_read_back() {
     assert!(c.implied > 200 && c.jumps > 0, "{c:?}");
 }
 
-/// Item 2 in full: every glyph of A–Z a–z 0–9 of both fonts, every mode, T = 1, 0.1, 0.01
-/// (minutes at the test profile's opt-level 1: `cargo test --release --test font_quadratic --
-/// --ignored`).
+/// Item 2 in full: every glyph of A–Z a–z 0–9 of both fonts, every mode, T = 1, 0.1, 0.01 (in CI
+/// since the conversion got faster: 14 s at the test profile's opt-level 1 on the shared machine).
 #[test]
-#[ignore]
 fn every_glyph_of_both_fonts_within_tolerance_g1_g2_and_read_back() {
     let c = sweep(CHARS, &MODES, &[1.0, 0.1, 0.01]);
     eprintln!("{c:?}");
