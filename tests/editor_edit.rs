@@ -1180,3 +1180,49 @@ fn a_smooth_node_next_to_a_line_keeps_its_handle_on_the_line() {
     assert_eq!(q[1], p[1]);
     assert_eq!(&q[3..], &p[3..]);
 }
+
+/// The selection box of selected points (of several curves, none selected whole): its corner
+/// handle scales just those points about the opposite corner; every other point stays exactly
+/// where it was; one undo step, and undo gives the document back.
+#[test]
+fn selection_box_of_points_scales_only_the_selected_points() {
+    use conica::app::editor::tools::transform_box::HANDLE_OFFSET;
+    let doc = three_curves_doc();
+    let mut h = harness(EditorApp::new(doc.clone(), None));
+    h.run_steps(2);
+    // Curve 1's two handles (15, 6) and (18, −2) and curve 2's first point (24, 0).
+    let chosen = [(1usize, 1usize), (1, 2), (2, 0)];
+    for (k, &(c, p)) in chosen.iter().enumerate() {
+        h.state_mut().selection.select_point(c, p, k > 0);
+    }
+    h.run_steps(2);
+    let pts = |d: &Document, c: usize, p: usize| d.curves[c].curve.control_points()[p];
+    let (lo, hi) = (DVec2::new(15.0, -2.0), DVec2::new(24.0, 6.0));
+    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
+    let a = screen(&h, hi) + diag;
+    let b = a + egui::vec2(45.0, -30.0);
+    let steps = h.state().history().undo_len();
+    drag(&mut h, a, b, 6);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(&h, b) - doc_at(&h, a);
+    let (sx, sy) = (
+        (hi.x + d.x - lo.x) / (hi.x - lo.x),
+        (hi.y + d.y - lo.y) / (hi.y - lo.y),
+    );
+    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    let now = h.state().doc().clone();
+    for (c, it) in doc.curves.iter().enumerate() {
+        for (p, q) in it.curve.control_points().iter().enumerate() {
+            let got = pts(&now, c, p);
+            if chosen.contains(&(c, p)) {
+                let want = lo + DVec2::new(sx * (q.x - lo.x), sy * (q.y - lo.y));
+                assert!((got - want).length() <= 1e-9 * 12.0, "{got} vs {want}");
+            } else {
+                assert_eq!(got, *q, "curve {c} point {p} is not selected: it stays");
+            }
+        }
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(*h.state().doc(), doc, "undo restores the curves exactly");
+}

@@ -381,9 +381,16 @@ impl SelectTool {
 
     /// Starts a drag of the selection box.
     fn start_transform(&mut self, cx: &mut ToolCx<'_>, grip: Grip, bx: SelBox, start: DVec2) {
-        let originals = cx
+        // The curves selected whole and those with selected points (each once).
+        let mut ids: Vec<usize> = cx
             .selection
             .curves()
+            .chain(cx.selection.points().map(|(c, _)| c))
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let originals = ids
+            .into_iter()
             .filter_map(|c| Some((c, cx.doc.curves.get(c)?.curve.clone())))
             .collect();
         let gesture = cx.new_gesture();
@@ -650,7 +657,20 @@ fn transform_curves(
         let Some(item) = cx.doc.curves.get(*ci) else {
             continue;
         };
-        let Ok(after) = crate::geom::affine_map::apply_map(orig, &map) else {
+        let mapped = if cx.selection.has_curve(*ci) {
+            crate::geom::affine_map::apply_map(orig, &map).ok()
+        } else {
+            // Only the selected points of this curve move with the box.
+            let cps = orig.control_points();
+            let to: Vec<(usize, DVec2)> = cx
+                .selection
+                .points_of(*ci)
+                .into_iter()
+                .filter_map(|i| Some((i, map.transform_point2(*cps.get(i)?))))
+                .collect();
+            super::super::commands::moved_curve(orig, &to).ok()
+        };
+        let Some(after) = mapped else {
             continue;
         };
         if after != item.curve {

@@ -53,7 +53,8 @@ pub struct SelBox {
 
 impl SelBox {
     /// The box of the visible curves selected whole (their control points; a curve without
-    /// control points, a formula, by 65 samples); `None` when no such curve has a finite point.
+    /// control points, a formula, by 65 samples) and of the selected points of other curves;
+    /// `None` when nothing selected has a finite point, or the selection is one point.
     pub fn of(doc: &Document, sel: &Selection) -> Option<SelBox> {
         let mut lo = DVec2::splat(f64::INFINITY);
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
@@ -72,6 +73,26 @@ impl SelBox {
                 lo = lo.min(p);
                 hi = hi.max(p);
             }
+        }
+        // Selected points of curves not selected whole: the box of at least two of them (one
+        // point moves by its own drag).
+        let mut points = 0;
+        for (ci, pi) in sel.points().filter(|&(ci, _)| !sel.has_curve(ci)) {
+            let Some(p) = doc
+                .curves
+                .get(ci)
+                .filter(|it| it.visible)
+                .and_then(|it| it.curve.control_points().get(pi).copied())
+                .filter(|p| p.is_finite())
+            else {
+                continue;
+            };
+            lo = lo.min(p);
+            hi = hi.max(p);
+            points += 1;
+        }
+        if points == 1 && sel.curves().next().is_none() {
+            return None;
         }
         (lo.x <= hi.x && lo.y <= hi.y).then_some(SelBox { lo, hi })
     }
