@@ -221,21 +221,7 @@ fn conic_geometry(conic: &crate::geom::Conic, near: DVec2, reach: f64) -> Vec<Ge
 }
 
 fn curve_size(c: &AnyCurve) -> f64 {
-    let (a, b) = c.domain();
-    let mut lo = DVec2::splat(f64::INFINITY);
-    let mut hi = DVec2::splat(f64::NEG_INFINITY);
-    for i in 0..=256 {
-        let p = c.eval(a + (b - a) * f64::from(i) / 256.0);
-        if p.is_finite() {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
-    }
-    if lo.x <= hi.x {
-        (hi - lo).length()
-    } else {
-        0.0
-    }
+    crate::geom::critical::sampled_size(c)
 }
 
 /// Evolute polylines of a curve: the centres of curvature at `n + 1` parameters, split where the

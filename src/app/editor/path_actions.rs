@@ -12,7 +12,7 @@ use crate::app::document::{CurveItem, Document};
 use crate::geom::affine_map::{self, Flip};
 use crate::geom::path::{JointTolerances, Path};
 use crate::geom::path_edit::{self, JoinMode, PathEnd};
-use crate::geom::{AnyCurve, ParamCurve};
+use crate::geom::AnyCurve;
 
 /// The transform panel's entries (Object > Transform…).
 #[derive(Debug, Clone, PartialEq)]
@@ -619,14 +619,7 @@ impl EditorApp {
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
         for ci in self.target_curves() {
             let it = doc.curves.get(ci)?;
-            let mut pts = it.curve.control_points();
-            if pts.is_empty() {
-                let (a, b) = it.curve.domain();
-                pts = (0..=16)
-                    .map(|k| it.curve.eval(a + (b - a) * f64::from(k) / 16.0))
-                    .collect();
-            }
-            for p in pts.into_iter().filter(|p| p.is_finite()) {
+            for p in super::tools::transform_box::box_points(&it.curve) {
                 lo = lo.min(p);
                 hi = hi.max(p);
             }

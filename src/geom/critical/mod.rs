@@ -229,8 +229,9 @@ fn smooth_pieces(c: &impl ParamCurve) -> Vec<(f64, f64)> {
     out
 }
 
-/// The diagonal of the box of 257 samples of the curve (0 when none is finite).
-fn sampled_size(c: &impl ParamCurve) -> f64 {
+/// The diagonal of the box of 257 samples of the curve (0 when none is finite, or the diagonal
+/// overflows): the size the scaled tolerances here and the editor's layers are relative to.
+pub fn sampled_size(c: &(impl ParamCurve + ?Sized)) -> f64 {
     let (a, b) = c.domain();
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);

@@ -42,6 +42,20 @@ pub enum Grip {
     Move,
 }
 
+/// The finite points that span a curve's box: its control points, or for a curve without them
+/// (a formula) 65 samples. The selection box and the centre of rotations and flips use it.
+pub fn box_points(c: &crate::geom::AnyCurve) -> Vec<DVec2> {
+    let mut pts = c.control_points();
+    if pts.is_empty() {
+        let (a, b) = c.domain();
+        pts = (0..=64)
+            .map(|k| c.eval(a + (b - a) * f64::from(k) / 64.0))
+            .collect();
+    }
+    pts.retain(|p| p.is_finite());
+    pts
+}
+
 /// The selection box, in document units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SelBox {
@@ -62,14 +76,7 @@ impl SelBox {
             let Some(it) = doc.curves.get(ci).filter(|it| it.visible) else {
                 continue;
             };
-            let mut pts = it.curve.control_points();
-            if pts.is_empty() {
-                let (a, b) = it.curve.domain();
-                pts = (0..=64)
-                    .map(|k| it.curve.eval(a + (b - a) * f64::from(k) / 64.0))
-                    .collect();
-            }
-            for p in pts.into_iter().filter(|p| p.is_finite()) {
+            for p in box_points(&it.curve) {
                 lo = lo.min(p);
                 hi = hi.max(p);
             }
