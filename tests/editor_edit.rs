@@ -778,7 +778,7 @@ fn all_points(doc: &Document) -> Vec<DVec2> {
 /// travel. Each drag is one undo step, and undo restores the curves exactly.
 #[test]
 fn selection_box_handles_scale_rotate_and_move() {
-    use conica::app::editor::tools::transform_box::{HANDLE_OFFSET, ROTATE_OFFSET};
+    use conica::app::editor::tools::transform_box::ROTATE_OFFSET;
     let doc = three_curves_doc();
     let mut h = harness(EditorApp::new(doc.clone(), None));
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
@@ -787,18 +787,7 @@ fn selection_box_handles_scale_rotate_and_move() {
     let before = all_points(&doc);
 
     // Scale: the top right corner handle, 8 px out along the diagonal (screen y runs down).
-    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
-    let a = screen(&h, hi) + diag;
-    let b = a + egui::vec2(60.0, -35.0);
-    let steps = h.state().history().undo_len();
-    drag(&mut h, a, b, 6);
-    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
-    let d = doc_at(&h, b) - doc_at(&h, a);
-    let (sx, sy) = (
-        (hi.x + d.x - lo.x) / (hi.x - lo.x),
-        (hi.y + d.y - lo.y) / (hi.y - lo.y),
-    );
-    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    let (sx, sy) = drag_top_right_grip(&mut h, lo, hi, egui::vec2(60.0, -35.0));
     let size = (hi - lo).length();
     for (p, q) in all_points(h.state().doc()).iter().zip(&before) {
         let want = lo + DVec2::new(sx * (q.x - lo.x), sy * (q.y - lo.y));
@@ -1186,7 +1175,6 @@ fn a_smooth_node_next_to_a_line_keeps_its_handle_on_the_line() {
 /// where it was; one undo step, and undo gives the document back.
 #[test]
 fn selection_box_of_points_scales_only_the_selected_points() {
-    use conica::app::editor::tools::transform_box::HANDLE_OFFSET;
     let doc = three_curves_doc();
     let mut h = harness(EditorApp::new(doc.clone(), None));
     h.run_steps(2);
@@ -1198,18 +1186,7 @@ fn selection_box_of_points_scales_only_the_selected_points() {
     h.run_steps(2);
     let pts = |d: &Document, c: usize, p: usize| d.curves[c].curve.control_points()[p];
     let (lo, hi) = (DVec2::new(15.0, -2.0), DVec2::new(24.0, 6.0));
-    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
-    let a = screen(&h, hi) + diag;
-    let b = a + egui::vec2(45.0, -30.0);
-    let steps = h.state().history().undo_len();
-    drag(&mut h, a, b, 6);
-    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
-    let d = doc_at(&h, b) - doc_at(&h, a);
-    let (sx, sy) = (
-        (hi.x + d.x - lo.x) / (hi.x - lo.x),
-        (hi.y + d.y - lo.y) / (hi.y - lo.y),
-    );
-    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    let (sx, sy) = drag_top_right_grip(&mut h, lo, hi, egui::vec2(45.0, -30.0));
     let now = h.state().doc().clone();
     for (c, it) in doc.curves.iter().enumerate() {
         for (p, q) in it.curve.control_points().iter().enumerate() {
@@ -1225,4 +1202,30 @@ fn selection_box_of_points_scales_only_the_selected_points() {
     h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
     assert_eq!(*h.state().doc(), doc, "undo restores the curves exactly");
+}
+
+/// Drags the top right grip of the selection box [lo, hi] (8 px out along the diagonal; screen
+/// y runs down) by `by` screen points, checks that it made one undo step, and gives the scale
+/// factors the box's map must have: the grabbed corner follows the pointer's travel in the
+/// document, the opposite corner stays.
+fn drag_top_right_grip(
+    h: &mut Harness<'static, EditorApp>,
+    lo: DVec2,
+    hi: DVec2,
+    by: egui::Vec2,
+) -> (f64, f64) {
+    use conica::app::editor::tools::transform_box::HANDLE_OFFSET;
+    let diag = egui::vec2(1.0, -1.0).normalized() * HANDLE_OFFSET;
+    let a = screen(h, hi) + diag;
+    let b = a + by;
+    let steps = h.state().history().undo_len();
+    drag(h, a, b, 6);
+    assert_eq!(h.state().history().undo_len(), steps + 1, "one undo step");
+    let d = doc_at(h, b) - doc_at(h, a);
+    let (sx, sy) = (
+        (hi.x + d.x - lo.x) / (hi.x - lo.x),
+        (hi.y + d.y - lo.y) / (hi.y - lo.y),
+    );
+    assert!(sx > 1.02 && sy > 1.02, "the drag enlarges ({sx}, {sy})");
+    (sx, sy)
 }

@@ -9,10 +9,10 @@ use super::EditorApp;
 use super::commands::Command;
 use super::selection::Selection;
 use crate::app::document::{CurveItem, Document};
+use crate::geom::AnyCurve;
 use crate::geom::affine_map::{self, Flip};
 use crate::geom::path::{JointTolerances, Path};
 use crate::geom::path_edit::{self, JoinMode, PathEnd};
-use crate::geom::AnyCurve;
 
 /// The transform panel's entries (Object > Transform…).
 #[derive(Debug, Clone, PartialEq)]
