@@ -82,14 +82,22 @@ impl SelBox {
             }
         }
         // Selected points of curves not selected whole: the box of at least two of them (one
-        // point moves by its own drag).
+        // point moves by its own drag). The points come ordered by curve: each curve's control
+        // points are read once (this runs every frame, for the paint and the hover cursor).
         let mut points = 0;
+        let mut current: Option<(usize, Vec<DVec2>)> = None;
         for (ci, pi) in sel.points().filter(|&(ci, _)| !sel.has_curve(ci)) {
-            let Some(p) = doc
-                .curves
-                .get(ci)
-                .filter(|it| it.visible)
-                .and_then(|it| it.curve.control_points().get(pi).copied())
+            if current.as_ref().is_none_or(|(c, _)| *c != ci) {
+                let cps = doc
+                    .curves
+                    .get(ci)
+                    .filter(|it| it.visible)
+                    .map_or_else(Vec::new, |it| it.curve.control_points());
+                current = Some((ci, cps));
+            }
+            let Some(p) = current
+                .as_ref()
+                .and_then(|(_, cps)| cps.get(pi).copied())
                 .filter(|p| p.is_finite())
             else {
                 continue;
