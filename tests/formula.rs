@@ -222,6 +222,22 @@ fn finite_differences_agree_as_a_secondary_check() {
 }
 
 #[test]
+fn sources_either_side_of_the_semicolon_with_wide_spaces() {
+    // U+2003 (3 bytes in UTF-8) and U+00A0 (2 bytes) are whitespace to the lexer: the ';' is at
+    // character 10 but byte 13, so the sources must be cut at the character, not the byte.
+    let f = "\u{a0}t*cos(t)\u{2003}; \u{2003}t*sin(t)\u{a0}";
+    let (_, _, xs, ys) = parse_formula(f).expect("parses");
+    let (left, right) = f.split_once(';').expect("one ';'");
+    assert_eq!((xs.as_str(), ys.as_str()), (left.trim(), right.trim()));
+    assert_eq!((xs.as_str(), ys.as_str()), ("t*cos(t)", "t*sin(t)"));
+    let c = FormulaCurve::parse(f, "0, 1").expect("ok");
+    assert_eq!((c.x_src(), c.y_src()), ("t*cos(t)", "t*sin(t)"));
+    // An empty-looking part around the ';' keeps its real text ("(t)" with inner spaces).
+    let (_, _, xs, ys) = parse_formula("( t );t").expect("parses");
+    assert_eq!((xs.as_str(), ys.as_str()), ("( t )", "t"));
+}
+
+#[test]
 fn spiral_from_the_issue() {
     let c = FormulaCurve::parse("t*cos(t); t*sin(t)", "pi/6, 2*pi").expect("ok");
     assert_eq!(c.domain(), (PI / 6.0, 2.0 * PI));

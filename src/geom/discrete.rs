@@ -362,10 +362,13 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
         tangent_row(mid(2), p[3] - p[2]),
     ];
 
-    let mut outer =
-        null_vector_ls(&outer_rows).ok_or(Degenerate::RankDeficient { which: "outer" })?;
-    let mut inner =
-        null_vector_ls(&inner_rows).ok_or(Degenerate::RankDeficient { which: "inner" })?;
+    // (`let … else`, not `ok_or`: the error value is built only where it is returned.)
+    let Some(mut outer) = null_vector_ls(&outer_rows) else {
+        return Err(Degenerate::RankDeficient { which: "outer" }.into());
+    };
+    let Some(mut inner) = null_vector_ls(&inner_rows) else {
+        return Err(Degenerate::RankDeficient { which: "inner" }.into());
+    };
 
     // Signs: Q decreases towards the concave side (the direction of n̄) at a point on the conic.
     let (pl1, pl2) = (p[1], 0.5 * (p[1] + p[2]));
@@ -387,10 +390,10 @@ pub fn osculating_conics(quad: &[DVec2; 4], aal_tol: f64) -> Result<OsculatingCo
 
     let map = DAffine2::from_scale_angle_translation(DVec2::splat(scale), 0.0, o);
     let to_global = |v: [f64; 6]| -> Result<Conic, GeomError> {
-        let c = Conic::new(v[0], v[1], v[2], v[3], v[4], v[5])
-            .transformed(&map)
-            .ok_or(Degenerate::ZeroSizeQuadruple)?
-            .normalized();
+        let Some(c) = Conic::new(v[0], v[1], v[2], v[3], v[4], v[5]).transformed(&map) else {
+            return Err(Degenerate::ZeroSizeQuadruple.into());
+        };
+        let c = c.normalized();
         if c.coeffs().iter().all(|x| x.is_finite()) {
             Ok(c)
         } else {
@@ -576,8 +579,8 @@ pub fn chaikin(x: &[DVec2], levels: usize) -> Result<Vec<DVec2>, GeomError> {
     for _ in 0..levels {
         let mut next = Vec::with_capacity(2 * (cur.len() - 1));
         for w in cur.windows(2) {
-            next.push(0.75 * w[0] + 0.25 * w[1]);
-            next.push(0.25 * w[0] + 0.75 * w[1]);
+            // Both new points with one capacity check.
+            next.extend_from_slice(&[0.75 * w[0] + 0.25 * w[1], 0.25 * w[0] + 0.75 * w[1]]);
         }
         cur = next;
     }

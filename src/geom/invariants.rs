@@ -200,6 +200,7 @@ pub fn affine_curvature_prop_2_3(d: &Derivs) -> f64 {
 /// (so that k = Q/(9 φ⁸), Prop. 2.3 rewritten in D), dk/dt = (Q' − 8 Q D'/(3D))/(9 φ⁸) and
 /// dk/dr = (dk/dt)/φ, where Q' = 9(D'E + DE') + 3(D'D'' + DD''') − 10 D'D'', E' = [f'', f⁗],
 /// D''' = 2[f'', f⁗] + [f', f⁽⁵⁾]. Values are non-finite at inflections and where f' = 0.
+#[inline]
 pub fn affine_local(d: &Derivs) -> AffineLocal {
     let dd = det(d[1], d[2]);
     let dd1 = det(d[1], d[3]);

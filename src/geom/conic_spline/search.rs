@@ -88,11 +88,11 @@ struct BreakSearch {
     whole_first: bool,
     /// Trials recorded.
     trials: usize,
-    /// Feasible end (≤ ε) and its y.
+    /// Feasible end (≤ ε) and its y (the trial there is the driver's: the search only sees
+    /// distances, and a trial is moved once, where it is kept).
     lo: f64,
     ylo: f64,
-    /// The trial at `lo` and whether it is a certificate (a full trial).
-    best: Option<Trial>,
+    /// Whether the trial at `lo` is a certificate (a full trial).
     best_certified: bool,
     /// Infeasible end (known once tested: until then the whole remaining piece) and its y.
     hi: f64,
@@ -109,11 +109,11 @@ struct BreakSearch {
     repeat: usize,
 }
 
-/// A finished [`BreakSearch`]: the feasible end with its trial, and the infeasible end.
+/// A finished [`BreakSearch`]: the feasible end, and the infeasible end.
+#[derive(Debug, Clone, Copy)]
 struct Found {
     lo: f64,
     ylo: f64,
-    best: Trial,
     best_certified: bool,
     hi: f64,
     hi_certified: bool,
@@ -133,7 +133,6 @@ impl BreakSearch {
             trials: 0,
             lo: t0,
             ylo: f64::NEG_INFINITY,
-            best: None,
             best_certified: true,
             hi: b,
             yhi: f64::INFINITY,
@@ -163,7 +162,7 @@ impl BreakSearch {
 
     /// The next trial end, or `None` when the search is over: the bracket is tight, the feasible
     /// end is at ε to within [`STOP_Y`], it is the whole piece, or the trials ran out.
-    #[inline]
+    #[inline(always)]
     fn next_trial(&self) -> Option<f64> {
         let (b, lo, hi) = (self.b, self.lo, self.hi);
         let tol = self.tol();
@@ -194,6 +193,7 @@ impl BreakSearch {
     }
 
     /// The fast step: the whole piece, the previous span, or the interpolation (NaN: none).
+    #[inline(always)]
     fn proposed(&self) -> f64 {
         let it = self.trials;
         let next_prev = self.prev_span > 0.0 && self.t0 + self.prev_span < self.hi;
@@ -234,12 +234,13 @@ impl BreakSearch {
         }
     }
 
-    /// The verdict of the trial at t: its arc and distance (`None`: no admissible arc, which is
-    /// infeasible), whether it is a certificate, and ε.
-    #[inline]
-    fn record(&mut self, t: f64, tr: Option<Trial>, certified: bool, eps: f64) {
+    /// The verdict of the trial at t: its distance (`None`: no admissible arc, which is
+    /// infeasible), whether it is a certificate, and ε. Returns whether t is the new feasible end
+    /// (whose trial the caller keeps).
+    #[inline(always)]
+    fn record(&mut self, t: f64, h: Option<f64>, certified: bool, eps: f64) -> bool {
         self.trials += 1;
-        let ok = tr.as_ref().is_some_and(|x| x.h <= eps);
+        let ok = h.is_some_and(|h| h <= eps);
         let new_side = if ok { 1 } else { -1 };
         self.repeat = if new_side == self.side {
             self.repeat + 1
@@ -247,9 +248,7 @@ impl BreakSearch {
             0
         };
         self.side = new_side;
-        let y = tr
-            .as_ref()
-            .map_or(f64::INFINITY, |x| (x.h.max(1e-300 * eps) / eps).ln());
+        let y = h.map_or(f64::INFINITY, |h| (h.max(1e-300 * eps) / eps).ln());
         if y.is_finite() {
             self.recent.rotate_left(1);
             self.recent[2] = ((t - self.t0).ln(), y);
@@ -258,26 +257,25 @@ impl BreakSearch {
         if ok {
             self.lo = t;
             self.ylo = y;
-            self.best = tr;
             self.best_certified = certified;
         } else {
             self.hi = t;
             self.yhi = y;
             self.hi_known = true;
-            self.hi_certified = certified || tr.is_none();
+            self.hi_certified = certified || h.is_none();
         }
+        ok
     }
 
-    /// The outcome (`None` where no trial was feasible).
-    fn finish(self) -> Option<Found> {
-        Some(Found {
+    /// The outcome.
+    fn finish(&self) -> Found {
+        Found {
             lo: self.lo,
             ylo: self.ylo,
-            best: self.best?,
             best_certified: self.best_certified,
             hi: self.hi,
             hi_certified: self.hi_certified,
-        })
+        }
     }
 }
 
@@ -363,30 +361,30 @@ impl<C: ParamCurve> Trials<'_, C> {
         }
     }
 
-    /// The certified arc of a finished search, or `None` where the quick trials misled (the arc
-    /// is then searched again by full trials): a breakpoint that the tight bracket ended (not
-    /// h(lo) at ε) is maximal by hi's verdict, which a quick one must confirm; a quick feasible
-    /// trial is replaced by the full trial, which must agree with it.
+    /// Whether the feasible trial `tr` of a finished search is certified (false where the quick
+    /// trials misled: the arc is then searched again by full trials): a breakpoint that the tight
+    /// bracket ended (not h(lo) at ε) is maximal by hi's verdict, which a quick one must confirm;
+    /// a quick feasible trial is replaced (in place) by the full trial, which must agree with it.
     fn certify(
         &mut self,
-        found: Found,
+        found: &Found,
+        tr: &mut Trial,
         b: f64,
         observe: &mut dyn FnMut(f64) -> bool,
-    ) -> Result<Option<Trial>, GeomError> {
+    ) -> Result<bool, GeomError> {
         let Found {
             lo,
             ylo,
-            best: mut tr,
             best_certified,
             hi,
             hi_certified,
-        } = found;
+        } = *found;
         if lo < b && ylo < STOP_Y && !hi_certified {
             if !observe(self.t0) {
                 return Err(GeomError::Cancelled);
             }
             if self.full(hi, &[]).is_some_and(|x| x.h <= self.eps) {
-                return Ok(None);
+                return Ok(false);
             }
         }
         if !best_certified {
@@ -398,12 +396,12 @@ impl<C: ParamCurve> Trials<'_, C> {
                 Some(full)
                     if full.h <= self.eps && (full.h - tr.h).abs() <= QUICK_AGREES * self.eps =>
                 {
-                    tr = full
+                    *tr = full
                 }
-                _ => return Ok(None),
+                _ => return Ok(false),
             }
         }
-        Ok(Some(tr))
+        Ok(true)
     }
 }
 
@@ -450,28 +448,34 @@ pub(super) fn fit_piece_into<C: ParamCurve>(
     while b - t0 > min_step {
         trials.start_arc(t0);
         let mut search = BreakSearch::new(t0, b, kind, prev_span);
+        // The trial at the search's feasible end.
+        let mut best: Option<Trial> = None;
         while let Some(t) = search.next_trial() {
             if !observe(t0) {
                 return Err(GeomError::Cancelled);
             }
             let (tr, certified) = trials.steer(&search, t);
-            search.record(t, tr, certified, eps);
+            if search.record(t, tr.as_ref().map(|x| x.h), certified, eps) {
+                best = tr;
+            }
         }
-        let Some(found) = search.finish() else {
+        let Some(tr) = &mut best else {
             return Err(NoConvergence::NoArcWithin { t: t0, eps }.into());
         };
+        let found = search.finish();
         let lo = found.lo;
-        let Some(tr) = trials.certify(found, b, observe)? else {
+        if !trials.certify(&found, tr, b, observe)? {
             // The quick evaluation missed something: this arc again, by full trials.
             trials.full_only = true;
             continue;
-        };
+        }
+        let tr = &*tr;
         trials.full_only = full_only;
-        trials.reseed(&tr, lo);
+        trials.reseed(tr, lo);
         if lo - t0 <= min_step {
             return Err(NoConvergence::Stalled { t: t0 }.into());
         }
-        out.push(spline_arc(t0, lo, &tr, kind));
+        out.push(spline_arc(t0, lo, tr, kind));
         prev_span = lo - t0;
         t0 = lo;
     }

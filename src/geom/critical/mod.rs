@@ -72,16 +72,28 @@ fn det_poly(p: &[DVec2], q: &[DVec2]) -> Vec<f64> {
 /// D(u) = det(f'(u), f''(u)) of a Bézier as a Bernstein polynomial on [0, 1] (of degree
 /// 2n − 3 for degree n; for a cubic in closed form: see `CubicDets`).
 pub fn inflection_polynomial(b: &Bezier) -> Vec<f64> {
-    if let Some(CubicDets { a, b, c }) = cubic_dets(b.points()) {
-        // D/18 = a (1−u)³ + (a + c)(1−u)² u + (b + c)(1−u) u² + b u³.
-        return vec![
-            18.0 * a,
-            18.0 * (a + c) / 3.0,
-            18.0 * (b + c) / 3.0,
-            18.0 * b,
-        ];
+    match cubic_inflection_polynomial(b.points()) {
+        Some(d) => d.to_vec(),
+        None => general_inflection_polynomial(b),
     }
+}
+
+/// [`inflection_polynomial`] from the derivative control points (any degree).
+fn general_inflection_polynomial(b: &Bezier) -> Vec<f64> {
     det_poly(&b.derivative_points(1), &b.derivative_points(2))
+}
+
+/// [`inflection_polynomial`] of a cubic (`None` for another degree), without allocating.
+#[inline]
+fn cubic_inflection_polynomial(p: &[DVec2]) -> Option<[f64; 4]> {
+    let CubicDets { a, b, c } = cubic_dets(p)?;
+    // D/18 = a (1−u)³ + (a + c)(1−u)² u + (b + c)(1−u) u² + b u³.
+    Some([
+        18.0 * a,
+        18.0 * (a + c) / 3.0,
+        18.0 * (b + c) / 3.0,
+        18.0 * b,
+    ])
 }
 
 /// For a cubic with control point differences A = P1 − P0, B = P2 − P1, C = P3 − P2: a = [A, B],
@@ -160,29 +172,33 @@ pub fn sextactic_polynomial(b: &Bezier) -> Vec<f64> {
 /// N and the size of the two terms that cancel in it (max |coefficient| of 3Q'D plus that of
 /// 8D'Q and max|D|³). N small against it means N ≡ 0 up to rounding: a conic arc, every point sextactic.
 fn sextactic_polynomial_and_scale(b: &Bezier) -> (Vec<f64>, f64) {
-    let d = inflection_polynomial(b);
-    let d1 = bernstein::deriv(&d);
+    sextactic_polynomial_and_scale_of(b, &inflection_polynomial(b))
+}
+
+/// [`sextactic_polynomial_and_scale`] with D (`inflection_polynomial(b)`) given.
+fn sextactic_polynomial_and_scale_of(b: &Bezier, d: &[f64]) -> (Vec<f64>, f64) {
+    let d1 = bernstein::deriv(d);
     let d2 = bernstein::deriv(&d1);
     let d3 = bernstein::deriv(&d2);
     let e = det_poly(&b.derivative_points(2), &b.derivative_points(3));
     let e1 = bernstein::deriv(&e);
     use bernstein::{add, mul, scale};
     let q = add(
-        &add(&scale(&mul(&d, &e), 9.0), &scale(&mul(&d, &d2), 3.0)),
+        &add(&scale(&mul(d, &e), 9.0), &scale(&mul(d, &d2), 3.0)),
         &scale(&mul(&d1, &d1), -5.0),
     );
     let q1 = add(
         &add(
-            &scale(&add(&mul(&d1, &e), &mul(&d, &e1)), 9.0),
-            &scale(&add(&mul(&d1, &d2), &mul(&d, &d3)), 3.0),
+            &scale(&add(&mul(&d1, &e), &mul(d, &e1)), 9.0),
+            &scale(&add(&mul(&d1, &d2), &mul(d, &d3)), 3.0),
         ),
         &scale(&mul(&d1, &d2), -10.0),
     );
-    let t1 = scale(&mul(&q1, &d), 3.0);
+    let t1 = scale(&mul(&q1, d), 3.0);
     let t2 = scale(&mul(&d1, &q), -8.0);
     let m = |p: &[f64]| p.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     // N has the units of D³: rounding noise on a conic arc is tiny against max|D|³.
-    let size = m(&t1) + m(&t2) + m(&d).powi(3);
+    let size = m(&t1) + m(&t2) + m(d).powi(3);
     (add(&t1, &t2), size)
 }
 
@@ -261,29 +277,34 @@ fn flat_sign(d1: DVec2, d2: DVec2, size: f64) -> f64 {
     }
 }
 
-/// A smooth piece sampled on the grid: parameters, D and its flat-aware sign.
+/// A smooth piece sampled on the grid: each sample's parameter, D and flat-aware sign.
 struct GridScan {
-    t: Vec<f64>,
-    d: Vec<f64>,
-    sign: Vec<f64>,
+    samples: Vec<GridSample>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct GridSample {
+    t: f64,
+    d: f64,
+    sign: f64,
 }
 
 fn grid_scan(c: &impl ParamCurve, a: f64, b: f64, size: f64) -> GridScan {
     let n = GRID_SAMPLES;
     let h = (b - a) / n as f64;
-    let mut scan = GridScan {
-        t: Vec::with_capacity(n + 1),
-        d: Vec::with_capacity(n + 1),
-        sign: Vec::with_capacity(n + 1),
-    };
-    for i in 0..=n {
-        let t = if i == n { b } else { a + h * i as f64 };
-        let d = c.derivs(t, 2);
-        scan.t.push(t);
-        scan.d.push(det(d[1], d[2]));
-        scan.sign.push(flat_sign(d[1], d[2], size));
-    }
-    scan
+    // One exact-size collect (no capacity check per sample).
+    let samples = (0..=n)
+        .map(|i| {
+            let t = if i == n { b } else { a + h * i as f64 };
+            let d = c.derivs(t, 2);
+            GridSample {
+                t,
+                d: det(d[1], d[2]),
+                sign: flat_sign(d[1], d[2], size),
+            }
+        })
+        .collect();
+    GridScan { samples }
 }
 
 /// A curve without polynomial structure on the grid, one [`GridScan`] per smooth piece (with the
@@ -301,20 +322,26 @@ fn piece_scans(c: &impl ParamCurve) -> PieceScans {
 impl GridScan {
     /// The runs of at least two flat samples: straight stretches, as parameter intervals.
     fn stretches(&self) -> Vec<(f64, f64)> {
+        let s = &self.samples;
         let mut out = Vec::new();
+        // The first flat sample of the current run.
         let mut start: Option<usize> = None;
-        for i in 0..=self.sign.len() {
-            let flat = self.sign.get(i).is_some_and(|&s| s == 0.0);
-            match (flat, start) {
+        for (i, x) in s.iter().enumerate() {
+            match (x.sign == 0.0, start) {
                 (true, None) => start = Some(i),
                 (false, Some(j)) => {
                     if i - j >= 2 {
-                        out.push((self.t[j], self.t[i - 1]));
+                        out.push((s[j].t, s[i - 1].t));
                     }
                     start = None;
                 }
                 _ => {}
             }
+        }
+        if let Some(j) = start
+            && s.len() - j >= 2
+        {
+            out.push((s[j].t, s[s.len() - 1].t));
         }
         out
     }
@@ -328,8 +355,9 @@ impl GridScan {
             let d = c.derivs(t, 2);
             det(d[1], d[2])
         };
-        for j in 0..self.sign.len() {
-            let s = self.sign[j];
+        let g = &self.samples;
+        for j in 0..g.len() {
+            let s = g[j].sign;
             if s.is_nan() {
                 last = None;
                 continue;
@@ -338,19 +366,19 @@ impl GridScan {
                 continue;
             }
             if let Some(i) = last
-                && self.sign[i] * s < 0.0
+                && g[i].sign * s < 0.0
                 && j - i <= 2
             {
-                let (ta, tb) = (self.t[i], self.t[j]);
+                let (ta, tb) = (g[i].t, g[j].t);
                 let span = (tb - ta).abs().max(f64::MIN_POSITIVE);
-                let r = if j - i == 2 && self.d[i + 1] == 0.0 {
+                let r = if j - i == 2 && g[i + 1].d == 0.0 {
                     // D vanishes exactly at the flat sample between.
-                    Some(self.t[i + 1])
+                    Some(g[i + 1].t)
                 } else {
                     bracketed_root(d_at, ta, tb, ROOT_TOL * span.max(1.0))
                 };
                 if let Some(r) = r
-                    && d_at(r).abs() <= POLE_RATIO * self.d[i].abs().max(self.d[j].abs())
+                    && d_at(r).abs() <= POLE_RATIO * g[i].d.abs().max(g[j].d.abs())
                 {
                     out.push(r);
                 }
@@ -361,26 +389,24 @@ impl GridScan {
     }
 }
 
-/// [`piece_is_straight`] with D computed here; for a cubic from its three determinants without
-/// allocating (the same four coefficients as [`inflection_polynomial`], so the same verdict).
+/// [`piece_is_straight`] with D computed here (for a cubic without allocating).
 fn bezier_is_straight(b: &Bezier) -> bool {
-    match cubic_dets(b.points()) {
-        Some(CubicDets { a, b: bb, c }) => {
-            let d = [
-                18.0 * a,
-                18.0 * (a + c) / 3.0,
-                18.0 * (bb + c) / 3.0,
-                18.0 * bb,
-            ];
-            piece_is_straight(b, &d)
-        }
-        None => piece_is_straight(b, &inflection_polynomial(b)),
+    match cubic_inflection_polynomial(b.points()) {
+        Some(d) => piece_is_straight(b, max_abs(&d)),
+        None => piece_is_straight(b, max_abs(&general_inflection_polynomial(b))),
     }
 }
 
-/// Whether a Bézier piece is straight: D vanishes to rounding ([`STRAIGHT_PIECE`]).
-fn piece_is_straight(b: &Bezier, d: &[f64]) -> bool {
-    let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+/// The largest |x| of the coefficients (0 for none).
+#[inline]
+fn max_abs(d: &[f64]) -> f64 {
+    d.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Whether a Bézier piece is straight: D vanishes to rounding ([`STRAIGHT_PIECE`]); `scale` is
+/// the largest |coefficient| of D (D scales like length², as the control polygon's box squared).
+#[inline]
+fn piece_is_straight(b: &Bezier, scale: f64) -> bool {
     let (lo, hi) = b.control_box();
     scale <= STRAIGHT_PIECE * (hi - lo).length_squared()
 }
@@ -617,13 +643,24 @@ fn inflections_excluding(
     if let Some(pieces) = pieces {
         let mut prev_end_sign: Option<f64> = None;
         for (b, t0, t1) in pieces {
-            let d = inflection_polynomial(b);
-            let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if piece_is_straight(b, &d) {
+            // A cubic's four coefficients without allocating.
+            let (cubic, general);
+            let d: &[f64] = match cubic_inflection_polynomial(b.points()) {
+                Some(x) => {
+                    cubic = x;
+                    &cubic
+                }
+                None => {
+                    general = general_inflection_polynomial(b);
+                    &general
+                }
+            };
+            let scale = max_abs(d);
+            if piece_is_straight(b, scale) {
                 prev_end_sign = None;
                 continue;
             }
-            for u in bernstein::sign_change_roots(&d, ROOT_TOL) {
+            for u in bernstein::sign_change_roots(d, ROOT_TOL) {
                 if u > 0.0 && u < 1.0 {
                     out.push(t0 + u * (t1 - t0));
                 }
@@ -700,12 +737,12 @@ fn sextactic_excluding(
                 }
                 continue;
             }
-            let (n, size) = sextactic_polynomial_and_scale(b);
             let d = inflection_polynomial(b);
-            if piece_is_straight(b, &d) {
+            let dscale = max_abs(&d);
+            if piece_is_straight(b, dscale) {
                 continue;
             }
-            let dscale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let (n, size) = sextactic_polynomial_and_scale_of(b, &d);
             let nmax = n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if dscale == 0.0 || nmax <= CANCELLED_TERMS * size {
                 continue;

@@ -256,10 +256,15 @@ pub fn parse_formula(src: &str) -> Result<(Expr, Expr, String, String), ParseErr
     p.expect_after_expr(Tok::Semi, "an operator or ';' (between x(t) and y(t))")?;
     let (y, _) = p.expr()?;
     p.expect_after_expr(Tok::End, "an operator or end of input")?;
-    let chars: Vec<char> = src.chars().collect();
-    let xs: String = chars[..semi].iter().collect();
-    let ys: String = chars[semi + 1..].iter().collect();
-    Ok((x, y, xs.trim().to_string(), ys.trim().to_string()))
+    // The two sources either side of the ';' (at character `semi`), sliced in place.
+    let at = src.char_indices().nth(semi).map_or(src.len(), |(i, _)| i);
+    let after = src[at..].chars().next().map_or(at, |c| at + c.len_utf8());
+    Ok((
+        x,
+        y,
+        src[..at].trim().to_string(),
+        src[after..].trim().to_string(),
+    ))
 }
 
 /// Parse a range `A, B` of two constant expressions (`pi/6, 2*pi`, `-3*pi/4,3*pi/4`).
