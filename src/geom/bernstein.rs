@@ -226,14 +226,12 @@ pub fn sign_change_roots(c: &[f64], tol: f64) -> Vec<f64> {
     let tol = tol.max(ISOLATION_FLOOR);
     isolate(&c, 0.0, 1.0, tol, 0, &mut roots);
     roots.sort_by(f64::total_cmp);
-    // Merge duplicates found on both sides of a subdivision point.
-    let mut out: Vec<f64> = Vec::with_capacity(roots.len());
-    for r in roots {
-        if out.last().is_none_or(|&l| r - l > 64.0 * tol) {
-            out.push(r);
-        }
-    }
-    out
+    // Merge duplicates found on both sides of a subdivision point (in place: a root is dropped
+    // unless it is more than 64 tol above the last one kept).
+    roots.dedup_by(|r, kept| {
+        (*r - *kept).partial_cmp(&(64.0 * tol)) != Some(std::cmp::Ordering::Greater)
+    });
+    roots
 }
 
 /// Whether every coefficient is zero.

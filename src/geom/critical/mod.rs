@@ -458,7 +458,7 @@ fn inflections_excluding(
     let mut out = Vec::new();
     if let Some(pieces) = pieces {
         let mut prev_end_sign: Option<f64> = None;
-        for (b, t0, t1) in pieces {
+        for (i, (b, t0, t1)) in pieces.iter().enumerate() {
             // A cubic's four coefficients without allocating.
             let (cubic, general);
             let d: &[f64] = match cubic_inflection_polynomial(b.points()) {
@@ -481,22 +481,19 @@ fn inflections_excluding(
                     out.push(t0 + u * (t1 - t0));
                 }
             }
-            // Curvature sign change across a joint.
-            let start = d
-                .iter()
-                .copied()
-                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale)
-                .unwrap_or(0.0);
+            // Curvature sign change across a joint (the signs at the ends: the first and last
+            // coefficients that are not rounding; each only where a joint needs it).
+            let sign_at = |x: &f64| x.abs() > COEFFICIENT_ZERO * scale;
             if let Some(s) = prev_end_sign
-                && s * start < 0.0
+                && s * d.iter().copied().find(sign_at).unwrap_or(0.0) < 0.0
             {
                 out.push(*t0);
             }
-            prev_end_sign = d
-                .iter()
-                .rev()
-                .copied()
-                .find(|&x| x.abs() > COEFFICIENT_ZERO * scale);
+            prev_end_sign = if i + 1 < pieces.len() {
+                d.iter().rev().copied().find(sign_at)
+            } else {
+                None
+            };
         }
     } else {
         let own;
