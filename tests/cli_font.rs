@@ -227,3 +227,61 @@ fn font_quadratic_end_to_end_and_nothing_written_on_error() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn compatible_identical_masters_are_each_the_single_master_conversion() {
+    // Two copies of one font under --compatible: every run's minimal count is the same in both,
+    // so the common count is that count, and each master's run with it must be the one the
+    // single-master conversion writes (before run_with_count ran the count search's trial, a run
+    // that the search had certified from its starting or early-stopped fit came back from the
+    // full fit beyond T and got a point more: 4 134 points against 4 130 for these glyphs at
+    // T = 0.01 --smooth). Compared glyph by glyph, every point.
+    let dir = std::env::temp_dir().join(format!("conica-cli-compat-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let otf = shared("fonts/NimbusRoman-Regular.otf");
+    let path = |name: &str| dir.join(name).display().to_string();
+    let chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    for (mode, smooth) in [("segment", true), ("contour", false), ("contour", true)] {
+        let mut single = vec![
+            "font-quadratic",
+            &otf,
+            "",
+            "-t",
+            "0.01",
+            "--mode",
+            mode,
+            "--chars",
+            chars,
+        ];
+        if smooth {
+            single.push("--smooth");
+        }
+        let (s, a, b) = (path("single.ufo"), path("a.ufo"), path("b.ufo"));
+        single[2] = &s;
+        let (ok, _, err) = conica(&single);
+        assert!(ok, "{err}");
+        let mut compat = single.clone();
+        compat[2] = &a;
+        compat.extend([otf.as_str(), b.as_str(), "--compatible"]);
+        let (ok, _, err) = conica(&compat);
+        assert!(ok, "{err}");
+        let load = |p: &str| norad::Font::load(p).expect("a UFO");
+        let (one, ma, mb) = (load(&s), load(&a), load(&b));
+        let mut glyphs = 0;
+        for g in one.default_layer().iter() {
+            for m in [&ma, &mb] {
+                let h = m.default_layer().get_glyph(g.name()).expect("the glyph");
+                assert_eq!(
+                    h.contours,
+                    g.contours,
+                    "{mode} smooth {smooth}: glyph {}",
+                    g.name()
+                );
+            }
+            glyphs += 1;
+        }
+        assert_eq!(glyphs, chars.len(), "{mode} smooth {smooth}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -654,3 +654,65 @@ fn a_tolerance_that_is_not_positive_is_refused_with_its_value() {
         }
     }
 }
+
+#[test]
+fn a_count_the_search_certified_is_certified_again_for_compatible_masters() {
+    // `compatible` takes each master's minimal count (minimal_run) and asks every master for a
+    // run with the largest (run_with_count): a count the search certified must be certified
+    // again, or the masters get points they do not need. The glyph segments
+    // (shared/data/glyphs/segments.json), plain and G2, at T = 0.1 and 0.01: the run with the
+    // minimal count is the search's own run (same points) and within T. Before run_with_count
+    // ran the search's trial, 18 of these reruns (segments 45, 185, 233, 338, 367, 427, 692,
+    // 703, 710–712, 723–725, 756 and 946, most G2 at 0.01) came back beyond T: the search had
+    // certified a starting or early-stopped fit that the full fit does not reproduce.
+    use conica::geom::quadratic_run::{
+        RunOptions, Target, end_tangents, minimal_run, run_with_count,
+    };
+    let text = std::fs::read_to_string(shared_data().join("glyphs/segments.json")).expect("read");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let segs: Vec<[DVec2; 4]> = v["segments"]
+        .as_array()
+        .expect("segments")
+        .iter()
+        .map(|s| {
+            let p: Vec<f64> = s["p"]
+                .as_array()
+                .expect("p")
+                .iter()
+                .filter_map(serde_json::Value::as_f64)
+                .collect();
+            std::array::from_fn(|i| DVec2::new(p[2 * i], p[2 * i + 1]))
+        })
+        .collect();
+    assert_eq!(segs.len(), 962);
+    let mut checked = 0;
+    for g2 in [false, true] {
+        let opts = RunOptions {
+            g2,
+            ..RunOptions::default()
+        };
+        for tol in [0.1, 0.01] {
+            for (i, c) in segs.iter().enumerate() {
+                let t = Target::new(vec![*c]).expect("target");
+                let Ok(tan) = end_tangents(&t) else { continue };
+                let Ok(m) = minimal_run(&t, tol, tan, None, &opts) else {
+                    continue;
+                };
+                let n = m.run.off.len();
+                let r = run_with_count(&t, n, tol, tan, &opts)
+                    .expect("no error")
+                    .unwrap_or_else(|| panic!("segment {i} g2 {g2} T {tol}: no run at {n}"));
+                assert!(
+                    r.distance <= tol,
+                    "segment {i} g2 {g2} T {tol}: {n} points at {} > T",
+                    r.distance
+                );
+                assert_eq!(r.run, m.run, "segment {i} g2 {g2} T {tol}: another run");
+                checked += 1;
+            }
+        }
+    }
+    // Every segment but the seven whose G2 search certifies no run within its ceiling (one at
+    // T = 0.1, six at 0.01).
+    assert!(checked >= 3800, "{checked}");
+}

@@ -486,7 +486,7 @@ fn compatible_runs(
         let runs: Option<Vec<CertifiedRun>> = targets
             .iter()
             .map(|(t, tan)| {
-                run_with_count(t, n, *tan, &opts.run)
+                run_with_count(t, n, tol, *tan, &opts.run)
                     .ok()
                     .flatten()
                     .filter(|r| r.distance <= tol)

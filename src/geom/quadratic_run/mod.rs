@@ -311,11 +311,15 @@ pub fn minimal_run(
     Ok(certified(target, f, b, opts))
 }
 
-/// A run with exactly n off-curve points (for masters that must share a structure), certified;
-/// `None` where the fit has no run (n = 1 with tangents that do not meet ahead).
+/// A run with exactly n off-curve points (for masters that must share a structure), certified:
+/// the one [`minimal_run`]'s trial at n finds within `tol` (its starting run, the early-stopped
+/// fit, the full fit, in that order), so that a count `minimal_run` certified is certified again
+/// with the same run; where that trial finds none within `tol`, the full fit (its distance may
+/// exceed `tol`). `None` where the fit has no run (n = 1 with tangents that do not meet ahead).
 pub fn run_with_count(
     target: &Target,
     n: usize,
+    tol: f64,
     tangents: (DVec2, DVec2),
     opts: &RunOptions,
 ) -> Result<Option<CertifiedRun>, GeomError> {
@@ -331,6 +335,13 @@ pub fn run_with_count(
                 distance: b.upper,
             }),
         );
+    }
+    if tol.is_finite()
+        && tol > 0.0
+        && let Some((f, b)) = trial(target, n, tol, tangents, opts)
+        && b.upper <= tol
+    {
+        return Ok(Some(certified(target, f, b, opts)));
     }
     let (t0, t1) = tangents;
     let fitted = if opts.g2 {
