@@ -384,15 +384,14 @@ fn a_tolerance_far_below_rounding_is_a_clear_error_not_an_overflow() {
 
 #[test]
 fn compatible_g2_masters_without_a_common_count_are_named() {
-    // Two masters of one glyph, --compatible --smooth at T = 1e-6 (found by a random search
-    // over master pairs; the counts below measured with quadratic_run's minimal_run and
-    // run_with_count as convert.rs calls them). Master A's cubic is exactly a parabola (control
-    // point (150, 120) degree-elevated); master B runs almost straight past its end (to
-    // x ≈ 400) and folds back to it (end tangent reversed), so no run is certified on its whole
-    // segment and both are halved. At the last halving (depth 8, the 1/256 piece RLLRRRLL next
-    // to the fold) A's piece is certified with 1 off-curve point, B's with 4; but A's piece has
-    // no G2 run at any count 4..19 (the G2 fit returns none) and B's G2 runs at 5..19 are
-    // beyond T: no common count in the 16 tried.
+    // Two masters of one glyph, --compatible --smooth at T = 1e-7 (found by a random search over
+    // master pairs): master A's cubic is exactly a parabola (control point (84.34, 82.63) degree
+    // elevated), master B runs almost straight past its end (to x ≈ 377) and folds back to it
+    // (end tangent reversed). Each converts alone at this T (A with 4 stored points, B with 53),
+    // and the two convert under --compatible without --smooth; with --smooth the segment is
+    // halved 8 times and a piece still has no count, among the 16 tried above the masters'
+    // minimal counts, whose G2 runs certify both within T. (The pair of the last stop, at
+    // T = 1e-6, converts since the G2 fit accepts its equal-area rows within their rounding.)
     use norad::PointType::{Curve, Line, OffCurve};
     let master = |tag: &str, p1: (f64, f64), p2: (f64, f64)| {
         one_glyph_ufo(
@@ -406,11 +405,15 @@ fn compatible_g2_masters_without_a_common_count_are_named() {
             ],
         )
     };
-    let (dir_a, in_a, out_a) = master("common-a", (100.0, 80.0), (200.0, 80.0));
+    let (dir_a, in_a, out_a) = master(
+        "common-a",
+        (56.224_754_597_630_92, 55.086_726_104_185_49),
+        (156.224_754_597_630_92, 55.086_726_104_185_49),
+    );
     let (dir_b, in_b, out_b) = master(
         "common-b",
-        (459.775_939_726_797_7, 0.000_155_035_487_342_841_3),
-        (368.242_417_184_004_7, 0.000_464_853_505_799_707_9),
+        (334.357_060_381_024_8, 6.709_674_081_797_035e-5),
+        (376.746_950_284_406, 0.000_753_555_817_937_952_3),
     );
     let path = |p: &std::path::Path| p.to_str().expect("utf-8 path").to_string();
     let args = [
@@ -422,7 +425,7 @@ fn compatible_g2_masters_without_a_common_count_are_named() {
         "--compatible".to_string(),
         "--smooth".to_string(),
         "-t".to_string(),
-        "1e-6".to_string(),
+        "1e-7".to_string(),
     ];
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     expect(
@@ -430,10 +433,28 @@ fn compatible_g2_masters_without_a_common_count_are_named() {
         &format!(
             "glyph 'a', contour 0: no convergence: no common count certifies every master within \
              {:e}",
-            1e-6
+            1e-7
         ),
     );
     assert!(!out_a.exists() && !out_b.exists(), "nothing written");
+    // Each master alone, and the two without --smooth, convert.
+    let converts = |a: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_conica"))
+            .args(a)
+            .output()
+            .expect("spawn conica");
+        assert!(
+            out.status.success(),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let t = ["-t", "1e-7"];
+    for (input, output) in [(&in_a, &out_a), (&in_b, &out_b)] {
+        let (i, o) = (path(input), path(output));
+        converts(&[&["font-quadratic", &i, &o, "--smooth"][..], &t].concat());
+    }
+    converts(&[&args[..6], &t].concat());
     let _ = std::fs::remove_dir_all(&dir_a);
     let _ = std::fs::remove_dir_all(&dir_b);
 }

@@ -32,8 +32,13 @@ use super::target::Target;
 /// normal equations (per unit of |∇g|²).
 const PENALTY: f64 = 1e4;
 
-/// A projection stops when every row is within this of its areas' size.
+/// A projection stops when every row is within this of its areas' size (one that does not
+/// converge is still accepted within the areas' rounding, [`ROUNDING_ROWS`]).
 const PROJECT_REL: f64 = 1e-13;
+
+/// The rounding of a row g = A_p − A_{p+1} in units of ε · (coordinate size) · (chord): two
+/// determinants of differences of four vertices, each difference rounded once.
+const ROUNDING_ROWS: f64 = 8.0;
 
 /// The unknowns' frame of a fit: x = (a, c_1, …, c_{n−2}, b) with c_0 = S + a·t0 and
 /// c_{n−1} = E − b·t1 (n ≥ 2).
@@ -190,7 +195,20 @@ impl Frame {
                 return false;
             }
         }
-        false
+        // Not converged: accepted where every row is within the rounding of its areas. Each is
+        // a determinant of differences of coordinates up to `mag` in size over edges up to the
+        // chord, so its noise is a few ε · mag · chord, far above PROJECT_REL of the areas on a
+        // short piece far from the origin (a 1/256 piece of a glyph's parabola: the rows stall
+        // at 1e-12 to 2e-11 of their size, and the G2 fit had no run at 3 points or more).
+        let mag = x.iter().fold(
+            self.s.abs().max_element().max(self.e.abs().max_element()),
+            |m, v| m.max(v.abs()),
+        );
+        let noise = ROUNDING_ROWS * f64::EPSILON * mag * chord;
+        joints.iter().all(|&p| self.row(x, p).0.abs() <= noise)
+            && x[0] > 0.0
+            && x[nu - 1] > 0.0
+            && x.iter().all(|v| v.is_finite())
     }
 }
 
@@ -409,6 +427,44 @@ mod tests {
                 b.upper,
                 bp.upper
             );
+        }
+    }
+
+    #[test]
+    fn g2_fit_of_short_pieces_of_a_parabola() {
+        // The parabola with control point (150, 120) from (0, 0) to (300, 0), as a cubic, and
+        // pieces of it 1 … 1/256 long from u = 0.3: a parabola split into n arcs is a G2 run
+        // exactly, so every count 1 … 8 has one (at distance 0), the fit finds it to its
+        // accuracy and every joint is G2. On the short pieces the projection's rows stall at
+        // 1e-12 … 2e-11 of their size (the areas' rounding, 300 units from the origin): before
+        // the rounding was accepted there, the G2 fit had no run at 3 points or more.
+        let p = |x: f64, y: f64| DVec2::new(x, y);
+        let q = p(150.0, 120.0);
+        let c = [
+            p(0.0, 0.0),
+            q * (2.0 / 3.0),
+            q * (2.0 / 3.0) + p(100.0, 0.0),
+            p(300.0, 0.0),
+        ];
+        for depth in [0, 2, 4, 6, 8] {
+            let w = 1.0 / f64::from(1u32 << depth);
+            let u0 = 0.3f64.min(1.0 - w);
+            let t = Target::new(vec![super::super::target::cubic_segment(&c, u0, u0 + w)])
+                .expect("target");
+            let [_, d0, _] = t.derivs(0.0);
+            let [_, d1, _] = t.derivs(1.0);
+            let chord = (t.end() - t.start()).length();
+            for n in 1..=8 {
+                let f = fit_run_g2(&t, n, d0.normalize(), d1.normalize(), 8, 0.0)
+                    .unwrap_or_else(|| panic!("1/{} piece, n = {n}: no G2 run", 1 << depth));
+                for (a, b) in joint_curvatures(&f.run) {
+                    assert!((a - b).abs() <= 1e-9 * a.abs().max(b.abs()), "{a} vs {b}");
+                }
+                let d = hausdorff_bound(&t, &f.run, &f.joint_feet, 0.0, 0.005)
+                    .expect("bound")
+                    .upper;
+                assert!(d <= 1e-7 * chord, "1/{} piece, n = {n}: {d}", 1 << depth);
+            }
         }
     }
 
