@@ -617,6 +617,10 @@ pub fn note_anchor(
         return Some(NoteAnchor::On(p));
     }
     let p = nearest?;
+    // A canvas too small for the margin (`inner` empty or inverted): no edge to put it on.
+    if !(inner.width() > 0.0 && inner.height() > 0.0) {
+        return None;
+    }
     // The edge point on the ray from the centre to p.
     let d = p - c;
     let sx = if d.x != 0.0 {
@@ -675,6 +679,17 @@ mod tests {
         assert!(p.x.abs() < 1e-4 && (p.y - 55.0).abs() < 1e-4, "{p:?}");
         // No finite point: no anchor (the note goes to the top left with the canvas's notes).
         assert_eq!(note_anchor([pos2(f32::NAN, 0.0)].into_iter(), inner), None);
+        // A canvas narrower than its two margins (the fuzzer dragged a panel over it): the
+        // shrunk rect is inverted (min.x 1016 > max.x 968), Rect::clamp panicked; now the note
+        // goes to the corner list (None), visible points still anchor it.
+        let squeezed = Rect::from_min_max(pos2(992.0, 24.0), pos2(992.0, 600.0)).shrink(24.0);
+        assert!(squeezed.min.x > squeezed.max.x);
+        assert_eq!(
+            note_anchor([pos2(-300.0, 70.0)].into_iter(), squeezed),
+            None
+        );
+        let flat = Rect::from_min_max(pos2(0.0, 0.0), pos2(200.0, 0.0));
+        assert_eq!(note_anchor([pos2(50.0, 900.0)].into_iter(), flat), None);
         assert_eq!(note_anchor(std::iter::empty(), inner), None);
     }
 }
