@@ -4,7 +4,9 @@
 //! - item 1: the wheel zooms to the cap over every curve kind without a panic, within the
 //!   device's buffer limits, with the curve under the pointer drawn through it;
 //! - item 5: the canvas shows the document opened from the file dialog, and a restored recovery
-//!   copy, in the first frame after.
+//!   copy, in the first frame after;
+//! - found by the long fuzz runs: a rename and a delete in one frame, a canvas narrower than its
+//!   notes' margins.
 #![cfg(feature = "gui")]
 
 mod robust_support;
@@ -322,4 +324,26 @@ fn a_rename_and_a_delete_in_one_frame_each_hit_their_own_curve() {
     );
     r.h.state_mut().undo();
     assert_eq!(*r.h.state().doc(), doc, "the second undo the name");
+}
+
+/// Found by the long fuzz run (episode 0x2d895cb107cc4814): a canvas narrower than the two 24 px
+/// margins of its notes (here windows that leave it a few pixels beside the side panel) made the
+/// notes' rect inverted, and placing the note of a curve out of that rect panicked in
+/// `Rect::clamp` ("min > max"). A straight Bézier with the AAL overlay on has a note ("straight:
+/// no affine arc length"); every frame is drawn and the state stays sound.
+#[test]
+fn a_canvas_narrower_than_its_margins_keeps_its_notes_without_a_panic() {
+    let mut doc = conica::app::editor::default_document();
+    doc.curves.push(robust_support::item(
+        "straight",
+        robust_support::bezier(&[(0.0, 0.0), (5.0, 5.0), (10.0, 10.0)]),
+    ));
+    doc.overlays.aal_polyline = true;
+    for w in (240..=420).step_by(20) {
+        let mut r = rig(EditorApp::new(doc.clone(), None), w as f32, 700.0);
+        r.h.run_steps(6);
+        r.render().expect("a frame");
+        let limits = r.device.limits();
+        check_state(r.h.state(), &limits).expect("sound");
+    }
 }
