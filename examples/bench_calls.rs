@@ -252,6 +252,21 @@ fn main() {
                 black_box(affine_curvature_dr(black_box(&b), black_box(0.37)));
             }
         }
+        "dense_hausdorff" => {
+            let b = degree8();
+            let (s0, s1) = (
+                conica::geom::hausdorff::CurveSample::new(&b, 0.1).expect("regular"),
+                conica::geom::hausdorff::CurveSample::new(&b, 0.2).expect("regular"),
+            );
+            let arc = conica::geom::conic_arc::ConicArc::parabolic(s0.p, s0.tan, s1.p, s1.tan)
+                .expect("a parabola");
+            for _ in 0..iters {
+                black_box(
+                    conica::geom::hausdorff::dense_hausdorff(&b, 0.1, 0.2, black_box(&arc), 400)
+                        .ok(),
+                );
+            }
+        }
         "inflections_sextactic" => {
             let b = degree8();
             for _ in 0..iters {
@@ -391,6 +406,19 @@ fn main() {
             println!("{:?}", fit.map(|f| serde_json::to_string(&f).ok()).ok());
             let c = spiral_formula();
             println!("{:?} {:?}", c.derivs(1.234, 6), c.jets(1.234));
+            for (t0, t1) in [(0.1, 0.2), (0.3, 0.34), (0.6, 0.75)] {
+                let s0 = conica::geom::hausdorff::CurveSample::new(&b, t0);
+                let s1 = conica::geom::hausdorff::CurveSample::new(&b, t1);
+                if let (Some(s0), Some(s1)) = (s0, s1)
+                    && let Ok(arc) =
+                        conica::geom::conic_arc::ConicArc::parabolic(s0.p, s0.tan, s1.p, s1.tan)
+                {
+                    for n in [24, 400] {
+                        let h = conica::geom::hausdorff::dense_hausdorff(&b, t0, t1, &arc, n);
+                        println!("dense {t0} {t1} {n}: {:?}", h.ok());
+                    }
+                }
+            }
         }
         _ => panic!("unknown {name}"),
     }
