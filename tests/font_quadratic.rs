@@ -19,6 +19,11 @@ use conica::app::font::{Contour, FontFile, Segment};
 use glam::DVec2;
 use norad::PointType;
 
+// The glyph segments' reader of the examples and benches (its default path is theirs).
+#[path = "../examples/common/glyphs.rs"]
+#[allow(dead_code)]
+mod glyphs;
+
 const CHARS: &str = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
 
 fn shared_data() -> PathBuf {
@@ -668,21 +673,11 @@ fn a_count_the_search_certified_is_certified_again_for_compatible_masters() {
     use conica::geom::quadratic_run::{
         RunOptions, Target, end_tangents, minimal_run, run_with_count,
     };
-    let text = std::fs::read_to_string(shared_data().join("glyphs/segments.json")).expect("read");
-    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
-    let segs: Vec<[DVec2; 4]> = v["segments"]
-        .as_array()
-        .expect("segments")
+    let file = shared_data().join("glyphs/segments.json");
+    let segs: Vec<[DVec2; 4]> = glyphs::glyph_segments(file.to_str().expect("utf-8 path"))
+        .expect("the glyph segments")
         .iter()
-        .map(|s| {
-            let p: Vec<f64> = s["p"]
-                .as_array()
-                .expect("p")
-                .iter()
-                .filter_map(serde_json::Value::as_f64)
-                .collect();
-            std::array::from_fn(|i| DVec2::new(p[2 * i], p[2 * i + 1]))
-        })
+        .map(|b| std::array::from_fn(|i| b.points()[i]))
         .collect();
     assert_eq!(segs.len(), 962);
     let mut checked = 0;

@@ -31,13 +31,13 @@ use super::bernstein;
 use super::bezier::Bezier;
 use super::curve::{ParamCurve, det};
 use super::invariants::affine_local;
-mod grid;
-
 use super::numeric::tolerance::{
     CANCELLED_TERMS, COEFFICIENT_ZERO, CONIC_DK_DR, CORNER_COSINE_GAP, CORNER_PROBE, CORNER_SINE,
     CUSP_MINIMUM_PARAM, CUSP_SPEED, DET_VANISHES, NEAR_INFLECTION, PARAM_ROUNDING, SPLIT_MERGE,
     STRETCH_JOIN,
 };
+mod grid;
+
 pub use grid::sampled_size;
 use grid::{GridScan, grid_scan, grid_sign_changes, piece_scans, smooth_pieces};
 
